@@ -1,0 +1,207 @@
+//! The universal gearing of the steering shaft: two Cardan (Hooke) joints joined by an
+//! intermediate shaft, in exact kinematics (DESIGN.md section 2.1).
+//!
+//! A single Cardan joint bent by `beta` turns an input angle `theta` into
+//! `tan(phi) = tan(theta) / cos(beta)`; the second joint, whose yoke sits `delta` ahead on
+//! the intermediate shaft, gives `tan(theta3) = cos(beta2) tan(phi + delta)`. Both are
+//! written here as a continuous correction `phi - theta` (always inside +-90 deg), so the
+//! angles never jump at the branch cuts of `atan`.
+
+/// Kinematics of the output of a double Cardan joint at one input angle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CardanKinematics {
+    /// Intermediate-shaft angle `phi` relative to straight ahead, rad.
+    pub intermediate_angle: f64,
+    /// Output-shaft (pinion-side) angle `theta_o` relative to straight ahead, rad.
+    pub output_angle: f64,
+    /// Shaft ratio `i_u = d theta_o / d theta_sw` (output speed over input speed), 1.
+    pub ratio: f64,
+}
+
+/// A double Cardan joint with its bend angles, relative phase and initial angle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DoubleCardan {
+    cos_bend_1: f64,
+    sin2_bend_1: f64,
+    cos_bend_2: f64,
+    sin2_bend_2: f64,
+    /// Relative phase `delta = alpha - psi`, rad.
+    relative_phase: f64,
+    /// Input-yoke angle at straight ahead `theta0`, rad.
+    initial_angle: f64,
+    /// `phi(theta0)` and `theta3(theta0)`: the straight-ahead offsets removed from outputs.
+    phi_at_centre: f64,
+    theta3_at_centre: f64,
+}
+
+/// Absolute joint angles and the trigonometric values the shaft ratio needs.
+struct AbsoluteAngles {
+    phi: f64,
+    theta3: f64,
+    cos_theta: f64,
+    sin_x: f64,
+}
+
+/// `atan(tan(t) / c) - t` on its continuous branch, for `c > 0`.
+///
+/// Equals `atan(sin t cos t (1 - c) / (c cos^2 t + sin^2 t))`; the denominator is positive
+/// for every `t`, so the correction stays inside (-90 deg, 90 deg).
+#[inline]
+fn joint_correction(sin_t: f64, cos_t: f64, c: f64) -> f64 {
+    (sin_t * cos_t * (1.0 - c)).atan2(c * cos_t * cos_t + sin_t * sin_t)
+}
+
+impl DoubleCardan {
+    /// Builds the joint pair from the bend angles `beta1`, `beta2` (rad, |beta| < 90 deg),
+    /// the phase angle `alpha`, the plane angle `psi` and the initial angle `theta0` (rad).
+    pub fn new(bend_1: f64, bend_2: f64, phase: f64, plane: f64, initial_angle: f64) -> Self {
+        let mut joints = DoubleCardan {
+            cos_bend_1: bend_1.cos(),
+            sin2_bend_1: bend_1.sin().powi(2),
+            cos_bend_2: bend_2.cos(),
+            sin2_bend_2: bend_2.sin().powi(2),
+            relative_phase: phase - plane,
+            initial_angle,
+            phi_at_centre: 0.0,
+            theta3_at_centre: 0.0,
+        };
+        let centre = joints.absolute_angles(initial_angle);
+        joints.phi_at_centre = centre.phi;
+        joints.theta3_at_centre = centre.theta3;
+        joints
+    }
+
+    /// Intermediate angle `phi(theta)` and output angle `theta3(theta)` of the input-yoke
+    /// angle `theta`, both measured from bend plane 1 like `theta`, with `cos(theta)` and
+    /// `sin(phi + delta)` for the ratio.
+    #[inline]
+    fn absolute_angles(&self, theta: f64) -> AbsoluteAngles {
+        let (s, c) = theta.sin_cos();
+        // tan(phi) = tan(theta) / cos(beta1), continuous branch (DESIGN 2.1).
+        let phi = theta + joint_correction(s, c, self.cos_bend_1);
+        let x = phi + self.relative_phase;
+        let (sx, cx) = x.sin_cos();
+        // tan(theta3) = cos(beta2) tan(x): theta3 - x = atan((c2 - 1) sin x cos x
+        // / (cos^2 x + c2 sin^2 x)), again with a positive denominator.
+        let theta3 = x + (sx * cx * (self.cos_bend_2 - 1.0)).atan2(cx * cx + self.cos_bend_2 * sx * sx);
+        AbsoluteAngles { phi, theta3, cos_theta: c, sin_x: sx }
+    }
+
+    /// Kinematics at steering-wheel angle `theta_sw` (rad, positive = steer left).
+    #[inline]
+    pub fn kinematics(&self, steering_wheel_angle: f64) -> CardanKinematics {
+        let AbsoluteAngles { phi, theta3, cos_theta, sin_x } =
+            self.absolute_angles(steering_wheel_angle + self.initial_angle);
+        // i_u = c1 c2 / ((1 - s1^2 cos^2 theta)(1 - s2^2 sin^2 x))   (DESIGN 2.1)
+        let ratio = self.cos_bend_1 * self.cos_bend_2
+            / ((1.0 - self.sin2_bend_1 * cos_theta * cos_theta)
+                * (1.0 - self.sin2_bend_2 * sin_x * sin_x));
+        CardanKinematics {
+            intermediate_angle: phi - self.phi_at_centre,
+            output_angle: theta3 - self.theta3_at_centre,
+            ratio,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn deg(x: f64) -> f64 {
+        x.to_radians()
+    }
+
+    /// Output angle straight from the textbook relations with `atan`, unwrapped by hand.
+    fn output_angle_closed_form(j: &DoubleCardan, theta_sw: f64) -> f64 {
+        let unwrap = |reference: f64, principal: f64| {
+            principal + PI * ((reference - principal) / PI).round()
+        };
+        let theta3 = |theta: f64| {
+            let phi = unwrap(theta, (theta.tan() / j.cos_bend_1).atan());
+            let x = phi + j.relative_phase;
+            unwrap(x, (j.cos_bend_2 * x.tan()).atan())
+        };
+        theta3(theta_sw + j.initial_angle) - theta3(j.initial_angle)
+    }
+
+    #[test]
+    fn matches_textbook_tangent_relations() {
+        let j = DoubleCardan::new(deg(20.0), deg(30.0), deg(25.0), deg(5.0), deg(60.0));
+        for k in -200..=200 {
+            let theta_sw = deg(k as f64 * 3.7);
+            let expected = output_angle_closed_form(&j, theta_sw);
+            let got = j.kinematics(theta_sw).output_angle;
+            assert!((got - expected).abs() < 1e-12, "theta_sw={theta_sw}: {got} vs {expected}");
+        }
+    }
+
+    #[test]
+    fn constant_velocity_for_equal_bends_in_phase_any_plane_angle() {
+        for plane in [0.0, 15.0, 40.0, 90.0, 135.0] {
+            // delta = alpha - psi = 0 (mod 180 deg): choose alpha = psi and alpha = psi + 180.
+            for extra in [0.0, 180.0] {
+                let j = DoubleCardan::new(deg(25.0), deg(25.0), deg(plane + extra), deg(plane), deg(37.0));
+                for k in -90..=90 {
+                    let theta_sw = deg(k as f64 * 4.1);
+                    let kin = j.kinematics(theta_sw);
+                    assert!((kin.ratio - 1.0).abs() < 1e-13, "plane {plane}: i_u = {}", kin.ratio);
+                    assert!((kin.output_angle - theta_sw).abs() < 1e-12);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn single_joint_extremes_are_cos_and_inverse_cos() {
+        let beta = deg(30.0);
+        // theta0 = 0: the input yoke lies in the bend plane at straight ahead.
+        let j = DoubleCardan::new(beta, 0.0, 0.0, 0.0, 0.0);
+        let at = |theta: f64| j.kinematics(theta).ratio;
+        assert!((at(0.0) - 1.0 / beta.cos()).abs() < 1e-14, "maximum 1/cos(beta) at theta = 0");
+        assert!((at(PI / 2.0) - beta.cos()).abs() < 1e-14, "minimum cos(beta) at theta = 90 deg");
+        let (lo, hi) = (0..3600)
+            .map(|k| at(k as f64 * PI / 1800.0))
+            .fold((f64::MAX, f64::MIN), |(lo, hi), r| (lo.min(r), hi.max(r)));
+        assert!((lo - beta.cos()).abs() < 1e-12 && (hi - 1.0 / beta.cos()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn period_is_180_deg_in_wheel_phase_and_initial_angle() {
+        let base = DoubleCardan::new(deg(20.0), deg(30.0), deg(35.0), 0.0, deg(60.0));
+        let phase_shifted = DoubleCardan::new(deg(20.0), deg(30.0), deg(35.0 + 180.0), 0.0, deg(60.0));
+        let initial_shifted = DoubleCardan::new(deg(20.0), deg(30.0), deg(35.0), 0.0, deg(60.0 - 180.0));
+        for k in -50..=50 {
+            let t = deg(k as f64 * 7.3);
+            let r = base.kinematics(t).ratio;
+            assert!((base.kinematics(t + PI).ratio - r).abs() < 1e-12);
+            assert!((phase_shifted.kinematics(t).ratio - r).abs() < 1e-12);
+            assert!((initial_shifted.kinematics(t).ratio - r).abs() < 1e-12);
+            // Over a half turn the output turns exactly a half turn too.
+            let o = base.kinematics(t).output_angle;
+            assert!((base.kinematics(t + PI).output_angle - o - PI).abs() < 1e-12);
+            assert!((phase_shifted.kinematics(t).output_angle - o).abs() < 1e-12);
+            assert!((initial_shifted.kinematics(t).output_angle - o).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn shaft_ratio_is_derivative_of_output_angle() {
+        let j = DoubleCardan::new(deg(20.0), deg(30.0), deg(50.0), deg(10.0), deg(60.0));
+        let h = 1e-5;
+        for k in -60..=60 {
+            let t = deg(k as f64 * 6.0);
+            let numeric = (j.kinematics(t + h).output_angle - j.kinematics(t - h).output_angle) / (2.0 * h);
+            assert!((numeric - j.kinematics(t).ratio).abs() < 1e-8, "at {t}");
+        }
+    }
+
+    #[test]
+    fn straight_ahead_is_zero() {
+        let j = DoubleCardan::new(deg(20.0), deg(30.0), deg(70.0), 0.0, deg(60.0));
+        let kin = j.kinematics(0.0);
+        assert_eq!(kin.output_angle, 0.0);
+        assert_eq!(kin.intermediate_angle, 0.0);
+    }
+}

@@ -1,0 +1,479 @@
+//! The equations of motion of the steering system (DESIGN.md section 2.4) and what it
+//! reports at a communication point.
+//!
+//! Two inertias joined by the gear compliance: the steering wheel (with the input shaft)
+//! and the rack, which carries the wheels about their kingpins through the linkage, so its
+//! generalised inertia `M(s) = m_r + J_kp (delta_L'^2 + delta_R'^2)` depends on position:
+//!
+//! ```text
+//! J_sw omega_sw_dot = T_d - c_sw omega_sw - i_u T_g
+//! M(s) s_ddot + M'(s) s_dot^2 / 2 = T_g / r_p - c_r s_dot + F_ext + F_stop(s, s_dot)
+//! ```
+//!
+//! In angle input the steering wheel follows a prescribed path and only the rack is
+//! integrated; in torque input all four states are.
+
+use nalgebra::{Vector2, Vector4};
+
+use super::cardan::{CardanKinematics, DoubleCardan};
+use super::gear::RackAndPinion;
+use super::integrator::{rk4_step, substeps};
+use super::linkage::{LinkageKinematics, TieRodLinkage};
+use super::params::Parameters;
+
+/// The longest internal integration step, s. A communication step longer than this is
+/// split into equal substeps.
+pub const MAX_INTERNAL_STEP: f64 = 1.0e-3;
+
+/// Penetration into an end stop at which its damping is fully engaged, m. Ramping the
+/// damping in keeps the stop force continuous at contact.
+const STOP_DAMPING_RAMP: f64 = 0.5e-3;
+
+/// The dynamic state.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct State {
+    /// Steering-wheel angle `theta_sw`, rad.
+    pub steering_wheel_angle: f64,
+    /// Steering-wheel speed `omega_sw`, rad/s.
+    pub steering_wheel_speed: f64,
+    /// Rack position `s`, m (positive = steer left).
+    pub rack_position: f64,
+    /// Rack velocity `s_dot`, m/s.
+    pub rack_velocity: f64,
+}
+
+impl State {
+    /// True when every component is a finite number.
+    pub fn is_finite(&self) -> bool {
+        self.steering_wheel_angle.is_finite()
+            && self.steering_wheel_speed.is_finite()
+            && self.rack_position.is_finite()
+            && self.rack_velocity.is_finite()
+    }
+}
+
+/// Kingpin moments from the tyres, N.m, positive when they steer that wheel left.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct KingpinMoments {
+    pub left: f64,
+    pub right: f64,
+}
+
+/// What the driver does over one communication step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Drive {
+    /// Angle input: the steering wheel follows `theta(tau) = angle + speed tau +
+    /// acceleration tau^2 / 2`, `tau` counted from the start of the step.
+    Angle { angle: f64, speed: f64, acceleration: f64 },
+    /// Torque input: the driver applies `torque` (N.m) to the wheel; zero is hands off.
+    Torque { torque: f64 },
+}
+
+/// Why a step was not taken.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepError {
+    /// The state would have become NaN or infinite (the linkage driven past its toggle,
+    /// or inputs far outside any physical range).
+    NonFinite,
+}
+
+impl std::fmt::Display for StepError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StepError::NonFinite => f.write_str(
+                "the state would become non-finite (rack driven past the linkage toggle or \
+                 inputs outside any physical range)",
+            ),
+        }
+    }
+}
+
+/// Everything the model reports at a communication point.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Outputs {
+    pub wheel_angle_left: f64,
+    pub wheel_angle_right: f64,
+    pub wheel_angle_mean: f64,
+    pub steering_wheel_angle: f64,
+    pub steering_wheel_speed: f64,
+    /// Reaction torque the driver feels (angle input) or the applied torque (torque input).
+    pub steering_wheel_torque: f64,
+    pub intermediate_angle: f64,
+    pub output_angle: f64,
+    pub pinion_angle: f64,
+    pub pinion_torque: f64,
+    pub rack_position: f64,
+    pub rack_velocity: f64,
+    /// Rack force of the kingpin moments, `F_ext`.
+    pub rack_force: f64,
+    /// Force of the end stops on the rack.
+    pub stop_force: f64,
+    pub shaft_ratio: f64,
+    pub linkage_ratio: f64,
+    pub overall_ratio: f64,
+    /// Kinetic plus elastic energy (DESIGN.md 2.4), J.
+    pub energy: f64,
+}
+
+/// A steering system with validated parameters. Build it with [`Parameters::build`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteeringSystem {
+    parameters: Parameters,
+    cardan: DoubleCardan,
+    gear: RackAndPinion,
+    linkage: TieRodLinkage,
+}
+
+/// Rack-side quantities at one instant.
+struct RackBalance {
+    acceleration: f64,
+    gear_torque: f64,
+}
+
+impl SteeringSystem {
+    pub(crate) fn new(parameters: Parameters, cardan: DoubleCardan, gear: RackAndPinion, linkage: TieRodLinkage) -> Self {
+        SteeringSystem { parameters, cardan, gear, linkage }
+    }
+
+    pub fn parameters(&self) -> &Parameters {
+        &self.parameters
+    }
+
+    pub fn cardan(&self) -> &DoubleCardan {
+        &self.cardan
+    }
+
+    pub fn gear(&self) -> &RackAndPinion {
+        &self.gear
+    }
+
+    pub fn linkage(&self) -> &TieRodLinkage {
+        &self.linkage
+    }
+
+    /// Generalised rack inertia `M(s)` and its slope `M'(s)`.
+    #[inline]
+    fn rack_inertia(&self, linkage: &LinkageKinematics) -> (f64, f64) {
+        let j = self.parameters.kingpin_inertia;
+        let (l, r) = (&linkage.left, &linkage.right);
+        let m = self.parameters.rack_mass + j * (l.rate * l.rate + r.rate * r.rate);
+        let dm = 2.0 * j * (l.rate * l.curvature + r.rate * r.curvature);
+        (m, dm)
+    }
+
+    /// End-stop force `F_stop(s, s_dot)`: zero inside `+-s_max`, a stiff spring-damper beyond.
+    #[inline]
+    pub fn stop_force(&self, rack_position: f64, rack_velocity: f64) -> f64 {
+        let p = &self.parameters;
+        let penetration = rack_position.abs() - p.travel_limit;
+        if penetration <= 0.0 {
+            return 0.0;
+        }
+        let engagement = (penetration / STOP_DAMPING_RAMP).min(1.0);
+        -rack_position.signum() * p.stop_stiffness * penetration - engagement * p.stop_damping * rack_velocity
+    }
+
+    /// Rack acceleration from the rack equation, given the output-shaft angle and speed.
+    #[inline]
+    fn rack_balance(&self, output_angle: f64, output_speed: f64, s: f64, s_dot: f64, moments: &KingpinMoments) -> RackBalance {
+        let linkage = self.linkage.rates(s);
+        let (m, dm) = self.rack_inertia(&linkage);
+        let gear_torque = self.gear.torque(output_angle, output_speed, s, s_dot);
+        let force = gear_torque / self.gear.pinion_radius - self.parameters.rack_damping * s_dot
+            + linkage.rack_force(moments.left, moments.right)
+            + self.stop_force(s, s_dot)
+            - 0.5 * dm * s_dot * s_dot;
+        RackBalance { acceleration: force / m, gear_torque }
+    }
+
+    /// Advances `state` by `dt` under `drive` and constant kingpin `moments`. On failure the
+    /// caller keeps its old state.
+    pub fn step(&self, state: &State, drive: Drive, moments: &KingpinMoments, dt: f64) -> Result<State, StepError> {
+        self.step_with_substeps(state, drive, moments, dt, substeps(dt, MAX_INTERNAL_STEP))
+    }
+
+    /// [`Self::step`] in exactly `n` equal internal steps (for convergence studies).
+    pub fn step_with_substeps(
+        &self,
+        state: &State,
+        drive: Drive,
+        moments: &KingpinMoments,
+        dt: f64,
+        n: usize,
+    ) -> Result<State, StepError> {
+        let n = n.max(1);
+        let h = dt / n as f64;
+        let next = match drive {
+            Drive::Angle { angle, speed, acceleration } => {
+                let mut y = Vector2::new(state.rack_position, state.rack_velocity);
+                // The output shaft follows the prescribed wheel: (angle, speed) at time t.
+                let shaft = |t: f64| {
+                    let kin = self.cardan.kinematics(angle + speed * t + 0.5 * acceleration * t * t);
+                    (kin.output_angle, kin.ratio * (speed + acceleration * t))
+                };
+                let mut start = shaft(0.0);
+                for k in 0..n {
+                    let t0 = k as f64 * h;
+                    // RK4 samples the start, the middle twice and the end of the step.
+                    let (middle, end) = (shaft(t0 + 0.5 * h), shaft(t0 + h));
+                    y = rk4_step(&y, h, |tau, y| {
+                        let (theta_o, omega_o) = if tau == 0.0 {
+                            start
+                        } else if tau < h {
+                            middle
+                        } else {
+                            end
+                        };
+                        let rack = self.rack_balance(theta_o, omega_o, y[0], y[1], moments);
+                        Vector2::new(y[1], rack.acceleration)
+                    });
+                    start = end;
+                }
+                State {
+                    steering_wheel_angle: angle + speed * dt + 0.5 * acceleration * dt * dt,
+                    steering_wheel_speed: speed + acceleration * dt,
+                    rack_position: y[0],
+                    rack_velocity: y[1],
+                }
+            }
+            Drive::Torque { torque } => {
+                let p = &self.parameters;
+                let mut y = Vector4::new(
+                    state.steering_wheel_angle,
+                    state.steering_wheel_speed,
+                    state.rack_position,
+                    state.rack_velocity,
+                );
+                for _ in 0..n {
+                    y = rk4_step(&y, h, |_, y| {
+                        let kin = self.cardan.kinematics(y[0]);
+                        let rack = self.rack_balance(kin.output_angle, kin.ratio * y[1], y[2], y[3], moments);
+                        let wheel_acceleration =
+                            (torque - p.steering_wheel_damping * y[1] - kin.ratio * rack.gear_torque) / p.steering_wheel_inertia;
+                        Vector4::new(y[1], wheel_acceleration, y[3], rack.acceleration)
+                    });
+                }
+                State {
+                    steering_wheel_angle: y[0],
+                    steering_wheel_speed: y[1],
+                    rack_position: y[2],
+                    rack_velocity: y[3],
+                }
+            }
+        };
+        if next.is_finite() {
+            Ok(next)
+        } else {
+            Err(StepError::NonFinite)
+        }
+    }
+
+    /// Kinetic plus elastic energy `J_sw omega^2/2 + M s_dot^2/2 + k_g windup^2/2`, J.
+    pub fn energy(&self, state: &State) -> f64 {
+        let kin = self.cardan.kinematics(state.steering_wheel_angle);
+        let (m, _) = self.rack_inertia(&self.linkage.rates(state.rack_position));
+        0.5 * self.parameters.steering_wheel_inertia * state.steering_wheel_speed.powi(2)
+            + 0.5 * m * state.rack_velocity.powi(2)
+            + self.gear.elastic_energy(kin.output_angle, state.rack_position)
+    }
+
+    /// The state at rest with the steering wheel at `steering_wheel_angle` and the rack where
+    /// gear torque, kingpin moments and end stops balance (Newton on the static rack equation).
+    pub fn rest_state(&self, steering_wheel_angle: f64, moments: &KingpinMoments) -> State {
+        let r_p = self.gear.pinion_radius;
+        let output_angle = self.cardan.kinematics(steering_wheel_angle).output_angle;
+        let mut s = r_p * output_angle;
+        for _ in 0..50 {
+            let linkage = self.linkage.kinematics(s);
+            let residual = self.gear.torque(output_angle, 0.0, s, 0.0) / r_p
+                + linkage.rack_force(moments.left, moments.right)
+                + self.stop_force(s, 0.0);
+            let stop_slope = if s.abs() > self.parameters.travel_limit { -self.parameters.stop_stiffness } else { 0.0 };
+            let slope = -self.gear.stiffness / (r_p * r_p)
+                + moments.left * linkage.left.curvature
+                + moments.right * linkage.right.curvature
+                + stop_slope;
+            let ds = -residual / slope;
+            if !ds.is_finite() {
+                break;
+            }
+            s += ds;
+            if ds.abs() <= 1e-15 * s.abs().max(1e-3) {
+                break;
+            }
+        }
+        State {
+            steering_wheel_angle,
+            steering_wheel_speed: 0.0,
+            rack_position: s,
+            rack_velocity: 0.0,
+        }
+    }
+
+    /// What the model reports for `state` under `drive` and `moments`. In angle input the
+    /// steering wheel's angle, speed and acceleration are the drive's.
+    pub fn outputs(&self, state: &State, drive: Drive, moments: &KingpinMoments) -> Outputs {
+        let (angle, speed) = match drive {
+            Drive::Angle { angle, speed, .. } => (angle, speed),
+            Drive::Torque { .. } => (state.steering_wheel_angle, state.steering_wheel_speed),
+        };
+        let kin: CardanKinematics = self.cardan.kinematics(angle);
+        let linkage = self.linkage.kinematics(state.rack_position);
+        let gear_torque = self.gear.torque(kin.output_angle, kin.ratio * speed, state.rack_position, state.rack_velocity);
+        let p = &self.parameters;
+        let steering_wheel_torque = match drive {
+            // T_sw = J_sw alpha_sw + c_sw omega_sw + i_u T_g
+            Drive::Angle { acceleration, .. } => {
+                p.steering_wheel_inertia * acceleration + p.steering_wheel_damping * speed + kin.ratio * gear_torque
+            }
+            Drive::Torque { torque } => torque,
+        };
+        let linkage_ratio = linkage.ratio();
+        let shown = State { steering_wheel_angle: angle, steering_wheel_speed: speed, ..*state };
+        Outputs {
+            wheel_angle_left: linkage.left.angle,
+            wheel_angle_right: linkage.right.angle,
+            wheel_angle_mean: linkage.mean_angle(),
+            steering_wheel_angle: angle,
+            steering_wheel_speed: speed,
+            steering_wheel_torque,
+            intermediate_angle: kin.intermediate_angle,
+            output_angle: kin.output_angle,
+            pinion_angle: self.gear.pinion_angle(state.rack_position),
+            pinion_torque: gear_torque,
+            rack_position: state.rack_position,
+            rack_velocity: state.rack_velocity,
+            rack_force: linkage.rack_force(moments.left, moments.right),
+            stop_force: self.stop_force(state.rack_position, state.rack_velocity),
+            shaft_ratio: kin.ratio,
+            linkage_ratio,
+            // i = d theta_sw / d delta_m = 1 / (i_u r_p d delta_m / ds)
+            overall_ratio: 1.0 / (kin.ratio * self.gear.pinion_radius * linkage_ratio),
+            energy: self.energy(&shown),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn system_with(f: impl FnOnce(&mut Parameters)) -> SteeringSystem {
+        let mut p = Parameters::default();
+        f(&mut p);
+        p.build().unwrap()
+    }
+
+    #[test]
+    fn on_centre_overall_ratio_matches_design() {
+        let system = system_with(|_| {});
+        let out = system.outputs(&State::default(), Drive::Angle { angle: 0.0, speed: 0.0, acceleration: 0.0 }, &KingpinMoments::default());
+        assert!((out.overall_ratio - 14.9).abs() < 0.15, "overall ratio {}", out.overall_ratio);
+    }
+
+    #[test]
+    fn energy_is_conserved_without_damping_and_inputs() {
+        let system = system_with(|p| {
+            p.steering_wheel_damping = 0.0;
+            p.gear_damping = 0.0;
+            p.rack_damping = 0.0;
+        });
+        // Start wound up: steering wheel turned 6 deg against a centred rack, both at rest.
+        let mut state = State { steering_wheel_angle: 0.1, steering_wheel_speed: 0.0, rack_position: 0.0, rack_velocity: 0.0 };
+        let e0 = system.energy(&state);
+        let moments = KingpinMoments::default();
+        let mut worst: f64 = 0.0;
+        for _ in 0..10_000 {
+            state = system.step(&state, Drive::Torque { torque: 0.0 }, &moments, 1e-3).unwrap();
+            worst = worst.max((system.energy(&state) - e0).abs() / e0);
+        }
+        assert!(state.rack_position.abs() < system.parameters().travel_limit);
+        assert!(worst < 1e-6, "relative energy drift {worst:e} over 10 s");
+    }
+
+    #[test]
+    fn energy_drift_shrinks_with_fourth_order() {
+        let system = system_with(|p| {
+            p.steering_wheel_damping = 0.0;
+            p.gear_damping = 0.0;
+            p.rack_damping = 0.0;
+        });
+        let start = State { steering_wheel_angle: 0.1, steering_wheel_speed: 0.0, rack_position: 0.0, rack_velocity: 0.0 };
+        let drift = |dt: f64| {
+            let mut state = start;
+            let n = (0.5 / dt).round() as usize;
+            for _ in 0..n {
+                state = system.step(&state, Drive::Torque { torque: 0.0 }, &KingpinMoments::default(), dt).unwrap();
+            }
+            (system.energy(&state) - system.energy(&start)).abs()
+        };
+        let (coarse, fine) = (drift(1e-3), drift(0.5e-3));
+        let order = (coarse / fine).log2();
+        assert!(order > 3.5, "energy error order {order} ({coarse:e} -> {fine:e})");
+    }
+
+    #[test]
+    fn static_torque_matches_virtual_work() {
+        // Torque mode, constant kingpin moments, damped to equilibrium: the driver torque must
+        // balance -i_u r_p (M_L delta_L' + M_R delta_R').
+        let system = system_with(|_| {});
+        let moments = KingpinMoments { left: -15.0, right: -10.0 };
+        let torque = 1.6;
+        let mut state = system.rest_state(0.3, &moments);
+        for _ in 0..60_000 {
+            state = system.step(&state, Drive::Torque { torque }, &moments, 1e-3).unwrap();
+        }
+        assert!(state.steering_wheel_speed.abs() < 1e-12 && state.rack_velocity.abs() < 1e-12, "{state:?}");
+        let kin = system.cardan().kinematics(state.steering_wheel_angle);
+        let linkage = system.linkage().kinematics(state.rack_position);
+        let virtual_work = -kin.ratio * system.gear().pinion_radius * linkage.rack_force(moments.left, moments.right);
+        assert!((virtual_work - torque).abs() < 1e-6 * torque, "{virtual_work} vs {torque}");
+    }
+
+    #[test]
+    fn rest_state_balances_the_rack() {
+        let system = system_with(|_| {});
+        let moments = KingpinMoments { left: 30.0, right: -10.0 };
+        let state = system.rest_state(0.8, &moments);
+        let out = system.outputs(&state, Drive::Angle { angle: 0.8, speed: 0.0, acceleration: 0.0 }, &moments);
+        let residual = out.pinion_torque / system.gear().pinion_radius + out.rack_force;
+        assert!(residual.abs() < 1e-9, "residual rack force {residual}");
+    }
+
+    #[test]
+    fn end_stop_holds_the_rack_near_its_limit() {
+        let system = system_with(|_| {});
+        let moments = KingpinMoments::default();
+        // A large steady driver torque drives the rack into the left stop.
+        let mut state = State::default();
+        for _ in 0..5_000 {
+            state = system.step(&state, Drive::Torque { torque: 12.0 }, &moments, 1e-3).unwrap();
+        }
+        let limit = system.parameters().travel_limit;
+        assert!(state.rack_position > limit, "rack at the stop");
+        assert!(state.rack_position < limit + 2e-3, "the stop holds: s = {}", state.rack_position);
+        // At rest, driver torque through the shafts balances the stop force.
+        let out = system.outputs(&state, Drive::Torque { torque: 12.0 }, &moments);
+        let balance = out.pinion_torque / system.gear().pinion_radius + out.stop_force;
+        assert!(balance.abs() < 1e-6 * out.stop_force.abs(), "{balance}");
+    }
+
+    #[test]
+    fn non_finite_state_is_refused() {
+        let system = system_with(|_| {});
+        let state = State::default();
+        let err = system.step(&state, Drive::Torque { torque: f64::NAN }, &KingpinMoments::default(), 1e-3);
+        assert_eq!(err, Err(StepError::NonFinite));
+    }
+
+    #[test]
+    fn angle_input_follows_the_prescribed_path() {
+        let system = system_with(|_| {});
+        let state = system.rest_state(0.0, &KingpinMoments::default());
+        let next = system
+            .step(&state, Drive::Angle { angle: 0.1, speed: 2.0, acceleration: -4.0 }, &KingpinMoments::default(), 0.01)
+            .unwrap();
+        assert!((next.steering_wheel_angle - (0.1 + 0.02 - 0.0002)).abs() < 1e-15);
+        assert!((next.steering_wheel_speed - (2.0 - 0.04)).abs() < 1e-15);
+    }
+}

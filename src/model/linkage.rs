@@ -1,0 +1,377 @@
+//! The tie-rod linkage: rack travel to left and right wheel angles, in exact planar
+//! geometry (DESIGN.md section 2.3).
+//!
+//! Top view, origin midway between the kingpins, x forward, y left. Each side is a
+//! triangle kingpin - arm tip - rack joint with two fixed sides (arm `q`, tie rod `j`) and
+//! one that the rack changes (kingpin to rack joint, length `r(s)`). The angle at the
+//! kingpin follows from the law of cosines, so the wheel angle has a closed form, and so do
+//! its first and second derivatives in `s` (needed for the generalised rack inertia and
+//! its rate). Both sides are computed from their own coordinates: the mirror symmetry of
+//! the result is a property of the geometry, not of the code.
+
+use nalgebra::Vector2;
+
+/// The smallest angle allowed between tie rod and knuckle arm anywhere in the rack travel.
+/// Near the toggle (0 or 180 deg) the linkage ratio goes to infinity.
+pub const MIN_TRANSMISSION_ANGLE: f64 = 10.0 * std::f64::consts::PI / 180.0;
+
+/// Wheel angle of one side and its derivatives with respect to rack position.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelKinematics {
+    /// Wheel angle `delta` about the kingpin, rad, positive = steer left.
+    pub angle: f64,
+    /// `d delta / ds`, rad/m.
+    pub rate: f64,
+    /// `d^2 delta / ds^2`, rad/m^2.
+    pub curvature: f64,
+}
+
+/// Both wheels at one rack position.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LinkageKinematics {
+    pub left: WheelKinematics,
+    pub right: WheelKinematics,
+}
+
+impl LinkageKinematics {
+    /// Mean wheel angle `delta_m = (delta_L + delta_R) / 2`, rad.
+    pub fn mean_angle(&self) -> f64 {
+        0.5 * (self.left.angle + self.right.angle)
+    }
+
+    /// Linkage ratio `d delta_m / ds`, rad/m.
+    pub fn ratio(&self) -> f64 {
+        0.5 * (self.left.rate + self.right.rate)
+    }
+
+    /// Rack force of the two kingpin moments by virtual work,
+    /// `F_ext = M_L delta_L' + M_R delta_R'`, N.
+    pub fn rack_force(&self, moment_left: f64, moment_right: f64) -> f64 {
+        moment_left * self.left.rate + moment_right * self.right.rate
+    }
+}
+
+/// Why a linkage geometry was refused.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LinkageError {
+    /// The four lengths cannot form the trapezoid at straight ahead.
+    CannotClose { reach: f64 },
+    /// Somewhere in `+-travel` the tie rod and arm come within the minimum angle of collinear.
+    NearToggle { rack_position: f64, transmission_angle: f64 },
+}
+
+impl std::fmt::Display for LinkageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LinkageError::CannotClose { reach } => write!(
+                f,
+                "the linkage cannot close: linkage.armLength, linkage.tieRodLength, \
+                 linkage.kingpinDistance, linkage.rackLength and linkage.rackOffset admit no \
+                 straight-ahead position (|sin| = {reach:.4} > 1)"
+            ),
+            LinkageError::NearToggle { rack_position, transmission_angle } => write!(
+                f,
+                "the linkage reaches the toggle within the rack travel: at rack position \
+                 {rack_position:.4} m the angle between tie rod and knuckle arm is \
+                 {:.2} deg (at least {:.0} deg needed); reduce rack.travelLimit or change \
+                 linkage.armLength / linkage.tieRodLength",
+                transmission_angle.to_degrees(),
+                MIN_TRANSMISSION_ANGLE.to_degrees()
+            ),
+        }
+    }
+}
+
+/// One side: kingpin, arm and the rack joint that drives it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Side {
+    kingpin: Vector2<f64>,
+    /// Unit vector along the knuckle arm at straight ahead.
+    arm_direction_at_centre: Vector2<f64>,
+    /// Rack joint at straight ahead.
+    rack_joint_at_centre: Vector2<f64>,
+    /// Which way the arm lies from the kingpin-to-rack-joint line: +1 counter-clockwise.
+    branch: f64,
+}
+
+/// The steering trapezoid with rack, tie rods and knuckle arms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TieRodLinkage {
+    arm_length: f64,
+    tie_rod_length: f64,
+    /// Trapezoid base angle `gamma0` between arm and axle line at straight ahead, rad.
+    base_angle: f64,
+    left: Side,
+    right: Side,
+}
+
+/// Direction the rack joints move for positive rack position (steer left): toward -y.
+const RACK_DIRECTION: Vector2<f64> = Vector2::new(0.0, -1.0);
+
+#[inline]
+fn cross(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+impl TieRodLinkage {
+    /// Builds the linkage from kingpin distance `n`, rack length between inner joints `p`,
+    /// rack offset behind the kingpin line `d`, arm length `q` and tie-rod length `j` (m),
+    /// and checks it over the rack travel `+-travel` (m).
+    pub fn new(
+        kingpin_distance: f64,
+        rack_length: f64,
+        rack_offset: f64,
+        arm_length: f64,
+        tie_rod_length: f64,
+        travel: f64,
+    ) -> Result<Self, LinkageError> {
+        let (n, p, d, q, j) = (kingpin_distance, rack_length, rack_offset, arm_length, tie_rod_length);
+        // Arm tip at straight ahead, left side: (-sign(d) q sin g, n/2 - q cos g); rack joint at
+        // (-d, p/2). |tip - joint| = j gives |d| sin g + e cos g = k with e = (n - p)/2.
+        let e = 0.5 * (n - p);
+        let k = (d * d + e * e + q * q - j * j) / (2.0 * q);
+        let rho = d.hypot(e);
+        let reach = k / rho;
+        if !(reach.abs() <= 1.0) {
+            return Err(LinkageError::CannotClose { reach });
+        }
+        // Of the two assemblies take the conventional one (the larger base angle, arm tip
+        // outside the kingpin-to-rack-joint line).
+        let base_angle = std::f64::consts::PI - reach.asin() - e.atan2(d.abs());
+        let toward_rack = -d.signum();
+        let build_side = |y_sign: f64| {
+            let kingpin = Vector2::new(0.0, y_sign * 0.5 * n);
+            let arm = Vector2::new(toward_rack * base_angle.sin(), -y_sign * base_angle.cos());
+            let rack_joint = Vector2::new(-d, y_sign * 0.5 * p);
+            let to_joint = rack_joint - kingpin;
+            Side {
+                kingpin,
+                arm_direction_at_centre: arm,
+                rack_joint_at_centre: rack_joint,
+                branch: cross(&to_joint, &arm).signum(),
+            }
+        };
+        let linkage = TieRodLinkage {
+            arm_length: q,
+            tie_rod_length: j,
+            base_angle,
+            left: build_side(1.0),
+            right: build_side(-1.0),
+        };
+        linkage.check_travel(travel)?;
+        Ok(linkage)
+    }
+
+    /// Trapezoid base angle `gamma0`, rad.
+    pub fn base_angle(&self) -> f64 {
+        self.base_angle
+    }
+
+    /// Interior angle at the arm tip between arm and tie rod for kingpin-to-joint distance r.
+    fn tip_angle(&self, r: f64) -> f64 {
+        let (q, j) = (self.arm_length, self.tie_rod_length);
+        ((q * q + j * j - r * r) / (2.0 * q * j)).clamp(-1.0, 1.0).acos()
+    }
+
+    /// The tip angle is monotonic in r and r(s) is convex, so its extremes over the travel
+    /// sit at the ends or where the rack joint passes closest to the kingpin.
+    fn check_travel(&self, travel: f64) -> Result<(), LinkageError> {
+        for side in [&self.left, &self.right] {
+            let c0 = side.rack_joint_at_centre - side.kingpin;
+            let closest = -c0.dot(&RACK_DIRECTION);
+            let mut candidates = vec![-travel, travel];
+            if closest.abs() < travel {
+                candidates.push(closest);
+            }
+            for s in candidates {
+                let r = (c0 + RACK_DIRECTION * s).norm();
+                let tip = self.tip_angle(r);
+                let transmission = tip.min(std::f64::consts::PI - tip);
+                if !(transmission >= MIN_TRANSMISSION_ANGLE) {
+                    return Err(LinkageError::NearToggle { rack_position: s, transmission_angle: transmission });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// One wheel at rack position `s`; the angle itself (one `atan2`) only `WITH_ANGLE`.
+    #[inline]
+    fn wheel<const WITH_ANGLE: bool>(&self, side: &Side, rack_position: f64) -> WheelKinematics {
+        let (q, j) = (self.arm_length, self.tie_rod_length);
+        let m = RACK_DIRECTION;
+        let c = side.rack_joint_at_centre + m * rack_position - side.kingpin;
+        let r2 = c.norm_squared();
+        let r = r2.sqrt();
+        // Law of cosines at the kingpin: cos(mu) = g = (q^2 + r^2 - j^2) / (2 q r).
+        let a = (q * q - j * j) / (2.0 * q);
+        let g = a / r + r / (2.0 * q);
+        let sin_mu = (1.0 - g * g).sqrt();
+        let angle = if WITH_ANGLE {
+            // Arm direction: the unit vector toward the rack joint turned by branch * mu.
+            let u = c / r;
+            let arm = Vector2::new(
+                u.x * g - side.branch * u.y * sin_mu,
+                u.y * g + side.branch * u.x * sin_mu,
+            );
+            let a0 = side.arm_direction_at_centre;
+            cross(&a0, &arm).atan2(a0.dot(&arm))
+        } else {
+            f64::NAN
+        };
+        // delta(s) = theta_c(s) + branch * mu(s) + const, differentiated in closed form.
+        let c_cross_m = cross(&c, &m);
+        let c_dot_m = c.dot(&m);
+        let theta_c_1 = c_cross_m / r2;
+        let theta_c_2 = -2.0 * c_cross_m * c_dot_m / (r2 * r2);
+        let r_1 = c_dot_m / r;
+        let r_2 = (1.0 - r_1 * r_1) / r;
+        let g_r = -a / r2 + 1.0 / (2.0 * q);
+        let g_rr = 2.0 * a / (r2 * r);
+        let g_1 = g_r * r_1;
+        let g_2 = g_rr * r_1 * r_1 + g_r * r_2;
+        let mu_1 = -g_1 / sin_mu;
+        let mu_2 = -g_2 / sin_mu - g * g_1 * g_1 / (sin_mu * sin_mu * sin_mu);
+        WheelKinematics {
+            angle,
+            rate: theta_c_1 + side.branch * mu_1,
+            curvature: theta_c_2 + side.branch * mu_2,
+        }
+    }
+
+    /// Both wheel angles and their derivatives at rack position `s` (m, positive = left).
+    pub fn kinematics(&self, rack_position: f64) -> LinkageKinematics {
+        LinkageKinematics {
+            left: self.wheel::<true>(&self.left, rack_position),
+            right: self.wheel::<true>(&self.right, rack_position),
+        }
+    }
+
+    /// Like [`Self::kinematics`] but without the wheel angles (left NaN): what the
+    /// equations of motion need, one `atan2` per wheel cheaper.
+    #[inline]
+    pub fn rates(&self, rack_position: f64) -> LinkageKinematics {
+        LinkageKinematics {
+            left: self.wheel::<false>(&self.left, rack_position),
+            right: self.wheel::<false>(&self.right, rack_position),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn default_linkage() -> TieRodLinkage {
+        TieRodLinkage::new(1.40, 0.72, 0.14, 0.14, 0.305, 0.075).unwrap()
+    }
+
+    /// Arm tip position by rotating the straight-ahead arm about the kingpin.
+    fn tip(side: &Side, q: f64, delta: f64) -> Vector2<f64> {
+        let (s, c) = delta.sin_cos();
+        let a = side.arm_direction_at_centre;
+        side.kingpin + q * Vector2::new(c * a.x - s * a.y, s * a.x + c * a.y)
+    }
+
+    #[test]
+    fn base_angle_matches_design_value() {
+        let l = default_linkage();
+        assert!((l.base_angle().to_degrees() - 75.5).abs() < 0.05, "{}", l.base_angle().to_degrees());
+    }
+
+    #[test]
+    fn tie_rod_keeps_its_length_over_the_travel() {
+        let l = default_linkage();
+        for k in -75..=75 {
+            let s = k as f64 * 1e-3;
+            let kin = l.kinematics(s);
+            for (side, w) in [(&l.left, kin.left), (&l.right, kin.right)] {
+                let joint = side.rack_joint_at_centre + RACK_DIRECTION * s;
+                let length = (tip(side, l.arm_length, w.angle) - joint).norm();
+                assert!((length - l.tie_rod_length).abs() < 1e-13, "s={s}: {length}");
+            }
+        }
+    }
+
+    #[test]
+    fn straight_ahead_is_zero_and_on_centre_ratio_matches_design() {
+        let l = default_linkage();
+        let kin = l.kinematics(0.0);
+        assert!(kin.left.angle.abs() < 1e-15 && kin.right.angle.abs() < 1e-15);
+        // DESIGN.md: pinion angle over mean wheel angle about 15.4 on centre.
+        let ratio = 1.0 / (0.00875 * kin.ratio());
+        assert!((ratio - 15.4).abs() < 0.1, "on-centre ratio {ratio}");
+    }
+
+    #[test]
+    fn mirror_symmetry_left_right() {
+        let l = default_linkage();
+        for k in -75..=75 {
+            let s = k as f64 * 1e-3;
+            let a = l.kinematics(s);
+            let b = l.kinematics(-s);
+            assert!((a.left.angle + b.right.angle).abs() < 1e-14, "s={s}");
+            assert!((a.left.rate - b.right.rate).abs() < 1e-11);
+            assert!((a.left.curvature + b.right.curvature).abs() < 1e-8);
+        }
+    }
+
+    #[test]
+    fn positive_rack_steers_left_and_inner_wheel_steers_more() {
+        let l = default_linkage();
+        for k in 1..=75 {
+            let s = k as f64 * 1e-3;
+            let kin = l.kinematics(s);
+            assert!(kin.left.angle > 0.0 && kin.right.angle > 0.0, "steer left for s > 0");
+            assert!(kin.left.angle > kin.right.angle, "Ackermann: inner (left) wheel steers more at s={s}");
+            let kin = l.kinematics(-s);
+            assert!(kin.right.angle < kin.left.angle && kin.right.angle < 0.0);
+        }
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let l = default_linkage();
+        let h = 1e-6;
+        for k in -70..=70 {
+            let s = k as f64 * 1e-3;
+            let (lo, mid, hi) = (l.kinematics(s - h), l.kinematics(s), l.kinematics(s + h));
+            for (lo, mid, hi) in [(lo.left, mid.left, hi.left), (lo.right, mid.right, hi.right)] {
+                let rate = (hi.angle - lo.angle) / (2.0 * h);
+                let curvature = (hi.rate - lo.rate) / (2.0 * h);
+                assert!((rate - mid.rate).abs() < 1e-7 * mid.rate.abs().max(1.0), "rate at {s}");
+                assert!((curvature - mid.curvature).abs() < 1e-5 * mid.curvature.abs().max(1.0), "curvature at {s}");
+            }
+        }
+    }
+
+    #[test]
+    fn rates_agree_with_full_kinematics() {
+        let l = default_linkage();
+        for k in -75..=75 {
+            let s = k as f64 * 1e-3;
+            let (full, rates) = (l.kinematics(s), l.rates(s));
+            assert_eq!((full.left.rate, full.left.curvature), (rates.left.rate, rates.left.curvature));
+            assert_eq!((full.right.rate, full.right.curvature), (rates.right.rate, rates.right.curvature));
+        }
+    }
+
+    #[test]
+    fn refuses_a_linkage_that_cannot_close() {
+        // Tie rods far too short to reach from the rack to the arms.
+        let err = TieRodLinkage::new(1.40, 0.72, 0.14, 0.14, 0.05, 0.075).unwrap_err();
+        assert!(matches!(err, LinkageError::CannotClose { .. }));
+        assert!(err.to_string().contains("linkage.tieRodLength"));
+    }
+
+    #[test]
+    fn refuses_a_travel_that_reaches_the_toggle() {
+        // The default geometry clears the toggle at 75 mm but not at 83 mm of travel.
+        let err = TieRodLinkage::new(1.40, 0.72, 0.14, 0.14, 0.305, 0.083).unwrap_err();
+        match err {
+            LinkageError::NearToggle { transmission_angle, .. } => assert!(transmission_angle < MIN_TRANSMISSION_ANGLE),
+            other => panic!("expected toggle, got {other:?}"),
+        }
+        assert!(err.to_string().contains("rack.travelLimit"));
+    }
+}

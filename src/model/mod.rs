@@ -1,0 +1,12 @@
+//! The physics core: plain Rust, no FFI and no FMI types. One module per physical part,
+//! in the order the torque flows from the steering wheel to the wheels.
+
+pub mod cardan;
+pub mod dynamics;
+pub mod gear;
+pub mod integrator;
+pub mod linkage;
+pub mod params;
+
+pub use dynamics::{Drive, KingpinMoments, Outputs, State, StepError, SteeringSystem};
+pub use params::{ParameterError, Parameters};
