@@ -11,7 +11,7 @@ fn run(sys: &SteeringSystem, n_sub: usize) -> Vec<(f64,f64)> {
         let speed = (th - prev)/h; prev = th;
         let o = sys.outputs(&st, Drive::Angle{angle: th, speed, acceleration: 0.0}, &m);
         out.push((o.wheel_angle_left, o.wheel_angle_right));
-        m = KingpinMoments{ left: -2250.0*o.wheel_angle_left, right: -2250.0*o.wheel_angle_right };
+        m = KingpinMoments::new(-2250.0*o.wheel_angle_left, -2250.0*o.wheel_angle_right);
         st = sys.step_with_substeps(&st, Drive::Angle{angle: th, speed, acceleration: 0.0}, &m, h, n_sub).unwrap();
     }
     out

@@ -5,3 +5,5 @@
 //! and maps value references onto the model through the one variable table.
 
 pub mod model;
+
+mod fmi2;

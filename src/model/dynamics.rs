@@ -52,11 +52,27 @@ impl State {
     }
 }
 
-/// Kingpin moments from the tyres, N.m, positive when they steer that wheel left.
+/// Kingpin moments from the tyres, N.m, positive when they steer that wheel left, with
+/// their rates (N.m/s) for the moments' course within a communication step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct KingpinMoments {
     pub left: f64,
     pub right: f64,
+    pub left_rate: f64,
+    pub right_rate: f64,
+}
+
+impl KingpinMoments {
+    /// Constant moments.
+    pub fn new(left: f64, right: f64) -> Self {
+        KingpinMoments { left, right, left_rate: 0.0, right_rate: 0.0 }
+    }
+
+    /// The moments `t` seconds after the start of the step.
+    #[inline]
+    fn at(&self, t: f64) -> (f64, f64) {
+        (self.left + self.left_rate * t, self.right + self.right_rate * t)
+    }
 }
 
 /// What the driver does over one communication step.
@@ -65,8 +81,9 @@ pub enum Drive {
     /// Angle input: the steering wheel follows `theta(tau) = angle + speed tau +
     /// acceleration tau^2 / 2`, `tau` counted from the start of the step.
     Angle { angle: f64, speed: f64, acceleration: f64 },
-    /// Torque input: the driver applies `torque` (N.m) to the wheel; zero is hands off.
-    Torque { torque: f64 },
+    /// Torque input: the driver applies `torque + rate tau` (N.m) to the wheel; zero is
+    /// hands off.
+    Torque { torque: f64, rate: f64 },
 }
 
 /// Why a step was not taken.
@@ -175,12 +192,12 @@ impl SteeringSystem {
 
     /// Rack acceleration from the rack equation, given the output-shaft angle and speed.
     #[inline]
-    fn rack_balance(&self, output_angle: f64, output_speed: f64, s: f64, s_dot: f64, moments: &KingpinMoments) -> RackBalance {
+    fn rack_balance(&self, output_angle: f64, output_speed: f64, s: f64, s_dot: f64, moments: (f64, f64)) -> RackBalance {
         let linkage = self.linkage.rates(s);
         let (m, dm) = self.rack_inertia(&linkage);
         let gear_torque = self.gear.torque(output_angle, output_speed, s, s_dot);
         let force = gear_torque / self.gear.pinion_radius - self.parameters.rack_damping * s_dot
-            + linkage.rack_force(moments.left, moments.right)
+            + linkage.rack_force(moments.0, moments.1)
             + self.stop_force(s, s_dot)
             - 0.5 * dm * s_dot * s_dot;
         RackBalance { acceleration: force / m, gear_torque }
@@ -224,7 +241,7 @@ impl SteeringSystem {
                         } else {
                             end
                         };
-                        let rack = self.rack_balance(theta_o, omega_o, y[0], y[1], moments);
+                        let rack = self.rack_balance(theta_o, omega_o, y[0], y[1], moments.at(t0 + tau));
                         Vector2::new(y[1], rack.acceleration)
                     });
                     start = end;
@@ -236,7 +253,7 @@ impl SteeringSystem {
                     rack_velocity: y[1],
                 }
             }
-            Drive::Torque { torque } => {
+            Drive::Torque { torque, rate } => {
                 let p = &self.parameters;
                 let mut y = Vector4::new(
                     state.steering_wheel_angle,
@@ -244,12 +261,14 @@ impl SteeringSystem {
                     state.rack_position,
                     state.rack_velocity,
                 );
-                for _ in 0..n {
-                    y = rk4_step(&y, h, |_, y| {
+                for k in 0..n {
+                    let t0 = k as f64 * h;
+                    y = rk4_step(&y, h, |tau, y| {
+                        let t = t0 + tau;
                         let kin = self.cardan.kinematics(y[0]);
-                        let rack = self.rack_balance(kin.output_angle, kin.ratio * y[1], y[2], y[3], moments);
+                        let rack = self.rack_balance(kin.output_angle, kin.ratio * y[1], y[2], y[3], moments.at(t));
                         let wheel_acceleration =
-                            (torque - p.steering_wheel_damping * y[1] - kin.ratio * rack.gear_torque) / p.steering_wheel_inertia;
+                            (torque + rate * t - p.steering_wheel_damping * y[1] - kin.ratio * rack.gear_torque) / p.steering_wheel_inertia;
                         Vector4::new(y[1], wheel_acceleration, y[3], rack.acceleration)
                     });
                 }
@@ -326,7 +345,7 @@ impl SteeringSystem {
             Drive::Angle { acceleration, .. } => {
                 p.steering_wheel_inertia * acceleration + p.steering_wheel_damping * speed + kin.ratio * gear_torque
             }
-            Drive::Torque { torque } => torque,
+            Drive::Torque { torque, .. } => torque,
         };
         let linkage_ratio = linkage.ratio();
         let shown = State { steering_wheel_angle: angle, steering_wheel_speed: speed, ..*state };
@@ -383,8 +402,10 @@ mod tests {
         let e0 = system.energy(&state);
         let moments = KingpinMoments::default();
         let mut worst: f64 = 0.0;
-        for _ in 0..10_000 {
-            state = system.step(&state, Drive::Torque { torque: 0.0 }, &moments, 1e-3).unwrap();
+        // 0.1 ms steps: the undamped gear mode (about 210 rad/s) is resolved to |h lambda| = 0.02,
+        // where RK4's amplitude error over 10 s is of order 1e-7.
+        for _ in 0..100_000 {
+            state = system.step(&state, Drive::Torque { torque: 0.0, rate: 0.0 }, &moments, 1e-4).unwrap();
             worst = worst.max((system.energy(&state) - e0).abs() / e0);
         }
         assert!(state.rack_position.abs() < system.parameters().travel_limit);
@@ -403,7 +424,7 @@ mod tests {
             let mut state = start;
             let n = (0.5 / dt).round() as usize;
             for _ in 0..n {
-                state = system.step(&state, Drive::Torque { torque: 0.0 }, &KingpinMoments::default(), dt).unwrap();
+                state = system.step(&state, Drive::Torque { torque: 0.0, rate: 0.0 }, &KingpinMoments::default(), dt).unwrap();
             }
             (system.energy(&state) - system.energy(&start)).abs()
         };
@@ -417,11 +438,11 @@ mod tests {
         // Torque mode, constant kingpin moments, damped to equilibrium: the driver torque must
         // balance -i_u r_p (M_L delta_L' + M_R delta_R').
         let system = system_with(|_| {});
-        let moments = KingpinMoments { left: -15.0, right: -10.0 };
+        let moments = KingpinMoments::new(-15.0, -10.0);
         let torque = 1.6;
         let mut state = system.rest_state(0.3, &moments);
         for _ in 0..60_000 {
-            state = system.step(&state, Drive::Torque { torque }, &moments, 1e-3).unwrap();
+            state = system.step(&state, Drive::Torque { torque, rate: 0.0 }, &moments, 1e-3).unwrap();
         }
         assert!(state.steering_wheel_speed.abs() < 1e-12 && state.rack_velocity.abs() < 1e-12, "{state:?}");
         let kin = system.cardan().kinematics(state.steering_wheel_angle);
@@ -433,7 +454,7 @@ mod tests {
     #[test]
     fn rest_state_balances_the_rack() {
         let system = system_with(|_| {});
-        let moments = KingpinMoments { left: 30.0, right: -10.0 };
+        let moments = KingpinMoments::new(30.0, -10.0);
         let state = system.rest_state(0.8, &moments);
         let out = system.outputs(&state, Drive::Angle { angle: 0.8, speed: 0.0, acceleration: 0.0 }, &moments);
         let residual = out.pinion_torque / system.gear().pinion_radius + out.rack_force;
@@ -447,13 +468,13 @@ mod tests {
         // A large steady driver torque drives the rack into the left stop.
         let mut state = State::default();
         for _ in 0..5_000 {
-            state = system.step(&state, Drive::Torque { torque: 12.0 }, &moments, 1e-3).unwrap();
+            state = system.step(&state, Drive::Torque { torque: 12.0, rate: 0.0 }, &moments, 1e-3).unwrap();
         }
         let limit = system.parameters().travel_limit;
         assert!(state.rack_position > limit, "rack at the stop");
         assert!(state.rack_position < limit + 2e-3, "the stop holds: s = {}", state.rack_position);
         // At rest, driver torque through the shafts balances the stop force.
-        let out = system.outputs(&state, Drive::Torque { torque: 12.0 }, &moments);
+        let out = system.outputs(&state, Drive::Torque { torque: 12.0, rate: 0.0 }, &moments);
         let balance = out.pinion_torque / system.gear().pinion_radius + out.stop_force;
         assert!(balance.abs() < 1e-6 * out.stop_force.abs(), "{balance}");
     }
@@ -462,7 +483,7 @@ mod tests {
     fn non_finite_state_is_refused() {
         let system = system_with(|_| {});
         let state = State::default();
-        let err = system.step(&state, Drive::Torque { torque: f64::NAN }, &KingpinMoments::default(), 1e-3);
+        let err = system.step(&state, Drive::Torque { torque: f64::NAN, rate: 0.0 }, &KingpinMoments::default(), 1e-3);
         assert_eq!(err, Err(StepError::NonFinite));
     }
 

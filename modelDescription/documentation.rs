@@ -1,0 +1,146 @@
+// Writes documentation/index.html of the FMU from the variable table. Used by build.rs.
+
+use quick_xml::escape::escape;
+
+use super::variables::*;
+
+fn unit_cell(v: &Variable) -> String {
+    match (v.unit, v.display_unit) {
+        ("", _) => "-".into(),
+        (u, Some(d)) => format!("{u} (shown in {d})"),
+        (u, None) => u.into(),
+    }
+}
+
+fn start_cell(v: &Variable) -> String {
+    match (v.start, v.unit, v.kind) {
+        (None, _, _) => "calculated".into(),
+        (Some(x), _, Kind::Integer) => format!("{}", x as i64),
+        (Some(x), "rad", _) => format!("{x:.6} ({:.3} deg)", x.to_degrees()),
+        (Some(x), _, _) => format!("{x}"),
+    }
+}
+
+fn dependency_cell(v: &Variable) -> String {
+    match v.causality {
+        Causality::Output if v.depends_on.is_empty() => "state only".into(),
+        Causality::Output | Causality::CalculatedParameter => {
+            v.depends_on.iter().map(|d| d.spec().name).collect::<Vec<_>>().join(", ")
+        }
+        _ => String::new(),
+    }
+}
+
+const EQUATIONS: &str = r#"
+<h2>Sign conventions</h2>
+<p>SI units throughout (rad, m, N, N.m, s); angles are shown in degrees by tools that honour
+display units. Vehicle axes follow ISO 8855 (x forward, y left, z up). A positive
+steering-wheel angle, shaft angle, wheel angle and rack position all mean <em>steer left</em>.
+A kingpin moment is positive when it tends to steer its wheel left, so a tyre's self-aligning
+moment arrives negative in a left turn.</p>
+
+<h2>The chain</h2>
+<p>steering wheel &rarr; input shaft &rarr; Cardan joint 1 &rarr; intermediate shaft &rarr;
+Cardan joint 2 &rarr; output shaft (pinion) &rarr; gear compliance &rarr; rack &rarr; tie rods
+&rarr; knuckle arms &rarr; wheels.</p>
+
+<h3>Universal gearing (exact)</h3>
+<pre>
+theta        = theta_sw + theta0                 input-yoke angle
+tan(phi)     = tan(theta) / cos(beta1)           intermediate shaft
+x            = phi + (alpha - psi)               second yoke, relative phase delta = alpha - psi
+tan(theta3)  = cos(beta2) tan(x)                 output shaft
+theta_o      = theta3(theta_sw + theta0) - theta3(theta0)
+i_u          = d theta_o / d theta_sw
+             = cos(beta1) cos(beta2) / ((1 - sin^2(beta1) cos^2(theta)) (1 - sin^2(beta2) sin^2(x)))
+</pre>
+<p>All angles are taken on their continuous branches. The ratio repeats every 180 deg in the
+steering-wheel angle, the phase angle and the initial angle; with equal bend angles and zero
+relative phase the joint pair is homokinetic (i_u = 1).</p>
+
+<h3>Rack and pinion with compliance</h3>
+<pre>
+s   = r_p theta_p                                  rack travel, C-factor 2 pi r_p
+T_g = k_g (theta_o - s/r_p) + c_g (i_u omega_sw - s_dot/r_p)
+</pre>
+
+<h3>Tie-rod linkage (exact planar geometry)</h3>
+<p>Top view, origin midway between the kingpins at (0, &plusmn;n/2); rack joints at
+(-d, &plusmn;p/2 - s); knuckle arms of length q, tie rods of length j. Each wheel angle is the
+rotation of its arm that keeps the tie rod at length j (law of cosines in the triangle kingpin,
+arm tip, rack joint), on the branch with delta(0) = 0. The base angle gamma0 follows from the
+geometry. Parameters that cannot close the trapezoid, or that bring tie rod and arm within
+10 deg of collinear anywhere in &plusmn;s_max, are refused. Kingpin moments reach the rack by
+virtual work: F_ext = M_L delta_L'(s) + M_R delta_R'(s).</p>
+
+<h3>Dynamics</h3>
+<pre>
+M(s)  = m_r + J_kp (delta_L'(s)^2 + delta_R'(s)^2)
+J_sw omega_sw_dot = T_d - c_sw omega_sw - i_u T_g
+M(s) s_ddot + M'(s) s_dot^2 / 2 = T_g / r_p - c_r s_dot + F_ext + F_stop(s, s_dot)
+</pre>
+<p>F_stop is a spring-damper acting only beyond |s| &gt; s_max (rack.stopStiffness,
+rack.stopDamping, the damping ramped in over the first 0.5 mm). With dampings and inputs at zero
+the energy J_sw omega_sw^2/2 + M s_dot^2/2 + k_g (theta_o - s/r_p)^2/2 is conserved
+(output system.energy).</p>
+
+<h3>Driver modes</h3>
+<ul>
+<li><b>driver.mode = 1, angle input.</b> The steering wheel follows driver.steeringWheelAngle.
+Within a communication step the angle moves on with the rate given by
+fmi2SetRealInputDerivatives (orders 1 and 2), or else with the input's change over the previous
+step. The reaction torque T_sw = J_sw alpha_sw + c_sw omega_sw + i_u T_g is output as
+steeringWheel.torque.</li>
+<li><b>driver.mode = 2, torque input.</b> driver.steeringWheelTorque acts on the steering wheel,
+whose angle and speed are states; 0 N.m is hands off.</li>
+<li>The mode may change at any communication point; switching from angle to torque continues
+from the current angle and speed without a jump (steer release).</li>
+</ul>
+<p>At initialisation the steering wheel stands at driver.steeringWheelAngle and the rack in
+static equilibrium under the kingpin moments. Kinematic ratios are outputs: shaft ratio i_u,
+linkage ratio d delta_m/ds and overall ratio i = 1/(i_u r_p d delta_m/ds). The integrator is
+the classical fourth-order Runge-Kutta method with internal steps of at most 1 ms.</p>
+"#;
+
+pub fn index_html(guid: &str, version: &str) -> String {
+    let mut rows = String::new();
+    for v in VARIABLES {
+        rows.push_str(&format!(
+            "<tr><td>{}</td><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            v.var as u32,
+            escape(v.name),
+            format!("{:?}", v.causality).to_lowercase(),
+            format!("{:?}", v.variability).to_lowercase(),
+            escape(unit_cell(v)),
+            escape(start_cell(v)),
+            escape(v.description),
+            escape(dependency_cell(v)),
+        ));
+    }
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{name} - FMI 2.0 Co-Simulation</title>
+<style>body{{font-family:sans-serif;max-width:72em;margin:2em auto;line-height:1.4}}
+table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:0.2em 0.5em;vertical-align:top}}
+pre{{background:#f4f4f4;padding:0.6em}}</style></head><body>
+<h1>{name}</h1>
+<p>{description}. FMI 2.0 Co-Simulation, version {version}, GUID <code>{guid}</code>.</p>
+{equations}
+<h2>Variables</h2>
+<p>Value reference, name, causality, variability, unit, start value, description and, for
+outputs, the inputs the value depends on directly at a communication point.</p>
+<table><tr><th>VR</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th><th>direct dependencies</th></tr>
+{rows}</table>
+<h2>Log categories</h2>
+<ul>{categories}</ul>
+</body></html>
+"#,
+        name = MODEL_NAME,
+        description = escape(MODEL_DESCRIPTION),
+        equations = EQUATIONS,
+        categories = LOG_CATEGORIES
+            .iter()
+            .map(|(n, d)| format!("<li><code>{n}</code>: {}</li>", escape(*d)))
+            .collect::<String>(),
+    )
+}
