@@ -44,6 +44,9 @@ fn main() {
         println!("cargo:rerun-if-changed={path}");
     }
     println!("cargo:rerun-if-env-changed={NESTED}");
+    // The benchmark interposes malloc to count the FMU's allocations: its symbols must be
+    // visible to the dynamically loaded FMU.
+    println!("cargo:rustc-link-arg-benches=-Wl,--export-dynamic");
     let version = env::var("CARGO_PKG_VERSION").unwrap();
     let draft = xml::model_description(GUID_PLACEHOLDER, &version).expect("write modelDescription.xml");
     let guid = guid_of(&draft);

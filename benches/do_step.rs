@@ -1,1 +1,205 @@
-fn main() {}
+//! Native timing of the built FMU binary: fmi2DoStep at a 1 ms communication step on the
+//! study's swept sine, beside a trivial exported call (fmi2GetTypesPlatform) timed in the
+//! same run, and a count of heap allocations made inside fmi2DoStep.
+//!
+//! Run with `cargo bench --bench do_step`. The machine is shared and noisy: each figure is
+//! the median of several rounds, and the ratio to the trivial call is what to compare.
+//!
+//! Allocations are counted by interposing malloc and friends in this executable (exported
+//! dynamically, see build.rs), so the FMU's own calls into the C allocator are seen too.
+
+use std::ffi::{c_char, c_void, CString};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Instant;
+
+use fmi_sys::fmi2::*;
+
+static COUNTING: AtomicBool = AtomicBool::new(false);
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+extern "C" {
+    fn __libc_malloc(size: usize) -> *mut c_void;
+    fn __libc_calloc(n: usize, size: usize) -> *mut c_void;
+    fn __libc_realloc(p: *mut c_void, size: usize) -> *mut c_void;
+    fn __libc_memalign(align: usize, size: usize) -> *mut c_void;
+}
+
+fn count() {
+    if COUNTING.load(Ordering::Relaxed) {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn malloc(size: usize) -> *mut c_void {
+    count();
+    __libc_malloc(size)
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn calloc(n: usize, size: usize) -> *mut c_void {
+    count();
+    __libc_calloc(n, size)
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn realloc(p: *mut c_void, size: usize) -> *mut c_void {
+    count();
+    __libc_realloc(p, size)
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn posix_memalign(out: *mut *mut c_void, align: usize, size: usize) -> i32 {
+    count();
+    let p = __libc_memalign(align, size);
+    if p.is_null() {
+        return 12; // ENOMEM
+    }
+    *out = p;
+    0
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn aligned_alloc(align: usize, size: usize) -> *mut c_void {
+    count();
+    __libc_memalign(align, size)
+}
+
+struct Fmu {
+    _library: libloading::Library,
+    instantiate: unsafe extern "C" fn(fmi2String, fmi2Type, fmi2String, fmi2String, *const fmi2CallbackFunctions, fmi2Boolean, fmi2Boolean) -> fmi2Component,
+    setup: unsafe extern "C" fn(fmi2Component, fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) -> fmi2Status,
+    enter: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
+    exit: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
+    set_real: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real) -> fmi2Status,
+    get_real: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> fmi2Status,
+    do_step: unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status,
+    types_platform: unsafe extern "C" fn() -> *const c_char,
+    free: unsafe extern "C" fn(fmi2Component),
+}
+
+fn load(path: &std::path::Path) -> Fmu {
+    unsafe {
+        let library = libloading::Library::new(path).unwrap_or_else(|e| panic!("loading {}: {e}", path.display()));
+        macro_rules! f {
+            ($name:literal) => {
+                *library.get($name).unwrap()
+            };
+        }
+        Fmu {
+            instantiate: f!(b"fmi2Instantiate"),
+            setup: f!(b"fmi2SetupExperiment"),
+            enter: f!(b"fmi2EnterInitializationMode"),
+            exit: f!(b"fmi2ExitInitializationMode"),
+            set_real: f!(b"fmi2SetReal"),
+            get_real: f!(b"fmi2GetReal"),
+            do_step: f!(b"fmi2DoStep"),
+            types_platform: f!(b"fmi2GetTypesPlatform"),
+            free: f!(b"fmi2FreeInstance"),
+            _library: library,
+        }
+    }
+}
+
+/// The GUID and the value references by name, from the packaged modelDescription.xml.
+fn model_description(target: &std::path::Path) -> (String, impl Fn(&str) -> u32) {
+    let xml = std::fs::read_to_string(target.join("fmu/modelDescription.xml")).expect("run cargo build --release first");
+    let attribute = |text: &str, name: &str| -> String {
+        let start = text.find(&format!("{name}=\"")).unwrap() + name.len() + 2;
+        text[start..start + text[start..].find('"').unwrap()].to_string()
+    };
+    let guid = attribute(&xml, "guid");
+    let lookup = move |variable: &str| -> u32 {
+        let at = xml.find(&format!("name=\"{variable}\"")).unwrap_or_else(|| panic!("no variable {variable}"));
+        attribute(&xml[at..], "valueReference").parse().unwrap()
+    };
+    (guid, lookup)
+}
+
+fn median(mut xs: Vec<f64>) -> f64 {
+    xs.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    xs[xs.len() / 2]
+}
+
+fn main() {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
+    let fmu = load(&target.join("fmu-build/release/libsteering_fmu.so"));
+    let (guid, vr) = model_description(&target);
+    let (angle_vr, left_vr, right_vr) = (vr("driver.steeringWheelAngle"), vr("wheel.angleLeft"), vr("wheel.angleRight"));
+
+    let callbacks = fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
+    let (name, guid) = (CString::new("bench").unwrap(), CString::new(guid).unwrap());
+    let h = 1e-3;
+    let steps_per_round = 100_000;
+    let rounds = 7;
+    let mut step_ns = Vec::new();
+    let mut trivial_ns = Vec::new();
+    let mut allocations = 0;
+    let mut control = 0;
+    unsafe {
+        let c = (fmu.instantiate)(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
+        assert!(!c.is_null());
+        assert_eq!((fmu.setup)(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
+        assert_eq!((fmu.enter)(c), fmi2Status_fmi2OK);
+        assert_eq!((fmu.exit)(c), fmi2Status_fmi2OK);
+        let mut t = 0.0;
+        let mut k = 0u64;
+        let mut sink = 0.0;
+        for round in 0..rounds {
+            // fmi2DoStep, with the input set before each step as a master does.
+            let mut in_step = 0.0;
+            for _ in 0..steps_per_round {
+                let time = k as f64 * h;
+                let angle = 25f64.to_radians() * (std::f64::consts::TAU * (0.2 * time + 0.09 * time * time % 1.0)).sin();
+                (fmu.set_real)(c, &angle_vr, 1, &angle);
+                COUNTING.store(round == 0, Ordering::Relaxed);
+                let start = Instant::now();
+                let status = (fmu.do_step)(c, t, h, 1);
+                in_step += start.elapsed().as_nanos() as f64;
+                COUNTING.store(false, Ordering::Relaxed);
+                assert_eq!(status, fmi2Status_fmi2OK);
+                t = (k + 1) as f64 * h;
+                k += 1;
+                let mut wheels = [0.0; 2];
+                (fmu.get_real)(c, [left_vr, right_vr].as_ptr(), 2, wheels.as_mut_ptr());
+                sink += wheels[0] - wheels[1];
+            }
+            if round == 0 {
+                allocations = ALLOCATIONS.load(Ordering::Relaxed);
+            }
+            step_ns.push(in_step / steps_per_round as f64);
+            // The trivial call, timed the same way (one Instant pair per call).
+            let mut in_trivial = 0.0;
+            for _ in 0..steps_per_round {
+                let start = Instant::now();
+                let p = (fmu.types_platform)();
+                in_trivial += start.elapsed().as_nanos() as f64;
+                sink += p as usize as f64 * 0.0;
+            }
+            trivial_ns.push(in_trivial / steps_per_round as f64);
+        }
+        (fmu.free)(c);
+        std::hint::black_box(sink);
+        // Control: the counter does see the FMU's allocations (an instance is a Box).
+        ALLOCATIONS.store(0, Ordering::Relaxed);
+        COUNTING.store(true, Ordering::Relaxed);
+        let other = (fmu.instantiate)(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
+        COUNTING.store(false, Ordering::Relaxed);
+        control = ALLOCATIONS.load(Ordering::Relaxed);
+        (fmu.free)(other);
+    }
+    let (step, trivial) = (median(step_ns), median(trivial_ns));
+    println!("fmi2DoStep (h = 1 ms, swept sine, angle input): {step:.0} ns per call (median of {rounds} rounds of {steps_per_round})");
+    println!("fmi2GetTypesPlatform (trivial call, same timing loop): {trivial:.0} ns per call");
+    println!("ratio fmi2DoStep / trivial call: {:.1}", step / trivial);
+    println!("heap allocations inside {steps_per_round} fmi2DoStep calls: {allocations} (counter control: fmi2Instantiate made {control})");
+    println!("target: at most 1000 ns per fmi2DoStep: {}", if step <= 1000.0 { "met" } else { "NOT met" });
+}

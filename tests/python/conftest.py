@@ -1,0 +1,29 @@
+"""Shared fixtures: the built FMU and its model description."""
+
+import os
+import pathlib
+
+import pytest
+from fmpy import read_model_description
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture(scope="session")
+def fmu_path() -> str:
+    target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
+    path = target / "fmu" / "SteeringSystem.fmu"
+    if not path.exists():
+        pytest.fail(f"{path} is missing: run `cargo build --release` first (make test does)")
+    return str(path)
+
+
+@pytest.fixture(scope="session")
+def model_description(fmu_path):
+    return read_model_description(fmu_path)
+
+
+@pytest.fixture(scope="session")
+def vr(model_description):
+    """Value reference by variable name."""
+    return {v.name: v.valueReference for v in model_description.modelVariables}
