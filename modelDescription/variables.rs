@@ -362,7 +362,7 @@ pub const CAPABILITIES: Capabilities = Capabilities {
     can_handle_variable_communication_step_size: true,
     can_interpolate_inputs: true,
     max_output_derivative_order: 0,
-    can_get_and_set_fmu_state: false,
-    can_serialize_fmu_state: false,
+    can_get_and_set_fmu_state: true,
+    can_serialize_fmu_state: true,
     provides_directional_derivative: false,
 };

@@ -7,6 +7,7 @@
 //! and reports every refusal through the host's logger with the function's name.
 
 mod logging;
+mod saved_state;
 mod simulation;
 mod state_machine;
 mod values;
@@ -21,6 +22,8 @@ use logging::{Category, Logger};
 use simulation::{Mode, Simulation, StepRefusal};
 use state_machine::{Function, ModelState};
 use values::{Kind, CAPABILITIES, GUID, MODEL_NAME};
+
+const _: () = assert!(CAPABILITIES.can_get_and_set_fmu_state && CAPABILITIES.can_serialize_fmu_state);
 
 /// Marks a live instance, so a stale or foreign pointer is refused instead of used.
 const MAGIC: u64 = 0x5354_4545_5249_4e47; // "STEERING"
@@ -373,39 +376,98 @@ pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueRef
 // FMU state
 // ---------------------------------------------------------------------------------------
 
-fn fmu_state_unsupported() -> Result<fmi2Status, String> {
-    Err("saving and restoring the FMU state is not supported (canGetAndSetFMUstate = false)".into())
+/// What an `fmi2FMUstate` points to: a copy of an instance's whole simulation.
+struct SavedState {
+    magic: u64,
+    sim: Simulation,
+}
+
+const SAVED_MAGIC: u64 = 0x5354_4545_5253_4156; // "STEERSAV"
+
+/// The saved state behind `p`, if it is one of ours.
+///
+/// # Safety
+/// `p` must be null or a pointer from fmi2GetFMUstate / fmi2DeSerializeFMUstate not yet freed.
+unsafe fn saved<'a>(p: fmi2FMUstate) -> Result<&'a mut SavedState, String> {
+    match (p as *mut SavedState).as_mut() {
+        Some(s) if s.magic == SAVED_MAGIC => Ok(s),
+        Some(_) => Err("the FMU state pointer is not a state of this FMU".into()),
+        None => Err("the FMU state is a null pointer".into()),
+    }
+}
+
+/// Stores `sim` in `*slot`: into the state already there, or a new one.
+///
+/// # Safety
+/// `slot` must be null or point to a writable `fmi2FMUstate`.
+unsafe fn store(slot: *mut fmi2FMUstate, sim: Simulation) -> Result<fmi2Status, String> {
+    let slot = slot.as_mut().ok_or("FMUstate is a null pointer")?;
+    if slot.is_null() {
+        *slot = Box::into_raw(Box::new(SavedState { magic: SAVED_MAGIC, sim })) as fmi2FMUstate;
+    } else {
+        saved(*slot)?.sim = sim;
+    }
+    Ok(fmi2Status_fmi2OK)
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, _state: *mut fmi2FMUstate) -> fmi2Status {
-    debug_assert!(!CAPABILITIES.can_get_and_set_fmu_state);
-    call(c, Function::GetFmuState, "fmi2GetFMUstate", |_| fmu_state_unsupported())
+pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    call(c, Function::GetFmuState, "fmi2GetFMUstate", |component| store(state, component.sim))
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, _state: fmi2FMUstate) -> fmi2Status {
-    call(c, Function::SetFmuState, "fmi2SetFMUstate", |_| fmu_state_unsupported())
+pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    call(c, Function::SetFmuState, "fmi2SetFMUstate", |component| {
+        let mut sim = saved(state)?.sim;
+        sim.invalidate_outputs();
+        component.sim = sim;
+        Ok(fmi2Status_fmi2OK)
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, _state: *mut fmi2FMUstate) -> fmi2Status {
-    call(c, Function::FreeFmuState, "fmi2FreeFMUstate", |_| fmu_state_unsupported())
+pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    call(c, Function::FreeFmuState, "fmi2FreeFMUstate", |_| {
+        let Some(slot) = state.as_mut() else { return Ok(fmi2Status_fmi2OK) };
+        if slot.is_null() {
+            return Ok(fmi2Status_fmi2OK);
+        }
+        let s = saved(*slot)?;
+        s.magic = 0;
+        drop(Box::from_raw(s as *mut SavedState));
+        *slot = ptr::null_mut();
+        Ok(fmi2Status_fmi2OK)
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, _state: fmi2FMUstate, _size: *mut usize) -> fmi2Status {
-    call(c, Function::SerializedFmuStateSize, "fmi2SerializedFMUstateSize", |_| fmu_state_unsupported())
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+    call(c, Function::SerializedFmuStateSize, "fmi2SerializedFMUstateSize", |_| {
+        let n = saved_state::serialize(&saved(state)?.sim).len();
+        answer(size, n)
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, _state: fmi2FMUstate, _bytes: *mut fmi2Byte, _size: usize) -> fmi2Status {
-    call(c, Function::SerializeFmuState, "fmi2SerializeFMUstate", |_| fmu_state_unsupported())
+pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
+    call(c, Function::SerializeFmuState, "fmi2SerializeFMUstate", |_| {
+        let blob = saved_state::serialize(&saved(state)?.sim);
+        if size != blob.len() {
+            return Err(format!("size = {size} does not match the serialized size {} (ask fmi2SerializedFMUstateSize)", blob.len()));
+        }
+        let out = slice_mut(bytes as *mut u8, size, "serializedState")?;
+        out.copy_from_slice(&blob);
+        Ok(fmi2Status_fmi2OK)
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, _bytes: *const fmi2Byte, _size: usize, _state: *mut fmi2FMUstate) -> fmi2Status {
-    call(c, Function::DeSerializeFmuState, "fmi2DeSerializeFMUstate", |_| fmu_state_unsupported())
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+    call(c, Function::DeSerializeFmuState, "fmi2DeSerializeFMUstate", |_| {
+        let blob = slice(bytes as *const u8, size, "serializedState")?;
+        let sim = saved_state::deserialize(blob).map_err(|e| format!("the serialized state is refused: {e}"))?;
+        store(state, sim)
+    })
 }
 
 // ---------------------------------------------------------------------------------------

@@ -62,19 +62,19 @@ pub struct Simulation {
     pub model_state: ModelState,
     pub parameters: Parameters,
     /// Built from `parameters` when initialisation ends; None before.
-    system: Option<SteeringSystem>,
+    pub(super) system: Option<SteeringSystem>,
     pub inputs: Inputs,
     pub derivatives: InputDerivatives,
     pub state: State,
     pub time: f64,
     pub start_time: f64,
     pub stop_time: Option<f64>,
-    history: Option<History>,
+    pub(super) history: Option<History>,
     /// True after a discarded step: the slave cannot go on (fmi2Terminated status).
     pub wants_to_terminate: bool,
     /// The mode of the last completed step, to report switches.
     pub last_mode: Option<Mode>,
-    outputs: Option<Outputs>,
+    pub(super) outputs: Option<Outputs>,
 }
 
 impl Default for Simulation {

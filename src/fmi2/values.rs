@@ -8,7 +8,7 @@ mod table;
 
 pub use table::{Causality, Kind, Var, Variability, Variable, CAPABILITIES, LOG_CATEGORIES};
 
-use super::simulation::{Mode, Simulation};
+use super::simulation::{Inputs, Mode, Simulation};
 use super::state_machine::ModelState;
 use crate::model::params::Rule;
 use crate::model::Parameters;
@@ -48,6 +48,44 @@ fn parameter_field(p: &mut Parameters, var: Var) -> Option<&mut f64> {
         | RackPosition | RackVelocity | RackForce | RackStopForce | RatioShaft | RatioLinkage | RatioOverall
         | SystemEnergy | LinkageBaseAngle => return None,
     })
+}
+
+/// The field of `Inputs` behind a Real input variable.
+fn input_field(inputs: &mut Inputs, var: Var) -> Option<&mut f64> {
+    Some(match var {
+        Var::DriverSteeringWheelAngle => &mut inputs.steering_wheel_angle,
+        Var::DriverSteeringWheelTorque => &mut inputs.steering_wheel_torque,
+        Var::KingpinMomentLeft => &mut inputs.moment_left,
+        Var::KingpinMomentRight => &mut inputs.moment_right,
+        _ => return None,
+    })
+}
+
+/// Every variable in value-reference order.
+pub fn all_variables() -> &'static [Variable] {
+    table::VARIABLES
+}
+
+pub fn parameter_value(parameters: &Parameters, var: Var) -> Option<f64> {
+    let mut p = *parameters;
+    parameter_field(&mut p, var).map(|f| *f)
+}
+
+pub fn set_parameter_value(parameters: &mut Parameters, var: Var, value: f64) {
+    if let Some(field) = parameter_field(parameters, var) {
+        *field = value;
+    }
+}
+
+pub fn input_value(inputs: &Inputs, var: Var) -> Option<f64> {
+    let mut i = *inputs;
+    input_field(&mut i, var).map(|f| *f)
+}
+
+pub fn set_input_value(inputs: &mut Inputs, var: Var, value: f64) {
+    if let Some(field) = input_field(inputs, var) {
+        *field = value;
+    }
 }
 
 /// The rule a parameter's value must obey, from the physics core's list.
@@ -94,16 +132,11 @@ fn settable(v: &Variable, state: ModelState) -> Result<(), String> {
 
 pub fn get_real(sim: &mut Simulation, v: &Variable) -> Result<f64, String> {
     use Var::*;
-    let inputs = &sim.inputs;
     Ok(match v.var {
-        DriverSteeringWheelAngle => inputs.steering_wheel_angle,
-        DriverSteeringWheelTorque => inputs.steering_wheel_torque,
-        KingpinMomentLeft => inputs.moment_left,
-        KingpinMomentRight => inputs.moment_right,
         LinkageBaseAngle => sim.system()?.linkage().base_angle(),
         var => {
-            if let Some(field) = parameter_field(&mut sim.parameters, var) {
-                return Ok(*field);
+            if let Some(value) = input_value(&sim.inputs, var).or_else(|| parameter_value(&sim.parameters, var)) {
+                return Ok(value);
             }
             let o = sim.outputs()?;
             match var {
@@ -132,25 +165,20 @@ pub fn get_real(sim: &mut Simulation, v: &Variable) -> Result<f64, String> {
 }
 
 pub fn set_real(sim: &mut Simulation, v: &Variable, value: f64) -> Result<(), String> {
-    use Var::*;
     settable(v, sim.model_state)?;
     if !value.is_finite() {
         return Err(format!("{} = {value} is refused: it must be a finite number", v.name));
     }
-    let inputs = &mut sim.inputs;
-    match v.var {
-        DriverSteeringWheelAngle => inputs.steering_wheel_angle = value,
-        DriverSteeringWheelTorque => inputs.steering_wheel_torque = value,
-        KingpinMomentLeft => inputs.moment_left = value,
-        KingpinMomentRight => inputs.moment_right = value,
-        var => {
-            parameter_rule(var).check(v.name, value).map_err(|e| e.message)?;
-            let mut parameters = sim.parameters;
-            let field = parameter_field(&mut parameters, var).ok_or_else(|| format!("{} cannot be set", v.name))?;
-            *field = value;
-            sim.set_parameters(parameters)?;
-        }
+    if let Some(field) = input_field(&mut sim.inputs, v.var) {
+        *field = value;
+        sim.invalidate_outputs();
+        return Ok(());
     }
+    parameter_rule(v.var).check(v.name, value).map_err(|e| e.message)?;
+    let mut parameters = sim.parameters;
+    let field = parameter_field(&mut parameters, v.var).ok_or_else(|| format!("{} cannot be set", v.name))?;
+    *field = value;
+    sim.set_parameters(parameters)?;
     sim.invalidate_outputs();
     Ok(())
 }

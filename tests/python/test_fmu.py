@@ -164,3 +164,60 @@ def test_non_finite_input_is_refused_without_crashing(fmu_path, model_descriptio
         slave.freeInstance()
     finally:
         shutil.rmtree(unzipped, ignore_errors=True)
+
+
+_CONTINUE = r"""
+import sys, json, shutil
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+fmu_path, blob_path, start, steps = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
+md = read_model_description(fmu_path)
+vr = {v.name: v.valueReference for v in md.modelVariables}
+d = extract(fmu_path)
+s = FMU2Slave(guid=md.guid, unzipDirectory=d, modelIdentifier="SteeringSystem", instanceName="restored")
+s.instantiate()
+state = s.deSerializeFMUstate(open(blob_path, "rb").read())
+s.setFMUstate(state)
+s.freeFMUstate(state)
+out = []
+h = 1e-3
+for k in range(start, start + steps):
+    s.doStep(k * h, h)
+    out.append(s.getReal([vr["wheel.angleLeft"], vr["rack.position"], vr["steeringWheel.angle"]]))
+print(json.dumps([[x.hex() for x in row] for row in out]))
+s.freeInstance()
+shutil.rmtree(d, ignore_errors=True)
+"""
+
+
+def test_state_serialized_here_continues_bit_for_bit_in_a_fresh_process(fmu_path, model_description, vr, tmp_path):
+    """Steer, release, save the state after 300 ms; a new process restores it and must
+    produce exactly the uninterrupted run's next 200 steps."""
+    import json
+    import subprocess
+    import sys
+
+    unzipped = extract(fmu_path)
+    try:
+        slave = _slave(unzipped, model_description, "original")
+        h = 1e-3
+        for k in range(300):
+            slave.setReal([vr["driver.steeringWheelAngle"]], [math.radians(60.0) * math.sin(2 * math.pi * k * h)])
+            slave.doStep(k * h, h)
+        slave.setInteger([vr["driver.mode"]], [2])
+        slave.setReal([vr["kingpin.momentLeft"], vr["kingpin.momentRight"]], [-8.0, -6.0])
+        state = slave.getFMUstate()
+        blob = slave.serializeFMUstate(state)
+        slave.freeFMUstate(state)
+        (tmp_path / "state.bin").write_bytes(bytes(blob))
+        expected = []
+        for k in range(300, 500):
+            slave.doStep(k * h, h)
+            expected.append(slave.getReal([vr["wheel.angleLeft"], vr["rack.position"], vr["steeringWheel.angle"]]))
+        slave.freeInstance()
+    finally:
+        shutil.rmtree(unzipped, ignore_errors=True)
+    run = subprocess.run([sys.executable, "-c", _CONTINUE, fmu_path, str(tmp_path / "state.bin"), "300", "200"],
+                         capture_output=True, text=True, check=True)
+    restored = [[float.fromhex(x) for x in row] for row in json.loads(run.stdout)]
+    assert restored == expected

@@ -1,0 +1,317 @@
+//! The serialized FMU state: a versioned, self-describing, checked byte format.
+//!
+//! Another process (or another build with the same interface) can read it back, unlike a
+//! raw memory copy. Layout, all integers little-endian:
+//!
+//! ```text
+//! magic    8 bytes  "STEERFMU"
+//! format   u16      FORMAT_VERSION
+//! model    u16 length + UTF-8   "SteeringSystem"
+//! guid     u16 length + UTF-8   the GUID of modelDescription.xml
+//! version  u16 length + UTF-8   the crate version that wrote it (information only)
+//! count    u32      number of records
+//! records  count x (u16 length + UTF-8 name, u8 tag, 8-byte payload)
+//!          tag 0 = f64, 1 = i64, 2 = absent (an unset optional value)
+//! crc      u32      CRC-32 of every byte before it
+//! ```
+//!
+//! Records are named: parameters and inputs by their variable names, the rest by names of
+//! their own. A blob is refused whole, leaving the instance as it was, when it is
+//! truncated, fails its checksum, names another model or GUID, misses a record, has one
+//! twice or one that is unknown, or carries values that do not describe a steering system.
+
+use std::collections::HashMap;
+
+use super::simulation::{History, Mode, Simulation};
+use super::state_machine::ModelState;
+use super::values::{self, Causality, Kind, GUID, MODEL_NAME};
+
+const MAGIC: &[u8; 8] = b"STEERFMU";
+pub const FORMAT_VERSION: u16 = 1;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Value {
+    Real(f64),
+    Int(i64),
+    Absent,
+}
+
+impl Value {
+    fn optional(x: Option<f64>) -> Value {
+        x.map_or(Value::Absent, Value::Real)
+    }
+}
+
+fn model_state_code(s: ModelState) -> i64 {
+    s as i64
+}
+
+fn model_state_from(code: i64) -> Option<ModelState> {
+    ModelState::ALL.iter().copied().find(|s| *s as i64 == code)
+}
+
+/// Every record of a simulation, in a fixed order.
+fn records(sim: &Simulation) -> Vec<(String, Value)> {
+    let mut r: Vec<(String, Value)> = Vec::with_capacity(64);
+    let mut push = |name: &str, value: Value| r.push((name.to_string(), value));
+    push("fmi.modelState", Value::Int(model_state_code(sim.model_state)));
+    push("fmi.initialised", Value::Int(sim.system.is_some() as i64));
+    for v in values::all_variables() {
+        match (v.causality, v.kind) {
+            (Causality::Parameter, _) => {
+                push(v.name, Value::Real(values::parameter_value(&sim.parameters, v.var).expect("a parameter has a field")))
+            }
+            (Causality::Input, Kind::Integer) => push(v.name, Value::Int(sim.inputs.mode as i64)),
+            (Causality::Input, Kind::Real) => push(v.name, Value::Real(values::input_value(&sim.inputs, v.var).expect("an input has a field"))),
+            _ => {}
+        }
+    }
+    let d = &sim.derivatives;
+    push("derivative.steeringWheelSpeed", Value::optional(d.steering_wheel_speed));
+    push("derivative.steeringWheelAcceleration", Value::optional(d.steering_wheel_acceleration));
+    push("derivative.torqueRate", Value::optional(d.torque_rate));
+    push("derivative.momentLeftRate", Value::optional(d.moment_left_rate));
+    push("derivative.momentRightRate", Value::optional(d.moment_right_rate));
+    push("state.steeringWheelAngle", Value::Real(sim.state.steering_wheel_angle));
+    push("state.steeringWheelSpeed", Value::Real(sim.state.steering_wheel_speed));
+    push("state.rackPosition", Value::Real(sim.state.rack_position));
+    push("state.rackVelocity", Value::Real(sim.state.rack_velocity));
+    push("time.current", Value::Real(sim.time));
+    push("time.start", Value::Real(sim.start_time));
+    push("time.stop", Value::optional(sim.stop_time));
+    push("history.time", Value::optional(sim.history.map(|h| h.time)));
+    push("history.angle", Value::optional(sim.history.map(|h| h.angle)));
+    push("history.speed", Value::optional(sim.history.map(|h| h.speed)));
+    push("status.wantsToTerminate", Value::Int(sim.wants_to_terminate as i64));
+    push("status.lastMode", sim.last_mode.map_or(Value::Absent, |m| Value::Int(m as i64)));
+    r
+}
+
+fn put_str(out: &mut Vec<u8>, s: &str) {
+    out.extend_from_slice(&(s.len() as u16).to_le_bytes());
+    out.extend_from_slice(s.as_bytes());
+}
+
+/// The blob of `sim`.
+pub fn serialize(sim: &Simulation) -> Vec<u8> {
+    let records = records(sim);
+    let mut out = Vec::with_capacity(2048);
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    put_str(&mut out, MODEL_NAME);
+    put_str(&mut out, GUID);
+    put_str(&mut out, env!("CARGO_PKG_VERSION"));
+    out.extend_from_slice(&(records.len() as u32).to_le_bytes());
+    for (name, value) in &records {
+        put_str(&mut out, name);
+        let (tag, payload) = match *value {
+            Value::Real(x) => (0u8, x.to_bits().to_le_bytes()),
+            Value::Int(i) => (1u8, i.to_le_bytes()),
+            Value::Absent => (2u8, [0u8; 8]),
+        };
+        out.push(tag);
+        out.extend_from_slice(&payload);
+    }
+    let crc = crc32fast::hash(&out);
+    out.extend_from_slice(&crc.to_le_bytes());
+    out
+}
+
+/// Reads a blob front to back, refusing to run past its end.
+struct Reader<'a> {
+    bytes: &'a [u8],
+    at: usize,
+}
+
+impl<'a> Reader<'a> {
+    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
+        let end = self.at.checked_add(n).filter(|&e| e <= self.bytes.len()).ok_or_else(|| {
+            format!("the state is truncated: {what} needs {n} bytes at offset {} of {}", self.at, self.bytes.len())
+        })?;
+        let slice = &self.bytes[self.at..end];
+        self.at = end;
+        Ok(slice)
+    }
+
+    fn u16(&mut self, what: &str) -> Result<u16, String> {
+        Ok(u16::from_le_bytes(self.take(2, what)?.try_into().unwrap()))
+    }
+
+    fn u32(&mut self, what: &str) -> Result<u32, String> {
+        Ok(u32::from_le_bytes(self.take(4, what)?.try_into().unwrap()))
+    }
+
+    fn str(&mut self, what: &str) -> Result<&'a str, String> {
+        let n = self.u16(what)? as usize;
+        std::str::from_utf8(self.take(n, what)?).map_err(|_| format!("the state's {what} is not UTF-8"))
+    }
+}
+
+/// The simulation a blob describes, or why it is refused.
+pub fn deserialize(bytes: &[u8]) -> Result<Simulation, String> {
+    if bytes.len() < MAGIC.len() + 4 || &bytes[..MAGIC.len()] != MAGIC {
+        return Err("not a SteeringSystem FMU state (no STEERFMU header)".into());
+    }
+    let (body, crc) = bytes.split_at(bytes.len() - 4);
+    let stored = u32::from_le_bytes(crc.try_into().unwrap());
+    if crc32fast::hash(body) != stored {
+        return Err("the state is corrupted or truncated: its checksum does not match".into());
+    }
+    let mut reader = Reader { bytes: body, at: MAGIC.len() };
+    let format = reader.u16("format version")?;
+    if format != FORMAT_VERSION {
+        return Err(format!("state format version {format} is not supported (this FMU reads version {FORMAT_VERSION})"));
+    }
+    let model = reader.str("model name")?;
+    if model != MODEL_NAME {
+        return Err(format!("the state is of model \"{model}\", not {MODEL_NAME}"));
+    }
+    let guid = reader.str("GUID")?;
+    if guid != GUID {
+        return Err(format!("the state was saved by an FMU with GUID {guid}; this one is {GUID}"));
+    }
+    let _writer_version = reader.str("writer version")?;
+    let count = reader.u32("record count")? as usize;
+    let mut found: HashMap<&str, Value> = HashMap::with_capacity(count.min(256));
+    for _ in 0..count {
+        let name = reader.str("record name")?;
+        let tag = reader.take(1, "record tag")?[0];
+        let payload: [u8; 8] = reader.take(8, "record value")?.try_into().unwrap();
+        let value = match tag {
+            0 => Value::Real(f64::from_bits(u64::from_le_bytes(payload))),
+            1 => Value::Int(i64::from_le_bytes(payload)),
+            2 => Value::Absent,
+            _ => return Err(format!("record {name} has an unknown tag {tag}")),
+        };
+        if found.insert(name, value).is_some() {
+            return Err(format!("record {name} appears twice"));
+        }
+    }
+    if reader.at != body.len() {
+        return Err(format!("{} bytes follow the last record", body.len() - reader.at));
+    }
+    let expected = records(&Simulation::default());
+    for name in found.keys() {
+        if !expected.iter().any(|(n, _)| n == name) {
+            return Err(format!("unknown record {name}"));
+        }
+    }
+    let get = |name: &str| found.get(name).copied().ok_or_else(|| format!("record {name} is missing"));
+    let real = |name: &str| match get(name)? {
+        Value::Real(x) if x.is_finite() => Ok(x),
+        other => Err(format!("record {name} must be a finite number, found {other:?}")),
+    };
+    let optional = |name: &str| match get(name)? {
+        Value::Real(x) if x.is_finite() => Ok(Some(x)),
+        Value::Absent => Ok(None),
+        other => Err(format!("record {name} must be a finite number or absent, found {other:?}")),
+    };
+    let int = |name: &str| match get(name)? {
+        Value::Int(i) => Ok(i),
+        other => Err(format!("record {name} must be an integer, found {other:?}")),
+    };
+    let mode = |code: i64| match code {
+        1 => Some(Mode::Angle),
+        2 => Some(Mode::Torque),
+        _ => None,
+    };
+
+    let mut sim = Simulation::default();
+    sim.model_state = model_state_from(int("fmi.modelState")?).ok_or("record fmi.modelState names no state")?;
+    for v in values::all_variables() {
+        match (v.causality, v.kind) {
+            (Causality::Parameter, _) => values::set_parameter_value(&mut sim.parameters, v.var, real(v.name)?),
+            (Causality::Input, Kind::Integer) => sim.inputs.mode = mode(int(v.name)?).ok_or("record driver.mode must be 1 or 2")?,
+            (Causality::Input, Kind::Real) => values::set_input_value(&mut sim.inputs, v.var, real(v.name)?),
+            _ => {}
+        }
+    }
+    for (name, value, rule) in sim.parameters.checked_fields() {
+        rule.check(name, value).map_err(|e| e.message)?;
+    }
+    sim.derivatives.steering_wheel_speed = optional("derivative.steeringWheelSpeed")?;
+    sim.derivatives.steering_wheel_acceleration = optional("derivative.steeringWheelAcceleration")?;
+    sim.derivatives.torque_rate = optional("derivative.torqueRate")?;
+    sim.derivatives.moment_left_rate = optional("derivative.momentLeftRate")?;
+    sim.derivatives.moment_right_rate = optional("derivative.momentRightRate")?;
+    sim.state.steering_wheel_angle = real("state.steeringWheelAngle")?;
+    sim.state.steering_wheel_speed = real("state.steeringWheelSpeed")?;
+    sim.state.rack_position = real("state.rackPosition")?;
+    sim.state.rack_velocity = real("state.rackVelocity")?;
+    sim.time = real("time.current")?;
+    sim.start_time = real("time.start")?;
+    sim.stop_time = optional("time.stop")?;
+    sim.history = match (optional("history.time")?, optional("history.angle")?, optional("history.speed")?) {
+        (Some(time), Some(angle), Some(speed)) => Some(History { time, angle, speed }),
+        (None, None, None) => None,
+        _ => return Err("records history.time, history.angle and history.speed must be all present or all absent".into()),
+    };
+    sim.wants_to_terminate = match int("status.wantsToTerminate")? {
+        0 => false,
+        1 => true,
+        other => return Err(format!("record status.wantsToTerminate must be 0 or 1, found {other}")),
+    };
+    sim.last_mode = match get("status.lastMode")? {
+        Value::Absent => None,
+        Value::Int(code) => Some(mode(code).ok_or("record status.lastMode must be 1 or 2")?),
+        other => return Err(format!("record status.lastMode must be an integer or absent, found {other:?}")),
+    };
+    let initialised = match int("fmi.initialised")? {
+        0 => false,
+        1 => true,
+        other => return Err(format!("record fmi.initialised must be 0 or 1, found {other}")),
+    };
+    if initialised {
+        sim.system = Some(sim.parameters.build().map_err(|e| format!("the state's parameters are refused: {}", e.message))?);
+    }
+    Ok(sim)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn stepped() -> Simulation {
+        let mut sim = Simulation::default();
+        sim.parameters.phase_angle = 0.3;
+        sim.model_state = ModelState::InitializationMode;
+        sim.exit_initialization().unwrap();
+        sim.model_state = ModelState::StepComplete;
+        for k in 0..50 {
+            sim.inputs.steering_wheel_angle = 0.01 * k as f64;
+            sim.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+        }
+        sim.inputs.mode = Mode::Torque;
+        sim.derivatives.torque_rate = Some(0.5);
+        sim
+    }
+
+    #[test]
+    fn round_trip_is_exact() {
+        let sim = stepped();
+        let mut back = deserialize(&serialize(&sim)).unwrap();
+        let mut original = sim;
+        original.outputs = None;
+        back.outputs = None;
+        assert_eq!(back, original);
+    }
+
+    #[test]
+    fn every_truncation_and_every_flipped_byte_is_refused() {
+        let blob = serialize(&stepped());
+        for n in 0..blob.len() {
+            assert!(deserialize(&blob[..n]).is_err(), "truncated to {n} bytes");
+        }
+        for i in 0..blob.len() {
+            let mut bad = blob.clone();
+            bad[i] ^= 0x10;
+            assert!(deserialize(&bad).is_err(), "byte {i} flipped");
+        }
+    }
+
+    #[test]
+    fn foreign_blob_is_refused_with_reason() {
+        let err = deserialize(b"this is not a state at all").unwrap_err();
+        assert!(err.contains("STEERFMU"), "{err}");
+    }
+}
