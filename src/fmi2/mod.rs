@@ -219,7 +219,12 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
         match c_string(fmu_guid) {
             Some(guid) if guid == GUID => {}
-            other => return refuse(format!("fmuGUID {other:?} does not match this binary's GUID {GUID}: the modelDescription.xml and the binary are from different builds")),
+            other => {
+                let given = other.map_or("NULL".to_string(), |g| format!("\"{g}\""));
+                return refuse(format!(
+                    "fmuGUID {given} does not match this binary's GUID {GUID}: the modelDescription.xml and the binary are from different builds"
+                ));
+            }
         }
         let component = Box::new(Component { magic: MAGIC, logger, logging_on: logging_on != 0, sim: Simulation::default() });
         component.logger.event(&format!("instantiated {MODEL_NAME} {GUID}"));

@@ -82,6 +82,8 @@ fn records(sim: &Simulation) -> Vec<(String, Value)> {
     push("history.time", Value::optional(sim.history.map(|h| h.time)));
     push("history.angle", Value::optional(sim.history.map(|h| h.angle)));
     push("history.speed", Value::optional(sim.history.map(|h| h.speed)));
+    push("history.acceleration", Value::optional(sim.history.map(|h| h.acceleration)));
+    push("status.angleInputFresh", Value::Int(sim.angle_input_fresh as i64));
     push("status.wantsToTerminate", Value::Int(sim.wants_to_terminate as i64));
     push("status.lastMode", sim.last_mode.map_or(Value::Absent, |m| Value::Int(m as i64)));
     r
@@ -241,10 +243,20 @@ pub fn deserialize(bytes: &[u8]) -> Result<Simulation, String> {
     sim.time = real("time.current")?;
     sim.start_time = real("time.start")?;
     sim.stop_time = optional("time.stop")?;
-    sim.history = match (optional("history.time")?, optional("history.angle")?, optional("history.speed")?) {
-        (Some(time), Some(angle), Some(speed)) => Some(History { time, angle, speed }),
-        (None, None, None) => None,
-        _ => return Err("records history.time, history.angle and history.speed must be all present or all absent".into()),
+    sim.history = match (
+        optional("history.time")?,
+        optional("history.angle")?,
+        optional("history.speed")?,
+        optional("history.acceleration")?,
+    ) {
+        (Some(time), Some(angle), Some(speed), Some(acceleration)) => Some(History { time, angle, speed, acceleration }),
+        (None, None, None, None) => None,
+        _ => return Err("the history.* records must be all present or all absent".into()),
+    };
+    sim.angle_input_fresh = match int("status.angleInputFresh")? {
+        0 => false,
+        1 => true,
+        other => return Err(format!("record status.angleInputFresh must be 0 or 1, found {other}")),
     };
     sim.wants_to_terminate = match int("status.wantsToTerminate")? {
         0 => false,

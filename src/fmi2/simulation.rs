@@ -39,12 +39,13 @@ pub struct InputDerivatives {
 }
 
 /// The steering wheel at the previous communication point, for the rate of an angle input
-/// when the host gives no derivative.
+/// when the host gives no derivative, and the acceleration of the path stepped from it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct History {
     pub time: f64,
     pub angle: f64,
     pub speed: f64,
+    pub acceleration: f64,
 }
 
 /// Why fmi2DoStep did not complete.
@@ -74,6 +75,9 @@ pub struct Simulation {
     pub wants_to_terminate: bool,
     /// The mode of the last completed step, to report switches.
     pub last_mode: Option<Mode>,
+    /// True when the host has set the steering-wheel angle (or its derivatives) since the
+    /// last step: until then the steering wheel shown is where the last step left it.
+    pub angle_input_fresh: bool,
     pub(super) outputs: Option<Outputs>,
 }
 
@@ -92,6 +96,7 @@ impl Default for Simulation {
             history: None,
             wants_to_terminate: false,
             last_mode: None,
+            angle_input_fresh: true,
             outputs: None,
         }
     }
@@ -166,20 +171,34 @@ impl Simulation {
         }
     }
 
-    /// The driver as reported at this communication point: the steering-wheel acceleration
-    /// of an angle input is its second derivative if given, else the change of its rate.
+    /// The driver as reported at this communication point. Right after a step, until the
+    /// host sets a new angle, that is where the step's path ended. Otherwise it is the input,
+    /// with the steering-wheel acceleration its second derivative if given, else the change
+    /// of its rate since the previous communication point.
     fn reported_drive(&self) -> Drive {
-        match self.drive() {
-            Drive::Angle { angle, speed, acceleration } => {
-                let acceleration = match (self.derivatives.steering_wheel_acceleration, self.history) {
+        match (self.drive(), self.history) {
+            (Drive::Angle { .. }, Some(h)) if !self.angle_input_fresh => Drive::Angle {
+                angle: self.state.steering_wheel_angle,
+                speed: self.state.steering_wheel_speed,
+                acceleration: h.acceleration,
+            },
+            (Drive::Angle { angle, speed, acceleration }, history) => {
+                let acceleration = match (self.derivatives.steering_wheel_acceleration, history) {
                     (Some(_), _) => acceleration,
                     (None, Some(h)) if self.time > h.time => (speed - h.speed) / (self.time - h.time),
                     _ => 0.0,
                 };
                 Drive::Angle { angle, speed, acceleration }
             }
-            torque => torque,
+            (torque, _) => torque,
         }
+    }
+
+    /// The angle drive from the angle input and its history, as if in angle mode.
+    fn reported_angle_drive(&self) -> Drive {
+        let mut angle_mode = *self;
+        angle_mode.inputs.mode = Mode::Angle;
+        angle_mode.reported_drive()
     }
 
     /// The state shown before the first step: at rest, with the rack in equilibrium.
@@ -230,6 +249,7 @@ impl Simulation {
         self.time = self.start_time;
         self.history = None;
         self.last_mode = None;
+        self.angle_input_fresh = true;
         self.outputs = None;
         Ok(())
     }
@@ -252,6 +272,14 @@ impl Simulation {
             }
         }
         let system = self.system.expect("a stepping instance has finished initialisation");
+        // Steer release: the steering wheel goes on from the angle and rate the host last
+        // prescribed, not from where the previous step's extrapolation ended.
+        if self.inputs.mode == Mode::Torque && self.last_mode == Some(Mode::Angle) && self.angle_input_fresh {
+            if let Drive::Angle { angle, speed, .. } = self.reported_angle_drive() {
+                self.state.steering_wheel_angle = angle;
+                self.state.steering_wheel_speed = speed;
+            }
+        }
         let drive = self.drive();
         match system.step(&self.state, drive, &self.moments(), end - self.time) {
             Ok(next) => {
@@ -265,7 +293,12 @@ impl Simulation {
                         Drive::Angle { speed, .. } => speed,
                         Drive::Torque { .. } => self.state.steering_wheel_speed,
                     },
+                    acceleration: match drive {
+                        Drive::Angle { acceleration, .. } => acceleration,
+                        Drive::Torque { .. } => 0.0,
+                    },
                 });
+                self.angle_input_fresh = false;
                 self.state = next;
                 self.time = end;
                 self.last_mode = Some(self.inputs.mode);

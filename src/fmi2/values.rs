@@ -103,7 +103,7 @@ fn parameter_rule(var: Var) -> Rule {
 pub fn variable(vr: u32, kind: Kind) -> Result<&'static Variable, String> {
     match Var::from_value_reference(vr) {
         Some(v) if v.kind == kind => Ok(v),
-        Some(v) => Err(format!("value reference {vr} is {} ({:?}), not a {kind:?} variable", v.name, v.kind)),
+        Some(v) => Err(format!("value reference {vr} is {} ({:?}), not of type {kind:?}", v.name, v.kind)),
         None => Err(format!("unknown value reference {vr} for a {kind:?} variable")),
     }
 }
@@ -171,6 +171,9 @@ pub fn set_real(sim: &mut Simulation, v: &Variable, value: f64) -> Result<(), St
     }
     if let Some(field) = input_field(&mut sim.inputs, v.var) {
         *field = value;
+        if v.var == Var::DriverSteeringWheelAngle {
+            sim.angle_input_fresh = true;
+        }
         sim.invalidate_outputs();
         return Ok(());
     }
@@ -230,6 +233,9 @@ pub fn set_input_derivative(sim: &mut Simulation, v: &Variable, order: i32, valu
         }
     };
     *slot = Some(value);
+    if v.var == Var::DriverSteeringWheelAngle {
+        sim.angle_input_fresh = true;
+    }
     sim.invalidate_outputs();
     Ok(())
 }

@@ -1,0 +1,402 @@
+"""Linear theory of the study, for cross-checks of the co-simulation.
+
+Sign conventions: ISO 8855 (x forward, y left, z up); steer angles, yaw rate and lateral
+acceleration are positive to the left. The stability factor is written so that
+``K > 0`` means understeer::
+
+    K = m / L^2 (b / C_f - a / C_r)                         s^2/m^2
+
+Steady state (single track, steering-wheel angle ``theta_sw`` over the overall ratio
+``i``): ``r / theta_sw = (V / L) / ((1 + K V^2) i)``, and on a circle of radius R the
+steering-wheel angle is ``theta_sw = i (L / R + K L a_y)``, so its gradient over the
+lateral acceleration is ``i K L`` (rad per m/s^2).
+
+Steering compliance as an effective front cornering stiffness. In the steering FMU the
+only compliance is the gear stiffness ``k_g`` between output shaft and rack. At rest the
+rack balances ``T_g / r_p + M_L delta_L' + M_R delta_R' = 0`` with
+``T_g = k_g (theta_o - s / r_p)``. Linearised on centre (``delta_L' = delta_R' = delta_m'``,
+``delta_m = delta_m' s``, ``theta_o = i_u theta_sw``) this gives::
+
+    delta_m = theta_sw / i + (M_L + M_R) / k_w,     k_w = k_g / (r_p delta_m')^2
+
+``k_w`` is the gear stiffness referred to the mean wheel angle (the whole axle's moment
+``M_L + M_R`` acts on it), since ``r_p delta_m'`` is the ratio of mean wheel angle to pinion
+angle. The aligning moments are ``M_L + M_R = -(t_p + t_m) F_yf`` and
+``F_yf = C_f (delta_m - beta_f)`` with the front slip ``beta_f = (v_y + a r)/V``; eliminating
+``delta_m``::
+
+    F_yf = C_f,eff (theta_sw / i - beta_f),   C_f,eff = C_f / (1 + C_f (t_p + t_m) / k_w)
+
+so the compliant car is the rigid one with ``C_f`` replaced by ``C_f,eff`` and the wheel
+angle by ``theta_sw / i`` (this is exact in steady state and quasi-static in dynamics;
+the rack inertia and dampings are left out, which is checked against the full linear
+model of the steering system in :func:`compliant_angle_input_response`).
+
+Angle-input transfer functions (from the single-track equations by Cramer's rule, with
+``C_a = C_f + C_r``, ``C_b = a C_f - b C_r``, ``C_c = a^2 C_f + b^2 C_r``)::
+
+    D(s)          = m I_z s^2 + (m C_c + I_z C_a)/V s + C_f C_r L^2 / V^2 (1 + K V^2)
+    r/theta_sw    = (m a C_f s + C_f C_r L / V) / (i D(s))
+    a_y/theta_sw  = (I_z C_f s^2 + C_f C_r b L / V s + C_f C_r L) / (i D(s))
+
+Free control (hands off). The steering system as one rigid degree of freedom, the mean
+wheel angle ``delta``, with inertia and damping referred to it
+(``J = J_sw i^2 + m_r / delta_m'^2 + 2 J_kp``, ``c = c_sw i^2 + c_r / delta_m'^2``) and driven by
+the aligning moments only::
+
+    J delta_ddot + c delta_dot = -(t_p + t_m) F_yf = -(t_p + t_m) C_f (delta - (v_y + a r)/V)
+
+Coupled to the single track, the characteristic equation is the quartic
+``a4 s^4 + a3 s^3 + a2 s^2 + a1 s + a0 = 0`` with (``t = t_p + t_m``,
+``D(s) = m I_z s^2 + d1 s + d0``)::
+
+    a4 = J m I_z
+    a3 = J d1 + c m I_z
+    a2 = J d0 + c d1 + C_f t m I_z
+    a1 = c d0 + C_f C_r t (I_z + m b^2) / V
+    a0 = m b C_f C_r t
+
+Routh-Hurwitz: stable if and only if every coefficient is positive and
+``Delta_3 = a3 a2 a1 - a4 a1^2 - a0 a3^2 > 0``. ``a0 > 0`` always (with a positive trail the
+free-control car has no static divergence: a released steering lets the front axle carry
+no force, a weathercock); the critical speed is where ``Delta_3`` changes sign, the onset
+of an oscillatory instability of the steering coupled with the yaw motion. It exists when
+the steering is heavy and lightly damped against the trail's restoring stiffness.
+:func:`free_control_state_matrix` also gives the full linearised model (steering wheel and
+rack as two inertias joined by the gear compliance) for comparison.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .vehicle import Vehicle, check_speed
+
+
+@dataclass(frozen=True)
+class SteeringConstants:
+    """On-centre constants of the steering FMU that the linear theory needs (SI units)."""
+
+    overall_ratio: float
+    """i = d theta_sw / d delta_m on centre (output ratio.overall)."""
+    shaft_ratio: float
+    """i_u of the universal gearing on centre (output ratio.shaft)."""
+    linkage_ratio: float
+    """delta_m' = d delta_m / ds on centre, rad/m (output ratio.linkage)."""
+    pinion_radius: float
+    """r_p, m."""
+    gear_stiffness: float
+    """k_g, N.m/rad."""
+    gear_damping: float
+    """c_g, N.m.s/rad."""
+    steering_wheel_inertia: float
+    """J_sw, kg.m2."""
+    steering_wheel_damping: float
+    """c_sw, N.m.s/rad."""
+    rack_mass: float
+    """m_r, kg."""
+    rack_damping: float
+    """c_r, N.s/m."""
+    kingpin_inertia: float
+    """J_kp of one wheel, kg.m2."""
+
+    @property
+    def gear_stiffness_at_wheel(self) -> float:
+        """k_w = k_g / (r_p delta_m')^2: the gear stiffness referred to the mean wheel angle, N.m/rad."""
+        return self.gear_stiffness / (self.pinion_radius * self.linkage_ratio) ** 2
+
+    @property
+    def inertia_at_wheel(self) -> float:
+        """J = J_sw i^2 + m_r / delta_m'^2 + 2 J_kp: the rigid steering's inertia about the mean wheel angle, kg.m2."""
+        return (self.steering_wheel_inertia * self.overall_ratio ** 2
+                + self.rack_mass / self.linkage_ratio ** 2 + 2.0 * self.kingpin_inertia)
+
+    @property
+    def damping_at_wheel(self) -> float:
+        """c = c_sw i^2 + c_r / delta_m'^2: the rigid steering's damping about the mean wheel angle, N.m.s/rad."""
+        return self.steering_wheel_damping * self.overall_ratio ** 2 + self.rack_damping / self.linkage_ratio ** 2
+
+
+# --- steady state --------------------------------------------------------------------
+
+def stability_factor(vehicle: Vehicle, front_cornering_stiffness: float | None = None) -> float:
+    """K = m / L^2 (b / C_f - a / C_r), s^2/m^2; positive = understeer."""
+    cf = vehicle.front_cornering_stiffness if front_cornering_stiffness is None else front_cornering_stiffness
+    return vehicle.mass / vehicle.wheelbase ** 2 * (
+        vehicle.cg_to_rear_axle / cf - vehicle.cg_to_front_axle / vehicle.rear_cornering_stiffness)
+
+
+def effective_front_cornering_stiffness(vehicle: Vehicle, steering: SteeringConstants) -> float:
+    """C_f,eff = C_f / (1 + C_f (t_p + t_m) / k_w), N/rad: the gear compliance folded into the front axle."""
+    cf = vehicle.front_cornering_stiffness
+    return cf / (1.0 + cf * vehicle.trail / steering.gear_stiffness_at_wheel)
+
+
+def steady_state_yaw_rate_gain(speed: float, vehicle: Vehicle, overall_ratio: float,
+                               front_cornering_stiffness: float | None = None) -> float:
+    """r / theta_sw = (V / L) / ((1 + K V^2) i), 1/s (rad/s per rad)."""
+    check_speed(speed)
+    k = stability_factor(vehicle, front_cornering_stiffness)
+    return speed / vehicle.wheelbase / ((1.0 + k * speed ** 2) * overall_ratio)
+
+
+def steering_wheel_angle_gradient(vehicle: Vehicle, overall_ratio: float,
+                                  front_cornering_stiffness: float | None = None) -> float:
+    """d theta_sw / d a_y = i K L on a constant radius, rad per m/s^2."""
+    return overall_ratio * stability_factor(vehicle, front_cornering_stiffness) * vehicle.wheelbase
+
+
+def steady_state_steering_wheel_angle(radius: float, lateral_acceleration, vehicle: Vehicle, overall_ratio: float,
+                                      front_cornering_stiffness: float | None = None):
+    """theta_sw = i (L / R + K L a_y) on a circle of radius R, rad."""
+    k = stability_factor(vehicle, front_cornering_stiffness)
+    return overall_ratio * vehicle.wheelbase * (1.0 / radius + k * np.asarray(lateral_acceleration))
+
+
+def characteristic_speed(vehicle: Vehicle, front_cornering_stiffness: float | None = None) -> float:
+    """sqrt(1/K) for an understeering car (yaw gain is largest there), sqrt(-1/K) (critical) for oversteer, m/s."""
+    k = stability_factor(vehicle, front_cornering_stiffness)
+    return math.inf if k == 0.0 else math.sqrt(1.0 / abs(k))
+
+
+# --- angle input, transfer functions -------------------------------------------------
+
+@dataclass(frozen=True)
+class TransferFunction:
+    """A rational function of s: numerator and denominator coefficients, highest power first."""
+
+    numerator: np.ndarray
+    denominator: np.ndarray
+
+    def __call__(self, s):
+        """The value at complex s."""
+        return np.polyval(self.numerator, s) / np.polyval(self.denominator, s)
+
+    def frequency_response(self, frequency_hz):
+        """H(j 2 pi f) at frequencies in Hz."""
+        return self(2j * np.pi * np.asarray(frequency_hz, dtype=float))
+
+
+def _vehicle_denominator(speed: float, vehicle: Vehicle, cf: float) -> np.ndarray:
+    """D(s) = m I_z s^2 + d1 s + d0 of the single track (module docstring)."""
+    m, a, b, iz, cr = vehicle.mass, vehicle.cg_to_front_axle, vehicle.cg_to_rear_axle, vehicle.yaw_inertia, vehicle.rear_cornering_stiffness
+    v, length = speed, vehicle.wheelbase
+    c_a, c_c = cf + cr, a * a * cf + b * b * cr
+    k = stability_factor(vehicle, cf)
+    return np.array([m * iz, (m * c_c + iz * c_a) / v, cf * cr * length ** 2 / v ** 2 * (1.0 + k * v * v)])
+
+
+def yaw_rate_transfer_function(speed: float, vehicle: Vehicle, overall_ratio: float,
+                               front_cornering_stiffness: float | None = None) -> TransferFunction:
+    """r / theta_sw (s) of the single track with the steering-wheel angle as input."""
+    check_speed(speed)
+    cf = vehicle.front_cornering_stiffness if front_cornering_stiffness is None else front_cornering_stiffness
+    cr, a, length = vehicle.rear_cornering_stiffness, vehicle.cg_to_front_axle, vehicle.wheelbase
+    numerator = np.array([vehicle.mass * a * cf, cf * cr * length / speed])
+    return TransferFunction(numerator, overall_ratio * _vehicle_denominator(speed, vehicle, cf))
+
+
+def lateral_acceleration_transfer_function(speed: float, vehicle: Vehicle, overall_ratio: float,
+                                           front_cornering_stiffness: float | None = None) -> TransferFunction:
+    """a_y / theta_sw (s) of the single track with the steering-wheel angle as input."""
+    check_speed(speed)
+    cf = vehicle.front_cornering_stiffness if front_cornering_stiffness is None else front_cornering_stiffness
+    cr, b, length = vehicle.rear_cornering_stiffness, vehicle.cg_to_rear_axle, vehicle.wheelbase
+    numerator = np.array([vehicle.yaw_inertia * cf, cf * cr * b * length / speed, cf * cr * length])
+    return TransferFunction(numerator, overall_ratio * _vehicle_denominator(speed, vehicle, cf))
+
+
+def delay_time(phase_deg: float, frequency_hz: float) -> float:
+    """tau = -phase / (360 f), s: the time delay that a phase lag (deg) at f (Hz) is worth."""
+    return -phase_deg / (360.0 * frequency_hz)
+
+
+# --- the full linear model of steering system and vehicle -----------------------------
+
+def _steering_rows(speed: float, vehicle: Vehicle, steering: SteeringConstants):
+    """Shared terms of the linearised steering system: rack inertia, aligning-moment terms."""
+    lin = steering.linkage_ratio
+    rack_inertia = steering.rack_mass + 2.0 * steering.kingpin_inertia * lin ** 2  # M(0)
+    return lin, rack_inertia
+
+
+def compliant_angle_input_state_space(speed: float, vehicle: Vehicle, steering: SteeringConstants):
+    """Linear model with the steering-wheel angle prescribed: states (s, s_dot, v_y, r).
+
+    Rack: ``M s_ddot = T_g / r_p - c_r s_dot + delta_m' (M_L + M_R)`` with
+    ``T_g = k_g (i_u theta - s/r_p) + c_g (i_u theta_dot - s_dot/r_p)`` and
+    ``M_L + M_R = -(t_p + t_m) C_f (delta_m' s - (v_y + a r)/V)``. Returns
+    ``(A, B_angle, B_rate, C, D_angle)`` where the input enters as
+    ``B_angle theta + B_rate theta_dot`` and the outputs are ``(r, a_y)``.
+    """
+    check_speed(speed)
+    lin, rack_inertia = _steering_rows(speed, vehicle, steering)
+    kg, cg, rp, iu = steering.gear_stiffness, steering.gear_damping, steering.pinion_radius, steering.shaft_ratio
+    a_veh, b_veh = vehicle.state_space(speed)  # input delta_m
+    t, cf, a = vehicle.trail, vehicle.front_cornering_stiffness, vehicle.cg_to_front_axle
+    A = np.zeros((4, 4))
+    A[0, 1] = 1.0
+    # rack: gear spring/damper on s, rack damping, aligning moments through the linkage
+    A[1, 0] = (-kg / rp ** 2 - lin * t * cf * lin) / rack_inertia
+    A[1, 1] = (-cg / rp ** 2 - steering.rack_damping) / rack_inertia
+    A[1, 2] = lin * t * cf / speed / rack_inertia
+    A[1, 3] = lin * t * cf * a / speed / rack_inertia
+    A[2:, 2:] = a_veh
+    A[2:, 0] = b_veh * lin
+    b_angle = np.zeros(4)
+    b_rate = np.zeros(4)
+    b_angle[1] = kg * iu / rp / rack_inertia
+    b_rate[1] = cg * iu / rp / rack_inertia
+    m, cr, b = vehicle.mass, vehicle.rear_cornering_stiffness, vehicle.cg_to_rear_axle
+    C = np.zeros((2, 4))
+    C[0, 3] = 1.0
+    # a_y = (F_yf + F_yr) / m
+    C[1, 0] = cf * lin / m
+    C[1, 2] = (-cf - cr) / (m * speed)
+    C[1, 3] = (-cf * a + cr * b) / (m * speed)
+    return A, b_angle, b_rate, C
+
+
+def compliant_angle_input_response(frequency_hz, speed: float, vehicle: Vehicle, steering: SteeringConstants):
+    """(r / theta_sw, a_y / theta_sw) at frequencies in Hz from the full linear steering model."""
+    A, b_angle, b_rate, C = compliant_angle_input_state_space(speed, vehicle, steering)
+    f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+    out = np.empty((2, f.size), dtype=complex)
+    for n, fn in enumerate(f):
+        s = 2j * np.pi * fn
+        x = np.linalg.solve(s * np.eye(4) - A, b_angle + s * b_rate)
+        out[:, n] = C @ x
+    if np.ndim(frequency_hz) == 0:
+        return out[0, 0], out[1, 0]
+    return out[0], out[1]
+
+
+# --- free control ----------------------------------------------------------------------
+
+def free_control_polynomial(speed: float, vehicle: Vehicle, steering: SteeringConstants) -> np.ndarray:
+    """Coefficients (a4, a3, a2, a1, a0) of the rigid-steering free-control quartic (module docstring)."""
+    check_speed(speed)
+    m, a, b, iz = vehicle.mass, vehicle.cg_to_front_axle, vehicle.cg_to_rear_axle, vehicle.yaw_inertia
+    cf, cr, t, v = vehicle.front_cornering_stiffness, vehicle.rear_cornering_stiffness, vehicle.trail, speed
+    j, c = steering.inertia_at_wheel, steering.damping_at_wheel
+    _, d1, d0 = _vehicle_denominator(speed, vehicle, cf)
+    return np.array([
+        j * m * iz,
+        j * d1 + c * m * iz,
+        j * d0 + c * d1 + cf * t * m * iz,
+        c * d0 + cf * cr * t * (iz + m * b * b) / v,
+        m * b * cf * cr * t,
+    ])
+
+
+def routh_first_column(coefficients) -> np.ndarray:
+    """First column of the Routh array of a polynomial (highest power first).
+
+    A polynomial with a positive leading coefficient has all roots in the open left half
+    plane if and only if every entry is positive. A zero entry (marginal case) is
+    returned as zero and the rest as NaN.
+    """
+    p = np.asarray(coefficients, dtype=float)
+    if p[0] < 0.0:
+        p = -p
+    n = p.size
+    rows = [p[0::2].copy(), p[1::2].copy()]
+    width = rows[0].size
+    rows = [np.pad(r, (0, width - r.size)) for r in rows]
+    for _ in range(n - 2):
+        upper, lower = rows[-2], rows[-1]
+        if lower[0] == 0.0:
+            column = [r[0] for r in rows] + [math.nan] * (n - len(rows))
+            return np.array(column)
+        new = np.zeros(width)
+        new[:-1] = (lower[0] * upper[1:] - upper[0] * lower[1:]) / lower[0]
+        rows.append(new)
+    return np.array([r[0] for r in rows])
+
+
+def is_hurwitz_stable(coefficients) -> bool:
+    """True when every root of the polynomial has a negative real part (Routh criterion)."""
+    column = routh_first_column(coefficients)
+    return bool(np.all(column > 0.0))
+
+
+def free_control_routh_condition(speed: float, vehicle: Vehicle, steering: SteeringConstants) -> float:
+    """Delta_3 = a3 a2 a1 - a4 a1^2 - a0 a3^2 of the free-control quartic; positive = stable (with all a_i > 0)."""
+    a4, a3, a2, a1, a0 = free_control_polynomial(speed, vehicle, steering)
+    return a3 * a2 * a1 - a4 * a1 * a1 - a0 * a3 * a3
+
+
+def free_control_state_matrix(speed: float, vehicle: Vehicle, steering: SteeringConstants, *,
+                              rigid: bool = True) -> np.ndarray:
+    """State matrix of the released car.
+
+    ``rigid=True``: states (v_y, r, delta, delta_dot), the quartic's model.
+    ``rigid=False``: states (theta_sw, omega_sw, s, s_dot, v_y, r), the steering FMU
+    linearised on centre (steering wheel and rack joined by the gear compliance).
+    """
+    check_speed(speed)
+    a_veh, b_veh = vehicle.state_space(speed)
+    t, cf, a, v = vehicle.trail, vehicle.front_cornering_stiffness, vehicle.cg_to_front_axle, speed
+    if rigid:
+        j, c = steering.inertia_at_wheel, steering.damping_at_wheel
+        A = np.zeros((4, 4))
+        A[:2, :2] = a_veh
+        A[:2, 2] = b_veh
+        A[2, 3] = 1.0
+        # J delta_ddot = -c delta_dot - t C_f (delta - (v_y + a r)/V)
+        A[3] = [t * cf / (j * v), t * cf * a / (j * v), -t * cf / j, -c / j]
+        return A
+    lin, rack_inertia = _steering_rows(speed, vehicle, steering)
+    kg, cg, rp, iu = steering.gear_stiffness, steering.gear_damping, steering.pinion_radius, steering.shaft_ratio
+    jsw, csw, cr_rack = steering.steering_wheel_inertia, steering.steering_wheel_damping, steering.rack_damping
+    A = np.zeros((6, 6))
+    # T_g = kg (iu theta - s/rp) + cg (iu omega - s_dot/rp)
+    tg = np.array([kg * iu, cg * iu, -kg / rp, -cg / rp, 0.0, 0.0])
+    A[0, 1] = 1.0
+    A[1] = -iu * tg / jsw
+    A[1, 1] -= csw / jsw
+    A[2, 3] = 1.0
+    moment_sum = np.array([0.0, 0.0, -t * cf * lin, 0.0, t * cf / v, t * cf * a / v])  # M_L + M_R
+    A[3] = (tg / rp + lin * moment_sum) / rack_inertia
+    A[3, 3] -= cr_rack / rack_inertia
+    A[4:, 4:] = a_veh
+    A[4:, 2] = b_veh * lin
+    return A
+
+
+def free_control_eigenvalues(speed: float, vehicle: Vehicle, steering: SteeringConstants, *, rigid: bool = True) -> np.ndarray:
+    """Eigenvalues of the released car, 1/s, sorted by decreasing real part."""
+    ev = np.linalg.eigvals(free_control_state_matrix(speed, vehicle, steering, rigid=rigid))
+    return ev[np.argsort(-ev.real)]
+
+
+def free_control_critical_speed(vehicle: Vehicle, steering: SteeringConstants, *, rigid: bool = True,
+                                speed_range: tuple[float, float] = (1.0, 100.0), grid_step: float = 0.25) -> float | None:
+    """The lowest speed (m/s) in ``speed_range`` above which the released car is unstable, or None.
+
+    Stability at each speed is Routh's criterion on the characteristic polynomial: the
+    closed-form quartic when ``rigid``, else the characteristic polynomial of the full
+    linear model. The grid brackets the first change to unstable, bisection refines it.
+    """
+    def stable(v: float) -> bool:
+        if rigid:
+            return is_hurwitz_stable(free_control_polynomial(v, vehicle, steering))
+        return is_hurwitz_stable(np.real(np.poly(free_control_state_matrix(v, vehicle, steering, rigid=False))))
+
+    low, high = speed_range
+    speeds = np.arange(low, high + 0.5 * grid_step, grid_step)
+    previous = None
+    for v in speeds:
+        if not stable(float(v)):
+            if previous is None:
+                return float(v)
+            lo, hi = previous, float(v)
+            while hi - lo > 1e-6 * hi:
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if stable(mid) else (lo, mid)
+            return 0.5 * (lo + hi)
+        previous = float(v)
+    return None

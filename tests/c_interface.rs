@@ -1,0 +1,858 @@
+//! The raw FMI 2.0 C interface of the built `SteeringSystem.fmu`, called the way a C host
+//! calls it: the archive is unpacked to a temporary directory, the shared library inside it
+//! (`binaries/linux64/SteeringSystem.so`, never the crate's own build output) is opened
+//! with `libloading`, and every function is called through the function-pointer types of
+//! the standard's header (`fmi_sys::fmi2::fmi2XxxTYPE`).
+//!
+//! Mostly negative tests: bad arguments, null pointers, calls in the wrong state, unknown
+//! value references, non-finite and out-of-range values. Each asserts the returned status
+//! and, wherever the FMU has a logger to talk to, that an error message was logged that
+//! names the function and the reason. The logger is per instance: messages are collected
+//! in a `Mutex<Vec<_>>` reached through `componentEnvironment` (a pointer to a box the test
+//! owns), so tests running in parallel never see each other's messages.
+//!
+//! Value references are looked up by name in the modelDescription.xml of the .fmu.
+//!
+//! Tests:
+//! - `version_and_types_platform`: "default" and "2.0".
+//! - `instantiate_refuses_bad_arguments`: wrong or missing GUID, fmi2ModelExchange, null
+//!   or blank instance name, null callbacks: NULL, with a logged reason.
+//! - `null_instance_is_refused_by_every_function`: every function that takes an instance
+//!   returns fmi2Error for NULL; fmi2FreeInstance(NULL) is a no-op.
+//! - `null_arrays_are_refused`: null value-reference, value and status pointers.
+//! - `calls_in_the_wrong_state_then_reset`: the state machine, the Error state, fmi2Reset.
+//! - `unknown_and_mistyped_value_references`: unknown numbers, Integer via Real and back;
+//!   a refused batch changes nothing.
+//! - `non_finite_and_out_of_range_values_are_refused`: NaN/inf inputs, a 90 deg bend
+//!   angle, a negative mass, a linkage that cannot close, fixed vs tunable parameters
+//!   after initialisation; a reset instance runs bit for bit like a new one.
+//! - `do_step_refuses_bad_steps`: zero, negative, NaN steps, a wrong communication point,
+//!   a step past the stop time.
+//! - `real_input_derivatives`: order 0 refused, order 1 shows as the steering-wheel speed.
+//! - `debug_logging_categories`: unknown category refused, nCategories = 0 means all.
+//! - `status_queries_after_a_step`: fmi2Terminated false, fmi2LastSuccessfulTime.
+//! - `a_long_step_is_split_internally`: one 5 s step settles the rack exactly.
+//!
+//! The logger (see [`logger`]) relies on the C calling convention of variadic calls on
+//! Linux x86_64 (System V) and aarch64, so the file only builds there.
+
+#![cfg(all(target_os = "linux", any(target_arch = "x86_64", target_arch = "aarch64")))]
+
+use std::collections::HashMap;
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::path::{Path, PathBuf};
+use std::ptr;
+use std::sync::Mutex;
+
+use fmi::fmi2::import::Fmi2Import;
+use fmi::traits::FmiImport;
+use fmi_sys::fmi2::*;
+use libloading::Library;
+
+const OK: fmi2Status = fmi2Status_fmi2OK;
+const ERROR: fmi2Status = fmi2Status_fmi2Error;
+const H: f64 = 1e-3;
+
+/// The packaged FMU. build.rs writes it to `<target dir>/fmu/SteeringSystem.fmu` whenever
+/// this test binary is built; the target dir is `CARGO_TARGET_DIR` (relative paths taken
+/// from the manifest directory, as build.rs does) or `<manifest>/target`.
+fn fmu_path() -> PathBuf {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let target_dir = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .or_else(|| option_env!("CARGO_TARGET_DIR").map(PathBuf::from));
+    let path = match target_dir {
+        Some(dir) => manifest.join(dir).join("fmu").join("SteeringSystem.fmu"),
+        None => PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/target/fmu/SteeringSystem.fmu")),
+    };
+    assert!(path.is_file(), "{} is missing: build.rs should have packaged it", path.display());
+    path
+}
+
+// ---------------------------------------------------------------------------------------
+// The logger
+// ---------------------------------------------------------------------------------------
+
+/// One call of the logger.
+#[derive(Debug, Clone)]
+#[allow(dead_code)] // every field shows in assertion messages
+struct Message {
+    instance: String,
+    status: fmi2Status,
+    category: String,
+    format: String,
+    text: String,
+}
+
+/// What `componentEnvironment` points to.
+#[derive(Default)]
+struct Log {
+    messages: Mutex<Vec<Message>>,
+}
+
+impl Log {
+    fn take(&self) -> Vec<Message> {
+        std::mem::take(&mut *self.messages.lock().unwrap())
+    }
+}
+
+/// # Safety
+/// `p` must be null or a NUL-terminated string.
+unsafe fn text(p: *const c_char) -> String {
+    if p.is_null() {
+        "<null>".into()
+    } else {
+        CStr::from_ptr(p).to_string_lossy().into_owned()
+    }
+}
+
+/// The host's logger, `void logger(env, instanceName, status, category, message, ...)`.
+///
+/// Defining a C-variadic function is unstable in Rust, so this is an ordinary
+/// `extern "C"` function with one extra pointer parameter, transmuted to the variadic
+/// pointer type of `fmi2CallbackFunctions::logger` (see [`callbacks`]). That is sound
+/// for the calls this FMU makes: on Linux x86_64 (System V) and aarch64 the variadic
+/// arguments of a call are passed exactly like ordinary ones, so the first variadic
+/// argument arrives in the sixth integer register, where this function reads `arg0`
+/// (the x86_64 `%al` vector-register count is simply ignored). The FMU always calls
+/// `logger(env, name, status, category, "%s", text)` (src/fmi2/logging.rs), so `arg0` is
+/// the message. Any other format is recorded verbatim without reading arguments, and the
+/// tests assert that it never happens.
+unsafe extern "C" fn logger(
+    environment: fmi2ComponentEnvironment,
+    instance_name: fmi2String,
+    status: fmi2Status,
+    category: fmi2String,
+    format: fmi2String,
+    arg0: *const c_char,
+) {
+    // SAFETY: every instance here is created with componentEnvironment = a live &Log.
+    let Some(log) = (unsafe { (environment as *const Log).as_ref() }) else { return };
+    let format = unsafe { text(format) };
+    let message = Message {
+        instance: unsafe { text(instance_name) },
+        status,
+        category: unsafe { text(category) },
+        text: if format == "%s" { unsafe { text(arg0) } } else { format.clone() },
+        format,
+    };
+    log.messages.lock().unwrap().push(message);
+}
+
+type NonVariadicLogger = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, *const c_char);
+type VariadicLogger = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+
+/// Callbacks whose logger writes into `log`. The FMU declares
+/// canNotUseMemoryManagementFunctions="true", so no allocator is passed.
+fn callbacks(log: &Log) -> fmi2CallbackFunctions {
+    // SAFETY: both are pointers to extern "C" functions; see `logger` for why calling the
+    // non-variadic one through the variadic type is sound on this platform.
+    let logger = unsafe { std::mem::transmute::<NonVariadicLogger, VariadicLogger>(logger as NonVariadicLogger) };
+    fmi2CallbackFunctions {
+        logger: Some(logger),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: log as *const Log as *mut c_void,
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The library
+// ---------------------------------------------------------------------------------------
+
+macro_rules! api {
+    ($($name:ident: $ty:ident),* $(,)?) => {
+        /// Every function of the FMI 2.0 Co-Simulation interface, with the header's types.
+        #[allow(non_snake_case)]
+        struct Api { $($name: $ty,)* }
+
+        impl Api {
+            /// # Safety
+            /// `library` must be an FMI 2.0 binary whose exports have the header's signatures.
+            unsafe fn load(library: &Library) -> Api {
+                Api { $($name: {
+                    let symbol = unsafe { library.get::<$ty>(concat!(stringify!($name), "\0").as_bytes()) }
+                        .unwrap_or_else(|e| panic!("{} is not exported: {e}", stringify!($name)));
+                    assert!(symbol.is_some(), "{} is null", stringify!($name));
+                    *symbol
+                },)* }
+            }
+        }
+    };
+}
+
+api! {
+    fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE,
+    fmi2GetVersion: fmi2GetVersionTYPE,
+    fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE,
+    fmi2Instantiate: fmi2InstantiateTYPE,
+    fmi2FreeInstance: fmi2FreeInstanceTYPE,
+    fmi2SetupExperiment: fmi2SetupExperimentTYPE,
+    fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE,
+    fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE,
+    fmi2Terminate: fmi2TerminateTYPE,
+    fmi2Reset: fmi2ResetTYPE,
+    fmi2GetReal: fmi2GetRealTYPE,
+    fmi2GetInteger: fmi2GetIntegerTYPE,
+    fmi2GetBoolean: fmi2GetBooleanTYPE,
+    fmi2GetString: fmi2GetStringTYPE,
+    fmi2SetReal: fmi2SetRealTYPE,
+    fmi2SetInteger: fmi2SetIntegerTYPE,
+    fmi2SetBoolean: fmi2SetBooleanTYPE,
+    fmi2SetString: fmi2SetStringTYPE,
+    fmi2GetFMUstate: fmi2GetFMUstateTYPE,
+    fmi2SetFMUstate: fmi2SetFMUstateTYPE,
+    fmi2FreeFMUstate: fmi2FreeFMUstateTYPE,
+    fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE,
+    fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE,
+    fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE,
+    fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE,
+    fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE,
+    fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE,
+    fmi2DoStep: fmi2DoStepTYPE,
+    fmi2CancelStep: fmi2CancelStepTYPE,
+    fmi2GetStatus: fmi2GetStatusTYPE,
+    fmi2GetRealStatus: fmi2GetRealStatusTYPE,
+    fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE,
+    fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE,
+    fmi2GetStringStatus: fmi2GetStringStatusTYPE,
+}
+
+/// Calls an FMI function of `$fmu` (checked non-null when loaded).
+macro_rules! ffi {
+    ($fmu:expr, $name:ident($($arg:expr),* $(,)?)) => {
+        // SAFETY: the arguments follow the header's contract or test the FMU's refusal of
+        // arguments that break it in ways a robust FMU must survive (null pointers, values).
+        unsafe { ($fmu.api.$name.unwrap())($($arg),*) }
+    };
+}
+
+/// The unpacked FMU with its library open.
+struct Fmu {
+    api: Api,
+    guid: CString,
+    resources: CString,
+    vrs: HashMap<String, u32>,
+    /// Names of the Real variables.
+    reals: Vec<String>,
+    // Dropped last: the library is closed only after every function pointer is gone, then
+    // the unpacked archive is removed.
+    _library: Library,
+    _unpacked: Fmi2Import,
+}
+
+impl Fmu {
+    /// Unpacks the .fmu (the `fmi` crate's import is used only to unzip it into a temporary
+    /// directory and parse modelDescription.xml) and opens the .so found inside.
+    fn load() -> Fmu {
+        let unpacked: Fmi2Import = fmi::import::from_path(fmu_path()).expect("unpack the FMU");
+        let md = unpacked.model_description();
+        let identifier = &md.co_simulation.as_ref().expect("Co-Simulation").model_identifier;
+        assert_eq!(identifier, "SteeringSystem");
+        let so = unpacked.archive_path().join("binaries").join("linux64").join(format!("{identifier}.so"));
+        assert!(so.is_file(), "{} is not in the FMU", so.display());
+        // SAFETY: loading the FMU runs no initialisers with preconditions.
+        let library = unsafe { Library::new(&so) }.expect("dlopen the FMU's binary");
+        // SAFETY: an FMI 2.0 binary, checked against the header's types at its build.
+        let api = unsafe { Api::load(&library) };
+        let vrs = md.get_model_variables().map(|v| (v.name.clone(), v.value_reference)).collect();
+        let reals = md
+            .get_model_variables()
+            .filter(|v| matches!(v.elem, fmi::fmi2::schema::ScalarVariableElement::Real(_)))
+            .map(|v| v.name.clone())
+            .collect();
+        Fmu {
+            api,
+            guid: CString::new(md.guid.clone()).unwrap(),
+            resources: CString::new(unpacked.canonical_resource_path_string()).unwrap(),
+            vrs,
+            reals,
+            _library: library,
+            _unpacked: unpacked,
+        }
+    }
+
+    fn vr(&self, name: &str) -> u32 {
+        *self.vrs.get(name).unwrap_or_else(|| panic!("modelDescription.xml has no variable {name}"))
+    }
+
+    /// A value reference that names no variable.
+    fn unknown_vr(&self) -> u32 {
+        self.vrs.values().max().unwrap() + 17
+    }
+
+    /// fmi2Instantiate with the given arguments; returns the component (maybe null) and
+    /// whatever was logged.
+    fn instantiate_raw(
+        &self,
+        name: Option<&CStr>,
+        fmu_type: fmi2Type,
+        guid: Option<&CStr>,
+        with_callbacks: bool,
+    ) -> (fmi2Component, Vec<Message>) {
+        let log = Log::default();
+        let functions = callbacks(&log);
+        let c = ffi!(self, fmi2Instantiate(
+            name.map_or(ptr::null(), CStr::as_ptr),
+            fmu_type,
+            guid.map_or(ptr::null(), CStr::as_ptr),
+            self.resources.as_ptr(),
+            if with_callbacks { &functions } else { ptr::null() },
+            0,
+            0,
+        ));
+        if !c.is_null() {
+            // The instance keeps `log` as its environment: free it while `log` lives.
+            ffi!(self, fmi2FreeInstance(c));
+        }
+        let messages = log.take();
+        (c, messages)
+    }
+
+    fn instance(&self, name: &str) -> Instance<'_> {
+        let log = Box::<Log>::default();
+        let functions = callbacks(&log);
+        let name = CString::new(name).unwrap();
+        let c = ffi!(self, fmi2Instantiate(
+            name.as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            self.guid.as_ptr(),
+            self.resources.as_ptr(),
+            &functions,
+            0,
+            0,
+        ));
+        assert!(!c.is_null(), "fmi2Instantiate failed: {:?}", log.take());
+        Instance { fmu: self, c, log, time: 0.0 }
+    }
+
+    /// An instance in stepComplete at t = 0, with `values` (Real, by name) set during
+    /// initialisation.
+    fn initialised(&self, name: &str, values: &[(&str, f64)]) -> Instance<'_> {
+        let mut instance = self.instance(name);
+        instance.initialise(values);
+        instance
+    }
+}
+
+/// One instance; freed on drop. `log` is boxed so its address, the instance's
+/// componentEnvironment, stays put.
+struct Instance<'a> {
+    fmu: &'a Fmu,
+    c: fmi2Component,
+    log: Box<Log>,
+    time: f64,
+}
+
+impl Drop for Instance<'_> {
+    fn drop(&mut self) {
+        ffi!(self.fmu, fmi2FreeInstance(self.c));
+    }
+}
+
+impl Instance<'_> {
+    /// Messages logged since the last call. Every one must have come as "%s" plus text.
+    fn messages(&self) -> Vec<Message> {
+        let messages = self.log.take();
+        for m in &messages {
+            assert_eq!(m.format, "%s", "the FMU passes its text as an argument, never as the format: {m:?}");
+        }
+        messages
+    }
+
+    /// Asserts `status` is fmi2Error and an error was logged containing every needle.
+    #[track_caller]
+    fn assert_error(&self, status: fmi2Status, needles: &[&str]) {
+        let messages = self.messages();
+        assert_eq!(status, ERROR, "expected fmi2Error for {needles:?}; log: {messages:#?}");
+        assert!(
+            messages.iter().any(|m| m.status == ERROR && needles.iter().all(|n| m.text.contains(n))),
+            "no error message containing all of {needles:?}; log: {messages:#?}"
+        );
+    }
+
+    #[track_caller]
+    fn assert_ok(&self, status: fmi2Status, what: &str) {
+        assert_eq!(status, OK, "{what}: log {:#?}", self.messages());
+    }
+
+    fn setup(&self, start: f64) -> fmi2Status {
+        ffi!(self.fmu, fmi2SetupExperiment(self.c, 0, 0.0, start, 0, 0.0))
+    }
+
+    fn enter(&self) -> fmi2Status {
+        ffi!(self.fmu, fmi2EnterInitializationMode(self.c))
+    }
+
+    fn exit(&self) -> fmi2Status {
+        ffi!(self.fmu, fmi2ExitInitializationMode(self.c))
+    }
+
+    fn reset(&mut self) -> fmi2Status {
+        self.time = 0.0;
+        ffi!(self.fmu, fmi2Reset(self.c))
+    }
+
+    /// Setup at t = 0, initialisation with `values`, exit: all must succeed.
+    #[track_caller]
+    fn initialise(&mut self, values: &[(&str, f64)]) {
+        self.assert_ok(self.setup(0.0), "fmi2SetupExperiment");
+        self.assert_ok(self.enter(), "fmi2EnterInitializationMode");
+        for &(name, value) in values {
+            self.assert_ok(self.set(name, value), name);
+        }
+        self.assert_ok(self.exit(), "fmi2ExitInitializationMode");
+        self.time = 0.0;
+    }
+
+    /// fmi2Reset and a fresh initialisation with `values`.
+    #[track_caller]
+    fn restart(&mut self, values: &[(&str, f64)]) {
+        let status = self.reset();
+        self.assert_ok(status, "fmi2Reset");
+        self.initialise(values);
+    }
+
+    fn set_vr(&self, vr: u32, value: f64) -> fmi2Status {
+        ffi!(self.fmu, fmi2SetReal(self.c, &vr, 1, &value))
+    }
+
+    fn set(&self, name: &str, value: f64) -> fmi2Status {
+        self.set_vr(self.fmu.vr(name), value)
+    }
+
+    fn get_vr(&self, vr: u32) -> (fmi2Status, f64) {
+        let mut value = f64::NAN;
+        let status = ffi!(self.fmu, fmi2GetReal(self.c, &vr, 1, &mut value));
+        (status, value)
+    }
+
+    #[track_caller]
+    fn get(&self, name: &str) -> f64 {
+        let (status, value) = self.get_vr(self.fmu.vr(name));
+        self.assert_ok(status, name);
+        value
+    }
+
+    fn do_step(&mut self, point: f64, h: f64) -> fmi2Status {
+        let status = ffi!(self.fmu, fmi2DoStep(self.c, point, h, 1));
+        if status == OK {
+            self.time = point + h;
+        }
+        status
+    }
+
+    #[track_caller]
+    fn step(&mut self, h: f64) {
+        let status = self.do_step(self.time, h);
+        self.assert_ok(status, "fmi2DoStep");
+    }
+}
+
+fn deg(x: f64) -> f64 {
+    x.to_radians()
+}
+
+// ---------------------------------------------------------------------------------------
+// Tests
+// ---------------------------------------------------------------------------------------
+
+#[test]
+fn version_and_types_platform() {
+    let fmu = Fmu::load();
+    let platform = ffi!(fmu, fmi2GetTypesPlatform());
+    // SAFETY: the standard returns a static NUL-terminated string.
+    let platform = unsafe { CStr::from_ptr(platform) };
+    assert_eq!(platform.to_str().unwrap(), "default");
+    assert_eq!(platform.to_bytes_with_nul(), fmi2TypesPlatform);
+    let version = ffi!(fmu, fmi2GetVersion());
+    // SAFETY: as above.
+    let version = unsafe { CStr::from_ptr(version) };
+    assert_eq!(version.to_str().unwrap(), "2.0");
+}
+
+#[test]
+fn instantiate_refuses_bad_arguments() {
+    let fmu = Fmu::load();
+    let name = c"refused";
+    let has = |messages: &[Message], needles: &[&str]| {
+        messages.iter().any(|m| m.status == ERROR && needles.iter().all(|n| m.text.contains(n)))
+    };
+
+    // The right arguments work (and log nothing at error level).
+    let (c, messages) = fmu.instantiate_raw(Some(name), fmi2Type_fmi2CoSimulation, Some(&fmu.guid), true);
+    assert!(!c.is_null(), "{messages:#?}");
+    assert!(messages.iter().all(|m| m.status == OK), "{messages:#?}");
+
+    // A GUID from another build.
+    let (c, messages) = fmu.instantiate_raw(Some(name), fmi2Type_fmi2CoSimulation, Some(c"{00000000-0000-0000-0000-000000000000}"), true);
+    assert!(c.is_null(), "a wrong GUID must be refused");
+    assert!(has(&messages, &["fmi2Instantiate", "GUID", "{00000000-0000-0000-0000-000000000000}"]), "{messages:#?}");
+    assert!(messages.iter().all(|m| m.instance == "refused"), "{messages:#?}");
+
+    // No GUID at all.
+    let (c, messages) = fmu.instantiate_raw(Some(name), fmi2Type_fmi2CoSimulation, None, true);
+    assert!(c.is_null());
+    assert!(has(&messages, &["fmi2Instantiate", "GUID"]), "{messages:#?}");
+
+    // Model Exchange from a Co-Simulation-only FMU.
+    let (c, messages) = fmu.instantiate_raw(Some(name), fmi2Type_fmi2ModelExchange, Some(&fmu.guid), true);
+    assert!(c.is_null(), "fmi2ModelExchange must be refused");
+    assert!(has(&messages, &["fmi2Instantiate", "fmi2ModelExchange"]), "{messages:#?}");
+
+    // A null or empty instance name.
+    let (c, messages) = fmu.instantiate_raw(None, fmi2Type_fmi2CoSimulation, Some(&fmu.guid), true);
+    assert!(c.is_null(), "a null instanceName must be refused");
+    assert!(has(&messages, &["fmi2Instantiate", "instanceName"]), "{messages:#?}");
+    let (c, messages) = fmu.instantiate_raw(Some(c"  "), fmi2Type_fmi2CoSimulation, Some(&fmu.guid), true);
+    assert!(c.is_null(), "a blank instanceName must be refused");
+    assert!(has(&messages, &["fmi2Instantiate", "instanceName"]), "{messages:#?}");
+
+    // No callbacks: nothing to log to, but no crash either.
+    let (c, _) = fmu.instantiate_raw(Some(name), fmi2Type_fmi2CoSimulation, Some(&fmu.guid), false);
+    assert!(c.is_null(), "a null functions pointer must be refused");
+}
+
+#[test]
+fn null_instance_is_refused_by_every_function() {
+    // A null component carries no logger, so the FMU cannot say anything: the status is
+    // the whole answer, and the test is that nothing crashes.
+    let fmu = Fmu::load();
+    let c: fmi2Component = ptr::null_mut();
+    let vr: fmi2ValueReference = fmu.vr("driver.steeringWheelAngle");
+    let (mut real, mut int, mut boolean, mut string) = (0.0f64, 0 as fmi2Integer, 0 as fmi2Boolean, ptr::null::<c_char>());
+    let order: fmi2Integer = 1;
+    let mut state: fmi2FMUstate = ptr::null_mut();
+    let mut size = 0usize;
+    let mut bytes = [0 as fmi2Byte; 8];
+    let mut status_value: fmi2Status = OK;
+    let category = c"logEvents".as_ptr();
+
+    let statuses = [
+        ("fmi2SetDebugLogging", ffi!(fmu, fmi2SetDebugLogging(c, 1, 1, &category))),
+        ("fmi2SetupExperiment", ffi!(fmu, fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0))),
+        ("fmi2EnterInitializationMode", ffi!(fmu, fmi2EnterInitializationMode(c))),
+        ("fmi2ExitInitializationMode", ffi!(fmu, fmi2ExitInitializationMode(c))),
+        ("fmi2Terminate", ffi!(fmu, fmi2Terminate(c))),
+        ("fmi2Reset", ffi!(fmu, fmi2Reset(c))),
+        ("fmi2GetReal", ffi!(fmu, fmi2GetReal(c, &vr, 1, &mut real))),
+        ("fmi2GetInteger", ffi!(fmu, fmi2GetInteger(c, &vr, 1, &mut int))),
+        ("fmi2GetBoolean", ffi!(fmu, fmi2GetBoolean(c, &vr, 1, &mut boolean))),
+        ("fmi2GetString", ffi!(fmu, fmi2GetString(c, &vr, 1, &mut string))),
+        ("fmi2SetReal", ffi!(fmu, fmi2SetReal(c, &vr, 1, &0.1))),
+        ("fmi2SetInteger", ffi!(fmu, fmi2SetInteger(c, &vr, 1, &1))),
+        ("fmi2SetBoolean", ffi!(fmu, fmi2SetBoolean(c, &vr, 1, &0))),
+        ("fmi2SetString", ffi!(fmu, fmi2SetString(c, &vr, 1, &c"x".as_ptr()))),
+        ("fmi2GetFMUstate", ffi!(fmu, fmi2GetFMUstate(c, &mut state))),
+        ("fmi2SetFMUstate", ffi!(fmu, fmi2SetFMUstate(c, state))),
+        ("fmi2FreeFMUstate", ffi!(fmu, fmi2FreeFMUstate(c, &mut state))),
+        ("fmi2SerializedFMUstateSize", ffi!(fmu, fmi2SerializedFMUstateSize(c, state, &mut size))),
+        ("fmi2SerializeFMUstate", ffi!(fmu, fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), bytes.len()))),
+        ("fmi2DeSerializeFMUstate", ffi!(fmu, fmi2DeSerializeFMUstate(c, bytes.as_ptr(), bytes.len(), &mut state))),
+        ("fmi2GetDirectionalDerivative", ffi!(fmu, fmi2GetDirectionalDerivative(c, &vr, 1, &vr, 1, &1.0, &mut real))),
+        ("fmi2SetRealInputDerivatives", ffi!(fmu, fmi2SetRealInputDerivatives(c, &vr, 1, &order, &0.5))),
+        ("fmi2GetRealOutputDerivatives", ffi!(fmu, fmi2GetRealOutputDerivatives(c, &vr, 1, &order, &mut real))),
+        ("fmi2DoStep", ffi!(fmu, fmi2DoStep(c, 0.0, H, 1))),
+        ("fmi2CancelStep", ffi!(fmu, fmi2CancelStep(c))),
+        ("fmi2GetStatus", ffi!(fmu, fmi2GetStatus(c, fmi2StatusKind_fmi2DoStepStatus, &mut status_value))),
+        ("fmi2GetRealStatus", ffi!(fmu, fmi2GetRealStatus(c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut real))),
+        ("fmi2GetIntegerStatus", ffi!(fmu, fmi2GetIntegerStatus(c, fmi2StatusKind_fmi2DoStepStatus, &mut int))),
+        ("fmi2GetBooleanStatus", ffi!(fmu, fmi2GetBooleanStatus(c, fmi2StatusKind_fmi2Terminated, &mut boolean))),
+        ("fmi2GetStringStatus", ffi!(fmu, fmi2GetStringStatus(c, fmi2StatusKind_fmi2PendingStatus, &mut string))),
+    ];
+    for (function, status) in statuses {
+        assert_eq!(status, ERROR, "{function}(NULL, ...) must return fmi2Error");
+    }
+    assert!(state.is_null(), "no FMU state was made for a null instance");
+    // fmi2FreeInstance(NULL) is a no-op.
+    ffi!(fmu, fmi2FreeInstance(ptr::null_mut()));
+    ffi!(fmu, fmi2FreeInstance(ptr::null_mut()));
+}
+
+#[test]
+fn calls_in_the_wrong_state_then_reset() {
+    let fmu = Fmu::load();
+    let mut instance = fmu.instance("states");
+
+    // Stepping before initialisation.
+    let status = instance.do_step(0.0, H);
+    instance.assert_error(status, &["fmi2DoStep", "Instantiated"]);
+    // The error has put the instance in the Error state: even what was allowed before
+    // is refused now, and the message says why.
+    instance.assert_error(instance.setup(0.0), &["fmi2SetupExperiment", "Error"]);
+    let status = instance.do_step(0.0, H);
+    instance.assert_error(status, &["fmi2DoStep", "state Error"]);
+    // fmi2Reset brings it back to Instantiated.
+    let status = instance.reset();
+    instance.assert_ok(status, "fmi2Reset from Error");
+
+    // Leaving initialisation mode without entering it.
+    instance.assert_error(instance.exit(), &["fmi2ExitInitializationMode", "Instantiated"]);
+    let status = instance.reset();
+    instance.assert_ok(status, "fmi2Reset from Error");
+
+    // Entering twice.
+    instance.assert_ok(instance.setup(0.0), "fmi2SetupExperiment");
+    instance.assert_ok(instance.enter(), "fmi2EnterInitializationMode");
+    instance.assert_error(instance.enter(), &["fmi2EnterInitializationMode", "InitializationMode"]);
+    let status = instance.reset();
+    instance.assert_ok(status, "fmi2Reset from Error");
+
+    // And now a normal run works.
+    instance.initialise(&[("driver.steeringWheelAngle", 0.1)]);
+    for _ in 0..100 {
+        instance.step(H);
+    }
+    assert_eq!(instance.get("steeringWheel.angle"), 0.1);
+    assert!(instance.get("wheel.angleMean") > 0.0, "a left steering-wheel angle steers left");
+    instance.assert_ok(ffi!(fmu, fmi2Terminate(instance.c)), "fmi2Terminate");
+    // After fmi2Terminate no more steps.
+    let status = instance.do_step(instance.time, H);
+    instance.assert_error(status, &["fmi2DoStep", "Terminated"]);
+}
+
+#[test]
+fn unknown_and_mistyped_value_references() {
+    let fmu = Fmu::load();
+    let unknown = fmu.unknown_vr();
+    let number = unknown.to_string();
+    let mut instance = fmu.initialised("vrs", &[("driver.steeringWheelAngle", 0.2)]);
+
+    let (status, _) = instance.get_vr(unknown);
+    instance.assert_error(status, &["fmi2GetReal", &number]);
+    instance.restart(&[]);
+
+    let status = instance.set_vr(unknown, 1.0);
+    instance.assert_error(status, &["fmi2SetReal", &number]);
+    instance.restart(&[]);
+
+    // driver.mode is an Integer: not settable through fmi2SetReal.
+    let mode = fmu.vr("driver.mode");
+    let status = instance.set_vr(mode, 2.0);
+    instance.assert_error(status, &["fmi2SetReal", "driver.mode"]);
+    instance.restart(&[]);
+    // Nor a Real through fmi2SetInteger.
+    let angle = fmu.vr("driver.steeringWheelAngle");
+    let status = ffi!(fmu, fmi2SetInteger(instance.c, &angle, 1, &1));
+    instance.assert_error(status, &["fmi2SetInteger", "driver.steeringWheelAngle"]);
+    instance.restart(&[("driver.steeringWheelAngle", 0.2)]);
+
+    // A batch with one bad reference changes nothing (values readable for debugging in
+    // the Error state).
+    let vrs = [angle, unknown];
+    let status = ffi!(fmu, fmi2SetReal(instance.c, vrs.as_ptr(), 2, [0.7, 1.0].as_ptr()));
+    instance.assert_error(status, &["fmi2SetReal", &number]);
+    assert_eq!(instance.get("driver.steeringWheelAngle"), 0.2, "the refused batch left the angle as it was");
+}
+
+#[test]
+fn non_finite_and_out_of_range_values_are_refused() {
+    let fmu = Fmu::load();
+    let mut instance = fmu.initialised("values", &[("driver.steeringWheelAngle", 0.1)]);
+
+    for bad in [f64::NAN, f64::INFINITY] {
+        let status = instance.set("driver.steeringWheelAngle", bad);
+        instance.assert_error(status, &["fmi2SetReal", "driver.steeringWheelAngle", &bad.to_string()]);
+        assert_eq!(instance.get("driver.steeringWheelAngle"), 0.1, "the refused value was not stored");
+        instance.restart(&[("driver.steeringWheelAngle", 0.1)]);
+    }
+
+    // After the resets the instance runs exactly like a fresh one.
+    let run = |instance: &mut Instance| {
+        let mut outputs = Vec::new();
+        for k in 0..200 {
+            let t = k as f64 * H;
+            instance.assert_ok(instance.set("driver.steeringWheelAngle", 0.1 + 0.3 * (5.0 * t).sin()), "input");
+            instance.step(H);
+            outputs.push(instance.get("wheel.angleLeft").to_bits());
+            outputs.push(instance.get("steeringWheel.torque").to_bits());
+        }
+        outputs
+    };
+    let after_reset = run(&mut instance);
+    let mut fresh = fmu.initialised("fresh", &[("driver.steeringWheelAngle", 0.1)]);
+    assert_eq!(after_reset, run(&mut fresh), "a reset instance behaves as a new one");
+
+    // Parameters out of range, refused when set (instantiated state).
+    let status = instance.reset();
+    instance.assert_ok(status, "fmi2Reset");
+    let status = instance.set("cardan.bendAngle1", std::f64::consts::FRAC_PI_2);
+    instance.assert_error(status, &["fmi2SetReal", "cardan.bendAngle1"]);
+    let status = instance.reset();
+    instance.assert_ok(status, "fmi2Reset");
+    let status = instance.set("rack.mass", -3.0);
+    instance.assert_error(status, &["fmi2SetReal", "rack.mass"]);
+
+    // A linkage that cannot close: each length is fine alone, the set is refused when
+    // initialisation ends.
+    let status = instance.reset();
+    instance.assert_ok(status, "fmi2Reset");
+    instance.assert_ok(instance.setup(0.0), "fmi2SetupExperiment");
+    instance.assert_ok(instance.enter(), "fmi2EnterInitializationMode");
+    instance.assert_ok(instance.set("linkage.tieRodLength", 0.05), "a positive length");
+    instance.assert_error(instance.exit(), &["fmi2ExitInitializationMode", "linkage.tieRodLength", "linkage.armLength"]);
+
+    // After initialisation: a fixed parameter is refused, a tunable one accepted.
+    instance.restart(&[]);
+    let status = instance.set("cardan.phaseAngle", deg(30.0));
+    instance.assert_error(status, &["fmi2SetReal", "cardan.phaseAngle"]);
+    instance.restart(&[]);
+    let status = instance.set("gear.damping", 0.8);
+    instance.assert_ok(status, "tunable gear.damping after initialisation");
+    assert_eq!(instance.get("gear.damping"), 0.8);
+    instance.step(H);
+}
+
+#[test]
+fn do_step_refuses_bad_steps() {
+    let fmu = Fmu::load();
+    let mut instance = fmu.initialised("steps", &[]);
+    for h in [0.0, -H, f64::NAN] {
+        let status = instance.do_step(0.0, h);
+        instance.assert_error(status, &["fmi2DoStep", "communicationStepSize"]);
+        instance.restart(&[]);
+    }
+    // A communication point that is not the instance's time.
+    instance.step(H);
+    let status = instance.do_step(0.5, H);
+    instance.assert_error(status, &["fmi2DoStep", "currentCommunicationPoint", "0.5"]);
+    instance.restart(&[]);
+    instance.step(H);
+    let status = instance.do_step(0.0, H);
+    instance.assert_error(status, &["fmi2DoStep", "currentCommunicationPoint"]);
+
+    // A step that would end after the stop time of fmi2SetupExperiment.
+    let status = instance.reset();
+    instance.assert_ok(status, "fmi2Reset");
+    instance.assert_ok(ffi!(fmu, fmi2SetupExperiment(instance.c, 0, 0.0, 0.0, 1, 0.01)), "fmi2SetupExperiment with stop time");
+    instance.assert_ok(instance.enter(), "fmi2EnterInitializationMode");
+    instance.assert_ok(instance.exit(), "fmi2ExitInitializationMode");
+    instance.time = 0.0;
+    for _ in 0..10 {
+        instance.step(H);
+    }
+    let status = instance.do_step(instance.time, H);
+    instance.assert_error(status, &["fmi2DoStep", "stopTime"]);
+}
+
+#[test]
+fn null_arrays_are_refused() {
+    let fmu = Fmu::load();
+    let mut instance = fmu.initialised("arrays", &[]);
+    let vr = fmu.vr("wheel.angleLeft");
+    let mut value = 0.0;
+    let status = ffi!(fmu, fmi2GetReal(instance.c, ptr::null(), 1, &mut value));
+    instance.assert_error(status, &["fmi2GetReal", "null"]);
+    instance.restart(&[]);
+    let status = ffi!(fmu, fmi2GetReal(instance.c, &vr, 1, ptr::null_mut()));
+    instance.assert_error(status, &["fmi2GetReal", "null"]);
+    instance.restart(&[]);
+    let input = fmu.vr("driver.steeringWheelAngle");
+    let status = ffi!(fmu, fmi2SetReal(instance.c, &input, 1, ptr::null()));
+    instance.assert_error(status, &["fmi2SetReal", "null"]);
+    instance.restart(&[]);
+    // Zero elements need no arrays.
+    let status = ffi!(fmu, fmi2GetReal(instance.c, ptr::null(), 0, ptr::null_mut()));
+    instance.assert_ok(status, "fmi2GetReal of nothing");
+    let status = ffi!(fmu, fmi2GetBooleanStatus(instance.c, fmi2StatusKind_fmi2Terminated, ptr::null_mut()));
+    instance.assert_error(status, &["fmi2GetBooleanStatus", "null"]);
+}
+
+#[test]
+fn real_input_derivatives() {
+    let fmu = Fmu::load();
+    let mut instance = fmu.initialised("derivatives", &[("driver.steeringWheelAngle", 0.1)]);
+    instance.step(H);
+    let angle = fmu.vr("driver.steeringWheelAngle");
+
+    let status = ffi!(fmu, fmi2SetRealInputDerivatives(instance.c, &angle, 1, &0, &1.0));
+    instance.assert_error(status, &["fmi2SetRealInputDerivatives", "order 0", "driver.steeringWheelAngle"]);
+    instance.restart(&[("driver.steeringWheelAngle", 0.1)]);
+    instance.step(H);
+
+    let rate = 0.7;
+    let status = ffi!(fmu, fmi2SetRealInputDerivatives(instance.c, &angle, 1, &1, &rate));
+    instance.assert_ok(status, "order 1 on driver.steeringWheelAngle");
+    assert_eq!(instance.get("steeringWheel.speed"), rate, "the steering wheel turns at the input's derivative");
+
+    // An output has no input derivatives.
+    let output = fmu.vr("wheel.angleLeft");
+    let status = ffi!(fmu, fmi2SetRealInputDerivatives(instance.c, &output, 1, &1, &rate));
+    instance.assert_error(status, &["fmi2SetRealInputDerivatives", "wheel.angleLeft"]);
+}
+
+#[test]
+fn debug_logging_categories() {
+    let fmu = Fmu::load();
+    let mut instance = fmu.instance("logging");
+    let unknown = c"noSuchCategory".as_ptr();
+    let status = ffi!(fmu, fmi2SetDebugLogging(instance.c, 1, 1, &unknown));
+    instance.assert_error(status, &["fmi2SetDebugLogging", "noSuchCategory"]);
+    let status = instance.reset();
+    instance.assert_ok(status, "fmi2Reset");
+
+    // A declared category.
+    let events = c"logEvents".as_ptr();
+    let status = ffi!(fmu, fmi2SetDebugLogging(instance.c, 1, 1, &events));
+    instance.assert_ok(status, "logEvents");
+
+    // nCategories = 0 (and no array): all categories.
+    let status = ffi!(fmu, fmi2SetDebugLogging(instance.c, 1, 0, ptr::null()));
+    instance.assert_ok(status, "nCategories = 0");
+    instance.messages();
+    instance.assert_ok(instance.setup(0.0), "fmi2SetupExperiment");
+    let messages = instance.messages();
+    assert!(
+        messages.iter().any(|m| m.category == "logAll" && m.text.contains("fmi2SetupExperiment")),
+        "with every category on, calls are logged under logAll: {messages:#?}"
+    );
+    assert!(messages.iter().all(|m| m.instance == "logging"), "{messages:#?}");
+}
+
+#[test]
+fn status_queries_after_a_step() {
+    let fmu = Fmu::load();
+    let mut instance = fmu.initialised("status", &[]);
+    for _ in 0..3 {
+        instance.step(H);
+    }
+    let mut terminated: fmi2Boolean = 7;
+    let status = ffi!(fmu, fmi2GetBooleanStatus(instance.c, fmi2StatusKind_fmi2Terminated, &mut terminated));
+    instance.assert_ok(status, "fmi2GetBooleanStatus(fmi2Terminated)");
+    assert_eq!(terminated, 0, "the slave does not want to terminate");
+    let mut time = f64::NAN;
+    let status = ffi!(fmu, fmi2GetRealStatus(instance.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut time));
+    instance.assert_ok(status, "fmi2GetRealStatus(fmi2LastSuccessfulTime)");
+    assert!((time - 3.0 * H).abs() < 1e-15, "last successful time {time}");
+}
+
+#[test]
+fn a_long_step_is_split_internally() {
+    let fmu = Fmu::load();
+    // Start at rest against kingpin moments, then remove them and take one 5 s step at a
+    // constant steering-wheel angle: the rack must travel back to the unstrained position.
+    let angle = deg(40.0);
+    let mut instance = fmu.initialised(
+        "long",
+        &[("driver.steeringWheelAngle", angle), ("kingpin.momentLeft", -30.0), ("kingpin.momentRight", -25.0)],
+    );
+    let (s0, r_p, theta_o) = (instance.get("rack.position"), instance.get("gear.pinionRadius"), instance.get("cardan.outputAngle"));
+    assert!((s0 - r_p * theta_o).abs() > 1e-6, "the moments strain the gear at the start");
+    instance.assert_ok(instance.set("kingpin.momentLeft", 0.0), "moment");
+    instance.assert_ok(instance.set("kingpin.momentRight", 0.0), "moment");
+    instance.step(5.0);
+
+    assert!(fmu.reals.len() > 40, "{:?}", fmu.reals);
+    for name in &fmu.reals {
+        let value = instance.get(name);
+        assert!(value.is_finite(), "{name} = {value} after a 5 s step");
+    }
+    let s = instance.get("rack.position");
+    assert!((s - r_p * instance.get("cardan.outputAngle")).abs() < 1e-9, "after 5 s the gear is unstrained: s = {s}");
+    assert!(instance.get("rack.velocity").abs() < 1e-9);
+    let mut time = f64::NAN;
+    let status = ffi!(fmu, fmi2GetRealStatus(instance.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut time));
+    instance.assert_ok(status, "fmi2GetRealStatus");
+    assert_eq!(time, 5.0);
+}

@@ -1,0 +1,551 @@
+//! The built `SteeringSystem.fmu`, driven through an independent importer: the `fmi` crate
+//! (v0.8.0) unpacks the archive, parses its modelDescription.xml, loads
+//! `binaries/linux64/SteeringSystem.so` and calls it through the FMI 2.0 C API, exactly as a
+//! co-simulation master would. Nothing here links the crate's own physics: every expected
+//! value is computed in this file from DESIGN.md sections 2-3 (closed-form Cardan and
+//! tie-rod geometry, static equilibrium by virtual work), never taken from the model code.
+//!
+//! Value references are looked up by name in the modelDescription.xml inside the .fmu.
+//!
+//! Tests:
+//! - `angle_ramp_matches_closed_form_kinematics`: slow ramp of the steering-wheel angle to
+//!   90 deg; at rest the gear is unstrained, the output angle is the exact double-Cardan
+//!   angle, the tie rods keep their length and the wheels show Ackermann steer.
+//! - `torque_mode_equilibrium_obeys_virtual_work`: constant driver torque against constant
+//!   kingpin moments; at rest `T_d = -i_u r_p F_ext`.
+//! - `switch_to_hands_off_is_bumpless_and_comes_to_rest`: angle-mode sine, then release
+//!   (torque mode, zero torque) at a communication point: no jump, then rest.
+//! - `two_instances_interleaved_match_solo_runs`: two instances from one import, stepped
+//!   alternately with different inputs, reproduce their solo runs bit for bit.
+//! - `outputs_read_right_after_a_step_match_the_extrapolated_input`: an FMPy-style master
+//!   reads the outputs after fmi2DoStep and before setting the next input; on a ramp that
+//!   the FMU extrapolates exactly, that must not change what it reads.
+//!
+//! The master loop of these tests sets the inputs of a communication point, reads the
+//! outputs (the steering-wheel angle has direct feedthrough), then steps.
+
+use std::collections::HashMap;
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::traits::FmiImport;
+
+/// Communication step of the tests, s.
+const H: f64 = 1e-3;
+
+/// The packaged FMU. build.rs writes it to `<target dir>/fmu/SteeringSystem.fmu` whenever
+/// this test binary is built; the target dir is `CARGO_TARGET_DIR` (relative paths taken
+/// from the manifest directory, as build.rs does) or `<manifest>/target`.
+fn fmu_path() -> PathBuf {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let target_dir = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .or_else(|| option_env!("CARGO_TARGET_DIR").map(PathBuf::from));
+    let path = match target_dir {
+        Some(dir) => manifest.join(dir).join("fmu").join("SteeringSystem.fmu"),
+        None => PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/target/fmu/SteeringSystem.fmu")),
+    };
+    assert!(path.is_file(), "{} is missing: build.rs should have packaged it", path.display());
+    path
+}
+
+/// The FMU as imported by the `fmi` crate, with its value references by name.
+struct Fmu {
+    import: Fmi2Import,
+    vrs: HashMap<String, u32>,
+}
+
+impl Fmu {
+    fn load() -> Fmu {
+        let import: Fmi2Import = fmi::import::from_path(fmu_path()).expect("the fmi crate imports the FMU");
+        let md = import.model_description();
+        assert_eq!(md.fmi_version, "2.0");
+        assert!(md.co_simulation.is_some(), "a Co-Simulation FMU");
+        let vrs = md.get_model_variables().map(|v| (v.name.clone(), v.value_reference)).collect();
+        Fmu { import, vrs }
+    }
+
+    fn vr(&self, name: &str) -> u32 {
+        *self.vrs.get(name).unwrap_or_else(|| panic!("modelDescription.xml has no variable {name}"))
+    }
+
+    /// Instantiates, sets `parameters` and `inputs` (Real, by name) and `mode` in
+    /// initialisation mode, and leaves initialisation at t = 0.
+    fn start(&self, name: &str, mode: i32, values: &[(&str, f64)]) -> Sim<'_> {
+        let mut instance = self.import.instantiate_cs(name, false, false).expect("fmi2Instantiate");
+        Common::setup_experiment(&mut instance, None, 0.0, None).expect("fmi2SetupExperiment");
+        Common::enter_initialization_mode(&mut instance).expect("fmi2EnterInitializationMode");
+        let mut sim = Sim { fmu: self, instance, time: 0.0, steps: 0 };
+        sim.set_mode(mode);
+        for &(n, v) in values {
+            sim.set(n, v);
+        }
+        Common::exit_initialization_mode(&mut sim.instance).expect("fmi2ExitInitializationMode");
+        sim
+    }
+}
+
+/// One running instance and its communication time.
+struct Sim<'a> {
+    fmu: &'a Fmu,
+    instance: InstanceCS,
+    time: f64,
+    steps: u64,
+}
+
+impl Sim<'_> {
+    fn set(&mut self, name: &str, value: f64) {
+        let vr = self.fmu.vr(name);
+        Common::set_real(&mut self.instance, &[vr], &[value]).unwrap_or_else(|e| panic!("set {name} = {value}: {e:?}"));
+    }
+
+    fn set_mode(&mut self, mode: i32) {
+        let vr = self.fmu.vr("driver.mode");
+        Common::set_integer(&mut self.instance, &[vr], &[mode]).unwrap_or_else(|e| panic!("set driver.mode = {mode}: {e:?}"));
+    }
+
+    fn get(&mut self, name: &str) -> f64 {
+        let vr = self.fmu.vr(name);
+        let mut value = [f64::NAN];
+        Common::get_real(&mut self.instance, &[vr], &mut value).unwrap_or_else(|e| panic!("get {name}: {e:?}"));
+        value[0]
+    }
+
+    fn get_all(&mut self, names: &[&str]) -> Vec<f64> {
+        let vrs: Vec<u32> = names.iter().map(|n| self.fmu.vr(n)).collect();
+        let mut values = vec![f64::NAN; vrs.len()];
+        Common::get_real(&mut self.instance, &vrs, &mut values).expect("fmi2GetReal");
+        values
+    }
+
+    /// One communication step of `H`; the communication point is computed as n * H, the
+    /// way masters do.
+    fn step(&mut self) {
+        self.instance.do_step(self.time, H, true).unwrap_or_else(|e| panic!("fmi2DoStep at t = {}: {e:?}", self.time));
+        self.steps += 1;
+        self.time = self.steps as f64 * H;
+    }
+}
+
+impl Drop for Sim<'_> {
+    fn drop(&mut self) {
+        // fmi2Terminate is allowed from stepComplete only; the fmi crate frees the instance.
+        let _ = Common::terminate(&mut self.instance);
+    }
+}
+
+fn deg(x: f64) -> f64 {
+    x * PI / 180.0
+}
+
+// ---------------------------------------------------------------------------------------
+// Independent truths (DESIGN.md 2.1 and 2.3), written from the formulas, not the model code
+// ---------------------------------------------------------------------------------------
+
+/// `principal + k pi` closest to `reference`: the continuous branch of an `atan`.
+fn unwrap(reference: f64, principal: f64) -> f64 {
+    principal + PI * ((reference - principal) / PI).round()
+}
+
+/// Output-shaft angle of the double Cardan joint relative to straight ahead, from the
+/// textbook tangent relations: tan(phi) = tan(theta)/cos(beta1),
+/// tan(theta3) = cos(beta2) tan(phi + alpha - psi), theta = theta_sw + theta0,
+/// theta_o = theta3(theta_sw + theta0) - theta3(theta0). Each `atan` is unwrapped to the
+/// branch next to its argument angle (phi next to theta, theta3 next to phi + delta): the
+/// corrections stay far below 90 deg for bend angles of 20 and 30 deg.
+fn cardan_output_angle(theta_sw: f64, beta1: f64, beta2: f64, alpha: f64, psi: f64, theta0: f64) -> f64 {
+    let theta3 = |theta: f64| {
+        let phi = unwrap(theta, (theta.tan() / beta1.cos()).atan());
+        let x = phi + alpha - psi;
+        unwrap(x, (beta2.cos() * x.tan()).atan())
+    };
+    theta3(theta_sw + theta0) - theta3(theta0)
+}
+
+/// The planar tie-rod linkage of DESIGN.md 2.3 (x forward, y left, origin midway between
+/// the kingpins): the lengths of both tie rods when the arms are turned by the given wheel
+/// angles and the rack stands at `s`.
+struct Linkage {
+    n: f64,
+    p: f64,
+    d: f64,
+    q: f64,
+    gamma0: f64,
+}
+
+impl Linkage {
+    /// Arm tip of the side `side` (+1 left, -1 right) turned by `delta` (positive = steer
+    /// left = counter-clockwise seen from above) about its kingpin at (0, side n/2). At
+    /// straight ahead the arm points back and inward, to (-q sin g0, side (n/2 - q cos g0)).
+    fn arm_tip(&self, side: f64, delta: f64) -> (f64, f64) {
+        let (ax, ay) = (-self.q * self.gamma0.sin(), -side * self.q * self.gamma0.cos());
+        let (s, c) = delta.sin_cos();
+        (c * ax - s * ay, side * self.n / 2.0 + s * ax + c * ay)
+    }
+
+    /// Rack inner joint of the side at rack position `s`: (-d, side p/2 - s); positive rack
+    /// travel (steer left) moves the rack toward -y.
+    fn rack_joint(&self, side: f64, s: f64) -> (f64, f64) {
+        (-self.d, side * self.p / 2.0 - s)
+    }
+
+    fn tie_rod_length(&self, side: f64, delta: f64, s: f64) -> f64 {
+        let (tx, ty) = self.arm_tip(side, delta);
+        let (jx, jy) = self.rack_joint(side, s);
+        (tx - jx).hypot(ty - jy)
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Tests
+// ---------------------------------------------------------------------------------------
+
+#[test]
+fn angle_ramp_matches_closed_form_kinematics() {
+    let fmu = Fmu::load();
+    // DESIGN.md defaults, except a phase and a plane angle so that delta = alpha - psi
+    // takes part in the closed form.
+    let (beta1, beta2, alpha, psi, theta0) = (deg(20.0), deg(30.0), deg(35.0), deg(10.0), deg(60.0));
+    let (r_p, n, p, d, q, j) = (0.00875, 1.40, 0.72, 0.14, 0.14, 0.305);
+    let mut sim = fmu.start(
+        "ramp",
+        1,
+        &[
+            ("cardan.bendAngle1", beta1),
+            ("cardan.bendAngle2", beta2),
+            ("cardan.phaseAngle", alpha),
+            ("cardan.planeAngle", psi),
+            ("cardan.initialAngle", theta0),
+            ("gear.pinionRadius", r_p),
+            ("linkage.kingpinDistance", n),
+            ("linkage.rackLength", p),
+            ("linkage.rackOffset", d),
+            ("linkage.armLength", q),
+            ("linkage.tieRodLength", j),
+            ("kingpin.momentLeft", 0.0),
+            ("kingpin.momentRight", 0.0),
+            ("driver.steeringWheelAngle", 0.0),
+        ],
+    );
+    let end = deg(90.0);
+    // 0 -> 90 deg over 2 s, then 0.5 s at 90 deg. The input is set at each communication
+    // point before the step (and before reading, for the direct feedthrough of the angle).
+    let ramp = |t: f64| end * (t / 2.0).min(1.0);
+    for _ in 0..2500 {
+        let t = sim.time;
+        sim.set("driver.steeringWheelAngle", ramp(t));
+        sim.step();
+    }
+    sim.set("driver.steeringWheelAngle", end);
+    assert!((sim.time - 2.5).abs() < 1e-12);
+
+    let theta_sw = sim.get("steeringWheel.angle");
+    assert_eq!(theta_sw, end, "in angle mode the steering wheel shows the prescribed angle");
+    assert!(sim.get("steeringWheel.speed").abs() < 1e-12, "constant input: zero speed");
+
+    // Gear unstrained at rest without kingpin moments: s = r_p theta_o.
+    let s = sim.get("rack.position");
+    let theta_o = sim.get("cardan.outputAngle");
+    let r_p_reported = sim.get("gear.pinionRadius");
+    assert_eq!(r_p_reported, r_p);
+    assert!((s - r_p_reported * theta_o).abs() < 1e-9, "rack {s} m vs r_p theta_o = {} m", r_p * theta_o);
+    assert!(sim.get("rack.velocity").abs() < 1e-9);
+
+    // Exact double-Cardan output angle, computed here.
+    let expected = cardan_output_angle(end, beta1, beta2, alpha, psi, theta0);
+    assert!((theta_o - expected).abs() < 1e-12, "cardan.outputAngle {theta_o} vs closed form {expected}");
+    // Sanity of the truth itself: near a quarter turn, but not equal to it.
+    assert!((expected - end).abs() > 1e-3 && (expected - end).abs() < deg(10.0), "{expected}");
+
+    // Ackermann: steering left, the inner (left) wheel steers more than the outer one.
+    let (left, right) = (sim.get("wheel.angleLeft"), sim.get("wheel.angleRight"));
+    assert!(left > right && right > 0.0, "Ackermann, steer left: left {left} > right {right} > 0");
+    let mean = sim.get("wheel.angleMean");
+    assert!((mean - 0.5 * (left + right)).abs() < 1e-15);
+
+    // Closed-form tie-rod geometry with the reported base angle and wheel angles.
+    let linkage = Linkage { n, p, d, q, gamma0: sim.get("linkage.baseAngle") };
+    assert!((linkage.gamma0 - deg(75.5)).abs() < deg(0.05), "DESIGN.md: about 75.5 deg, got {}", linkage.gamma0);
+    for side in [1.0, -1.0] {
+        let at_centre = linkage.tie_rod_length(side, 0.0, 0.0);
+        assert!((at_centre - j).abs() < 1e-9, "the base angle closes the trapezoid: {at_centre} vs {j}");
+    }
+    let length_left = linkage.tie_rod_length(1.0, left, s);
+    assert!((length_left - j).abs() < 1e-9, "left tie rod {length_left} m vs linkage.tieRodLength {j} m");
+    let length_right = linkage.tie_rod_length(-1.0, right, s);
+    assert!((length_right - j).abs() < 1e-9, "right tie rod {length_right} m vs {j} m");
+    assert_eq!(sim.get("linkage.tieRodLength"), j);
+}
+
+#[test]
+fn torque_mode_equilibrium_obeys_virtual_work() {
+    let fmu = Fmu::load();
+    let torque = 2.0;
+    let mut sim = fmu.start(
+        "torque",
+        2,
+        &[("driver.steeringWheelTorque", torque), ("kingpin.momentLeft", -20.0), ("kingpin.momentRight", -12.0)],
+    );
+    // The moments outweigh 2 N.m at straight ahead, so the wheel settles somewhat to the
+    // right, where the linkage and shaft ratios balance them. The only "stiffness" holding
+    // that rest position is the variation of those ratios, so the last creep dies out
+    // slowly: after 30 s the speeds are tiny but not zero, hence the tolerances below.
+    for _ in 0..30_000 {
+        sim.step();
+    }
+    let [t_d, i_u, r_p, force, speed, rack_velocity, gear_torque] = sim
+        .get_all(&[
+            "steeringWheel.torque",
+            "ratio.shaft",
+            "gear.pinionRadius",
+            "rack.force",
+            "steeringWheel.speed",
+            "rack.velocity",
+            "pinion.torque",
+        ])
+        .try_into()
+        .unwrap();
+    assert_eq!(t_d, torque, "in torque mode steeringWheel.torque is the applied torque");
+    assert!(speed.abs() < 1e-6, "at rest: steeringWheel.speed = {speed}");
+    assert!(rack_velocity.abs() < 1e-8, "at rest: rack.velocity = {rack_velocity}");
+    // Virtual work through the lossless chain at rest: T_d dtheta = -F_ext ds with
+    // ds = r_p i_u dtheta (the gear spring is in equilibrium, so it transmits).
+    let balance = -i_u * r_p * force;
+    assert!(((balance - torque) / torque).abs() < 1e-6, "T_d = {torque} vs -i_u r_p F_ext = {balance}");
+    // And the steering wheel alone at rest: T_d = i_u T_g.
+    assert!(((i_u * gear_torque - torque) / torque).abs() < 1e-6, "T_d = {torque} vs i_u T_g = {}", i_u * gear_torque);
+}
+
+/// Outputs compared across the switch.
+const SWITCH_OUTPUTS: [&str; 9] = [
+    "steeringWheel.angle",
+    "steeringWheel.speed",
+    "wheel.angleLeft",
+    "wheel.angleRight",
+    "wheel.angleMean",
+    "pinion.torque",
+    "ratio.shaft",
+    "rack.velocity",
+    "ratio.linkage",
+];
+
+struct Snapshot {
+    angle: f64,
+    speed: f64,
+    left: f64,
+    right: f64,
+    mean: f64,
+    gear_torque: f64,
+    shaft_ratio: f64,
+    rack_velocity: f64,
+    linkage_ratio: f64,
+}
+
+fn snapshot(sim: &mut Sim) -> Snapshot {
+    let [angle, speed, left, right, mean, gear_torque, shaft_ratio, rack_velocity, linkage_ratio] =
+        sim.get_all(&SWITCH_OUTPUTS).try_into().unwrap();
+    Snapshot { angle, speed, left, right, mean, gear_torque, shaft_ratio, rack_velocity, linkage_ratio }
+}
+
+#[test]
+fn switch_to_hands_off_is_bumpless_and_comes_to_rest() {
+    let fmu = Fmu::load();
+    let amplitude = deg(20.0);
+    let sine = |t: f64| amplitude * (2.0 * PI * t).sin();
+    let mut sim = fmu.start("switch", 1, &[("driver.steeringWheelAngle", 0.0)]);
+    let (j_sw, c_sw) = (sim.get("steeringWheel.inertia"), sim.get("steeringWheel.damping"));
+
+    // 1 s of angle input. At each communication point: set the input, read, step.
+    let mut previous = None;
+    while sim.steps < 1000 {
+        let t = sim.time;
+        sim.set("driver.steeringWheelAngle", sine(t));
+        if sim.steps == 999 {
+            previous = Some(snapshot(&mut sim));
+        }
+        sim.step();
+    }
+    let previous = previous.unwrap();
+    sim.set("driver.steeringWheelAngle", sine(sim.time));
+    let before = snapshot(&mut sim);
+    assert!((before.speed - amplitude * 2.0 * PI).abs() < 1e-3, "1 s into the sine the wheel turns at full speed");
+
+    // Hands off at t = 1 s: torque input, zero torque.
+    sim.set_mode(2);
+    sim.set("driver.steeringWheelTorque", 0.0);
+    sim.step();
+    let after = snapshot(&mut sim);
+
+    // The angle moves by about one step of the speed it had.
+    let d_angle = after.angle - before.angle;
+    assert!(
+        d_angle.abs() <= before.speed.abs() * H * 1.5 + 1e-9,
+        "angle jumps by {d_angle} rad at the switch; one step at {} rad/s is {}",
+        before.speed,
+        before.speed * H
+    );
+    assert!(d_angle * before.speed > 0.0, "the wheel keeps turning the way it turned");
+
+    // The speed changes only by what an acceleration can do in one step. Released, the
+    // wheel is driven by J_sw alpha = T_d - c_sw omega - i_u T_g with T_d = 0, evaluated
+    // with the speed, shaft ratio and gear torque shown just before the switch. Over one
+    // 1 ms step those change by well under half (the fastest mode of the system, rack on
+    // the gear compliance, is near 200 rad/s, so about 20 % per step), hence the factor
+    // 1.5. The speed shown in angle mode is the input's backward difference, so it may
+    // differ from the rate carried in the state by one step of the input's own
+    // acceleration, which is added (measured over the previous step).
+    let release_acceleration = (0.0 - c_sw * before.speed - before.shaft_ratio * before.gear_torque) / j_sw;
+    let input_acceleration = (before.speed - previous.speed) / H;
+    let bound = 1.5 * H * (release_acceleration.abs() + input_acceleration.abs()) + 1e-9;
+    let d_speed = after.speed - before.speed;
+    assert!(
+        d_speed.abs() <= bound,
+        "speed jumps by {d_speed} rad/s at the switch; the acceleration bound allows {bound} \
+         (release {release_acceleration} rad/s2, input {input_acceleration} rad/s2)"
+    );
+    assert!(release_acceleration.abs() > 1.0, "the release is a real change of acceleration: {release_acceleration}");
+
+    // The wheels (driven by the rack, a state in both modes) move by about one step's
+    // worth of motion: no more than 1.5 times their motion over the step before.
+    for (what, b, p, a) in [
+        ("wheel.angleLeft", before.left, previous.left, after.left),
+        ("wheel.angleRight", before.right, previous.right, after.right),
+        ("wheel.angleMean", before.mean, previous.mean, after.mean),
+    ] {
+        let (step_before, step_after) = (b - p, a - b);
+        assert!(
+            step_after.abs() <= 1.5 * step_before.abs() + 1e-9,
+            "{what} moves by {step_after} rad in the first step after the switch, {step_before} in the step before"
+        );
+    }
+    // The mean wheel angle moves by about rack velocity times linkage ratio times h.
+    let expected_mean_step = before.rack_velocity * before.linkage_ratio * H;
+    assert!(
+        (after.mean - before.mean).abs() <= 1.5 * expected_mean_step.abs() + 1e-9,
+        "mean wheel angle moves by {} rad; s_dot ddelta_m/ds h = {expected_mean_step}",
+        after.mean - before.mean
+    );
+
+    // Hands off, no kingpin moments: the dampings bring everything to rest within 5 s.
+    while sim.steps < 6000 {
+        sim.step();
+    }
+    let (speed, rack_velocity) = (sim.get("steeringWheel.speed"), sim.get("rack.velocity"));
+    assert!(speed.abs() < 1e-6, "at rest 5 s after release: steeringWheel.speed = {speed}");
+    assert!(rack_velocity.abs() < 1e-8, "at rest 5 s after release: rack.velocity = {rack_velocity}");
+    let (s, theta_o, r_p) = (sim.get("rack.position"), sim.get("cardan.outputAngle"), sim.get("gear.pinionRadius"));
+    assert!((s - r_p * theta_o).abs() < 1e-9, "at rest without moments the gear is unstrained");
+}
+
+/// Every Real output of a run, as bit patterns, one row per communication point.
+fn record(sim: &mut Sim, names: &[&str]) -> Vec<u64> {
+    sim.get_all(names).into_iter().map(f64::to_bits).collect()
+}
+
+fn all_outputs(fmu: &Fmu) -> Vec<&str> {
+    fmu.import
+        .model_description()
+        .get_model_variables()
+        .filter(|v| v.causality == fmi::fmi2::schema::Causality::Output)
+        .map(|v| v.name.as_str())
+        .collect()
+}
+
+/// Instance A: angle input, a 2 Hz sine with kingpin moments that follow it.
+fn inputs_a(sim: &mut Sim) {
+    let t = sim.time;
+    let angle = deg(30.0) * (2.0 * PI * 2.0 * t).sin();
+    sim.set("driver.steeringWheelAngle", angle);
+    sim.set("kingpin.momentLeft", -40.0 * angle);
+    sim.set("kingpin.momentRight", -30.0 * angle);
+}
+
+/// Instance B: torque input, a 1.5 Hz torque sine, other parameters.
+fn inputs_b(sim: &mut Sim) {
+    let t = sim.time;
+    sim.set("driver.steeringWheelTorque", 3.0 * (2.0 * PI * 1.5 * t).sin());
+    sim.set("kingpin.momentLeft", -5.0);
+    sim.set("kingpin.momentRight", -8.0);
+}
+
+const A_START: &[(&str, f64)] = &[("cardan.phaseAngle", 0.4)];
+const B_START: &[(&str, f64)] = &[("gear.stiffness", 90.0), ("cardan.initialAngle", 0.2), ("driver.steeringWheelAngle", 0.1)];
+const INTERLEAVED_STEPS: u64 = 2000;
+
+#[test]
+fn two_instances_interleaved_match_solo_runs() {
+    let fmu = Fmu::load();
+    let names = all_outputs(&fmu);
+    assert!(names.len() >= 18, "{names:?}");
+
+    let solo = |name: &str, mode: i32, start: &[(&str, f64)], inputs: fn(&mut Sim)| {
+        let mut sim = fmu.start(name, mode, start);
+        let mut rows = Vec::new();
+        while sim.steps < INTERLEAVED_STEPS {
+            inputs(&mut sim);
+            rows.push(record(&mut sim, &names));
+            sim.step();
+        }
+        rows.push(record(&mut sim, &names));
+        rows
+    };
+    let solo_a = solo("a", 1, A_START, inputs_a);
+    let solo_b = solo("b", 2, B_START, inputs_b);
+    assert_ne!(solo_a.last(), solo_b.last(), "the two runs differ");
+
+    // Both alive at once from the same import, stepped alternately.
+    let mut a = fmu.start("a", 1, A_START);
+    let mut b = fmu.start("b", 2, B_START);
+    let (mut rows_a, mut rows_b) = (Vec::new(), Vec::new());
+    while a.steps < INTERLEAVED_STEPS {
+        inputs_a(&mut a);
+        inputs_b(&mut b);
+        rows_b.push(record(&mut b, &names));
+        rows_a.push(record(&mut a, &names));
+        a.step();
+        b.step();
+    }
+    rows_a.push(record(&mut a, &names));
+    rows_b.push(record(&mut b, &names));
+    for (k, (x, y)) in rows_a.iter().zip(&solo_a).enumerate() {
+        assert_eq!(x, y, "instance a differs from its solo run at step {k}");
+    }
+    for (k, (x, y)) in rows_b.iter().zip(&solo_b).enumerate() {
+        assert_eq!(x, y, "instance b differs from its solo run at step {k}");
+    }
+    assert_eq!((rows_a.len(), rows_b.len()), (solo_a.len(), solo_b.len()));
+}
+
+/// An FMPy-style master (fmpy.simulate_fmu) sets the inputs at t, calls fmi2DoStep(t, h)
+/// and reads the outputs at t + h *before* it sets the inputs of t + h. For a
+/// constant-rate ramp of the steering-wheel angle the FMU's own extrapolation of the input
+/// over the step (angle + rate h, the rate from the input's change over the previous
+/// step, DESIGN.md 2.4) lands exactly on the next input value, so reading before or after
+/// setting that value must give the same outputs: the steering wheel turns at the ramp
+/// rate, and the reaction torque is the steady one (no acceleration).
+#[test]
+fn outputs_read_right_after_a_step_match_the_extrapolated_input() {
+    let fmu = Fmu::load();
+    let rate = 0.5;
+    let mut sim = fmu.start("fmpy-style", 1, &[("driver.steeringWheelAngle", 0.0)]);
+    let names = ["steeringWheel.angle", "steeringWheel.speed", "steeringWheel.torque", "pinion.torque", "cardan.outputAngle"];
+    while sim.steps < 500 {
+        let t = sim.time;
+        sim.set("driver.steeringWheelAngle", rate * t);
+        sim.step();
+    }
+    let read_before_set = sim.get_all(&names);
+    sim.set("driver.steeringWheelAngle", rate * sim.time);
+    let set_then_read = sim.get_all(&names);
+    assert!((set_then_read[1] - rate).abs() < 1e-9, "set-then-read speed {} vs ramp rate {rate}", set_then_read[1]);
+    let mismatches: Vec<String> = names
+        .iter()
+        .zip(&read_before_set)
+        .zip(&set_then_read)
+        .filter(|((_, before), after)| (*before - *after).abs() >= 1e-9)
+        .map(|((name, before), after)| format!("{name}: {before} read right after fmi2DoStep, {after} after setting the next input"))
+        .collect();
+    assert!(mismatches.is_empty(), "outputs depend on whether the exactly extrapolated input was set:\n{}", mismatches.join("\n"));
+}
