@@ -23,7 +23,7 @@ fn steering_wheel_angle(t: f64) -> f64 {
 
 /// Left and right wheel angles at every communication point.
 fn run(system: &SteeringSystem, substeps: usize) -> Vec<(f64, f64)> {
-    let mut state = system.rest_state(0.0, &KingpinMoments::default());
+    let mut state = system.rest_state(0.0, &KingpinMoments::default()).unwrap();
     let mut previous = 0.0;
     let mut moments = KingpinMoments::default();
     let n = (DURATION / STEP).round() as usize;

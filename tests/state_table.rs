@@ -17,54 +17,6 @@ use std::ptr;
 use common::*;
 use fmi_sys::fmi2::*;
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum State {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-}
-
-const STATES: [State; 6] =
-    [State::Instantiated, State::InitializationMode, State::StepComplete, State::StepFailed, State::Terminated, State::Error];
-
-/// The standard's table: which of the reachable states allow the call. Columns in the order
-/// of STATES: I, N, C, F, T, E.
-const TABLE: &[(&str, [bool; 6])] = &[
-    ("fmi2SetDebugLogging", [true, true, true, true, true, true]),
-    ("fmi2SetupExperiment", [true, false, false, false, false, false]),
-    ("fmi2EnterInitializationMode", [true, false, false, false, false, false]),
-    ("fmi2ExitInitializationMode", [false, true, false, false, false, false]),
-    ("fmi2Terminate", [false, false, true, true, false, false]),
-    ("fmi2Reset", [true, true, true, true, true, true]),
-    ("fmi2GetReal", [false, true, true, true, true, true]),
-    ("fmi2GetInteger", [false, true, true, true, true, true]),
-    ("fmi2GetBoolean", [false, true, true, true, true, true]),
-    ("fmi2GetString", [false, true, true, true, true, true]),
-    ("fmi2SetReal", [true, true, true, false, false, false]),
-    ("fmi2SetInteger", [true, true, true, false, false, false]),
-    ("fmi2SetBoolean", [true, true, true, false, false, false]),
-    ("fmi2SetString", [true, true, true, false, false, false]),
-    ("fmi2GetFMUstate", [true, true, true, true, true, true]),
-    ("fmi2SetFMUstate", [true, true, true, true, true, true]),
-    ("fmi2FreeFMUstate", [true, true, true, true, true, true]),
-    ("fmi2SerializedFMUstateSize", [true, true, true, true, true, true]),
-    ("fmi2SerializeFMUstate", [true, true, true, true, true, true]),
-    ("fmi2DeSerializeFMUstate", [true, true, true, true, true, true]),
-    ("fmi2GetDirectionalDerivative", [false, true, true, true, true, true]),
-    ("fmi2SetRealInputDerivatives", [true, true, true, false, false, false]),
-    ("fmi2GetRealOutputDerivatives", [false, false, true, true, true, true]),
-    ("fmi2DoStep", [false, false, true, false, false, false]),
-    ("fmi2CancelStep", [false, false, false, false, false, false]),
-    ("fmi2GetStatus", [false, false, true, true, true, false]),
-    ("fmi2GetRealStatus", [false, false, true, true, true, false]),
-    ("fmi2GetIntegerStatus", [false, false, true, true, true, false]),
-    ("fmi2GetBooleanStatus", [false, false, true, true, true, false]),
-    ("fmi2GetStringStatus", [false, false, true, true, true, false]),
-];
-
 /// A fresh instance brought into `state`.
 fn in_state<'a>(fmu: &'a Fmu, state: State) -> Instance<'a> {
     let mut i = fmu.instance("table");

@@ -202,12 +202,17 @@ impl Simulation {
     }
 
     /// The state shown before the first step: at rest, with the rack in equilibrium.
-    fn initial_state(&self, system: &SteeringSystem) -> State {
-        let mut state = system.rest_state(self.inputs.steering_wheel_angle, &self.moments());
+    fn initial_state(&self, system: &SteeringSystem) -> Result<State, String> {
+        let mut state = system.rest_state(self.inputs.steering_wheel_angle, &self.moments()).map_err(|_| {
+            format!(
+                "no rest position of the rack balances kingpin moments of {} N.m and {} N.m within the linkage's range",
+                self.inputs.moment_left, self.inputs.moment_right
+            )
+        })?;
         if let Drive::Angle { speed, .. } = self.drive() {
             state.steering_wheel_speed = speed;
         }
-        state
+        Ok(state)
     }
 
     /// The outputs at the current communication point (cached until an input changes).
@@ -218,9 +223,15 @@ impl Simulation {
         let system = self.system()?;
         let state = match self.system {
             Some(_) => self.state,
-            None => self.initial_state(&system),
+            None => self.initial_state(&system)?,
         };
         let outputs = system.outputs(&state, self.reported_drive(), &self.moments());
+        if !outputs.is_finite() {
+            return Err(format!(
+                "the outputs are not finite at this point (steering wheel {} rad, rack {} m): the inputs or tunable parameters are outside any physical range",
+                state.steering_wheel_angle, state.rack_position
+            ));
+        }
         self.outputs = Some(outputs);
         Ok(outputs)
     }
@@ -244,7 +255,7 @@ impl Simulation {
     /// equilibrium with the steering wheel at its input angle.
     pub fn exit_initialization(&mut self) -> Result<(), String> {
         let system = self.parameters.build().map_err(|e| format!("the parameters do not describe a steering system: {}", e.message))?;
-        self.state = self.initial_state(&system);
+        self.state = self.initial_state(&system)?;
         self.system = Some(system);
         self.time = self.start_time;
         self.history = None;

@@ -94,6 +94,20 @@ pub enum StepError {
     NonFinite,
 }
 
+impl Outputs {
+    /// True when every output is a finite number.
+    pub fn is_finite(&self) -> bool {
+        [
+            self.wheel_angle_left, self.wheel_angle_right, self.wheel_angle_mean, self.steering_wheel_angle,
+            self.steering_wheel_speed, self.steering_wheel_torque, self.intermediate_angle, self.output_angle,
+            self.pinion_angle, self.pinion_torque, self.rack_position, self.rack_velocity, self.rack_force,
+            self.stop_force, self.shaft_ratio, self.linkage_ratio, self.overall_ratio, self.energy,
+        ]
+        .iter()
+        .all(|x| x.is_finite())
+    }
+}
+
 impl std::fmt::Display for StepError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
@@ -280,7 +294,7 @@ impl SteeringSystem {
                 }
             }
         };
-        if next.is_finite() {
+        if next.is_finite() && self.linkage.closes_at(next.rack_position) {
             Ok(next)
         } else {
             Err(StepError::NonFinite)
@@ -298,7 +312,8 @@ impl SteeringSystem {
 
     /// The state at rest with the steering wheel at `steering_wheel_angle` and the rack where
     /// gear torque, kingpin moments and end stops balance (Newton on the static rack equation).
-    pub fn rest_state(&self, steering_wheel_angle: f64, moments: &KingpinMoments) -> State {
+    /// Fails when no such rack position exists within the linkage's range.
+    pub fn rest_state(&self, steering_wheel_angle: f64, moments: &KingpinMoments) -> Result<State, StepError> {
         let r_p = self.gear.pinion_radius;
         let output_angle = self.cardan.kinematics(steering_wheel_angle).output_angle;
         let mut s = r_p * output_angle;
@@ -321,11 +336,11 @@ impl SteeringSystem {
                 break;
             }
         }
-        State {
-            steering_wheel_angle,
-            steering_wheel_speed: 0.0,
-            rack_position: s,
-            rack_velocity: 0.0,
+        let state = State { steering_wheel_angle, steering_wheel_speed: 0.0, rack_position: s, rack_velocity: 0.0 };
+        if state.is_finite() && self.linkage.closes_at(s) {
+            Ok(state)
+        } else {
+            Err(StepError::NonFinite)
         }
     }
 
@@ -440,7 +455,7 @@ mod tests {
         let system = system_with(|_| {});
         let moments = KingpinMoments::new(-15.0, -10.0);
         let torque = 1.6;
-        let mut state = system.rest_state(0.3, &moments);
+        let mut state = system.rest_state(0.3, &moments).unwrap();
         for _ in 0..60_000 {
             state = system.step(&state, Drive::Torque { torque, rate: 0.0 }, &moments, 1e-3).unwrap();
         }
@@ -455,7 +470,7 @@ mod tests {
     fn rest_state_balances_the_rack() {
         let system = system_with(|_| {});
         let moments = KingpinMoments::new(30.0, -10.0);
-        let state = system.rest_state(0.8, &moments);
+        let state = system.rest_state(0.8, &moments).unwrap();
         let out = system.outputs(&state, Drive::Angle { angle: 0.8, speed: 0.0, acceleration: 0.0 }, &moments);
         let residual = out.pinion_torque / system.gear().pinion_radius + out.rack_force;
         assert!(residual.abs() < 1e-9, "residual rack force {residual}");
@@ -490,7 +505,7 @@ mod tests {
     #[test]
     fn angle_input_follows_the_prescribed_path() {
         let system = system_with(|_| {});
-        let state = system.rest_state(0.0, &KingpinMoments::default());
+        let state = system.rest_state(0.0, &KingpinMoments::default()).unwrap();
         let next = system
             .step(&state, Drive::Angle { angle: 0.1, speed: 2.0, acceleration: -4.0 }, &KingpinMoments::default(), 0.01)
             .unwrap();

@@ -195,6 +195,17 @@ impl TieRodLinkage {
         Ok(())
     }
 
+    /// True when both triangles kingpin - arm tip - rack joint close at rack position `s`
+    /// (beyond, the wheel angles do not exist). Cheaper than [`Self::kinematics`].
+    #[inline]
+    pub fn closes_at(&self, rack_position: f64) -> bool {
+        let (q, j) = (self.arm_length, self.tie_rod_length);
+        [&self.left, &self.right].iter().all(|side| {
+            let r = (side.rack_joint_at_centre + RACK_DIRECTION * rack_position - side.kingpin).norm();
+            r > (j - q).abs() && r < j + q
+        })
+    }
+
     /// One wheel at rack position `s`; the angle itself (one `atan2`) only `WITH_ANGLE`.
     #[inline]
     fn wheel<const WITH_ANGLE: bool>(&self, side: &Side, rack_position: f64) -> WheelKinematics {
@@ -354,6 +365,15 @@ mod tests {
             assert_eq!((full.left.rate, full.left.curvature), (rates.left.rate, rates.left.curvature));
             assert_eq!((full.right.rate, full.right.curvature), (rates.right.rate, rates.right.curvature));
         }
+    }
+
+    #[test]
+    fn closes_within_the_travel_and_not_far_beyond() {
+        let l = default_linkage();
+        assert!((-75..=75).all(|k| l.closes_at(k as f64 * 1e-3)));
+        // At 90 mm the left joint is farther from its kingpin than arm and tie rod reach.
+        assert!(!l.closes_at(0.09) && !l.closes_at(-0.09));
+        assert!(l.kinematics(0.09).left.angle.is_nan());
     }
 
     #[test]

@@ -421,6 +421,65 @@ impl Instance<'_> {
     }
 }
 
+// ---------------------------------------------------------------------------------------
+// The standard's call-state table
+// ---------------------------------------------------------------------------------------
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum State {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+}
+
+pub const STATES: [State; 6] =
+    [State::Instantiated, State::InitializationMode, State::StepComplete, State::StepFailed, State::Terminated, State::Error];
+
+/// The standard's call-state table (FMI 2.0.4 section 4.2.4), written out here apart
+/// from the FMU's own table in src/fmi2/state_machine.rs: which of the reachable states allow the call. Columns in the order
+/// of STATES: I, N, C, F, T, E.
+pub const TABLE: &[(&str, [bool; 6])] = &[
+    ("fmi2SetDebugLogging", [true, true, true, true, true, true]),
+    ("fmi2SetupExperiment", [true, false, false, false, false, false]),
+    ("fmi2EnterInitializationMode", [true, false, false, false, false, false]),
+    ("fmi2ExitInitializationMode", [false, true, false, false, false, false]),
+    ("fmi2Terminate", [false, false, true, true, false, false]),
+    ("fmi2Reset", [true, true, true, true, true, true]),
+    ("fmi2GetReal", [false, true, true, true, true, true]),
+    ("fmi2GetInteger", [false, true, true, true, true, true]),
+    ("fmi2GetBoolean", [false, true, true, true, true, true]),
+    ("fmi2GetString", [false, true, true, true, true, true]),
+    ("fmi2SetReal", [true, true, true, false, false, false]),
+    ("fmi2SetInteger", [true, true, true, false, false, false]),
+    ("fmi2SetBoolean", [true, true, true, false, false, false]),
+    ("fmi2SetString", [true, true, true, false, false, false]),
+    ("fmi2GetFMUstate", [true, true, true, true, true, true]),
+    ("fmi2SetFMUstate", [true, true, true, true, true, true]),
+    ("fmi2FreeFMUstate", [true, true, true, true, true, true]),
+    ("fmi2SerializedFMUstateSize", [true, true, true, true, true, true]),
+    ("fmi2SerializeFMUstate", [true, true, true, true, true, true]),
+    ("fmi2DeSerializeFMUstate", [true, true, true, true, true, true]),
+    ("fmi2GetDirectionalDerivative", [false, true, true, true, true, true]),
+    ("fmi2SetRealInputDerivatives", [true, true, true, false, false, false]),
+    ("fmi2GetRealOutputDerivatives", [false, false, true, true, true, true]),
+    ("fmi2DoStep", [false, false, true, false, false, false]),
+    ("fmi2CancelStep", [false, false, false, false, false, false]),
+    ("fmi2GetStatus", [false, false, true, true, true, false]),
+    ("fmi2GetRealStatus", [false, false, true, true, true, false]),
+    ("fmi2GetIntegerStatus", [false, false, true, true, true, false]),
+    ("fmi2GetBooleanStatus", [false, false, true, true, true, false]),
+    ("fmi2GetStringStatus", [false, false, true, true, true, false]),
+];
+
+/// May `function` be called in `state`, by the standard?
+pub fn allowed(function: &str, state: State) -> bool {
+    let row = TABLE.iter().find(|(f, _)| *f == function).unwrap_or_else(|| panic!("{function} is not in the table"));
+    row.1[STATES.iter().position(|s| *s == state).unwrap()]
+}
+
 pub fn deg(x: f64) -> f64 {
     x.to_radians()
 }
