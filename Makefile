@@ -4,7 +4,7 @@
 PYTHON := .venv/bin/python
 FMU := target/fmu/SteeringSystem.fmu
 
-.PHONY: setup fmu study test test-rust test-python bench clean
+.PHONY: setup fmu study test test-rust test-python memcheck bench clean
 
 setup:
 	bash scripts/setup.sh
@@ -16,13 +16,17 @@ fmu: setup
 study: fmu
 	$(PYTHON) scripts/first_look.py $(FMU)
 
-test: fmu test-rust test-python
+test: fmu test-rust test-python memcheck
 
 test-rust:
 	cargo test
 
 test-python:
 	$(PYTHON) -m pytest tests/python -q
+
+# The fuzzer and 10,000 instantiate/free cycles under valgrind memcheck.
+memcheck:
+	bash scripts/memcheck.sh
 
 bench: fmu
 	cargo bench --bench do_step

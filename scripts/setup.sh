@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what a fresh Debian/Ubuntu machine with Rust lacks, and nothing twice:
 #   - libclang-dev: bindgen in the fmi-sys crate needs it;
+#   - valgrind: the memory check of the FMU binary (scripts/memcheck.sh);
 #   - python3-venv, where the system Python keeps venv apart;
 #   - .venv with the Python packages pinned in requirements.txt (fmpy, numpy, pytest).
 set -euo pipefail
@@ -8,6 +9,7 @@ cd "$(dirname "$0")/.."
 
 need=()
 dpkg -s libclang-dev >/dev/null 2>&1 || need+=(libclang-dev)
+command -v valgrind >/dev/null 2>&1 || need+=(valgrind)
 python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || need+=(python3-venv)
 if ((${#need[@]})); then
   sudo=""
