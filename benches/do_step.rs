@@ -75,6 +75,10 @@ struct Fmu {
     get_real: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> fmi2Status,
     do_step: unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status,
     types_platform: unsafe extern "C" fn() -> *const c_char,
+    get_state: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status,
+    set_state: unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status,
+    free_state: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status,
+    state_size: unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> fmi2Status,
     free: unsafe extern "C" fn(fmi2Component),
 }
 
@@ -95,6 +99,10 @@ fn load(path: &std::path::Path) -> Fmu {
             get_real: f!(b"fmi2GetReal"),
             do_step: f!(b"fmi2DoStep"),
             types_platform: f!(b"fmi2GetTypesPlatform"),
+            get_state: f!(b"fmi2GetFMUstate"),
+            set_state: f!(b"fmi2SetFMUstate"),
+            free_state: f!(b"fmi2FreeFMUstate"),
+            state_size: f!(b"fmi2SerializedFMUstateSize"),
             free: f!(b"fmi2FreeInstance"),
             _library: library,
         }
@@ -141,6 +149,8 @@ fn main() {
     let steps_per_round = 100_000;
     let rounds = 7;
     let mut step_ns = Vec::new();
+    let mut state_ns = Vec::new();
+    let mut state_bytes = 0usize;
     let mut trivial_ns = Vec::new();
     let mut allocations = 0;
     let mut control = 0;
@@ -185,6 +195,19 @@ fn main() {
                 sink += p as usize as f64 * 0.0;
             }
             trivial_ns.push(in_trivial / steps_per_round as f64);
+            // A get/set FMU-state round trip, into a state kept from the previous round.
+            let mut saved: fmi2FMUstate = std::ptr::null_mut();
+            assert_eq!((fmu.get_state)(c, &mut saved), fmi2Status_fmi2OK);
+            let mut in_state = 0.0;
+            for _ in 0..steps_per_round {
+                let start = Instant::now();
+                (fmu.get_state)(c, &mut saved);
+                (fmu.set_state)(c, saved);
+                in_state += start.elapsed().as_nanos() as f64;
+            }
+            state_ns.push(in_state / steps_per_round as f64);
+            assert_eq!((fmu.state_size)(c, saved, &mut state_bytes), fmi2Status_fmi2OK);
+            assert_eq!((fmu.free_state)(c, &mut saved), fmi2Status_fmi2OK);
         }
         (fmu.free)(c);
         std::hint::black_box(sink);
@@ -196,10 +219,11 @@ fn main() {
         control = ALLOCATIONS.load(Ordering::Relaxed);
         (fmu.free)(other);
     }
-    let (step, trivial) = (median(step_ns), median(trivial_ns));
+    let (step, trivial, state) = (median(step_ns), median(trivial_ns), median(state_ns));
     println!("fmi2DoStep (h = 1 ms, swept sine, angle input): {step:.0} ns per call (median of {rounds} rounds of {steps_per_round})");
     println!("fmi2GetTypesPlatform (trivial call, same timing loop): {trivial:.0} ns per call");
     println!("ratio fmi2DoStep / trivial call: {:.1}", step / trivial);
+    println!("fmi2GetFMUstate + fmi2SetFMUstate round trip: {state:.0} ns ({:.2} x fmi2DoStep); serialized state: {state_bytes} bytes", state / step);
     println!("heap allocations inside {steps_per_round} fmi2DoStep calls: {allocations} (counter control: fmi2Instantiate made {control})");
     println!("target: at most 1000 ns per fmi2DoStep: {}", if step <= 1000.0 { "met" } else { "NOT met" });
 }
