@@ -26,7 +26,8 @@
 
 use std::collections::HashMap;
 use std::f64::consts::PI;
-use std::path::{Path, PathBuf};
+
+mod common;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
@@ -34,22 +35,6 @@ use fmi::traits::FmiImport;
 
 /// Communication step of the tests, s.
 const H: f64 = 1e-3;
-
-/// The packaged FMU. build.rs writes it to `<target dir>/fmu/SteeringSystem.fmu` whenever
-/// this test binary is built; the target dir is `CARGO_TARGET_DIR` (relative paths taken
-/// from the manifest directory, as build.rs does) or `<manifest>/target`.
-fn fmu_path() -> PathBuf {
-    let manifest = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let target_dir = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .or_else(|| option_env!("CARGO_TARGET_DIR").map(PathBuf::from));
-    let path = match target_dir {
-        Some(dir) => manifest.join(dir).join("fmu").join("SteeringSystem.fmu"),
-        None => PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/target/fmu/SteeringSystem.fmu")),
-    };
-    assert!(path.is_file(), "{} is missing: build.rs should have packaged it", path.display());
-    path
-}
 
 /// The FMU as imported by the `fmi` crate, with its value references by name.
 struct Fmu {
@@ -59,7 +44,7 @@ struct Fmu {
 
 impl Fmu {
     fn load() -> Fmu {
-        let import: Fmi2Import = fmi::import::from_path(fmu_path()).expect("the fmi crate imports the FMU");
+        let import: Fmi2Import = fmi::import::from_path(common::fmu_path()).expect("the fmi crate imports the FMU");
         let md = import.model_description();
         assert_eq!(md.fmi_version, "2.0");
         assert!(md.co_simulation.is_some(), "a Co-Simulation FMU");
