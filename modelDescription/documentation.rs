@@ -88,8 +88,10 @@ the energy J_sw omega_sw^2/2 + M s_dot^2/2 + k_g (theta_o - s/r_p)^2/2 is conser
 <ul>
 <li><b>driver.mode = 1, angle input.</b> The steering wheel follows driver.steeringWheelAngle.
 Within a communication step the angle moves on with the rate given by
-fmi2SetRealInputDerivatives (orders 1 and 2), or else with the input's change over the previous
-step. The reaction torque T_sw = J_sw alpha_sw + c_sw omega_sw + i_u T_g is output as
+fmi2SetRealInputDerivatives (orders 1 and 2, valid for the next step only), or else with the
+input's change over the previous step. Between a step and the next setting of the angle the
+outputs show the steering wheel where the step left it. Torque and kingpin-moment inputs take
+a first derivative too. The reaction torque T_sw = J_sw alpha_sw + c_sw omega_sw + i_u T_g is output as
 steeringWheel.torque.</li>
 <li><b>driver.mode = 2, torque input.</b> driver.steeringWheelTorque acts on the steering wheel,
 whose angle and speed are states; 0 N.m is hands off.</li>
@@ -101,6 +103,22 @@ static equilibrium under the kingpin moments. Kinematic ratios are outputs: shaf
 linkage ratio d delta_m/ds and overall ratio i = 1/(i_u r_p d delta_m/ds). The integrator is
 the classical fourth-order Runge-Kutta method with internal steps of at most 1 ms.</p>
 "#;
+
+fn capabilities() -> String {
+    let c = &CAPABILITIES;
+    let yes_no = |b: bool| if b { "yes" } else { "no" };
+    [
+        ("variable communication step sizes", yes_no(c.can_handle_variable_communication_step_size).to_string()),
+        ("input derivatives (fmi2SetRealInputDerivatives)", yes_no(c.can_interpolate_inputs).to_string()),
+        ("output derivatives, highest order", c.max_output_derivative_order.to_string()),
+        ("get, set and free the FMU state", yes_no(c.can_get_and_set_fmu_state).to_string()),
+        ("serialize the FMU state (versioned, checked format)", yes_no(c.can_serialize_fmu_state).to_string()),
+        ("directional derivatives", yes_no(c.provides_directional_derivative).to_string()),
+    ]
+    .iter()
+    .map(|(what, value)| format!("<li>{what}: {value}</li>"))
+    .collect()
+}
 
 pub fn index_html(guid: &str, version: &str) -> String {
     let mut rows = String::new();
@@ -131,6 +149,8 @@ pre{{background:#f4f4f4;padding:0.6em}}</style></head><body>
 outputs, the inputs the value depends on directly at a communication point.</p>
 <table><tr><th>VR</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th><th>direct dependencies</th></tr>
 {rows}</table>
+<h2>Capabilities</h2>
+<ul>{capabilities}</ul>
 <h2>Log categories</h2>
 <ul>{categories}</ul>
 </body></html>
@@ -138,6 +158,7 @@ outputs, the inputs the value depends on directly at a communication point.</p>
         name = MODEL_NAME,
         description = escape(MODEL_DESCRIPTION),
         equations = EQUATIONS,
+        capabilities = capabilities(),
         categories = LOG_CATEGORIES
             .iter()
             .map(|(n, d)| format!("<li><code>{n}</code>: {}</li>", escape(*d)))
