@@ -282,7 +282,6 @@ impl Simulation {
                 return Err(StepRefusal::Invalid(format!("the step would end at {end} s, after stopTime = {stop} s")));
             }
         }
-        let system = self.system.expect("a stepping instance has finished initialisation");
         // Steer release: the steering wheel goes on from the angle and rate the host last
         // prescribed, not from where the previous step's extrapolation ended.
         if self.inputs.mode == Mode::Torque && self.last_mode == Some(Mode::Angle) && self.angle_input_fresh {
@@ -292,6 +291,7 @@ impl Simulation {
             }
         }
         let drive = self.drive();
+        let system = self.system.as_ref().expect("a stepping instance has finished initialisation");
         match system.step(&self.state, drive, &self.moments(), end - self.time) {
             Ok(next) => {
                 self.history = Some(History {
