@@ -3,8 +3,10 @@
 
 PYTHON := .venv/bin/python
 FMU := target/fmu/SteeringSystem.fmu
+# The manoeuvre harness is used from its source tree.
+HARNESS := PYTHONPATH=harness/src
 
-.PHONY: setup fmu study test test-rust test-python memcheck bench clean
+.PHONY: setup fmu study test test-rust test-python memcheck bench bench-python clean
 
 setup:
 	bash scripts/setup.sh
@@ -13,8 +15,9 @@ setup:
 fmu: setup
 	cargo build --release
 
+# The study's three manoeuvres at the default parameters: plots, indices, study/README.md.
 study: fmu
-	$(PYTHON) scripts/first_look.py $(FMU)
+	$(HARNESS) $(PYTHON) -m steering_harness study --out study
 
 test: fmu test-rust test-python memcheck
 
@@ -22,7 +25,7 @@ test-rust:
 	cargo test
 
 test-python:
-	$(PYTHON) -m pytest tests/python -q
+	$(HARNESS) $(PYTHON) -m pytest tests/python harness/tests -q
 
 # The fuzzer and 10,000 instantiate/free cycles under valgrind memcheck.
 memcheck:
@@ -30,6 +33,10 @@ memcheck:
 
 bench: fmu
 	cargo bench --bench do_step
+
+# The master loop with the Python vehicle against the bare fmpy calls.
+bench-python: fmu
+	$(HARNESS) $(PYTHON) harness/bench_master.py
 
 clean:
 	cargo clean

@@ -5,7 +5,6 @@
 //!
 //! The truth is the same co-simulation with internal steps of 1 microsecond.
 
-use steering_fmu::model::dynamics::MAX_INTERNAL_STEP;
 use steering_fmu::model::integrator::substeps;
 use steering_fmu::model::{Drive, KingpinMoments, Parameters, SteeringSystem};
 
@@ -49,7 +48,7 @@ fn swept_sine_wheel_angles_within_1e_7_rad_of_microsecond_reference_and_fourth_o
     let system = Parameters::default().build().unwrap();
     let reference = run(&system, 1000);
     // The FMU takes one internal step per 1 ms communication step: `coarse` is what it does.
-    assert_eq!(substeps(STEP, MAX_INTERNAL_STEP), 1);
+    assert_eq!(substeps(STEP, system.max_internal_step()), 1);
     let coarse = run(&system, 1);
     let fine = run(&system, 2);
     let (e1, e2) = (max_difference(&coarse, &reference), max_difference(&fine, &reference));

@@ -22,8 +22,13 @@ use super::linkage::{LinkageKinematics, TieRodLinkage};
 use super::params::Parameters;
 
 /// The longest internal integration step, s. A communication step longer than this is
-/// split into equal substeps.
+/// split into equal substeps; stiff parameter sets shorten it further (see
+/// [`SteeringSystem::max_internal_step`]).
 pub const MAX_INTERNAL_STEP: f64 = 1.0e-3;
+
+/// The largest `|h lambda|` allowed for the fastest mode of the system. RK4 is stable up to
+/// 2.78; at 0.4 its error per step is still of order 1e-5 of the mode's amplitude.
+const MAX_STEP_TIMES_RATE: f64 = 0.4;
 
 /// Penetration into an end stop at which its damping is fully engaged, m. Ramping the
 /// damping in keeps the stop force continuous at contact.
@@ -153,6 +158,7 @@ pub struct SteeringSystem {
     cardan: DoubleCardan,
     gear: RackAndPinion,
     linkage: TieRodLinkage,
+    max_internal_step: f64,
 }
 
 /// Rack-side quantities at one instant.
@@ -163,7 +169,34 @@ struct RackBalance {
 
 impl SteeringSystem {
     pub(crate) fn new(parameters: Parameters, cardan: DoubleCardan, gear: RackAndPinion, linkage: TieRodLinkage) -> Self {
-        SteeringSystem { parameters, cardan, gear, linkage }
+        let mut system = SteeringSystem { parameters, cardan, gear, linkage, max_internal_step: MAX_INTERNAL_STEP };
+        system.max_internal_step = MAX_INTERNAL_STEP.min(MAX_STEP_TIMES_RATE / system.fastest_rate());
+        system
+    }
+
+    /// An upper bound of the eigenvalue magnitudes of the linearised system, 1/s: the
+    /// two-inertia gear mode, the end-stop mode and the damping rates, each with the
+    /// smallest rack inertia over the travel and the largest shaft ratio.
+    fn fastest_rate(&self) -> f64 {
+        let p = &self.parameters;
+        let travel = p.travel_limit;
+        let lightest_rack = (0..=20)
+            .map(|k| self.rack_inertia(&self.linkage.rates(travel * (k as f64 / 10.0 - 1.0))).0)
+            .fold(f64::INFINITY, f64::min);
+        // i_u peaks at 1 / (cos(beta1) cos(beta2)).
+        let ratio = 1.0 / (p.bend_angle_1.cos() * p.bend_angle_2.cos());
+        let r2 = p.pinion_radius * p.pinion_radius;
+        let gear_mode = (p.gear_stiffness * (ratio * ratio / p.steering_wheel_inertia + 1.0 / (r2 * lightest_rack))).sqrt();
+        let stop_mode = (p.stop_stiffness / lightest_rack).sqrt();
+        let rack_damping = (p.rack_damping + p.stop_damping + p.gear_damping / r2) / lightest_rack;
+        let wheel_damping = (p.steering_wheel_damping + p.gear_damping * ratio * ratio) / p.steering_wheel_inertia;
+        gear_mode.max(stop_mode).max(rack_damping).max(wheel_damping)
+    }
+
+    /// The longest internal step this system is integrated with, s: 1 ms, or less where
+    /// the parameters make a mode faster than RK4 resolves at 1 ms.
+    pub fn max_internal_step(&self) -> f64 {
+        self.max_internal_step
     }
 
     pub fn parameters(&self) -> &Parameters {
@@ -220,7 +253,7 @@ impl SteeringSystem {
     /// Advances `state` by `dt` under `drive` and constant kingpin `moments`. On failure the
     /// caller keeps its old state.
     pub fn step(&self, state: &State, drive: Drive, moments: &KingpinMoments, dt: f64) -> Result<State, StepError> {
-        self.step_with_substeps(state, drive, moments, dt, substeps(dt, MAX_INTERNAL_STEP))
+        self.step_with_substeps(state, drive, moments, dt, substeps(dt, self.max_internal_step))
     }
 
     /// [`Self::step`] in exactly `n` equal internal steps (for convergence studies).
@@ -492,6 +525,22 @@ mod tests {
         let out = system.outputs(&state, Drive::Torque { torque: 12.0, rate: 0.0 }, &moments);
         let balance = out.pinion_torque / system.gear().pinion_radius + out.stop_force;
         assert!(balance.abs() < 1e-6 * out.stop_force.abs(), "{balance}");
+    }
+
+    #[test]
+    fn default_parameters_step_at_one_millisecond_and_a_stiff_gear_shortens_the_step() {
+        assert_eq!(system_with(|_| {}).max_internal_step(), MAX_INTERNAL_STEP);
+        let stiff = system_with(|p| p.gear_stiffness = 1e5);
+        // Rack on gear: sqrt(k_g / (r_p^2 M)) is about 6000 rad/s with M near 36 kg.
+        assert!(stiff.max_internal_step() < 0.1e-3, "{}", stiff.max_internal_step());
+        // And the stiff system integrates stably at a 1 ms communication step.
+        let mut state = stiff.rest_state(0.0, &KingpinMoments::default()).unwrap();
+        for k in 0..2000 {
+            let angle = 0.3 * (k as f64 * 1e-3 * 6.0).sin();
+            state = stiff.step(&state, Drive::Angle { angle, speed: 1.8 * (k as f64 * 6e-3).cos(), acceleration: 0.0 }, &KingpinMoments::default(), 1e-3).unwrap();
+        }
+        let windup = stiff.gear().windup(stiff.cardan().kinematics(state.steering_wheel_angle).output_angle, state.rack_position);
+        assert!(windup.abs() < 1e-3, "the stiff gear barely winds up: {windup}");
     }
 
     #[test]

@@ -34,7 +34,6 @@ import math
 from dataclasses import dataclass, fields
 
 import numpy as np
-from scipy.linalg import expm
 
 
 @dataclass(frozen=True)
@@ -93,17 +92,55 @@ class Vehicle:
         return a_matrix, b_vector
 
     def discretise(self, speed: float, step_size: float) -> "Discretisation":
-        """Exact first-order-hold discretisation of the vehicle over one step (module docstring)."""
-        if not (step_size > 0.0 and math.isfinite(step_size)):
+        """Exact first-order-hold discretisation of the vehicle over one step (module docstring).
+
+        With ``P_n = (A h)^n / n!``: ``Phi = sum P_n``, the response to a held input
+        ``Gamma_a = h sum P_n / (n + 1) B`` and to a unit ramp over the step
+        ``Gamma_b = h sum P_n / ((n + 1)(n + 2)) B``, summed in plain floats until the terms
+        vanish in double precision (|A h| is about 0.01 at 1 ms, so a handful of terms);
+        cheap enough to redo every few steps while the speed changes. Steps with
+        ``|A h| > 1/2`` go through :meth:`discretise_by_exponential` (same map, scaling and squaring).
+        """
+        if not (isinstance(step_size, (int, float)) and step_size > 0.0 and math.isfinite(step_size)):
             raise ValueError(f"step_size = {step_size!r} s is refused: it must be a finite number above zero")
         a_matrix, b_vector = self.state_space(speed)
-        # exp([[A h, B h, 0], [0, 0, 1], [0, 0, 0]]) = [[Phi, Gamma_a, Gamma_b], [0, 1, 1], [0, 0, 1]]
-        # for x' = A x + B (u_0 + (u_1 - u_0) tau / h): x(h) = Phi x + Gamma_a u_0 + Gamma_b (u_1 - u_0).
+        h = float(step_size)
+        (a11, a12), (a21, a22) = (a_matrix * h).tolist()
+        b1, b2 = b_vector.tolist()
+        if max(abs(a11) + abs(a12), abs(a21) + abs(a22)) > 0.5:
+            return self.discretise_by_exponential(speed, step_size)
+        p11, p12, p21, p22 = 1.0, 0.0, 0.0, 1.0  # P_0
+        phi = [0.0, 0.0, 0.0, 0.0]
+        held = [0.0, 0.0, 0.0, 0.0]
+        ramp = [0.0, 0.0, 0.0, 0.0]
+        for n in range(40):
+            w_held, w_ramp = 1.0 / (n + 1), 1.0 / ((n + 1) * (n + 2))
+            for i, p in enumerate((p11, p12, p21, p22)):
+                phi[i] += p
+                held[i] += w_held * p
+                ramp[i] += w_ramp * p
+            if max(abs(p11), abs(p12), abs(p21), abs(p22)) < 1e-18:
+                break
+            k = 1.0 / (n + 1)
+            p11, p12, p21, p22 = ((p11 * a11 + p12 * a21) * k, (p11 * a12 + p12 * a22) * k,
+                                  (p21 * a11 + p22 * a21) * k, (p21 * a12 + p22 * a22) * k)
+        gamma_a = np.array([h * (held[0] * b1 + held[1] * b2), h * (held[2] * b1 + held[3] * b2)])
+        gamma_b = np.array([h * (ramp[0] * b1 + ramp[1] * b2), h * (ramp[2] * b1 + ramp[3] * b2)])
+        return Discretisation(speed=speed, step_size=h, transition=np.array([[phi[0], phi[1]], [phi[2], phi[3]]]),
+                              input_start=gamma_a - gamma_b, input_end=gamma_b)
+
+    def discretise_by_exponential(self, speed: float, step_size: float) -> "Discretisation":
+        """The same discretisation from the exponential of the augmented matrix (a reference for tests).
+
+        ``exp([[A h, B h, 0], [0, 0, 1], [0, 0, 0]]) = [[Phi, Gamma_a, Gamma_b], [0, 1, 1], [0, 0, 1]]``
+        for ``x' = A x + B (u_0 + (u_1 - u_0) tau / h)``: ``x(h) = Phi x + Gamma_a u_0 + Gamma_b (u_1 - u_0)``.
+        """
+        a_matrix, b_vector = self.state_space(speed)
         augmented = np.zeros((4, 4))
         augmented[:2, :2] = a_matrix * step_size
         augmented[:2, 2] = b_vector * step_size
         augmented[2, 3] = 1.0
-        e = expm(augmented)
+        e = matrix_exponential(augmented)
         phi, gamma_a, gamma_b = e[:2, :2], e[:2, 2], e[:2, 3]
         return Discretisation(speed=speed, step_size=step_size, transition=phi,
                               input_start=gamma_a - gamma_b, input_end=gamma_b)
@@ -138,6 +175,29 @@ class Discretisation:
     transition: np.ndarray
     input_start: np.ndarray
     input_end: np.ndarray
+
+
+def matrix_exponential(matrix: np.ndarray) -> np.ndarray:
+    """exp(matrix) by scaling and squaring of its Taylor series.
+
+    After scaling to a norm of at most 1/2 the series is summed until a term no longer
+    changes the result in double precision (at most 18 terms, truncation below 1e-21).
+    Agrees with scipy.linalg.expm to rounding; written out because that costs milliseconds
+    per call on this machine for a 4x4 matrix.
+    """
+    norm = float(np.max(np.sum(np.abs(matrix), axis=1)))
+    squarings = max(0, int(math.ceil(math.log2(norm / 0.5)))) if norm > 0.5 else 0
+    scaled = matrix / (2.0 ** squarings)
+    result = np.eye(matrix.shape[0])
+    term = np.eye(matrix.shape[0])
+    for n in range(1, 19):
+        term = term @ scaled / n
+        result = result + term
+        if np.max(np.abs(term)) <= 1e-18 * np.max(np.abs(result)):
+            break
+    for _ in range(squarings):
+        result = result @ result
+    return result
 
 
 def check_speed(speed: float, name: str = "speed") -> float:

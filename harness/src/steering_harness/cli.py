@@ -1,0 +1,178 @@
+"""Command line: ``python -m steering_harness SUBCOMMAND [options]``, one subcommand per function.
+
+Speeds are given in km/h and angles in degrees on the command line (the functions take
+SI units); FMU parameters as ``--param NAME=VALUE`` in the FMU's own units (rad, N.m/rad),
+vehicle parameters as ``--vehicle FIELD=VALUE`` (fields of :class:`Vehicle`). Errors in the
+arguments print one line naming the argument and exit with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+from dataclasses import fields
+
+from . import theory as th
+from .fmu import FmuError, read_steering_constants
+from .manoeuvres import GRAVITY, constant_radius, released_steering, steer_release, swept_sine
+from .study import default_fmu_path, study
+from .vehicle import Vehicle
+
+
+def _key_values(items: list[str] | None, what: str) -> dict[str, float]:
+    out = {}
+    for item in items or []:
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise ValueError(f"{what} '{item}' is refused: write NAME=VALUE")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise ValueError(f"{what} '{item}' is refused: {value!r} is not a number") from None
+    return out
+
+
+def _vehicle(items: list[str] | None) -> Vehicle:
+    values = _key_values(items, "--vehicle")
+    known = {f.name for f in fields(Vehicle)}
+    for name in values:
+        if name not in known:
+            raise ValueError(f"--vehicle {name}: not a vehicle parameter (known: {', '.join(sorted(known))})")
+    return Vehicle(**values)
+
+
+def _print_indices(indices, as_json: bool) -> None:
+    if as_json:
+        print(json.dumps({n: {"value": v, "unit": u} for n, v, u, _ in indices.rows()}, indent=2))
+        return
+    for name, value, unit, description in indices.rows():
+        print(f"{name:40s} {value:14.6g} {unit:12s} {description}")
+
+
+def _write_history(history, path: str | None) -> None:
+    if not path:
+        return
+    with open(path, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(history.dtype.names)
+        for row in history:
+            writer.writerow([f"{x:.10g}" for x in row])
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m steering_harness",
+                                     description="Manoeuvres of the steering-system FMU with a single-track car (fmpy).")
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--fmu", default=None, help="path of SteeringSystem.fmu (default: target/fmu/SteeringSystem.fmu)")
+    common.add_argument("--param", action="append", metavar="NAME=VALUE",
+                        help="FMU parameter, SI units, e.g. gear.stiffness=1e5 or cardan.phaseAngle=0.5236 (repeatable)")
+    common.add_argument("--vehicle", action="append", metavar="FIELD=VALUE",
+                        help="vehicle parameter, e.g. mass=2000 (repeatable)")
+    run = argparse.ArgumentParser(add_help=False, parents=[common])
+    run.add_argument("--step-size", type=float, default=1e-3, help="communication step, s (default 0.001)")
+    run.add_argument("--json", action="store_true", help="print the indices as JSON")
+    run.add_argument("--history", metavar="CSV", help="also write the time histories to this CSV file")
+    run.add_argument("--quiet", action="store_true", help="no progress line on stderr")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("study", parents=[common], help="the three manoeuvres, figures and tables in a directory")
+    p.add_argument("--out", default="study", help="output directory (default: study)")
+    p.add_argument("--quiet", action="store_true", help="no progress line on stderr")
+
+    p = sub.add_parser("swept-sine", parents=[run], help="swept-sine steering: yaw-rate gain, delay times")
+    p.add_argument("--speed", type=float, default=80.0, help="km/h (default 80)")
+    p.add_argument("--amplitude", type=float, default=25.0, help="steering-wheel amplitude, deg (default 25)")
+    p.add_argument("--band", type=float, nargs=2, default=(0.2, 2.0), metavar=("LOW", "HIGH"), help="Hz (default 0.2 2)")
+    p.add_argument("--sweep-duration", type=float, default=60.0, help="s (default 60)")
+    p.add_argument("--gain-frequency", type=float, default=0.2, help="Hz (default 0.2)")
+    p.add_argument("--delay-frequency", type=float, default=1.0, help="Hz (default 1)")
+
+    p = sub.add_parser("constant-radius", parents=[run], help="constant radius, speed raised slowly: SW angle gradient")
+    p.add_argument("--radius", type=float, default=100.0, help="m (default 100)")
+    p.add_argument("--speed-rate", type=float, default=0.15, help="speed rise, m/s^2 (default 0.15)")
+    p.add_argument("--ay-range", type=float, nargs=2, default=(0.03, 0.45), metavar=("START", "END"),
+                   help="lateral acceleration covered, g (default 0.03 0.45)")
+
+    p = sub.add_parser("steer-release", parents=[run], help="steady cornering, then hands off: yaw-rate magnitude ratio")
+    p.add_argument("--speed", type=float, default=100.0, help="km/h (default 100)")
+    p.add_argument("--lateral-acceleration", type=float, default=4.0, help="m/s^2 (default 4)")
+    p.add_argument("--after-release", type=float, default=6.0, help="s (default 6)")
+
+    p = sub.add_parser("released-steering", parents=[run], help="free control from straight running: growth rate")
+    p.add_argument("--speed", type=float, required=True, help="km/h")
+    p.add_argument("--angle", type=float, default=5.0, help="initial steering-wheel angle, deg (default 5)")
+    p.add_argument("--duration", type=float, default=8.0, help="s (default 8)")
+
+    p = sub.add_parser("theory", parents=[common], help="the linear theory for the FMU's parameters")
+    p.add_argument("--speed", type=float, default=80.0, help="km/h (default 80)")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        fmu = args.fmu if args.fmu else default_fmu_path()
+        params = _key_values(args.param, "--param")
+        vehicle = _vehicle(args.vehicle)
+        progress = not getattr(args, "quiet", False)
+        if args.command == "study":
+            study(fmu, out=args.out, vehicle=vehicle, steering_parameters=params, progress=progress)
+            return 0
+        if args.command == "theory":
+            _print_theory(fmu, params, vehicle, args.speed / 3.6)
+            return 0
+        options = dict(vehicle=vehicle, steering_parameters=params, step_size=args.step_size, progress=progress)
+        if args.command == "swept-sine":
+            history, indices = swept_sine(fmu, speed=args.speed / 3.6, amplitude=math.radians(args.amplitude),
+                                          frequency_band=tuple(args.band), sweep_duration=args.sweep_duration,
+                                          gain_frequency=args.gain_frequency, delay_frequency=args.delay_frequency, **options)
+        elif args.command == "constant-radius":
+            history, indices = constant_radius(fmu, radius=args.radius, speed_rate=args.speed_rate,
+                                               start_lateral_acceleration=args.ay_range[0] * GRAVITY,
+                                               end_lateral_acceleration=args.ay_range[1] * GRAVITY, **options)
+        elif args.command == "steer-release":
+            history, indices = steer_release(fmu, speed=args.speed / 3.6, lateral_acceleration=args.lateral_acceleration,
+                                             after_release=args.after_release, **options)
+        else:
+            history, indices = released_steering(fmu, speed=args.speed / 3.6, steering_wheel_angle=math.radians(args.angle),
+                                                 duration=args.duration, **options)
+        _print_indices(indices, args.json)
+        _write_history(history, args.history)
+        return 0
+    except (ValueError, FileNotFoundError, FmuError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+
+
+def _print_theory(fmu, params, vehicle: Vehicle, speed: float) -> None:
+    st = read_steering_constants(fmu, params)
+    i = st.overall_ratio
+    cf_eff = th.effective_front_cornering_stiffness(vehicle, st)
+    rows = [
+        ("on-centre overall ratio i", i, "1"),
+        ("gear stiffness at the wheels k_w", st.gear_stiffness_at_wheel, "N.m/rad"),
+        ("effective front cornering stiffness C_f,eff", cf_eff, "N/rad"),
+        ("stability factor K (rigid)", th.stability_factor(vehicle), "s^2/m^2"),
+        ("stability factor K (compliant)", th.stability_factor(vehicle, cf_eff), "s^2/m^2"),
+        (f"steady yaw-rate gain at {3.6 * speed:g} km/h (rigid)", th.steady_state_yaw_rate_gain(speed, vehicle, i), "1/s"),
+        (f"steady yaw-rate gain at {3.6 * speed:g} km/h (compliant)", th.steady_state_yaw_rate_gain(speed, vehicle, i, cf_eff), "1/s"),
+        ("SW angle gradient (rigid)", math.degrees(th.steering_wheel_angle_gradient(vehicle, i)), "deg/(m/s^2)"),
+        ("SW angle gradient (compliant)", math.degrees(th.steering_wheel_angle_gradient(vehicle, i, cf_eff)), "deg/(m/s^2)"),
+    ]
+    for rigid in (True, False):
+        v = th.free_control_critical_speed(vehicle, st, rigid=rigid)
+        rows.append((f"free-control critical speed ({'rigid quartic' if rigid else 'full linear model'})",
+                     math.nan if v is None else 3.6 * v, "km/h (nan: none below 360)"))
+    a = th.free_control_polynomial(speed, vehicle, st)
+    rows.append((f"free-control Routh Delta_3 at {3.6 * speed:g} km/h (> 0 stable)",
+                 th.free_control_routh_condition(speed, vehicle, st), "-"))
+    for name, value, unit in rows:
+        print(f"{name:58s} {value:14.6g} {unit}")
+    print("free-control quartic a4..a0:", " ".join(f"{c:.6g}" for c in a))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

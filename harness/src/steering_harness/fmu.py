@@ -1,0 +1,230 @@
+"""Opening SteeringSystem.fmu: checks, value references by name, one FMU2Slave instance.
+
+Everything that touches the .fmu file lives here: the checks that turn a missing or
+broken file into an error naming ``fmu_path``, the table of value references read from
+modelDescription.xml (never hard-coded), the parameters and their start values, the
+instance's life cycle (instantiate, parameters before fmi2ExitInitializationMode,
+terminate, free) and the FMU's log messages, kept so that an error can quote them.
+The hot loop of the co-simulation is in :mod:`steering_harness.master`.
+"""
+
+from __future__ import annotations
+
+import collections
+import math
+import pathlib
+import shutil
+import zipfile
+from ctypes import byref
+from typing import Mapping
+
+import fmpy
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+
+from .theory import SteeringConstants
+
+ANGLE_MODE = 1
+"""driver.mode: the steering-wheel angle is prescribed."""
+TORQUE_MODE = 2
+"""driver.mode: the steering-wheel torque is prescribed (0 N.m = hands off)."""
+
+INPUTS = ("driver.mode", "driver.steeringWheelAngle", "driver.steeringWheelTorque",
+          "kingpin.momentLeft", "kingpin.momentRight")
+"""The FMU inputs the harness drives."""
+
+REQUIRED_OUTPUTS = ("wheel.angleLeft", "wheel.angleRight", "wheel.angleMean", "steeringWheel.angle",
+                    "steeringWheel.speed", "steeringWheel.torque", "rack.position", "rack.force",
+                    "ratio.shaft", "ratio.linkage", "ratio.overall")
+"""Outputs the manoeuvres and the theory read; every other Real output is recorded too."""
+
+THEORY_PARAMETERS = {
+    "pinion_radius": "gear.pinionRadius", "gear_stiffness": "gear.stiffness", "gear_damping": "gear.damping",
+    "steering_wheel_inertia": "steeringWheel.inertia", "steering_wheel_damping": "steeringWheel.damping",
+    "rack_mass": "rack.mass", "rack_damping": "rack.damping", "kingpin_inertia": "wheel.kingpinInertia",
+}
+"""SteeringConstants field -> FMU parameter."""
+
+MODEL_IDENTIFIER = "SteeringSystem"
+
+
+class FmuError(RuntimeError):
+    """The FMU refused a call during a run; the message carries its log."""
+
+
+class SteeringModel:
+    """The checked model description of a steering-system .fmu.
+
+    Raises FileNotFoundError when ``fmu_path`` does not exist and ValueError when it is not
+    a usable FMU (not a zip archive, no readable modelDescription.xml, not FMI 2.0
+    Co-Simulation, no binary for this platform, variables of the interface missing).
+    """
+
+    def __init__(self, fmu_path) -> None:
+        path = pathlib.Path(fmu_path)
+        if not path.exists():
+            raise FileNotFoundError(
+                f"fmu_path = '{path}': no such file (build it with `cargo build --release`, "
+                f"which leaves target/fmu/SteeringSystem.fmu)")
+        if not path.is_file() or not zipfile.is_zipfile(path):
+            raise ValueError(f"fmu_path = '{path}' is not an FMU: it is not a zip archive")
+        try:
+            md = read_model_description(str(path))
+        except Exception as e:  # fmpy raises plain exceptions for missing or malformed XML
+            raise ValueError(f"fmu_path = '{path}' is a broken FMU: its modelDescription.xml cannot be read ({e})") from e
+        if md.fmiVersion != "2.0" or md.coSimulation is None:
+            raise ValueError(f"fmu_path = '{path}' is not an FMI 2.0 Co-Simulation FMU (fmiVersion {md.fmiVersion})")
+        identifier = md.coSimulation.modelIdentifier
+        binary = f"binaries/{fmpy.platform}/{identifier}{fmpy.sharedLibraryExtension}"
+        with zipfile.ZipFile(path) as archive:
+            if binary not in archive.namelist():
+                raise ValueError(f"fmu_path = '{path}' is a broken FMU: it has no {binary} for this platform")
+        self.path = path
+        self.description = md
+        self.model_identifier = identifier
+        self.variables = {v.name: v for v in md.modelVariables}
+        missing = [n for n in INPUTS + REQUIRED_OUTPUTS if n not in self.variables]
+        if missing:
+            raise ValueError(f"fmu_path = '{path}' is not the steering-system FMU: it lacks {', '.join(missing)}")
+        self.value_references = {name: v.valueReference for name, v in self.variables.items()}
+        self.real_outputs = tuple(v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real")
+        self.parameters = {v.name: float(v.start) for v in md.modelVariables
+                           if v.causality == "parameter" and v.type == "Real" and v.start is not None}
+
+    def check_parameters(self, parameters: Mapping[str, float] | None) -> dict[str, float]:
+        """The FMU parameters to set, checked by name and value (ValueError naming the offender)."""
+        checked: dict[str, float] = {}
+        for name, value in (parameters or {}).items():
+            if name not in self.parameters:
+                known = ", ".join(sorted(self.parameters))
+                raise ValueError(f"steering_parameters: '{name}' is not a parameter of the FMU (known: {known})")
+            if not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ValueError(f"steering_parameters: {name} = {value!r} is refused: it must be a finite number")
+            checked[name] = float(value)
+        return checked
+
+
+class SteeringInstance:
+    """One initialised instance of the FMU (a context manager; ``close`` frees it).
+
+    Parameters are set in initialisation mode; the steering wheel starts at
+    ``steering_wheel_angle`` with the rack at rest in equilibrium under ``kingpin_moments``.
+    """
+
+    def __init__(self, model: SteeringModel, *, steering_parameters: Mapping[str, float] | None = None,
+                 mode: int = ANGLE_MODE, steering_wheel_angle: float = 0.0, steering_wheel_torque: float = 0.0,
+                 kingpin_moments: tuple[float, float] = (0.0, 0.0), start_time: float = 0.0,
+                 instance_name: str = "steering_harness") -> None:
+        if mode not in (ANGLE_MODE, TORQUE_MODE):
+            raise ValueError(f"mode = {mode!r} is refused: 1 (angle input) or 2 (torque input)")
+        self.model = model
+        self.parameters = dict(model.parameters)
+        self.parameters.update(model.check_parameters(steering_parameters))
+        self.messages: collections.deque[str] = collections.deque(maxlen=20)
+        self._unzipped = extract(str(model.path))
+        self.slave = None
+        try:
+            self._instantiate(instance_name)
+            self._initialise(model.check_parameters(steering_parameters), mode, steering_wheel_angle,
+                             steering_wheel_torque, kingpin_moments, start_time)
+        except BaseException:
+            self.close()
+            raise
+
+    # -- life cycle --------------------------------------------------------------------
+
+    def _instantiate(self, instance_name: str) -> None:
+        def logger(component, instance, status, category, message):
+            text = message.decode("utf-8", "replace") if message else ""
+            label = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"][status] if 0 <= status <= 5 else str(status)
+            self.messages.append(f"[{label}] {text}")
+
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+        callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(fmpy.calloc)
+        callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(fmpy.free)
+        from fmpy.logging import addLoggerProxy  # formats the variadic message in C
+        addLoggerProxy(byref(callbacks))
+        self._callbacks = callbacks  # the C side keeps pointers into it: keep it alive
+        md = self.model.description
+        self.slave = FMU2Slave(guid=md.guid, unzipDirectory=self._unzipped,
+                               modelIdentifier=self.model.model_identifier, instanceName=instance_name)
+        self.slave.instantiate(callbacks=callbacks)
+
+    def _initialise(self, parameters, mode, steering_wheel_angle, steering_wheel_torque, kingpin_moments, start_time):
+        vr = self.model.value_references
+        s = self.slave
+        s.setupExperiment(startTime=start_time)
+        s.enterInitializationMode()
+        for name, value in parameters.items():
+            try:
+                s.setReal([vr[name]], [value])
+            except FMICallException as e:
+                raise ValueError(f"steering_parameters: the FMU refuses {name} = {value!r}: {self.last_messages()}") from e
+        s.setInteger([vr["driver.mode"]], [mode])
+        s.setReal([vr["driver.steeringWheelAngle"], vr["driver.steeringWheelTorque"],
+                   vr["kingpin.momentLeft"], vr["kingpin.momentRight"]],
+                  [steering_wheel_angle, steering_wheel_torque, kingpin_moments[0], kingpin_moments[1]])
+        try:
+            s.exitInitializationMode()
+        except FMICallException as e:
+            raise ValueError(f"steering_parameters: the FMU refuses the parameter set: {self.last_messages()}") from e
+        self.mode = mode
+
+    def close(self) -> None:
+        """Terminates and frees the instance and removes the extracted files (idempotent)."""
+        if self.slave is not None:
+            try:
+                self.slave.terminate()
+            except Exception:
+                pass
+            try:
+                self.slave.freeInstance()
+            except Exception:
+                pass
+            self.slave = None
+        if self._unzipped is not None:
+            shutil.rmtree(self._unzipped, ignore_errors=True)
+            self._unzipped = None
+
+    def __enter__(self) -> "SteeringInstance":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # -- values --------------------------------------------------------------------------
+
+    def last_messages(self) -> str:
+        """The FMU's recent log messages, one line, for error texts."""
+        return " | ".join(self.messages) if self.messages else "(the FMU logged nothing)"
+
+    def get(self, *names: str) -> list[float]:
+        """Real values by name (not for the hot loop)."""
+        vr = self.model.value_references
+        return self.slave.getReal([vr[n] for n in names])
+
+    def set_mode(self, mode: int) -> None:
+        """Switches driver.mode at the current communication point."""
+        if mode not in (ANGLE_MODE, TORQUE_MODE):
+            raise ValueError(f"mode = {mode!r} is refused: 1 (angle input) or 2 (torque input)")
+        self.slave.setInteger([self.model.value_references["driver.mode"]], [mode])
+        self.mode = mode
+
+    def steering_constants(self) -> SteeringConstants:
+        """The on-centre constants for the linear theory, read from this instance's outputs and parameters.
+
+        Meaningful right after initialisation at straight ahead with zero kingpin moments.
+        """
+        overall, shaft, linkage = self.get("ratio.overall", "ratio.shaft", "ratio.linkage")
+        values = {field: self.parameters[name] for field, name in THEORY_PARAMETERS.items()}
+        return SteeringConstants(overall_ratio=overall, shaft_ratio=shaft, linkage_ratio=linkage, **values)
+
+
+def read_steering_constants(fmu_path, steering_parameters: Mapping[str, float] | None = None) -> SteeringConstants:
+    """On-centre constants of the FMU with ``steering_parameters``, from a fresh instance at straight ahead."""
+    with SteeringInstance(SteeringModel(fmu_path), steering_parameters=steering_parameters,
+                          instance_name="constants") as instance:
+        return instance.steering_constants()

@@ -1,0 +1,157 @@
+"""Handling indices from time histories: pure functions on numpy arrays.
+
+Frequency response (swept sine). The transfer function is the H1 estimate
+``H1 = P_xy / P_xx`` (``scipy.signal.csd`` over ``scipy.signal.welch``) taken over the
+whole record as one rectangular segment, zero-padded to a fine frequency grid. The sweep
+starts and ends with the car in straight running, so input and response are complete
+transients and ``Y(f) = H(f) X(f)`` holds without leakage: for a linear system the estimate
+is exact. (Welch averaging of windowed segments of a sweep is not: the window does not
+commute with the system's delay, which biases gain and phase by a few percent.)
+
+The coherence ``|P_xy|^2 / (P_xx P_yy)`` is estimated with Welch averaging over Hann
+segments (50 % overlap) of ``segments_per_cycle / f_low`` seconds: for a linear, noise-free
+response it is close to 1; it falls where the response is not a linear function of the
+steering input (the universal joints' ratio fluctuation makes harmonics) or where the
+input has no power. A frequency band is resolved only if the record holds at least
+``MIN_SEGMENTS`` such segments; otherwise the functions refuse it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import signal
+
+SEGMENT_CYCLES = 4
+"""Cycles of the lowest analysed frequency in one coherence segment."""
+MIN_SEGMENTS = 4
+"""Fewest 50 %-overlapping segments the coherence estimate averages."""
+GRID_RESOLUTION = 0.01
+"""Frequency step of the H1 grid, Hz (the record is zero-padded to reach it)."""
+
+
+def coherence_segment(frequency_low: float) -> float:
+    """Length of one coherence segment for a band starting at ``frequency_low`` (Hz), s."""
+    return SEGMENT_CYCLES / frequency_low
+
+
+def required_record(frequency_low: float) -> float:
+    """The shortest record (s) that resolves a band starting at ``frequency_low`` (Hz)."""
+    return 0.5 * (MIN_SEGMENTS + 1) * coherence_segment(frequency_low)
+
+
+def check_band(frequency_band: tuple[float, float], record_duration: float, sample_rate: float) -> None:
+    """Raises ValueError (naming ``frequency_band``) unless the record resolves the band."""
+    low, high = frequency_band
+    if not (math.isfinite(low) and math.isfinite(high) and 0.0 < low < high):
+        raise ValueError(f"frequency_band = {frequency_band!r} Hz is refused: it needs 0 < low < high")
+    if high > sample_rate / 20.0:
+        raise ValueError(f"frequency_band = {frequency_band!r} Hz is refused: {high} Hz is above a twentieth of the "
+                         f"sample rate {sample_rate:g} Hz")
+    needed = required_record(low)
+    if record_duration < needed:
+        raise ValueError(
+            f"frequency_band = {frequency_band!r} Hz cannot be resolved: {low} Hz needs coherence segments of "
+            f"{coherence_segment(low):g} s and at least {needed:g} s of record for {MIN_SEGMENTS} of them, but the run "
+            f"is only {record_duration:g} s long (lengthen sweep_duration or raise the low frequency)")
+
+
+def transfer_function_estimate(x, y, sample_rate: float, resolution: float = GRID_RESOLUTION):
+    """Whole-record H1 estimate of y over x: (frequency Hz, complex H)."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    n = x.size
+    per_resolution = int(round(sample_rate / resolution))
+    nfft = per_resolution * int(math.ceil(n / per_resolution))
+    options = dict(fs=sample_rate, window="boxcar", nperseg=n, noverlap=0, nfft=nfft, detrend=False)
+    f, pxx = signal.welch(x, **options)
+    _, pxy = signal.csd(x, y, **options)
+    return f, pxy / pxx
+
+
+def coherence_estimate(x, y, sample_rate: float, frequency_low: float):
+    """Welch coherence of y and x with segments for a band from ``frequency_low``: (frequency Hz, gamma^2)."""
+    nperseg = int(round(coherence_segment(frequency_low) * sample_rate))
+    return signal.coherence(np.asarray(x, dtype=float), np.asarray(y, dtype=float), fs=sample_rate,
+                            window="hann", nperseg=nperseg, noverlap=nperseg // 2)
+
+
+def at_frequency(frequency, values, frequency_wanted: float):
+    """Linear interpolation of real or complex ``values`` at ``frequency_wanted``."""
+    values = np.asarray(values)
+    if np.iscomplexobj(values):
+        return complex(np.interp(frequency_wanted, frequency, values.real)
+                       + 1j * np.interp(frequency_wanted, frequency, values.imag))
+    return float(np.interp(frequency_wanted, frequency, values))
+
+
+def phase_deg(frequency, response, band: tuple[float, float]):
+    """Phase (deg) of ``response`` inside ``band``, unwrapped upward from the low end,
+    starting on the branch (-180, 180] there: (frequency, phase)."""
+    inside = (frequency >= band[0] - 1e-12) & (frequency <= band[1] + 1e-12)
+    f = frequency[inside]
+    return f, np.degrees(np.unwrap(np.angle(response[inside])))
+
+
+def delay_time(phase: float, frequency: float) -> float:
+    """tau = -phase / (360 f), s, phase in degrees."""
+    return -phase / (360.0 * frequency)
+
+
+def slope_between(x, y, low: float, high: float) -> tuple[float, float]:
+    """Least-squares straight line y = slope x + intercept through the points with low <= x <= high."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    inside = (x >= low) & (x <= high)
+    if np.count_nonzero(inside) < 10:
+        raise ValueError(f"too few samples between {low:g} and {high:g} to fit a slope")
+    slope, intercept = np.polyfit(x[inside], y[inside], 1)
+    return float(slope), float(intercept)
+
+
+def local_value(x, y, x_wanted: float, half_width: float) -> float:
+    """y at ``x_wanted`` from a straight line fitted over ``x_wanted +- half_width``."""
+    slope, intercept = slope_between(x, y, x_wanted - half_width, x_wanted + half_width)
+    return slope * x_wanted + intercept
+
+
+def first_peak(time, values, start_time: float, final_value: float) -> tuple[float, float]:
+    """The first extremum of ``values`` after ``start_time`` on the way to ``final_value``: (time, value).
+
+    The response starts at v0 = value at ``start_time`` and heads for ``final_value``; the
+    first peak is the first sample, after it has covered half of the way, where it stops
+    moving in that direction (an overshoot turns back there). A response that never turns
+    back has its peak at the final value (magnitude ratio 1).
+    """
+    time, values = np.asarray(time, dtype=float), np.asarray(values, dtype=float)
+    k0 = int(np.searchsorted(time, start_time))
+    v0 = values[k0]
+    direction = math.copysign(1.0, final_value - v0)
+    progress = direction * (values[k0:] - v0)
+    half = 0.5 * abs(final_value - v0)
+    beyond_half = np.flatnonzero(progress >= half)
+    if beyond_half.size == 0:
+        raise ValueError("the response never covers half of the way to its final value")
+    k = k0 + int(beyond_half[0])
+    moving = np.diff(direction * values[k:])
+    turning = np.flatnonzero(moving <= 0.0)
+    if turning.size == 0:
+        return float(time[-1]), float(final_value)
+    k_peak = k + int(turning[0])
+    return float(time[k_peak]), float(values[k_peak])
+
+
+def magnitude_ratio(value_at_release: float, first_peak_value: float, final_value: float) -> float:
+    """(first peak - value at release) / (final steady value - value at release)."""
+    return (first_peak_value - value_at_release) / (final_value - value_at_release)
+
+
+def envelope_growth_rate(time, values) -> float:
+    """Growth rate sigma (1/s) of an oscillation about zero, from a straight line through
+    log|peaks| over time (positive: diverging, negative: decaying)."""
+    time, values = np.asarray(time, dtype=float), np.asarray(values, dtype=float)
+    magnitude = np.abs(values)
+    peaks = np.flatnonzero((magnitude[1:-1] > magnitude[:-2]) & (magnitude[1:-1] >= magnitude[2:])) + 1
+    if peaks.size < 4:
+        raise ValueError("too few oscillation peaks to fit a growth rate")
+    slope, _ = np.polyfit(time[peaks], np.log(magnitude[peaks]), 1)
+    return float(slope)

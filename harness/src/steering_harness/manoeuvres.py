@@ -1,0 +1,399 @@
+"""The study's three manoeuvres, and the released steering of the free-control check.
+
+Each function runs the steering FMU with the single-track vehicle through
+:class:`~steering_harness.master.CoSimulation` and returns ``(history, indices)``: the
+time histories as a numpy structured array (columns in
+:meth:`~steering_harness.master.CoSimulation.history`) and the indices as a dataclass.
+Indices are computed from the FMU's outputs and the vehicle's response only; the linear
+theory appears nowhere here except as the drivers' rough idea of the car.
+
+Arguments are checked before anything runs; a bad one raises ValueError (or
+FileNotFoundError for a missing .fmu) with a message that names it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from typing import Mapping
+
+import numpy as np
+
+from . import indices as ix
+from .drivers import (ConstantRadiusDriver, HandsOff, LateralAccelerationHold, OpenLoop, SteadyStateModel,
+                      SweptSine)
+from .fmu import TORQUE_MODE, SteeringModel
+from .master import CoSimulation, Progress
+from .theory import stability_factor
+from .vehicle import Vehicle, check_speed
+
+GRAVITY = 9.80665
+"""Standard gravity g, m/s^2 (for indices quoted in g)."""
+
+
+def _unit(unit: str, description: str):
+    return field(metadata={"unit": unit, "description": description})
+
+
+class IndexRecord:
+    """Mixin for the indices dataclasses: the scalar indices as rows (name, value, unit, description)."""
+
+    def rows(self) -> list[tuple[str, float, str, str]]:
+        out = []
+        for f in fields(self):
+            if "unit" in f.metadata:
+                out.append((f.name, getattr(self, f.name), f.metadata["unit"], f.metadata["description"]))
+        return out
+
+    def as_dict(self) -> dict[str, float]:
+        return {name: value for name, value, _, _ in self.rows()}
+
+
+def _check_positive(name: str, value, unit: str, *, allow_zero: bool = False) -> float:
+    ok = isinstance(value, (int, float)) and math.isfinite(value) and (value >= 0.0 if allow_zero else value > 0.0)
+    if not ok:
+        what = "zero or above" if allow_zero else "above zero"
+        raise ValueError(f"{name} = {value!r} {unit} is refused: it must be a finite number {what}")
+    return float(value)
+
+
+def _progress(enabled: bool, label: str, duration: float):
+    return Progress(label, duration) if enabled else None
+
+
+def _driver_model(sim: CoSimulation, vehicle: Vehicle) -> SteadyStateModel:
+    """The drivers' idea of the car: rigid single track with the FMU's on-centre overall ratio."""
+    return SteadyStateModel(overall_ratio=sim.steering.overall_ratio, wheelbase=vehicle.wheelbase,
+                            stability_factor=stability_factor(vehicle))
+
+
+# --- 1. swept sine ---------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class SweptSineIndices(IndexRecord):
+    """Indices of the swept-sine manoeuvre; ``curve`` and ``coherence`` are the frequency responses."""
+
+    speed: float = _unit("km/h", "vehicle speed")
+    amplitude: float = _unit("deg", "steering-wheel amplitude")
+    frequency_low: float = _unit("Hz", "lowest frequency of the sweep")
+    frequency_high: float = _unit("Hz", "highest frequency of the sweep")
+    gain_frequency: float = _unit("Hz", "frequency of the yaw-rate gain index")
+    yaw_rate_gain: float = _unit("1/s", "yaw-rate gain r/theta_sw ((deg/s)/deg) at gain_frequency")
+    yaw_rate_phase_at_gain_frequency: float = _unit("deg", "yaw-rate phase at gain_frequency")
+    delay_frequency: float = _unit("Hz", "frequency of the delay-time indices")
+    lateral_acceleration_phase: float = _unit("deg", "phase of a_y over theta_sw at delay_frequency")
+    lateral_acceleration_delay: float = _unit("s", "lateral-acceleration delay time -phase/(360 f) at delay_frequency")
+    yaw_rate_phase: float = _unit("deg", "phase of r over theta_sw at delay_frequency")
+    yaw_rate_delay: float = _unit("s", "yaw-rate delay time -phase/(360 f) at delay_frequency")
+    coherence_yaw_rate_min: float = _unit("1", "smallest coherence of r with theta_sw in the band")
+    coherence_lateral_acceleration_min: float = _unit("1", "smallest coherence of a_y with theta_sw in the band")
+    coherence_at_delay_frequency: float = _unit("1", "coherence of a_y with theta_sw at delay_frequency")
+    curve: np.ndarray = field(default=None, repr=False)
+    """frequency (Hz), yawRateGain (1/s), yawRatePhase (deg), lateralAccelerationGain ((m/s^2)/rad), lateralAccelerationPhase (deg)."""
+    coherence: np.ndarray = field(default=None, repr=False)
+    """frequency (Hz), yawRate, lateralAcceleration: coherence with the steering-wheel angle."""
+
+
+def swept_sine(fmu_path, *, speed: float = 80.0 / 3.6, amplitude: float = math.radians(25.0),
+               frequency_band: tuple[float, float] = (0.2, 2.0), sweep_duration: float = 60.0,
+               lead_in_cycles: int = 4, lead_out_cycles: int = 10, tail: float = 3.0, gain_frequency: float = 0.2, delay_frequency: float = 1.0,
+               vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
+               step_size: float = 1e-3, progress: bool = False):
+    """Swept-sine steering in angle mode (ISO 7401 style): yaw-rate gain and delay times.
+
+    ``speed`` m/s, ``amplitude`` rad (steering wheel), ``frequency_band`` Hz. Returns
+    ``(history, SweptSineIndices)``.
+    """
+    check_speed(speed)
+    sweep = SweptSine(amplitude=amplitude, frequency_band=tuple(frequency_band), sweep_duration=sweep_duration,
+                      lead_in_cycles=lead_in_cycles, lead_out_cycles=lead_out_cycles, tail=tail)
+    _check_positive("step_size", step_size, "s")
+    ix.check_band(sweep.frequency_band, sweep.duration, 1.0 / step_size)
+    low, high = sweep.frequency_band
+    for name, f in (("gain_frequency", gain_frequency), ("delay_frequency", delay_frequency)):
+        if not (isinstance(f, (int, float)) and low <= f <= high):
+            raise ValueError(f"{name} = {f!r} Hz is refused: it must lie inside frequency_band = {sweep.frequency_band!r} Hz")
+    SteeringModel(fmu_path)
+
+    steps = int(round(sweep.duration / step_size))
+    angle = sweep.angle(np.arange(steps) * step_size)
+    with CoSimulation(fmu_path, speed=speed, duration=steps * step_size, vehicle=vehicle,
+                      steering_parameters=steering_parameters, step_size=step_size,
+                      progress=_progress(progress, "swept sine", steps * step_size)) as sim:
+        sim.advance(steps, OpenLoop(angle))
+        history = sim.history()
+    if sim.progress:
+        sim.progress.done()
+    return history, swept_sine_indices(history, frequency_band=sweep.frequency_band, amplitude=amplitude,
+                                       gain_frequency=gain_frequency, delay_frequency=delay_frequency)
+
+
+def swept_sine_indices(history: np.ndarray, *, frequency_band: tuple[float, float], amplitude: float,
+                       gain_frequency: float = 0.2, delay_frequency: float = 1.0) -> SweptSineIndices:
+    """Frequency responses and indices of a swept-sine history (module :mod:`~steering_harness.indices`)."""
+    t = history["time"]
+    rate = 1.0 / (t[1] - t[0])
+    ix.check_band(frequency_band, t[-1] - t[0], rate)
+    x = history["steeringWheel.angle"]
+    r, ay = history["vehicle.yawRate"], history["vehicle.lateralAcceleration"]
+    f, h_r = ix.transfer_function_estimate(x, r, rate)
+    _, h_ay = ix.transfer_function_estimate(x, ay, rate)
+    f_band, phase_r = ix.phase_deg(f, h_r, frequency_band)
+    _, phase_ay = ix.phase_deg(f, h_ay, frequency_band)
+    inside = (f >= frequency_band[0] - 1e-12) & (f <= frequency_band[1] + 1e-12)
+    curve = np.zeros(f_band.size, dtype=[("frequency", "f8"), ("yawRateGain", "f8"), ("yawRatePhase", "f8"),
+                                         ("lateralAccelerationGain", "f8"), ("lateralAccelerationPhase", "f8")])
+    curve["frequency"] = f_band
+    curve["yawRateGain"] = np.abs(h_r[inside])
+    curve["yawRatePhase"] = phase_r
+    curve["lateralAccelerationGain"] = np.abs(h_ay[inside])
+    curve["lateralAccelerationPhase"] = phase_ay
+
+    fc, coh_r = ix.coherence_estimate(x, r, rate, frequency_band[0])
+    _, coh_ay = ix.coherence_estimate(x, ay, rate, frequency_band[0])
+    in_c = (fc >= frequency_band[0] - 1e-12) & (fc <= frequency_band[1] + 1e-12)
+    coherence = np.zeros(np.count_nonzero(in_c), dtype=[("frequency", "f8"), ("yawRate", "f8"), ("lateralAcceleration", "f8")])
+    coherence["frequency"], coherence["yawRate"], coherence["lateralAcceleration"] = fc[in_c], coh_r[in_c], coh_ay[in_c]
+
+    phase_ay_at = ix.at_frequency(f_band, phase_ay, delay_frequency)
+    phase_r_at = ix.at_frequency(f_band, phase_r, delay_frequency)
+    return SweptSineIndices(
+        speed=float(np.mean(history["vehicle.speed"])) * 3.6,
+        amplitude=math.degrees(amplitude),
+        frequency_low=frequency_band[0], frequency_high=frequency_band[1],
+        gain_frequency=gain_frequency,
+        yaw_rate_gain=abs(ix.at_frequency(f, h_r, gain_frequency)),
+        yaw_rate_phase_at_gain_frequency=ix.at_frequency(f_band, phase_r, gain_frequency),
+        delay_frequency=delay_frequency,
+        lateral_acceleration_phase=phase_ay_at,
+        lateral_acceleration_delay=ix.delay_time(phase_ay_at, delay_frequency),
+        yaw_rate_phase=phase_r_at,
+        yaw_rate_delay=ix.delay_time(phase_r_at, delay_frequency),
+        coherence_yaw_rate_min=float(coh_r[in_c].min()),
+        coherence_lateral_acceleration_min=float(coh_ay[in_c].min()),
+        coherence_at_delay_frequency=ix.at_frequency(fc, coh_ay, delay_frequency),
+        curve=curve, coherence=coherence)
+
+
+# --- 2. constant radius ------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class ConstantRadiusIndices(IndexRecord):
+    """Indices of constant-radius cornering."""
+
+    radius: float = _unit("m", "radius of the circle")
+    steering_wheel_angle_gradient: float = _unit("deg/(m/s^2)", "slope of theta_sw over a_y between the gradient limits")
+    steering_wheel_angle_gradient_per_g: float = _unit("deg/g", "the same slope per g (9.80665 m/s^2)")
+    gradient_low: float = _unit("m/s^2", "lower limit of the gradient fit (0.05 g)")
+    gradient_high: float = _unit("m/s^2", "upper limit of the gradient fit (0.4 g)")
+    steering_wheel_angle_at_low: float = _unit("deg", "steering-wheel angle at the lower limit (0.05 g)")
+    radius_deviation_max: float = _unit("%", "largest deviation of the path radius V^2/a_y from R during the speed ramp")
+    yaw_rate_radius_deviation_max: float = _unit("%", "largest deviation of V/r from R during the speed ramp")
+    speed_low: float = _unit("km/h", "speed at the start of the ramp")
+    speed_high: float = _unit("km/h", "speed at the end of the ramp")
+
+
+def constant_radius(fmu_path, *, radius: float = 100.0, start_lateral_acceleration: float = 0.03 * GRAVITY,
+                    end_lateral_acceleration: float = 0.45 * GRAVITY, speed_rate: float = 0.15,
+                    settle_time: float = 10.0, gradient_range: tuple[float, float] = (0.05 * GRAVITY, 0.4 * GRAVITY),
+                    speed_update: float = 0.005, vehicle: Vehicle = Vehicle(),
+                    steering_parameters: Mapping[str, float] | None = None, step_size: float = 1e-3,
+                    progress: bool = False):
+    """Constant-radius cornering (ISO 4138 style) with the speed raised slowly.
+
+    The driver holds a left-hand circle of ``radius`` m (:class:`ConstantRadiusDriver`). The
+    speed is held at ``sqrt(R a_start)`` for ``settle_time`` s, then raised at ``speed_rate``
+    m/s^2 to ``sqrt(R a_end)`` (updated every ``speed_update`` s, each block at its mid-time
+    speed). Slowly matters: the sideslip changes with speed, and the lateral acceleration
+    differs from the steady ``V^2/R`` by ``v_y_dot = V_dot d(V beta)/dV``, which at the default
+    rate stays below 0.5 % of it. Each speed update changes the slip angles (they go with
+    1/V) and so makes the lateral acceleration jump a little: 0.75 mm/s every 5 ms keeps
+    the jumps below 0.1 %. Returns ``(history, ConstantRadiusIndices)``.
+    """
+    _check_positive("radius", radius, "m")
+    _check_positive("start_lateral_acceleration", start_lateral_acceleration, "m/s^2")
+    _check_positive("speed_rate", speed_rate, "m/s^2")
+    _check_positive("settle_time", settle_time, "s", allow_zero=True)
+    _check_positive("step_size", step_size, "s")
+    _check_positive("speed_update", speed_update, "s")
+    if not (isinstance(end_lateral_acceleration, (int, float)) and end_lateral_acceleration > start_lateral_acceleration):
+        raise ValueError(f"end_lateral_acceleration = {end_lateral_acceleration!r} m/s^2 is refused: it must exceed "
+                         f"start_lateral_acceleration = {start_lateral_acceleration!r} m/s^2")
+    low, high = gradient_range
+    if not (start_lateral_acceleration < low < high < end_lateral_acceleration):
+        raise ValueError(f"gradient_range = {gradient_range!r} m/s^2 is refused: it must lie inside the ramp "
+                         f"({start_lateral_acceleration:g}, {end_lateral_acceleration:g}) m/s^2")
+    SteeringModel(fmu_path)
+
+    speed_start, speed_end = math.sqrt(radius * start_lateral_acceleration), math.sqrt(radius * end_lateral_acceleration)
+    block = max(1, int(round(speed_update / step_size)))
+    settle_steps = int(round(settle_time / step_size))
+    ramp_blocks = int(math.ceil((speed_end - speed_start) / speed_rate / (block * step_size)))
+    total = settle_steps + ramp_blocks * block
+    with CoSimulation(fmu_path, speed=speed_start, duration=total * step_size, vehicle=vehicle,
+                      steering_parameters=steering_parameters, step_size=step_size,
+                      progress=_progress(progress, "constant radius", total * step_size)) as sim:
+        driver = ConstantRadiusDriver(radius, _driver_model(sim, vehicle), step_size=step_size, speed=sim.speed)
+        sim.advance(settle_steps, driver)
+        for n in range(ramp_blocks):
+            sim.set_speed(min(speed_start + speed_rate * (n + 0.5) * block * step_size, speed_end))
+            driver.speed = sim.speed
+            sim.advance(block, driver)
+        history = sim.history()
+    if sim.progress:
+        sim.progress.done()
+    return history, constant_radius_indices(history, radius=radius, ramp_start=settle_steps * step_size,
+                                            gradient_range=gradient_range)
+
+
+def constant_radius_indices(history: np.ndarray, *, radius: float, ramp_start: float,
+                            gradient_range: tuple[float, float] = (0.05 * GRAVITY, 0.4 * GRAVITY)) -> ConstantRadiusIndices:
+    """Steering-wheel angle gradient and radius check of a constant-radius history."""
+    ramp = history[history["time"] >= ramp_start]
+    ay = ramp["vehicle.lateralAcceleration"]
+    sw = np.degrees(ramp["steeringWheel.angle"])
+    low, high = gradient_range
+    if ay.max() < high or ay.min() > low:
+        raise ValueError(f"the run covers a_y from {ay.min():.3f} to {ay.max():.3f} m/s^2, not the gradient range {gradient_range!r}")
+    slope, _ = ix.slope_between(ay, sw, low, high)
+    speed = ramp["vehicle.speed"]
+    path_radius = speed ** 2 / ay
+    yaw_radius = speed / ramp["vehicle.yawRate"]
+    return ConstantRadiusIndices(
+        radius=radius,
+        steering_wheel_angle_gradient=slope,
+        steering_wheel_angle_gradient_per_g=slope * GRAVITY,
+        gradient_low=low, gradient_high=high,
+        steering_wheel_angle_at_low=ix.local_value(ay, sw, low, 0.005 * GRAVITY),
+        radius_deviation_max=100.0 * float(np.max(np.abs(path_radius / radius - 1.0))),
+        yaw_rate_radius_deviation_max=100.0 * float(np.max(np.abs(yaw_radius / radius - 1.0))),
+        speed_low=float(speed[0]) * 3.6, speed_high=float(speed[-1]) * 3.6)
+
+
+# --- 3. steer release ---------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class SteerReleaseIndices(IndexRecord):
+    """Indices of cornering with steer release."""
+
+    speed: float = _unit("km/h", "vehicle speed")
+    release_time: float = _unit("s", "time of the release (switch to torque mode, 0 N.m)")
+    lateral_acceleration_at_release: float = _unit("m/s^2", "lateral acceleration at the release")
+    steering_wheel_angle_at_release: float = _unit("deg", "steering-wheel angle held before the release")
+    yaw_rate_at_release: float = _unit("deg/s", "yaw rate at the release")
+    yaw_rate_first_peak: float = _unit("deg/s", "first peak of the yaw rate after the release")
+    time_to_first_peak: float = _unit("s", "time from the release to the first yaw-rate peak")
+    yaw_rate_final: float = _unit("deg/s", "final steady yaw rate (mean of the last second)")
+    yaw_rate_magnitude_ratio: float = _unit("1", "(first peak - value at release)/(final value - value at release)")
+    steering_wheel_angle_first_peak: float = _unit("deg", "first steering-wheel angle peak after the release (overshoot through centre)")
+
+
+def steer_release(fmu_path, *, speed: float = 100.0 / 3.6, lateral_acceleration: float = 4.0, ramp_time: float = 2.0,
+                  settle_time: float = 5.0, hold_time: float = 2.0, after_release: float = 6.0,
+                  vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
+                  step_size: float = 1e-3, progress: bool = False):
+    """Cornering with steer release (ISO 17288 style).
+
+    Angle mode: a PI driver steers to ``lateral_acceleration`` (m/s^2, ramped over
+    ``ramp_time``, then ``settle_time`` to settle), the steering wheel is then held still for
+    ``hold_time``; at that communication point the FMU switches to torque mode with zero
+    torque (hands off) and runs ``after_release`` seconds. Returns
+    ``(history, SteerReleaseIndices)``.
+    """
+    check_speed(speed)
+    _check_positive("lateral_acceleration", lateral_acceleration, "m/s^2")
+    _check_positive("ramp_time", ramp_time, "s", allow_zero=True)
+    _check_positive("settle_time", settle_time, "s")
+    _check_positive("hold_time", hold_time, "s")
+    _check_positive("step_size", step_size, "s")
+    if not (isinstance(after_release, (int, float)) and after_release >= 2.0):
+        raise ValueError(f"after_release = {after_release!r} s is refused: at least 2 s are needed for the final value")
+    SteeringModel(fmu_path)
+
+    hold_from = ramp_time + settle_time
+    release_steps = int(round((hold_from + hold_time) / step_size))
+    free_steps = int(round(after_release / step_size))
+    total = release_steps + free_steps
+    with CoSimulation(fmu_path, speed=speed, duration=total * step_size, vehicle=vehicle,
+                      steering_parameters=steering_parameters, step_size=step_size,
+                      progress=_progress(progress, "steer release", total * step_size)) as sim:
+        driver = LateralAccelerationHold(lateral_acceleration, _driver_model(sim, vehicle), speed=speed,
+                                         step_size=step_size, ramp_time=ramp_time, hold_from=hold_from)
+        sim.advance(release_steps, driver)
+        sim.set_mode(TORQUE_MODE)
+        sim.advance(free_steps, HandsOff())
+        history = sim.history()
+    if sim.progress:
+        sim.progress.done()
+    return history, steer_release_indices(history, release_time=release_steps * step_size)
+
+
+def steer_release_indices(history: np.ndarray, *, release_time: float) -> SteerReleaseIndices:
+    """Yaw-rate magnitude ratio and companions of a steer-release history."""
+    t = history["time"]
+    r = np.degrees(history["vehicle.yawRate"])
+    sw = np.degrees(history["steeringWheel.angle"])
+    k = int(np.searchsorted(t, release_time - 1e-9))
+    last_second = t >= t[-1] - 1.0
+    final = float(np.mean(r[last_second]))
+    peak_time, peak = ix.first_peak(t, r, t[k], final)
+    sw_final = float(np.mean(sw[last_second]))
+    _, sw_peak = ix.first_peak(t, sw, t[k], sw_final)
+    return SteerReleaseIndices(
+        speed=float(history["vehicle.speed"][k]) * 3.6,
+        release_time=float(t[k]),
+        lateral_acceleration_at_release=float(history["vehicle.lateralAcceleration"][k]),
+        steering_wheel_angle_at_release=float(sw[k]),
+        yaw_rate_at_release=float(r[k]),
+        yaw_rate_first_peak=peak,
+        time_to_first_peak=peak_time - float(t[k]),
+        yaw_rate_final=final,
+        yaw_rate_magnitude_ratio=ix.magnitude_ratio(float(r[k]), peak, final),
+        steering_wheel_angle_first_peak=sw_peak)
+
+
+# --- free control ---------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class ReleasedSteeringIndices(IndexRecord):
+    """How the released steering's oscillation develops (free control)."""
+
+    speed: float = _unit("km/h", "vehicle speed")
+    initial_steering_wheel_angle: float = _unit("deg", "steering-wheel angle at the start, hands off")
+    growth_rate: float = _unit("1/s", "growth rate of the steering-wheel oscillation (negative: decays)")
+    frequency: float = _unit("Hz", "frequency of the steering-wheel oscillation")
+
+
+def released_steering(fmu_path, *, speed: float, steering_wheel_angle: float = math.radians(5.0),
+                      duration: float = 8.0, skip: float = 1.0, vehicle: Vehicle = Vehicle(),
+                      steering_parameters: Mapping[str, float] | None = None, step_size: float = 1e-3,
+                      progress: bool = False):
+    """Free control: hands off from the start (torque mode, zero torque) with the steering wheel
+    turned to ``steering_wheel_angle`` (rad) and the car running straight at ``speed`` (m/s).
+
+    The growth rate of the steering-wheel oscillation after ``skip`` seconds tells stable
+    (negative) from unstable (positive). Returns ``(history, ReleasedSteeringIndices)``.
+    """
+    check_speed(speed)
+    _check_positive("duration", duration, "s")
+    _check_positive("step_size", step_size, "s")
+    if not (isinstance(skip, (int, float)) and 0.0 <= skip < duration):
+        raise ValueError(f"skip = {skip!r} s is refused: it must lie in [0, duration)")
+    SteeringModel(fmu_path)
+    steps = int(round(duration / step_size))
+    with CoSimulation(fmu_path, speed=speed, duration=steps * step_size, vehicle=vehicle,
+                      steering_parameters=steering_parameters, step_size=step_size, mode=TORQUE_MODE,
+                      steering_wheel_angle=steering_wheel_angle,
+                      progress=_progress(progress, "released steering", steps * step_size)) as sim:
+        sim.advance(steps, HandsOff())
+        history = sim.history()
+    if sim.progress:
+        sim.progress.done()
+    late = history[history["time"] >= skip]
+    sw = late["steeringWheel.angle"]
+    crossings = np.flatnonzero(np.signbit(sw[1:]) != np.signbit(sw[:-1]))
+    frequency = (0.5 * (crossings.size - 1) / (late["time"][crossings[-1]] - late["time"][crossings[0]])
+                 if crossings.size >= 3 else math.nan)
+    return history, ReleasedSteeringIndices(
+        speed=speed * 3.6, initial_steering_wheel_angle=math.degrees(steering_wheel_angle),
+        growth_rate=ix.envelope_growth_rate(late["time"], sw), frequency=frequency)

@@ -1,0 +1,303 @@
+"""The co-simulation master: the steering FMU and the single-track vehicle, step by step.
+
+Every communication step (default 1 ms) at time ``t_k``:
+
+1. the vehicle, from its state ``(v_y, r)_k`` and the FMU's wheel angles ``delta_L,k``,
+   ``delta_R,k``, gives the tyre forces, the lateral acceleration and the kingpin moments;
+2. the driver gives the steering-wheel angle (angle mode) or torque (torque mode);
+3. ``fmi2SetReal`` sets driver input and kingpin moments, ``fmi2GetReal`` reads every Real
+   output at ``t_k`` (so outputs with direct feedthrough, such as the steering-wheel angle
+   and torque, belong to the inputs of ``t_k``);
+4. ``fmi2DoStep`` advances the FMU to ``t_k+1`` with the kingpin moments held;
+5. ``fmi2GetReal`` reads the new wheel angles, and the vehicle advances exactly with the
+   wheel angles ramped between ``t_k`` and ``t_k+1`` (see :mod:`steering_harness.vehicle`).
+
+Row k of the record is the communication point ``t_k``: FMU outputs, vehicle state and
+kingpin moments there. The value-reference arrays and the per-row output buffers are
+ctypes arrays prepared once; ``fmi2GetReal`` writes straight into the numpy record, so the
+loop allocates nothing but Python floats. Speed is constant within :meth:`advance`;
+:meth:`set_speed` re-discretises the vehicle between calls.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time as wallclock
+from typing import Callable, Mapping, Protocol
+
+import numpy as np
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import fmi2Real, fmi2True, fmi2ValueReference
+
+from .fmu import ANGLE_MODE, TORQUE_MODE, FmuError, SteeringInstance, SteeringModel
+from .vehicle import Vehicle, check_speed
+
+RECORDED_VEHICLE = ("vehicle.lateralVelocity", "vehicle.yawRate", "vehicle.lateralAcceleration",
+                    "kingpin.momentLeft", "kingpin.momentRight")
+"""Columns written by the loop after the FMU outputs, in this order."""
+
+LEADING = ("time", "driver.mode", "vehicle.speed")
+"""Columns filled per phase, before the FMU outputs."""
+
+DERIVED = ("tyre.forceLeft", "tyre.forceRight", "tyre.forceRear", "tyre.slipAngleLeft", "tyre.slipAngleRight",
+           "tyre.slipAngleRear", "vehicle.sideslipAngle", "vehicle.pathCurvature", "vehicle.yawAngle",
+           "vehicle.positionX", "vehicle.positionY")
+"""Columns computed from the others when the history is taken."""
+
+CHUNK = 5000
+"""Steps between progress reports."""
+
+
+class Driver(Protocol):
+    """What a driver does at each communication point: the FMU's driver input (rad or N.m)."""
+
+    def command(self, step: int, time: float, yaw_rate: float, lateral_acceleration: float) -> float: ...
+
+
+class Progress:
+    """A one-line progress report on stderr, rewritten at most every ``interval`` seconds."""
+
+    def __init__(self, label: str, total_time: float, *, stream=None, interval: float = 0.5) -> None:
+        self.label, self.total, self.stream, self.interval = label, total_time, stream or sys.stderr, interval
+        self._last = -math.inf
+        self._start = wallclock.perf_counter()
+
+    def __call__(self, simulated_time: float) -> None:
+        now = wallclock.perf_counter()
+        if now - self._last >= self.interval:
+            self._last = now
+            share = 100.0 * simulated_time / self.total if self.total > 0 else 100.0
+            self.stream.write(f"\r{self.label}: {share:5.1f} % ({simulated_time:6.1f} s of {self.total:.1f} s simulated, "
+                              f"{now - self._start:5.1f} s wall)")
+            self.stream.flush()
+
+    def done(self) -> None:
+        self.stream.write(f"\r{self.label}: done, {self.total:.1f} s simulated in "
+                          f"{wallclock.perf_counter() - self._start:.1f} s wall" + " " * 20 + "\n")
+        self.stream.flush()
+
+
+class CoSimulation:
+    """One manoeuvre's co-simulation of the steering FMU with the single-track vehicle.
+
+    ``duration`` (s) sizes the record; ``advance`` refuses to run past it. The FMU starts
+    in ``mode`` with the steering wheel at ``steering_wheel_angle`` (rad), the vehicle in
+    straight running at ``speed`` (m/s) unless ``lateral_velocity`` and ``yaw_rate`` say
+    otherwise. Close it (or use ``with``) to free the FMU instance.
+    """
+
+    def __init__(self, fmu_path, *, speed: float, duration: float, vehicle: Vehicle = Vehicle(),
+                 steering_parameters: Mapping[str, float] | None = None, step_size: float = 1e-3,
+                 mode: int = ANGLE_MODE, steering_wheel_angle: float = 0.0,
+                 lateral_velocity: float = 0.0, yaw_rate: float = 0.0,
+                 progress: Callable[[float], None] | None = None) -> None:
+        check_speed(speed)
+        if not (isinstance(step_size, (int, float)) and math.isfinite(step_size) and 0.0 < step_size <= 1e-2):
+            raise ValueError(f"step_size = {step_size!r} s is refused: it must lie in (0, 0.01] s")
+        if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration >= step_size):
+            raise ValueError(f"duration = {duration!r} s is refused: it must be at least one step_size ({step_size} s)")
+        model = SteeringModel(fmu_path)
+        self.model, self.vehicle, self.step_size = model, vehicle, float(step_size)
+        self.progress = progress
+        self.instance = SteeringInstance(model, steering_parameters=steering_parameters, mode=mode,
+                                         steering_wheel_angle=steering_wheel_angle)
+        try:
+            self.steering = self.instance.steering_constants() if steering_wheel_angle == 0.0 else None
+            self._check_step_size(self.step_size)
+            self._prepare_record(int(round(duration / self.step_size)))
+            self._prepare_calls()
+        except BaseException:
+            self.instance.close()
+            raise
+        self.mode = mode
+        self.step = 0
+        self.lateral_velocity, self.yaw_rate = float(lateral_velocity), float(yaw_rate)
+        self.wheel_angles = tuple(self.instance.get("wheel.angleLeft", "wheel.angleRight"))
+        self.set_speed(speed)
+
+    # -- set-up ---------------------------------------------------------------------------
+
+    def _check_step_size(self, step_size: float) -> None:
+        """Refuses a step too long for the FMU's RK4 on the gear mode (it integrates with the step, at most 1 ms)."""
+        p = self.instance.parameters
+        overall, shaft, linkage = self.instance.get("ratio.overall", "ratio.shaft", "ratio.linkage")
+        rack_inertia = p["rack.mass"] + 2.0 * p["wheel.kingpinInertia"] * linkage ** 2
+        pinion = p["gear.pinionRadius"]
+        # spring k_g between steering wheel (J_sw, through i_u) and rack (M r_p^2 at the pinion)
+        omega = math.sqrt(p["gear.stiffness"] * (shaft ** 2 / p["steeringWheel.inertia"] + 1.0 / (pinion ** 2 * rack_inertia)))
+        internal_step = min(step_size, 1e-3)
+        if internal_step * omega > 2.5:
+            raise ValueError(
+                f"step_size = {step_size:g} s is too long for gear.stiffness = {p['gear.stiffness']:g} N.m/rad: the "
+                f"FMU's RK4 integrates with the communication step (at most 1 ms) and the gear mode at "
+                f"{omega:.0f} rad/s needs step_size <= {2.5 / omega:.2e} s (h omega <= 2.5)")
+
+    def _prepare_record(self, steps: int) -> None:
+        self.fmu_columns = self.model.real_outputs
+        names = LEADING + self.fmu_columns + RECORDED_VEHICLE + DERIVED
+        self.columns = names
+        self.capacity = steps
+        self._buffer = np.full((steps, len(names)), np.nan)
+        first = len(LEADING)
+        width = len(names) - first
+        row_type = fmi2Real * width
+        stride = len(names) * 8
+        # One ctypes view per row, starting at the first FMU output: fmi2GetReal fills its
+        # head, the loop writes the vehicle columns after it.
+        self._rows = [row_type.from_buffer(self._buffer, k * stride + first * 8) for k in range(steps)]
+        self._vehicle_offset = len(self.fmu_columns)
+
+    def _prepare_calls(self) -> None:
+        vr = self.model.value_references
+        self._vr_inputs = {
+            ANGLE_MODE: (fmi2ValueReference * 3)(vr["driver.steeringWheelAngle"], vr["kingpin.momentLeft"], vr["kingpin.momentRight"]),
+            TORQUE_MODE: (fmi2ValueReference * 3)(vr["driver.steeringWheelTorque"], vr["kingpin.momentLeft"], vr["kingpin.momentRight"]),
+        }
+        self._inputs = (fmi2Real * 3)()
+        self._vr_outputs = (fmi2ValueReference * len(self.fmu_columns))(*[vr[n] for n in self.fmu_columns])
+        self._vr_wheels = (fmi2ValueReference * 2)(vr["wheel.angleLeft"], vr["wheel.angleRight"])
+        self._wheels = (fmi2Real * 2)()
+
+    # -- control -------------------------------------------------------------------------
+
+    @property
+    def time(self) -> float:
+        """The current communication point, s."""
+        return self.step * self.step_size
+
+    def set_speed(self, speed: float) -> None:
+        """Sets the vehicle speed (m/s) for the following steps."""
+        self.speed = check_speed(speed)
+        self._discretisation = self.vehicle.discretise(self.speed, self.step_size)
+
+    def set_mode(self, mode: int) -> None:
+        """Switches driver.mode at the current communication point (1 angle, 2 torque)."""
+        self.instance.set_mode(mode)
+        self.mode = mode
+
+    def advance(self, steps: int, driver: Driver) -> None:
+        """Runs ``steps`` communication steps with ``driver`` in the current mode and speed."""
+        if steps < 0 or self.step + steps > self.capacity:
+            raise ValueError(f"steps = {steps}: the record holds {self.capacity} steps and {self.step} are used")
+        begin = self.step
+        self._buffer[begin:begin + steps, 1] = self.mode
+        self._buffer[begin:begin + steps, 2] = self.speed
+        while self.step < begin + steps:
+            self._run(min(CHUNK, begin + steps - self.step), driver)
+            if self.progress is not None:
+                self.progress(self.time)
+
+    def _run(self, steps: int, driver: Driver) -> None:
+        """The hot loop (module docstring); locals only, no allocation but floats."""
+        v = self.vehicle
+        d = self._discretisation
+        speed, h = self.speed, self.step_size
+        inv_speed, inv_mass = 1.0 / speed, 1.0 / v.mass
+        half_cf, cr = 0.5 * v.front_cornering_stiffness, v.rear_cornering_stiffness
+        a, b, trail = v.cg_to_front_axle, v.cg_to_rear_axle, v.trail
+        # delta_m = (delta_L + delta_R)/2: the input coefficients take the sum
+        (p00, p01), (p10, p11) = d.transition
+        g0v, g0r = 0.5 * d.input_start
+        g1v, g1r = 0.5 * d.input_end
+        p00, p01, p10, p11, g0v, g0r, g1v, g1r = map(float, (p00, p01, p10, p11, g0v, g0r, g1v, g1r))
+        slave = self.instance.slave
+        component = slave.component
+        set_real, get_real, do_step = slave.fmi2SetReal, slave.fmi2GetReal, slave.fmi2DoStep
+        vr_inputs, inputs = self._vr_inputs[self.mode], self._inputs
+        vr_outputs, n_outputs = self._vr_outputs, len(self.fmu_columns)
+        vr_wheels, wheels = self._vr_wheels, self._wheels
+        rows, j = self._rows, self._vehicle_offset
+        command = driver.command
+        vy, r = self.lateral_velocity, self.yaw_rate
+        left, right = self.wheel_angles
+        k = self.step
+        try:
+            for k in range(self.step, self.step + steps):
+                t = k * h
+                slip_front = (vy + a * r) * inv_speed
+                force_left = half_cf * (left - slip_front)
+                force_right = half_cf * (right - slip_front)
+                ay = (force_left + force_right - cr * (vy - b * r) * inv_speed) * inv_mass
+                moment_left = -trail * force_left
+                moment_right = -trail * force_right
+                inputs[0] = command(k, t, r, ay)
+                inputs[1] = moment_left
+                inputs[2] = moment_right
+                set_real(component, vr_inputs, 3, inputs)
+                row = rows[k]
+                get_real(component, vr_outputs, n_outputs, row)
+                do_step(component, t, h, fmi2True)
+                get_real(component, vr_wheels, 2, wheels)
+                row[j] = vy
+                row[j + 1] = r
+                row[j + 2] = ay
+                row[j + 3] = moment_left
+                row[j + 4] = moment_right
+                steer_sum = left + right
+                left = wheels[0]
+                right = wheels[1]
+                new_sum = left + right
+                vy, r = (p00 * vy + p01 * r + g0v * steer_sum + g1v * new_sum,
+                         p10 * vy + p11 * r + g0r * steer_sum + g1r * new_sum)
+            k += 1
+        except FMICallException as e:
+            self.step = k
+            raise FmuError(f"the FMU refused {e} at t = {k * h:.4f} s: {self.instance.last_messages()}") from e
+        self.step = k
+        self.lateral_velocity, self.yaw_rate = vy, r
+        self.wheel_angles = (left, right)
+
+    # -- results ---------------------------------------------------------------------------
+
+    def history(self) -> np.ndarray:
+        """The record so far as a numpy structured array, one row per communication point.
+
+        Columns: ``time``, ``driver.mode``, ``vehicle.speed``, every Real output of the FMU
+        under its own name, the vehicle's ``vehicle.lateralVelocity``, ``vehicle.yawRate``,
+        ``vehicle.lateralAcceleration``, the inputs ``kingpin.momentLeft/Right`` and the
+        derived ``tyre.*``, ``vehicle.sideslipAngle``, ``vehicle.pathCurvature`` (a_y/V^2),
+        ``vehicle.yawAngle`` and ``vehicle.positionX/Y`` (SI units, rad).
+        """
+        n = self.step
+        data = self._buffer[:n].copy()
+        col = {name: i for i, name in enumerate(self.columns)}
+        data[:, col["time"]] = np.arange(n) * self.step_size
+        speed = data[:, col["vehicle.speed"]]
+        vy, r = data[:, col["vehicle.lateralVelocity"]], data[:, col["vehicle.yawRate"]]
+        left, right = data[:, col["wheel.angleLeft"]], data[:, col["wheel.angleRight"]]
+        v = self.vehicle
+        force_left, force_right = v.front_tyre_forces(vy, r, left, right, speed)
+        slip_front = (vy + v.cg_to_front_axle * r) / speed
+        derived = {
+            "tyre.forceLeft": force_left,
+            "tyre.forceRight": force_right,
+            "tyre.forceRear": v.rear_tyre_force(vy, r, speed),
+            "tyre.slipAngleLeft": left - slip_front,
+            "tyre.slipAngleRight": right - slip_front,
+            "tyre.slipAngleRear": -(vy - v.cg_to_rear_axle * r) / speed,
+            "vehicle.sideslipAngle": np.arctan2(vy, speed),
+            "vehicle.pathCurvature": data[:, col["vehicle.lateralAcceleration"]] / speed ** 2,
+        }
+        h = self.step_size
+        yaw = np.concatenate([[0.0], np.cumsum(0.5 * (r[1:] + r[:-1]) * h)]) if n else np.zeros(0)
+        course = yaw + derived["vehicle.sideslipAngle"]
+        ground_speed = np.hypot(speed, vy)
+        vx_world, vy_world = ground_speed * np.cos(course), ground_speed * np.sin(course)
+        derived["vehicle.yawAngle"] = yaw
+        derived["vehicle.positionX"] = np.concatenate([[0.0], np.cumsum(0.5 * (vx_world[1:] + vx_world[:-1]) * h)]) if n else yaw
+        derived["vehicle.positionY"] = np.concatenate([[0.0], np.cumsum(0.5 * (vy_world[1:] + vy_world[:-1]) * h)]) if n else yaw
+        for name, values in derived.items():
+            data[:, col[name]] = values
+        dtype = np.dtype([(name, np.float64) for name in self.columns])
+        return data.view(dtype).reshape(n)
+
+    def close(self) -> None:
+        """Frees the FMU instance."""
+        self.instance.close()
+
+    def __enter__(self) -> "CoSimulation":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

@@ -1,0 +1,171 @@
+"""Figures of the study, drawn with matplotlib's Agg backend (files only, no display).
+
+Each figure says what it shows without the code: the manoeuvre and its parameters in
+the title, units on every axis, a legend for every line, the indices marked where they
+are read off.
+"""
+
+from __future__ import annotations
+
+import math
+import textwrap
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
+import numpy as np  # noqa: E402
+
+from .manoeuvres import GRAVITY  # noqa: E402
+
+FIGURE_DPI = 110
+
+
+def _title(ax, headline: str, setup: str, **kwargs) -> None:
+    """Headline over the set-up, wrapped to the figure's width."""
+    ax.set_title(headline + "\n" + "\n".join(textwrap.wrap(setup, 120)), fontsize=10, **kwargs)
+
+
+def _finish(fig, path) -> None:
+    fig.tight_layout()
+    fig.savefig(path, dpi=FIGURE_DPI)
+    plt.close(fig)
+
+
+def swept_sine_time(history, indices, path, *, setup: str, sweep=None) -> None:
+    """Steering input and the car's responses over time during the swept sine."""
+    t = history["time"]
+    fig, axes = plt.subplots(4, 1, figsize=(11, 10), sharex=True)
+    axes[0].plot(t, np.degrees(history["steeringWheel.angle"]), color="C0", lw=0.8, label="steering-wheel angle")
+    axes[0].set_ylabel("steering-wheel angle [deg]")
+    twin = axes[0].twinx()
+    twin.set_ylabel("input frequency [Hz]", color="C3")
+    axes[1].plot(t, np.degrees(history["wheel.angleLeft"]), color="C1", lw=0.8, label="left wheel")
+    axes[1].plot(t, np.degrees(history["wheel.angleRight"]), color="C2", lw=0.8, label="right wheel")
+    axes[1].set_ylabel("road-wheel angle [deg]")
+    axes[2].plot(t, np.degrees(history["vehicle.yawRate"]), color="C4", lw=0.8, label="yaw rate")
+    axes[2].set_ylabel("yaw rate [deg/s]")
+    axes[3].plot(t, history["vehicle.lateralAcceleration"], color="C5", lw=0.8, label="lateral acceleration")
+    axes[3].set_ylabel("lateral acceleration [m/s$^2$]")
+    axes[3].set_xlabel("time [s]")
+    if sweep is not None:
+        twin.plot(t, sweep.frequency(t), color="C3", lw=1.0, ls="--", label="input frequency")
+        twin.legend(loc="upper right")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left")
+    _title(axes[0], f"Swept sine at {indices.speed:.0f} km/h, steering-wheel amplitude {indices.amplitude:.0f} deg, "
+                    f"{indices.frequency_low:g}-{indices.frequency_high:g} Hz", setup)
+    _finish(fig, path)
+
+
+def swept_sine_frequency_response(indices, path, *, setup: str, theory: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]] | None = None) -> None:
+    """Yaw-rate and lateral-acceleration gain and phase over frequency, with coherence and theory."""
+    c, coh = indices.curve, indices.coherence
+    f = c["frequency"]
+    fig, axes = plt.subplots(4, 1, figsize=(10, 12), sharex=True)
+    axes[0].plot(f, c["yawRateGain"], color="k", lw=1.6, label="co-simulation (H1 estimate)")
+    axes[1].plot(f, c["lateralAccelerationGain"] * math.pi / 180.0, color="k", lw=1.6, label="co-simulation (H1 estimate)")
+    axes[2].plot(f, c["yawRatePhase"], color="C4", lw=1.6, label="yaw rate, co-simulation")
+    axes[2].plot(f, c["lateralAccelerationPhase"], color="C5", lw=1.6, label="lateral acceleration, co-simulation")
+    styles = {"rigid steering, on-centre ratio": ":", "gear compliance as C_f,eff": "--",
+              "full linear steering model": "-."}
+    for label, (ft, h_r, h_ay) in (theory or {}).items():
+        ls = styles.get(label, "--")
+        axes[0].plot(ft, np.abs(h_r), color="C0", ls=ls, lw=1.1, label=f"theory: {label}")
+        axes[1].plot(ft, np.abs(h_ay) * math.pi / 180.0, color="C0", ls=ls, lw=1.1, label=f"theory: {label}")
+        axes[2].plot(ft, np.degrees(np.unwrap(np.angle(h_r))), color="C4", ls=ls, lw=1.0, alpha=0.8)
+        axes[2].plot(ft, np.degrees(np.unwrap(np.angle(h_ay))), color="C5", ls=ls, lw=1.0, alpha=0.8,
+                     label=f"theory: {label}")
+    axes[0].plot([indices.gain_frequency], [indices.yaw_rate_gain], "o", color="C3",
+                 label=f"index: {indices.yaw_rate_gain:.4f} 1/s at {indices.gain_frequency:g} Hz")
+    axes[2].plot([indices.delay_frequency], [indices.lateral_acceleration_phase], "o", color="C3",
+                 label=f"index: {indices.lateral_acceleration_phase:.2f} deg at {indices.delay_frequency:g} Hz "
+                       f"(delay {1000 * indices.lateral_acceleration_delay:.1f} ms)")
+    axes[3].plot(coh["frequency"], coh["yawRate"], "o-", color="C4", ms=3, label="yaw rate")
+    axes[3].plot(coh["frequency"], coh["lateralAcceleration"], "s-", color="C5", ms=3, label="lateral acceleration")
+    axes[3].axhline(0.9, color="C3", ls=":", label="0.9")
+    axes[3].set_ylim(min(0.85, float(np.nanmin([coh["yawRate"].min(), coh["lateralAcceleration"].min()])) - 0.02), 1.01)
+    axes[0].set_ylabel("yaw-rate gain r/$\\theta_{sw}$ [1/s]")
+    axes[1].set_ylabel("$a_y/\\theta_{sw}$ gain [(m/s$^2$)/deg]")
+    axes[2].set_ylabel("phase [deg]")
+    axes[3].set_ylabel("coherence with $\\theta_{sw}$ [-]")
+    axes[3].set_xlabel("frequency [Hz]")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize=8)
+    _title(axes[0], f"Frequency response, swept sine at {indices.speed:.0f} km/h, amplitude {indices.amplitude:.0f} deg", setup)
+    _finish(fig, path)
+
+
+def constant_radius(history, indices, path, *, setup: str, ramp_start: float,
+                    theory: dict[str, tuple[np.ndarray, np.ndarray]] | None = None) -> None:
+    """Steering-wheel angle over lateral acceleration on the circle, and the radius held."""
+    ramp = history[history["time"] >= ramp_start]
+    ay = ramp["vehicle.lateralAcceleration"]
+    sw = np.degrees(ramp["steeringWheel.angle"])
+    fig, axes = plt.subplots(2, 1, figsize=(10, 9), gridspec_kw={"height_ratios": [3, 1.4]})
+    ax = axes[0]
+    ax.plot(ay, sw, color="k", lw=1.6, label="co-simulation")
+    lo, hi = indices.gradient_low, indices.gradient_high
+    inside = (ay >= lo) & (ay <= hi)
+    slope, intercept = np.polyfit(ay[inside], sw[inside], 1)
+    xs = np.array([lo, hi])
+    ax.plot(xs, slope * xs + intercept, color="C3", lw=2.5, alpha=0.6,
+            label=f"fit 0.05-0.4 g: gradient {indices.steering_wheel_angle_gradient:.3f} deg/(m/s$^2$)")
+    ax.plot([lo], [indices.steering_wheel_angle_at_low], "o", color="C3",
+            label=f"{indices.steering_wheel_angle_at_low:.2f} deg at 0.05 g")
+    styles = {"rigid steering, on-centre ratio": ":", "gear compliance as C_f,eff": "--"}
+    for label, (a, s) in (theory or {}).items():
+        ax.plot(a, np.degrees(s), color="C0", ls=styles.get(label, "--"), lw=1.1, label=f"theory: {label}")
+    for x in (lo, hi):
+        ax.axvline(x, color="0.6", ls=":", lw=0.8)
+    ax.set_xlabel("lateral acceleration [m/s$^2$]")
+    ax.set_ylabel("steering-wheel angle [deg]")
+    secondary = ax.secondary_xaxis("top", functions=(lambda a: a / GRAVITY, lambda g: g * GRAVITY))
+    secondary.set_xlabel("lateral acceleration [g]")
+    ax.legend(loc="upper left", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    _title(ax, f"Constant radius R = {indices.radius:g} m, speed raised slowly from {indices.speed_low:.0f} to "
+               f"{indices.speed_high:.0f} km/h", setup, pad=28)
+    ax = axes[1]
+    ax.plot(ay, 100.0 * (ramp["vehicle.speed"] ** 2 / ay / indices.radius - 1.0), color="C0", label="path radius V$^2$/a$_y$")
+    ax.plot(ay, 100.0 * (ramp["vehicle.speed"] / ramp["vehicle.yawRate"] / indices.radius - 1.0), color="C1", label="V/r")
+    ax.axhline(1.0, color="C3", ls=":", lw=0.8, label="$\\pm$1 %")
+    ax.axhline(-1.0, color="C3", ls=":", lw=0.8)
+    ax.set_ylim(-1.5, 1.5)
+    ax.set_xlabel("lateral acceleration [m/s$^2$]")
+    ax.set_ylabel("radius deviation from R [%]")
+    ax.legend(loc="lower right", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    _finish(fig, path)
+
+
+def steer_release(history, indices, path, *, setup: str, before: float = 1.0) -> None:
+    """Yaw rate and steering-wheel angle around the release."""
+    t = history["time"] - indices.release_time
+    shown = t >= -before
+    fig, axes = plt.subplots(3, 1, figsize=(10, 10), sharex=True)
+    axes[0].plot(t[shown], np.degrees(history["vehicle.yawRate"][shown]), color="C4", lw=1.5, label="yaw rate")
+    axes[0].plot([0.0], [indices.yaw_rate_at_release], "o", color="k", label=f"at release {indices.yaw_rate_at_release:.2f} deg/s")
+    axes[0].plot([indices.time_to_first_peak], [indices.yaw_rate_first_peak], "v", color="C3",
+                 label=f"first peak {indices.yaw_rate_first_peak:.2f} deg/s after {indices.time_to_first_peak:.3f} s")
+    axes[0].axhline(indices.yaw_rate_final, color="0.4", ls="--", lw=0.9, label=f"final {indices.yaw_rate_final:.2f} deg/s")
+    axes[0].set_ylabel("yaw rate [deg/s]")
+    axes[0].text(0.98, 0.95, f"yaw-rate magnitude ratio {indices.yaw_rate_magnitude_ratio:.3f}", transform=axes[0].transAxes,
+                 ha="right", va="top", fontsize=11, bbox=dict(facecolor="white", alpha=0.8, edgecolor="0.7"))
+    axes[1].plot(t[shown], np.degrees(history["steeringWheel.angle"][shown]), color="C0", lw=1.5, label="steering-wheel angle")
+    axes[1].plot(t[shown], np.degrees(history["wheel.angleMean"][shown]) * 10.0, color="C2", lw=1.0, ls="--",
+                 label="mean road-wheel angle x 10")
+    axes[1].set_ylabel("angle [deg]")
+    axes[2].plot(t[shown], history["steeringWheel.torque"][shown], color="C1", lw=1.2, label="steering-wheel torque (reaction, then 0 N.m hands off)")
+    axes[2].plot(t[shown], history["vehicle.lateralAcceleration"][shown], color="C5", lw=1.2, label="lateral acceleration [m/s$^2$]")
+    axes[2].set_ylabel("torque [N.m] / a$_y$ [m/s$^2$]")
+    axes[2].set_xlabel("time from release [s]")
+    for ax in axes:
+        ax.axvline(0.0, color="k", lw=0.8, ls=":")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper right" if ax is not axes[0] else "lower right", fontsize=9)
+    _title(axes[0], f"Steer release at {indices.speed:.0f} km/h from a steady {indices.lateral_acceleration_at_release:.2f} m/s$^2$ "
+                    f"(angle mode, wheel held at {indices.steering_wheel_angle_at_release:.1f} deg, then hands off)", setup)
+    _finish(fig, path)

@@ -1,0 +1,332 @@
+"""The study: the three manoeuvres at one parameter set, written to a directory.
+
+``study(out="study")`` runs the swept sine, constant-radius cornering and steer release
+(:mod:`steering_harness.manoeuvres`), and writes
+
+- ``indices.csv`` and ``indices.json``: every index with unit and meaning;
+- ``theory_check.csv``: simulated indices beside the linear theory of
+  :mod:`steering_harness.theory` (rigid steering, gear compliance as C_f,eff, full linear
+  steering model) and the free-control stability verdict;
+- ``frequency_response.csv``: the swept sine's gain and phase curves;
+- four PNG figures and ``README.md`` that shows them with the tables.
+"""
+
+from __future__ import annotations
+
+import csv
+import datetime
+import json
+import math
+import os
+import pathlib
+import sys
+import time as wallclock
+from dataclasses import asdict
+from typing import Mapping
+
+import numpy as np
+
+from . import plots
+from . import theory as th
+from .drivers import SweptSine
+from .fmu import SteeringModel, read_steering_constants
+from .manoeuvres import constant_radius, steer_release, swept_sine
+from .vehicle import Vehicle
+
+SWEPT_SINE_SPEED = 80.0 / 3.6
+RELEASE_SPEED = 100.0 / 3.6
+CIRCLE_SETTLE_TIME = 10.0
+
+
+def default_fmu_path() -> pathlib.Path:
+    """target/fmu/SteeringSystem.fmu under $CARGO_TARGET_DIR or ./target."""
+    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", "target")) / "fmu" / "SteeringSystem.fmu"
+
+
+def describe_setup(model: SteeringModel, steering_parameters: Mapping[str, float] | None, vehicle: Vehicle) -> str:
+    """One line naming the parameters a reader of a figure needs."""
+    p = dict(model.parameters)
+    p.update(steering_parameters or {})
+    deg = math.degrees
+    return (f"joints: bend {deg(p['cardan.bendAngle1']):.0f}/{deg(p['cardan.bendAngle2']):.0f} deg, phase "
+            f"{deg(p['cardan.phaseAngle']):.0f} deg, plane {deg(p['cardan.planeAngle']):.0f} deg, initial "
+            f"{deg(p['cardan.initialAngle']):.0f} deg; gear {p['gear.stiffness']:g} N.m/rad; car {vehicle.mass:.0f} kg, "
+            f"a/b {vehicle.cg_to_front_axle:.2f}/{vehicle.cg_to_rear_axle:.2f} m, C_f/C_r "
+            f"{vehicle.front_cornering_stiffness / 1e3:.0f}/{vehicle.rear_cornering_stiffness / 1e3:.0f} kN/rad, "
+            f"trail {1000 * vehicle.trail:.0f} mm")
+
+
+def theory_check(swept, radius_indices, steering: th.SteeringConstants, vehicle: Vehicle,
+                 release_speed: float = RELEASE_SPEED) -> list[dict]:
+    """Rows (quantity, unit, simulated, rigid, compliance, full linear) comparing the run with the theory."""
+    i = steering.overall_ratio
+    cf_eff = th.effective_front_cornering_stiffness(vehicle, steering)
+    v = swept.speed / 3.6
+    fg, fd = swept.gain_frequency, swept.delay_frequency
+
+    def responses(f):
+        rigid = (th.yaw_rate_transfer_function(v, vehicle, i).frequency_response(f),
+                 th.lateral_acceleration_transfer_function(v, vehicle, i).frequency_response(f))
+        comp = (th.yaw_rate_transfer_function(v, vehicle, i, cf_eff).frequency_response(f),
+                th.lateral_acceleration_transfer_function(v, vehicle, i, cf_eff).frequency_response(f))
+        full = th.compliant_angle_input_response(f, v, vehicle, steering)
+        return rigid, comp, full
+
+    g_rigid, g_comp, g_full = (abs(x[0]) for x in responses(fg))
+    p_rigid, p_comp, p_full = (math.degrees(np.angle(x[1])) for x in responses(fd))
+    grad_rigid = math.degrees(th.steering_wheel_angle_gradient(vehicle, i))
+    grad_comp = math.degrees(th.steering_wheel_angle_gradient(vehicle, i, cf_eff))
+    low = radius_indices.gradient_low
+    sw_rigid = math.degrees(th.steady_state_steering_wheel_angle(radius_indices.radius, low, vehicle, i))
+    sw_comp = math.degrees(th.steady_state_steering_wheel_angle(radius_indices.radius, low, vehicle, i, cf_eff))
+    v_rigid = th.free_control_critical_speed(vehicle, steering)
+    v_full = th.free_control_critical_speed(vehicle, steering, rigid=False)
+    ev_rigid = _steering_mode(th.free_control_eigenvalues(release_speed, vehicle, steering))
+    ev_full = _steering_mode(th.free_control_eigenvalues(release_speed, vehicle, steering, rigid=False))
+    nan = math.nan
+
+    def row(quantity, unit, simulated, rigid, compliance, full):
+        return dict(quantity=quantity, unit=unit, simulated=simulated, rigid_theory=rigid,
+                    compliance_theory=compliance, full_linear_model=full)
+
+    return [
+        row(f"yaw-rate gain at {fg:g} Hz, {swept.speed:.0f} km/h", "1/s", swept.yaw_rate_gain, g_rigid, g_comp, g_full),
+        row(f"steady-state yaw-rate gain, {swept.speed:.0f} km/h", "1/s", nan,
+            th.steady_state_yaw_rate_gain(v, vehicle, i), th.steady_state_yaw_rate_gain(v, vehicle, i, cf_eff),
+            abs(th.compliant_angle_input_response(1e-6, v, vehicle, steering)[0])),
+        row(f"lateral-acceleration phase at {fd:g} Hz", "deg", swept.lateral_acceleration_phase, p_rigid, p_comp, p_full),
+        row(f"lateral-acceleration delay at {fd:g} Hz", "s", swept.lateral_acceleration_delay,
+            th.delay_time(p_rigid, fd), th.delay_time(p_comp, fd), th.delay_time(p_full, fd)),
+        row("steering-wheel angle gradient, R = %g m" % radius_indices.radius, "deg/(m/s^2)",
+            radius_indices.steering_wheel_angle_gradient, grad_rigid, grad_comp, nan),
+        row("steering-wheel angle at 0.05 g", "deg", radius_indices.steering_wheel_angle_at_low, sw_rigid, sw_comp, nan),
+        row("stability factor K", "s^2/m^2", nan, th.stability_factor(vehicle), th.stability_factor(vehicle, cf_eff), nan),
+        row("effective front cornering stiffness", "N/rad", nan, vehicle.front_cornering_stiffness, cf_eff, nan),
+        row("free control: critical speed (none below 100 m/s = NaN)", "km/h", nan,
+            nan if v_rigid is None else 3.6 * v_rigid, nan, nan if v_full is None else 3.6 * v_full),
+        row(f"free control at {3.6 * release_speed:.0f} km/h: steering-mode frequency", "Hz", nan,
+            ev_rigid[0], nan, ev_full[0]),
+        row(f"free control at {3.6 * release_speed:.0f} km/h: steering-mode damping ratio", "1", nan,
+            ev_rigid[1], nan, ev_full[1]),
+    ]
+
+
+def _steering_mode(eigenvalues) -> tuple[float, float]:
+    """(frequency Hz, damping ratio) of the slowest-decaying oscillatory mode."""
+    oscillatory = [e for e in eigenvalues if e.imag > 1e-6]
+    if not oscillatory:
+        return math.nan, math.nan
+    e = max(oscillatory, key=lambda z: z.real)
+    return abs(e) / (2 * math.pi), -e.real / abs(e)
+
+
+def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
+          progress: bool = True) -> dict:
+    """Runs the three manoeuvres and writes the study directory ``out``; returns the indices by manoeuvre."""
+    fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
+    model = SteeringModel(fmu_path)
+    model.check_parameters(steering_parameters)
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    started = wallclock.perf_counter()
+    setup = describe_setup(model, steering_parameters, vehicle)
+    steering = read_steering_constants(fmu_path, steering_parameters)
+
+    sweep = SweptSine()
+    t0 = wallclock.perf_counter()
+    sine_history, sine = swept_sine(fmu_path, speed=SWEPT_SINE_SPEED, vehicle=vehicle,
+                                    steering_parameters=steering_parameters, progress=progress)
+    t1 = wallclock.perf_counter()
+    radius_history, radius = constant_radius(fmu_path, settle_time=CIRCLE_SETTLE_TIME, vehicle=vehicle,
+                                             steering_parameters=steering_parameters, progress=progress)
+    t2 = wallclock.perf_counter()
+    release_history, release = steer_release(fmu_path, speed=RELEASE_SPEED, vehicle=vehicle,
+                                             steering_parameters=steering_parameters, progress=progress)
+    t3 = wallclock.perf_counter()
+    ramp_start = CIRCLE_SETTLE_TIME
+
+    if progress:
+        sys.stderr.write("study: writing figures and tables\n")
+    i = steering.overall_ratio
+    cf_eff = th.effective_front_cornering_stiffness(vehicle, steering)
+    f = sine.curve["frequency"]
+    v = sine.speed / 3.6
+    sine_theory = {
+        "rigid steering, on-centre ratio": (f, th.yaw_rate_transfer_function(v, vehicle, i).frequency_response(f),
+                                            th.lateral_acceleration_transfer_function(v, vehicle, i).frequency_response(f)),
+        "gear compliance as C_f,eff": (f, th.yaw_rate_transfer_function(v, vehicle, i, cf_eff).frequency_response(f),
+                                       th.lateral_acceleration_transfer_function(v, vehicle, i, cf_eff).frequency_response(f)),
+        "full linear steering model": (f, *th.compliant_angle_input_response(f, v, vehicle, steering)),
+    }
+    ay = np.linspace(radius.gradient_low * 0.5, radius.gradient_high * 1.1, 50)
+    radius_theory = {
+        "rigid steering, on-centre ratio": (ay, th.steady_state_steering_wheel_angle(radius.radius, ay, vehicle, i)),
+        "gear compliance as C_f,eff": (ay, th.steady_state_steering_wheel_angle(radius.radius, ay, vehicle, i, cf_eff)),
+    }
+    figures = {
+        "swept_sine_time.png": "Swept sine: steering input and the car's responses over time.",
+        "swept_sine_frequency_response.png": "Swept sine: yaw-rate and lateral-acceleration gain and phase over frequency, "
+                                             "coherence, and the linear theory. Ripple on the co-simulated curves is the "
+                                             "harmonic distortion of the universal joints' fluctuating ratio (neutral "
+                                             "joints give smooth curves).",
+        "constant_radius.png": "Constant radius: steering-wheel angle over lateral acceleration, and the radius held.",
+        "steer_release.png": "Steer release: yaw rate, steering-wheel angle and torque around the release.",
+    }
+    plots.swept_sine_time(sine_history, sine, out / "swept_sine_time.png", setup=setup, sweep=sweep)
+    plots.swept_sine_frequency_response(sine, out / "swept_sine_frequency_response.png", setup=setup, theory=sine_theory)
+    plots.constant_radius(radius_history, radius, out / "constant_radius.png", setup=setup, ramp_start=ramp_start,
+                          theory=radius_theory)
+    plots.steer_release(release_history, release, out / "steer_release.png", setup=setup)
+
+    manoeuvres = {"swept_sine": sine, "constant_radius": radius, "steer_release": release}
+    check = theory_check(sine, radius, steering, vehicle)
+    wall = {"swept_sine": t1 - t0, "constant_radius": t2 - t1, "steer_release": t3 - t2}
+    _write_indices(out, manoeuvres)
+    _write_theory_check(out / "theory_check.csv", check)
+    _write_frequency_response(out / "frequency_response.csv", sine)
+    total = wallclock.perf_counter() - started
+    parameters = dict(model.parameters)
+    parameters.update(steering_parameters or {})
+    summary = {
+        "generated": datetime.datetime.now().isoformat(timespec="seconds"),
+        "fmu": str(fmu_path), "guid": model.description.guid,
+        "steering_parameters": parameters, "vehicle": asdict(vehicle),
+        "steering_constants": asdict(steering),
+        "wall_time_s": {"total": total, **wall},
+        "indices": {name: {n: {"value": val, "unit": unit, "description": d} for n, val, unit, d in ix.rows()}
+                    for name, ix in manoeuvres.items()},
+        "theory_check": check,
+    }
+    (out / "indices.json").write_text(json.dumps(_finite(summary), indent=2, allow_nan=False) + "\n")
+    _write_readme(out / "README.md", summary, manoeuvres, check, figures, setup)
+    if progress:
+        sys.stderr.write(f"study: done in {total:.1f} s, written to {out}/\n")
+    return {name: ix.as_dict() for name, ix in manoeuvres.items()}
+
+
+def _finite(value):
+    """JSON-ready copy: numpy scalars as Python numbers, NaN (no such value) as null."""
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(v) for v in value]
+    if isinstance(value, (np.floating, np.integer)):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def _write_indices(out: pathlib.Path, manoeuvres: dict) -> None:
+    with open(out / "indices.csv", "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["manoeuvre", "index", "value", "unit", "description"])
+        for name, indices in manoeuvres.items():
+            for index, value, unit, description in indices.rows():
+                writer.writerow([name, index, f"{value:.10g}", unit, description])
+
+
+def _write_theory_check(path: pathlib.Path, rows: list[dict]) -> None:
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        for row in rows:
+            writer.writerow({k: (f"{v:.10g}" if isinstance(v, float) else v) for k, v in row.items()})
+
+
+def _write_frequency_response(path: pathlib.Path, indices) -> None:
+    c = indices.curve
+    with open(path, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["frequency_Hz", "yaw_rate_gain_1_per_s", "yaw_rate_phase_deg",
+                         "lateral_acceleration_gain_m_per_s2_per_rad", "lateral_acceleration_phase_deg"])
+        for row in c:
+            writer.writerow([f"{x:.8g}" for x in row])
+
+
+def _fmt(value: float, digits: int = 4) -> str:
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return "-"
+    return f"{value:.{digits}g}"
+
+
+def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: list[dict], figures: dict, setup: str) -> None:
+    p = summary["steering_parameters"]
+    vehicle = summary["vehicle"]
+    st = summary["steering_constants"]
+    wall = summary["wall_time_s"]
+    deg = math.degrees
+    lines = [
+        "# Steering-system study: swept sine, constant radius, steer release",
+        "",
+        f"Generated by `python -m steering_harness study` on {summary['generated']} from `{summary['fmu']}` "
+        f"(guid {summary['guid']}) in {wall['total']:.1f} s wall time "
+        f"(swept sine {wall['swept_sine']:.1f} s, constant radius {wall['constant_radius']:.1f} s, "
+        f"steer release {wall['steer_release']:.1f} s).",
+        "",
+        "Sign convention ISO 8855: positive angles, yaw rate and lateral acceleration mean left. "
+        "Each manoeuvre co-simulates the steering FMU with a 2-DOF single-track car at 1 ms; every index "
+        "below comes from the FMU's outputs and the car's response.",
+        "",
+        "## Set-up",
+        "",
+        "| steering (FMU parameters) | value | car | value |",
+        "|---|---|---|---|",
+    ]
+    left = [
+        ("bend angles beta1 / beta2", f"{deg(p['cardan.bendAngle1']):.1f} / {deg(p['cardan.bendAngle2']):.1f} deg"),
+        ("phase angle alpha", f"{deg(p['cardan.phaseAngle']):.1f} deg"),
+        ("plane angle psi", f"{deg(p['cardan.planeAngle']):.1f} deg"),
+        ("initial angle theta0", f"{deg(p['cardan.initialAngle']):.1f} deg"),
+        ("gear stiffness k_g", f"{p['gear.stiffness']:g} N.m/rad"),
+        ("on-centre overall ratio i", f"{st['overall_ratio']:.4f}"),
+        ("on-centre shaft ratio i_u", f"{st['shaft_ratio']:.4f}"),
+        ("gear stiffness at the wheels k_w", f"{st['gear_stiffness'] / (st['pinion_radius'] * st['linkage_ratio']) ** 2:.0f} N.m/rad"),
+    ]
+    right = [
+        ("mass m", f"{vehicle['mass']:g} kg"),
+        ("a / b", f"{vehicle['cg_to_front_axle']:g} / {vehicle['cg_to_rear_axle']:g} m"),
+        ("yaw inertia I_z", f"{vehicle['yaw_inertia']:g} kg.m2"),
+        ("C_f / C_r (axle)", f"{vehicle['front_cornering_stiffness'] / 1e3:g} / {vehicle['rear_cornering_stiffness'] / 1e3:g} kN/rad"),
+        ("trails t_p / t_m", f"{1e3 * vehicle['pneumatic_trail']:g} / {1e3 * vehicle['caster_trail']:g} mm"),
+        ("", ""), ("", ""), ("", ""),
+    ]
+    for (a, b), (c, d) in zip(left, right):
+        lines.append(f"| {a} | {b} | {c} | {d} |")
+    lines += ["", "## Indices", "", "| manoeuvre | index | value | unit | meaning |", "|---|---|---|---|---|"]
+    for name, indices in manoeuvres.items():
+        for index, value, unit, description in indices.rows():
+            lines.append(f"| {name.replace('_', ' ')} | `{index}` | {_fmt(value, 5)} | {unit} | {description} |")
+    lines += ["", "## Cross-check with the linear theory", "",
+              "Rigid: single track with the FMU's on-centre overall ratio. Compliance: the gear stiffness folded "
+              "into the front axle, C_f,eff = C_f / (1 + C_f (t_p + t_m) / k_w). Full linear model: the steering "
+              "system linearised on centre (rack inertia, gear compliance and dampings) with the single track. "
+              "The universal joints make the real ratio vary with the steering-wheel angle, which the on-centre "
+              "theory does not see: the differences measure that effect.", "",
+              "| quantity | unit | simulated | rigid | compliance | full linear |", "|---|---|---|---|---|---|"]
+    for row in check:
+        lines.append(f"| {row['quantity']} | {row['unit']} | {_fmt(row['simulated'], 5)} | {_fmt(row['rigid_theory'], 5)} | "
+                     f"{_fmt(row['compliance_theory'], 5)} | {_fmt(row['full_linear_model'], 5)} |")
+    lines += ["", "## Figures", ""]
+    for name, caption in figures.items():
+        lines += [f"**{caption}**", "", f"![{caption}]({name})", ""]
+    lines += [
+        "## How the indices are obtained", "",
+        "- Swept sine (ISO 7401 style): angle input, 4 cycles at the lowest frequency, a linear sweep, 10 cycles "
+        "at the highest, then straight ahead until the response has died away. The transfer functions are the "
+        "H1 estimate P_xy/P_xx over the whole record (a complete transient, so no leakage); the coherence comes "
+        "from Welch averaging of Hann segments (4 cycles of the lowest frequency, 50 % overlap). Delay time "
+        "tau = -phase / (360 f).",
+        "- Constant radius (ISO 4138 style): a driver holds R with feedforward from the steady-state need and PI "
+        "feedback on the curvature r/V; the speed rises at 0.15 m/s^2. Gradient: least-squares slope of the "
+        "steering-wheel angle over the lateral acceleration (m/s^2) between 0.05 g and 0.4 g, in deg/(m/s^2) "
+        "(also per g, g = 9.80665 m/s^2).",
+        "- Steer release (ISO 17288 style): angle mode to a steady 4 m/s^2, the wheel held still, then torque "
+        "mode with 0 N.m at a communication point. Yaw-rate magnitude ratio = (first peak after release - value "
+        "at release) / (final steady value - value at release); above 1 means the yaw rate overshoots through "
+        "straight running.",
+        "",
+        f"Set-up in one line: {setup}.",
+        "",
+    ]
+    path.write_text("\n".join(lines))

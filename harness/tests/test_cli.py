@@ -1,0 +1,40 @@
+"""The command line mirrors the functions; the study writes its directory."""
+
+import json
+
+from steering_harness.cli import main
+
+
+def test_theory_subcommand(fmu_path, capsys):
+    assert main(["theory", "--fmu", fmu_path]) == 0
+    out = capsys.readouterr().out
+    assert "effective front cornering stiffness" in out and "critical speed" in out
+
+
+def test_released_steering_subcommand_prints_json(fmu_path, capsys):
+    assert main(["released-steering", "--fmu", fmu_path, "--speed", "60", "--duration", "4", "--quiet", "--json"]) == 0
+    indices = json.loads(capsys.readouterr().out)
+    assert indices["growth_rate"]["value"] < 0 and indices["growth_rate"]["unit"] == "1/s"
+
+
+def test_bad_arguments_exit_2_with_the_argument_named(fmu_path, capsys):
+    assert main(["swept-sine", "--fmu", fmu_path, "--speed", "-20"]) == 2
+    assert "speed" in capsys.readouterr().err
+    assert main(["constant-radius", "--fmu", fmu_path, "--radius", "0"]) == 2
+    assert "radius" in capsys.readouterr().err
+    assert main(["steer-release", "--fmu", fmu_path, "--param", "gear.stiffness"]) == 2
+    assert "--param" in capsys.readouterr().err
+
+
+def test_study_writes_figures_tables_and_readme(fmu_path, tmp_path):
+    out = tmp_path / "study"
+    assert main(["study", "--fmu", fmu_path, "--out", str(out), "--quiet"]) == 0
+    for name in ("README.md", "indices.csv", "indices.json", "theory_check.csv", "frequency_response.csv",
+                 "swept_sine_time.png", "swept_sine_frequency_response.png", "constant_radius.png", "steer_release.png"):
+        assert (out / name).stat().st_size > 0, name
+    summary = json.loads((out / "indices.json").read_text())
+    assert set(summary["indices"]) == {"swept_sine", "constant_radius", "steer_release"}
+    readme = (out / "README.md").read_text()
+    assert "![" in readme and "yaw_rate_magnitude_ratio" in readme
+    with open(out / "indices.csv") as f:
+        assert f.readline().strip() == "manoeuvre,index,value,unit,description"

@@ -1,0 +1,93 @@
+"""Index functions on signals with known answers."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy import signal
+
+from steering_harness import indices as ix
+
+
+def _second_order_response(x, rate, wn=8.0, zeta=0.4, delay_steps=0):
+    system = signal.cont2discrete(([wn ** 2], [1.0, 2 * zeta * wn, wn ** 2]), 1.0 / rate, method="bilinear")
+    b, a = np.squeeze(system[0]), system[1]
+    y = signal.lfilter(b, a, x)
+    return np.concatenate([np.zeros(delay_steps), y[:y.size - delay_steps]]), (b, a)
+
+
+def test_whole_record_h1_is_exact_for_a_linear_system():
+    rate = 200.0
+    t = np.arange(0, 60.0, 1 / rate)
+    sweep = np.where(t < 50, np.sin(2 * np.pi * (0.2 * t + 0.018 * t ** 2)), 0.0)
+    y, (b, a) = _second_order_response(sweep, rate)
+    f, h = ix.transfer_function_estimate(sweep, y, rate)
+    _, expected = signal.freqz(b, a, worN=f, fs=rate)
+    band = (f >= 0.2) & (f <= 2.0)
+    np.testing.assert_allclose(h[band], expected[band], rtol=1e-6)
+    assert f[1] - f[0] == pytest.approx(ix.GRID_RESOLUTION)
+
+
+def test_delay_time_of_a_pure_delay():
+    rate = 1000.0
+    t = np.arange(0, 40.0, 1 / rate)
+    x = np.where(t < 35, np.sin(2 * np.pi * (0.3 * t + 0.02 * t ** 2)), 0.0)
+    steps = 50
+    y = np.concatenate([np.zeros(steps), x[:-steps]])
+    f, h = ix.transfer_function_estimate(x, y, rate)
+    fb, phase = ix.phase_deg(f, h, (0.3, 1.5))
+    assert ix.delay_time(ix.at_frequency(fb, phase, 1.0), 1.0) == pytest.approx(steps / rate, rel=1e-6)
+
+
+def test_coherence_of_a_linear_and_of_a_distorting_system():
+    rate = 100.0
+    t = np.arange(0, 90.0, 1 / rate)
+    x = np.sin(2 * np.pi * (0.2 * t + 0.01 * t ** 2))
+    linear, _ = _second_order_response(x, rate)
+    f, gamma = ix.coherence_estimate(x, linear, rate, 0.2)
+    band = (f >= 0.3) & (f <= 1.5)
+    assert gamma[band].min() > 0.98
+    f, gamma = ix.coherence_estimate(x, linear + 0.5 * linear ** 2, rate, 0.2)
+    assert gamma[band].min() < 0.9  # the square makes harmonics that the input does not explain
+
+
+def test_band_checks():
+    ix.check_band((0.2, 2.0), 60.0, 1000.0)
+    with pytest.raises(ValueError, match="frequency_band"):
+        ix.check_band((0.2, 2.0), 40.0, 1000.0)  # needs 50 s
+    with pytest.raises(ValueError, match="frequency_band"):
+        ix.check_band((2.0, 0.2), 100.0, 1000.0)
+    with pytest.raises(ValueError, match="frequency_band"):
+        ix.check_band((0.2, 80.0), 100.0, 1000.0)
+
+
+def test_first_peak_and_magnitude_ratio_of_a_damped_return():
+    t = np.linspace(0, 10, 10001)
+    sigma, w = 1.5, 6.0
+    released = t >= 2.0
+    tau = np.where(released, t - 2.0, 0.0)
+    r = np.where(released, 8.0 * np.exp(-sigma * tau) * (np.cos(w * tau) + sigma / w * np.sin(w * tau)), 8.0)
+    peak_time, peak = ix.first_peak(t, r, 2.0, 0.0)
+    assert peak_time - 2.0 == pytest.approx(math.pi / w, abs=2e-3)
+    expected = -8.0 * math.exp(-sigma * math.pi / w)
+    assert peak == pytest.approx(expected, rel=1e-4)
+    assert ix.magnitude_ratio(8.0, peak, 0.0) == pytest.approx(1 + math.exp(-sigma * math.pi / w), rel=1e-4)
+
+
+def test_first_peak_of_a_monotonic_return_is_the_final_value():
+    t = np.linspace(0, 5, 501)
+    r = np.where(t < 1, 4.0, 4.0 * np.exp(-3 * (t - 1)))
+    assert ix.first_peak(t, r, 1.0, 0.0) == (5.0, 0.0)
+
+
+def test_envelope_growth_rate():
+    t = np.linspace(0, 8, 8001)
+    for sigma in (-0.7, 0.3):
+        assert ix.envelope_growth_rate(t, np.exp(sigma * t) * np.sin(9 * t)) == pytest.approx(sigma, abs=1e-3)
+
+
+def test_slope_and_local_value():
+    x = np.linspace(0, 5, 501)
+    y = 3.0 * x + 1.0
+    assert ix.slope_between(x, y, 1.0, 4.0) == pytest.approx((3.0, 1.0))
+    assert ix.local_value(x, y, 2.0, 0.1) == pytest.approx(7.0)

@@ -1,0 +1,47 @@
+"""The co-simulation master: record layout, feedthrough alignment, the step-size guard."""
+
+import math
+
+import numpy as np
+import pytest
+
+from steering_harness import CoSimulation
+from steering_harness.drivers import HandsOff, OpenLoop
+from steering_harness.fmu import TORQUE_MODE
+
+
+def test_row_k_holds_the_inputs_and_outputs_of_t_k(fmu_path):
+    steps = 200
+    angle = 0.2 * np.sin(2 * np.pi * 1.0 * np.arange(steps) * 1e-3)
+    with CoSimulation(fmu_path, speed=20.0, duration=steps * 1e-3) as sim:
+        sim.advance(steps, OpenLoop(angle))
+        history = sim.history()
+    assert history.size == steps
+    np.testing.assert_allclose(history["time"], np.arange(steps) * 1e-3)
+    # the steering-wheel angle output (direct feedthrough) is the angle set at that point
+    np.testing.assert_array_equal(history["steeringWheel.angle"], angle)
+    # the rack force the FMU reports is the virtual work of the kingpin moments set at that point
+    expected = (history["kingpin.momentLeft"] + history["kingpin.momentRight"]) * history["ratio.linkage"]
+    np.testing.assert_allclose(history["rack.force"], expected, rtol=0.02, atol=1e-9)
+
+
+def test_advance_refuses_to_overrun_the_record(fmu_path):
+    with CoSimulation(fmu_path, speed=20.0, duration=0.01) as sim:
+        sim.advance(10, OpenLoop(np.zeros(10)))
+        with pytest.raises(ValueError, match="steps"):
+            sim.advance(1, OpenLoop(np.zeros(11)))
+
+
+def test_a_step_too_long_for_a_stiff_gear_is_refused(fmu_path):
+    with pytest.raises(ValueError, match="step_size"):
+        CoSimulation(fmu_path, speed=20.0, duration=1.0, steering_parameters={"gear.stiffness": 1e5})
+
+
+def test_torque_mode_from_a_turned_wheel_returns_to_centre(fmu_path):
+    with CoSimulation(fmu_path, speed=15.0, duration=3.0, mode=TORQUE_MODE,
+                      steering_wheel_angle=math.radians(10.0)) as sim:
+        sim.advance(3000, HandsOff())
+        history = sim.history()
+    assert history["steeringWheel.angle"][0] == pytest.approx(math.radians(10.0))
+    assert abs(history["steeringWheel.angle"][-1]) < math.radians(0.5)
+    np.testing.assert_array_equal(history["steeringWheel.torque"], 0.0)
