@@ -3,7 +3,7 @@
 //! copy of it. No C types here; `mod.rs` does the pointer work and the logging.
 
 use super::state_machine::ModelState;
-use crate::model::{Drive, KingpinMoments, Outputs, Parameters, State, SteeringSystem};
+use crate::model::{Drive, KingpinMoments, Outputs, Parameters, State, StepError, SteeringSystem};
 
 /// The driver's input mode (variable driver.mode).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -317,6 +317,7 @@ impl Simulation {
                 self.outputs = None;
                 Ok(())
             }
+            Err(e @ StepError::TooLong { .. }) => Err(StepRefusal::Invalid(format!("communicationStepSize = {step_size} is refused: {e}"))),
             Err(e) => {
                 self.wants_to_terminate = true;
                 Err(StepRefusal::Discarded(format!("step from t = {communication_point} s over {step_size} s discarded: {e}")))

@@ -26,6 +26,14 @@ use super::params::Parameters;
 /// [`SteeringSystem::max_internal_step`]).
 pub const MAX_INTERNAL_STEP: f64 = 1.0e-3;
 
+/// The shortest internal step a parameter set may demand, s: stiffer systems are refused
+/// (their fastest mode would be above 4e6 rad/s, far outside any steering system).
+pub const MIN_INTERNAL_STEP: f64 = 1.0e-7;
+
+/// The most internal steps one communication step may take; a longer communication step
+/// is refused rather than left to run for minutes.
+pub const MAX_SUBSTEPS: usize = 10_000_000;
+
 /// The largest `|h lambda|` allowed for the fastest mode of the system. RK4 is stable up to
 /// 2.78; at 0.4 its error per step is still of order 1e-5 of the mode's amplitude.
 const MAX_STEP_TIMES_RATE: f64 = 0.4;
@@ -97,6 +105,8 @@ pub enum StepError {
     /// The state would have become NaN or infinite (the linkage driven past its toggle,
     /// or inputs far outside any physical range).
     NonFinite,
+    /// The communication step needs more than MAX_SUBSTEPS internal steps.
+    TooLong { substeps: f64 },
 }
 
 impl Outputs {
@@ -119,6 +129,10 @@ impl std::fmt::Display for StepError {
             StepError::NonFinite => f.write_str(
                 "the state would become non-finite (rack driven past the linkage toggle or \
                  inputs outside any physical range)",
+            ),
+            StepError::TooLong { substeps } => write!(
+                f,
+                "the step would take {substeps:.3e} internal steps (at most {MAX_SUBSTEPS}); use shorter communication steps"
             ),
         }
     }
@@ -168,10 +182,16 @@ struct RackBalance {
 }
 
 impl SteeringSystem {
-    pub(crate) fn new(parameters: Parameters, cardan: DoubleCardan, gear: RackAndPinion, linkage: TieRodLinkage) -> Self {
+    /// The system, or the fastest rate (1/s) when it is too stiff to integrate.
+    pub(crate) fn new(parameters: Parameters, cardan: DoubleCardan, gear: RackAndPinion, linkage: TieRodLinkage) -> Result<Self, f64> {
         let mut system = SteeringSystem { parameters, cardan, gear, linkage, max_internal_step: MAX_INTERNAL_STEP };
-        system.max_internal_step = MAX_INTERNAL_STEP.min(MAX_STEP_TIMES_RATE / system.fastest_rate());
-        system
+        let rate = system.fastest_rate();
+        system.max_internal_step = MAX_INTERNAL_STEP.min(MAX_STEP_TIMES_RATE / rate);
+        if system.max_internal_step >= MIN_INTERNAL_STEP {
+            Ok(system)
+        } else {
+            Err(rate)
+        }
     }
 
     /// An upper bound of the eigenvalue magnitudes of the linearised system, 1/s: the
@@ -253,6 +273,10 @@ impl SteeringSystem {
     /// Advances `state` by `dt` under `drive` and constant kingpin `moments`. On failure the
     /// caller keeps its old state.
     pub fn step(&self, state: &State, drive: Drive, moments: &KingpinMoments, dt: f64) -> Result<State, StepError> {
+        let needed = dt / self.max_internal_step;
+        if !(needed <= MAX_SUBSTEPS as f64) {
+            return Err(StepError::TooLong { substeps: needed });
+        }
         self.step_with_substeps(state, drive, moments, dt, substeps(dt, self.max_internal_step))
     }
 
@@ -541,6 +565,18 @@ mod tests {
         }
         let windup = stiff.gear().windup(stiff.cardan().kinematics(state.steering_wheel_angle).output_angle, state.rack_position);
         assert!(windup.abs() < 1e-3, "the stiff gear barely winds up: {windup}");
+    }
+
+    #[test]
+    fn absurdly_stiff_parameters_are_refused_and_overlong_steps_too() {
+        let mut p = Parameters::default();
+        p.stop_stiffness = 1e300;
+        let err = p.build().unwrap_err();
+        assert!(err.message.contains("rack.stopStiffness"), "{}", err.message);
+        let stiff = system_with(|p| p.gear_stiffness = 1e7);
+        let state = stiff.rest_state(0.0, &KingpinMoments::default()).unwrap();
+        let drive = Drive::Torque { torque: 0.0, rate: 0.0 };
+        assert!(matches!(stiff.step(&state, drive, &KingpinMoments::default(), 1e4), Err(StepError::TooLong { .. })));
     }
 
     #[test]

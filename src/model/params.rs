@@ -191,7 +191,13 @@ impl Parameters {
             stiffness: self.gear_stiffness,
             damping: self.gear_damping,
         };
-        Ok(SteeringSystem::new(*self, cardan, gear, linkage))
+        SteeringSystem::new(*self, cardan, gear, linkage).map_err(|rate| ParameterError {
+            message: format!(
+                "the parameters make the steering system too stiff to integrate: its fastest mode is \
+                 {rate:.3e} rad/s; lower gear.stiffness, rack.stopStiffness or the dampings, or raise \
+                 rack.mass, wheel.kingpinInertia or steeringWheel.inertia"
+            ),
+        })
     }
 }
 
