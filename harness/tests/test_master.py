@@ -32,9 +32,19 @@ def test_advance_refuses_to_overrun_the_record(fmu_path):
             sim.advance(1, OpenLoop(np.zeros(11)))
 
 
-def test_a_step_too_long_for_a_stiff_gear_is_refused(fmu_path):
-    with pytest.raises(ValueError, match="step_size"):
-        CoSimulation(fmu_path, speed=20.0, duration=1.0, steering_parameters={"gear.stiffness": 1e5})
+def test_a_stiff_gear_runs_at_the_default_step(fmu_path):
+    """A gear 870 times stiffer than the default puts the rack mode near 6000 rad/s; the FMU
+    shortens its internal step for it, so a 1 ms exchange stays stable and the pinion
+    follows the output shaft within the small windup the stiff gear allows."""
+    t = np.arange(1000) * 1e-3
+    with CoSimulation(fmu_path, speed=20.0, duration=1.0, steering_parameters={"gear.stiffness": 1e5}) as sim:
+        sim.advance(1000, OpenLoop(math.radians(20.0) * np.sin(2 * math.pi * t)))
+        history = sim.history()
+    assert np.all(np.isfinite(history["wheel.angleLeft"]))
+    # After the start (the first step has no input history, so the wheel jumps once),
+    # the gear winds up by at most T_g / k_g of a rack that merely follows.
+    windup = (history["cardan.outputAngle"] - history["pinion.angle"])[history["time"] > 0.1]
+    assert np.max(np.abs(windup)) < 1e-4
 
 
 def test_torque_mode_from_a_turned_wheel_returns_to_centre(fmu_path):

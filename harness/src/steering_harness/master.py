@@ -104,7 +104,6 @@ class CoSimulation:
                                          steering_wheel_angle=steering_wheel_angle)
         try:
             self.steering = self.instance.steering_constants() if steering_wheel_angle == 0.0 else None
-            self._check_step_size(self.step_size)
             self._prepare_record(int(round(duration / self.step_size)))
             self._prepare_calls()
         except BaseException:
@@ -117,21 +116,6 @@ class CoSimulation:
         self.set_speed(speed)
 
     # -- set-up ---------------------------------------------------------------------------
-
-    def _check_step_size(self, step_size: float) -> None:
-        """Refuses a step too long for the FMU's RK4 on the gear mode (it integrates with the step, at most 1 ms)."""
-        p = self.instance.parameters
-        overall, shaft, linkage = self.instance.get("ratio.overall", "ratio.shaft", "ratio.linkage")
-        rack_inertia = p["rack.mass"] + 2.0 * p["wheel.kingpinInertia"] * linkage ** 2
-        pinion = p["gear.pinionRadius"]
-        # spring k_g between steering wheel (J_sw, through i_u) and rack (M r_p^2 at the pinion)
-        omega = math.sqrt(p["gear.stiffness"] * (shaft ** 2 / p["steeringWheel.inertia"] + 1.0 / (pinion ** 2 * rack_inertia)))
-        internal_step = min(step_size, 1e-3)
-        if internal_step * omega > 2.5:
-            raise ValueError(
-                f"step_size = {step_size:g} s is too long for gear.stiffness = {p['gear.stiffness']:g} N.m/rad: the "
-                f"FMU's RK4 integrates with the communication step (at most 1 ms) and the gear mode at "
-                f"{omega:.0f} rad/s needs step_size <= {2.5 / omega:.2e} s (h omega <= 2.5)")
 
     def _prepare_record(self, steps: int) -> None:
         self.fmu_columns = self.model.real_outputs
