@@ -6,7 +6,7 @@ FMU := target/fmu/SteeringSystem.fmu
 # The manoeuvre harness is used from its source tree.
 HARNESS := PYTHONPATH=harness/src
 
-.PHONY: setup fmu study test test-rust test-python memcheck bench bench-python clean
+.PHONY: setup fmu study sweep test test-rust test-python memcheck bench bench-python clean
 
 setup:
 	bash scripts/setup.sh
@@ -15,9 +15,15 @@ setup:
 fmu: setup
 	cargo build --release
 
-# The study's three manoeuvres at the default parameters: plots, indices, study/README.md.
+# The study's three manoeuvres at the default parameters, the steering-ratio study and a
+# coarse 45 deg sweep over phase and initial angle: plots, indices, study/README.md.
 study: fmu
-	$(HARNESS) $(PYTHON) -m steering_harness study --out study
+	$(HARNESS) $(PYTHON) -m steering_harness study --out study --sweep-step 45
+
+# The full 18 x 18 sweep over phase and initial angle (about 4 minutes on 2 cores),
+# cached per point in study/sweep/points: an interrupted run resumes.
+sweep: fmu
+	$(HARNESS) $(PYTHON) -m steering_harness sweep --step 10 --out study/sweep
 
 test: fmu test-rust test-python memcheck
 

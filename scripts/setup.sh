@@ -3,7 +3,8 @@
 #   - libclang-dev: bindgen in the fmi-sys crate needs it;
 #   - valgrind: the memory check of the FMU binary (scripts/memcheck.sh);
 #   - python3-venv, where the system Python keeps venv apart;
-#   - .venv with the Python packages pinned in requirements.txt (fmpy, numpy, pytest).
+#   - .venv with the Python packages pinned in requirements.txt (fmpy, numpy, scipy,
+#     matplotlib, dask and distributed, pytest).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 

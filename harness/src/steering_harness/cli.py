@@ -4,6 +4,12 @@ Speeds are given in km/h and angles in degrees on the command line (the function
 SI units); FMU parameters as ``--param NAME=VALUE`` in the FMU's own units (rad, N.m/rad),
 vehicle parameters as ``--vehicle FIELD=VALUE`` (fields of :class:`Vehicle`). Errors in the
 arguments print one line naming the argument and exit with status 2.
+
+The parameter studies: ``ratio-study`` (the FMU alone), ``sweep`` (the grid over the phase
+and initial angles, on a local pool or ``--scheduler tcp://host:port``), ``recommend`` (the
+Pareto set and the weighted recommendation from a finished sweep, ``--weight INDEX=VALUE``,
+``--direction INDEX=higher|lower|target:VALUE``) and ``sweep-check`` (the sweep's lighter
+manoeuvre settings against the study's).
 """
 
 from __future__ import annotations
@@ -19,6 +25,7 @@ from . import theory as th
 from .fmu import FmuError, read_steering_constants
 from .manoeuvres import GRAVITY, constant_radius, released_steering, steer_release, swept_sine
 from .study import default_fmu_path, study
+from .sweeps import SweepError
 from .vehicle import Vehicle
 
 
@@ -78,9 +85,55 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--quiet", action="store_true", help="no progress line on stderr")
     sub = parser.add_subparsers(dest="command", required=True)
 
-    p = sub.add_parser("study", parents=[common], help="the three manoeuvres, figures and tables in a directory")
+    pool = argparse.ArgumentParser(add_help=False)
+    pool.add_argument("--settings", default=None, metavar="NAME",
+                      help="manoeuvre settings of the sweep: sweep (lighter, the default) or study (the study's own)")
+    pool.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
+    pool.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                      help="run on an existing Dask cluster, e.g. tcp://host:8786, instead of the local pool")
+    weighing = argparse.ArgumentParser(add_help=False)
+    weighing.add_argument("--weight", action="append", metavar="INDEX=VALUE",
+                          help="weight of an index in the recommendation, e.g. yaw_rate_gain=2 (0 leaves it out; repeatable)")
+    weighing.add_argument("--direction", action="append", metavar="INDEX=DIR",
+                          help="which way an index is better: higher, lower or target:VALUE (repeatable)")
+
+    p = sub.add_parser("study", parents=[common, pool], help="the three manoeuvres, figures and tables in a directory")
     p.add_argument("--out", default="study", help="output directory (default: study)")
     p.add_argument("--quiet", action="store_true", help="no progress line on stderr")
+    p.add_argument("--sweep-step", type=float, default=None, metavar="DEG",
+                   help="also the ratio study (OUT/ratio) and a coarse sweep with this step (OUT/coarse_sweep), e.g. 45")
+
+    p = sub.add_parser("ratio-study", parents=[common],
+                       help="the FMU alone: ratio and torque ratio over the steering-wheel angle for several phase/initial angles")
+    p.add_argument("--out", default="study/ratio", help="output directory (default: study/ratio)")
+    p.add_argument("--angles", type=float, nargs="+", default=None, metavar="DEG",
+                   help="phase and initial angles of the curves, deg (default 0 30 60 90 120 150)")
+    p.add_argument("--summary-step", type=float, default=10.0, help="step of the amplitude/location summaries, deg (default 10)")
+    p.add_argument("--span", type=float, nargs=2, default=(-360.0, 360.0), metavar=("LOW", "HIGH"),
+                   help="steering-wheel angles of the curves, deg (default -360 360)")
+    p.add_argument("--quiet", action="store_true", help="no progress line on stderr")
+
+    p = sub.add_parser("sweep", parents=[common, pool, weighing],
+                       help="grid over phase and initial angle, three manoeuvres per point: maps, findings, recommendation")
+    p.add_argument("--out", default="study/sweep", help="output directory; its points/ is the cache (default: study/sweep)")
+    p.add_argument("--step", type=float, default=10.0, help="grid step over the 180 deg period, deg (default 10: 18 x 18)")
+    p.add_argument("--phase-angles", type=float, nargs="+", default=None, metavar="DEG", help="phase angles instead of the grid")
+    p.add_argument("--initial-angles", type=float, nargs="+", default=None, metavar="DEG",
+                   help="initial angles instead of the grid")
+    p.add_argument("--cache", default=None, metavar="DIR", help="cache directory (default: OUT/points)")
+    p.add_argument("--quiet", action="store_true", help="no progress line on stderr")
+
+    p = sub.add_parser("recommend", parents=[weighing],
+                       help="Pareto set and recommended design from a finished sweep's results, under your weights")
+    p.add_argument("--sweep", default="study/sweep", metavar="DIR", help="the sweep's output directory (default: study/sweep)")
+    p.add_argument("--json", action="store_true", help="print the recommendation as JSON")
+    p.add_argument("--write", action="store_true", help="also rewrite DIR/findings.md, findings.json and the figures")
+
+    p = sub.add_parser("sweep-check", parents=[common],
+                       help="the sweep's lighter manoeuvre settings against the study's at a few designs")
+    p.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
+    p.add_argument("--design", action="append", metavar="PHASE,INITIAL", help="a design in deg (repeatable; default four)")
+    p.add_argument("--json", action="store_true", help="print the comparison as JSON")
 
     p = sub.add_parser("swept-sine", parents=[run], help="swept-sine steering: yaw-rate gain, delay times")
     p.add_argument("--speed", type=float, default=80.0, help="km/h (default 80)")
@@ -111,16 +164,107 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _weighing(args, known: list[str]):
+    from .pareto import objectives
+
+    weights = _key_values(args.weight, "--weight")
+    directions = {}
+    for item in args.direction or []:
+        name, sep, value = item.partition("=")
+        if not sep:
+            raise ValueError(f"--direction '{item}' is refused: write INDEX=higher|lower|target:VALUE")
+        directions[name.strip()] = value
+    return objectives(weights, directions, known=known)
+
+
+def _recommend(args) -> int:
+    from .findings import LABELS, SweepTable, recommendation, write_findings
+    from .sweeps import load_results
+
+    results = load_results(args.sweep)
+    chosen = _weighing(args, list(results["indices"]))
+    if args.write:
+        write_findings(results, args.sweep, objectives=chosen, progress=False)
+    rec = recommendation(SweepTable(results), chosen)
+    rec = {k: v for k, v in rec.items() if not k.startswith("_")}
+    if args.json:
+        print(json.dumps(rec, indent=2, default=float))
+        return 0
+    r, o = rec["recommended"], rec["original"]
+    print(f"sweep {args.sweep}: {rec['designs_considered']} designs, Pareto set {rec['pareto_count']} designs "
+          f"(original design {'in' if rec['original_in_pareto_set'] else 'not in'} it)")
+    print(f"recommended: phase angle {r['phase_angle']:g} deg, initial angle {r['initial_angle']:g} deg "
+          f"(score {r['score']:.4f}; original ({o['phase_angle']:g}, {o['initial_angle']:g}) deg scores {o['score']:.4f})")
+    print(f"{'index':44s} {'better':18s} {'weight':>6s} {'original':>12s} {'recommended':>12s} {'improvement':>12s}")
+    for index, weight in rec["weights"].items():
+        print(f"{LABELS.get(index, index):44s} {rec['directions'][index]:18s} {weight:6g} {o['values'][index]:12.6g} "
+              f"{r['values'][index]:12.6g} {rec['improvement_percent'][index]:+11.3f}%")
+    return 0
+
+
+def _sweep_check(args, fmu) -> int:
+    from .sweeps import compare_settings
+
+    designs = None
+    if args.design:
+        designs = []
+        for item in args.design:
+            try:
+                phase, initial = (float(x) for x in item.split(","))
+            except ValueError:
+                raise ValueError(f"--design '{item}' is refused: write PHASE,INITIAL in deg") from None
+            designs.append((phase, initial))
+    keywords = {"designs": designs} if designs else {}
+    result = compare_settings(fmu, workers=args.workers, **keywords)
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    cost = result["point_wall_time_s"]
+    designs = ", ".join(f"({d['phase_angle']:g}, {d['initial_angle']:g})" for d in result["designs"])
+    print(f"settings '{result['candidate']}' against '{result['reference']}' at the designs {designs} deg; wall time "
+          f"per point {cost[result['reference']]:.2f} s -> {cost[result['candidate']]:.2f} s; largest change of each index:")
+    for index, change in sorted(result["max_relative_change"].items(), key=lambda kv: -kv[1]):
+        print(f"{index:60s} {100 * change:10.4f} %")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
+        if args.command == "recommend":
+            return _recommend(args)
         fmu = args.fmu if args.fmu else default_fmu_path()
         params = _key_values(args.param, "--param")
         vehicle = _vehicle(args.vehicle)
         progress = not getattr(args, "quiet", False)
         if args.command == "study":
-            study(fmu, out=args.out, vehicle=vehicle, steering_parameters=params, progress=progress)
+            parallel = {k: getattr(args, k) for k in ("workers", "scheduler") if getattr(args, k) is not None}
+            if args.settings:
+                parallel["sweep_settings"] = args.settings
+            study(fmu, out=args.out, vehicle=vehicle, steering_parameters=params, progress=progress,
+                  sweep_step=args.sweep_step, **parallel)
             return 0
+        if args.command == "ratio-study":
+            from .ratio_study import CURVE_ANGLES, ratio_study
+
+            ratio_study(fmu, out=args.out, curve_angles=tuple(args.angles) if args.angles else CURVE_ANGLES,
+                        summary_step=args.summary_step, span=tuple(args.span), steering_parameters=params,
+                        progress=progress)
+            return 0
+        if args.command == "sweep":
+            from .sweeps import DEFAULT_SETTINGS, sweep
+
+            chosen = _weighing(args, list(_sweep_index_names()))
+            findings = sweep(fmu, out=args.out, step=args.step, phase_angles=args.phase_angles,
+                             initial_angles=args.initial_angles, settings=args.settings or DEFAULT_SETTINGS,
+                             vehicle=vehicle, steering_parameters=params, workers=args.workers, scheduler=args.scheduler,
+                             cache_dir=args.cache, progress=progress, objectives=chosen)
+            rec = findings["recommendation"]["recommended"]
+            print(f"sweep written to {args.out}/ (findings.md): recommended design phase angle {rec['phase_angle']:g} deg, "
+                  f"initial angle {rec['initial_angle']:g} deg")
+            return 0
+        if args.command == "sweep-check":
+            return _sweep_check(args, fmu)
         if args.command == "theory":
             _print_theory(fmu, params, vehicle, args.speed / 3.6)
             return 0
@@ -145,6 +289,17 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, FileNotFoundError, FmuError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
+    except SweepError as e:  # some points failed, the others are cached
+        print(f"error: {e}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        return 130
+
+
+def _sweep_index_names() -> list[str]:
+    from .sweeps import index_table
+
+    return list(index_table())
 
 
 def _print_theory(fmu, params, vehicle: Vehicle, speed: float) -> None:

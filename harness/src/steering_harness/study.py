@@ -9,6 +9,11 @@
   steering model) and the free-control stability verdict;
 - ``frequency_response.csv``: the swept sine's gain and phase curves;
 - four PNG figures and ``README.md`` that shows them with the tables.
+
+With ``sweep_step`` (``study --sweep-step 45``) it also runs the parameter studies: the
+ratio study into ``ratio/`` (:mod:`steering_harness.ratio_study`) and a coarse sweep over the
+phase and initial angles into ``coarse_sweep/`` (:mod:`steering_harness.sweeps`, findings
+and recommendation by :mod:`steering_harness.findings`), and links them from README.md.
 """
 
 from __future__ import annotations
@@ -121,8 +126,14 @@ def _steering_mode(eigenvalues) -> tuple[float, float]:
 
 
 def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
-          progress: bool = True) -> dict:
-    """Runs the three manoeuvres and writes the study directory ``out``; returns the indices by manoeuvre."""
+          progress: bool = True, sweep_step: float | None = None, sweep_settings: str | None = None,
+          workers: int | None = None, scheduler: str | None = None) -> dict:
+    """Runs the three manoeuvres and writes the study directory ``out``; returns the indices by manoeuvre.
+
+    ``sweep_step`` (deg) adds the ratio study and a coarse sweep (module docstring) with
+    ``sweep_settings`` (default: the sweep's), on ``workers`` local processes or the Dask
+    cluster at ``scheduler``.
+    """
     fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
     model = SteeringModel(fmu_path)
     model.check_parameters(steering_parameters)
@@ -199,9 +210,59 @@ def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_
     }
     (out / "indices.json").write_text(json.dumps(_finite(summary), indent=2, allow_nan=False) + "\n")
     _write_readme(out / "README.md", summary, manoeuvres, check, figures, setup)
+    if sweep_step is not None:
+        _parameter_studies(fmu_path, out, vehicle=vehicle, steering_parameters=steering_parameters, step=sweep_step,
+                           settings=sweep_settings, workers=workers, scheduler=scheduler, progress=progress)
+        total = wallclock.perf_counter() - started
     if progress:
         sys.stderr.write(f"study: done in {total:.1f} s, written to {out}/\n")
     return {name: ix.as_dict() for name, ix in manoeuvres.items()}
+
+
+def _parameter_studies(fmu_path, out: pathlib.Path, *, vehicle: Vehicle, steering_parameters, step: float,
+                       settings: str | None, workers: int | None, scheduler: str | None, progress: bool) -> None:
+    """The ratio study and a coarse sweep beside the study, and a README section that links them."""
+    from . import ratio_study as rs
+    from . import sweeps
+
+    started = wallclock.perf_counter()
+    ratio = rs.ratio_study(fmu_path, out=out / "ratio", steering_parameters=steering_parameters, progress=progress)
+    findings = sweeps.sweep(fmu_path, out=out / "coarse_sweep", step=step, settings=settings or sweeps.DEFAULT_SETTINGS,
+                            vehicle=vehicle, steering_parameters=steering_parameters, workers=workers,
+                            scheduler=scheduler, progress=progress)
+    run = findings["sweep"]["run"]
+    rec = findings["recommendation"]
+    per, cor = findings["periodicity"], findings["correlation"]
+    lines = [
+        "",
+        "## Parameter studies: phase angle and initial angle",
+        "",
+        f"Run in {wallclock.perf_counter() - started:.1f} s with the study. The ratio study (FMU alone, "
+        "[ratio/](ratio/ratio_study.json)):",
+        "",
+        *rs.describe(ratio),
+        "",
+        "![Ratio curves over the phase angle](ratio/ratio_phase.png)",
+        "",
+        "![Fluctuation amplitude and location](ratio/ratio_fluctuation.png)",
+        "",
+        f"A coarse sweep, step {step:g} deg ({run['points']} designs, {run['computed']} computed, {run['cached']} from "
+        f"the cache, {run['wall_time_s']:.1f} s on {run['executor']['kind']}); all its findings in "
+        "[coarse_sweep/findings.md](coarse_sweep/findings.md):",
+        "",
+        f"- every index repeats every 180 deg: largest relative difference {per['study_indices_max_relative']:.2g} over "
+        f"the study's indices, {per['max_relative']:.2g} over all ({per['worst_index']});",
+        f"- yaw-rate gain against release magnitude ratio over the grid: r = {cor['yaw_rate_gain_vs_magnitude_ratio']:.3f};",
+        f"- Pareto set: {rec['pareto_count']} of {rec['designs_considered']} designs; recommended design under the "
+        f"default weights: phase angle {rec['recommended']['phase_angle']:g} deg, initial angle "
+        f"{rec['recommended']['initial_angle']:g} deg.",
+        "",
+        "The full sweep (18 x 18): `python -m steering_harness sweep --step 10 --out study/sweep`; other weights: "
+        "`python -m steering_harness recommend --sweep study/sweep --weight yaw_rate_gain=2`.",
+        "",
+    ]
+    with open(out / "README.md", "a") as f:
+        f.write("\n".join(lines))
 
 
 def _finite(value):

@@ -1,0 +1,641 @@
+"""Sweeps over the universal gearing's phase and initial angles: every point runs the three manoeuvres.
+
+A sweep is a grid over ``cardan.phaseAngle`` and ``cardan.initialAngle`` across their 180 deg
+period (default step 10 deg: 18 x 18 points at 0, 10, ..., 170 deg), plus
+
+- the original design (phase 0 deg, initial angle 60 deg) and the two lines through it
+  (its phase angle with every grid initial angle, its initial angle with every grid phase
+  angle), so that it is marked and compared on any grid;
+- a few designs shifted by 180 deg in either angle or both, to check the period.
+
+Each point is one call of :func:`run_point` on one task: a plain dict holding everything
+that decides the result (the FMU's fingerprint, every FMU parameter, the vehicle and every
+keyword of the three manoeuvres). The same function is submitted to a local
+``concurrent.futures.ProcessPoolExecutor`` (default: all cores) or, given a scheduler
+address, to an existing Dask distributed cluster through ``Client.get_executor()``, which
+is a ``concurrent.futures`` executor as well: one code path.
+
+Results are cached on disk, one JSON file per point under ``<out>/points/``, named by a
+SHA-256 of the task (without the .fmu's path, so that moving the file keeps the cache).
+The FMU's fingerprint is its GUID and the SHA-256 of its binary: the GUID fingerprints the
+model description only, the binary the physics. Only the submitting process writes the
+cache (atomically: a temporary file renamed into place), as results arrive, so an
+interrupted sweep resumes where it stopped, and remote workers need no shared disk, only
+the .fmu at the same path and this package importable.
+
+Settings: ``"study"`` runs the study's own manoeuvres (the functions' defaults). ``"sweep"``
+is lighter, about 2.5 times cheaper: 2 ms communication steps (the FMU still integrates in
+1 ms steps inside them), and on the circle 5 s settling with the speed raised at 0.3 m/s^2
+instead of 10 s and 0.15 m/s^2. Measured against ``"study"`` at four designs
+(:func:`compare_settings`, ``python -m steering_harness sweep-check``) every index of the
+sweep's maps changes by less than 0.3 % (harness/README.md gives the table).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import contextlib
+import csv
+import datetime
+import functools
+import hashlib
+import inspect
+import json
+import math
+import os
+import pathlib
+import signal
+import socket
+import sys
+import threading
+import time as wallclock
+import zipfile
+from dataclasses import asdict, dataclass, fields
+from typing import Iterable, Mapping, Sequence
+
+import fmpy
+
+from .fmu import SteeringModel
+from .manoeuvres import (ConstantRadiusIndices, SteerReleaseIndices, SweptSineIndices, constant_radius, steer_release,
+                         swept_sine)
+from .ratio_study import ORIGINAL_DESIGN
+from .vehicle import Vehicle
+
+CACHE_FORMAT = 1
+"""Version of the task and cache-file layout; part of every key."""
+
+MANOEUVRES = {"swept_sine": swept_sine, "constant_radius": constant_radius, "steer_release": steer_release}
+"""The study's three manoeuvres, in the order a point runs them."""
+INDEX_RECORDS = {"swept_sine": SweptSineIndices, "constant_radius": ConstantRadiusIndices,
+                 "steer_release": SteerReleaseIndices}
+"""The indices dataclass of each manoeuvre (units and meanings)."""
+
+NOT_SETTINGS = ("vehicle", "steering_parameters", "progress")
+"""Keywords of the manoeuvres that a task carries elsewhere or not at all."""
+
+SETTINGS = {
+    "study": {"swept_sine": {}, "constant_radius": {}, "steer_release": {}},
+    "sweep": {"swept_sine": {"step_size": 2e-3},
+              "constant_radius": {"step_size": 2e-3, "settle_time": 5.0, "speed_rate": 0.3},
+              "steer_release": {"step_size": 2e-3}},
+}
+"""Named manoeuvre settings: keyword overrides of each manoeuvre's defaults (SI units)."""
+
+DEFAULT_SETTINGS = "sweep"
+"""The settings of ``python -m steering_harness sweep`` unless told otherwise."""
+
+PERIODICITY_POINTS = ((0.0, 60.0), (30.0, 150.0), (110.0, 20.0))
+"""(phase, initial) designs, deg, whose 180 deg shifts are run to check the period."""
+PERIODICITY_SHIFTS = ((180.0, 0.0), (0.0, 180.0), (180.0, 180.0))
+"""Shifts of the phase and initial angle, deg, applied to each periodicity design."""
+
+PERIOD = 180.0
+"""Period of the phase and initial angles, deg."""
+
+
+class SweepError(RuntimeError):
+    """Some points of a sweep failed; the others are cached and a rerun retries only the failed ones."""
+
+
+# --- settings and tasks -------------------------------------------------------------------------
+
+def _jsonable(value):
+    """Tuples as lists, recursively: a setting as JSON stores it."""
+    if isinstance(value, (tuple, list)):
+        return [_jsonable(v) for v in value]
+    return value
+
+
+def manoeuvre_settings(settings: str | Mapping[str, Mapping] = DEFAULT_SETTINGS) -> dict[str, dict]:
+    """Every keyword of each manoeuvre (its default, or the override in ``settings``), JSON-ready.
+
+    ``settings`` is a name of :data:`SETTINGS` or a mapping manoeuvre -> keyword overrides.
+    Spelling out the defaults puts them into the cache key: a changed default recomputes.
+    """
+    if isinstance(settings, str):
+        if settings not in SETTINGS:
+            raise ValueError(f"settings = {settings!r} is refused: known settings are {', '.join(SETTINGS)}")
+        overrides = SETTINGS[settings]
+    else:
+        overrides = settings
+    unknown = set(overrides) - set(MANOEUVRES)
+    if unknown:
+        raise ValueError(f"settings: {', '.join(sorted(unknown))} is not a manoeuvre (known: {', '.join(MANOEUVRES)})")
+    out = {}
+    for name, function in MANOEUVRES.items():
+        keywords = {p.name: p.default for p in inspect.signature(function).parameters.values()
+                    if p.kind is inspect.Parameter.KEYWORD_ONLY and p.name not in NOT_SETTINGS}
+        given = dict(overrides.get(name, {}))
+        bad = set(given) - set(keywords)
+        if bad:
+            raise ValueError(f"settings: {name} has no keyword {', '.join(sorted(bad))} (known: {', '.join(keywords)})")
+        keywords.update(given)
+        out[name] = {k: _jsonable(v) for k, v in keywords.items()}
+    return out
+
+
+def _call_keywords(keywords: Mapping) -> dict:
+    """Task settings back to call arguments (JSON lists to tuples)."""
+    return {k: (tuple(v) if isinstance(v, list) else v) for k, v in keywords.items()}
+
+
+@functools.lru_cache(maxsize=8)
+def _fingerprint(path: str, modified_ns: int, size: int) -> tuple[str, str]:
+    model = SteeringModel(path)
+    binary = f"binaries/{fmpy.platform}/{model.model_identifier}{fmpy.sharedLibraryExtension}"
+    with zipfile.ZipFile(path) as archive:
+        digest = hashlib.sha256(archive.read(binary)).hexdigest()
+    return model.description.guid, digest
+
+
+def fmu_fingerprint(fmu_path) -> dict[str, str]:
+    """The FMU's GUID and the SHA-256 of its binary for this platform."""
+    path = pathlib.Path(fmu_path).resolve()
+    if not path.is_file():
+        SteeringModel(path)  # raises the error that names fmu_path
+    stat = path.stat()
+    guid, digest = _fingerprint(str(path), stat.st_mtime_ns, stat.st_size)
+    return {"guid": guid, "binary_sha256": digest}
+
+
+def _angle(value: float) -> float:
+    """Degrees rounded to 1e-9 deg, so that 0.1 + 0.2 and 0.3 name the same design."""
+    return round(float(value), 9) + 0.0
+
+
+def make_task(phase_angle: float, initial_angle: float, *, fmu_path, fingerprint: Mapping[str, str],
+              parameters: Mapping[str, float], vehicle: Vehicle, settings: Mapping[str, Mapping]) -> dict:
+    """The task of one point: everything that decides its indices (angles in deg)."""
+    steering = dict(parameters)
+    steering["cardan.phaseAngle"] = math.radians(phase_angle)
+    steering["cardan.initialAngle"] = math.radians(initial_angle)
+    return {
+        "format": CACHE_FORMAT,
+        "fmu_path": str(pathlib.Path(fmu_path).resolve()),
+        "fmu": dict(fingerprint),
+        "phase_angle_deg": _angle(phase_angle),
+        "initial_angle_deg": _angle(initial_angle),
+        "steering_parameters": {k: steering[k] for k in sorted(steering)},
+        "vehicle": asdict(vehicle),
+        "manoeuvres": {name: dict(settings[name]) for name in MANOEUVRES},
+    }
+
+
+def task_key(task: Mapping) -> str:
+    """SHA-256 (hex) of the task without the .fmu's path."""
+    content = {k: v for k, v in task.items() if k != "fmu_path"}
+    return hashlib.sha256(json.dumps(content, sort_keys=True, allow_nan=False).encode()).hexdigest()
+
+
+def _finite_or_none(value):
+    return value if isinstance(value, (int, float)) and math.isfinite(value) else None
+
+
+def run_point(task: Mapping) -> dict:
+    """Runs the three manoeuvres of one task; returns its indices by manoeuvre and the wall times.
+
+    This is the function the local pool and the Dask workers run. It refuses to run if the
+    .fmu at the task's path is not the one the task was made for.
+    """
+    found = fmu_fingerprint(task["fmu_path"])
+    if found != dict(task["fmu"]):
+        raise ValueError(f"fmu_path = '{task['fmu_path']}' on {socket.gethostname()} is not the FMU of the task: "
+                         f"fingerprint {found} instead of {dict(task['fmu'])}")
+    vehicle = Vehicle(**task["vehicle"])
+    indices, wall = {}, {}
+    for name, function in MANOEUVRES.items():
+        began = wallclock.perf_counter()
+        _, record = function(task["fmu_path"], vehicle=vehicle, steering_parameters=task["steering_parameters"],
+                             progress=False, **_call_keywords(task["manoeuvres"][name]))
+        wall[name] = wallclock.perf_counter() - began
+        indices[name] = {index: _finite_or_none(float(value)) for index, value, _, _ in record.rows()}
+    return {"indices": indices, "wall_time_s": wall, "worker": f"{socket.gethostname()}:{os.getpid()}"}
+
+
+# --- the cache ------------------------------------------------------------------------------------
+
+class PointCache:
+    """One JSON file per finished point under ``directory``, named by the task's key."""
+
+    def __init__(self, directory) -> None:
+        self.directory = pathlib.Path(directory)
+        self.directory.mkdir(parents=True, exist_ok=True)
+
+    def path(self, task: Mapping) -> pathlib.Path:
+        """The file of ``task``: its angles for a reader, its key for the cache."""
+        return self.directory / (f"phase{task['phase_angle_deg']:g}_initial{task['initial_angle_deg']:g}_"
+                                 f"{task_key(task)[:24]}.json")
+
+    def load(self, task: Mapping) -> dict | None:
+        """The stored result of ``task``, or None (missing, unreadable, or made for another task)."""
+        path = self.path(task)
+        try:
+            stored = json.loads(path.read_text())
+        except FileNotFoundError:
+            return None
+        except (OSError, ValueError):
+            sys.stderr.write(f"sweep: {path} is unreadable, recomputing it\n")
+            return None
+        expected = {k: v for k, v in task.items() if k != "fmu_path"}
+        if stored.get("key") != task_key(task) or stored.get("task") != expected:
+            return None
+        return stored["result"]
+
+    def store(self, task: Mapping, result: Mapping) -> pathlib.Path:
+        """Writes ``result`` of ``task`` atomically."""
+        path = self.path(task)
+        record = {"key": task_key(task), "task": {k: v for k, v in task.items() if k != "fmu_path"},
+                  "result": dict(result), "stored": datetime.datetime.now().isoformat(timespec="seconds")}
+        temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+        temporary.write_text(json.dumps(record, indent=1, allow_nan=False) + "\n")
+        os.replace(temporary, path)
+        return path
+
+
+# --- the points -----------------------------------------------------------------------------------
+
+def grid_angles(step: float) -> list[float]:
+    """0, step, 2 step, ... below 180 deg."""
+    if not (isinstance(step, (int, float)) and math.isfinite(step) and 0.0 < step <= 90.0):
+        raise ValueError(f"step = {step!r} deg is refused: it must lie in (0, 90]")
+    count = int(math.ceil(PERIOD / step - 1e-9))
+    return [_angle(k * step) for k in range(count)]
+
+
+@dataclass(frozen=True)
+class SweepPoint:
+    """One design of a sweep (angles in deg) and why it is there."""
+
+    phase_angle: float
+    initial_angle: float
+    roles: tuple[str, ...]
+    """Any of grid, original, line (through the original design), periodicity (a base design), shifted."""
+
+
+def sweep_points(phase_angles: Sequence[float], initial_angles: Sequence[float], *,
+                 original: tuple[float, float] = ORIGINAL_DESIGN,
+                 periodicity_points: Iterable[tuple[float, float]] = PERIODICITY_POINTS,
+                 periodicity_shifts: Iterable[tuple[float, float]] = PERIODICITY_SHIFTS) -> list[SweepPoint]:
+    """The grid, the original design and the lines through it, the periodicity designs and their shifts."""
+    roles: dict[tuple[float, float], list[str]] = {}
+
+    def add(phase, initial, role):
+        key = (_angle(phase), _angle(initial))
+        roles.setdefault(key, [])
+        if role not in roles[key]:
+            roles[key].append(role)
+
+    for p in phase_angles:
+        for i in initial_angles:
+            add(p, i, "grid")
+    add(*original, "original")
+    for i in initial_angles:
+        add(original[0], i, "line")
+    for p in phase_angles:
+        add(p, original[1], "line")
+    for p, i in periodicity_points:
+        add(p, i, "periodicity")
+        for dp, di in periodicity_shifts:
+            add(p + dp, i + di, "shifted")
+    return [SweepPoint(p, i, tuple(r)) for (p, i), r in roles.items()]
+
+
+# --- where it runs ---------------------------------------------------------------------------------
+
+def available_cores() -> int:
+    """Cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+@contextlib.contextmanager
+def open_executor(workers: int | None = None, scheduler: str | None = None):
+    """A ``concurrent.futures`` executor and a description of it.
+
+    Without ``scheduler``: a local process pool of ``workers`` processes (default: all
+    cores). With ``scheduler`` (an address such as ``tcp://host:8786``): the executor of a
+    Dask distributed client connected to that existing cluster, whose workers decide the
+    parallelism.
+    """
+    if scheduler is None:
+        count = available_cores() if workers is None else int(workers)
+        if count < 1:
+            raise ValueError(f"workers = {workers!r} is refused: at least 1")
+        pool = concurrent.futures.ProcessPoolExecutor(max_workers=count, initializer=_ignore_interrupts)
+        try:
+            yield pool, {"kind": "local process pool", "workers": count}
+        except BaseException:
+            _abandon(pool)
+            raise
+        pool.shutdown(wait=True)
+        return
+    try:
+        from distributed import Client
+    except ImportError as e:
+        raise ValueError(f"scheduler = {scheduler!r} needs the distributed package (pip install "
+                         f"'dask[distributed]'): {e}") from None
+    try:
+        client = Client(scheduler, timeout="20s")
+    except OSError as e:
+        raise ValueError(f"scheduler = {scheduler!r}: cannot connect ({e})") from None
+    try:
+        threads = sum(client.nthreads().values())
+        yield client.get_executor(pure=False), {"kind": "dask distributed", "scheduler": str(scheduler),
+                                                "workers": threads}
+    finally:
+        client.close()
+
+
+def _ignore_interrupts() -> None:
+    """Pool workers leave Ctrl-C to the submitting process (a worker interrupted inside the
+    pool's queue would leave it locked and the pool hanging)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _abandon(pool: concurrent.futures.ProcessPoolExecutor) -> None:
+    """Stops a pool at once after an interrupt or an error in the submitting process.
+
+    Waiting for the workers to drain their queue is what hangs when a second Ctrl-C cuts
+    the pool's own shutdown short (the queue's feeder thread dies before the workers get
+    their stop signal). So: further Ctrl-C held off meanwhile, the queued points dropped and
+    the workers terminated; their points in flight are lost, as the submitting process no
+    longer collects them, and everything finished is in the cache already. (The pool keeps
+    its processes in the private ``_processes``; there is no public handle.)
+    """
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main_thread else None
+    try:
+        processes = list((getattr(pool, "_processes", None) or {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        for process in processes:
+            if process.is_alive():
+                process.terminate()
+        for process in processes:
+            process.join(timeout=5.0)
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGINT, previous)
+
+
+class SweepProgress:
+    """Points done / total, rate and ETA on one line of stderr, rewritten at most every ``interval`` s."""
+
+    def __init__(self, total: int, cached: int, *, enabled: bool = True, stream=None, interval: float = 1.0) -> None:
+        self.total, self.cached, self.enabled = total, cached, enabled
+        self.stream = stream or sys.stderr
+        self.interval = interval
+        self.computed = 0
+        self.started = wallclock.perf_counter()
+        self._last = -math.inf
+
+    def line(self) -> str:
+        elapsed = wallclock.perf_counter() - self.started
+        done = self.cached + self.computed
+        rate = self.computed / elapsed if elapsed > 0 else 0.0
+        remaining = self.total - done
+        eta = remaining / rate if rate > 0 else math.inf
+        eta_text = "-" if not math.isfinite(eta) else f"{int(eta // 60)} min {eta % 60:02.0f} s"
+        return (f"sweep: {done}/{self.total} points ({self.cached} from the cache), {rate:.2f} points/s, "
+                f"ETA {eta_text}, {elapsed:.0f} s so far")
+
+    def update(self, force: bool = False) -> None:
+        now = wallclock.perf_counter()
+        if self.enabled and (force or now - self._last >= self.interval):
+            self._last = now
+            self.stream.write("\r" + self.line() + "   ")
+            self.stream.flush()
+
+    def done(self) -> None:
+        if self.enabled:
+            self.update(force=True)
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+# --- the sweep ---------------------------------------------------------------------------------------
+
+def index_table() -> dict[str, dict[str, str]]:
+    """Unit and meaning of every index, by qualified name ``manoeuvre.index``."""
+    table = {}
+    for name, record in INDEX_RECORDS.items():
+        for f in fields(record):
+            if "unit" in f.metadata:
+                table[f"{name}.{f.name}"] = {"unit": f.metadata["unit"], "description": f.metadata["description"]}
+    return table
+
+
+def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_angles: Sequence[float] | None = None,
+              initial_angles: Sequence[float] | None = None, settings: str | Mapping[str, Mapping] = DEFAULT_SETTINGS,
+              vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
+              workers: int | None = None, scheduler: str | None = None, original: tuple[float, float] = ORIGINAL_DESIGN,
+              periodicity_points: Iterable[tuple[float, float]] = PERIODICITY_POINTS, cache_dir=None,
+              progress: bool = True) -> dict:
+    """Runs (or takes from the cache) every point of the sweep; returns the results (module docstring).
+
+    Angles in degrees. ``phase_angles`` / ``initial_angles`` default to the grid of ``step``.
+    ``workers`` sizes the local pool (default all cores); ``scheduler`` sends the points to a
+    Dask cluster instead. The cache is ``cache_dir`` (default ``<out>/points``). The result is
+    a dict: ``description`` (what was swept), ``points`` (one row per design with its
+    indices, flat ``manoeuvre.index`` names), ``indices`` (units and meanings) and ``run``
+    (counts, wall time, executor). Raises :class:`SweepError` if points failed, after every
+    other point is cached.
+    """
+    from .study import default_fmu_path
+
+    fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
+    model = SteeringModel(fmu_path)
+    overrides = model.check_parameters(steering_parameters)
+    for name in ("cardan.phaseAngle", "cardan.initialAngle"):
+        if name in overrides:
+            raise ValueError(f"steering_parameters: {name} is what the sweep varies; give phase_angles/initial_angles")
+    parameters = dict(model.parameters)
+    parameters.update(overrides)
+    chosen = manoeuvre_settings(settings)
+    phases = [_angle(a) for a in phase_angles] if phase_angles is not None else grid_angles(step)
+    initials = [_angle(a) for a in initial_angles] if initial_angles is not None else grid_angles(step)
+    if not phases or not initials:
+        raise ValueError("phase_angles and initial_angles need at least one angle each")
+    for name, angles in (("phase_angles", phases), ("initial_angles", initials)):
+        if any(not (0.0 <= a < PERIOD) or not math.isfinite(a) for a in angles):
+            raise ValueError(f"{name} = {angles!r} deg is refused: the grid covers one period, 0 <= angle < 180")
+    periodicity_points = tuple(periodicity_points)
+    points = sweep_points(phases, initials, original=original, periodicity_points=periodicity_points)
+    fingerprint = fmu_fingerprint(fmu_path)
+    cache = PointCache(pathlib.Path(out) / "points" if cache_dir is None else cache_dir)
+    tasks = [make_task(p.phase_angle, p.initial_angle, fmu_path=fmu_path, fingerprint=fingerprint,
+                       parameters=parameters, vehicle=vehicle, settings=chosen) for p in points]
+
+    started = wallclock.perf_counter()
+    results: dict[int, dict] = {}
+    from_cache: set[int] = set()
+    for k, task in enumerate(tasks):
+        stored = cache.load(task)
+        if stored is not None:
+            results[k] = stored
+            from_cache.add(k)
+    pending = [k for k in range(len(tasks)) if k not in results]
+    failures: list[str] = []
+    meter = SweepProgress(len(tasks), len(from_cache), enabled=progress)
+    executor_info = {"kind": "none (all points from the cache)", "workers": 0}
+    if pending:
+        with open_executor(workers, scheduler) as (executor, executor_info):
+            futures = {executor.submit(run_point, tasks[k]): k for k in pending}
+            meter.update(force=True)
+            try:
+                for future in concurrent.futures.as_completed(futures):
+                    k = futures[future]
+                    try:
+                        result = future.result()
+                    except Exception as e:  # a point's failure must not lose the others
+                        failures.append(f"phase {points[k].phase_angle:g} deg, initial {points[k].initial_angle:g} deg: "
+                                        f"{type(e).__name__}: {e}")
+                        continue
+                    cache.store(tasks[k], result)
+                    results[k] = result
+                    meter.computed += 1
+                    meter.update()
+            except BaseException as e:
+                for future in futures:
+                    future.cancel()
+                if isinstance(e, KeyboardInterrupt):
+                    meter.done()
+                    sys.stderr.write(f"sweep: interrupted; {len(results)} of {len(tasks)} points are in the cache "
+                                     f"{cache.directory}, the same command resumes from there\n")
+                raise
+    meter.done()
+    wall = wallclock.perf_counter() - started
+    if failures:
+        raise SweepError(f"{len(failures)} of {len(tasks)} points failed (the other points are cached in "
+                         f"{cache.directory}; running the sweep again retries only these):\n  " + "\n  ".join(failures))
+
+    rows = []
+    for k, (point, task) in enumerate(zip(points, tasks)):
+        result = results[k]
+        flat = {f"{m}.{i}": (math.nan if v is None else v) for m, values in result["indices"].items() for i, v in values.items()}
+        rows.append({"phase_angle": point.phase_angle, "initial_angle": point.initial_angle, "roles": list(point.roles),
+                     "key": task_key(task), "cached": k in from_cache, "wall_time_s": sum(result["wall_time_s"].values()),
+                     "manoeuvre_wall_time_s": result["wall_time_s"], "worker": result.get("worker", ""),
+                     "indices": flat})
+    computed = [r for r in rows if not r["cached"]]
+    point_cost = (sum(r["wall_time_s"] for r in computed) / len(computed)) if computed else math.nan
+    return {
+        "description": {
+            "fmu": str(fmu_path), "fingerprint": fingerprint, "phase_angles_deg": phases, "initial_angles_deg": initials,
+            "step_deg": step if phase_angles is None or initial_angles is None else None,
+            "original_design_deg": {"phase_angle": _angle(original[0]), "initial_angle": _angle(original[1])},
+            "periodicity_points_deg": [list(p) for p in periodicity_points],
+            "periodicity_shifts_deg": [list(s) for s in PERIODICITY_SHIFTS],
+            "settings_name": settings if isinstance(settings, str) else "custom",
+            "settings": chosen, "steering_parameters": parameters, "vehicle": asdict(vehicle),
+        },
+        "indices": index_table(),
+        "points": rows,
+        "run": {
+            "generated": datetime.datetime.now().isoformat(timespec="seconds"),
+            "points": len(rows), "computed": len(computed), "cached": len(rows) - len(computed),
+            "wall_time_s": wall, "executor": executor_info,
+            "mean_point_wall_time_s": point_cost,
+            "manoeuvres_per_second_per_worker": (len(MANOEUVRES) / point_cost) if computed else math.nan,
+            "points_per_second": (len(computed) / wall) if computed and wall > 0 else math.nan,
+            "cache": str(cache.directory),
+        },
+    }
+
+
+# --- results on disk -----------------------------------------------------------------------------------
+
+def _json_ready(value):
+    if isinstance(value, dict):
+        return {k: _json_ready(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_ready(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
+        return _json_ready(value.item())
+    return value
+
+
+def write_results(results: Mapping, out) -> None:
+    """``results.json`` (everything, for ``recommend``) and ``results.csv`` (one row per design)."""
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "results.json").write_text(json.dumps(_json_ready(dict(results)), indent=1, allow_nan=False) + "\n")
+    names = list(results["indices"])
+    with open(out / "results.csv", "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["phase_angle_deg", "initial_angle_deg", "roles"] + names)
+        for row in results["points"]:
+            writer.writerow([f"{row['phase_angle']:g}", f"{row['initial_angle']:g}", " ".join(row["roles"])]
+                            + [f"{row['indices'].get(n, math.nan):.10g}" for n in names])
+
+
+def load_results(directory) -> dict:
+    """The ``results.json`` of a finished sweep in ``directory`` (null values back to NaN)."""
+    path = pathlib.Path(directory) / "results.json"
+    if not path.exists():
+        raise FileNotFoundError(f"{path}: no finished sweep there (run `python -m steering_harness sweep --out "
+                                f"{directory}`; an interrupted one resumes from its cache)")
+    results = json.loads(path.read_text())
+    for row in results["points"]:
+        row["indices"] = {k: (math.nan if v is None else v) for k, v in row["indices"].items()}
+    return results
+
+
+def sweep(fmu_path=None, *, out="study/sweep", objectives=None, **keywords) -> dict:
+    """:func:`run_sweep`, then ``results.json``/``.csv``, the findings and the figures in ``out``.
+
+    ``objectives`` (see :mod:`steering_harness.pareto`) weigh the indices for the
+    recommendation; the other keywords go to :func:`run_sweep`. Returns the findings.
+    """
+    from .findings import write_findings
+
+    results = run_sweep(fmu_path, out=out, **keywords)
+    write_results(results, out)
+    return write_findings(results, out, objectives=objectives, progress=keywords.get("progress", True))
+
+
+# --- lighter settings, checked -----------------------------------------------------------------------
+
+def compare_settings(fmu_path=None, *, designs: Sequence[tuple[float, float]] = ((0.0, 60.0), (90.0, 0.0),
+                                                                                   (45.0, 135.0), (150.0, 100.0)),
+                     reference: str = "study", candidate: str = DEFAULT_SETTINGS, workers: int | None = None,
+                     progress: bool = True) -> dict:
+    """Runs ``designs`` (phase, initial in deg) with both settings; relative change of each index and cost.
+
+    Returns ``{"designs": [...], "max_relative_change": {index: value}, "point_wall_time_s":
+    {reference: s, candidate: s}}``; indices whose reference value is zero are compared
+    absolutely.
+    """
+    from .study import default_fmu_path
+
+    fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
+    model = SteeringModel(fmu_path)
+    fingerprint = fmu_fingerprint(fmu_path)
+    table = {}
+    for name in (reference, candidate):
+        chosen = manoeuvre_settings(name)
+        tasks = [make_task(p, i, fmu_path=fmu_path, fingerprint=fingerprint, parameters=model.parameters,
+                           vehicle=Vehicle(), settings=chosen) for p, i in designs]
+        with open_executor(workers) as (executor, _):
+            table[name] = list(executor.map(run_point, tasks))
+        if progress:
+            sys.stderr.write(f"sweep-check: {name} done\n")
+    changes: dict[str, float] = {}
+    rows = []
+    for design, ref, cand in zip(designs, table[reference], table[candidate]):
+        row = {"phase_angle": design[0], "initial_angle": design[1], "relative_change": {}}
+        for m, values in ref["indices"].items():
+            for i, v in values.items():
+                w = cand["indices"][m][i]
+                if v is None or w is None:
+                    continue
+                change = (w - v) / abs(v) if v != 0.0 else w - v
+                row["relative_change"][f"{m}.{i}"] = change
+                changes[f"{m}.{i}"] = max(changes.get(f"{m}.{i}", 0.0), abs(change))
+        rows.append(row)
+    cost = {name: sum(sum(r["wall_time_s"].values()) for r in table[name]) / len(designs) for name in table}
+    return {"reference": reference, "candidate": candidate, "designs": rows, "max_relative_change": changes,
+            "point_wall_time_s": cost}
