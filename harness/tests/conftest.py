@@ -15,8 +15,9 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 NEUTRAL_JOINTS = {"cardan.bendAngle1": 0.0, "cardan.bendAngle2": 0.0}
 STIFF_GEAR = {**NEUTRAL_JOINTS, "gear.stiffness": 1e5}
 STIFF_STEP = 2.5e-4
-"""A gear of 1e5 N.m/rad puts the rack mode near 6200 rad/s; the FMU's RK4 integrates with
-the communication step, so the stiff runs use 0.25 ms (h omega = 1.6)."""
+"""A gear of 1e5 N.m/rad puts the rack mode near 6200 rad/s. The FMU shortens its own
+internal step for that; the stiff runs also exchange with the car every 0.25 ms, which keeps
+the co-simulation's exchange lag at the stiff gear's scale."""
 
 
 @pytest.fixture(scope="session")
