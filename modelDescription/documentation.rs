@@ -87,12 +87,15 @@ the energy J_sw omega_sw^2/2 + M s_dot^2/2 + k_g (theta_o - s/r_p)^2/2 is conser
 <h3>Driver modes</h3>
 <ul>
 <li><b>driver.mode = 1, angle input.</b> The steering wheel follows driver.steeringWheelAngle.
-Within a communication step the angle moves on with the rate given by
-fmi2SetRealInputDerivatives (orders 1 and 2, valid for the next step only), or else with the
-input's change over the previous step. Between a step and the next setting of the angle the
-outputs show the steering wheel where the step left it. Torque and kingpin-moment inputs take
-a first derivative too. The reaction torque T_sw = J_sw alpha_sw + c_sw omega_sw + i_u T_g is output as
-steeringWheel.torque.</li>
+A value set before fmi2DoStep(t, h) is the angle at t and holds over the step (zero-order
+hold): a step in the command is a step, the end of a ramp is its end, and nothing reported
+runs past what was commanded. With fmi2SetRealInputDerivatives (orders 1 and 2, valid for the
+next step only) the angle follows that polynomial over the step exactly; a host that knows its
+command's rate should send it. Between a step and the next setting of the angle the outputs
+show the steering wheel where the step left it. Torque and kingpin-moment inputs take a first
+derivative too, and hold without one. steeringWheel.torque is the torque the driver applies,
+positive twisting to the left (the reaction felt in the hands is its opposite):
+T_sw = J_sw alpha_sw + c_sw omega_sw + i_u T_g.</li>
 <li><b>driver.mode = 2, torque input.</b> driver.steeringWheelTorque acts on the steering wheel,
 whose angle and speed are states; 0 N.m is hands off.</li>
 <li>The mode may change at any communication point; switching from angle to torque continues

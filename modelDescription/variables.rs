@@ -240,9 +240,9 @@ pub const VARIABLES: &[Variable] = &[
     output(WheelAngleMean, "wheel.angleMean", "rad", Some("deg"), STATE_ONLY, "Mean of the left and right wheel angles"),
     output(SteeringWheelAngle, "steeringWheel.angle", "rad", Some("deg"), ANGLE_PATH, "Steering-wheel angle, positive left"),
     output(SteeringWheelSpeed, "steeringWheel.speed", "rad/s", Some("deg/s"), ANGLE_PATH,
-        "Steering-wheel angular speed (angle mode: the input derivative if given, else the input's change over the last step)"),
+        "Steering-wheel angular speed (angle mode: the angle input's first derivative for the step, zero without one: the input is held)"),
     output(SteeringWheelTorque, "steeringWheel.torque", "N.m", None, ANGLE_OR_TORQUE,
-        "Steering-wheel torque: the reaction the driver feels in angle mode, the applied torque in torque mode"),
+        "Steering-wheel torque the driver applies, positive twisting to the left (the reaction felt in the hands is its opposite): what it takes to follow the angle input in angle mode, the torque input in torque mode"),
     output(CardanIntermediateAngle, "cardan.intermediateAngle", "rad", Some("deg"), ANGLE_PATH,
         "Intermediate-shaft angle phi relative to straight ahead"),
     output(CardanOutputAngle, "cardan.outputAngle", "rad", Some("deg"), ANGLE_PATH,
@@ -336,8 +336,8 @@ impl Var {
 /// Log categories declared in modelDescription.xml, with descriptions.
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ("logEvents", "Mode switches, initialisation and resets"),
-    ("logStatusDiscard", "Calls that return fmi2Discard (a step that would leave the state non-finite)"),
-    ("logStatusError", "Calls that return fmi2Error: bad values, unknown value references, calls in the wrong state"),
+    ("logStatusDiscard", "Calls that return fmi2Discard: refused values (NaN, infinite, out of range), which change nothing, and steps that would leave the linkage's reach"),
+    ("logStatusError", "Calls that return fmi2Error: calls in the wrong state, null pointers, unknown value references"),
     ("logAll", "Every call into the FMU"),
 ];
 

@@ -238,43 +238,90 @@ fn unknown_and_mistyped_value_references() {
     assert_eq!(instance.get("driver.steeringWheelAngle"), 0.2, "the refused batch left the angle as it was");
 }
 
-#[test]
-fn non_finite_and_out_of_range_values_are_refused() {
-    let fmu = Fmu::load();
-    let mut instance = fmu.initialised("values", &[("driver.steeringWheelAngle", 0.1)]);
-
-    for bad in [f64::NAN, f64::INFINITY] {
-        let status = instance.set("driver.steeringWheelAngle", bad);
-        instance.assert_error(status, &["fmi2SetReal", "driver.steeringWheelAngle", &bad.to_string()]);
-        assert_eq!(instance.get("driver.steeringWheelAngle"), 0.1, "the refused value was not stored");
-        instance.restart(&[("driver.steeringWheelAngle", 0.1)]);
-    }
-
-    // After the resets the instance runs exactly like a fresh one.
-    let run = |instance: &mut Instance| {
-        let mut outputs = Vec::new();
-        for k in 0..200 {
-            let t = k as f64 * H;
-            instance.assert_ok(instance.set("driver.steeringWheelAngle", 0.1 + 0.3 * (5.0 * t).sin()), "input");
-            instance.step(H);
-            outputs.push(instance.get("wheel.angleLeft").to_bits());
-            outputs.push(instance.get("steeringWheel.torque").to_bits());
+/// Steps 30 times with a sine on the angle input, calls `meddle` (which may do nothing),
+/// steps 30 more times and returns the bits of every output read along the way.
+fn run_around(instance: &mut Instance, meddle: impl FnOnce(&mut Instance)) -> Vec<u64> {
+    let outputs = ["wheel.angleLeft", "steeringWheel.torque", "rack.velocity", "system.energy"];
+    let mut bits = Vec::new();
+    let mut meddle = Some(meddle);
+    for k in 0..60 {
+        if k == 30 {
+            (meddle.take().expect("called once"))(instance);
         }
-        outputs
-    };
-    let after_reset = run(&mut instance);
-    let mut fresh = fmu.initialised("fresh", &[("driver.steeringWheelAngle", 0.1)]);
-    assert_eq!(after_reset, run(&mut fresh), "a reset instance behaves as a new one");
+        let t = k as f64 * H;
+        instance.assert_ok(instance.set("driver.steeringWheelAngle", 0.1 + 0.3 * (5.0 * t).sin()), "input");
+        instance.assert_ok(instance.set("kingpin.momentLeft", -5.0 * (5.0 * t).sin()), "input");
+        instance.step(H);
+        bits.extend(outputs.iter().map(|name| instance.get(name).to_bits()));
+    }
+    bits
+}
 
-    // Parameters out of range, refused when set (instantiated state).
+#[test]
+fn a_refused_value_is_a_discard_that_changes_nothing() {
+    let fmu = Fmu::load();
+    let start = [("driver.steeringWheelAngle", 0.1)];
+    let reference = run_around(&mut fmu.initialised("reference", &start), |_| {});
+    let tunable_parameters = [
+        "steeringWheel.inertia", "steeringWheel.damping", "gear.stiffness", "gear.damping", "rack.mass",
+        "rack.damping", "rack.stopStiffness", "rack.stopDamping", "wheel.kingpinInertia",
+    ];
+    let inputs = ["driver.steeringWheelAngle", "driver.steeringWheelTorque", "kingpin.momentLeft", "kingpin.momentRight"];
+    let mut cases: Vec<(&str, f64)> = Vec::new();
+    for name in inputs.iter().chain(&tunable_parameters) {
+        cases.extend([(*name, f64::NAN), (*name, f64::INFINITY), (*name, f64::NEG_INFINITY)]);
+    }
+    // Every tunable parameter is a mass, a stiffness or a damping: negative is out of range.
+    cases.extend(tunable_parameters.iter().map(|name| (*name, -1.0)));
+    for (name, bad) in cases {
+        let mut instance = fmu.initialised(name, &start);
+        let outputs = run_around(&mut instance, |i| {
+            let before = i.get(name);
+            let status = i.set(name, bad);
+            i.assert_discard(status, &["fmi2SetReal", name, &bad.to_string(), "nothing was changed"]);
+            assert_eq!(i.get(name).to_bits(), before.to_bits(), "{name} kept its value");
+        });
+        assert!(outputs == reference, "after {name} = {bad} was refused the run differs from the one without it");
+    }
+    // A bad driver.mode and a bad input derivative, the same way.
+    let mode = fmu.vr("driver.mode");
+    for bad in [0, 3, -1] {
+        let mut instance = fmu.initialised("mode", &start);
+        let outputs = run_around(&mut instance, |i| {
+            let status = ffi!(fmu, fmi2SetInteger(i.c, &mode, 1, &bad));
+            i.assert_discard(status, &["fmi2SetInteger", "driver.mode", &bad.to_string()]);
+        });
+        assert!(outputs == reference, "after driver.mode = {bad} was refused the run differs");
+    }
+    let angle = fmu.vr("driver.steeringWheelAngle");
+    let mut instance = fmu.initialised("derivative", &start);
+    let outputs = run_around(&mut instance, |i| {
+        let status = ffi!(fmu, fmi2SetRealInputDerivatives(i.c, &angle, 1, &1, &f64::NAN));
+        i.assert_discard(status, &["fmi2SetRealInputDerivatives", "driver.steeringWheelAngle", "NaN"]);
+    });
+    assert!(outputs == reference, "after a NaN derivative was refused the run differs");
+    // A batch with one bad value changes none of its values.
+    let mut instance = fmu.initialised("batch", &start);
+    let vrs = [fmu.vr("kingpin.momentRight"), angle];
+    let status = ffi!(fmu, fmi2SetReal(instance.c, vrs.as_ptr(), 2, [7.0, f64::NAN].as_ptr()));
+    instance.assert_discard(status, &["driver.steeringWheelAngle"]);
+    assert_eq!(instance.get("kingpin.momentRight"), 0.0, "the batch's good value was not applied either");
+    instance.step(H);
+}
+
+#[test]
+fn out_of_range_parameters_are_refused_when_set_or_when_initialisation_ends() {
+    let fmu = Fmu::load();
+    let mut instance = fmu.initialised("values", &[]);
+    // Parameters out of range, refused when set (instantiated state), the instance going on.
     let status = instance.reset();
     instance.assert_ok(status, "fmi2Reset");
     let status = instance.set("cardan.bendAngle1", std::f64::consts::FRAC_PI_2);
-    instance.assert_error(status, &["fmi2SetReal", "cardan.bendAngle1"]);
-    let status = instance.reset();
-    instance.assert_ok(status, "fmi2Reset");
+    instance.assert_discard(status, &["fmi2SetReal", "cardan.bendAngle1"]);
     let status = instance.set("rack.mass", -3.0);
-    instance.assert_error(status, &["fmi2SetReal", "rack.mass"]);
+    instance.assert_discard(status, &["fmi2SetReal", "rack.mass"]);
+    instance.initialise(&[]);
+    assert_eq!(instance.get("rack.mass"), 3.0);
 
     // A linkage that cannot close: each length is fine alone, the set is refused when
     // initialisation ends.
@@ -285,7 +332,8 @@ fn non_finite_and_out_of_range_values_are_refused() {
     instance.assert_ok(instance.set("linkage.tieRodLength", 0.05), "a positive length");
     instance.assert_error(instance.exit(), &["fmi2ExitInitializationMode", "linkage.tieRodLength", "linkage.armLength"]);
 
-    // After initialisation: a fixed parameter is refused, a tunable one accepted.
+    // After initialisation: a fixed parameter is a call the standard does not allow
+    // (fmi2Error), a tunable one is accepted.
     instance.restart(&[]);
     let status = instance.set("cardan.phaseAngle", deg(30.0));
     instance.assert_error(status, &["fmi2SetReal", "cardan.phaseAngle"]);
@@ -447,4 +495,51 @@ fn a_long_step_is_split_internally() {
     let status = ffi!(fmu, fmi2GetRealStatus(instance.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut time));
     instance.assert_ok(status, "fmi2GetRealStatus");
     assert_eq!(time, 5.0);
+}
+
+/// The refusals name the input that caused them, its value, the rack position it needs
+/// and the travel there is, word for word.
+#[test]
+fn refusals_name_the_input_the_rack_position_it_needs_and_the_travel() {
+    let fmu = Fmu::load();
+    let travel = "and the linkage reaches only from -0.0824 m to 0.0824 m of rack travel (end stops at +-0.075 m, rack.travelLimit)";
+
+    let mut instance = fmu.instance("init");
+    instance.assert_ok(instance.setup(0.0), "fmi2SetupExperiment");
+    instance.assert_ok(instance.enter(), "fmi2EnterInitializationMode");
+    instance.assert_ok(instance.set("driver.steeringWheelAngle", 90.0), "the angle alone is accepted");
+    let status = instance.exit();
+    let expected = format!(
+        "fmi2ExitInitializationMode: driver.steeringWheelAngle = 90 rad is refused at initialisation: through the \
+         Cardan joints and the pinion it needs the rack at 0.7879 m, {travel}"
+    );
+    instance.assert_error(status, &[&expected]);
+
+    let mut instance = fmu.instance("moments");
+    instance.assert_ok(instance.setup(0.0), "fmi2SetupExperiment");
+    instance.assert_ok(instance.enter(), "fmi2EnterInitializationMode");
+    instance.assert_ok(instance.set("kingpin.momentLeft", 1e7), "a moment");
+    let expected = format!(
+        "fmi2ExitInitializationMode: kingpin.momentLeft = 10000000 N.m and kingpin.momentRight = 0 N.m are refused at \
+         initialisation: with driver.steeringWheelAngle = 0 rad (rack at 0.0000 m without loads) no rack position \
+         balances them, {travel}"
+    );
+    let status = instance.exit();
+    instance.assert_error(status, &[&expected]);
+
+    // During a step: 90 rad of steering-wheel angle drives the rack out of the linkage.
+    let mut instance = fmu.initialised("step", &[]);
+    instance.assert_ok(instance.set("driver.steeringWheelAngle", 90.0), "the angle alone is accepted");
+    let mut status = OK;
+    let mut point = 0.0;
+    while status == OK && point < 0.1 {
+        point = instance.time;
+        status = instance.do_step(point, H);
+    }
+    let expected = format!(
+        "fmi2DoStep: step from t = {point} s over 0.001 s discarded: the rack would leave the linkage's reach (the \
+         wheel angles would not exist); driven by driver.steeringWheelAngle = 90 rad (90 rad at the step's end), \
+         which needs the rack at 0.7879 m, {travel}"
+    );
+    instance.assert_discard(status, &[&expected]);
 }

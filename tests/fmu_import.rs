@@ -17,9 +17,9 @@
 //!   (torque mode, zero torque) at a communication point: no jump, then rest.
 //! - `two_instances_interleaved_match_solo_runs`: two instances from one import, stepped
 //!   alternately with different inputs, reproduce their solo runs bit for bit.
-//! - `outputs_read_right_after_a_step_match_the_extrapolated_input`: an FMPy-style master
-//!   reads the outputs after fmi2DoStep and before setting the next input; on a ramp that
-//!   the FMU extrapolates exactly, that must not change what it reads.
+//! - `a_values_only_host_never_sees_the_steering_wheel_run_past_its_command`: a step and
+//!   ramps at 1 ms and 0.1 s without input derivatives (zero-order hold): no overshoot,
+//!   and the torque of a held step is the gear's.
 //!
 //! The master loop of these tests sets the inputs of a communication point, reads the
 //! outputs (the steering-wheel angle has direct feedthrough), then steps.
@@ -355,7 +355,9 @@ fn switch_to_hands_off_is_bumpless_and_comes_to_rest() {
     let previous = previous.unwrap();
     sim.set("driver.steeringWheelAngle", sine(sim.time));
     let before = snapshot(&mut sim);
-    assert!((before.speed - amplitude * 2.0 * PI).abs() < 1e-3, "1 s into the sine the wheel turns at full speed");
+    // A values-only host: the angle is held over each step, so it stands still at the
+    // communication point (DESIGN.md 3.1).
+    assert_eq!(before.speed, 0.0, "the held angle input has no speed");
 
     // Hands off at t = 1 s: torque input, zero torque.
     sim.set_mode(2);
@@ -363,34 +365,20 @@ fn switch_to_hands_off_is_bumpless_and_comes_to_rest() {
     sim.step();
     let after = snapshot(&mut sim);
 
-    // The angle moves by about one step of the speed it had.
-    let d_angle = after.angle - before.angle;
-    assert!(
-        d_angle.abs() <= before.speed.abs() * H * 1.5 + 1e-9,
-        "angle jumps by {d_angle} rad at the switch; one step at {} rad/s is {}",
-        before.speed,
-        before.speed * H
-    );
-    assert!(d_angle * before.speed > 0.0, "the wheel keeps turning the way it turned");
-
-    // The speed changes only by what an acceleration can do in one step. Released, the
-    // wheel is driven by J_sw alpha = T_d - c_sw omega - i_u T_g with T_d = 0, evaluated
-    // with the speed, shaft ratio and gear torque shown just before the switch. Over one
-    // 1 ms step those change by well under half (the fastest mode of the system, rack on
-    // the gear compliance, is near 200 rad/s, so about 20 % per step), hence the factor
-    // 1.5. The speed shown in angle mode is the input's backward difference, so it may
-    // differ from the rate carried in the state by one step of the input's own
-    // acceleration, which is added (measured over the previous step).
+    // Released from rest, the wheel is driven by J_sw alpha = T_d - c_sw omega - i_u T_g
+    // with T_d = 0, evaluated with the shaft ratio and gear torque shown just before the
+    // switch. Over one 1 ms step those change by well under half (the fastest mode of the
+    // system, rack on the gear compliance, is near 200 rad/s, so about 20 % per step),
+    // hence the factor 1.5: the angle moves by at most alpha H^2 / 2, the speed by alpha H.
     let release_acceleration = (0.0 - c_sw * before.speed - before.shaft_ratio * before.gear_torque) / j_sw;
-    let input_acceleration = (before.speed - previous.speed) / H;
-    let bound = 1.5 * H * (release_acceleration.abs() + input_acceleration.abs()) + 1e-9;
-    let d_speed = after.speed - before.speed;
-    assert!(
-        d_speed.abs() <= bound,
-        "speed jumps by {d_speed} rad/s at the switch; the acceleration bound allows {bound} \
-         (release {release_acceleration} rad/s2, input {input_acceleration} rad/s2)"
-    );
     assert!(release_acceleration.abs() > 1.0, "the release is a real change of acceleration: {release_acceleration}");
+    let d_angle = after.angle - before.angle;
+    let angle_bound = 1.5 * 0.5 * H * H * release_acceleration.abs();
+    assert!(d_angle.abs() <= angle_bound, "angle jumps by {d_angle} rad at the switch (bound {angle_bound})");
+    assert!(d_angle * release_acceleration >= 0.0, "the wheel starts the way the gear pulls it");
+    let d_speed = after.speed - before.speed;
+    let speed_bound = 1.5 * H * release_acceleration.abs();
+    assert!(d_speed.abs() <= speed_bound, "speed jumps by {d_speed} rad/s at the switch; the bound is {speed_bound}");
 
     // The wheels (driven by the rack, a state in both modes) move by about one step's
     // worth of motion: no more than 1.5 times their motion over the step before.
@@ -503,34 +491,50 @@ fn two_instances_interleaved_match_solo_runs() {
     assert_eq!((rows_a.len(), rows_b.len()), (solo_a.len(), solo_b.len()));
 }
 
-/// An FMPy-style master (fmpy.simulate_fmu) sets the inputs at t, calls fmi2DoStep(t, h)
-/// and reads the outputs at t + h *before* it sets the inputs of t + h. For a
-/// constant-rate ramp of the steering-wheel angle the FMU's own extrapolation of the input
-/// over the step (angle + rate h, the rate from the input's change over the previous
-/// step, DESIGN.md 2.4) lands exactly on the next input value, so reading before or after
-/// setting that value must give the same outputs: the steering wheel turns at the ramp
-/// rate, and the reaction torque is the steady one (no acceleration).
+/// A host that sends values only (no input derivatives, as the fmi crate and
+/// fmpy.simulate_fmu do) gets a zero-order hold (DESIGN.md 3.1): a step in the command is
+/// a step and the end of a ramp is its end, at any communication step. Nothing reported
+/// runs past the command, and the torque after a held step is the gear's, with no
+/// inertia or damping term from an invented steering-wheel speed.
 #[test]
-fn outputs_read_right_after_a_step_match_the_extrapolated_input() {
+fn a_values_only_host_never_sees_the_steering_wheel_run_past_its_command() {
     let fmu = Fmu::load();
-    let rate = 0.5;
-    let mut sim = fmu.start("fmpy-style", 1, &[("driver.steeringWheelAngle", 0.0)]);
-    let names = ["steeringWheel.angle", "steeringWheel.speed", "steeringWheel.torque", "pinion.torque", "cardan.outputAngle"];
+    let command = deg(25.0);
+    let step_output = fmu.start("probe", 1, &[("driver.steeringWheelAngle", command)]).get("cardan.outputAngle").abs();
+    let mut sim = fmu.start("step", 1, &[("driver.steeringWheelAngle", 0.0)]);
+    let (k_g, c_g, r_p) = (sim.get("gear.stiffness"), sim.get("gear.damping"), sim.get("gear.pinionRadius"));
+    let (mut peak_angle, mut peak_torque) = (0.0f64, 0.0f64);
     while sim.steps < 500 {
-        let t = sim.time;
-        sim.set("driver.steeringWheelAngle", rate * t);
+        let angle = if sim.steps >= 100 { command } else { 0.0 };
+        sim.set("driver.steeringWheelAngle", angle);
+        let [shown, speed, torque, i_u, gear_torque, output_angle, rack_velocity] = sim
+            .get_all(&["steeringWheel.angle", "steeringWheel.speed", "steeringWheel.torque", "ratio.shaft", "pinion.torque",
+                "cardan.outputAngle", "rack.velocity"])
+            .try_into()
+            .unwrap();
+        assert_eq!((shown, speed), (angle, 0.0), "the held command, at rest, at step {}", sim.steps);
+        // T_sw = J_sw alpha + c_sw omega + i_u T_g with alpha = omega = 0 held.
+        assert!((torque - i_u * gear_torque).abs() <= 1e-12 * torque.abs(), "{torque} vs {}", i_u * gear_torque);
+        // The gear winds up at most by the output-shaft angle the step commands.
+        let bound = k_g * output_angle.abs().max(step_output) + c_g * rack_velocity.abs() / r_p;
+        assert!(gear_torque.abs() <= bound, "gear torque {gear_torque} above {bound} at step {}", sim.steps);
+        peak_angle = peak_angle.max(shown);
+        peak_torque = peak_torque.max(torque.abs());
         sim.step();
     }
-    let read_before_set = sim.get_all(&names);
-    sim.set("driver.steeringWheelAngle", rate * sim.time);
-    let set_then_read = sim.get_all(&names);
-    assert!((set_then_read[1] - rate).abs() < 1e-9, "set-then-read speed {} vs ramp rate {rate}", set_then_read[1]);
-    let mismatches: Vec<String> = names
-        .iter()
-        .zip(&read_before_set)
-        .zip(&set_then_read)
-        .filter(|((_, before), after)| (*before - *after).abs() >= 1e-9)
-        .map(|((name, before), after)| format!("{name}: {before} read right after fmi2DoStep, {after} after setting the next input"))
-        .collect();
-    assert!(mismatches.is_empty(), "outputs depend on whether the exactly extrapolated input was set:\n{}", mismatches.join("\n"));
+    assert_eq!(peak_angle, command, "the step never overshoots");
+    assert!(peak_torque > 1.0, "the held step winds the gear up: {peak_torque} N.m");
+
+    // A ramp to 90 deg over 0.5 s, then held, at 1 ms and at 0.1 s communication steps.
+    for (h, name) in [(H, "ramp-1ms"), (0.1, "ramp-100ms")] {
+        let mut sim = fmu.start(name, 1, &[("driver.steeringWheelAngle", 0.0)]);
+        let mut peak = f64::NEG_INFINITY;
+        for k in 0..=(1.0 / h).round() as usize {
+            let t = k as f64 * h;
+            sim.set("driver.steeringWheelAngle", deg(90.0) * (t / 0.5).min(1.0));
+            sim.instance.do_step(t, h, true).expect("fmi2DoStep");
+            peak = peak.max(sim.get("steeringWheel.angle"));
+        }
+        assert!(peak <= deg(90.0), "{name}: steering wheel at {} deg, past the 90 deg commanded", peak.to_degrees());
+    }
 }

@@ -238,7 +238,12 @@ impl<'a> Fuzzer<'a> {
             return;
         }
         assert!(
-            status == OK || status == ERROR || (status == fmi2Status_fmi2Discard && (function == "fmi2DoStep" || function.ends_with("Status"))),
+            status == OK
+                || status == ERROR
+                || (status == fmi2Status_fmi2Discard
+                    && (function == "fmi2DoStep"
+                        || function.ends_with("Status")
+                        || matches!(function, "fmi2SetReal" | "fmi2SetInteger" | "fmi2SetRealInputDerivatives"))),
             "{function} returned {status} in {shadow:?}"
         );
         match status {

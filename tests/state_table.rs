@@ -208,7 +208,7 @@ fn the_instance_stays_usable_after_a_discard_through_a_saved_state() {
     let t = i.time;
     assert_eq!(i.do_step(t, H), fmi2Status_fmi2Discard);
     let messages = i.messages();
-    assert!(messages.iter().any(|m| m.status == fmi2Status_fmi2Discard && m.text.contains("non-finite")), "{messages:#?}");
+    assert!(messages.iter().any(|m| m.status == fmi2Status_fmi2Discard && m.text.contains("discarded") && m.text.contains("driver.steeringWheelTorque = 1000000000 N.m")), "{messages:#?}");
     // The last good state is kept, the slave says it cannot go on, and its time stands.
     assert_eq!(i.get("rack.position"), before);
     let (mut terminated, mut last) = (0, 0.0);

@@ -21,7 +21,7 @@ use fmi_sys::fmi2::*;
 use logging::{Category, Logger};
 use simulation::{Mode, Simulation, StepRefusal};
 use state_machine::{Function, ModelState};
-use values::{Kind, CAPABILITIES, GUID, MODEL_NAME};
+use values::{Kind, Refusal, CAPABILITIES, GUID, MODEL_NAME};
 
 const _: () = assert!(CAPABILITIES.can_get_and_set_fmu_state && CAPABILITIES.can_serialize_fmu_state);
 
@@ -132,17 +132,27 @@ unsafe fn c_string<'a>(p: fmi2String) -> Option<&'a str> {
 
 /// Applies `set` to every (value reference, value) pair on a copy of the simulation, and
 /// keeps the copy only if all succeed: a refused value leaves every variable as it was.
+/// A refused value is fmi2Discard (the instance goes on as if the call had not been
+/// made); a call the standard does not allow is fmi2Error.
 fn set_all<T: Copy>(
     component: &mut Component,
-    vrs: &[fmi2ValueReference],
-    values: &[T],
+    function: &str,
+    items: impl Iterator<Item = (fmi2ValueReference, T)>,
     kind: Kind,
-    set: impl Fn(&mut Simulation, &values::Variable, T) -> Result<(), String>,
+    set: impl Fn(&mut Simulation, &values::Variable, T) -> Result<(), Refusal>,
 ) -> Result<fmi2Status, String> {
     let mut trial = component.sim;
-    for (&vr, &value) in vrs.iter().zip(values) {
+    for (vr, value) in items {
         let variable = values::variable(vr, kind)?;
-        set(&mut trial, variable, value)?;
+        match set(&mut trial, variable, value) {
+            Ok(()) => {}
+            Err(Refusal::Call(message)) => return Err(message),
+            Err(Refusal::Value(message)) => {
+                let message = format!("{function}: {message}; nothing was changed");
+                component.logger.log(Category::StatusDiscard, fmi2Status_fmi2Discard, &message);
+                return Ok(fmi2Status_fmi2Discard);
+            }
+        }
     }
     component.sim = trial;
     Ok(fmi2Status_fmi2OK)
@@ -355,7 +365,7 @@ pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueRef
 pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
     call(c, Function::SetValues, "fmi2SetReal", |component| {
         let (vrs, vals) = (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?);
-        set_all(component, vrs, vals, Kind::Real, values::set_real)
+        set_all(component, "fmi2SetReal", vrs.iter().copied().zip(vals.iter().copied()), Kind::Real, values::set_real)
     })
 }
 
@@ -363,7 +373,7 @@ pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueRefer
 pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
     call(c, Function::SetValues, "fmi2SetInteger", |component| {
         let (vrs, vals) = (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?);
-        set_all(component, vrs, vals, Kind::Integer, values::set_integer)
+        set_all(component, "fmi2SetInteger", vrs.iter().copied().zip(vals.iter().copied()), Kind::Integer, values::set_integer)
     })
 }
 
@@ -509,12 +519,10 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
 ) -> fmi2Status {
     call(c, Function::SetRealInputDerivatives, "fmi2SetRealInputDerivatives", |component| {
         let (vrs, orders, vals) = (slice(vr, nvr, "vr")?, slice(order, nvr, "order")?, slice(value, nvr, "value")?);
-        let mut trial = component.sim;
-        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(vals) {
-            values::set_input_derivative(&mut trial, values::variable(vr, Kind::Real)?, order, value)?;
-        }
-        component.sim = trial;
-        Ok(fmi2Status_fmi2OK)
+        let items = vrs.iter().copied().zip(orders.iter().copied().zip(vals.iter().copied()));
+        set_all(component, "fmi2SetRealInputDerivatives", items, Kind::Real, |sim, v, (order, value)| {
+            values::set_input_derivative(sim, v, order, value)
+        })
     })
 }
 

@@ -22,12 +22,12 @@
 
 use std::collections::HashMap;
 
-use super::simulation::{History, Mode, Simulation};
+use super::simulation::{Mode, Simulation};
 use super::state_machine::ModelState;
 use super::values::{self, Causality, Kind, GUID, MODEL_NAME};
 
 const MAGIC: &[u8; 8] = b"STEERFMU";
-pub const FORMAT_VERSION: u16 = 1;
+pub const FORMAT_VERSION: u16 = 2;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Value {
@@ -79,10 +79,7 @@ fn records(sim: &Simulation) -> Vec<(String, Value)> {
     push("time.current", Value::Real(sim.time));
     push("time.start", Value::Real(sim.start_time));
     push("time.stop", Value::optional(sim.stop_time));
-    push("history.time", Value::optional(sim.history.map(|h| h.time)));
-    push("history.angle", Value::optional(sim.history.map(|h| h.angle)));
-    push("history.speed", Value::optional(sim.history.map(|h| h.speed)));
-    push("history.acceleration", Value::optional(sim.history.map(|h| h.acceleration)));
+    push("step.pathAcceleration", Value::optional(sim.path_acceleration));
     push("status.angleInputFresh", Value::Int(sim.angle_input_fresh as i64));
     push("status.wantsToTerminate", Value::Int(sim.wants_to_terminate as i64));
     push("status.lastMode", sim.last_mode.map_or(Value::Absent, |m| Value::Int(m as i64)));
@@ -243,16 +240,7 @@ pub fn deserialize(bytes: &[u8]) -> Result<Simulation, String> {
     sim.time = real("time.current")?;
     sim.start_time = real("time.start")?;
     sim.stop_time = optional("time.stop")?;
-    sim.history = match (
-        optional("history.time")?,
-        optional("history.angle")?,
-        optional("history.speed")?,
-        optional("history.acceleration")?,
-    ) {
-        (Some(time), Some(angle), Some(speed), Some(acceleration)) => Some(History { time, angle, speed, acceleration }),
-        (None, None, None, None) => None,
-        _ => return Err("the history.* records must be all present or all absent".into()),
-    };
+    sim.path_acceleration = optional("step.pathAcceleration")?;
     sim.angle_input_fresh = match int("status.angleInputFresh")? {
         0 => false,
         1 => true,

@@ -38,16 +38,6 @@ pub struct InputDerivatives {
     pub moment_right_rate: Option<f64>,
 }
 
-/// The steering wheel at the previous communication point, for the rate of an angle input
-/// when the host gives no derivative, and the acceleration of the path stepped from it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct History {
-    pub time: f64,
-    pub angle: f64,
-    pub speed: f64,
-    pub acceleration: f64,
-}
-
 /// Why fmi2DoStep did not complete.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StepRefusal {
@@ -70,13 +60,16 @@ pub struct Simulation {
     pub time: f64,
     pub start_time: f64,
     pub stop_time: Option<f64>,
-    pub(super) history: Option<History>,
+    /// The steering-wheel acceleration at the end of the last angle-mode step's path
+    /// (its second input derivative, zero without one); None before the first step and
+    /// after a torque-mode step.
+    pub(super) path_acceleration: Option<f64>,
     /// True after a discarded step: the slave cannot go on (fmi2Terminated status).
     pub wants_to_terminate: bool,
     /// The mode of the last completed step, to report switches.
     pub last_mode: Option<Mode>,
-    /// True when the host has set the steering-wheel angle (or its derivatives) since the
-    /// last step: until then the steering wheel shown is where the last step left it.
+    /// True when the host has set the steering-wheel angle since the last step: until
+    /// then the angle input is where the last step left the steering wheel.
     pub angle_input_fresh: bool,
     pub(super) outputs: Option<Outputs>,
 }
@@ -93,7 +86,7 @@ impl Default for Simulation {
             time: 0.0,
             start_time: 0.0,
             stop_time: None,
-            history: None,
+            path_acceleration: None,
             wants_to_terminate: false,
             last_mode: None,
             angle_input_fresh: true,
@@ -105,6 +98,16 @@ impl Default for Simulation {
 /// Communication points closer than this (relative to the time, s) are the same point:
 /// hosts compute them as start + n h, which rounds differently from a running sum.
 const TIME_TOLERANCE: f64 = 1e-9;
+
+/// The rack travel available, for messages.
+fn travel(system: &SteeringSystem) -> String {
+    let (low, high) = system.linkage().reach();
+    format!(
+        "and the linkage reaches only from {low:.4} m to {high:.4} m of rack travel (end stops at +-{} m, \
+         rack.travelLimit)",
+        system.parameters().travel_limit
+    )
+}
 
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= TIME_TOLERANCE * a.abs().max(b.abs()).max(1.0)
@@ -144,26 +147,26 @@ impl Simulation {
         }
     }
 
-    /// The rate of the angle input: its derivative if given, else its change since the
-    /// previous communication point, else zero.
-    fn angle_speed(&self) -> f64 {
-        let angle = self.inputs.steering_wheel_angle;
-        match (self.derivatives.steering_wheel_speed, self.history) {
-            (Some(speed), _) => speed,
-            (None, Some(h)) if self.time > h.time => (angle - h.angle) / (self.time - h.time),
-            _ => 0.0,
+    /// The angle input over the next step (DESIGN.md 3.1): the value the host set, held
+    /// (zero-order hold) unless input derivatives give its polynomial. Until the host sets
+    /// a new value, the value is where the last step left the steering wheel.
+    fn angle_drive(&self) -> Drive {
+        let angle = if self.angle_input_fresh {
+            self.inputs.steering_wheel_angle
+        } else {
+            self.state.steering_wheel_angle
+        };
+        Drive::Angle {
+            angle,
+            speed: self.derivatives.steering_wheel_speed.unwrap_or(0.0),
+            acceleration: self.derivatives.steering_wheel_acceleration.unwrap_or(0.0),
         }
     }
 
-    /// The driver over the next step. The angle path is extrapolated with the second
-    /// derivative only when the host gives it.
+    /// The driver over the next step.
     fn drive(&self) -> Drive {
         match self.inputs.mode {
-            Mode::Angle => Drive::Angle {
-                angle: self.inputs.steering_wheel_angle,
-                speed: self.angle_speed(),
-                acceleration: self.derivatives.steering_wheel_acceleration.unwrap_or(0.0),
-            },
+            Mode::Angle => self.angle_drive(),
             Mode::Torque => Drive::Torque {
                 torque: self.inputs.steering_wheel_torque,
                 rate: self.derivatives.torque_rate.unwrap_or(0.0),
@@ -171,48 +174,92 @@ impl Simulation {
         }
     }
 
-    /// The driver as reported at this communication point. Right after a step, until the
-    /// host sets a new angle, that is where the step's path ended. Otherwise it is the input,
-    /// with the steering-wheel acceleration its second derivative if given, else the change
-    /// of its rate since the previous communication point.
+    /// The driver as reported at this communication point. Right after an angle-mode step,
+    /// until the host sets a new angle or its derivatives, that is where the step's path
+    /// ended, with its speed and acceleration there; otherwise it is the drive of the next
+    /// step at its start.
     fn reported_drive(&self) -> Drive {
-        match (self.drive(), self.history) {
-            (Drive::Angle { .. }, Some(h)) if !self.angle_input_fresh => Drive::Angle {
+        let untouched = !self.angle_input_fresh
+            && self.derivatives.steering_wheel_speed.is_none()
+            && self.derivatives.steering_wheel_acceleration.is_none();
+        match (self.drive(), self.path_acceleration) {
+            (Drive::Angle { .. }, Some(acceleration)) if untouched => Drive::Angle {
                 angle: self.state.steering_wheel_angle,
                 speed: self.state.steering_wheel_speed,
-                acceleration: h.acceleration,
+                acceleration,
             },
-            (Drive::Angle { angle, speed, acceleration }, history) => {
-                let acceleration = match (self.derivatives.steering_wheel_acceleration, history) {
-                    (Some(_), _) => acceleration,
-                    (None, Some(h)) if self.time > h.time => (speed - h.speed) / (self.time - h.time),
-                    _ => 0.0,
-                };
-                Drive::Angle { angle, speed, acceleration }
-            }
-            (torque, _) => torque,
+            (drive, _) => drive,
         }
-    }
-
-    /// The angle drive from the angle input and its history, as if in angle mode.
-    fn reported_angle_drive(&self) -> Drive {
-        let mut angle_mode = *self;
-        angle_mode.inputs.mode = Mode::Angle;
-        angle_mode.reported_drive()
     }
 
     /// The state shown before the first step: at rest, with the rack in equilibrium.
     fn initial_state(&self, system: &SteeringSystem) -> Result<State, String> {
-        let mut state = system.rest_state(self.inputs.steering_wheel_angle, &self.moments()).map_err(|_| {
-            format!(
-                "no rest position of the rack balances kingpin moments of {} N.m and {} N.m within the linkage's range",
-                self.inputs.moment_left, self.inputs.moment_right
-            )
-        })?;
+        let mut state = system
+            .rest_state(self.inputs.steering_wheel_angle, &self.moments())
+            .map_err(|_| self.refused_initial_state(system))?;
         if let Drive::Angle { speed, .. } = self.drive() {
             state.steering_wheel_speed = speed;
         }
         Ok(state)
+    }
+
+    /// Why no rest state exists: the steering-wheel angle, when it alone needs the rack
+    /// outside the linkage's reach, else the kingpin moments.
+    fn refused_initial_state(&self, system: &SteeringSystem) -> String {
+        let angle = self.inputs.steering_wheel_angle;
+        let needed = system.unloaded_rack_position(angle);
+        if !system.linkage().holds(needed) {
+            format!(
+                "driver.steeringWheelAngle = {angle} rad is refused at initialisation: through the Cardan joints \
+                 and the pinion it needs the rack at {needed:.4} m, {}",
+                travel(system)
+            )
+        } else {
+            format!(
+                "kingpin.momentLeft = {} N.m and kingpin.momentRight = {} N.m are refused at initialisation: with \
+                 driver.steeringWheelAngle = {angle} rad (rack at {needed:.4} m without loads) no rack position \
+                 balances them, {}",
+                self.inputs.moment_left,
+                self.inputs.moment_right,
+                travel(system)
+            )
+        }
+    }
+
+    /// What drove a discarded step: the input named with its value, the steering wheel
+    /// and the rack position it needs, and the travel available.
+    fn discarded_step_cause(&self, system: &SteeringSystem, drive: Drive, step_size: f64) -> String {
+        let moments = format!(
+            "kingpin.momentLeft = {} N.m, kingpin.momentRight = {} N.m",
+            self.inputs.moment_left, self.inputs.moment_right
+        );
+        match drive {
+            Drive::Angle { angle, speed, acceleration } => {
+                let end = angle + speed * step_size + 0.5 * acceleration * step_size * step_size;
+                let needed = system.unloaded_rack_position(end);
+                if system.linkage().holds(needed) {
+                    format!(
+                        "driven by the kingpin moments ({moments}); driver.steeringWheelAngle = {angle} rad needs the \
+                         rack at {needed:.4} m, {}",
+                        travel(system)
+                    )
+                } else {
+                    format!(
+                        "driven by driver.steeringWheelAngle = {angle} rad ({end} rad at the step's end), which needs \
+                         the rack at {needed:.4} m, {}",
+                        travel(system)
+                    )
+                }
+            }
+            Drive::Torque { torque, .. } => format!(
+                "driven by driver.steeringWheelTorque = {torque} N.m with {moments}, from the steering wheel at \
+                 {} rad (needing the rack at {:.4} m) and the rack at {:.4} m; {}",
+                self.state.steering_wheel_angle,
+                system.unloaded_rack_position(self.state.steering_wheel_angle),
+                self.state.rack_position,
+                travel(system)
+            ),
+        }
     }
 
     /// The outputs at the current communication point (cached until an input changes).
@@ -258,7 +305,7 @@ impl Simulation {
         self.state = self.initial_state(&system)?;
         self.system = Some(system);
         self.time = self.start_time;
-        self.history = None;
+        self.path_acceleration = None;
         self.last_mode = None;
         self.angle_input_fresh = true;
         self.outputs = None;
@@ -282,10 +329,10 @@ impl Simulation {
                 return Err(StepRefusal::Invalid(format!("the step would end at {end} s, after stopTime = {stop} s")));
             }
         }
-        // Steer release: the steering wheel goes on from the angle and rate the host last
-        // prescribed, not from where the previous step's extrapolation ended.
+        // Steer release: when the host set the angle at this point, the steering wheel goes
+        // on from that angle (and its rate, if given), not from where the last step ended.
         if self.inputs.mode == Mode::Torque && self.last_mode == Some(Mode::Angle) && self.angle_input_fresh {
-            if let Drive::Angle { angle, speed, .. } = self.reported_angle_drive() {
+            if let Drive::Angle { angle, speed, .. } = self.angle_drive() {
                 self.state.steering_wheel_angle = angle;
                 self.state.steering_wheel_speed = speed;
             }
@@ -294,21 +341,10 @@ impl Simulation {
         let system = self.system.as_ref().expect("a stepping instance has finished initialisation");
         match system.step(&self.state, drive, &self.moments(), end - self.time) {
             Ok(next) => {
-                self.history = Some(History {
-                    time: self.time,
-                    angle: match drive {
-                        Drive::Angle { angle, .. } => angle,
-                        Drive::Torque { .. } => self.state.steering_wheel_angle,
-                    },
-                    speed: match drive {
-                        Drive::Angle { speed, .. } => speed,
-                        Drive::Torque { .. } => self.state.steering_wheel_speed,
-                    },
-                    acceleration: match drive {
-                        Drive::Angle { acceleration, .. } => acceleration,
-                        Drive::Torque { .. } => 0.0,
-                    },
-                });
+                self.path_acceleration = match drive {
+                    Drive::Angle { acceleration, .. } => Some(acceleration),
+                    Drive::Torque { .. } => None,
+                };
                 self.angle_input_fresh = false;
                 self.state = next;
                 self.time = end;
@@ -320,7 +356,8 @@ impl Simulation {
             Err(e @ StepError::TooLong { .. }) => Err(StepRefusal::Invalid(format!("communicationStepSize = {step_size} is refused: {e}"))),
             Err(e) => {
                 self.wants_to_terminate = true;
-                Err(StepRefusal::Discarded(format!("step from t = {communication_point} s over {step_size} s discarded: {e}")))
+                let cause = self.discarded_step_cause(system, drive, end - self.time);
+                Err(StepRefusal::Discarded(format!("step from t = {communication_point} s over {step_size} s discarded: {e}; {cause}")))
             }
         }
     }

@@ -13,6 +13,23 @@ use super::state_machine::ModelState;
 use crate::model::params::Rule;
 use crate::model::Parameters;
 
+/// Why a set call was refused.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Refusal {
+    /// A value that is not a finite number or breaks its variable's rule: the call changes
+    /// nothing and returns fmi2Discard, so the host can go on (FMI 2.0.2 section 2.1.3).
+    Value(String),
+    /// A call the standard does not allow (wrong state, an output, an unknown value
+    /// reference or type): fmi2Error.
+    Call(String),
+}
+
+impl From<String> for Refusal {
+    fn from(message: String) -> Self {
+        Refusal::Call(message)
+    }
+}
+
 /// The GUID build.rs wrote into modelDescription.xml.
 pub const GUID: &str = include_str!(concat!(env!("OUT_DIR"), "/guid.txt"));
 pub const MODEL_NAME: &str = table::MODEL_NAME;
@@ -164,10 +181,10 @@ pub fn get_real(sim: &mut Simulation, v: &Variable) -> Result<f64, String> {
     })
 }
 
-pub fn set_real(sim: &mut Simulation, v: &Variable, value: f64) -> Result<(), String> {
+pub fn set_real(sim: &mut Simulation, v: &Variable, value: f64) -> Result<(), Refusal> {
     settable(v, sim.model_state)?;
     if !value.is_finite() {
-        return Err(format!("{} = {value} is refused: it must be a finite number", v.name));
+        return Err(Refusal::Value(format!("{} = {value} is refused: it must be a finite number", v.name)));
     }
     if let Some(field) = input_field(&mut sim.inputs, v.var) {
         *field = value;
@@ -177,11 +194,12 @@ pub fn set_real(sim: &mut Simulation, v: &Variable, value: f64) -> Result<(), St
         sim.invalidate_outputs();
         return Ok(());
     }
-    parameter_rule(v.var).check(v.name, value).map_err(|e| e.message)?;
+    parameter_rule(v.var).check(v.name, value).map_err(|e| Refusal::Value(e.message))?;
     let mut parameters = sim.parameters;
     let field = parameter_field(&mut parameters, v.var).ok_or_else(|| format!("{} cannot be set", v.name))?;
     *field = value;
-    sim.set_parameters(parameters)?;
+    sim.set_parameters(parameters)
+        .map_err(|why| Refusal::Value(format!("{} = {value} is refused: {why}", v.name)))?;
     sim.invalidate_outputs();
     Ok(())
 }
@@ -193,29 +211,31 @@ pub fn get_integer(sim: &Simulation, v: &Variable) -> Result<i32, String> {
     }
 }
 
-pub fn set_integer(sim: &mut Simulation, v: &Variable, value: i32) -> Result<(), String> {
+pub fn set_integer(sim: &mut Simulation, v: &Variable, value: i32) -> Result<(), Refusal> {
     settable(v, sim.model_state)?;
     match v.var {
         Var::DriverMode => {
             sim.inputs.mode = match value {
                 1 => Mode::Angle,
                 2 => Mode::Torque,
-                _ => return Err(format!("driver.mode = {value} is refused: 1 = angle input, 2 = torque input")),
+                _ => {
+                    return Err(Refusal::Value(format!("driver.mode = {value} is refused: 1 = angle input, 2 = torque input")))
+                }
             };
             sim.invalidate_outputs();
             Ok(())
         }
-        _ => Err(format!("{} has no Integer value", v.name)),
+        _ => Err(Refusal::Call(format!("{} has no Integer value", v.name))),
     }
 }
 
 /// fmi2SetRealInputDerivatives for one input.
-pub fn set_input_derivative(sim: &mut Simulation, v: &Variable, order: i32, value: f64) -> Result<(), String> {
+pub fn set_input_derivative(sim: &mut Simulation, v: &Variable, order: i32, value: f64) -> Result<(), Refusal> {
     if v.causality != Causality::Input || v.kind != Kind::Real {
-        return Err(format!("{} is not a Real input, so it has no input derivatives", v.name));
+        return Err(Refusal::Call(format!("{} is not a Real input, so it has no input derivatives", v.name)));
     }
     if !value.is_finite() {
-        return Err(format!("derivative of order {order} of {} = {value} is refused: it must be finite", v.name));
+        return Err(Refusal::Value(format!("derivative of order {order} of {} = {value} is refused: it must be finite", v.name)));
     }
     let d = &mut sim.derivatives;
     let slot = match (v.var, order) {
@@ -225,17 +245,14 @@ pub fn set_input_derivative(sim: &mut Simulation, v: &Variable, order: i32, valu
         (Var::KingpinMomentLeft, 1) => &mut d.moment_left_rate,
         (Var::KingpinMomentRight, 1) => &mut d.moment_right_rate,
         _ => {
-            return Err(format!(
+            return Err(Refusal::Call(format!(
                 "derivative of order {order} of {} is not supported (orders 1 and 2 for driver.steeringWheelAngle, \
                  order 1 for the other Real inputs)",
                 v.name
-            ))
+            )))
         }
     };
     *slot = Some(value);
-    if v.var == Var::DriverSteeringWheelAngle {
-        sim.angle_input_fresh = true;
-    }
     sim.invalidate_outputs();
     Ok(())
 }

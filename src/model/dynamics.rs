@@ -126,10 +126,7 @@ impl Outputs {
 impl std::fmt::Display for StepError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            StepError::NonFinite => f.write_str(
-                "the state would become non-finite (rack driven past the linkage toggle or \
-                 inputs outside any physical range)",
-            ),
+            StepError::NonFinite => f.write_str("the rack would leave the linkage's reach (the wheel angles would not exist)"),
             StepError::TooLong { substeps } => write!(
                 f,
                 "the step would take {substeps:.3e} internal steps (at most {MAX_SUBSTEPS}); use shorter communication steps"
@@ -146,7 +143,9 @@ pub struct Outputs {
     pub wheel_angle_mean: f64,
     pub steering_wheel_angle: f64,
     pub steering_wheel_speed: f64,
-    /// Reaction torque the driver feels (angle input) or the applied torque (torque input).
+    /// Torque the driver applies to the steering wheel, N.m, positive twisting left (the
+    /// reaction felt in the hands is its opposite): in angle input what it takes to follow
+    /// the path, in torque input the input.
     pub steering_wheel_torque: f64,
     pub intermediate_angle: f64,
     pub output_angle: f64,
@@ -233,6 +232,12 @@ impl SteeringSystem {
 
     pub fn linkage(&self) -> &TieRodLinkage {
         &self.linkage
+    }
+
+    /// The rack position (m) at which the gear is unwound for a steering-wheel angle (rad):
+    /// `s = r_p theta_o(theta_sw)`, where the steering wheel puts the rack without loads.
+    pub fn unloaded_rack_position(&self, steering_wheel_angle: f64) -> f64 {
+        self.gear.pinion_radius * self.cardan.kinematics(steering_wheel_angle).output_angle
     }
 
     /// Generalised rack inertia `M(s)` and its slope `M'(s)`.

@@ -151,13 +151,18 @@ impl TieRodLinkage {
                 branch: cross(&to_joint, &arm).signum(),
             }
         };
-        let linkage = TieRodLinkage {
+        let mut linkage = TieRodLinkage {
             arm_length: q,
             tie_rod_length: j,
             base_angle,
             left: build_side(1.0),
             right: build_side(-1.0),
         };
+        // The reference arm direction is the one the wheel-angle formula itself gives at
+        // s = 0, so the wheel angles at straight ahead are exactly zero, not a rounding
+        // error of 1e-16 rad.
+        linkage.left.arm_direction_at_centre = linkage.arm_direction(&linkage.left, 0.0);
+        linkage.right.arm_direction_at_centre = linkage.arm_direction(&linkage.right, 0.0);
         linkage.check_travel(travel)?;
         Ok(linkage)
     }
@@ -204,6 +209,51 @@ impl TieRodLinkage {
             let r = (side.rack_joint_at_centre + RACK_DIRECTION * rack_position - side.kingpin).norm();
             r > (j - q).abs() && r < j + q
         })
+    }
+
+    /// The unit vector along the knuckle arm of `side` at rack position `s`: the unit
+    /// vector from kingpin toward the rack joint turned by `branch * mu` (law of cosines).
+    fn arm_direction(&self, side: &Side, rack_position: f64) -> Vector2<f64> {
+        let (q, j) = (self.arm_length, self.tie_rod_length);
+        let c = side.rack_joint_at_centre + RACK_DIRECTION * rack_position - side.kingpin;
+        let r = c.norm_squared().sqrt();
+        let g = (q * q - j * j) / (2.0 * q) / r + r / (2.0 * q);
+        let sin_mu = (1.0 - g * g).sqrt();
+        let u = c / r;
+        Vector2::new(u.x * g - side.branch * u.y * sin_mu, u.y * g + side.branch * u.x * sin_mu)
+    }
+
+    /// The rack positions (m) between which both triangles close, around straight ahead:
+    /// the reach of the linkage, beyond which no wheel angle exists. Each triangle closes
+    /// while its kingpin-to-rack-joint distance `r(s)` lies between `|j - q|` and `j + q`,
+    /// and `|r(s)|^2 = c_x^2 + (c_y - s)^2` has closed-form crossings.
+    pub fn reach(&self) -> (f64, f64) {
+        let (q, j) = (self.arm_length, self.tie_rod_length);
+        let (mut low, mut high) = (f64::NEG_INFINITY, f64::INFINITY);
+        for side in [&self.left, &self.right] {
+            let c0 = side.rack_joint_at_centre - side.kingpin;
+            // s along -y: c(s) = (c0.x, c0.y - s)
+            for limit in [j + q, (j - q).abs()] {
+                let h2 = limit * limit - c0.x * c0.x;
+                if h2 < 0.0 {
+                    continue;
+                }
+                for crossing in [c0.y - h2.sqrt(), c0.y + h2.sqrt()] {
+                    if crossing > 0.0 {
+                        high = high.min(crossing);
+                    } else if crossing < 0.0 {
+                        low = low.max(crossing);
+                    }
+                }
+            }
+        }
+        (low, high)
+    }
+
+    /// True when `rack_position` lies strictly inside [`Self::reach`].
+    pub fn holds(&self, rack_position: f64) -> bool {
+        let (low, high) = self.reach();
+        rack_position > low && rack_position < high
     }
 
     /// One wheel at rack position `s`; the angle itself (one `atan2`) only `WITH_ANGLE`.
@@ -282,6 +332,23 @@ mod tests {
         let (s, c) = delta.sin_cos();
         let a = side.arm_direction_at_centre;
         side.kingpin + q * Vector2::new(c * a.x - s * a.y, s * a.x + c * a.y)
+    }
+
+    #[test]
+    fn reach_is_where_the_triangles_stop_closing() {
+        let l = default_linkage();
+        let (low, high) = l.reach();
+        assert!(low < -0.075 && high > 0.075, "{low} {high}");
+        for edge in [low, high] {
+            assert!(l.closes_at(edge * (1.0 - 1e-9)), "closes just inside {edge}");
+            assert!(!l.closes_at(edge * (1.0 + 1e-9)), "open just outside {edge}");
+        }
+    }
+
+    #[test]
+    fn wheel_angles_are_exactly_zero_at_straight_ahead() {
+        let kin = default_linkage().kinematics(0.0);
+        assert_eq!((kin.left.angle, kin.right.angle, kin.mean_angle()), (0.0, 0.0, 0.0));
     }
 
     #[test]

@@ -21,6 +21,7 @@ use libloading::Library;
 
 pub const OK: fmi2Status = fmi2Status_fmi2OK;
 pub const ERROR: fmi2Status = fmi2Status_fmi2Error;
+pub const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
 pub const H: f64 = 1e-3;
 
 /// The packaged FMU. build.rs writes it to `<target dir>/fmu/SteeringSystem.fmu` whenever
@@ -340,6 +341,17 @@ impl Instance<'_> {
         assert!(
             messages.iter().any(|m| m.status == ERROR && needles.iter().all(|n| m.text.contains(n))),
             "no error message containing all of {needles:?}; log: {messages:#?}"
+        );
+    }
+
+    /// Asserts `status` is fmi2Discard and a discard was logged containing every needle.
+    #[track_caller]
+    pub fn assert_discard(&self, status: fmi2Status, needles: &[&str]) {
+        let messages = self.messages();
+        assert_eq!(status, DISCARD, "expected fmi2Discard for {needles:?}; log: {messages:#?}");
+        assert!(
+            messages.iter().any(|m| m.status == DISCARD && needles.iter().all(|n| m.text.contains(n))),
+            "no discard message containing all of {needles:?}; log: {messages:#?}"
         );
     }
 
