@@ -543,3 +543,20 @@ fn refusals_name_the_input_the_rack_position_it_needs_and_the_travel() {
     );
     instance.assert_discard(status, &[&expected]);
 }
+
+/// Centred means zero: with everything centred and at rest every output that is not a
+/// ratio reads exactly 0, before and after steps.
+#[test]
+fn centred_and_at_rest_every_output_but_the_ratios_is_exactly_zero() {
+    let fmu = Fmu::load();
+    let mut instance = fmu.initialised("centred", &[]);
+    let outputs: Vec<&String> = fmu.outputs.iter().filter(|name| !name.starts_with("ratio.")).collect();
+    assert!(outputs.len() >= 15, "{outputs:?}");
+    for k in 0..3 {
+        for name in &outputs {
+            let value = instance.get(name);
+            assert!(value == 0.0, "{name} = {value:e} with everything centred (after {k} steps)");
+        }
+        instance.step(H);
+    }
+}

@@ -208,6 +208,8 @@ pub struct Fmu {
     pub vrs: HashMap<String, u32>,
     /// Names of the Real variables.
     pub reals: Vec<String>,
+    /// Names of the outputs.
+    pub outputs: Vec<String>,
     // Dropped last: the library is closed only after every function pointer is gone, then
     // the unpacked archive is removed.
     pub _library: Library,
@@ -234,7 +236,13 @@ impl Fmu {
             .filter(|v| matches!(v.elem, fmi::fmi2::schema::ScalarVariableElement::Real(_)))
             .map(|v| v.name.clone())
             .collect();
+        let outputs = md
+            .get_model_variables()
+            .filter(|v| v.causality == fmi::fmi2::schema::Causality::Output)
+            .map(|v| v.name.clone())
+            .collect();
         Fmu {
+            outputs,
             api,
             guid: CString::new(md.guid.clone()).unwrap(),
             resources: CString::new(unpacked.canonical_resource_path_string()).unwrap(),
