@@ -104,7 +104,24 @@ from the current angle and speed without a jump (steer release).</li>
 <p>At initialisation the steering wheel stands at driver.steeringWheelAngle and the rack in
 static equilibrium under the kingpin moments. Kinematic ratios are outputs: shaft ratio i_u,
 linkage ratio d delta_m/ds and overall ratio i = 1/(i_u r_p d delta_m/ds). The integrator is
-the classical fourth-order Runge-Kutta method with internal steps of at most 1 ms.</p>
+the classical fourth-order Runge-Kutta method with internal steps of at most 1 ms, shortened
+for stiff parameter sets; communication steps of any length are split into equal internal
+steps.</p>
+
+<h3>Refused calls</h3>
+<p>A NaN, infinite or out-of-range value in fmi2SetReal, fmi2SetInteger or
+fmi2SetRealInputDerivatives returns fmi2Discard and changes nothing: the host goes on. A
+discarded fmi2DoStep (the rack driven out of the linkage's reach; the message names the input,
+the rack position it needs and the travel there is) keeps the last good state; restore a saved
+state (fmi2GetFMUstate before risky steps) or reset to go on. Wrong call sequences, null
+pointers and unknown value references return fmi2Error; only fmi2SetFMUstate or fmi2Reset lead
+out.</p>
+
+<h2>Documentation</h2>
+<p>The full specification (docs/model.md), the integration guide for vehicle models
+(docs/integration.md: kingpin moments, typical magnitudes, input timing, the communication step
+a closed loop needs, recovery) and a runnable example (examples/step_and_release.py) are in the
+FMU's source repository.</p>
 "#;
 
 fn capabilities() -> String {
