@@ -74,7 +74,7 @@ fn max_difference(a: &[(f64, f64)], b: &[(f64, f64)]) -> f64 {
 
 #[test]
 fn swept_sine_wheel_angles_within_1e_7_rad_of_microsecond_reference_and_fourth_order() {
-    let system = Parameters::default().build().unwrap();
+    let system = SteeringSystem::build(&Parameters::default()).unwrap();
     let reference = run(&system, 1000, Host::Derivatives);
     // The FMU takes one internal step per 1 ms communication step: `coarse` is what it does.
     assert_eq!(substeps(STEP, system.max_internal_step()), 1);
@@ -90,7 +90,7 @@ fn swept_sine_wheel_angles_within_1e_7_rad_of_microsecond_reference_and_fourth_o
 
 #[test]
 fn hosts_without_second_derivatives_trade_accuracy_for_never_running_past_the_command() {
-    let system = Parameters::default().build().unwrap();
+    let system = SteeringSystem::build(&Parameters::default()).unwrap();
     let reference = run(&system, 1000, Host::Derivatives);
     let values_only = max_difference(&run(&system, 1, Host::ValuesOnly), &reference);
     let first_order = max_difference(&run(&system, 1, Host::FirstOrderHold), &reference);

@@ -23,6 +23,7 @@
 use std::collections::HashMap;
 
 use super::simulation::{Mode, Simulation};
+use crate::model::SteeringSystem;
 use super::state_machine::ModelState;
 use super::values::{self, Causality, Kind, GUID, MODEL_NAME};
 
@@ -262,7 +263,7 @@ pub fn deserialize(bytes: &[u8]) -> Result<Simulation, String> {
         other => return Err(format!("record fmi.initialised must be 0 or 1, found {other}")),
     };
     if initialised {
-        sim.system = Some(sim.parameters.build().map_err(|e| format!("the state's parameters are refused: {}", e.message))?);
+        sim.system = Some(SteeringSystem::build(&sim.parameters).map_err(|e| format!("the state's parameters are refused: {}", e.message))?);
     }
     Ok(sim)
 }

@@ -119,7 +119,7 @@ impl Simulation {
     pub fn system(&self) -> Result<SteeringSystem, String> {
         match self.system {
             Some(system) => Ok(system),
-            None => self.parameters.build().map_err(|e| e.message),
+            None => SteeringSystem::build(&self.parameters).map_err(|e| e.message),
         }
     }
 
@@ -127,7 +127,7 @@ impl Simulation {
     /// set that does not build is refused, keeping the old one.
     pub fn set_parameters(&mut self, parameters: Parameters) -> Result<(), String> {
         if self.system.is_some() {
-            self.system = Some(parameters.build().map_err(|e| e.message)?);
+            self.system = Some(SteeringSystem::build(&parameters).map_err(|e| e.message)?);
         }
         self.parameters = parameters;
         Ok(())
@@ -301,7 +301,7 @@ impl Simulation {
     /// Ends initialisation: checks the parameters together and puts the rack at rest in
     /// equilibrium with the steering wheel at its input angle.
     pub fn exit_initialization(&mut self) -> Result<(), String> {
-        let system = self.parameters.build().map_err(|e| format!("the parameters do not describe a steering system: {}", e.message))?;
+        let system = SteeringSystem::build(&self.parameters).map_err(|e| format!("the parameters do not describe a steering system: {}", e.message))?;
         self.state = self.initial_state(&system)?;
         self.system = Some(system);
         self.time = self.start_time;

@@ -19,7 +19,7 @@ use super::cardan::{CardanKinematics, DoubleCardan};
 use super::gear::RackAndPinion;
 use super::integrator::{rk4_step, substeps};
 use super::linkage::{LinkageKinematics, TieRodLinkage};
-use super::params::Parameters;
+use super::params::{ParameterError, Parameters};
 
 /// The longest internal integration step, s. A communication step longer than this is
 /// split into equal substeps; stiff parameter sets shorten it further (see
@@ -164,7 +164,7 @@ pub struct Outputs {
     pub energy: f64,
 }
 
-/// A steering system with validated parameters. Build it with [`Parameters::build`].
+/// A steering system with validated parameters. Build it with [`SteeringSystem::build`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SteeringSystem {
     parameters: Parameters,
@@ -181,8 +181,51 @@ struct RackBalance {
 }
 
 impl SteeringSystem {
+    /// Checks every parameter and the geometry they make, and builds the system.
+    pub fn build(parameters: &Parameters) -> Result<SteeringSystem, ParameterError> {
+        let p = parameters;
+        for (name, value, rule) in p.checked_fields() {
+            rule.check(name, value)?;
+        }
+        if p.rack_offset == 0.0 {
+            return Err(ParameterError {
+                message: "linkage.rackOffset = 0 is refused: with the rack on the kingpin line the \
+                          knuckle arms have no side to point to"
+                    .into(),
+            });
+        }
+        let linkage = TieRodLinkage::new(
+            p.kingpin_distance,
+            p.rack_length,
+            p.rack_offset,
+            p.arm_length,
+            p.tie_rod_length,
+            p.travel_limit,
+        )
+        .map_err(|e| ParameterError { message: e.to_string() })?;
+        let cardan = DoubleCardan::new(
+            p.bend_angle_1,
+            p.bend_angle_2,
+            p.phase_angle,
+            p.plane_angle,
+            p.initial_angle,
+        );
+        let gear = RackAndPinion {
+            pinion_radius: p.pinion_radius,
+            stiffness: p.gear_stiffness,
+            damping: p.gear_damping,
+        };
+        SteeringSystem::assemble(*p, cardan, gear, linkage).map_err(|rate| ParameterError {
+            message: format!(
+                "the parameters make the steering system too stiff to integrate: its fastest mode is \
+                 {rate:.3e} rad/s; lower gear.stiffness, rack.stopStiffness or the dampings, or raise \
+                 rack.mass, wheel.kingpinInertia or steeringWheel.inertia"
+            ),
+        })
+    }
+
     /// The system, or the fastest rate (1/s) when it is too stiff to integrate.
-    pub(crate) fn new(parameters: Parameters, cardan: DoubleCardan, gear: RackAndPinion, linkage: TieRodLinkage) -> Result<Self, f64> {
+    fn assemble(parameters: Parameters, cardan: DoubleCardan, gear: RackAndPinion, linkage: TieRodLinkage) -> Result<Self, f64> {
         let mut system = SteeringSystem { parameters, cardan, gear, linkage, max_internal_step: MAX_INTERNAL_STEP };
         let rate = system.fastest_rate();
         system.max_internal_step = MAX_INTERNAL_STEP.min(MAX_STEP_TIMES_RATE / rate);
@@ -457,7 +500,31 @@ mod tests {
     fn system_with(f: impl FnOnce(&mut Parameters)) -> SteeringSystem {
         let mut p = Parameters::default();
         f(&mut p);
-        p.build().unwrap()
+        SteeringSystem::build(&p).unwrap()
+    }
+
+    #[test]
+    fn defaults_build() {
+        let system = SteeringSystem::build(&Parameters::default()).unwrap();
+        assert!((system.linkage().base_angle().to_degrees() - 75.5).abs() < 0.05);
+    }
+
+    #[test]
+    fn refusals_name_the_parameter_and_value() {
+        let cases: [(fn(&mut Parameters), &str); 6] = [
+            (|p| p.bend_angle_1 = 90f64.to_radians(), "cardan.bendAngle1"),
+            (|p| p.bend_angle_2 = -f64::INFINITY, "cardan.bendAngle2"),
+            (|p| p.rack_mass = -1.0, "rack.mass"),
+            (|p| p.steering_wheel_inertia = 0.0, "steeringWheel.inertia"),
+            (|p| p.gear_stiffness = f64::NAN, "gear.stiffness"),
+            (|p| p.tie_rod_length = 0.01, "linkage.tieRodLength"),
+        ];
+        for (spoil, name) in cases {
+            let mut p = Parameters::default();
+            spoil(&mut p);
+            let err = SteeringSystem::build(&p).unwrap_err();
+            assert!(err.message.contains(name), "{}", err.message);
+        }
     }
 
     #[test]
@@ -576,7 +643,7 @@ mod tests {
     fn absurdly_stiff_parameters_are_refused_and_overlong_steps_too() {
         let mut p = Parameters::default();
         p.stop_stiffness = 1e300;
-        let err = p.build().unwrap_err();
+        let err = SteeringSystem::build(&p).unwrap_err();
         assert!(err.message.contains("rack.stopStiffness"), "{}", err.message);
         let stiff = system_with(|p| p.gear_stiffness = 1e7);
         let state = stiff.rest_state(0.0, &KingpinMoments::default()).unwrap();

@@ -1,13 +1,9 @@
-//! The steering system's parameters, their defaults (DESIGN.md section 3) and the checks
-//! that turn a set of them into a [`SteeringSystem`] or a reason why not.
+//! The steering system's parameters, their defaults (DESIGN.md section 3) and the rule each
+//! one obeys. [`super::SteeringSystem::build`] checks a set of them together.
 //!
 //! Errors name the parameter by its interface name (`cardan.bendAngle1`, ...), the name a
 //! user typed, and give the value and the rule it broke.
 
-use super::cardan::DoubleCardan;
-use super::dynamics::SteeringSystem;
-use super::gear::RackAndPinion;
-use super::linkage::TieRodLinkage;
 
 /// Every physical parameter, SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -157,48 +153,6 @@ impl Parameters {
             ("linkage.tieRodLength", self.tie_rod_length, Rule::Positive),
         ]
     }
-
-    /// Checks every parameter and the geometry they make, and builds the system.
-    pub fn build(&self) -> Result<SteeringSystem, ParameterError> {
-        for (name, value, rule) in self.checked_fields() {
-            rule.check(name, value)?;
-        }
-        if self.rack_offset == 0.0 {
-            return Err(ParameterError {
-                message: "linkage.rackOffset = 0 is refused: with the rack on the kingpin line the \
-                          knuckle arms have no side to point to"
-                    .into(),
-            });
-        }
-        let linkage = TieRodLinkage::new(
-            self.kingpin_distance,
-            self.rack_length,
-            self.rack_offset,
-            self.arm_length,
-            self.tie_rod_length,
-            self.travel_limit,
-        )
-        .map_err(|e| ParameterError { message: e.to_string() })?;
-        let cardan = DoubleCardan::new(
-            self.bend_angle_1,
-            self.bend_angle_2,
-            self.phase_angle,
-            self.plane_angle,
-            self.initial_angle,
-        );
-        let gear = RackAndPinion {
-            pinion_radius: self.pinion_radius,
-            stiffness: self.gear_stiffness,
-            damping: self.gear_damping,
-        };
-        SteeringSystem::new(*self, cardan, gear, linkage).map_err(|rate| ParameterError {
-            message: format!(
-                "the parameters make the steering system too stiff to integrate: its fastest mode is \
-                 {rate:.3e} rad/s; lower gear.stiffness, rack.stopStiffness or the dampings, or raise \
-                 rack.mass, wheel.kingpinInertia or steeringWheel.inertia"
-            ),
-        })
-    }
 }
 
 #[cfg(test)]
@@ -206,26 +160,12 @@ mod tests {
     use super::*;
 
     #[test]
-    fn defaults_build() {
-        let system = Parameters::default().build().unwrap();
-        assert!((system.linkage().base_angle().to_degrees() - 75.5).abs() < 0.05);
-    }
-
-    #[test]
-    fn refusals_name_the_parameter_and_value() {
-        let cases: [(fn(&mut Parameters), &str); 6] = [
-            (|p| p.bend_angle_1 = 90f64.to_radians(), "cardan.bendAngle1"),
-            (|p| p.bend_angle_2 = -f64::INFINITY, "cardan.bendAngle2"),
-            (|p| p.rack_mass = -1.0, "rack.mass"),
-            (|p| p.steering_wheel_inertia = 0.0, "steeringWheel.inertia"),
-            (|p| p.gear_stiffness = f64::NAN, "gear.stiffness"),
-            (|p| p.tie_rod_length = 0.01, "linkage.tieRodLength"),
-        ];
-        for (spoil, name) in cases {
-            let mut p = Parameters::default();
-            spoil(&mut p);
-            let err = p.build().unwrap_err();
-            assert!(err.message.contains(name), "{}", err.message);
-        }
+    fn rules_refuse_what_they_name() {
+        assert!(Rule::Positive.check("rack.mass", 0.0).unwrap_err().message.contains("rack.mass = 0 is refused"));
+        assert!(Rule::NonNegative.check("rack.damping", -1.0).is_err());
+        assert!(Rule::NonNegative.check("rack.damping", 0.0).is_ok());
+        assert!(Rule::BendAngle.check("cardan.bendAngle1", std::f64::consts::FRAC_PI_2).is_err());
+        assert!(Rule::Finite.check("cardan.phaseAngle", f64::NAN).is_err());
+        assert_eq!(Parameters::default().checked_fields().len(), 21);
     }
 }
