@@ -74,6 +74,7 @@ struct Fmu {
     set_real: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real) -> fmi2Status,
     get_real: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> fmi2Status,
     do_step: unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status,
+    set_derivatives: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer, *const fmi2Real) -> fmi2Status,
     types_platform: unsafe extern "C" fn() -> *const c_char,
     get_state: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status,
     set_state: unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> fmi2Status,
@@ -98,6 +99,7 @@ fn load(path: &std::path::Path) -> Fmu {
             set_real: f!(b"fmi2SetReal"),
             get_real: f!(b"fmi2GetReal"),
             do_step: f!(b"fmi2DoStep"),
+            set_derivatives: f!(b"fmi2SetRealInputDerivatives"),
             types_platform: f!(b"fmi2GetTypesPlatform"),
             get_state: f!(b"fmi2GetFMUstate"),
             set_state: f!(b"fmi2SetFMUstate"),
@@ -149,11 +151,12 @@ fn main() {
     let steps_per_round = 100_000;
     let rounds = 7;
     let mut step_ns = Vec::new();
+    let mut call_ns = Vec::new();
     let mut state_ns = Vec::new();
     let mut state_bytes = 0usize;
     let mut trivial_ns = Vec::new();
     let mut allocations = 0;
-    let mut control = 0;
+    let control;
     unsafe {
         let c = (fmu.instantiate)(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
         assert!(!c.is_null());
@@ -164,16 +167,23 @@ fn main() {
         let mut k = 0u64;
         let mut sink = 0.0;
         for round in 0..rounds {
-            // fmi2DoStep, with the input set before each step as a master does.
-            let mut in_step = 0.0;
+            // fmi2DoStep, with the input and its rate set before each step as the harness
+            // does; timed alone and together with the two set calls.
+            let (mut in_step, mut in_calls) = (0.0, 0.0);
             for _ in 0..steps_per_round {
                 let time = k as f64 * h;
-                let angle = 25f64.to_radians() * (std::f64::consts::TAU * (0.2 * time + 0.09 * time * time % 1.0)).sin();
-                (fmu.set_real)(c, &angle_vr, 1, &angle);
+                let phase = std::f64::consts::TAU * (0.2 * time + 0.09 * time * time);
+                let amplitude = 25f64.to_radians();
+                let (angle, rate) = (amplitude * phase.sin(), amplitude * phase.cos() * std::f64::consts::TAU * (0.2 + 0.18 * time));
                 COUNTING.store(round == 0, Ordering::Relaxed);
+                let with_sets = Instant::now();
+                (fmu.set_real)(c, &angle_vr, 1, &angle);
+                (fmu.set_derivatives)(c, &angle_vr, 1, &1, &rate);
                 let start = Instant::now();
                 let status = (fmu.do_step)(c, t, h, 1);
-                in_step += start.elapsed().as_nanos() as f64;
+                let end = Instant::now();
+                in_step += (end - start).as_nanos() as f64;
+                in_calls += (end - with_sets).as_nanos() as f64;
                 COUNTING.store(false, Ordering::Relaxed);
                 assert_eq!(status, fmi2Status_fmi2OK);
                 t = (k + 1) as f64 * h;
@@ -186,6 +196,7 @@ fn main() {
                 allocations = ALLOCATIONS.load(Ordering::Relaxed);
             }
             step_ns.push(in_step / steps_per_round as f64);
+            call_ns.push(in_calls / steps_per_round as f64);
             // The trivial call, timed the same way (one Instant pair per call).
             let mut in_trivial = 0.0;
             for _ in 0..steps_per_round {
@@ -219,8 +230,9 @@ fn main() {
         control = ALLOCATIONS.load(Ordering::Relaxed);
         (fmu.free)(other);
     }
-    let (step, trivial, state) = (median(step_ns), median(trivial_ns), median(state_ns));
-    println!("fmi2DoStep (h = 1 ms, swept sine, angle input): {step:.0} ns per call (median of {rounds} rounds of {steps_per_round})");
+    let (step, trivial, state, calls) = (median(step_ns), median(trivial_ns), median(state_ns), median(call_ns));
+    println!("fmi2DoStep (h = 1 ms, swept sine, angle input with its rate): {step:.0} ns per call (median of {rounds} rounds of {steps_per_round})");
+    println!("fmi2SetReal + fmi2SetRealInputDerivatives + fmi2DoStep: {calls:.0} ns per step");
     println!("fmi2GetTypesPlatform (trivial call, same timing loop): {trivial:.0} ns per call");
     println!("ratio fmi2DoStep / trivial call: {:.1}", step / trivial);
     println!("fmi2GetFMUstate + fmi2SetFMUstate round trip: {state:.0} ns ({:.2} x fmi2DoStep); serialized state: {state_bytes} bytes", state / step);
