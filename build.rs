@@ -12,6 +12,14 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+// The variable table takes parameter names, defaults and rules from the physics core's
+// parameter list, and output identifiers from its output list: both are plain data.
+#[path = "src/model/params.rs"]
+#[allow(dead_code)]
+mod params;
+#[path = "src/model/outputs.rs"]
+#[allow(dead_code)]
+mod outputs;
 #[path = "modelDescription/variables.rs"]
 mod variables;
 #[path = "modelDescription/xml.rs"]

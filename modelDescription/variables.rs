@@ -10,6 +10,9 @@
 
 #![allow(dead_code)]
 
+use super::outputs::OutputId;
+use super::params::ParameterId;
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
     Parameter,
@@ -44,8 +47,6 @@ pub struct Unit {
 }
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
-/// One degree in rad, as `f64::to_radians` computes it.
-const RAD: f64 = std::f64::consts::PI / 180.0;
 
 pub const UNITS: &[Unit] = &[
     Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1, display: &[("deg", DEG)] },
@@ -65,59 +66,30 @@ pub const UNITS: &[Unit] = &[
     Unit { name: "1", kg: 0, m: 0, s: 0, rad: 0, display: &[] },
 ];
 
-/// Every variable, in value-reference order.
+
+/// An input of the adapter (the driver's and the tyres').
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[repr(u32)]
-pub enum Var {
-    DriverMode,
-    DriverSteeringWheelAngle,
-    DriverSteeringWheelTorque,
-    KingpinMomentLeft,
-    KingpinMomentRight,
-    WheelAngleLeft,
-    WheelAngleRight,
-    WheelAngleMean,
+pub enum InputId {
+    Mode,
     SteeringWheelAngle,
-    SteeringWheelSpeed,
     SteeringWheelTorque,
-    CardanIntermediateAngle,
-    CardanOutputAngle,
-    PinionAngle,
-    PinionTorque,
-    RackPosition,
-    RackVelocity,
-    RackForce,
-    RackStopForce,
-    RatioShaft,
-    RatioLinkage,
-    RatioOverall,
-    SystemEnergy,
-    CardanBendAngle1,
-    CardanBendAngle2,
-    CardanPhaseAngle,
-    CardanPlaneAngle,
-    CardanInitialAngle,
-    SteeringWheelInertia,
-    SteeringWheelDamping,
-    GearPinionRadius,
-    GearStiffness,
-    GearDamping,
-    RackMass,
-    RackDamping,
-    RackTravelLimit,
-    RackStopStiffness,
-    RackStopDamping,
-    WheelKingpinInertia,
-    LinkageKingpinDistance,
-    LinkageRackLength,
-    LinkageRackOffset,
-    LinkageArmLength,
-    LinkageTieRodLength,
+    MomentLeft,
+    MomentRight,
+}
+
+/// What a variable is bound to: an input, a quantity of the model's outputs, a parameter
+/// of the physics core, or the calculated base angle of the linkage.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    Input(InputId),
+    Output(OutputId),
+    Parameter(ParameterId),
     LinkageBaseAngle,
 }
 
 pub struct Variable {
     pub var: Var,
+    pub role: Role,
     pub name: &'static str,
     pub kind: Kind,
     pub causality: Causality,
@@ -135,9 +107,13 @@ pub struct Variable {
     pub depends_on: &'static [Var],
 }
 
-const fn input(var: Var, name: &'static str, unit: &'static str, display_unit: Option<&'static str>, description: &'static str) -> Variable {
+/// A row's `var` before the table macro puts the row's own in.
+const UNSET: Var = Var::DriverMode;
+
+const fn input(input: InputId, name: &'static str, unit: &'static str, display_unit: Option<&'static str>, description: &'static str) -> Variable {
     Variable {
-        var,
+        var: UNSET,
+        role: Role::Input(input),
         name,
         kind: Kind::Real,
         causality: Causality::Input,
@@ -153,7 +129,7 @@ const fn input(var: Var, name: &'static str, unit: &'static str, display_unit: O
 }
 
 const fn output(
-    var: Var,
+    quantity: OutputId,
     name: &'static str,
     unit: &'static str,
     display_unit: Option<&'static str>,
@@ -161,7 +137,8 @@ const fn output(
     description: &'static str,
 ) -> Variable {
     Variable {
-        var,
+        var: UNSET,
+        role: Role::Output(quantity),
         name,
         kind: Kind::Real,
         causality: Causality::Output,
@@ -176,30 +153,45 @@ const fn output(
     }
 }
 
+/// A parameter row: name, start value and minimum are the physics core's
+/// (src/model/params.rs), where each parameter is declared with its default and rule.
 const fn parameter(
-    var: Var,
-    name: &'static str,
+    id: ParameterId,
     variability: Variability,
     unit: &'static str,
     display_unit: Option<&'static str>,
-    start: f64,
-    min: Option<f64>,
     description: &'static str,
 ) -> Variable {
     Variable {
-        var,
-        name,
+        var: UNSET,
+        role: Role::Parameter(id),
+        name: id.name(),
         kind: Kind::Real,
         causality: Causality::Parameter,
         variability,
         unit,
         display_unit,
-        start: Some(start),
-        min,
+        start: Some(id.default_value()),
+        min: id.rule().min(),
         max: None,
         description,
         depends_on: &[],
     }
+}
+
+/// Declares the table: each row's identifier becomes a variant of [`Var`] in row order,
+/// which is the value reference, so a new variable is one row.
+macro_rules! variables {
+    ($( $var:ident => $row:expr, )*) => {
+        /// Every variable, in value-reference order.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        #[repr(u32)]
+        pub enum Var {
+            $( $var, )*
+        }
+
+        pub const VARIABLES: &[Variable] = &[$( Variable { var: Var::$var, ..$row }, )*];
+    };
 }
 
 use Variability::{Fixed, Tunable};
@@ -212,9 +204,10 @@ const ANGLE_OR_TORQUE: &[Var] = &[DriverMode, DriverSteeringWheelAngle, DriverSt
 const MOMENTS: &[Var] = &[KingpinMomentLeft, KingpinMomentRight];
 const STATE_ONLY: &[Var] = &[];
 
-pub const VARIABLES: &[Variable] = &[
-    Variable {
-        var: DriverMode,
+variables! {
+    DriverMode => Variable {
+        var: UNSET,
+        role: Role::Input(InputId::Mode),
         name: "driver.mode",
         kind: Kind::Integer,
         causality: Causality::Input,
@@ -227,77 +220,78 @@ pub const VARIABLES: &[Variable] = &[
         description: "Driver input mode: 1 = steering-wheel angle prescribed, 2 = steering-wheel torque prescribed (0 N.m is hands off)",
         depends_on: &[],
     },
-    input(DriverSteeringWheelAngle, "driver.steeringWheelAngle", "rad", Some("deg"),
+    DriverSteeringWheelAngle => input(InputId::SteeringWheelAngle, "driver.steeringWheelAngle", "rad", Some("deg"),
         "Prescribed steering-wheel angle in angle mode, positive steers left; in torque mode its value at initialisation is the starting angle"),
-    input(DriverSteeringWheelTorque, "driver.steeringWheelTorque", "N.m", None,
+    DriverSteeringWheelTorque => input(InputId::SteeringWheelTorque, "driver.steeringWheelTorque", "N.m", None,
         "Driver torque on the steering wheel in torque mode, positive steers left"),
-    input(KingpinMomentLeft, "kingpin.momentLeft", "N.m", None,
+    KingpinMomentLeft => input(InputId::MomentLeft, "kingpin.momentLeft", "N.m", None,
         "Moment about the left kingpin from the tyre, positive when it steers the wheel left"),
-    input(KingpinMomentRight, "kingpin.momentRight", "N.m", None,
+    KingpinMomentRight => input(InputId::MomentRight, "kingpin.momentRight", "N.m", None,
         "Moment about the right kingpin from the tyre, positive when it steers the wheel left"),
-    output(WheelAngleLeft, "wheel.angleLeft", "rad", Some("deg"), STATE_ONLY, "Left wheel steer angle about its kingpin, positive left"),
-    output(WheelAngleRight, "wheel.angleRight", "rad", Some("deg"), STATE_ONLY, "Right wheel steer angle about its kingpin, positive left"),
-    output(WheelAngleMean, "wheel.angleMean", "rad", Some("deg"), STATE_ONLY, "Mean of the left and right wheel angles"),
-    output(SteeringWheelAngle, "steeringWheel.angle", "rad", Some("deg"), ANGLE_PATH, "Steering-wheel angle, positive left"),
-    output(SteeringWheelSpeed, "steeringWheel.speed", "rad/s", Some("deg/s"), ANGLE_PATH,
+    WheelAngleLeft => output(OutputId::WheelAngleLeft, "wheel.angleLeft", "rad", Some("deg"), STATE_ONLY, "Left wheel steer angle about its kingpin, positive left"),
+    WheelAngleRight => output(OutputId::WheelAngleRight, "wheel.angleRight", "rad", Some("deg"), STATE_ONLY, "Right wheel steer angle about its kingpin, positive left"),
+    WheelAngleMean => output(OutputId::WheelAngleMean, "wheel.angleMean", "rad", Some("deg"), STATE_ONLY, "Mean of the left and right wheel angles"),
+    SteeringWheelAngle => output(OutputId::SteeringWheelAngle, "steeringWheel.angle", "rad", Some("deg"), ANGLE_PATH, "Steering-wheel angle, positive left"),
+    SteeringWheelSpeed => output(OutputId::SteeringWheelSpeed, "steeringWheel.speed", "rad/s", Some("deg/s"), ANGLE_PATH,
         "Steering-wheel angular speed (angle mode: the angle input's first derivative for the step, zero without one: the input is held)"),
-    output(SteeringWheelTorque, "steeringWheel.torque", "N.m", None, ANGLE_OR_TORQUE,
+    SteeringWheelTorque => output(OutputId::SteeringWheelTorque, "steeringWheel.torque", "N.m", None, ANGLE_OR_TORQUE,
         "Steering-wheel torque the driver applies, positive twisting to the left (the reaction felt in the hands is its opposite): what it takes to follow the angle input in angle mode, the torque input in torque mode"),
-    output(CardanIntermediateAngle, "cardan.intermediateAngle", "rad", Some("deg"), ANGLE_PATH,
+    CardanIntermediateAngle => output(OutputId::IntermediateAngle, "cardan.intermediateAngle", "rad", Some("deg"), ANGLE_PATH,
         "Intermediate-shaft angle phi relative to straight ahead"),
-    output(CardanOutputAngle, "cardan.outputAngle", "rad", Some("deg"), ANGLE_PATH,
+    CardanOutputAngle => output(OutputId::OutputAngle, "cardan.outputAngle", "rad", Some("deg"), ANGLE_PATH,
         "Output-shaft angle theta_o relative to straight ahead (pinion side of the compliance)"),
-    output(PinionAngle, "pinion.angle", "rad", Some("deg"), STATE_ONLY, "Pinion angle s / r_p meshing with the rack"),
-    output(PinionTorque, "pinion.torque", "N.m", None, ANGLE_PATH, "Gear torque T_g transmitted through the steering-gear compliance"),
-    output(RackPosition, "rack.position", "m", Some("mm"), STATE_ONLY, "Rack position s, positive steers left"),
-    output(RackVelocity, "rack.velocity", "m/s", Some("mm/s"), STATE_ONLY, "Rack velocity"),
-    output(RackForce, "rack.force", "N", None, MOMENTS, "Rack force of the kingpin moments by virtual work, F_ext = M_L dDelta_L/ds + M_R dDelta_R/ds"),
-    output(RackStopForce, "rack.stopForce", "N", None, STATE_ONLY, "Force of the rack end stops (zero inside the travel limit)"),
-    output(RatioShaft, "ratio.shaft", "1", None, ANGLE_PATH, "Shaft ratio i_u of the universal gearing: output speed over steering-wheel speed"),
-    output(RatioLinkage, "ratio.linkage", "rad/m", Some("deg/mm"), STATE_ONLY, "Linkage ratio d(delta_m)/ds of the mean wheel angle over rack travel"),
-    output(RatioOverall, "ratio.overall", "1", None, ANGLE_PATH, "Overall steering ratio d(theta_sw)/d(delta_m) = 1 / (i_u r_p d(delta_m)/ds)"),
-    output(SystemEnergy, "system.energy", "J", None, ANGLE_PATH,
+    PinionAngle => output(OutputId::PinionAngle, "pinion.angle", "rad", Some("deg"), STATE_ONLY, "Pinion angle s / r_p meshing with the rack"),
+    PinionTorque => output(OutputId::PinionTorque, "pinion.torque", "N.m", None, ANGLE_PATH, "Gear torque T_g transmitted through the steering-gear compliance"),
+    RackPosition => output(OutputId::RackPosition, "rack.position", "m", Some("mm"), STATE_ONLY, "Rack position s, positive steers left"),
+    RackVelocity => output(OutputId::RackVelocity, "rack.velocity", "m/s", Some("mm/s"), STATE_ONLY, "Rack velocity"),
+    RackForce => output(OutputId::RackForce, "rack.force", "N", None, MOMENTS, "Rack force of the kingpin moments by virtual work, F_ext = M_L dDelta_L/ds + M_R dDelta_R/ds"),
+    RackStopForce => output(OutputId::StopForce, "rack.stopForce", "N", None, STATE_ONLY, "Force of the rack end stops (zero inside the travel limit)"),
+    RatioShaft => output(OutputId::ShaftRatio, "ratio.shaft", "1", None, ANGLE_PATH, "Shaft ratio i_u of the universal gearing: output speed over steering-wheel speed"),
+    RatioLinkage => output(OutputId::LinkageRatio, "ratio.linkage", "rad/m", Some("deg/mm"), STATE_ONLY, "Linkage ratio d(delta_m)/ds of the mean wheel angle over rack travel"),
+    RatioOverall => output(OutputId::OverallRatio, "ratio.overall", "1", None, ANGLE_PATH, "Overall steering ratio d(theta_sw)/d(delta_m) = 1 / (i_u r_p d(delta_m)/ds)"),
+    SystemEnergy => output(OutputId::Energy, "system.energy", "J", None, ANGLE_PATH,
         "Kinetic energy of steering wheel and rack (with wheels) plus elastic energy of the gear compliance"),
-    parameter(CardanBendAngle1, "cardan.bendAngle1", Fixed, "rad", Some("deg"), 20.0 * RAD, None,
+    CardanBendAngle1 => parameter(ParameterId::BendAngle1, Fixed, "rad", Some("deg"),
         "Bend angle beta1 between input shaft and intermediate shaft (below 90 deg)"),
-    parameter(CardanBendAngle2, "cardan.bendAngle2", Fixed, "rad", Some("deg"), 30.0 * RAD, None,
+    CardanBendAngle2 => parameter(ParameterId::BendAngle2, Fixed, "rad", Some("deg"),
         "Bend angle beta2 between intermediate shaft and output shaft (below 90 deg)"),
-    parameter(CardanPhaseAngle, "cardan.phaseAngle", Fixed, "rad", Some("deg"), 0.0, None,
+    CardanPhaseAngle => parameter(ParameterId::PhaseAngle, Fixed, "rad", Some("deg"),
         "Phase angle alpha between the two yokes on the intermediate shaft (0 = in phase)"),
-    parameter(CardanPlaneAngle, "cardan.planeAngle", Fixed, "rad", Some("deg"), 0.0, None,
+    CardanPlaneAngle => parameter(ParameterId::PlaneAngle, Fixed, "rad", Some("deg"),
         "Plane angle psi between the two bend planes (0 = coplanar)"),
-    parameter(CardanInitialAngle, "cardan.initialAngle", Fixed, "rad", Some("deg"), 60.0 * RAD, None,
+    CardanInitialAngle => parameter(ParameterId::InitialAngle, Fixed, "rad", Some("deg"),
         "Initial angle theta0 of the input yoke from bend plane 1 at straight ahead"),
-    parameter(SteeringWheelInertia, "steeringWheel.inertia", Tunable, "kg.m2", None, 0.04, None,
+    SteeringWheelInertia => parameter(ParameterId::SteeringWheelInertia, Tunable, "kg.m2", None,
         "Inertia J_sw of steering wheel and input shaft (greater than 0)"),
-    parameter(SteeringWheelDamping, "steeringWheel.damping", Tunable, "N.m.s/rad", None, 0.3, Some(0.0),
+    SteeringWheelDamping => parameter(ParameterId::SteeringWheelDamping, Tunable, "N.m.s/rad", None,
         "Damping c_sw of the steering column"),
-    parameter(GearPinionRadius, "gear.pinionRadius", Fixed, "m", Some("mm"), 0.00875, None,
+    GearPinionRadius => parameter(ParameterId::PinionRadius, Fixed, "m", Some("mm"),
         "Pinion pitch radius r_p (C-factor 2 pi r_p; greater than 0)"),
-    parameter(GearStiffness, "gear.stiffness", Tunable, "N.m/rad", None, 115.0, None,
+    GearStiffness => parameter(ParameterId::GearStiffness, Tunable, "N.m/rad", None,
         "Torsional stiffness k_g of the steering gear between output shaft and rack (greater than 0)"),
-    parameter(GearDamping, "gear.damping", Tunable, "N.m.s/rad", None, 0.5, Some(0.0),
+    GearDamping => parameter(ParameterId::GearDamping, Tunable, "N.m.s/rad", None,
         "Torsional damping c_g of the steering gear"),
-    parameter(RackMass, "rack.mass", Tunable, "kg", None, 3.0, None, "Rack mass m_r (greater than 0)"),
-    parameter(RackDamping, "rack.damping", Tunable, "N.s/m", None, 2000.0, Some(0.0), "Rack damping c_r"),
-    parameter(RackTravelLimit, "rack.travelLimit", Fixed, "m", Some("mm"), 0.075, None,
+    RackMass => parameter(ParameterId::RackMass, Tunable, "kg", None, "Rack mass m_r (greater than 0)"),
+    RackDamping => parameter(ParameterId::RackDamping, Tunable, "N.s/m", None, "Rack damping c_r"),
+    RackTravelLimit => parameter(ParameterId::TravelLimit, Fixed, "m", Some("mm"),
         "Rack travel s_max to either end stop (greater than 0; the linkage must stay clear of its toggle within it)"),
-    parameter(RackStopStiffness, "rack.stopStiffness", Tunable, "N/m", None, 5.0e6, None,
+    RackStopStiffness => parameter(ParameterId::StopStiffness, Tunable, "N/m", None,
         "Stiffness of the rack end stops beyond the travel limit (greater than 0)"),
-    parameter(RackStopDamping, "rack.stopDamping", Tunable, "N.s/m", None, 5.0e3, Some(0.0),
+    RackStopDamping => parameter(ParameterId::StopDamping, Tunable, "N.s/m", None,
         "Damping of the rack end stops, fully engaged 0.5 mm into the stop"),
-    parameter(WheelKingpinInertia, "wheel.kingpinInertia", Tunable, "kg.m2", None, 0.3, Some(0.0),
+    WheelKingpinInertia => parameter(ParameterId::KingpinInertia, Tunable, "kg.m2", None,
         "Inertia J_kp of one wheel about its kingpin"),
-    parameter(LinkageKingpinDistance, "linkage.kingpinDistance", Fixed, "m", Some("mm"), 1.40, None,
+    LinkageKingpinDistance => parameter(ParameterId::KingpinDistance, Fixed, "m", Some("mm"),
         "Distance n between the kingpins"),
-    parameter(LinkageRackLength, "linkage.rackLength", Fixed, "m", Some("mm"), 0.72, None,
+    LinkageRackLength => parameter(ParameterId::RackLength, Fixed, "m", Some("mm"),
         "Rack length p between the inner ball joints"),
-    parameter(LinkageRackOffset, "linkage.rackOffset", Fixed, "m", Some("mm"), 0.14, None,
+    LinkageRackOffset => parameter(ParameterId::RackOffset, Fixed, "m", Some("mm"),
         "Rack offset d from the kingpin line, positive behind it (not zero)"),
-    parameter(LinkageArmLength, "linkage.armLength", Fixed, "m", Some("mm"), 0.14, None, "Knuckle-arm length q"),
-    parameter(LinkageTieRodLength, "linkage.tieRodLength", Fixed, "m", Some("mm"), 0.305, None, "Tie-rod length j"),
-    Variable {
-        var: LinkageBaseAngle,
+    LinkageArmLength => parameter(ParameterId::ArmLength, Fixed, "m", Some("mm"), "Knuckle-arm length q"),
+    LinkageTieRodLength => parameter(ParameterId::TieRodLength, Fixed, "m", Some("mm"), "Tie-rod length j"),
+    LinkageBaseAngle => Variable {
+        var: UNSET,
+        role: Role::LinkageBaseAngle,
         name: "linkage.baseAngle",
         kind: Kind::Real,
         causality: Causality::CalculatedParameter,
@@ -310,17 +304,7 @@ pub const VARIABLES: &[Variable] = &[
         description: "Trapezoid base angle gamma0 between knuckle arm and axle line at straight ahead, from the linkage geometry",
         depends_on: &[LinkageKingpinDistance, LinkageRackLength, LinkageRackOffset, LinkageArmLength, LinkageTieRodLength],
     },
-];
-
-// The value reference of every variable is its index: pin the enum to the table.
-const _: () = {
-    let mut i = 0;
-    while i < VARIABLES.len() {
-        assert!(VARIABLES[i].var as usize == i, "VARIABLES must list Var in declaration order");
-        i += 1;
-    }
-    assert!(VARIABLES.len() == LinkageBaseAngle as usize + 1, "every Var needs a row in VARIABLES");
-};
+}
 
 impl Var {
     /// The variable with value reference `vr`, if there is one.

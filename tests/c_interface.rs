@@ -504,7 +504,7 @@ fn refusals_name_the_input_the_rack_position_it_needs_and_the_travel() {
     let fmu = Fmu::load();
     let travel = "and the linkage reaches only from -0.0824 m to 0.0824 m of rack travel (end stops at +-0.075 m, rack.travelLimit)";
 
-    let mut instance = fmu.instance("init");
+    let instance = fmu.instance("init");
     instance.assert_ok(instance.setup(0.0), "fmi2SetupExperiment");
     instance.assert_ok(instance.enter(), "fmi2EnterInitializationMode");
     instance.assert_ok(instance.set("driver.steeringWheelAngle", 90.0), "the angle alone is accepted");
@@ -515,7 +515,7 @@ fn refusals_name_the_input_the_rack_position_it_needs_and_the_travel() {
     );
     instance.assert_error(status, &[&expected]);
 
-    let mut instance = fmu.instance("moments");
+    let instance = fmu.instance("moments");
     instance.assert_ok(instance.setup(0.0), "fmi2SetupExperiment");
     instance.assert_ok(instance.enter(), "fmi2EnterInitializationMode");
     instance.assert_ok(instance.set("kingpin.momentLeft", 1e7), "a moment");

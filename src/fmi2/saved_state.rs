@@ -25,7 +25,7 @@ use std::collections::HashMap;
 use super::simulation::{Mode, Simulation};
 use crate::model::SteeringSystem;
 use super::state_machine::ModelState;
-use super::values::{self, Causality, Kind, GUID, MODEL_NAME};
+use super::values::{self, InputId, Role, GUID, MODEL_NAME};
 
 const MAGIC: &[u8; 8] = b"STEERFMU";
 pub const FORMAT_VERSION: u16 = 2;
@@ -58,13 +58,11 @@ fn records(sim: &Simulation) -> Vec<(String, Value)> {
     push("fmi.modelState", Value::Int(model_state_code(sim.model_state)));
     push("fmi.initialised", Value::Int(sim.system.is_some() as i64));
     for v in values::all_variables() {
-        match (v.causality, v.kind) {
-            (Causality::Parameter, _) => {
-                push(v.name, Value::Real(values::parameter_value(&sim.parameters, v.var).expect("a parameter has a field")))
-            }
-            (Causality::Input, Kind::Integer) => push(v.name, Value::Int(sim.inputs.mode as i64)),
-            (Causality::Input, Kind::Real) => push(v.name, Value::Real(values::input_value(&sim.inputs, v.var).expect("an input has a field"))),
-            _ => {}
+        match v.role {
+            Role::Parameter(id) => push(v.name, Value::Real(sim.parameters.get(id))),
+            Role::Input(InputId::Mode) => push(v.name, Value::Int(sim.inputs.mode as i64)),
+            Role::Input(input) => push(v.name, Value::Real(values::input_value(&sim.inputs, input).expect("a Real input has a field"))),
+            Role::Output(_) | Role::LinkageBaseAngle => {}
         }
     }
     let d = &sim.derivatives;
@@ -219,16 +217,14 @@ pub fn deserialize(bytes: &[u8]) -> Result<Simulation, String> {
     let mut sim = Simulation::default();
     sim.model_state = model_state_from(int("fmi.modelState")?).ok_or("record fmi.modelState names no state")?;
     for v in values::all_variables() {
-        match (v.causality, v.kind) {
-            (Causality::Parameter, _) => values::set_parameter_value(&mut sim.parameters, v.var, real(v.name)?),
-            (Causality::Input, Kind::Integer) => sim.inputs.mode = mode(int(v.name)?).ok_or("record driver.mode must be 1 or 2")?,
-            (Causality::Input, Kind::Real) => values::set_input_value(&mut sim.inputs, v.var, real(v.name)?),
-            _ => {}
+        match v.role {
+            Role::Parameter(id) => *sim.parameters.field_mut(id) = real(v.name)?,
+            Role::Input(InputId::Mode) => sim.inputs.mode = mode(int(v.name)?).ok_or("record driver.mode must be 1 or 2")?,
+            Role::Input(input) => values::set_input_value(&mut sim.inputs, input, real(v.name)?),
+            Role::Output(_) | Role::LinkageBaseAngle => {}
         }
     }
-    for (name, value, rule) in sim.parameters.checked_fields() {
-        rule.check(name, value).map_err(|e| e.message)?;
-    }
+    sim.parameters.check_each().map_err(|e| e.message)?;
     sim.derivatives.steering_wheel_speed = optional("derivative.steeringWheelSpeed")?;
     sim.derivatives.steering_wheel_acceleration = optional("derivative.steeringWheelAcceleration")?;
     sim.derivatives.torque_rate = optional("derivative.torqueRate")?;

@@ -1,17 +1,20 @@
 //! Value references: the variable table of modelDescription/variables.rs mapped onto the
-//! simulation. The table is the same file build.rs writes modelDescription.xml from, and the
-//! matches below are exhaustive over its `Var` enum, so a variable cannot be in the XML and
-//! missing here, or the other way round.
+//! simulation. The table is the same file build.rs writes modelDescription.xml from. Each
+//! row carries its [`Role`]: the parameter, output quantity or input it is bound to, by
+//! identifier. The matches below are exhaustive over those identifiers, with no catch-all
+//! arm, so a variable cannot be in the XML and missing here.
+
+// The table reads the physics core's parameter and output lists through these names.
+use crate::model::{outputs, params};
 
 #[path = "../../modelDescription/variables.rs"]
 mod table;
 
-pub use table::{Causality, Kind, Var, Variability, Variable, CAPABILITIES, LOG_CATEGORIES};
+pub use table::{Causality, InputId, Kind, Role, Var, Variability, Variable, CAPABILITIES, LOG_CATEGORIES};
 
 use super::simulation::{Inputs, Mode, Simulation};
 use super::state_machine::ModelState;
-use crate::model::params::Rule;
-use crate::model::Parameters;
+use crate::model::{ParameterId, Parameters};
 
 /// Why a set call was refused.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,48 +37,15 @@ impl From<String> for Refusal {
 pub const GUID: &str = include_str!(concat!(env!("OUT_DIR"), "/guid.txt"));
 pub const MODEL_NAME: &str = table::MODEL_NAME;
 
-/// The field of `Parameters` behind a parameter variable.
-fn parameter_field(p: &mut Parameters, var: Var) -> Option<&mut f64> {
-    use Var::*;
-    Some(match var {
-        CardanBendAngle1 => &mut p.bend_angle_1,
-        CardanBendAngle2 => &mut p.bend_angle_2,
-        CardanPhaseAngle => &mut p.phase_angle,
-        CardanPlaneAngle => &mut p.plane_angle,
-        CardanInitialAngle => &mut p.initial_angle,
-        SteeringWheelInertia => &mut p.steering_wheel_inertia,
-        SteeringWheelDamping => &mut p.steering_wheel_damping,
-        GearPinionRadius => &mut p.pinion_radius,
-        GearStiffness => &mut p.gear_stiffness,
-        GearDamping => &mut p.gear_damping,
-        RackMass => &mut p.rack_mass,
-        RackDamping => &mut p.rack_damping,
-        RackTravelLimit => &mut p.travel_limit,
-        RackStopStiffness => &mut p.stop_stiffness,
-        RackStopDamping => &mut p.stop_damping,
-        WheelKingpinInertia => &mut p.kingpin_inertia,
-        LinkageKingpinDistance => &mut p.kingpin_distance,
-        LinkageRackLength => &mut p.rack_length,
-        LinkageRackOffset => &mut p.rack_offset,
-        LinkageArmLength => &mut p.arm_length,
-        LinkageTieRodLength => &mut p.tie_rod_length,
-        DriverMode | DriverSteeringWheelAngle | DriverSteeringWheelTorque | KingpinMomentLeft | KingpinMomentRight
-        | WheelAngleLeft | WheelAngleRight | WheelAngleMean | SteeringWheelAngle | SteeringWheelSpeed
-        | SteeringWheelTorque | CardanIntermediateAngle | CardanOutputAngle | PinionAngle | PinionTorque
-        | RackPosition | RackVelocity | RackForce | RackStopForce | RatioShaft | RatioLinkage | RatioOverall
-        | SystemEnergy | LinkageBaseAngle => return None,
-    })
-}
-
-/// The field of `Inputs` behind a Real input variable.
-fn input_field(inputs: &mut Inputs, var: Var) -> Option<&mut f64> {
-    Some(match var {
-        Var::DriverSteeringWheelAngle => &mut inputs.steering_wheel_angle,
-        Var::DriverSteeringWheelTorque => &mut inputs.steering_wheel_torque,
-        Var::KingpinMomentLeft => &mut inputs.moment_left,
-        Var::KingpinMomentRight => &mut inputs.moment_right,
-        _ => return None,
-    })
+/// The field of `Inputs` behind a Real input; None for the Integer driver.mode.
+fn input_field(inputs: &mut Inputs, input: InputId) -> Option<&mut f64> {
+    match input {
+        InputId::Mode => None,
+        InputId::SteeringWheelAngle => Some(&mut inputs.steering_wheel_angle),
+        InputId::SteeringWheelTorque => Some(&mut inputs.steering_wheel_torque),
+        InputId::MomentLeft => Some(&mut inputs.moment_left),
+        InputId::MomentRight => Some(&mut inputs.moment_right),
+    }
 }
 
 /// Every variable in value-reference order.
@@ -83,37 +53,16 @@ pub fn all_variables() -> &'static [Variable] {
     table::VARIABLES
 }
 
-pub fn parameter_value(parameters: &Parameters, var: Var) -> Option<f64> {
-    let mut p = *parameters;
-    parameter_field(&mut p, var).map(|f| *f)
-}
-
-pub fn set_parameter_value(parameters: &mut Parameters, var: Var, value: f64) {
-    if let Some(field) = parameter_field(parameters, var) {
-        *field = value;
-    }
-}
-
-pub fn input_value(inputs: &Inputs, var: Var) -> Option<f64> {
+/// The value of a Real input.
+pub fn input_value(inputs: &Inputs, input: InputId) -> Option<f64> {
     let mut i = *inputs;
-    input_field(&mut i, var).map(|f| *f)
+    input_field(&mut i, input).map(|f| *f)
 }
 
-pub fn set_input_value(inputs: &mut Inputs, var: Var, value: f64) {
-    if let Some(field) = input_field(inputs, var) {
+pub fn set_input_value(inputs: &mut Inputs, input: InputId, value: f64) {
+    if let Some(field) = input_field(inputs, input) {
         *field = value;
     }
-}
-
-/// The rule a parameter's value must obey, from the physics core's list.
-fn parameter_rule(var: Var) -> Rule {
-    let name = var.spec().name;
-    Parameters::default()
-        .checked_fields()
-        .iter()
-        .find(|(n, _, _)| *n == name)
-        .map(|(_, _, rule)| *rule)
-        .unwrap_or(Rule::Finite)
 }
 
 /// Looks up a value reference of the wanted kind.
@@ -148,37 +97,12 @@ fn settable(v: &Variable, state: ModelState) -> Result<(), String> {
 }
 
 pub fn get_real(sim: &mut Simulation, v: &Variable) -> Result<f64, String> {
-    use Var::*;
-    Ok(match v.var {
-        LinkageBaseAngle => sim.system()?.linkage().base_angle(),
-        var => {
-            if let Some(value) = input_value(&sim.inputs, var).or_else(|| parameter_value(&sim.parameters, var)) {
-                return Ok(value);
-            }
-            let o = sim.outputs()?;
-            match var {
-                WheelAngleLeft => o.wheel_angle_left,
-                WheelAngleRight => o.wheel_angle_right,
-                WheelAngleMean => o.wheel_angle_mean,
-                SteeringWheelAngle => o.steering_wheel_angle,
-                SteeringWheelSpeed => o.steering_wheel_speed,
-                SteeringWheelTorque => o.steering_wheel_torque,
-                CardanIntermediateAngle => o.intermediate_angle,
-                CardanOutputAngle => o.output_angle,
-                PinionAngle => o.pinion_angle,
-                PinionTorque => o.pinion_torque,
-                RackPosition => o.rack_position,
-                RackVelocity => o.rack_velocity,
-                RackForce => o.rack_force,
-                RackStopForce => o.stop_force,
-                RatioShaft => o.shaft_ratio,
-                RatioLinkage => o.linkage_ratio,
-                RatioOverall => o.overall_ratio,
-                SystemEnergy => o.energy,
-                _ => return Err(format!("{} has no Real value", v.name)),
-            }
-        }
-    })
+    match v.role {
+        Role::Parameter(id) => Ok(sim.parameters.get(id)),
+        Role::Input(input) => input_value(&sim.inputs, input).ok_or_else(|| format!("{} has no Real value", v.name)),
+        Role::Output(quantity) => Ok(sim.outputs()?.get(quantity)),
+        Role::LinkageBaseAngle => Ok(sim.system()?.linkage().base_angle()),
+    }
 }
 
 pub fn set_real(sim: &mut Simulation, v: &Variable, value: f64) -> Result<(), Refusal> {
@@ -186,35 +110,42 @@ pub fn set_real(sim: &mut Simulation, v: &Variable, value: f64) -> Result<(), Re
     if !value.is_finite() {
         return Err(Refusal::Value(format!("{} = {value} is refused: it must be a finite number", v.name)));
     }
-    if let Some(field) = input_field(&mut sim.inputs, v.var) {
-        *field = value;
-        if v.var == Var::DriverSteeringWheelAngle {
-            sim.angle_input_fresh = true;
+    match v.role {
+        Role::Input(input) => {
+            let field = input_field(&mut sim.inputs, input).ok_or_else(|| format!("{} has no Real value", v.name))?;
+            *field = value;
+            if input == InputId::SteeringWheelAngle {
+                sim.angle_input_fresh = true;
+            }
         }
-        sim.invalidate_outputs();
-        return Ok(());
+        Role::Parameter(id) => set_parameter(sim, id, value)?,
+        Role::Output(_) | Role::LinkageBaseAngle => return Err(Refusal::Call(format!("{} cannot be set", v.name))),
     }
-    parameter_rule(v.var).check(v.name, value).map_err(|e| Refusal::Value(e.message))?;
-    let mut parameters = sim.parameters;
-    let field = parameter_field(&mut parameters, v.var).ok_or_else(|| format!("{} cannot be set", v.name))?;
-    *field = value;
-    sim.set_parameters(parameters)
-        .map_err(|why| Refusal::Value(format!("{} = {value} is refused: {why}", v.name)))?;
     sim.invalidate_outputs();
     Ok(())
 }
 
+/// Sets one parameter after checking its rule; after initialisation the system is rebuilt
+/// and a set that no longer describes a steering system is refused.
+fn set_parameter(sim: &mut Simulation, id: ParameterId, value: f64) -> Result<(), Refusal> {
+    id.rule().check(id.name(), value).map_err(|e| Refusal::Value(e.message))?;
+    let mut parameters: Parameters = sim.parameters;
+    *parameters.field_mut(id) = value;
+    sim.set_parameters(parameters)
+        .map_err(|why| Refusal::Value(format!("{} = {value} is refused: {why}", id.name())))
+}
+
 pub fn get_integer(sim: &Simulation, v: &Variable) -> Result<i32, String> {
-    match v.var {
-        Var::DriverMode => Ok(sim.inputs.mode as i32),
+    match v.role {
+        Role::Input(InputId::Mode) => Ok(sim.inputs.mode as i32),
         _ => Err(format!("{} has no Integer value", v.name)),
     }
 }
 
 pub fn set_integer(sim: &mut Simulation, v: &Variable, value: i32) -> Result<(), Refusal> {
     settable(v, sim.model_state)?;
-    match v.var {
-        Var::DriverMode => {
+    match v.role {
+        Role::Input(InputId::Mode) => {
             sim.inputs.mode = match value {
                 1 => Mode::Angle,
                 2 => Mode::Torque,
@@ -238,12 +169,12 @@ pub fn set_input_derivative(sim: &mut Simulation, v: &Variable, order: i32, valu
         return Err(Refusal::Value(format!("derivative of order {order} of {} = {value} is refused: it must be finite", v.name)));
     }
     let d = &mut sim.derivatives;
-    let slot = match (v.var, order) {
-        (Var::DriverSteeringWheelAngle, 1) => &mut d.steering_wheel_speed,
-        (Var::DriverSteeringWheelAngle, 2) => &mut d.steering_wheel_acceleration,
-        (Var::DriverSteeringWheelTorque, 1) => &mut d.torque_rate,
-        (Var::KingpinMomentLeft, 1) => &mut d.moment_left_rate,
-        (Var::KingpinMomentRight, 1) => &mut d.moment_right_rate,
+    let slot = match (v.role, order) {
+        (Role::Input(InputId::SteeringWheelAngle), 1) => &mut d.steering_wheel_speed,
+        (Role::Input(InputId::SteeringWheelAngle), 2) => &mut d.steering_wheel_acceleration,
+        (Role::Input(InputId::SteeringWheelTorque), 1) => &mut d.torque_rate,
+        (Role::Input(InputId::MomentLeft), 1) => &mut d.moment_left_rate,
+        (Role::Input(InputId::MomentRight), 1) => &mut d.moment_right_rate,
         _ => {
             return Err(Refusal::Call(format!(
                 "derivative of order {order} of {} is not supported (orders 1 and 2 for driver.steeringWheelAngle, \
@@ -262,15 +193,30 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_parameter_has_a_field_and_a_rule() {
-        let checked = Parameters::default().checked_fields();
-        for v in table::VARIABLES.iter().filter(|v| v.causality == Causality::Parameter) {
-            let mut p = Parameters::default();
-            let field = parameter_field(&mut p, v.var).unwrap_or_else(|| panic!("{} has no field", v.name));
-            assert_eq!(Some(*field), v.start, "start value of {} matches the physics default", v.name);
-            assert!(checked.iter().any(|(n, _, _)| *n == v.name), "{} has no rule", v.name);
+    fn roles_agree_with_causality_and_bind_each_parameter_and_quantity_once() {
+        let mut parameters = Vec::new();
+        let mut quantities = Vec::new();
+        for v in table::VARIABLES {
+            let expected = match v.role {
+                Role::Input(_) => Causality::Input,
+                Role::Output(q) => {
+                    quantities.push(q);
+                    Causality::Output
+                }
+                Role::Parameter(id) => {
+                    parameters.push(id);
+                    assert_eq!(v.name, id.name());
+                    assert_eq!(v.start, Some(Parameters::default().get(id)));
+                    Causality::Parameter
+                }
+                Role::LinkageBaseAngle => Causality::CalculatedParameter,
+            };
+            assert_eq!(v.causality, expected, "{}", v.name);
         }
-        assert_eq!(checked.len(), table::VARIABLES.iter().filter(|v| v.causality == Causality::Parameter).count());
+        assert_eq!(parameters, ParameterId::ALL, "every parameter of the core has exactly one row, in order");
+        let mut unique = quantities.clone();
+        unique.dedup();
+        assert_eq!(unique.len(), quantities.len(), "no quantity is reported twice");
     }
 
     #[test]

@@ -19,6 +19,7 @@ use super::cardan::{CardanKinematics, DoubleCardan};
 use super::gear::RackAndPinion;
 use super::integrator::{rk4_step, substeps};
 use super::linkage::{LinkageKinematics, TieRodLinkage};
+use super::outputs::Outputs;
 use super::params::{ParameterError, Parameters};
 
 /// The longest internal integration step, s. A communication step longer than this is
@@ -109,20 +110,6 @@ pub enum StepError {
     TooLong { substeps: f64 },
 }
 
-impl Outputs {
-    /// True when every output is a finite number.
-    pub fn is_finite(&self) -> bool {
-        [
-            self.wheel_angle_left, self.wheel_angle_right, self.wheel_angle_mean, self.steering_wheel_angle,
-            self.steering_wheel_speed, self.steering_wheel_torque, self.intermediate_angle, self.output_angle,
-            self.pinion_angle, self.pinion_torque, self.rack_position, self.rack_velocity, self.rack_force,
-            self.stop_force, self.shaft_ratio, self.linkage_ratio, self.overall_ratio, self.energy,
-        ]
-        .iter()
-        .all(|x| x.is_finite())
-    }
-}
-
 impl std::fmt::Display for StepError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
@@ -133,35 +120,6 @@ impl std::fmt::Display for StepError {
             ),
         }
     }
-}
-
-/// Everything the model reports at a communication point.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Outputs {
-    pub wheel_angle_left: f64,
-    pub wheel_angle_right: f64,
-    pub wheel_angle_mean: f64,
-    pub steering_wheel_angle: f64,
-    pub steering_wheel_speed: f64,
-    /// Torque the driver applies to the steering wheel, N.m, positive twisting left (the
-    /// reaction felt in the hands is its opposite): in angle input what it takes to follow
-    /// the path, in torque input the input.
-    pub steering_wheel_torque: f64,
-    pub intermediate_angle: f64,
-    pub output_angle: f64,
-    pub pinion_angle: f64,
-    pub pinion_torque: f64,
-    pub rack_position: f64,
-    pub rack_velocity: f64,
-    /// Rack force of the kingpin moments, `F_ext`.
-    pub rack_force: f64,
-    /// Force of the end stops on the rack.
-    pub stop_force: f64,
-    pub shaft_ratio: f64,
-    pub linkage_ratio: f64,
-    pub overall_ratio: f64,
-    /// Kinetic plus elastic energy (DESIGN.md 2.4), J.
-    pub energy: f64,
 }
 
 /// A steering system with validated parameters. Build it with [`SteeringSystem::build`].
@@ -184,9 +142,7 @@ impl SteeringSystem {
     /// Checks every parameter and the geometry they make, and builds the system.
     pub fn build(parameters: &Parameters) -> Result<SteeringSystem, ParameterError> {
         let p = parameters;
-        for (name, value, rule) in p.checked_fields() {
-            rule.check(name, value)?;
-        }
+        p.check_each()?;
         if p.rack_offset == 0.0 {
             return Err(ParameterError {
                 message: "linkage.rackOffset = 0 is refused: with the rack on the kingpin line the \

@@ -6,7 +6,9 @@ pub mod dynamics;
 pub mod gear;
 pub mod integrator;
 pub mod linkage;
+pub mod outputs;
 pub mod params;
 
-pub use dynamics::{Drive, KingpinMoments, Outputs, State, StepError, SteeringSystem};
-pub use params::{ParameterError, Parameters};
+pub use dynamics::{Drive, KingpinMoments, State, StepError, SteeringSystem};
+pub use outputs::{OutputId, Outputs};
+pub use params::{ParameterError, ParameterId, Parameters};

@@ -5,78 +5,113 @@
 //! user typed, and give the value and the rule it broke.
 
 
-/// Every physical parameter, SI units.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Parameters {
+/// One degree in rad, as `f64::to_radians` computes it.
+const DEGREE: f64 = std::f64::consts::PI / 180.0;
+
+/// Declares every parameter once: its field, its identifier, its interface name, its
+/// default and its rule. From that one list come the [`Parameters`] struct, its defaults,
+/// the [`ParameterId`] enum with names and rules, and exhaustive access by identifier; the
+/// variable table (modelDescription/variables.rs) takes names, start values and minima
+/// from here, so a new parameter is one line here and one row there.
+macro_rules! parameters {
+    ($( $(#[doc = $doc:literal])* $field:ident: $id:ident = ($name:literal, $default:expr, $rule:ident), )*) => {
+        /// Every physical parameter, SI units.
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        pub struct Parameters {
+            $( $(#[doc = $doc])* pub $field: f64, )*
+        }
+
+        /// Names a parameter.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum ParameterId {
+            $( $id, )*
+        }
+
+        impl ParameterId {
+            /// Every parameter, in declaration order.
+            pub const ALL: &'static [ParameterId] = &[$(ParameterId::$id),*];
+
+            /// The interface name (`cardan.bendAngle1`, ...), the name a user types.
+            pub const fn name(self) -> &'static str {
+                match self { $(ParameterId::$id => $name,)* }
+            }
+
+            /// The rule its value must obey.
+            pub const fn rule(self) -> Rule {
+                match self { $(ParameterId::$id => Rule::$rule,)* }
+            }
+
+            /// Its default (the study's manual steering system).
+            pub const fn default_value(self) -> f64 {
+                Parameters::DEFAULT.get(self)
+            }
+        }
+
+        impl Parameters {
+            /// The defaults (DESIGN.md section 3).
+            pub const DEFAULT: Parameters = Parameters { $($field: $default,)* };
+
+            /// The value of parameter `id`.
+            pub const fn get(&self, id: ParameterId) -> f64 {
+                match id { $(ParameterId::$id => self.$field,)* }
+            }
+
+            /// The field of parameter `id`.
+            pub fn field_mut(&mut self, id: ParameterId) -> &mut f64 {
+                match id { $(ParameterId::$id => &mut self.$field,)* }
+            }
+        }
+    };
+}
+
+parameters! {
     /// Bend angle `beta1` between input and intermediate shaft, rad.
-    pub bend_angle_1: f64,
+    bend_angle_1: BendAngle1 = ("cardan.bendAngle1", 20.0 * DEGREE, BendAngle),
     /// Bend angle `beta2` between intermediate and output shaft, rad.
-    pub bend_angle_2: f64,
+    bend_angle_2: BendAngle2 = ("cardan.bendAngle2", 30.0 * DEGREE, BendAngle),
     /// Phase angle `alpha` between the two yokes on the intermediate shaft, rad.
-    pub phase_angle: f64,
+    phase_angle: PhaseAngle = ("cardan.phaseAngle", 0.0, Finite),
     /// Plane angle `psi` between the two bend planes, rad.
-    pub plane_angle: f64,
+    plane_angle: PlaneAngle = ("cardan.planeAngle", 0.0, Finite),
     /// Initial angle `theta0` of the input yoke from bend plane 1 at straight ahead, rad.
-    pub initial_angle: f64,
+    initial_angle: InitialAngle = ("cardan.initialAngle", 60.0 * DEGREE, Finite),
     /// Steering-wheel (and input shaft) inertia `J_sw`, kg.m2.
-    pub steering_wheel_inertia: f64,
+    steering_wheel_inertia: SteeringWheelInertia = ("steeringWheel.inertia", 0.04, Positive),
     /// Steering-wheel damping to ground `c_sw`, N.m.s/rad.
-    pub steering_wheel_damping: f64,
+    steering_wheel_damping: SteeringWheelDamping = ("steeringWheel.damping", 0.3, NonNegative),
     /// Pinion pitch radius `r_p`, m.
-    pub pinion_radius: f64,
+    pinion_radius: PinionRadius = ("gear.pinionRadius", 0.00875, Positive),
     /// Steering-gear torsional stiffness `k_g`, N.m/rad.
-    pub gear_stiffness: f64,
+    gear_stiffness: GearStiffness = ("gear.stiffness", 115.0, Positive),
     /// Steering-gear torsional damping `c_g`, N.m.s/rad.
-    pub gear_damping: f64,
+    gear_damping: GearDamping = ("gear.damping", 0.5, NonNegative),
     /// Rack mass `m_r`, kg.
-    pub rack_mass: f64,
+    rack_mass: RackMass = ("rack.mass", 3.0, Positive),
     /// Rack damping to ground `c_r`, N.s/m.
-    pub rack_damping: f64,
+    rack_damping: RackDamping = ("rack.damping", 2000.0, NonNegative),
     /// Rack travel to either end stop `s_max`, m.
-    pub travel_limit: f64,
+    travel_limit: TravelLimit = ("rack.travelLimit", 0.075, Positive),
     /// Stiffness of the rack end stops, N/m.
-    pub stop_stiffness: f64,
+    stop_stiffness: StopStiffness = ("rack.stopStiffness", 5.0e6, Positive),
     /// Damping of the rack end stops (fully engaged 0.5 mm into the stop), N.s/m.
-    pub stop_damping: f64,
+    stop_damping: StopDamping = ("rack.stopDamping", 5.0e3, NonNegative),
     /// Inertia of one wheel about its kingpin `J_kp`, kg.m2.
-    pub kingpin_inertia: f64,
+    kingpin_inertia: KingpinInertia = ("wheel.kingpinInertia", 0.3, NonNegative),
     /// Kingpin distance `n`, m.
-    pub kingpin_distance: f64,
+    kingpin_distance: KingpinDistance = ("linkage.kingpinDistance", 1.40, Positive),
     /// Rack length between the inner ball joints `p`, m.
-    pub rack_length: f64,
+    rack_length: RackLength = ("linkage.rackLength", 0.72, Positive),
     /// Rack offset behind the kingpin line `d`, m.
-    pub rack_offset: f64,
+    rack_offset: RackOffset = ("linkage.rackOffset", 0.14, Finite),
     /// Knuckle-arm length `q`, m.
-    pub arm_length: f64,
+    arm_length: ArmLength = ("linkage.armLength", 0.14, Positive),
     /// Tie-rod length `j`, m.
-    pub tie_rod_length: f64,
+    tie_rod_length: TieRodLength = ("linkage.tieRodLength", 0.305, Positive),
 }
 
 impl Default for Parameters {
     fn default() -> Self {
-        Parameters {
-            bend_angle_1: 20f64.to_radians(),
-            bend_angle_2: 30f64.to_radians(),
-            phase_angle: 0.0,
-            plane_angle: 0.0,
-            initial_angle: 60f64.to_radians(),
-            steering_wheel_inertia: 0.04,
-            steering_wheel_damping: 0.3,
-            pinion_radius: 0.00875,
-            gear_stiffness: 115.0,
-            gear_damping: 0.5,
-            rack_mass: 3.0,
-            rack_damping: 2000.0,
-            travel_limit: 0.075,
-            stop_stiffness: 5.0e6,
-            stop_damping: 5.0e3,
-            kingpin_inertia: 0.3,
-            kingpin_distance: 1.40,
-            rack_length: 0.72,
-            rack_offset: 0.14,
-            arm_length: 0.14,
-            tie_rod_length: 0.305,
-        }
+        Parameters::DEFAULT
     }
 }
 
@@ -108,6 +143,15 @@ pub enum Rule {
 }
 
 impl Rule {
+    /// The smallest value allowed, where the rule has one that is allowed itself (the
+    /// `min` attribute of modelDescription.xml).
+    pub const fn min(self) -> Option<f64> {
+        match self {
+            Rule::NonNegative => Some(0.0),
+            Rule::Finite | Rule::Positive | Rule::BendAngle => None,
+        }
+    }
+
     /// Checks `value` of the parameter called `name` against the rule.
     pub fn check(self, name: &str, value: f64) -> Result<(), ParameterError> {
         let fail = |why: &str| Err(ParameterError { message: format!("{name} = {value} is refused: {why}") });
@@ -127,31 +171,9 @@ impl Rule {
 }
 
 impl Parameters {
-    /// Every parameter with its interface name, value and rule.
-    pub fn checked_fields(&self) -> [(&'static str, f64, Rule); 21] {
-        [
-            ("cardan.bendAngle1", self.bend_angle_1, Rule::BendAngle),
-            ("cardan.bendAngle2", self.bend_angle_2, Rule::BendAngle),
-            ("cardan.phaseAngle", self.phase_angle, Rule::Finite),
-            ("cardan.planeAngle", self.plane_angle, Rule::Finite),
-            ("cardan.initialAngle", self.initial_angle, Rule::Finite),
-            ("steeringWheel.inertia", self.steering_wheel_inertia, Rule::Positive),
-            ("steeringWheel.damping", self.steering_wheel_damping, Rule::NonNegative),
-            ("gear.pinionRadius", self.pinion_radius, Rule::Positive),
-            ("gear.stiffness", self.gear_stiffness, Rule::Positive),
-            ("gear.damping", self.gear_damping, Rule::NonNegative),
-            ("rack.mass", self.rack_mass, Rule::Positive),
-            ("rack.damping", self.rack_damping, Rule::NonNegative),
-            ("rack.travelLimit", self.travel_limit, Rule::Positive),
-            ("rack.stopStiffness", self.stop_stiffness, Rule::Positive),
-            ("rack.stopDamping", self.stop_damping, Rule::NonNegative),
-            ("wheel.kingpinInertia", self.kingpin_inertia, Rule::NonNegative),
-            ("linkage.kingpinDistance", self.kingpin_distance, Rule::Positive),
-            ("linkage.rackLength", self.rack_length, Rule::Positive),
-            ("linkage.rackOffset", self.rack_offset, Rule::Finite),
-            ("linkage.armLength", self.arm_length, Rule::Positive),
-            ("linkage.tieRodLength", self.tie_rod_length, Rule::Positive),
-        ]
+    /// Checks every parameter against its rule.
+    pub fn check_each(&self) -> Result<(), ParameterError> {
+        ParameterId::ALL.iter().try_for_each(|&id| id.rule().check(id.name(), self.get(id)))
     }
 }
 
@@ -166,6 +188,10 @@ mod tests {
         assert!(Rule::NonNegative.check("rack.damping", 0.0).is_ok());
         assert!(Rule::BendAngle.check("cardan.bendAngle1", std::f64::consts::FRAC_PI_2).is_err());
         assert!(Rule::Finite.check("cardan.phaseAngle", f64::NAN).is_err());
-        assert_eq!(Parameters::default().checked_fields().len(), 21);
+        assert!(Parameters::default().check_each().is_ok());
+        let mut p = Parameters::default();
+        *p.field_mut(ParameterId::RackMass) = -1.0;
+        assert_eq!(p.rack_mass, -1.0);
+        assert!(p.check_each().unwrap_err().message.contains("rack.mass = -1 is refused"));
     }
 }

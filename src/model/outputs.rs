@@ -1,0 +1,75 @@
+//! What the model reports at a communication point, declared once: the [`Outputs`] struct
+//! and the [`OutputId`] enum that names each of its quantities come from one list, so the
+//! variable table (modelDescription/variables.rs) maps an output variable to its quantity
+//! by identifier and the compiler checks that every quantity has a value.
+//!
+//! Plain data with no imports: build.rs includes this file too.
+
+macro_rules! outputs {
+    ($( $(#[doc = $doc:literal])* $field:ident: $id:ident, )*) => {
+        /// Everything the model reports at a communication point, SI units.
+        #[derive(Debug, Clone, Copy, PartialEq, Default)]
+        pub struct Outputs {
+            $( $(#[doc = $doc])* pub $field: f64, )*
+        }
+
+        /// Names one quantity of [`Outputs`].
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum OutputId {
+            $( $id, )*
+        }
+
+        impl Outputs {
+            /// The quantity `id`.
+            pub const fn get(&self, id: OutputId) -> f64 {
+                match id { $(OutputId::$id => self.$field,)* }
+            }
+
+            /// True when every quantity is a finite number.
+            pub fn is_finite(&self) -> bool {
+                true $(&& self.$field.is_finite())*
+            }
+        }
+    };
+}
+
+outputs! {
+    /// Left wheel angle `delta_L`, rad, positive = steer left.
+    wheel_angle_left: WheelAngleLeft,
+    /// Right wheel angle `delta_R`, rad.
+    wheel_angle_right: WheelAngleRight,
+    /// Mean wheel angle `delta_m = (delta_L + delta_R) / 2`, rad.
+    wheel_angle_mean: WheelAngleMean,
+    /// Steering-wheel angle `theta_sw`, rad.
+    steering_wheel_angle: SteeringWheelAngle,
+    /// Steering-wheel speed `omega_sw`, rad/s.
+    steering_wheel_speed: SteeringWheelSpeed,
+    /// Torque the driver applies to the steering wheel, N.m, positive twisting left (the
+    /// reaction felt in the hands is its opposite): in angle input what it takes to follow
+    /// the path, in torque input the input.
+    steering_wheel_torque: SteeringWheelTorque,
+    /// Intermediate-shaft angle `phi`, rad.
+    intermediate_angle: IntermediateAngle,
+    /// Output-shaft angle from straight ahead `theta_o`, rad.
+    output_angle: OutputAngle,
+    /// Pinion angle `s / r_p`, rad.
+    pinion_angle: PinionAngle,
+    /// Gear torque `T_g`, N.m.
+    pinion_torque: PinionTorque,
+    /// Rack position `s`, m.
+    rack_position: RackPosition,
+    /// Rack velocity `s_dot`, m/s.
+    rack_velocity: RackVelocity,
+    /// Rack force of the kingpin moments, `F_ext`, N.
+    rack_force: RackForce,
+    /// Force of the end stops on the rack, N.
+    stop_force: StopForce,
+    /// Shaft ratio `i_u`.
+    shaft_ratio: ShaftRatio,
+    /// Linkage ratio `d delta_m / ds`, rad/m.
+    linkage_ratio: LinkageRatio,
+    /// Overall ratio `i = d theta_sw / d delta_m`.
+    overall_ratio: OverallRatio,
+    /// Kinetic plus elastic energy (DESIGN.md 2.4), J.
+    energy: Energy,
+}
