@@ -43,6 +43,16 @@ const MAX_STEP_TIMES_RATE: f64 = 0.4;
 /// damping in keeps the stop force continuous at contact.
 const STOP_DAMPING_RAMP: f64 = 0.5e-3;
 
+/// Newton iterations allowed for the rest position of the rack.
+const REST_NEWTON_ITERATIONS: usize = 50;
+/// Newton stops when its step falls below this fraction of the rack position.
+const REST_STEP_TOLERANCE: f64 = 1e-15;
+/// Rack position scale below which the step tolerance is absolute, m.
+const REST_POSITION_SCALE: f64 = 1e-3;
+/// The rest position is accepted when the rack forces balance to this fraction of their
+/// scale.
+const REST_FORCE_TOLERANCE: f64 = 1e-9;
+
 /// The dynamic state.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct State {
@@ -377,28 +387,35 @@ impl SteeringSystem {
     pub fn rest_state(&self, steering_wheel_angle: f64, moments: &KingpinMoments) -> Result<State, StepError> {
         let r_p = self.gear.pinion_radius;
         let output_angle = self.cardan.kinematics(steering_wheel_angle).output_angle;
+        // The static rack equation: gear, kingpin moments and end stops balance, N.
+        let residual = |s: f64| {
+            self.gear.torque(output_angle, 0.0, s, 0.0) / r_p
+                + self.linkage.kinematics(s).rack_force(moments.left, moments.right)
+                + self.stop_force(s, 0.0)
+        };
         let mut s = r_p * output_angle;
-        for _ in 0..50 {
+        for _ in 0..REST_NEWTON_ITERATIONS {
             let linkage = self.linkage.kinematics(s);
-            let residual = self.gear.torque(output_angle, 0.0, s, 0.0) / r_p
-                + linkage.rack_force(moments.left, moments.right)
-                + self.stop_force(s, 0.0);
             let stop_slope = if s.abs() > self.parameters.travel_limit { -self.parameters.stop_stiffness } else { 0.0 };
             let slope = -self.gear.stiffness / (r_p * r_p)
                 + moments.left * linkage.left.curvature
                 + moments.right * linkage.right.curvature
                 + stop_slope;
-            let ds = -residual / slope;
+            let ds = -residual(s) / slope;
             if !ds.is_finite() {
                 break;
             }
             s += ds;
-            if ds.abs() <= 1e-15 * s.abs().max(1e-3) {
+            if ds.abs() <= REST_STEP_TOLERANCE * s.abs().max(REST_POSITION_SCALE) {
                 break;
             }
         }
         let state = State { steering_wheel_angle, steering_wheel_speed: 0.0, rack_position: s, rack_velocity: 0.0 };
-        if state.is_finite() && self.linkage.closes_at(s) {
+        // Newton may stop at its iteration limit: the rest state is one only if the rack
+        // forces balance, to a tolerance relative to the gear force at this windup scale.
+        let force_scale = self.gear.stiffness / r_p * (output_angle.abs() + REST_POSITION_SCALE / r_p)
+            + (moments.left.abs() + moments.right.abs()) * self.linkage.kinematics(0.0).ratio().abs();
+        if state.is_finite() && self.linkage.closes_at(s) && residual(s).abs() <= REST_FORCE_TOLERANCE * force_scale {
             Ok(state)
         } else {
             Err(StepError::NonFinite)
