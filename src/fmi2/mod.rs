@@ -21,7 +21,7 @@ use fmi_sys::fmi2::*;
 use logging::{Category, Logger};
 use simulation::{Mode, Simulation, StepRefusal};
 use state_machine::{Function, ModelState};
-use values::{Kind, Refusal, CAPABILITIES, GUID, MODEL_NAME};
+use values::{Kind, Refusal, Role, CAPABILITIES, GUID, MODEL_NAME};
 
 const _: () = assert!(CAPABILITIES.can_get_and_set_fmu_state && CAPABILITIES.can_serialize_fmu_state);
 
@@ -130,32 +130,61 @@ unsafe fn c_string<'a>(p: fmi2String) -> Option<&'a str> {
     }
 }
 
-/// Applies `set` to every (value reference, value) pair on a copy of the simulation, and
-/// keeps the copy only if all succeed: a refused value leaves every variable as it was.
-/// A refused value is fmi2Discard (the instance goes on as if the call had not been
-/// made); a call the standard does not allow is fmi2Error.
+/// Applies `set` to every value reference of `vrs` with its value `value_at(i)`, all or
+/// nothing: a refused value leaves every variable as it was. A refused value is
+/// fmi2Discard (the instance goes on as if the call had not been made); a call the
+/// standard does not allow is fmi2Error.
+///
+/// A batch of inputs only (what a master sends every step) is applied in place, with the
+/// few fields inputs touch saved to undo a refusal; any other batch runs on a copy of the
+/// simulation, which is kept only if every value is accepted (a parameter may rebuild the
+/// system and fail).
 fn set_all<T: Copy>(
     component: &mut Component,
     function: &str,
-    items: impl Iterator<Item = (fmi2ValueReference, T)>,
+    vrs: &[fmi2ValueReference],
+    value_at: impl Fn(usize) -> T,
     kind: Kind,
     set: impl Fn(&mut Simulation, &values::Variable, T) -> Result<(), Refusal>,
 ) -> Result<fmi2Status, String> {
-    let mut trial = component.sim;
-    for (vr, value) in items {
-        let variable = values::variable(vr, kind)?;
-        match set(&mut trial, variable, value) {
-            Ok(()) => {}
-            Err(Refusal::Call(message)) => return Err(message),
-            Err(Refusal::Value(message)) => {
-                let message = format!("{function}: {message}; nothing was changed");
-                component.logger.log(Category::StatusDiscard, fmi2Status_fmi2Discard, &message);
-                return Ok(fmi2Status_fmi2Discard);
-            }
+    let inputs_only = vrs.iter().all(|&vr| values::variable(vr, kind).is_ok_and(|v| matches!(v.role, Role::Input(_))));
+    let outcome = if inputs_only {
+        let saved = component.sim.input_snapshot();
+        let outcome = set_each(&mut component.sim, vrs, &value_at, kind, &set);
+        if outcome.is_err() {
+            component.sim.restore_inputs(saved);
+        }
+        outcome
+    } else {
+        let mut trial = component.sim;
+        let outcome = set_each(&mut trial, vrs, &value_at, kind, &set);
+        if outcome.is_ok() {
+            component.sim = trial;
+        }
+        outcome
+    };
+    match outcome {
+        Ok(()) => Ok(fmi2Status_fmi2OK),
+        Err(Refusal::Call(message)) => Err(message),
+        Err(Refusal::Value(message)) => {
+            let message = format!("{function}: {message}; nothing was changed");
+            component.logger.log(Category::StatusDiscard, fmi2Status_fmi2Discard, &message);
+            Ok(fmi2Status_fmi2Discard)
         }
     }
-    component.sim = trial;
-    Ok(fmi2Status_fmi2OK)
+}
+
+fn set_each<T: Copy>(
+    sim: &mut Simulation,
+    vrs: &[fmi2ValueReference],
+    value_at: &impl Fn(usize) -> T,
+    kind: Kind,
+    set: &impl Fn(&mut Simulation, &values::Variable, T) -> Result<(), Refusal>,
+) -> Result<(), Refusal> {
+    for (i, &vr) in vrs.iter().enumerate() {
+        set(sim, values::variable(vr, kind)?, value_at(i))?;
+    }
+    Ok(())
 }
 
 // ---------------------------------------------------------------------------------------
@@ -365,7 +394,7 @@ pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueRef
 pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
     call(c, Function::SetValues, "fmi2SetReal", |component| {
         let (vrs, vals) = (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?);
-        set_all(component, "fmi2SetReal", vrs.iter().copied().zip(vals.iter().copied()), Kind::Real, values::set_real)
+        set_all(component, "fmi2SetReal", vrs, |i| vals[i], Kind::Real, values::set_real)
     })
 }
 
@@ -373,7 +402,7 @@ pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueRefer
 pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
     call(c, Function::SetValues, "fmi2SetInteger", |component| {
         let (vrs, vals) = (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?);
-        set_all(component, "fmi2SetInteger", vrs.iter().copied().zip(vals.iter().copied()), Kind::Integer, values::set_integer)
+        set_all(component, "fmi2SetInteger", vrs, |i| vals[i], Kind::Integer, values::set_integer)
     })
 }
 
@@ -519,8 +548,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
 ) -> fmi2Status {
     call(c, Function::SetRealInputDerivatives, "fmi2SetRealInputDerivatives", |component| {
         let (vrs, orders, vals) = (slice(vr, nvr, "vr")?, slice(order, nvr, "order")?, slice(value, nvr, "value")?);
-        let items = vrs.iter().copied().zip(orders.iter().copied().zip(vals.iter().copied()));
-        set_all(component, "fmi2SetRealInputDerivatives", items, Kind::Real, |sim, v, (order, value)| {
+        set_all(component, "fmi2SetRealInputDerivatives", vrs, |i| (orders[i], vals[i]), Kind::Real, |sim, v, (order, value)| {
             values::set_input_derivative(sim, v, order, value)
         })
     })

@@ -113,7 +113,33 @@ fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= TIME_TOLERANCE * a.abs().max(b.abs()).max(1.0)
 }
 
+/// What setting inputs (values, derivatives, the mode) may change: saved before a batch of
+/// inputs is applied in place, to undo it if one value is refused.
+#[derive(Clone, Copy)]
+pub struct InputSnapshot {
+    inputs: Inputs,
+    derivatives: InputDerivatives,
+    angle_input_fresh: bool,
+    outputs: Option<Outputs>,
+}
+
 impl Simulation {
+    pub fn input_snapshot(&self) -> InputSnapshot {
+        InputSnapshot {
+            inputs: self.inputs,
+            derivatives: self.derivatives,
+            angle_input_fresh: self.angle_input_fresh,
+            outputs: self.outputs,
+        }
+    }
+
+    pub fn restore_inputs(&mut self, saved: InputSnapshot) {
+        self.inputs = saved.inputs;
+        self.derivatives = saved.derivatives;
+        self.angle_input_fresh = saved.angle_input_fresh;
+        self.outputs = saved.outputs;
+    }
+
     /// The system in use, or (before initialisation has ended) one built from the current
     /// parameters.
     pub fn system(&self) -> Result<SteeringSystem, String> {
@@ -267,12 +293,16 @@ impl Simulation {
         if let Some(outputs) = self.outputs {
             return Ok(outputs);
         }
-        let system = self.system()?;
-        let state = match self.system {
-            Some(_) => self.state,
-            None => self.initial_state(&system)?,
+        // Before initialisation has ended the system is built for the look; after, it is
+        // borrowed, not copied.
+        let (outputs, state) = match &self.system {
+            Some(system) => (system.outputs(&self.state, self.reported_drive(), &self.moments()), self.state),
+            None => {
+                let system = self.system()?;
+                let state = self.initial_state(&system)?;
+                (system.outputs(&state, self.reported_drive(), &self.moments()), state)
+            }
         };
-        let outputs = system.outputs(&state, self.reported_drive(), &self.moments());
         if !outputs.is_finite() {
             return Err(format!(
                 "the outputs are not finite at this point (steering wheel {} rad, rack {} m): the inputs or tunable parameters are outside any physical range",

@@ -25,21 +25,23 @@ pub struct DoubleCardan {
     sin2_bend_1: f64,
     cos_bend_2: f64,
     sin2_bend_2: f64,
-    /// Relative phase `delta = alpha - psi`, rad.
+    /// Relative phase `delta = alpha - psi`, rad, with its cosine and sine.
     relative_phase: f64,
+    cos_phase: f64,
+    sin_phase: f64,
     /// Input-yoke angle at straight ahead `theta0`, rad.
     initial_angle: f64,
-    /// `phi(theta0)` and `theta3(theta0)`: the straight-ahead offsets removed from outputs.
-    phi_at_centre: f64,
-    theta3_at_centre: f64,
+    /// The corrections `phi - theta` and `theta3 - theta - delta` at straight ahead, rad:
+    /// the offsets removed from the outputs.
+    first_correction_at_centre: f64,
+    total_correction_at_centre: f64,
 }
 
-/// Absolute joint angles and the trigonometric values the shaft ratio needs.
-struct AbsoluteAngles {
-    phi: f64,
-    theta3: f64,
-    cos_theta: f64,
-    sin_x: f64,
+/// The output shaft at one input-yoke angle: its correction `theta3 - theta - delta`
+/// (inside +-180 deg: each joint adds less than 90 deg) and the shaft ratio.
+struct OutputShaft {
+    total_correction: f64,
+    ratio: f64,
 }
 
 /// `atan(tan(t) / c) - t` on its continuous branch, for `c > 0`.
@@ -55,51 +57,76 @@ impl DoubleCardan {
     /// Builds the joint pair from the bend angles `beta1`, `beta2` (rad, |beta| < 90 deg),
     /// the phase angle `alpha`, the plane angle `psi` and the initial angle `theta0` (rad).
     pub fn new(bend_1: f64, bend_2: f64, phase: f64, plane: f64, initial_angle: f64) -> Self {
+        let relative_phase = phase - plane;
         let mut joints = DoubleCardan {
             cos_bend_1: bend_1.cos(),
             sin2_bend_1: bend_1.sin().powi(2),
             cos_bend_2: bend_2.cos(),
             sin2_bend_2: bend_2.sin().powi(2),
-            relative_phase: phase - plane,
+            relative_phase,
+            cos_phase: relative_phase.cos(),
+            sin_phase: relative_phase.sin(),
             initial_angle,
-            phi_at_centre: 0.0,
-            theta3_at_centre: 0.0,
+            first_correction_at_centre: 0.0,
+            total_correction_at_centre: 0.0,
         };
-        let centre = joints.absolute_angles(initial_angle);
-        joints.phi_at_centre = centre.phi;
-        joints.theta3_at_centre = centre.theta3;
+        let (s, c) = initial_angle.sin_cos();
+        joints.first_correction_at_centre = joint_correction(s, c, joints.cos_bend_1);
+        joints.total_correction_at_centre = joints.output_shaft(s, c).total_correction;
         joints
     }
 
-    /// Intermediate angle `phi(theta)` and output angle `theta3(theta)` of the input-yoke
-    /// angle `theta`, both measured from bend plane 1 like `theta`, with `cos(theta)` and
-    /// `sin(phi + delta)` for the ratio.
+    /// The output shaft at the input-yoke angle whose sine and cosine are `s`, `c`, with
+    /// one `atan2` and no other trigonometric call (DESIGN 2.1):
+    ///
+    /// - `tan(phi) = tan(theta) / cos(beta1)`: the intermediate shaft points along
+    ///   `(c1 cos theta, sin theta)`, in the quadrant of theta (the continuous branch);
+    /// - `x = phi + delta`: that direction turned by the relative phase;
+    /// - `tan(theta3) = cos(beta2) tan(x)`: the output shaft points along
+    ///   `(cos x, c2 sin x)`, in the quadrant of x;
+    /// - `theta3 - (theta + delta)` is the angle from `(cos(theta + delta), sin(theta +
+    ///   delta))` to that direction, the sum of two joint corrections of less than 90 deg
+    ///   each, so `atan2` gives it on its continuous branch.
+    ///
+    /// The shaft ratio `i_u = c1 c2 / ((1 - s1^2 cos^2 theta)(1 - s2^2 sin^2 x))` uses the
+    /// same values.
     #[inline]
-    fn absolute_angles(&self, theta: f64) -> AbsoluteAngles {
-        let (s, c) = theta.sin_cos();
-        // tan(phi) = tan(theta) / cos(beta1), continuous branch (DESIGN 2.1).
-        let phi = theta + joint_correction(s, c, self.cos_bend_1);
-        let x = phi + self.relative_phase;
-        let (sx, cx) = x.sin_cos();
-        // tan(theta3) = cos(beta2) tan(x): theta3 - x = atan((c2 - 1) sin x cos x
-        // / (cos^2 x + c2 sin^2 x)), again with a positive denominator.
-        let theta3 = x + (sx * cx * (self.cos_bend_2 - 1.0)).atan2(cx * cx + self.cos_bend_2 * sx * sx);
-        AbsoluteAngles { phi, theta3, cos_theta: c, sin_x: sx }
+    fn output_shaft(&self, s: f64, c: f64) -> OutputShaft {
+        let (cp, sp) = (self.cos_bend_1 * c, s);
+        let (cx, sx) = (cp * self.cos_phase - sp * self.sin_phase, sp * self.cos_phase + cp * self.sin_phase);
+        let (c3, s3) = (cx, self.cos_bend_2 * sx);
+        let (cr, sr) = (c * self.cos_phase - s * self.sin_phase, s * self.cos_phase + c * self.sin_phase);
+        let total_correction = (cr * s3 - sr * c3).atan2(cr * c3 + sr * s3);
+        let sin2_x = sx * sx / (cx * cx + sx * sx);
+        let ratio = self.cos_bend_1 * self.cos_bend_2 / ((1.0 - self.sin2_bend_1 * c * c) * (1.0 - self.sin2_bend_2 * sin2_x));
+        OutputShaft { total_correction, ratio }
     }
 
-    /// Kinematics at steering-wheel angle `theta_sw` (rad, positive = steer left).
+    /// Output-shaft angle `theta_o` and shaft ratio at steering-wheel angle `theta_sw` (rad,
+    /// positive = steer left): what the equations of motion need, one `sin_cos` and one
+    /// `atan2`. The intermediate angle is left NaN; [`Self::kinematics`] has it.
+    #[inline]
+    pub fn drive_kinematics(&self, steering_wheel_angle: f64) -> CardanKinematics {
+        let (s, c) = (steering_wheel_angle + self.initial_angle).sin_cos();
+        let shaft = self.output_shaft(s, c);
+        CardanKinematics {
+            intermediate_angle: f64::NAN,
+            // theta_o = theta3(theta) - theta3(theta0) = theta_sw + (correction - its centre value)
+            output_angle: steering_wheel_angle + (shaft.total_correction - self.total_correction_at_centre),
+            ratio: shaft.ratio,
+        }
+    }
+
+    /// Kinematics at steering-wheel angle `theta_sw` (rad, positive = steer left), with the
+    /// intermediate-shaft angle (one more `atan2`).
     #[inline]
     pub fn kinematics(&self, steering_wheel_angle: f64) -> CardanKinematics {
-        let AbsoluteAngles { phi, theta3, cos_theta, sin_x } =
-            self.absolute_angles(steering_wheel_angle + self.initial_angle);
-        // i_u = c1 c2 / ((1 - s1^2 cos^2 theta)(1 - s2^2 sin^2 x))   (DESIGN 2.1)
-        let ratio = self.cos_bend_1 * self.cos_bend_2
-            / ((1.0 - self.sin2_bend_1 * cos_theta * cos_theta)
-                * (1.0 - self.sin2_bend_2 * sin_x * sin_x));
+        let (s, c) = (steering_wheel_angle + self.initial_angle).sin_cos();
+        let shaft = self.output_shaft(s, c);
         CardanKinematics {
-            intermediate_angle: phi - self.phi_at_centre,
-            output_angle: theta3 - self.theta3_at_centre,
-            ratio,
+            intermediate_angle: steering_wheel_angle + (joint_correction(s, c, self.cos_bend_1) - self.first_correction_at_centre),
+            output_angle: steering_wheel_angle + (shaft.total_correction - self.total_correction_at_centre),
+            ratio: shaft.ratio,
         }
     }
 }

@@ -246,7 +246,7 @@ impl SteeringSystem {
     /// The rack position (m) at which the gear is unwound for a steering-wheel angle (rad):
     /// `s = r_p theta_o(theta_sw)`, where the steering wheel puts the rack without loads.
     pub fn unloaded_rack_position(&self, steering_wheel_angle: f64) -> f64 {
-        self.gear.pinion_radius * self.cardan.kinematics(steering_wheel_angle).output_angle
+        self.gear.pinion_radius * self.cardan.drive_kinematics(steering_wheel_angle).output_angle
     }
 
     /// Generalised rack inertia `M(s)` and its slope `M'(s)`.
@@ -310,7 +310,7 @@ impl SteeringSystem {
                 let mut y = Vector2::new(state.rack_position, state.rack_velocity);
                 // The output shaft follows the prescribed wheel: (angle, speed) at time t.
                 let shaft = |t: f64| {
-                    let kin = self.cardan.kinematics(angle + speed * t + 0.5 * acceleration * t * t);
+                    let kin = self.cardan.drive_kinematics(angle + speed * t + 0.5 * acceleration * t * t);
                     (kin.output_angle, kin.ratio * (speed + acceleration * t))
                 };
                 let mut start = shaft(0.0);
@@ -350,7 +350,7 @@ impl SteeringSystem {
                     let t0 = k as f64 * h;
                     y = rk4_step(&y, h, |tau, y| {
                         let t = t0 + tau;
-                        let kin = self.cardan.kinematics(y[0]);
+                        let kin = self.cardan.drive_kinematics(y[0]);
                         let rack = self.rack_balance(kin.output_angle, kin.ratio * y[1], y[2], y[3], moments.at(t));
                         let wheel_acceleration =
                             (torque + rate * t - p.steering_wheel_damping * y[1] - kin.ratio * rack.gear_torque) / p.steering_wheel_inertia;
@@ -374,11 +374,17 @@ impl SteeringSystem {
 
     /// Kinetic plus elastic energy `J_sw omega^2/2 + M s_dot^2/2 + k_g windup^2/2`, J.
     pub fn energy(&self, state: &State) -> f64 {
-        let kin = self.cardan.kinematics(state.steering_wheel_angle);
-        let (m, _) = self.rack_inertia(&self.linkage.rates(state.rack_position));
+        let output_angle = self.cardan.drive_kinematics(state.steering_wheel_angle).output_angle;
+        self.energy_at(state, output_angle, &self.linkage.rates(state.rack_position))
+    }
+
+    /// [`Self::energy`] with the output-shaft angle and the linkage at the state known.
+    #[inline]
+    fn energy_at(&self, state: &State, output_angle: f64, linkage: &LinkageKinematics) -> f64 {
+        let (m, _) = self.rack_inertia(linkage);
         0.5 * self.parameters.steering_wheel_inertia * state.steering_wheel_speed.powi(2)
             + 0.5 * m * state.rack_velocity.powi(2)
-            + self.gear.elastic_energy(kin.output_angle, state.rack_position)
+            + self.gear.elastic_energy(output_angle, state.rack_position)
     }
 
     /// The state at rest with the steering wheel at `steering_wheel_angle` and the rack where
@@ -386,7 +392,7 @@ impl SteeringSystem {
     /// Fails when no such rack position exists within the linkage's range.
     pub fn rest_state(&self, steering_wheel_angle: f64, moments: &KingpinMoments) -> Result<State, StepError> {
         let r_p = self.gear.pinion_radius;
-        let output_angle = self.cardan.kinematics(steering_wheel_angle).output_angle;
+        let output_angle = self.cardan.drive_kinematics(steering_wheel_angle).output_angle;
         // The static rack equation: gear, kingpin moments and end stops balance, N.
         let residual = |s: f64| {
             self.gear.torque(output_angle, 0.0, s, 0.0) / r_p
@@ -442,6 +448,7 @@ impl SteeringSystem {
         };
         let linkage_ratio = linkage.ratio();
         let shown = State { steering_wheel_angle: angle, steering_wheel_speed: speed, ..*state };
+        let energy = self.energy_at(&shown, kin.output_angle, &linkage);
         Outputs {
             wheel_angle_left: linkage.left.angle,
             wheel_angle_right: linkage.right.angle,
@@ -461,7 +468,7 @@ impl SteeringSystem {
             linkage_ratio,
             // i = d theta_sw / d delta_m = 1 / (i_u r_p d delta_m / ds)
             overall_ratio: 1.0 / (kin.ratio * self.gear.pinion_radius * linkage_ratio),
-            energy: self.energy(&shown),
+            energy,
         }
     }
 }
