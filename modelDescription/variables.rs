@@ -53,7 +53,9 @@ pub const UNITS: &[Unit] = &[
     Unit { name: "rad/s", kg: 0, m: 0, s: -1, rad: 1, display: &[("deg/s", DEG)] },
     Unit { name: "rad/m", kg: 0, m: -1, s: 0, rad: 1, display: &[("deg/mm", DEG / 1000.0)] },
     Unit { name: "m", kg: 0, m: 1, s: 0, rad: 0, display: &[("mm", 1000.0)] },
-    Unit { name: "m/s", kg: 0, m: 1, s: -1, rad: 0, display: &[("mm/s", 1000.0)] },
+    Unit { name: "m/s", kg: 0, m: 1, s: -1, rad: 0, display: &[("mm/s", 1000.0), ("km/h", 3.6)] },
+    Unit { name: "m/rad", kg: 0, m: 1, s: 0, rad: -1, display: &[("mm/deg", 1000.0 / DEG)] },
+    Unit { name: "s", kg: 0, m: 0, s: 1, rad: 0, display: &[] },
     Unit { name: "N", kg: 1, m: 1, s: -2, rad: 0, display: &[] },
     Unit { name: "N.m", kg: 1, m: 2, s: -2, rad: 0, display: &[] },
     Unit { name: "J", kg: 1, m: 2, s: -2, rad: 0, display: &[] },
@@ -75,6 +77,8 @@ pub enum InputId {
     SteeringWheelTorque,
     MomentLeft,
     MomentRight,
+    VehicleSpeed,
+    AssistTorqueExternal,
 }
 
 /// What a variable is bound to: an input, a quantity of the model's outputs, a parameter
@@ -202,6 +206,9 @@ use Var::*;
 const ANGLE_PATH: &[Var] = &[DriverMode, DriverSteeringWheelAngle];
 const ANGLE_OR_TORQUE: &[Var] = &[DriverMode, DriverSteeringWheelAngle, DriverSteeringWheelTorque];
 const MOMENTS: &[Var] = &[KingpinMomentLeft, KingpinMomentRight];
+/// Without a lag, the assist follows the torsion bar (so the angle input), the speed and
+/// the host's torque at once.
+const ASSIST_INPUTS: &[Var] = &[DriverMode, DriverSteeringWheelAngle, VehicleSpeed, AssistTorqueExternal];
 const STATE_ONLY: &[Var] = &[];
 
 variables! {
@@ -304,6 +311,69 @@ variables! {
         description: "Trapezoid base angle gamma0 between knuckle arm and axle line at straight ahead, from the linkage geometry",
         depends_on: &[LinkageKingpinDistance, LinkageRackLength, LinkageRackOffset, LinkageArmLength, LinkageTieRodLength],
     },
+    // Power assist, torsion bar, friction and the variable-ratio rack (DESIGN.md 5).
+    VehicleSpeed => input(InputId::VehicleSpeed, "vehicle.speed", "m/s", Some("km/h"),
+        "Vehicle speed, read by the assist: the boost falls with it, active damping and return grow with it"),
+    AssistTorqueExternal => input(InputId::AssistTorqueExternal, "assist.torqueExternal", "N.m", None,
+        "Assist torque of a host's own EPS controller, added to the assist law's before its limit (positive steers left)"),
+    TorsionBarTorque => output(OutputId::TorsionBarTorque, "torsionBar.torque", "N.m", None, ANGLE_PATH,
+        "Torsion-bar torque k_tb (theta_sw - theta_c) + c_tb (omega_sw - omega_c) with assist; without, the torque the rigid column carries into the Cardan joints, i_u T_g"),
+    AssistTorque => output(OutputId::AssistTorque, "assist.torque", "N.m", None, ASSIST_INPUTS,
+        "Assist torque where it acts: on the lower column, on the pinion, or on the rack as the pinion-equivalent torque"),
+    ColumnAngle => output(OutputId::ColumnAngle, "column.angle", "rad", Some("deg"), ANGLE_PATH,
+        "Lower-column angle theta_c, the Cardan chain's input (the steering-wheel angle without assist)"),
+    FrictionColumnTorque => output(OutputId::ColumnFrictionTorque, "friction.columnTorque", "N.m", None, ANGLE_PATH,
+        "Column friction torque (on the lower column with assist, on the steering wheel without), opposing its motion when positive"),
+    FrictionRackForce => output(OutputId::RackFrictionForce, "friction.rackForce", "N", None, STATE_ONLY,
+        "Rack friction force, opposing the rack's motion when positive"),
+    RatioGear => output(OutputId::GearRatio, "ratio.gear", "m/rad", Some("mm/deg"), STATE_ONLY,
+        "Local pinion radius ds/d(theta_p) of the rack and pinion (constant, or the variable-ratio rack's)"),
+    AssistType => Variable {
+        var: UNSET,
+        role: Role::Parameter(ParameterId::AssistType),
+        name: ParameterId::AssistType.name(),
+        kind: Kind::Integer,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        unit: "",
+        display_unit: None,
+        start: Some(ParameterId::AssistType.default_value()),
+        min: ParameterId::AssistType.rule().min(),
+        max: ParameterId::AssistType.rule().max(),
+        description: "Power assist: 0 none (manual steering, rigid column), 1 on the column (above the Cardan joints), 2 on the pinion, 3 on the rack; with assist the column has a torsion bar",
+        depends_on: &[],
+    },
+    AssistGain => parameter(ParameterId::AssistGain, Tunable, "1", None,
+        "Assist gain G_0 at standstill: assist torque per N.m of torsion-bar torque beyond the dead band; G(V) = G_0 / (1 + V / V_ref)"),
+    AssistReferenceSpeed => parameter(ParameterId::AssistReferenceSpeed, Tunable, "m/s", Some("km/h"),
+        "Reference speed V_ref: the gain has halved there, and active damping and return are fully on (greater than 0)"),
+    AssistDeadband => parameter(ParameterId::AssistDeadband, Tunable, "N.m", None, "Torsion-bar torque T_0 below which there is no boost"),
+    AssistMaxTorque => parameter(ParameterId::AssistMaxTorque, Tunable, "N.m", None, "Limit T_max of the total assist torque"),
+    AssistTimeConstant => parameter(ParameterId::AssistTimeConstant, Tunable, "s", None,
+        "Time constant tau_a of the assist's first-order lag (0: no lag)"),
+    AssistActiveDamping => parameter(ParameterId::AssistActiveDamping, Tunable, "N.m.s/rad", None,
+        "Active damping c_a of the lower column's speed, scheduled with s(V) = min(1, V / V_ref)"),
+    AssistActiveReturn => parameter(ParameterId::AssistActiveReturn, Tunable, "N.m/rad", None,
+        "Active return k_a of the lower column toward centre, scheduled with s(V)"),
+    TorsionBarStiffness => parameter(ParameterId::TorsionBarStiffness, Tunable, "N.m/rad", None,
+        "Torsion-bar stiffness k_tb between steering wheel and lower column (with assist; greater than 0)"),
+    TorsionBarDamping => parameter(ParameterId::TorsionBarDamping, Tunable, "N.m.s/rad", None, "Torsion-bar damping c_tb"),
+    ColumnInertia => parameter(ParameterId::ColumnInertia, Tunable, "kg.m2", None,
+        "Inertia J_c of the lower column with what turns with it (with assist; greater than 0)"),
+    ColumnDamping => parameter(ParameterId::ColumnDamping, Tunable, "N.m.s/rad", None, "Damping c_c of the lower column to ground"),
+    ColumnFrictionTorque => parameter(ParameterId::ColumnFrictionTorque, Tunable, "N.m", None,
+        "Column friction level (sliding torque); on the lower column with assist, on the steering wheel without; 0 = none"),
+    ColumnFrictionStiffness => parameter(ParameterId::ColumnFrictionStiffness, Tunable, "N.m/rad", None,
+        "Presliding (bristle) stiffness of the column friction (greater than 0)"),
+    RackFrictionForce => parameter(ParameterId::RackFrictionForce, Tunable, "N", None, "Rack friction level (sliding force); 0 = none"),
+    RackFrictionStiffness => parameter(ParameterId::RackFrictionStiffness, Tunable, "N/m", None,
+        "Presliding (bristle) stiffness of the rack friction (greater than 0)"),
+    GearPinionRadiusEnd => parameter(ParameterId::PinionRadiusEnd, Fixed, "m", Some("mm"),
+        "Pinion radius r_1 beyond gear.variableRatioEnd (variable-ratio rack); 0 = the same as gear.pinionRadius, a constant ratio"),
+    GearVariableRatioStart => parameter(ParameterId::VariableRatioStart, Fixed, "m", Some("mm"),
+        "Rack travel s_1 where the ratio blend starts (the pinion radius is gear.pinionRadius within +-s_1)"),
+    GearVariableRatioEnd => parameter(ParameterId::VariableRatioEnd, Fixed, "m", Some("mm"),
+        "Rack travel s_2 where the ratio blend ends (greater than s_1 when the ratio varies)"),
 }
 
 impl Var {

@@ -344,7 +344,11 @@ impl<'a> Fuzzer<'a> {
                 let (pv, pval) = (self.ptr(&vrs), self.ptr_mut(&mut values));
                 let status = ffi!(fmu, fmi2GetInteger(c, pv, vrs.len(), pval));
                 if status == OK {
-                    assert!(values.iter().all(|&m| m == 1 || m == 2), "driver.mode is 1 or 2: {values:?}");
+                    // driver.mode (value reference 0) is 1 or 2, assist.type 0 to 3.
+                    for (&vr, &m) in vrs.iter().zip(&values) {
+                        let allowed = if vr == 0 { 1..=2 } else { 0..=3 };
+                        assert!(allowed.contains(&m), "Integer {vr} = {m}: {values:?}");
+                    }
                 }
                 (status, stay)
             }

@@ -28,7 +28,7 @@ use super::state_machine::ModelState;
 use super::values::{self, InputId, Role, GUID, MODEL_NAME};
 
 const MAGIC: &[u8; 8] = b"STEERFMU";
-pub const FORMAT_VERSION: u16 = 2;
+pub const FORMAT_VERSION: u16 = 3;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Value {
@@ -75,6 +75,11 @@ fn records(sim: &Simulation) -> Vec<(String, Value)> {
     push("state.steeringWheelSpeed", Value::Real(sim.state.steering_wheel_speed));
     push("state.rackPosition", Value::Real(sim.state.rack_position));
     push("state.rackVelocity", Value::Real(sim.state.rack_velocity));
+    push("state.columnAngle", Value::Real(sim.state.column_angle));
+    push("state.columnSpeed", Value::Real(sim.state.column_speed));
+    push("state.assistTorque", Value::Real(sim.state.assist_torque));
+    push("state.columnBristle", Value::Real(sim.state.column_bristle));
+    push("state.rackBristle", Value::Real(sim.state.rack_bristle));
     push("time.current", Value::Real(sim.time));
     push("time.start", Value::Real(sim.start_time));
     push("time.stop", Value::optional(sim.stop_time));
@@ -234,6 +239,11 @@ pub fn deserialize(bytes: &[u8]) -> Result<Simulation, String> {
     sim.state.steering_wheel_speed = real("state.steeringWheelSpeed")?;
     sim.state.rack_position = real("state.rackPosition")?;
     sim.state.rack_velocity = real("state.rackVelocity")?;
+    sim.state.column_angle = real("state.columnAngle")?;
+    sim.state.column_speed = real("state.columnSpeed")?;
+    sim.state.assist_torque = real("state.assistTorque")?;
+    sim.state.column_bristle = real("state.columnBristle")?;
+    sim.state.rack_bristle = real("state.rackBristle")?;
     sim.time = real("time.current")?;
     sim.start_time = real("time.start")?;
     sim.stop_time = optional("time.stop")?;

@@ -20,11 +20,23 @@ pub struct Inputs {
     pub steering_wheel_torque: f64,
     pub moment_left: f64,
     pub moment_right: f64,
+    /// Vehicle speed for the assist, m/s.
+    pub vehicle_speed: f64,
+    /// A host's own assist torque, N.m.
+    pub external_assist: f64,
 }
 
 impl Default for Inputs {
     fn default() -> Self {
-        Inputs { mode: Mode::Angle, steering_wheel_angle: 0.0, steering_wheel_torque: 0.0, moment_left: 0.0, moment_right: 0.0 }
+        Inputs {
+            mode: Mode::Angle,
+            steering_wheel_angle: 0.0,
+            steering_wheel_torque: 0.0,
+            moment_left: 0.0,
+            moment_right: 0.0,
+            vehicle_speed: 0.0,
+            external_assist: 0.0,
+        }
     }
 }
 
@@ -170,6 +182,8 @@ impl Simulation {
             right: self.inputs.moment_right,
             left_rate: d.moment_left_rate.unwrap_or(0.0),
             right_rate: d.moment_right_rate.unwrap_or(0.0),
+            vehicle_speed: self.inputs.vehicle_speed,
+            external_assist: self.inputs.external_assist,
         }
     }
 

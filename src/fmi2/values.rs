@@ -45,6 +45,8 @@ fn input_field(inputs: &mut Inputs, input: InputId) -> Option<&mut f64> {
         InputId::SteeringWheelTorque => Some(&mut inputs.steering_wheel_torque),
         InputId::MomentLeft => Some(&mut inputs.moment_left),
         InputId::MomentRight => Some(&mut inputs.moment_right),
+        InputId::VehicleSpeed => Some(&mut inputs.vehicle_speed),
+        InputId::AssistTorqueExternal => Some(&mut inputs.external_assist),
     }
 }
 
@@ -98,6 +100,7 @@ fn settable(v: &Variable, state: ModelState) -> Result<(), String> {
 
 pub fn get_real(sim: &mut Simulation, v: &Variable) -> Result<f64, String> {
     match v.role {
+        Role::Parameter(_) if v.kind == Kind::Integer => Err(format!("{} has no Real value", v.name)),
         Role::Parameter(id) => Ok(sim.parameters.get(id)),
         Role::Input(input) => input_value(&sim.inputs, input).ok_or_else(|| format!("{} has no Real value", v.name)),
         Role::Output(quantity) => Ok(sim.outputs()?.get(quantity)),
@@ -138,6 +141,7 @@ fn set_parameter(sim: &mut Simulation, id: ParameterId, value: f64) -> Result<()
 pub fn get_integer(sim: &Simulation, v: &Variable) -> Result<i32, String> {
     match v.role {
         Role::Input(InputId::Mode) => Ok(sim.inputs.mode as i32),
+        Role::Parameter(id) if v.kind == Kind::Integer => Ok(sim.parameters.get(id) as i32),
         _ => Err(format!("{} has no Integer value", v.name)),
     }
 }
@@ -153,6 +157,11 @@ pub fn set_integer(sim: &mut Simulation, v: &Variable, value: i32) -> Result<(),
                     return Err(Refusal::Value(format!("driver.mode = {value} is refused: 1 = angle input, 2 = torque input")))
                 }
             };
+            sim.invalidate_outputs();
+            Ok(())
+        }
+        Role::Parameter(id) if v.kind == Kind::Integer => {
+            set_parameter(sim, id, value as f64)?;
             sim.invalidate_outputs();
             Ok(())
         }

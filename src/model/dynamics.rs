@@ -1,21 +1,36 @@
-//! The equations of motion of the steering system (DESIGN.md section 2.4) and what it
-//! reports at a communication point.
+//! The equations of motion of the steering system (DESIGN.md sections 2.4 and 5) and what
+//! it reports at a communication point.
 //!
-//! Two inertias joined by the gear compliance: the steering wheel (with the input shaft)
-//! and the rack, which carries the wheels about their kingpins through the linkage, so its
-//! generalised inertia `M(s) = m_r + J_kp (delta_L'^2 + delta_R'^2)` depends on position:
+//! The manual system (no assist, no friction) has two inertias joined by the gear
+//! compliance: the steering wheel (with the input shaft) and the rack, which carries the
+//! wheels about their kingpins through the linkage, so its generalised inertia
+//! `M(s) = m_r + J_kp (delta_L'^2 + delta_R'^2)` depends on position:
 //!
 //! ```text
-//! J_sw omega_sw_dot = T_d - c_sw omega_sw - i_u T_g
-//! M(s) s_ddot + M'(s) s_dot^2 / 2 = T_g / r_p - c_r s_dot + F_ext + F_stop(s, s_dot)
+//! J_sw omega_sw_dot = T_d - c_sw omega_sw - T_fc - i_u T_g
+//! M(s) s_ddot + M'(s) s_dot^2 / 2 = q(s) T_g - c_r s_dot - F_fr + F_ext + F_stop(s, s_dot)
 //! ```
 //!
-//! In angle input the steering wheel follows a prescribed path and only the rack is
-//! integrated; in torque input all four states are.
+//! With power assist the steering wheel and the lower column are two bodies joined by the
+//! torsion bar, and the lower column is the Cardan chain's input shaft:
+//!
+//! ```text
+//! T_tb = k_tb (theta_sw - theta_c) + c_tb (omega_sw - omega_c)
+//! J_sw omega_sw_dot = T_d - c_sw omega_sw - T_tb
+//! J_c omega_c_dot  = T_tb - c_c omega_c - T_fc + T_a,col - i_u (T_g - T_a,pin)
+//! M s_ddot + M' s_dot^2/2 = q(s) (T_g + T_a,rack) - c_r s_dot - F_fr + F_ext + F_stop
+//! ```
+//!
+//! In angle input the steering wheel follows a prescribed path. The manual system without
+//! friction is integrated on its own small state (the rack alone in angle input, four
+//! states in torque input): the study's system at the cost it always had. Everything else
+//! is integrated on the full state of nine.
 
-use nalgebra::{Vector2, Vector4};
+use nalgebra::{SVector, Vector2, Vector4};
 
+use super::assist::{AssistInputs, AssistLaw, AssistLocation};
 use super::cardan::{CardanKinematics, DoubleCardan};
+use super::friction::Friction;
 use super::gear::RackAndPinion;
 use super::integrator::{rk4_step, substeps};
 use super::linkage::{LinkageKinematics, TieRodLinkage};
@@ -52,6 +67,10 @@ const REST_POSITION_SCALE: f64 = 1e-3;
 /// The rest position is accepted when the rack forces balance to this fraction of their
 /// scale.
 const REST_FORCE_TOLERANCE: f64 = 1e-9;
+/// Iterations allowed for the lower column's rest angle (with assist).
+const REST_COLUMN_ITERATIONS: usize = 60;
+/// The column's rest angle is accepted when its torques balance to this, N.m.
+const REST_COLUMN_TOLERANCE: f64 = 1e-10;
 
 /// The dynamic state.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -60,36 +79,77 @@ pub struct State {
     pub steering_wheel_angle: f64,
     /// Steering-wheel speed `omega_sw`, rad/s.
     pub steering_wheel_speed: f64,
+    /// Lower-column angle `theta_c`, rad: the Cardan chain's input. Without assist the
+    /// column is rigid and this is the steering-wheel angle.
+    pub column_angle: f64,
+    /// Lower-column speed `omega_c`, rad/s.
+    pub column_speed: f64,
     /// Rack position `s`, m (positive = steer left).
     pub rack_position: f64,
     /// Rack velocity `s_dot`, m/s.
     pub rack_velocity: f64,
+    /// Assist torque `T_a` after its lag, N.m.
+    pub assist_torque: f64,
+    /// Presliding deflection of the column friction, rad.
+    pub column_bristle: f64,
+    /// Presliding deflection of the rack friction, m.
+    pub rack_bristle: f64,
 }
 
 impl State {
     /// True when every component is a finite number.
     pub fn is_finite(&self) -> bool {
-        self.steering_wheel_angle.is_finite()
-            && self.steering_wheel_speed.is_finite()
-            && self.rack_position.is_finite()
-            && self.rack_velocity.is_finite()
+        self.to_vector().iter().all(|x| x.is_finite())
+    }
+
+    fn to_vector(self) -> SVector<f64, 9> {
+        SVector::<f64, 9>::from([
+            self.steering_wheel_angle,
+            self.steering_wheel_speed,
+            self.column_angle,
+            self.column_speed,
+            self.rack_position,
+            self.rack_velocity,
+            self.assist_torque,
+            self.column_bristle,
+            self.rack_bristle,
+        ])
+    }
+
+    fn from_vector(y: &SVector<f64, 9>) -> Self {
+        State {
+            steering_wheel_angle: y[0],
+            steering_wheel_speed: y[1],
+            column_angle: y[2],
+            column_speed: y[3],
+            rack_position: y[4],
+            rack_velocity: y[5],
+            assist_torque: y[6],
+            column_bristle: y[7],
+            rack_bristle: y[8],
+        }
     }
 }
 
 /// Kingpin moments from the tyres, N.m, positive when they steer that wheel left, with
-/// their rates (N.m/s) for the moments' course within a communication step.
+/// their rates (N.m/s) for the moments' course within a communication step; and what the
+/// assist reads from the car: its speed and a host's own assist torque.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct KingpinMoments {
     pub left: f64,
     pub right: f64,
     pub left_rate: f64,
     pub right_rate: f64,
+    /// Vehicle speed `V`, m/s.
+    pub vehicle_speed: f64,
+    /// A host's own assist torque `T_ext`, N.m.
+    pub external_assist: f64,
 }
 
 impl KingpinMoments {
     /// Constant moments.
     pub fn new(left: f64, right: f64) -> Self {
-        KingpinMoments { left, right, left_rate: 0.0, right_rate: 0.0 }
+        KingpinMoments { left, right, ..Default::default() }
     }
 
     /// The moments `t` seconds after the start of the step.
@@ -139,6 +199,10 @@ pub struct SteeringSystem {
     cardan: DoubleCardan,
     gear: RackAndPinion,
     linkage: TieRodLinkage,
+    /// The power assist, if any (then the column has a torsion bar).
+    assist: Option<AssistLaw>,
+    column_friction: Friction,
+    rack_friction: Friction,
     max_internal_step: f64,
 }
 
@@ -146,6 +210,25 @@ pub struct SteeringSystem {
 struct RackBalance {
     acceleration: f64,
     gear_torque: f64,
+}
+
+/// Everything the full equations give at one instant.
+struct Balance {
+    /// `d/dt` of the full state.
+    rates: SVector<f64, 9>,
+    gear_torque: f64,
+    torsion_bar_torque: f64,
+    assist_torque: f64,
+    column_friction: f64,
+    rack_friction: f64,
+}
+
+/// Where a lower-column torque of the assist enters.
+#[derive(Clone, Copy)]
+struct AssistSplit {
+    column: f64,
+    pinion: f64,
+    rack: f64,
 }
 
 impl SteeringSystem {
@@ -160,6 +243,16 @@ impl SteeringSystem {
                     .into(),
             });
         }
+        let variable_ratio = p.pinion_radius_end != 0.0 && p.pinion_radius_end != p.pinion_radius;
+        if variable_ratio && !(p.variable_ratio_end > p.variable_ratio_start) {
+            return Err(ParameterError {
+                message: format!(
+                    "gear.variableRatioEnd = {} m is refused: the ratio blend must end after it starts \
+                     (gear.variableRatioStart = {} m)",
+                    p.variable_ratio_end, p.variable_ratio_start
+                ),
+            });
+        }
         let linkage = TieRodLinkage::new(
             p.kingpin_distance,
             p.rack_length,
@@ -169,56 +262,102 @@ impl SteeringSystem {
             p.travel_limit,
         )
         .map_err(|e| ParameterError { message: e.to_string() })?;
-        let cardan = DoubleCardan::new(
-            p.bend_angle_1,
-            p.bend_angle_2,
-            p.phase_angle,
-            p.plane_angle,
-            p.initial_angle,
-        );
-        let gear = RackAndPinion {
-            pinion_radius: p.pinion_radius,
-            stiffness: p.gear_stiffness,
-            damping: p.gear_damping,
+        let cardan = DoubleCardan::new(p.bend_angle_1, p.bend_angle_2, p.phase_angle, p.plane_angle, p.initial_angle);
+        let gear = if variable_ratio {
+            RackAndPinion::with_variable_ratio(
+                p.pinion_radius,
+                p.gear_stiffness,
+                p.gear_damping,
+                p.pinion_radius_end,
+                p.variable_ratio_start,
+                p.variable_ratio_end,
+            )
+        } else {
+            RackAndPinion::new(p.pinion_radius, p.gear_stiffness, p.gear_damping)
         };
-        SteeringSystem::assemble(*p, cardan, gear, linkage).map_err(|rate| ParameterError {
-            message: format!(
-                "the parameters make the steering system too stiff to integrate: its fastest mode is \
-                 {rate:.3e} rad/s; lower gear.stiffness, rack.stopStiffness or the dampings, or raise \
-                 rack.mass, wheel.kingpinInertia or steeringWheel.inertia"
-            ),
-        })
-    }
-
-    /// The system, or the fastest rate (1/s) when it is too stiff to integrate.
-    fn assemble(parameters: Parameters, cardan: DoubleCardan, gear: RackAndPinion, linkage: TieRodLinkage) -> Result<Self, f64> {
-        let mut system = SteeringSystem { parameters, cardan, gear, linkage, max_internal_step: MAX_INTERNAL_STEP };
-        let rate = system.fastest_rate();
+        let location = match p.assist_type as i64 {
+            1 => Some(AssistLocation::Column),
+            2 => Some(AssistLocation::Pinion),
+            3 => Some(AssistLocation::Rack),
+            _ => None,
+        };
+        let assist = location.map(|location| AssistLaw {
+            location,
+            gain: p.assist_gain,
+            reference_speed: p.assist_reference_speed,
+            deadband: p.assist_deadband,
+            max_torque: p.assist_max_torque,
+            time_constant: p.assist_time_constant,
+            active_damping: p.assist_active_damping,
+            active_return: p.assist_active_return,
+        });
+        let mut system = SteeringSystem {
+            parameters: *p,
+            cardan,
+            gear,
+            linkage,
+            assist,
+            column_friction: Friction::NONE,
+            rack_friction: Friction::NONE,
+            max_internal_step: MAX_INTERNAL_STEP,
+        };
+        let column_body = if assist.is_some() { p.column_inertia } else { p.steering_wheel_inertia };
+        system.column_friction = Friction::new(p.column_friction_torque, p.column_friction_stiffness, column_body);
+        system.rack_friction = Friction::new(p.rack_friction_force, p.rack_friction_stiffness, system.lightest_rack());
+        let (rate, cause) = system.fastest_mode();
         system.max_internal_step = MAX_INTERNAL_STEP.min(MAX_STEP_TIMES_RATE / rate);
         if system.max_internal_step >= MIN_INTERNAL_STEP {
             Ok(system)
         } else {
-            Err(rate)
+            Err(ParameterError {
+                message: format!(
+                    "the parameters make the steering system too stiff to integrate: its fastest mode, {cause}, \
+                     is {rate:.3e} rad/s, which would need internal steps below {MIN_INTERNAL_STEP} s"
+                ),
+            })
         }
     }
 
-    /// An upper bound of the eigenvalue magnitudes of the linearised system, 1/s: the
-    /// two-inertia gear mode, the end-stop mode and the damping rates, each with the
-    /// smallest rack inertia over the travel and the largest shaft ratio.
-    fn fastest_rate(&self) -> f64 {
-        let p = &self.parameters;
-        let travel = p.travel_limit;
-        let lightest_rack = (0..=20)
+    /// The smallest generalised rack inertia over the travel, kg.
+    fn lightest_rack(&self) -> f64 {
+        let travel = self.parameters.travel_limit;
+        (0..=20)
             .map(|k| self.rack_inertia(&self.linkage.rates(travel * (k as f64 / 10.0 - 1.0))).0)
-            .fold(f64::INFINITY, f64::min);
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// An upper bound of the eigenvalue magnitudes of the linearised system (1/s), with
+    /// what sets it: the gear mode (two inertias on the gear compliance), the end-stop mode,
+    /// the damping rates, and with assist the torsion-bar mode (stiffened by the boost) and
+    /// the lag, and the friction bristles; each with the smallest rack inertia over the
+    /// travel and the largest shaft and gear ratios.
+    fn fastest_mode(&self) -> (f64, &'static str) {
+        let p = &self.parameters;
+        let lightest_rack = self.lightest_rack();
         // i_u peaks at 1 / (cos(beta1) cos(beta2)).
         let ratio = 1.0 / (p.bend_angle_1.cos() * p.bend_angle_2.cos());
-        let r2 = p.pinion_radius * p.pinion_radius;
-        let gear_mode = (p.gear_stiffness * (ratio * ratio / p.steering_wheel_inertia + 1.0 / (r2 * lightest_rack))).sqrt();
-        let stop_mode = (p.stop_stiffness / lightest_rack).sqrt();
-        let rack_damping = (p.rack_damping + p.stop_damping + p.gear_damping / r2) / lightest_rack;
-        let wheel_damping = (p.steering_wheel_damping + p.gear_damping * ratio * ratio) / p.steering_wheel_inertia;
-        gear_mode.max(stop_mode).max(rack_damping).max(wheel_damping)
+        let q2 = self.gear.largest_ratio().powi(2);
+        let shaft_inertia = if self.assist.is_some() { p.column_inertia } else { p.steering_wheel_inertia };
+        let mut modes = vec![
+            ((p.gear_stiffness * (ratio * ratio / shaft_inertia + q2 / lightest_rack)).sqrt(), "gear.stiffness on the rack and the column"),
+            ((p.stop_stiffness / lightest_rack).sqrt(), "rack.stopStiffness on the rack"),
+            ((p.rack_damping + p.stop_damping + p.gear_damping * q2) / lightest_rack, "the rack's dampings"),
+            ((p.steering_wheel_damping + p.gear_damping * ratio * ratio) / p.steering_wheel_inertia, "the steering wheel's dampings"),
+            (self.column_friction.fastest_rate(shaft_inertia), "column.frictionStiffness"),
+            (self.rack_friction.fastest_rate(lightest_rack), "rack.frictionStiffness"),
+        ];
+        if let Some(assist) = &self.assist {
+            let boost = 1.0 + assist.gain * if assist.location == AssistLocation::Column { 1.0 } else { ratio };
+            let bar = boost * p.torsion_bar_stiffness * (1.0 / p.steering_wheel_inertia + 1.0 / p.column_inertia);
+            modes.push((bar.sqrt(), "torsionBar.stiffness with the assist gain"));
+            let column_damping = p.column_damping + p.torsion_bar_damping * boost + assist.active_damping + p.gear_damping * ratio * ratio;
+            modes.push((column_damping / p.column_inertia, "the lower column's dampings"));
+            modes.push((p.torsion_bar_damping / p.steering_wheel_inertia, "torsionBar.damping on the steering wheel"));
+            if assist.time_constant > 0.0 {
+                modes.push((1.0 / assist.time_constant, "assist.timeConstant"));
+            }
+        }
+        modes.into_iter().fold((0.0, "none"), |best, mode| if mode.0 > best.0 { mode } else { best })
     }
 
     /// The longest internal step this system is integrated with, s: 1 ms, or less where
@@ -243,10 +382,33 @@ impl SteeringSystem {
         &self.linkage
     }
 
-    /// The rack position (m) at which the gear is unwound for a steering-wheel angle (rad):
-    /// `s = r_p theta_o(theta_sw)`, where the steering wheel puts the rack without loads.
+    /// The assist law, if the system has one.
+    pub fn assist(&self) -> Option<&AssistLaw> {
+        self.assist.as_ref()
+    }
+
+    /// True when the system is the manual one without friction, integrated on its own
+    /// small state.
+    #[inline]
+    fn is_plain(&self) -> bool {
+        self.assist.is_none() && !self.column_friction.is_on() && !self.rack_friction.is_on()
+    }
+
+    /// The rack position (m) at which the gear is unwound for a steering-wheel angle (rad)
+    /// through a rigid column: `theta_p(s) = theta_o(theta_sw)`, where the steering wheel
+    /// puts the rack without loads.
     pub fn unloaded_rack_position(&self, steering_wheel_angle: f64) -> f64 {
-        self.gear.pinion_radius * self.cardan.drive_kinematics(steering_wheel_angle).output_angle
+        let output_angle = self.cardan.drive_kinematics(steering_wheel_angle).output_angle;
+        let mut s = self.gear.pinion_radius * output_angle;
+        // theta_p is monotonic with slope q(s) > 0: Newton from the constant-ratio guess.
+        for _ in 0..REST_NEWTON_ITERATIONS {
+            let ds = (output_angle - self.gear.pinion_angle(s)) / self.gear.ratio(s);
+            s += ds;
+            if !(ds.abs() > REST_STEP_TOLERANCE * s.abs().max(REST_POSITION_SCALE)) {
+                break;
+            }
+        }
+        s
     }
 
     /// Generalised rack inertia `M(s)` and its slope `M'(s)`.
@@ -271,17 +433,91 @@ impl SteeringSystem {
         -rack_position.signum() * p.stop_stiffness * penetration - engagement * p.stop_damping * rack_velocity
     }
 
-    /// Rack acceleration from the rack equation, given the output-shaft angle and speed.
+    /// Rack acceleration from the rack equation, given the output-shaft angle and speed, a
+    /// pinion-equivalent assist torque on the rack and the rack friction force.
     #[inline]
-    fn rack_balance(&self, output_angle: f64, output_speed: f64, s: f64, s_dot: f64, moments: (f64, f64)) -> RackBalance {
+    fn rack_balance(&self, output_angle: f64, output_speed: f64, s: f64, s_dot: f64, moments: (f64, f64), rack_assist: f64, friction: f64) -> RackBalance {
         let linkage = self.linkage.rates(s);
         let (m, dm) = self.rack_inertia(&linkage);
         let gear_torque = self.gear.torque(output_angle, output_speed, s, s_dot);
-        let force = gear_torque / self.gear.pinion_radius - self.parameters.rack_damping * s_dot
+        let force = self.gear.rack_force(gear_torque + rack_assist, s) - self.parameters.rack_damping * s_dot - friction
             + linkage.rack_force(moments.0, moments.1)
             + self.stop_force(s, s_dot)
             - 0.5 * dm * s_dot * s_dot;
         RackBalance { acceleration: force / m, gear_torque }
+    }
+
+    /// Splits the assist torque by where it acts.
+    #[inline]
+    fn split(&self, torque: f64) -> AssistSplit {
+        let none = AssistSplit { column: 0.0, pinion: 0.0, rack: 0.0 };
+        match self.assist.map(|a| a.location) {
+            None => none,
+            Some(AssistLocation::Column) => AssistSplit { column: torque, ..none },
+            Some(AssistLocation::Pinion) => AssistSplit { pinion: torque, ..none },
+            Some(AssistLocation::Rack) => AssistSplit { rack: torque, ..none },
+        }
+    }
+
+    /// The full equations at time `t` into the step with state `y`; `driver` is the
+    /// driver torque in torque input, or None when the steering wheel is prescribed (its
+    /// rates are then the path's: `path_acceleration`).
+    #[inline]
+    fn balance(&self, y: &SVector<f64, 9>, driver: Option<f64>, path_acceleration: f64, moments: (f64, f64), loads: &KingpinMoments) -> Balance {
+        let p = &self.parameters;
+        let (theta_sw, omega_sw) = (y[0], y[1]);
+        let (theta_c, omega_c) = if self.assist.is_some() { (y[2], y[3]) } else { (theta_sw, omega_sw) };
+        let (s, s_dot) = (y[4], y[5]);
+        let kin = self.cardan.drive_kinematics(theta_c);
+        let (column_friction, column_bristle_rate) = self.column_friction.evaluate(y[7], omega_c);
+        let (rack_friction, rack_bristle_rate) = self.rack_friction.evaluate(y[8], s_dot);
+        let mut rates = SVector::<f64, 9>::zeros();
+        rates[7] = column_bristle_rate;
+        rates[8] = rack_bristle_rate;
+        rates[0] = omega_sw;
+        rates[4] = s_dot;
+        let (torsion_bar_torque, assist_torque, rack) = match &self.assist {
+            None => {
+                let rack = self.rack_balance(kin.output_angle, kin.ratio * omega_sw, s, s_dot, moments, 0.0, rack_friction);
+                rates[1] = match driver {
+                    Some(torque) => (torque - p.steering_wheel_damping * omega_sw - column_friction - kin.ratio * rack.gear_torque) / p.steering_wheel_inertia,
+                    None => path_acceleration,
+                };
+                rates[2] = omega_sw;
+                rates[3] = rates[1];
+                (kin.ratio * rack.gear_torque, 0.0, rack)
+            }
+            Some(law) => {
+                let torsion_bar = p.torsion_bar_stiffness * (theta_sw - theta_c) + p.torsion_bar_damping * (omega_sw - omega_c);
+                let demand = law.demand(&AssistInputs {
+                    torsion_bar_torque: torsion_bar,
+                    vehicle_speed: loads.vehicle_speed,
+                    column_angle: theta_c,
+                    column_speed: omega_c,
+                    external: loads.external_assist,
+                });
+                let assist = match law.lag_rate(y[6], demand) {
+                    Some(rate) => {
+                        rates[6] = rate;
+                        y[6]
+                    }
+                    None => demand,
+                };
+                let split = self.split(assist);
+                let rack = self.rack_balance(kin.output_angle, kin.ratio * omega_c, s, s_dot, moments, split.rack, rack_friction);
+                rates[1] = match driver {
+                    Some(torque) => (torque - p.steering_wheel_damping * omega_sw - torsion_bar) / p.steering_wheel_inertia,
+                    None => path_acceleration,
+                };
+                rates[2] = omega_c;
+                rates[3] = (torsion_bar - p.column_damping * omega_c - column_friction + split.column
+                    - kin.ratio * (rack.gear_torque - split.pinion))
+                    / p.column_inertia;
+                (torsion_bar, assist, rack)
+            }
+        };
+        rates[5] = rack.acceleration;
+        Balance { rates, gear_torque: rack.gear_torque, torsion_bar_torque, assist_torque, column_friction, rack_friction }
     }
 
     /// Advances `state` by `dt` under `drive` and constant kingpin `moments`. On failure the
@@ -304,8 +540,18 @@ impl SteeringSystem {
         n: usize,
     ) -> Result<State, StepError> {
         let n = n.max(1);
+        let next = if self.is_plain() { self.plain_step(state, drive, moments, dt, n) } else { self.full_step(state, drive, moments, dt, n) };
+        if next.is_finite() && self.linkage.closes_at(next.rack_position) {
+            Ok(next)
+        } else {
+            Err(StepError::NonFinite)
+        }
+    }
+
+    /// The manual system without friction on its own small state.
+    fn plain_step(&self, state: &State, drive: Drive, moments: &KingpinMoments, dt: f64, n: usize) -> State {
         let h = dt / n as f64;
-        let next = match drive {
+        let (angle, speed, rack_position, rack_velocity) = match drive {
             Drive::Angle { angle, speed, acceleration } => {
                 let mut y = Vector2::new(state.rack_position, state.rack_velocity);
                 // The output shaft follows the prescribed wheel: (angle, speed) at time t.
@@ -326,84 +572,129 @@ impl SteeringSystem {
                         } else {
                             end
                         };
-                        let rack = self.rack_balance(theta_o, omega_o, y[0], y[1], moments.at(t0 + tau));
+                        let rack = self.rack_balance(theta_o, omega_o, y[0], y[1], moments.at(t0 + tau), 0.0, 0.0);
                         Vector2::new(y[1], rack.acceleration)
                     });
                     start = end;
                 }
-                State {
-                    steering_wheel_angle: angle + speed * dt + 0.5 * acceleration * dt * dt,
-                    steering_wheel_speed: speed + acceleration * dt,
-                    rack_position: y[0],
-                    rack_velocity: y[1],
-                }
+                (angle + speed * dt + 0.5 * acceleration * dt * dt, speed + acceleration * dt, y[0], y[1])
             }
             Drive::Torque { torque, rate } => {
                 let p = &self.parameters;
-                let mut y = Vector4::new(
-                    state.steering_wheel_angle,
-                    state.steering_wheel_speed,
-                    state.rack_position,
-                    state.rack_velocity,
-                );
+                let mut y = Vector4::new(state.steering_wheel_angle, state.steering_wheel_speed, state.rack_position, state.rack_velocity);
                 for k in 0..n {
                     let t0 = k as f64 * h;
                     y = rk4_step(&y, h, |tau, y| {
                         let t = t0 + tau;
                         let kin = self.cardan.drive_kinematics(y[0]);
-                        let rack = self.rack_balance(kin.output_angle, kin.ratio * y[1], y[2], y[3], moments.at(t));
+                        let rack = self.rack_balance(kin.output_angle, kin.ratio * y[1], y[2], y[3], moments.at(t), 0.0, 0.0);
                         let wheel_acceleration =
                             (torque + rate * t - p.steering_wheel_damping * y[1] - kin.ratio * rack.gear_torque) / p.steering_wheel_inertia;
                         Vector4::new(y[1], wheel_acceleration, y[3], rack.acceleration)
                     });
                 }
-                State {
-                    steering_wheel_angle: y[0],
-                    steering_wheel_speed: y[1],
-                    rack_position: y[2],
-                    rack_velocity: y[3],
-                }
+                (y[0], y[1], y[2], y[3])
             }
         };
-        if next.is_finite() && self.linkage.closes_at(next.rack_position) {
-            Ok(next)
-        } else {
-            Err(StepError::NonFinite)
+        State {
+            steering_wheel_angle: angle,
+            steering_wheel_speed: speed,
+            column_angle: angle,
+            column_speed: speed,
+            rack_position,
+            rack_velocity,
+            ..State::default()
         }
     }
 
-    /// Kinetic plus elastic energy `J_sw omega^2/2 + M s_dot^2/2 + k_g windup^2/2`, J.
+    /// Assist, torsion bar and friction on the full state.
+    fn full_step(&self, state: &State, drive: Drive, moments: &KingpinMoments, dt: f64, n: usize) -> State {
+        let h = dt / n as f64;
+        let mut y = state.to_vector();
+        if let Drive::Angle { angle, speed, .. } = drive {
+            y[0] = angle;
+            y[1] = speed;
+        }
+        for k in 0..n {
+            let t0 = k as f64 * h;
+            y = rk4_step(&y, h, |tau, y| {
+                let t = t0 + tau;
+                match drive {
+                    Drive::Angle { acceleration, .. } => self.balance(y, None, acceleration, moments.at(t), moments).rates,
+                    Drive::Torque { torque, rate } => self.balance(y, Some(torque + rate * t), 0.0, moments.at(t), moments).rates,
+                }
+            });
+        }
+        if let Drive::Angle { angle, speed, acceleration } = drive {
+            // The prescribed path exactly, not its integral.
+            y[0] = angle + speed * dt + 0.5 * acceleration * dt * dt;
+            y[1] = speed + acceleration * dt;
+        }
+        if self.assist.is_none() {
+            y[2] = y[0];
+            y[3] = y[1];
+        }
+        if self.assist.is_none_or(|a| a.time_constant == 0.0) {
+            // Without a lag the assist torque is no state; keep it at rest.
+            y[6] = 0.0;
+        }
+        State::from_vector(&y)
+    }
+
+    /// Kinetic plus elastic energy, J: `J_sw omega_sw^2/2 + M s_dot^2/2 + k_g windup^2/2`,
+    /// with assist `+ J_c omega_c^2/2 + k_tb (theta_sw - theta_c)^2/2`, and the energy in
+    /// the friction bristles.
     pub fn energy(&self, state: &State) -> f64 {
-        let output_angle = self.cardan.drive_kinematics(state.steering_wheel_angle).output_angle;
+        let output_angle = self.cardan.drive_kinematics(self.column_of(state).0).output_angle;
         self.energy_at(state, output_angle, &self.linkage.rates(state.rack_position))
+    }
+
+    /// The lower column's angle and speed: its own with assist, the steering wheel's without.
+    #[inline]
+    fn column_of(&self, state: &State) -> (f64, f64) {
+        if self.assist.is_some() {
+            (state.column_angle, state.column_speed)
+        } else {
+            (state.steering_wheel_angle, state.steering_wheel_speed)
+        }
     }
 
     /// [`Self::energy`] with the output-shaft angle and the linkage at the state known.
     #[inline]
     fn energy_at(&self, state: &State, output_angle: f64, linkage: &LinkageKinematics) -> f64 {
+        let p = &self.parameters;
         let (m, _) = self.rack_inertia(linkage);
-        0.5 * self.parameters.steering_wheel_inertia * state.steering_wheel_speed.powi(2)
+        let manual = 0.5 * p.steering_wheel_inertia * state.steering_wheel_speed.powi(2)
             + 0.5 * m * state.rack_velocity.powi(2)
-            + self.gear.elastic_energy(output_angle, state.rack_position)
+            + self.gear.elastic_energy(output_angle, state.rack_position);
+        if self.is_plain() {
+            return manual;
+        }
+        let column = match self.assist {
+            Some(_) => {
+                0.5 * p.column_inertia * state.column_speed.powi(2)
+                    + 0.5 * p.torsion_bar_stiffness * (state.steering_wheel_angle - state.column_angle).powi(2)
+            }
+            None => 0.0,
+        };
+        manual + column + self.column_friction.energy(state.column_bristle) + self.rack_friction.energy(state.rack_bristle)
     }
 
-    /// The state at rest with the steering wheel at `steering_wheel_angle` and the rack where
-    /// gear torque, kingpin moments and end stops balance (Newton on the static rack equation).
-    /// Fails when no such rack position exists within the linkage's range.
-    pub fn rest_state(&self, steering_wheel_angle: f64, moments: &KingpinMoments) -> Result<State, StepError> {
-        let r_p = self.gear.pinion_radius;
-        let output_angle = self.cardan.drive_kinematics(steering_wheel_angle).output_angle;
-        // The static rack equation: gear, kingpin moments and end stops balance, N.
+    /// The rack position where gear torque (with a pinion-equivalent rack assist), kingpin
+    /// moments and end stops balance for an output-shaft angle (Newton on the static rack
+    /// equation), if one exists within the linkage's range.
+    fn rack_at_rest(&self, output_angle: f64, rack_assist: f64, moments: &KingpinMoments) -> Option<f64> {
         let residual = |s: f64| {
-            self.gear.torque(output_angle, 0.0, s, 0.0) / r_p
+            self.gear.rack_force(self.gear.torque(output_angle, 0.0, s, 0.0) + rack_assist, s)
                 + self.linkage.kinematics(s).rack_force(moments.left, moments.right)
                 + self.stop_force(s, 0.0)
         };
-        let mut s = r_p * output_angle;
+        let mut s = self.gear.pinion_radius * output_angle;
         for _ in 0..REST_NEWTON_ITERATIONS {
             let linkage = self.linkage.kinematics(s);
+            let q = self.gear.ratio(s);
             let stop_slope = if s.abs() > self.parameters.travel_limit { -self.parameters.stop_stiffness } else { 0.0 };
-            let slope = -self.gear.stiffness / (r_p * r_p)
+            let slope = -self.gear.stiffness * q * q
                 + moments.left * linkage.left.curvature
                 + moments.right * linkage.right.curvature
                 + stop_slope;
@@ -416,16 +707,67 @@ impl SteeringSystem {
                 break;
             }
         }
-        let state = State { steering_wheel_angle, steering_wheel_speed: 0.0, rack_position: s, rack_velocity: 0.0 };
-        // Newton may stop at its iteration limit: the rest state is one only if the rack
+        // Newton may stop at its iteration limit: the rest position is one only if the rack
         // forces balance, to a tolerance relative to the gear force at this windup scale.
+        let r_p = self.gear.pinion_radius;
         let force_scale = self.gear.stiffness / r_p * (output_angle.abs() + REST_POSITION_SCALE / r_p)
+            + rack_assist.abs() / r_p
             + (moments.left.abs() + moments.right.abs()) * self.linkage.kinematics(0.0).ratio().abs();
-        if state.is_finite() && self.linkage.closes_at(s) && residual(s).abs() <= REST_FORCE_TOLERANCE * force_scale {
-            Ok(state)
-        } else {
-            Err(StepError::NonFinite)
+        (s.is_finite() && self.linkage.closes_at(s) && residual(s).abs() <= REST_FORCE_TOLERANCE * force_scale).then_some(s)
+    }
+
+    /// The state at rest with the steering wheel at `steering_wheel_angle`: the rack where
+    /// gear torque, kingpin moments and end stops balance, and with assist the lower column
+    /// where torsion bar, assist and gear balance; friction bristles relaxed. Fails when no
+    /// such rack position exists within the linkage's range.
+    pub fn rest_state(&self, steering_wheel_angle: f64, moments: &KingpinMoments) -> Result<State, StepError> {
+        let Some(law) = self.assist else {
+            let output_angle = self.cardan.drive_kinematics(steering_wheel_angle).output_angle;
+            let s = self.rack_at_rest(output_angle, 0.0, moments).ok_or(StepError::NonFinite)?;
+            return Ok(State {
+                steering_wheel_angle,
+                column_angle: steering_wheel_angle,
+                rack_position: s,
+                ..State::default()
+            });
+        };
+        // The column's torque balance at rest as a function of its angle, with the rack at
+        // rest for it and the assist at its demand.
+        let p = &self.parameters;
+        let column = |theta_c: f64| -> Option<(f64, f64, f64)> {
+            let torsion_bar = p.torsion_bar_stiffness * (steering_wheel_angle - theta_c);
+            let assist = law.demand(&AssistInputs {
+                torsion_bar_torque: torsion_bar,
+                vehicle_speed: moments.vehicle_speed,
+                column_angle: theta_c,
+                column_speed: 0.0,
+                external: moments.external_assist,
+            });
+            let split = self.split(assist);
+            let kin = self.cardan.drive_kinematics(theta_c);
+            let s = self.rack_at_rest(kin.output_angle, split.rack, moments)?;
+            let gear_torque = self.gear.torque(kin.output_angle, 0.0, s, 0.0);
+            Some((torsion_bar + split.column - kin.ratio * (gear_torque - split.pinion), s, assist))
+        };
+        // Secant iteration from the rigid column; the residual falls with theta_c at the
+        // rate of the torsion bar and the gear together.
+        let (mut a, mut b) = (steering_wheel_angle, steering_wheel_angle - 1e-3);
+        let (mut ra, mut rb) = (column(a).ok_or(StepError::NonFinite)?.0, column(b).ok_or(StepError::NonFinite)?.0);
+        for _ in 0..REST_COLUMN_ITERATIONS {
+            if rb.abs() <= REST_COLUMN_TOLERANCE || ra == rb {
+                break;
+            }
+            let c = b - rb * (b - a) / (rb - ra);
+            (a, ra) = (b, rb);
+            b = c;
+            rb = column(b).ok_or(StepError::NonFinite)?.0;
         }
+        let (residual, s, assist) = column(b).ok_or(StepError::NonFinite)?;
+        if !(residual.abs() <= REST_COLUMN_TOLERANCE.max(1e-9 * p.torsion_bar_stiffness)) {
+            return Err(StepError::NonFinite);
+        }
+        let lagged = if law.time_constant > 0.0 { assist } else { 0.0 };
+        Ok(State { steering_wheel_angle, column_angle: b, rack_position: s, assist_torque: lagged, ..State::default() })
     }
 
     /// What the model reports for `state` under `drive` and `moments`. In angle input the
@@ -435,19 +777,32 @@ impl SteeringSystem {
             Drive::Angle { angle, speed, .. } => (angle, speed),
             Drive::Torque { .. } => (state.steering_wheel_angle, state.steering_wheel_speed),
         };
-        let kin: CardanKinematics = self.cardan.kinematics(angle);
+        let shown = State { steering_wheel_angle: angle, steering_wheel_speed: speed, ..*state };
+        let column_angle = if self.assist.is_some() { state.column_angle } else { angle };
+        let kin: CardanKinematics = self.cardan.kinematics(column_angle);
         let linkage = self.linkage.kinematics(state.rack_position);
-        let gear_torque = self.gear.torque(kin.output_angle, kin.ratio * speed, state.rack_position, state.rack_velocity);
         let p = &self.parameters;
+        let (acceleration, driver) = match drive {
+            Drive::Angle { acceleration, .. } => (acceleration, None),
+            Drive::Torque { torque, .. } => (0.0, Some(torque)),
+        };
+        let (gear_torque, torsion_bar_torque, assist_torque, column_friction, rack_friction) = if self.is_plain() {
+            let gear_torque = self.gear.torque(kin.output_angle, kin.ratio * speed, state.rack_position, state.rack_velocity);
+            (gear_torque, kin.ratio * gear_torque, 0.0, 0.0, 0.0)
+        } else {
+            let b = self.balance(&shown.to_vector(), driver, acceleration, (moments.left, moments.right), moments);
+            (b.gear_torque, b.torsion_bar_torque, b.assist_torque, b.column_friction, b.rack_friction)
+        };
         let steering_wheel_torque = match drive {
-            // T_sw = J_sw alpha_sw + c_sw omega_sw + i_u T_g
+            // T_sw = J_sw alpha_sw + c_sw omega_sw + (i_u T_g + T_fc without assist, T_tb with)
             Drive::Angle { acceleration, .. } => {
-                p.steering_wheel_inertia * acceleration + p.steering_wheel_damping * speed + kin.ratio * gear_torque
+                let column = if self.assist.is_some() { torsion_bar_torque } else { torsion_bar_torque + column_friction };
+                p.steering_wheel_inertia * acceleration + p.steering_wheel_damping * speed + column
             }
             Drive::Torque { torque, .. } => torque,
         };
         let linkage_ratio = linkage.ratio();
-        let shown = State { steering_wheel_angle: angle, steering_wheel_speed: speed, ..*state };
+        let local_radius = self.gear.local_radius(state.rack_position);
         let energy = self.energy_at(&shown, kin.output_angle, &linkage);
         Outputs {
             wheel_angle_left: linkage.left.angle,
@@ -466,8 +821,14 @@ impl SteeringSystem {
             stop_force: self.stop_force(state.rack_position, state.rack_velocity),
             shaft_ratio: kin.ratio,
             linkage_ratio,
-            // i = d theta_sw / d delta_m = 1 / (i_u r_p d delta_m / ds)
-            overall_ratio: 1.0 / (kin.ratio * self.gear.pinion_radius * linkage_ratio),
+            // i = d theta_sw / d delta_m = 1 / (i_u (ds / d theta_p) d delta_m / ds)
+            overall_ratio: 1.0 / (kin.ratio * local_radius * linkage_ratio),
+            gear_ratio: local_radius,
+            torsion_bar_torque,
+            assist_torque,
+            column_angle,
+            column_friction_torque: column_friction,
+            rack_friction_force: rack_friction,
             energy,
         }
     }
@@ -522,7 +883,7 @@ mod tests {
             p.rack_damping = 0.0;
         });
         // Start wound up: steering wheel turned 6 deg against a centred rack, both at rest.
-        let mut state = State { steering_wheel_angle: 0.1, steering_wheel_speed: 0.0, rack_position: 0.0, rack_velocity: 0.0 };
+        let mut state = State { steering_wheel_angle: 0.1, column_angle: 0.1, ..State::default() };
         let e0 = system.energy(&state);
         let moments = KingpinMoments::default();
         let mut worst: f64 = 0.0;
@@ -543,7 +904,7 @@ mod tests {
             p.gear_damping = 0.0;
             p.rack_damping = 0.0;
         });
-        let start = State { steering_wheel_angle: 0.1, steering_wheel_speed: 0.0, rack_position: 0.0, rack_velocity: 0.0 };
+        let start = State { steering_wheel_angle: 0.1, column_angle: 0.1, ..State::default() };
         let drift = |dt: f64| {
             let mut state = start;
             let n = (0.5 / dt).round() as usize;

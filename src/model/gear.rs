@@ -1,44 +1,149 @@
-//! The rack-and-pinion steering gear with its compliance (DESIGN.md section 2.2).
+//! The rack-and-pinion steering gear with its compliance (DESIGN.md sections 2.2 and 5).
 //!
-//! The pinion of pitch radius `r_p` turns rack travel `s = r_p theta_p`. The one compliance
-//! of the model sits between the output shaft of the universal gearing and the rack, as a
-//! torsional spring `k_g` and damper `c_g` acting on the pinion.
+//! The pinion turns rack travel `s` through the pinion angle `theta_p(s)`. With a constant
+//! ratio `theta_p = s / r_p`. A variable-ratio rack has the pinion angle per metre of rack
+//! `q(s) = 1/r_0` for `|s| <= s_1`, `1/r_1` for `|s| >= s_2`, and between them a quintic
+//! blend (C2: value, slope and curvature of `q` match at both ends), so `theta_p(s)`, the
+//! integral of `q`, is a polynomial and exact. The one compliance of the model sits between
+//! the output shaft of the universal gearing and the rack, as a torsional spring `k_g` and
+//! damper `c_g` acting on the pinion; the rack feels `q(s) T_g`.
 
-/// Rack and pinion with a compliant pinion shaft.
+/// Rack and pinion with a compliant pinion shaft and, optionally, a variable ratio.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RackAndPinion {
-    /// Pinion pitch radius `r_p`, m.
+    /// Pinion pitch radius `r_0` on centre, m.
     pub pinion_radius: f64,
     /// Torsional stiffness `k_g` between output shaft and rack, N.m/rad.
     pub stiffness: f64,
     /// Torsional damping `c_g` between output shaft and rack, N.m.s/rad.
     pub damping: f64,
+    ratio: VariableRatio,
+}
+
+/// The variable part of the ratio: none, or a blend from `1/r_0` to `1/r_1`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum VariableRatio {
+    Constant,
+    Blend {
+        /// `s_1`, `s_2`, m.
+        start: f64,
+        end: f64,
+        /// `q_1 - q_0`, rad/m.
+        step: f64,
+    },
+}
+
+/// The quintic smoothstep `S(u) = 10u^3 - 15u^4 + 6u^5` on [0, 1]: 0 to 1 with zero slope
+/// and curvature at both ends.
+#[inline]
+fn smoothstep(u: f64) -> f64 {
+    u * u * u * (10.0 + u * (-15.0 + 6.0 * u))
+}
+
+/// `integral of S from 0 to u = 2.5u^4 - 3u^5 + u^6`.
+#[inline]
+fn smoothstep_integral(u: f64) -> f64 {
+    u * u * u * u * (2.5 + u * (-3.0 + u))
 }
 
 impl RackAndPinion {
-    /// Pinion angle `theta_p = s / r_p` (rad) that meshes with rack position `s` (m).
-    #[inline]
-    pub fn pinion_angle(&self, rack_position: f64) -> f64 {
-        rack_position / self.pinion_radius
+    /// A constant-ratio gear.
+    pub fn new(pinion_radius: f64, stiffness: f64, damping: f64) -> Self {
+        RackAndPinion { pinion_radius, stiffness, damping, ratio: VariableRatio::Constant }
     }
 
-    /// Rack travel for one pinion revolution, the C-factor `2 pi r_p`, m.
+    /// A gear whose pinion radius goes from `pinion_radius` within `+-start` to
+    /// `end_radius` beyond `+-end` (m); `start < end`. Equal radii give a constant ratio.
+    pub fn with_variable_ratio(pinion_radius: f64, stiffness: f64, damping: f64, end_radius: f64, start: f64, end: f64) -> Self {
+        let mut gear = RackAndPinion::new(pinion_radius, stiffness, damping);
+        if end_radius != pinion_radius {
+            gear.ratio = VariableRatio::Blend { start, end, step: 1.0 / end_radius - 1.0 / pinion_radius };
+        }
+        gear
+    }
+
+    /// Pinion angle `theta_p(s)` (rad) that meshes with rack position `s` (m).
+    #[inline]
+    pub fn pinion_angle(&self, rack_position: f64) -> f64 {
+        let base = rack_position / self.pinion_radius;
+        match self.ratio {
+            VariableRatio::Constant => base,
+            VariableRatio::Blend { start, end, step } => {
+                let x = rack_position.abs();
+                if x <= start {
+                    return base;
+                }
+                let width = end - start;
+                let blended = if x < end { width * smoothstep_integral((x - start) / width) } else { 0.5 * width + (x - end) };
+                base + rack_position.signum() * step * blended
+            }
+        }
+    }
+
+    /// Pinion angle per metre of rack `q(s) = d theta_p / ds`, rad/m.
+    #[inline]
+    pub fn ratio(&self, rack_position: f64) -> f64 {
+        let base = 1.0 / self.pinion_radius;
+        match self.ratio {
+            VariableRatio::Constant => base,
+            VariableRatio::Blend { start, end, step } => {
+                let x = rack_position.abs();
+                if x <= start {
+                    base
+                } else if x < end {
+                    base + step * smoothstep((x - start) / (end - start))
+                } else {
+                    base + step
+                }
+            }
+        }
+    }
+
+    /// Rack travel per pinion angle at `s`, `1/q(s)`, m/rad (the local pinion radius).
+    pub fn local_radius(&self, rack_position: f64) -> f64 {
+        match self.ratio {
+            VariableRatio::Constant => self.pinion_radius,
+            VariableRatio::Blend { .. } => 1.0 / self.ratio(rack_position),
+        }
+    }
+
+    /// Rack travel for one pinion revolution on centre, the C-factor `2 pi r_p`, m.
     pub fn c_factor(&self) -> f64 {
         std::f64::consts::TAU * self.pinion_radius
     }
 
-    /// Torsional windup `theta_o - s / r_p` of the compliant pinion shaft, rad.
+    /// Torsional windup `theta_o - theta_p(s)` of the compliant pinion shaft, rad.
     #[inline]
     pub fn windup(&self, output_angle: f64, rack_position: f64) -> f64 {
         output_angle - self.pinion_angle(rack_position)
     }
 
-    /// Gear torque `T_g = k_g (theta_o - s/r_p) + c_g (theta_o_dot - s_dot/r_p)`, N.m,
+    /// Gear torque `T_g = k_g (theta_o - theta_p(s)) + c_g (omega_o - q(s) s_dot)`, N.m,
     /// from the output-shaft angle and speed and the rack position and velocity.
     #[inline]
     pub fn torque(&self, output_angle: f64, output_speed: f64, rack_position: f64, rack_velocity: f64) -> f64 {
-        self.stiffness * self.windup(output_angle, rack_position)
-            + self.damping * (output_speed - rack_velocity / self.pinion_radius)
+        let pinion_speed = match self.ratio {
+            VariableRatio::Constant => rack_velocity / self.pinion_radius,
+            VariableRatio::Blend { .. } => self.ratio(rack_position) * rack_velocity,
+        };
+        self.stiffness * self.windup(output_angle, rack_position) + self.damping * (output_speed - pinion_speed)
+    }
+
+    /// Force on the rack of a torque on the pinion, `q(s) T`, N.
+    #[inline]
+    pub fn rack_force(&self, pinion_torque: f64, rack_position: f64) -> f64 {
+        match self.ratio {
+            VariableRatio::Constant => pinion_torque / self.pinion_radius,
+            VariableRatio::Blend { .. } => self.ratio(rack_position) * pinion_torque,
+        }
+    }
+
+    /// The largest pinion angle per metre over the rack travel, rad/m.
+    pub fn largest_ratio(&self) -> f64 {
+        match self.ratio {
+            VariableRatio::Constant => 1.0 / self.pinion_radius,
+            VariableRatio::Blend { step, .. } => (1.0 / self.pinion_radius).max(1.0 / self.pinion_radius + step),
+        }
     }
 
     /// Elastic energy stored in the pinion shaft, J.
@@ -52,7 +157,45 @@ mod tests {
     use super::*;
 
     fn gear() -> RackAndPinion {
-        RackAndPinion { pinion_radius: 0.00875, stiffness: 115.0, damping: 0.5 }
+        RackAndPinion::new(0.00875, 115.0, 0.5)
+    }
+
+    fn variable() -> RackAndPinion {
+        RackAndPinion::with_variable_ratio(0.00875, 115.0, 0.5, 0.0065, 0.02, 0.05)
+    }
+
+    #[test]
+    fn variable_ratio_pinion_angle_is_the_integral_of_its_ratio() {
+        let g = variable();
+        // Composite Simpson over many panels against the closed-form polynomial.
+        for &s in &[0.01, 0.02, 0.031, 0.049, 0.05, 0.07, -0.035, -0.075] {
+            let n = 20_000;
+            let h = s / n as f64;
+            let mut sum = g.ratio(0.0) + g.ratio(s);
+            for k in 1..n {
+                sum += g.ratio(k as f64 * h) * if k % 2 == 1 { 4.0 } else { 2.0 };
+            }
+            let quadrature = sum * h / 3.0;
+            assert!((quadrature - g.pinion_angle(s)).abs() < 1e-10, "s = {s}: {quadrature} vs {}", g.pinion_angle(s));
+        }
+        // Ends of the blend: the two radii, continuous slope and curvature of q.
+        assert_eq!(g.ratio(0.015), 1.0 / 0.00875);
+        assert!((g.ratio(0.06) - 1.0 / 0.0065).abs() < 1e-9);
+        let d = 1e-5;
+        for edge in [0.02, 0.05] {
+            let slope = |x: f64| (g.ratio(x + d) - g.ratio(x - d)) / (2.0 * d);
+            assert!(slope(edge).abs() < 1e-3 * slope(0.035).abs(), "q' at {edge}");
+        }
+        assert_eq!(g.pinion_angle(-0.06), -g.pinion_angle(0.06));
+    }
+
+    #[test]
+    fn equal_radii_give_the_constant_gear_bit_for_bit() {
+        let g = RackAndPinion::with_variable_ratio(0.00875, 115.0, 0.5, 0.00875, 0.02, 0.05);
+        for s in [0.0, 0.01, 0.04, -0.07] {
+            assert_eq!(g.pinion_angle(s).to_bits(), gear().pinion_angle(s).to_bits());
+            assert_eq!(g.torque(0.3, 1.0, s, 0.2).to_bits(), gear().torque(0.3, 1.0, s, 0.2).to_bits());
+        }
     }
 
     #[test]
@@ -74,7 +217,7 @@ mod tests {
 
     #[test]
     fn spring_torque_is_stiffness_times_windup_and_energy_matches_work() {
-        let g = RackAndPinion { damping: 0.0, ..gear() };
+        let g = RackAndPinion::new(0.00875, 115.0, 0.0);
         let windup = 0.02;
         let t = g.torque(windup, 0.0, 0.0, 0.0);
         assert!((t - g.stiffness * windup).abs() < 1e-12);

@@ -1,8 +1,10 @@
 //! The physics core: plain Rust, no FFI and no FMI types. One module per physical part,
 //! in the order the torque flows from the steering wheel to the wheels.
 
+pub mod assist;
 pub mod cardan;
 pub mod dynamics;
+pub mod friction;
 pub mod gear;
 pub mod integrator;
 pub mod linkage;

@@ -70,6 +70,19 @@ outputs! {
     linkage_ratio: LinkageRatio,
     /// Overall ratio `i = d theta_sw / d delta_m`.
     overall_ratio: OverallRatio,
-    /// Kinetic plus elastic energy (DESIGN.md 2.4), J.
+    /// Local pinion radius `ds / d theta_p = 1 / q(s)`, m/rad.
+    gear_ratio: GearRatio,
+    /// Torsion-bar torque `T_tb` with assist; without, the torque the rigid column carries
+    /// into the Cardan joints, `i_u T_g`, N.m.
+    torsion_bar_torque: TorsionBarTorque,
+    /// Assist torque `T_a` where it acts (pinion-equivalent for rack assist), N.m.
+    assist_torque: AssistTorque,
+    /// Lower-column angle `theta_c` (the steering-wheel angle without assist), rad.
+    column_angle: ColumnAngle,
+    /// Column friction torque `T_fc`, N.m.
+    column_friction_torque: ColumnFrictionTorque,
+    /// Rack friction force `F_fr`, N.
+    rack_friction_force: RackFrictionForce,
+    /// Kinetic plus elastic energy, with the friction bristles' (DESIGN.md 2.4 and 5), J.
     energy: Energy,
 }

@@ -107,6 +107,48 @@ parameters! {
     arm_length: ArmLength = ("linkage.armLength", 0.14, Positive),
     /// Tie-rod length `j`, m.
     tie_rod_length: TieRodLength = ("linkage.tieRodLength", 0.305, Positive),
+    /// Where the power assist acts (DESIGN.md 5): 0 none (manual steering, rigid column),
+    /// 1 column, 2 pinion, 3 rack. An Integer variable of the interface.
+    assist_type: AssistType = ("assist.type", 0.0, AssistType),
+    /// Assist gain at standstill `G_0`: assist torque per N.m of torsion-bar torque.
+    assist_gain: AssistGain = ("assist.gain", 3.0, NonNegative),
+    /// Speed `V_ref` at which the gain has halved and active damping and return are fully
+    /// on, m/s.
+    assist_reference_speed: AssistReferenceSpeed = ("assist.referenceSpeed", 15.0, Positive),
+    /// Torsion-bar torque below which there is no assist `T_0`, N.m.
+    assist_deadband: AssistDeadband = ("assist.deadband", 0.2, NonNegative),
+    /// Limit of the total assist torque `T_max`, N.m.
+    assist_max_torque: AssistMaxTorque = ("assist.maxTorque", 60.0, NonNegative),
+    /// Time constant `tau_a` of the assist's first-order lag, s (0: no lag).
+    assist_time_constant: AssistTimeConstant = ("assist.timeConstant", 0.005, NonNegative),
+    /// Active damping `c_a` of the lower column, N.m.s/rad (scheduled with speed).
+    assist_active_damping: AssistActiveDamping = ("assist.activeDamping", 0.0, NonNegative),
+    /// Active return `k_a` of the lower column toward centre, N.m/rad (scheduled with speed).
+    assist_active_return: AssistActiveReturn = ("assist.activeReturn", 0.0, NonNegative),
+    /// Torsion-bar stiffness `k_tb` between steering wheel and lower column, N.m/rad.
+    torsion_bar_stiffness: TorsionBarStiffness = ("torsionBar.stiffness", 115.0, Positive),
+    /// Torsion-bar damping `c_tb`, N.m.s/rad.
+    torsion_bar_damping: TorsionBarDamping = ("torsionBar.damping", 0.05, NonNegative),
+    /// Inertia `J_c` of the lower column (with the assist motor as it is seen there), kg.m2.
+    column_inertia: ColumnInertia = ("column.inertia", 0.03, Positive),
+    /// Damping `c_c` of the lower column to ground, N.m.s/rad.
+    column_damping: ColumnDamping = ("column.damping", 0.05, NonNegative),
+    /// Column friction level (sliding torque), N.m: on the lower column with assist, on the
+    /// steering wheel without.
+    column_friction_torque: ColumnFrictionTorque = ("column.frictionTorque", 0.0, NonNegative),
+    /// Presliding (bristle) stiffness of the column friction, N.m/rad.
+    column_friction_stiffness: ColumnFrictionStiffness = ("column.frictionStiffness", 2000.0, Positive),
+    /// Rack friction level (sliding force), N.
+    rack_friction_force: RackFrictionForce = ("rack.frictionForce", 0.0, NonNegative),
+    /// Presliding (bristle) stiffness of the rack friction, N/m.
+    rack_friction_stiffness: RackFrictionStiffness = ("rack.frictionStiffness", 2.0e6, Positive),
+    /// Pinion radius `r_1` beyond the end of the variable-ratio blend, m; 0 = the same as
+    /// gear.pinionRadius (a constant ratio).
+    pinion_radius_end: PinionRadiusEnd = ("gear.pinionRadiusEnd", 0.0, NonNegative),
+    /// Rack travel `s_1` where the ratio blend starts, m.
+    variable_ratio_start: VariableRatioStart = ("gear.variableRatioStart", 0.02, NonNegative),
+    /// Rack travel `s_2` where the ratio blend ends, m.
+    variable_ratio_end: VariableRatioEnd = ("gear.variableRatioEnd", 0.05, Positive),
 }
 
 impl Default for Parameters {
@@ -140,14 +182,24 @@ pub enum Rule {
     NonNegative,
     /// Finite with |value| < 90 deg.
     BendAngle,
+    /// One of 0, 1, 2, 3 (none, column, pinion, rack).
+    AssistType,
 }
 
 impl Rule {
+    /// The largest value allowed, where the rule has one (the `max` attribute).
+    pub const fn max(self) -> Option<f64> {
+        match self {
+            Rule::AssistType => Some(3.0),
+            Rule::Finite | Rule::Positive | Rule::NonNegative | Rule::BendAngle => None,
+        }
+    }
+
     /// The smallest value allowed, where the rule has one that is allowed itself (the
     /// `min` attribute of modelDescription.xml).
     pub const fn min(self) -> Option<f64> {
         match self {
-            Rule::NonNegative => Some(0.0),
+            Rule::NonNegative | Rule::AssistType => Some(0.0),
             Rule::Finite | Rule::Positive | Rule::BendAngle => None,
         }
     }
@@ -164,6 +216,9 @@ impl Rule {
             Rule::NonNegative if value < 0.0 => fail("it must not be negative"),
             Rule::BendAngle if value.abs() >= std::f64::consts::FRAC_PI_2 => {
                 fail("a Cardan joint bend angle must be below 90 deg, where the joint locks")
+            }
+            Rule::AssistType if !(value.fract() == 0.0 && (0.0..=3.0).contains(&value)) => {
+                fail("the assist acts nowhere (0), on the column (1), on the pinion (2) or on the rack (3)")
             }
             _ => Ok(()),
         }
