@@ -1011,3 +1011,297 @@ mod tests {
         assert!((next.steering_wheel_speed - (2.0 - 0.04)).abs() < 1e-15);
     }
 }
+
+/// Steering feel (DESIGN.md 5): friction, assist and the variable-ratio rack against
+/// independent truths: statics by virtual work, the assist's steady-state division of the
+/// torque, the lag's exponential, energy balance, and numerical derivatives.
+#[cfg(test)]
+mod feel_tests {
+    use super::*;
+    use crate::model::friction;
+
+    fn system_with(f: impl FnOnce(&mut Parameters)) -> SteeringSystem {
+        let mut p = Parameters::default();
+        f(&mut p);
+        SteeringSystem::build(&p).unwrap()
+    }
+
+    /// Runs `seconds` in torque mode at `h` with a torque of `torque(t)` and kingpin
+    /// moments `-k delta` fed back from the wheels at each step; calls `watch` with the
+    /// time and the outputs after each step.
+    fn run(
+        system: &SteeringSystem,
+        state: &mut State,
+        seconds: f64,
+        h: f64,
+        aligning: f64,
+        torque: impl Fn(f64) -> f64,
+        mut watch: impl FnMut(f64, &Outputs),
+    ) {
+        let n = (seconds / h).round() as usize;
+        for k in 0..n {
+            let t = k as f64 * h;
+            let drive = Drive::Torque { torque: torque(t), rate: 0.0 };
+            let wheels = system.outputs(state, drive, &KingpinMoments::default());
+            let moments = KingpinMoments::new(-aligning * wheels.wheel_angle_left, -aligning * wheels.wheel_angle_right);
+            *state = system.step(state, drive, &moments, h).unwrap();
+            watch(t + h, &system.outputs(state, Drive::Torque { torque: torque(t + h), rate: 0.0 }, &moments));
+        }
+    }
+
+    #[test]
+    fn below_the_column_friction_the_wheel_sticks_and_above_it_it_moves() {
+        let level = 0.5;
+        let system = system_with(|p| p.column_friction_torque = level);
+        let steady = level / Parameters::default().column_friction_stiffness;
+        for (share, moves) in [(0.5, false), (0.9, false), (1.1, true)] {
+            let mut state = State::default();
+            let mut halfway = 0.0;
+            run(&system, &mut state, 4.0, 1e-3, 0.0, |_| share * level, |t, out| {
+                if (t - 2.0).abs() < 0.5e-3 {
+                    halfway = out.steering_wheel_angle;
+                }
+            });
+            if moves {
+                assert!(state.steering_wheel_angle > 1000.0 * steady, "{share}: slides to {}", state.steering_wheel_angle);
+                continue;
+            }
+            assert!(state.steering_wheel_speed.abs() < 1e-9, "{share}: at rest: {}", state.steering_wheel_speed);
+            assert!((state.steering_wheel_angle - halfway).abs() < 1e-12, "{share}: no creep");
+            if share < friction::BREAKAWAY_FRACTION {
+                // Elastic: the bristle alone holds the load, sigma_0 z = T.
+                assert!((state.steering_wheel_angle - share * steady).abs() < 1e-9 * steady, "{share}: {}", state.steering_wheel_angle);
+            } else {
+                // Past breakaway the bristle also yields, within a few steady deflections.
+                assert!(state.steering_wheel_angle.abs() < 4.0 * steady, "{share}: {}", state.steering_wheel_angle);
+            }
+        }
+    }
+
+    #[test]
+    fn below_the_rack_friction_the_rack_sticks_and_above_it_it_moves() {
+        let level = 250.0;
+        let system = system_with(|p| p.rack_friction_force = level);
+        let steady = level / Parameters::default().rack_friction_stiffness;
+        // The driver torque that holds the rack friction on centre: F r_p i_u (T_in = i_u T_out).
+        let breakaway = level * system.gear().pinion_radius * system.cardan().drive_kinematics(0.0).ratio;
+        for (share, moves) in [(0.5, false), (0.9, false), (1.1, true)] {
+            let mut state = State::default();
+            let mut halfway = 0.0;
+            run(&system, &mut state, 4.0, 1e-3, 0.0, |_| share * breakaway, |t, out| {
+                if (t - 2.0).abs() < 0.5e-3 {
+                    halfway = out.rack_position;
+                }
+            });
+            if moves {
+                assert!(state.rack_position > 100.0 * steady, "{share}: slides to {}", state.rack_position);
+                continue;
+            }
+            assert!(state.rack_velocity.abs() < 1e-9, "{share}: at rest");
+            assert!((state.rack_position - halfway).abs() < 1e-6 * steady, "{share}: no creep: {} then {}", halfway, state.rack_position);
+            if share < friction::BREAKAWAY_FRACTION {
+                assert!((state.rack_bristle - share * steady).abs() < 1e-6 * steady, "{share}: sigma_0 z = F: {}", state.rack_bristle);
+                assert!((state.rack_position - state.rack_bristle).abs() < 1e-12, "{share}: elastic, the rack moved by z");
+            } else {
+                assert!(state.rack_position.abs() < 4.0 * steady, "{share}: {}", state.rack_position);
+            }
+        }
+    }
+
+    /// The loop of steering-wheel torque over steering-wheel angle in a slow torque sweep
+    /// against aligning moments: its width where the angle crosses zero.
+    fn loop_width(system: &SteeringSystem) -> f64 {
+        let (amplitude, frequency) = (4.0, 0.02);
+        let mut state = State::default();
+        let (mut previous, mut up, mut down) = (0.0, Vec::new(), Vec::new());
+        run(&system, &mut state, 2.0 / frequency, 1e-3, 2250.0, |t| amplitude * (std::f64::consts::TAU * frequency * t).sin(), |t, out| {
+            let angle = out.steering_wheel_angle;
+            if t > 0.5 / frequency && previous < 0.0 && angle >= 0.0 {
+                up.push(out.steering_wheel_torque);
+            }
+            if t > 0.5 / frequency && previous > 0.0 && angle <= 0.0 {
+                down.push(out.steering_wheel_torque);
+            }
+            previous = angle;
+        });
+        up.last().unwrap() - down.last().unwrap()
+    }
+
+    #[test]
+    fn a_slow_torque_sweep_draws_a_loop_twice_the_friction_wide() {
+        let quiet = |p: &mut Parameters| {
+            p.steering_wheel_damping = 0.0;
+            p.rack_damping = 0.0;
+        };
+        let column = system_with(|p| {
+            quiet(p);
+            p.column_friction_torque = 0.5;
+        });
+        let width = loop_width(&column);
+        assert!((width - 2.0 * 0.5).abs() < 0.05 * 1.0, "column friction loop {width} N.m, expected 1.0");
+        let rack = system_with(|p| {
+            quiet(p);
+            p.rack_friction_force = 250.0;
+        });
+        // Referred to the steering wheel on centre, F r_p i_u; behind the gear compliance the
+        // loop in steering-wheel angle narrows by k_g' / (k_g' + K_a') with the gear and the
+        // aligning stiffness referred to the steering wheel (quasi-static series springs).
+        let i_u = rack.cardan().drive_kinematics(0.0).ratio;
+        let r_p = rack.gear().pinion_radius;
+        let rates = rack.linkage().rates(0.0);
+        let aligning = 2250.0 * (rates.left.rate.powi(2) + rates.right.rate.powi(2)) * (r_p * i_u).powi(2);
+        let gear = rack.gear().stiffness * i_u * i_u;
+        let expected = 2.0 * 250.0 * r_p * i_u * gear / (gear + aligning);
+        let width = loop_width(&rack);
+        assert!((width - expected).abs() < 0.05 * expected, "rack friction loop {width} N.m, expected {expected}");
+    }
+
+    #[test]
+    fn with_friction_and_no_damping_the_energy_never_rises_after_a_pulse() {
+        for assist_type in [0.0, 1.0] {
+            let system = system_with(|p| {
+                p.steering_wheel_damping = 0.0;
+                p.gear_damping = 0.0;
+                p.rack_damping = 0.0;
+                p.torsion_bar_damping = 0.0;
+                p.column_damping = 0.0;
+                p.column_friction_torque = 0.3;
+                p.rack_friction_force = 100.0;
+                p.assist_type = assist_type;
+                p.assist_gain = 0.0;
+            });
+            let mut state = State::default();
+            let pulse = |t: f64| if t < 0.2 { 3.0 } else { 0.0 };
+            let mut energies = Vec::new();
+            run(&system, &mut state, 2.0, 1e-4, 0.0, pulse, |t, out| {
+                if t > 0.2 + 1e-9 {
+                    energies.push(out.energy);
+                }
+            });
+            let start = energies[0];
+            assert!(start > 1e-3, "the pulse put energy in: {start}");
+            for pair in energies.windows(2) {
+                assert!(pair[1] <= pair[0] + 1e-9 * start, "type {assist_type}: energy rose from {} to {}", pair[0], pair[1]);
+            }
+            assert!(*energies.last().unwrap() < 0.5 * start, "type {assist_type}: friction took energy out");
+        }
+    }
+
+    #[test]
+    fn at_steady_state_the_assist_divides_the_driver_torque_as_its_location_says() {
+        for assist_type in [1.0, 2.0, 3.0] {
+            let system = system_with(|p| {
+                p.assist_type = assist_type;
+                p.assist_gain = 3.0;
+                p.assist_deadband = 0.0;
+                // Rack assist needs a stiff pinion path (see the presets).
+                p.gear_stiffness = 300.0;
+            });
+            let (gain, driver) = (3.0, 3.0);
+            let mut state = State::default();
+            let mut last = Outputs::default();
+            run(&system, &mut state, 20.0, 1e-3, 2250.0, |_| driver, |_, out| last = *out);
+            assert!(state.column_speed.abs() < 1e-10 && state.rack_velocity.abs() < 1e-12, "type {assist_type} at rest: {state:?}");
+            assert!(last.stop_force == 0.0 && last.rack_position.abs() > 1e-3, "inside the travel: {}", last.rack_position);
+            // The manual gear torque: what the rack needs against the kingpin moments.
+            let manual_gear_torque = -last.rack_force * last.gear_ratio;
+            let (i_u, tb) = (last.shaft_ratio, last.torsion_bar_torque);
+            assert!((tb - driver).abs() < 1e-9, "the driver holds the torsion bar: {tb}");
+            let left = if assist_type == 1.0 { tb * (1.0 + gain) } else { tb * (1.0 + gain * i_u) };
+            let right = i_u * manual_gear_torque;
+            assert!((left - right).abs() < 1e-6 * right.abs(), "type {assist_type}: {left} vs {right}");
+            assert!((last.assist_torque - gain * tb).abs() < 1e-9, "T_a = G T_tb: {}", last.assist_torque);
+        }
+    }
+
+    #[test]
+    fn the_assist_lags_by_its_time_constant_and_holds_its_limit() {
+        let system = system_with(|p| {
+            p.assist_type = 2.0;
+            p.assist_gain = 0.0;
+            p.assist_time_constant = 0.005;
+        });
+        let mut moments = KingpinMoments::default();
+        moments.external_assist = 5.0;
+        let mut state = State::default();
+        let drive = Drive::Angle { angle: 0.0, speed: 0.0, acceleration: 0.0 };
+        let h = 1e-4;
+        for k in 1..=200 {
+            state = system.step(&state, drive, &moments, h).unwrap();
+            let expected = 5.0 * (1.0 - (-(k as f64 * h) / 0.005).exp());
+            assert!((state.assist_torque - expected).abs() < 1e-7, "t = {}: {} vs {expected}", k as f64 * h, state.assist_torque);
+        }
+        moments.external_assist = 500.0;
+        for _ in 0..1000 {
+            state = system.step(&state, drive, &moments, h).unwrap();
+        }
+        assert!((state.assist_torque - 60.0).abs() < 1e-6, "held at assist.maxTorque: {}", state.assist_torque);
+    }
+
+    fn variable_ratio(p: &mut Parameters) {
+        p.pinion_radius_end = 0.0065;
+        p.variable_ratio_start = 0.02;
+        p.variable_ratio_end = 0.05;
+    }
+
+    #[test]
+    fn the_variable_ratio_rack_conserves_energy_through_its_blend() {
+        let system = system_with(|p| {
+            variable_ratio(p);
+            p.steering_wheel_damping = 0.0;
+            p.gear_damping = 0.0;
+            p.rack_damping = 0.0;
+        });
+        // Wound up 0.2 rad at 4 rad of steering wheel, the rack in the blend at rest.
+        let rest = system.rest_state(4.0, &KingpinMoments::default()).unwrap();
+        assert!(rest.rack_position > 0.02 && rest.rack_position < 0.05, "in the blend: {}", rest.rack_position);
+        let mut state = State { steering_wheel_angle: 4.2, column_angle: 4.2, ..rest };
+        let e0 = system.energy(&state);
+        let mut worst: f64 = 0.0;
+        for _ in 0..20_000 {
+            state = system.step(&state, Drive::Torque { torque: 0.0, rate: 0.0 }, &KingpinMoments::default(), 1e-4).unwrap();
+            worst = worst.max((system.energy(&state) - e0).abs() / e0);
+        }
+        assert!(worst < 1e-6, "relative energy drift {worst:e}");
+    }
+
+    #[test]
+    fn the_overall_ratio_is_the_derivative_of_steering_wheel_over_mean_wheel_angle() {
+        let system = system_with(variable_ratio);
+        let mean = |angle: f64| {
+            let state = system.rest_state(angle, &KingpinMoments::default()).unwrap();
+            system.outputs(&state, Drive::Angle { angle, speed: 0.0, acceleration: 0.0 }, &KingpinMoments::default()).wheel_angle_mean
+        };
+        for angle in [0.5, 2.9, 4.0, 6.0, -5.0] {
+            let state = system.rest_state(angle, &KingpinMoments::default()).unwrap();
+            let out = system.outputs(&state, Drive::Angle { angle, speed: 0.0, acceleration: 0.0 }, &KingpinMoments::default());
+            let h = 1e-4;
+            let numeric = 2.0 * h / (mean(angle + h) - mean(angle - h));
+            assert!((numeric - out.overall_ratio).abs() < 1e-6 * numeric, "at {angle} rad: {numeric} vs {}", out.overall_ratio);
+            assert!((out.gear_ratio - 1.0 / system.gear().ratio(state.rack_position)).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn feel_parameters_that_cannot_work_are_refused_naming_the_variable() {
+        let refused = |f: fn(&mut Parameters), name: &str| {
+            let mut p = Parameters::default();
+            f(&mut p);
+            let err = SteeringSystem::build(&p).unwrap_err();
+            assert!(err.message.contains(name), "{}", err.message);
+        };
+        refused(|p| p.column_friction_torque = -0.1, "column.frictionTorque");
+        refused(|p| p.rack_friction_force = -1.0, "rack.frictionForce");
+        refused(|p| p.assist_type = 4.0, "assist.type");
+        refused(|p| p.assist_time_constant = -0.01, "assist.timeConstant");
+        refused(|p| {
+            p.column_friction_torque = 0.5;
+            p.column_friction_stiffness = 1e15;
+        }, "column.frictionStiffness");
+        refused(|p| {
+            p.pinion_radius_end = 0.0065;
+            p.variable_ratio_start = 0.05;
+            p.variable_ratio_end = 0.05;
+        }, "gear.variableRatioEnd");
+    }
+}

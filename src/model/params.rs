@@ -127,8 +127,11 @@ parameters! {
     assist_active_return: AssistActiveReturn = ("assist.activeReturn", 0.0, NonNegative),
     /// Torsion-bar stiffness `k_tb` between steering wheel and lower column, N.m/rad.
     torsion_bar_stiffness: TorsionBarStiffness = ("torsionBar.stiffness", 115.0, Positive),
-    /// Torsion-bar damping `c_tb`, N.m.s/rad.
-    torsion_bar_damping: TorsionBarDamping = ("torsionBar.damping", 0.05, NonNegative),
+    /// Torsion-bar damping `c_tb`, N.m.s/rad. With the assist's lag `tau_a` the boosted
+    /// torsion bar `G k_tb` acts as a negative damping `G k_tb tau_a` on the column (1.7
+    /// N.m.s/rad with the defaults); 0.5, boosted too, outweighs it, as the torque-derivative
+    /// compensation of an EPS controller does. With 0.05 an assisted column oscillates.
+    torsion_bar_damping: TorsionBarDamping = ("torsionBar.damping", 0.5, NonNegative),
     /// Inertia `J_c` of the lower column (with the assist motor as it is seen there), kg.m2.
     column_inertia: ColumnInertia = ("column.inertia", 0.03, Positive),
     /// Damping `c_c` of the lower column to ground, N.m.s/rad.
