@@ -1054,7 +1054,8 @@ mod feel_tests {
         let level = 0.5;
         let system = system_with(|p| p.column_friction_torque = level);
         let steady = level / Parameters::default().column_friction_stiffness;
-        for (share, moves) in [(0.5, false), (0.9, false), (1.1, true)] {
+        // A step load overshoots its static deflection by up to twice: 0.3 stays elastic.
+        for (share, moves) in [(0.3, false), (0.9, false), (1.1, true)] {
             let mut state = State::default();
             let mut halfway = 0.0;
             run(&system, &mut state, 4.0, 1e-3, 0.0, |_| share * level, |t, out| {
@@ -1085,7 +1086,8 @@ mod feel_tests {
         let steady = level / Parameters::default().rack_friction_stiffness;
         // The driver torque that holds the rack friction on centre: F r_p i_u (T_in = i_u T_out).
         let breakaway = level * system.gear().pinion_radius * system.cardan().drive_kinematics(0.0).ratio;
-        for (share, moves) in [(0.5, false), (0.9, false), (1.1, true)] {
+        // A step load overshoots its static deflection by up to twice: 0.3 stays elastic.
+        for (share, moves) in [(0.3, false), (0.9, false), (1.1, true)] {
             let mut state = State::default();
             let mut halfway = 0.0;
             run(&system, &mut state, 4.0, 1e-3, 0.0, |_| share * breakaway, |t, out| {
@@ -1100,8 +1102,12 @@ mod feel_tests {
             assert!(state.rack_velocity.abs() < 1e-9, "{share}: at rest");
             assert!((state.rack_position - halfway).abs() < 1e-6 * steady, "{share}: no creep: {} then {}", halfway, state.rack_position);
             if share < friction::BREAKAWAY_FRACTION {
-                assert!((state.rack_bristle - share * steady).abs() < 1e-6 * steady, "{share}: sigma_0 z = F: {}", state.rack_bristle);
-                assert!((state.rack_position - state.rack_bristle).abs() < 1e-12, "{share}: elastic, the rack moved by z");
+                // At rest the driver torque reaches the rack as T_d q / i_u, which the bristle
+                // alone holds: sigma_0 z = T_d q / i_u(theta_sw).
+                let i_u = system.cardan().drive_kinematics(state.steering_wheel_angle).ratio;
+                let held = share * breakaway * system.gear().ratio(0.0) / i_u / Parameters::default().rack_friction_stiffness;
+                assert!((state.rack_bristle - held).abs() < 1e-6 * steady, "{share}: sigma_0 z = F: {} vs {held}", state.rack_bristle);
+                assert!((state.rack_position - state.rack_bristle).abs() < 1e-9 * steady, "{share}: elastic, the rack moved by z: {} vs {}", state.rack_position, state.rack_bristle);
             } else {
                 assert!(state.rack_position.abs() < 4.0 * steady, "{share}: {}", state.rack_position);
             }
