@@ -3,7 +3,7 @@
 //! copy of it. No C types here; `mod.rs` does the pointer work and the logging.
 
 use super::state_machine::ModelState;
-use crate::model::{Drive, KingpinMoments, Outputs, Parameters, State, StepError, SteeringSystem};
+use crate::model::{ParameterId, Drive, KingpinMoments, Outputs, Parameters, State, StepError, SteeringSystem};
 
 /// The driver's input mode (variable driver.mode).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -163,9 +163,17 @@ impl Simulation {
 
     /// Replaces the parameters; after initialisation the system is rebuilt at once and a
     /// set that does not build is refused, keeping the old one.
-    pub fn set_parameters(&mut self, parameters: Parameters) -> Result<(), String> {
-        if self.system.is_some() {
-            self.system = Some(SteeringSystem::build(&parameters).map_err(|e| e.message)?);
+    /// Replaces the parameters after `changed` was set. After initialisation the system is
+    /// rebuilt at once and a set that does not build is refused, keeping the old one. Before,
+    /// a set is refused only when `changed` alone is at fault (a stiffness too high to
+    /// integrate); faults of several together (a linkage, a ratio blend) wait for the end of
+    /// initialisation, so the order in which a host sets them does not matter.
+    pub fn set_parameters(&mut self, parameters: Parameters, changed: ParameterId) -> Result<(), String> {
+        match (&self.system, SteeringSystem::build(&parameters)) {
+            (Some(_), Ok(system)) => self.system = Some(system),
+            (Some(_), Err(e)) => return Err(e.message),
+            (None, Err(e)) if e.culprit == Some(changed) => return Err(e.message),
+            (None, _) => {}
         }
         self.parameters = parameters;
         Ok(())

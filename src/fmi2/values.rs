@@ -134,7 +134,7 @@ fn set_parameter(sim: &mut Simulation, id: ParameterId, value: f64) -> Result<()
     id.rule().check(id.name(), value).map_err(|e| Refusal::Value(e.message))?;
     let mut parameters: Parameters = sim.parameters;
     *parameters.field_mut(id) = value;
-    sim.set_parameters(parameters)
+    sim.set_parameters(parameters, id)
         .map_err(|why| Refusal::Value(format!("{} = {value} is refused: {why}", id.name())))
 }
 

@@ -35,7 +35,7 @@ use super::gear::RackAndPinion;
 use super::integrator::{rk4_step, substeps};
 use super::linkage::{LinkageKinematics, TieRodLinkage};
 use super::outputs::Outputs;
-use super::params::{ParameterError, Parameters};
+use super::params::{ParameterError, ParameterId, Parameters};
 
 /// The longest internal integration step, s. A communication step longer than this is
 /// split into equal substeps; stiff parameter sets shorten it further (see
@@ -241,6 +241,7 @@ impl SteeringSystem {
                 message: "linkage.rackOffset = 0 is refused: with the rack on the kingpin line the \
                           knuckle arms have no side to point to"
                     .into(),
+                culprit: Some(ParameterId::RackOffset),
             });
         }
         let variable_ratio = p.pinion_radius_end != 0.0 && p.pinion_radius_end != p.pinion_radius;
@@ -251,6 +252,7 @@ impl SteeringSystem {
                      (gear.variableRatioStart = {} m)",
                     p.variable_ratio_end, p.variable_ratio_start
                 ),
+                culprit: None,
             });
         }
         let linkage = TieRodLinkage::new(
@@ -261,7 +263,7 @@ impl SteeringSystem {
             p.tie_rod_length,
             p.travel_limit,
         )
-        .map_err(|e| ParameterError { message: e.to_string() })?;
+        .map_err(|e| ParameterError { message: e.to_string(), culprit: None })?;
         let cardan = DoubleCardan::new(p.bend_angle_1, p.bend_angle_2, p.phase_angle, p.plane_angle, p.initial_angle);
         let gear = if variable_ratio {
             RackAndPinion::with_variable_ratio(
@@ -304,7 +306,7 @@ impl SteeringSystem {
         let column_body = if assist.is_some() { p.column_inertia } else { p.steering_wheel_inertia };
         system.column_friction = Friction::new(p.column_friction_torque, p.column_friction_stiffness, column_body);
         system.rack_friction = Friction::new(p.rack_friction_force, p.rack_friction_stiffness, system.lightest_rack());
-        let (rate, cause) = system.fastest_mode();
+        let (rate, cause, culprit) = system.fastest_mode();
         system.max_internal_step = MAX_INTERNAL_STEP.min(MAX_STEP_TIMES_RATE / rate);
         if system.max_internal_step >= MIN_INTERNAL_STEP {
             Ok(system)
@@ -314,6 +316,7 @@ impl SteeringSystem {
                     "the parameters make the steering system too stiff to integrate: its fastest mode, {cause}, \
                      is {rate:.3e} rad/s, which would need internal steps below {MIN_INTERNAL_STEP} s"
                 ),
+                culprit,
             })
         }
     }
@@ -331,7 +334,7 @@ impl SteeringSystem {
     /// the damping rates, and with assist the torsion-bar mode (stiffened by the boost) and
     /// the lag, and the friction bristles; each with the smallest rack inertia over the
     /// travel and the largest shaft and gear ratios.
-    fn fastest_mode(&self) -> (f64, &'static str) {
+    fn fastest_mode(&self) -> (f64, &'static str, Option<ParameterId>) {
         let p = &self.parameters;
         let lightest_rack = self.lightest_rack();
         // i_u peaks at 1 / (cos(beta1) cos(beta2)).
@@ -339,25 +342,25 @@ impl SteeringSystem {
         let q2 = self.gear.largest_ratio().powi(2);
         let shaft_inertia = if self.assist.is_some() { p.column_inertia } else { p.steering_wheel_inertia };
         let mut modes = vec![
-            ((p.gear_stiffness * (ratio * ratio / shaft_inertia + q2 / lightest_rack)).sqrt(), "gear.stiffness on the rack and the column"),
-            ((p.stop_stiffness / lightest_rack).sqrt(), "rack.stopStiffness on the rack"),
-            ((p.rack_damping + p.stop_damping + p.gear_damping * q2) / lightest_rack, "the rack's dampings"),
-            ((p.steering_wheel_damping + p.gear_damping * ratio * ratio) / p.steering_wheel_inertia, "the steering wheel's dampings"),
-            (self.column_friction.fastest_rate(shaft_inertia), "column.frictionStiffness"),
-            (self.rack_friction.fastest_rate(lightest_rack), "rack.frictionStiffness"),
+            ((p.gear_stiffness * (ratio * ratio / shaft_inertia + q2 / lightest_rack)).sqrt(), "gear.stiffness on the rack and the column", Some(ParameterId::GearStiffness)),
+            ((p.stop_stiffness / lightest_rack).sqrt(), "rack.stopStiffness on the rack", Some(ParameterId::StopStiffness)),
+            ((p.rack_damping + p.stop_damping + p.gear_damping * q2) / lightest_rack, "the rack's dampings", None),
+            ((p.steering_wheel_damping + p.gear_damping * ratio * ratio) / p.steering_wheel_inertia, "the steering wheel's dampings", None),
+            (self.column_friction.fastest_rate(shaft_inertia), "column.frictionStiffness", Some(ParameterId::ColumnFrictionStiffness)),
+            (self.rack_friction.fastest_rate(lightest_rack), "rack.frictionStiffness", Some(ParameterId::RackFrictionStiffness)),
         ];
         if let Some(assist) = &self.assist {
             let boost = 1.0 + assist.gain * if assist.location == AssistLocation::Column { 1.0 } else { ratio };
             let bar = boost * p.torsion_bar_stiffness * (1.0 / p.steering_wheel_inertia + 1.0 / p.column_inertia);
-            modes.push((bar.sqrt(), "torsionBar.stiffness with the assist gain"));
+            modes.push((bar.sqrt(), "torsionBar.stiffness with the assist gain", Some(ParameterId::TorsionBarStiffness)));
             let column_damping = p.column_damping + p.torsion_bar_damping * boost + assist.active_damping + p.gear_damping * ratio * ratio;
-            modes.push((column_damping / p.column_inertia, "the lower column's dampings"));
-            modes.push((p.torsion_bar_damping / p.steering_wheel_inertia, "torsionBar.damping on the steering wheel"));
+            modes.push((column_damping / p.column_inertia, "the lower column's dampings", None));
+            modes.push((p.torsion_bar_damping / p.steering_wheel_inertia, "torsionBar.damping on the steering wheel", Some(ParameterId::TorsionBarDamping)));
             if assist.time_constant > 0.0 {
-                modes.push((1.0 / assist.time_constant, "assist.timeConstant"));
+                modes.push((1.0 / assist.time_constant, "assist.timeConstant", Some(ParameterId::AssistTimeConstant)));
             }
         }
-        modes.into_iter().fold((0.0, "none"), |best, mode| if mode.0 > best.0 { mode } else { best })
+        modes.into_iter().fold((0.0, "none", None), |best, mode| if mode.0 > best.0 { mode } else { best })
     }
 
     /// The longest internal step this system is integrated with, s: 1 ms, or less where

@@ -164,6 +164,10 @@ impl Default for Parameters {
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParameterError {
     pub message: String,
+    /// The one parameter at fault, when one alone is (a rule broken, a stiffness too high
+    /// to integrate); None when the fault lies in several together (a linkage that cannot
+    /// close, a ratio blend that ends before it starts).
+    pub culprit: Option<ParameterId>,
 }
 
 impl std::fmt::Display for ParameterError {
@@ -209,7 +213,7 @@ impl Rule {
 
     /// Checks `value` of the parameter called `name` against the rule.
     pub fn check(self, name: &str, value: f64) -> Result<(), ParameterError> {
-        let fail = |why: &str| Err(ParameterError { message: format!("{name} = {value} is refused: {why}") });
+        let fail = |why: &str| Err(ParameterError { message: format!("{name} = {value} is refused: {why}"), culprit: None });
         if !value.is_finite() {
             return fail("it must be a finite number");
         }
@@ -231,7 +235,9 @@ impl Rule {
 impl Parameters {
     /// Checks every parameter against its rule.
     pub fn check_each(&self) -> Result<(), ParameterError> {
-        ParameterId::ALL.iter().try_for_each(|&id| id.rule().check(id.name(), self.get(id)))
+        ParameterId::ALL.iter().try_for_each(|&id| {
+            id.rule().check(id.name(), self.get(id)).map_err(|e| ParameterError { culprit: Some(id), ..e })
+        })
     }
 }
 
