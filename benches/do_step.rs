@@ -72,6 +72,7 @@ struct Fmu {
     enter: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
     exit: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
     set_real: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real) -> fmi2Status,
+    set_integer: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer) -> fmi2Status,
     get_real: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> fmi2Status,
     do_step: unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status,
     set_derivatives: unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Integer, *const fmi2Real) -> fmi2Status,
@@ -97,6 +98,7 @@ fn load(path: &std::path::Path) -> Fmu {
             enter: f!(b"fmi2EnterInitializationMode"),
             exit: f!(b"fmi2ExitInitializationMode"),
             set_real: f!(b"fmi2SetReal"),
+            set_integer: f!(b"fmi2SetInteger"),
             get_real: f!(b"fmi2GetReal"),
             do_step: f!(b"fmi2DoStep"),
             set_derivatives: f!(b"fmi2SetRealInputDerivatives"),
@@ -155,6 +157,7 @@ fn main() {
     let mut state_ns = Vec::new();
     let mut state_bytes = 0usize;
     let mut trivial_ns = Vec::new();
+    let mut featured_ns = Vec::new();
     let mut allocations = 0;
     let control;
     unsafe {
@@ -163,6 +166,23 @@ fn main() {
         assert_eq!((fmu.setup)(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
         assert_eq!((fmu.enter)(c), fmi2Status_fmi2OK);
         assert_eq!((fmu.exit)(c), fmi2Status_fmi2OK);
+        // The same swept sine with every feature on: column assist at 80 km/h with active
+        // damping and return, friction at column and rack, a variable-ratio rack.
+        let featured = (fmu.instantiate)(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
+        assert_eq!((fmu.setup)(featured, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
+        assert_eq!((fmu.enter)(featured), fmi2Status_fmi2OK);
+        assert_eq!((fmu.set_integer)(featured, &vr("assist.type"), 1, &1), fmi2Status_fmi2OK);
+        for (variable, value) in [
+            ("column.frictionTorque", 0.5),
+            ("rack.frictionForce", 250.0),
+            ("assist.activeDamping", 0.3),
+            ("assist.activeReturn", 2.0),
+            ("gear.pinionRadiusEnd", 0.0065),
+            ("vehicle.speed", 80.0 / 3.6),
+        ] {
+            assert_eq!((fmu.set_real)(featured, &vr(variable), 1, &value), fmi2Status_fmi2OK, "{variable}");
+        }
+        assert_eq!((fmu.exit)(featured), fmi2Status_fmi2OK);
         let mut t = 0.0;
         let mut k = 0u64;
         let mut sink = 0.0;
@@ -197,6 +217,25 @@ fn main() {
             }
             step_ns.push(in_step / steps_per_round as f64);
             call_ns.push(in_calls / steps_per_round as f64);
+            // The featured instance over the same inputs, timed the same way.
+            let mut in_featured = 0.0;
+            for j in 0..steps_per_round as u64 {
+                let time = j as f64 * h;
+                let phase = std::f64::consts::TAU * (0.2 * time + 0.09 * time * time);
+                let amplitude = 25f64.to_radians();
+                let (angle, rate) = (amplitude * phase.sin(), amplitude * phase.cos() * std::f64::consts::TAU * (0.2 + 0.18 * time));
+                let point = (round as u64 * steps_per_round as u64 + j) as f64 * h;
+                let with_sets = Instant::now();
+                (fmu.set_real)(featured, &angle_vr, 1, &angle);
+                (fmu.set_derivatives)(featured, &angle_vr, 1, &1, &rate);
+                let status = (fmu.do_step)(featured, point, h, 1);
+                in_featured += with_sets.elapsed().as_nanos() as f64;
+                assert_eq!(status, fmi2Status_fmi2OK);
+                let mut wheels = [0.0; 2];
+                (fmu.get_real)(featured, [left_vr, right_vr].as_ptr(), 2, wheels.as_mut_ptr());
+                sink += wheels[0] - wheels[1];
+            }
+            featured_ns.push(in_featured / steps_per_round as f64);
             // The trivial call, timed the same way (one Instant pair per call).
             let mut in_trivial = 0.0;
             for _ in 0..steps_per_round {
@@ -221,6 +260,7 @@ fn main() {
             assert_eq!((fmu.free_state)(c, &mut saved), fmi2Status_fmi2OK);
         }
         (fmu.free)(c);
+        (fmu.free)(featured);
         std::hint::black_box(sink);
         // Control: the counter does see the FMU's allocations (an instance is a Box).
         ALLOCATIONS.store(0, Ordering::Relaxed);
@@ -233,6 +273,11 @@ fn main() {
     let (step, trivial, state, calls) = (median(step_ns), median(trivial_ns), median(state_ns), median(call_ns));
     println!("fmi2DoStep (h = 1 ms, swept sine, angle input with its rate): {step:.0} ns per call (median of {rounds} rounds of {steps_per_round})");
     println!("fmi2SetReal + fmi2SetRealInputDerivatives + fmi2DoStep: {calls:.0} ns per step");
+    let featured = median(featured_ns);
+    println!(
+        "the same with every feature on (column assist, frictions, variable ratio): {featured:.0} ns per step, {:.2} x the manual default",
+        featured / calls
+    );
     println!("fmi2GetTypesPlatform (trivial call, same timing loop): {trivial:.0} ns per call");
     println!("ratio fmi2DoStep / trivial call: {:.1}", step / trivial);
     println!("fmi2GetFMUstate + fmi2SetFMUstate round trip: {state:.0} ns ({:.2} x fmi2DoStep); serialized state: {state_bytes} bytes", state / step);

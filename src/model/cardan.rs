@@ -37,6 +37,28 @@ pub struct DoubleCardan {
     total_correction_at_centre: f64,
 }
 
+/// How far from its anchor [`DoubleCardan::near`] evaluates by series, rad.
+pub const NEAR_ANGLE: f64 = 0.05;
+
+/// The full kinematics at one steering-wheel angle, kept for evaluations near it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CardanAnchor {
+    angle: f64,
+    sin: f64,
+    cos: f64,
+    re: f64,
+    im: f64,
+    correction: f64,
+    ratio: f64,
+}
+
+/// The output direction relative to `theta + delta`, unnormalised, and the shaft ratio.
+struct OutputTerms {
+    re: f64,
+    im: f64,
+    ratio: f64,
+}
+
 /// The output shaft at one input-yoke angle: its correction `theta3 - theta - delta`
 /// (inside +-180 deg: each joint adds less than 90 deg) and the shaft ratio.
 struct OutputShaft {
@@ -92,14 +114,74 @@ impl DoubleCardan {
     /// same values.
     #[inline]
     fn output_shaft(&self, s: f64, c: f64) -> OutputShaft {
+        let terms = self.output_terms(s, c);
+        OutputShaft { total_correction: terms.im.atan2(terms.re), ratio: terms.ratio }
+    }
+
+    /// The output shaft's direction relative to `theta + delta` as `re + i im` (unnormalised:
+    /// its argument is the total correction) and the shaft ratio, with no trigonometric call.
+    #[inline]
+    fn output_terms(&self, s: f64, c: f64) -> OutputTerms {
         let (cp, sp) = (self.cos_bend_1 * c, s);
         let (cx, sx) = (cp * self.cos_phase - sp * self.sin_phase, sp * self.cos_phase + cp * self.sin_phase);
         let (c3, s3) = (cx, self.cos_bend_2 * sx);
         let (cr, sr) = (c * self.cos_phase - s * self.sin_phase, s * self.cos_phase + c * self.sin_phase);
-        let total_correction = (cr * s3 - sr * c3).atan2(cr * c3 + sr * s3);
         let sin2_x = sx * sx / (cx * cx + sx * sx);
         let ratio = self.cos_bend_1 * self.cos_bend_2 / ((1.0 - self.sin2_bend_1 * c * c) * (1.0 - self.sin2_bend_2 * sin2_x));
-        OutputShaft { total_correction, ratio }
+        OutputTerms { re: cr * c3 + sr * s3, im: cr * s3 - sr * c3, ratio }
+    }
+
+    /// The full kinematics at `theta_sw`, kept to evaluate angles near it cheaply with
+    /// [`Self::near`].
+    #[inline]
+    pub fn anchor(&self, steering_wheel_angle: f64) -> CardanAnchor {
+        let (sin, cos) = (steering_wheel_angle + self.initial_angle).sin_cos();
+        let terms = self.output_terms(sin, cos);
+        let correction = terms.im.atan2(terms.re);
+        CardanAnchor { angle: steering_wheel_angle, sin, cos, re: terms.re, im: terms.im, correction, ratio: terms.ratio }
+    }
+
+    /// [`Self::drive_kinematics`] at `theta_sw` near an anchor, to rounding: within
+    /// `NEAR_ANGLE` of it, `sin` and `cos` follow from the anchor's by the angle-addition
+    /// formulas with the Taylor series of the small difference, and the change of the
+    /// output correction is the argument of the two directions' quotient, a small angle
+    /// whose `atan` series converges to machine precision in six terms. Farther away, or
+    /// when the correction changes by more than `NEAR_ANGLE`, the full evaluation.
+    #[inline]
+    pub fn near(&self, anchor: &CardanAnchor, steering_wheel_angle: f64) -> CardanKinematics {
+        let d = steering_wheel_angle - anchor.angle;
+        if d == 0.0 {
+            return CardanKinematics {
+                intermediate_angle: f64::NAN,
+                output_angle: steering_wheel_angle + (anchor.correction - self.total_correction_at_centre),
+                ratio: anchor.ratio,
+            };
+        }
+        if !(d.abs() <= NEAR_ANGLE) {
+            return self.drive_kinematics(steering_wheel_angle);
+        }
+        let d2 = d * d;
+        // sin d and cos d to |d|^9 / 9! and |d|^10 / 10!: below 1e-17 for |d| <= 0.05.
+        let sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+        let cos_d = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
+        let s = anchor.sin * cos_d + anchor.cos * sin_d;
+        let c = anchor.cos * cos_d - anchor.sin * sin_d;
+        let terms = self.output_terms(s, c);
+        // arg(z / z_anchor) = arg(z conj(z_anchor))
+        let re = terms.re * anchor.re + terms.im * anchor.im;
+        let im = terms.im * anchor.re - terms.re * anchor.im;
+        let x = im / re;
+        let change = if re > 0.0 && x.abs() <= NEAR_ANGLE {
+            let x2 = x * x;
+            x * (1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0 - x2 * (1.0 / 7.0 - x2 * (1.0 / 9.0 - x2 * (1.0 / 11.0 - x2 / 13.0))))))
+        } else {
+            return self.drive_kinematics(steering_wheel_angle);
+        };
+        CardanKinematics {
+            intermediate_angle: f64::NAN,
+            output_angle: steering_wheel_angle + ((anchor.correction + change) - self.total_correction_at_centre),
+            ratio: terms.ratio,
+        }
     }
 
     /// Output-shaft angle `theta_o` and shaft ratio at steering-wheel angle `theta_sw` (rad,
@@ -151,6 +233,23 @@ mod tests {
             unwrap(x, (j.cos_bend_2 * x.tan()).atan())
         };
         theta3(theta_sw + j.initial_angle) - theta3(j.initial_angle)
+    }
+
+    #[test]
+    fn near_an_anchor_the_series_give_the_full_kinematics_to_rounding() {
+        for (b1, b2, phase) in [(20.0, 30.0, 0.0), (35.0, 10.0, 70.0), (45.0, 45.0, 13.0)] {
+            let j = DoubleCardan::new(deg(b1), deg(b2), deg(phase), deg(4.0), deg(60.0));
+            for k in -50..=50 {
+                let anchor_angle = k as f64 * 0.37;
+                let anchor = j.anchor(anchor_angle);
+                for d in [0.0, 1e-7, -3e-4, 2e-3, -0.011, 0.049, -0.05, 0.2] {
+                    let near = j.near(&anchor, anchor_angle + d);
+                    let full = j.drive_kinematics(anchor_angle + d);
+                    assert!((near.output_angle - full.output_angle).abs() < 4e-15 * (1.0 + full.output_angle.abs()), "{b1} {b2} at {anchor_angle} + {d}: {} vs {}", near.output_angle, full.output_angle);
+                    assert!((near.ratio - full.ratio).abs() < 4e-15, "ratio at {anchor_angle} + {d}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -29,7 +29,7 @@
 use nalgebra::{SVector, Vector2, Vector4};
 
 use super::assist::{AssistInputs, AssistLaw, AssistLocation};
-use super::cardan::{CardanKinematics, DoubleCardan};
+use super::cardan::{CardanAnchor, CardanKinematics, DoubleCardan};
 use super::friction::Friction;
 use super::gear::RackAndPinion;
 use super::integrator::{rk4_step, substeps};
@@ -462,16 +462,24 @@ impl SteeringSystem {
         }
     }
 
-    /// The full equations at time `t` into the step with state `y`; `driver` is the
+    /// The full equations at time `t` into the step with state `y` and the Cardan
+    /// kinematics at its lower-column angle; `driver` is the
     /// driver torque in torque input, or None when the steering wheel is prescribed (its
     /// rates are then the path's: `path_acceleration`).
     #[inline]
-    fn balance(&self, y: &SVector<f64, 9>, driver: Option<f64>, path_acceleration: f64, moments: (f64, f64), loads: &KingpinMoments) -> Balance {
+    fn balance(
+        &self,
+        y: &SVector<f64, 9>,
+        kin: &CardanKinematics,
+        driver: Option<f64>,
+        path_acceleration: f64,
+        moments: (f64, f64),
+        loads: &KingpinMoments,
+    ) -> Balance {
         let p = &self.parameters;
         let (theta_sw, omega_sw) = (y[0], y[1]);
         let (theta_c, omega_c) = if self.assist.is_some() { (y[2], y[3]) } else { (theta_sw, omega_sw) };
         let (s, s_dot) = (y[4], y[5]);
-        let kin = self.cardan.drive_kinematics(theta_c);
         let (column_friction, column_bristle_rate) = self.column_friction.evaluate(y[7], omega_c);
         let (rack_friction, rack_bristle_rate) = self.rack_friction.evaluate(y[8], s_dot);
         let mut rates = SVector::<f64, 9>::zeros();
@@ -557,16 +565,18 @@ impl SteeringSystem {
         let (angle, speed, rack_position, rack_velocity) = match drive {
             Drive::Angle { angle, speed, acceleration } => {
                 let mut y = Vector2::new(state.rack_position, state.rack_velocity);
-                // The output shaft follows the prescribed wheel: (angle, speed) at time t.
-                let shaft = |t: f64| {
-                    let kin = self.cardan.drive_kinematics(angle + speed * t + 0.5 * acceleration * t * t);
+                // The output shaft follows the prescribed wheel: (angle, speed) at time t,
+                // evaluated in full at each substep's start and by series near it.
+                let path = |t: f64| angle + speed * t + 0.5 * acceleration * t * t;
+                let shaft = |anchor: &CardanAnchor, t: f64| {
+                    let kin = self.cardan.near(anchor, path(t));
                     (kin.output_angle, kin.ratio * (speed + acceleration * t))
                 };
-                let mut start = shaft(0.0);
                 for k in 0..n {
                     let t0 = k as f64 * h;
+                    let anchor = self.cardan.anchor(path(t0));
                     // RK4 samples the start, the middle twice and the end of the step.
-                    let (middle, end) = (shaft(t0 + 0.5 * h), shaft(t0 + h));
+                    let (start, middle, end) = (shaft(&anchor, t0), shaft(&anchor, t0 + 0.5 * h), shaft(&anchor, t0 + h));
                     y = rk4_step(&y, h, |tau, y| {
                         let (theta_o, omega_o) = if tau == 0.0 {
                             start
@@ -578,7 +588,6 @@ impl SteeringSystem {
                         let rack = self.rack_balance(theta_o, omega_o, y[0], y[1], moments.at(t0 + tau), 0.0, 0.0);
                         Vector2::new(y[1], rack.acceleration)
                     });
-                    start = end;
                 }
                 (angle + speed * dt + 0.5 * acceleration * dt * dt, speed + acceleration * dt, y[0], y[1])
             }
@@ -587,9 +596,10 @@ impl SteeringSystem {
                 let mut y = Vector4::new(state.steering_wheel_angle, state.steering_wheel_speed, state.rack_position, state.rack_velocity);
                 for k in 0..n {
                     let t0 = k as f64 * h;
+                    let anchor = self.cardan.anchor(y[0]);
                     y = rk4_step(&y, h, |tau, y| {
                         let t = t0 + tau;
-                        let kin = self.cardan.drive_kinematics(y[0]);
+                        let kin = self.cardan.near(&anchor, y[0]);
                         let rack = self.rack_balance(kin.output_angle, kin.ratio * y[1], y[2], y[3], moments.at(t), 0.0, 0.0);
                         let wheel_acceleration =
                             (torque + rate * t - p.steering_wheel_damping * y[1] - kin.ratio * rack.gear_torque) / p.steering_wheel_inertia;
@@ -618,13 +628,16 @@ impl SteeringSystem {
             y[0] = angle;
             y[1] = speed;
         }
+        let column = if self.assist.is_some() { 2 } else { 0 };
         for k in 0..n {
             let t0 = k as f64 * h;
+            let anchor = self.cardan.anchor(y[column]);
             y = rk4_step(&y, h, |tau, y| {
                 let t = t0 + tau;
+                let kin = self.cardan.near(&anchor, y[column]);
                 match drive {
-                    Drive::Angle { acceleration, .. } => self.balance(y, None, acceleration, moments.at(t), moments).rates,
-                    Drive::Torque { torque, rate } => self.balance(y, Some(torque + rate * t), 0.0, moments.at(t), moments).rates,
+                    Drive::Angle { acceleration, .. } => self.balance(y, &kin, None, acceleration, moments.at(t), moments).rates,
+                    Drive::Torque { torque, rate } => self.balance(y, &kin, Some(torque + rate * t), 0.0, moments.at(t), moments).rates,
                 }
             });
         }
@@ -793,7 +806,7 @@ impl SteeringSystem {
             let gear_torque = self.gear.torque(kin.output_angle, kin.ratio * speed, state.rack_position, state.rack_velocity);
             (gear_torque, kin.ratio * gear_torque, 0.0, 0.0, 0.0)
         } else {
-            let b = self.balance(&shown.to_vector(), driver, acceleration, (moments.left, moments.right), moments);
+            let b = self.balance(&shown.to_vector(), &kin, driver, acceleration, (moments.left, moments.right), moments);
             (b.gear_torque, b.torsion_bar_torque, b.assist_torque, b.column_friction, b.rack_friction)
         };
         let steering_wheel_torque = match drive {
