@@ -50,9 +50,16 @@ pub const MIN_INTERNAL_STEP: f64 = 1.0e-7;
 /// is refused rather than left to run for minutes.
 pub const MAX_SUBSTEPS: usize = 10_000_000;
 
-/// The largest `|h lambda|` allowed for the fastest mode of the system. RK4 is stable up to
-/// 2.78; at 0.4 its error per step is still of order 1e-5 of the mode's amplitude.
+/// The largest `|h lambda|` allowed for the fastest oscillation of the system. RK4 is
+/// stable up to 2.8 on the imaginary axis; at 0.4 its error per step is still of order 1e-5
+/// of the mode's amplitude.
 const MAX_STEP_TIMES_RATE: f64 = 0.4;
+
+/// The largest `h lambda` allowed for the fastest decay (a damping rate, the assist's lag).
+/// RK4 is stable to 2.78 on the negative real axis; at 1 it damps a decaying mode by 0.375
+/// per step where the exact solution gives 0.368: a mode that is gone within a few steps
+/// either way.
+const MAX_STEP_TIMES_DECAY: f64 = 1.0;
 
 /// Penetration into an end stop at which its damping is fully engaged, m. Ramping the
 /// damping in keeps the stop force continuous at contact.
@@ -306,8 +313,8 @@ impl SteeringSystem {
         let column_body = if assist.is_some() { p.column_inertia } else { p.steering_wheel_inertia };
         system.column_friction = Friction::new(p.column_friction_torque, p.column_friction_stiffness, column_body);
         system.rack_friction = Friction::new(p.rack_friction_force, p.rack_friction_stiffness, system.lightest_rack());
-        let (rate, cause, culprit) = system.fastest_mode();
-        system.max_internal_step = MAX_INTERNAL_STEP.min(MAX_STEP_TIMES_RATE / rate);
+        let (allowed, rate, cause, culprit) = system.fastest_mode();
+        system.max_internal_step = MAX_INTERNAL_STEP.min(allowed);
         if system.max_internal_step >= MIN_INTERNAL_STEP {
             Ok(system)
         } else {
@@ -329,38 +336,51 @@ impl SteeringSystem {
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// An upper bound of the eigenvalue magnitudes of the linearised system (1/s), with
-    /// what sets it: the gear mode (two inertias on the gear compliance), the end-stop mode,
-    /// the damping rates, and with assist the torsion-bar mode (stiffened by the boost) and
-    /// the lag, and the friction bristles; each with the smallest rack inertia over the
-    /// travel and the largest shaft and gear ratios.
-    fn fastest_mode(&self) -> (f64, &'static str, Option<ParameterId>) {
+    /// The modes of the linearised system that limit the internal step, each as the step
+    /// it allows (s), its rate (1/s), what sets it and the one parameter at fault if one is:
+    /// oscillations (the gear mode of two inertias on the gear compliance, the end stop,
+    /// with assist the torsion bar stiffened by the boost, the friction bristles) at
+    /// `|h lambda| <= MAX_STEP_TIMES_RATE`; decays (the dampings, the assist's lag, the
+    /// bristle damping) at `|h lambda| <= MAX_STEP_TIMES_DECAY`. Each with the smallest rack
+    /// inertia over the travel and the largest shaft and gear ratios. Returns the limiting
+    /// one.
+    fn fastest_mode(&self) -> (f64, f64, &'static str, Option<ParameterId>) {
         let p = &self.parameters;
         let lightest_rack = self.lightest_rack();
         // i_u peaks at 1 / (cos(beta1) cos(beta2)).
         let ratio = 1.0 / (p.bend_angle_1.cos() * p.bend_angle_2.cos());
         let q2 = self.gear.largest_ratio().powi(2);
         let shaft_inertia = if self.assist.is_some() { p.column_inertia } else { p.steering_wheel_inertia };
-        let mut modes = vec![
+        let column_bristle = self.column_friction.rates(shaft_inertia);
+        let rack_bristle = self.rack_friction.rates(lightest_rack);
+        let mut oscillations = vec![
             ((p.gear_stiffness * (ratio * ratio / shaft_inertia + q2 / lightest_rack)).sqrt(), "gear.stiffness on the rack and the column", Some(ParameterId::GearStiffness)),
             ((p.stop_stiffness / lightest_rack).sqrt(), "rack.stopStiffness on the rack", Some(ParameterId::StopStiffness)),
+            (column_bristle.0, "column.frictionStiffness", Some(ParameterId::ColumnFrictionStiffness)),
+            (rack_bristle.0, "rack.frictionStiffness", Some(ParameterId::RackFrictionStiffness)),
+        ];
+        let mut decays = vec![
             ((p.rack_damping + p.stop_damping + p.gear_damping * q2) / lightest_rack, "the rack's dampings", None),
             ((p.steering_wheel_damping + p.gear_damping * ratio * ratio) / p.steering_wheel_inertia, "the steering wheel's dampings", None),
-            (self.column_friction.fastest_rate(shaft_inertia), "column.frictionStiffness", Some(ParameterId::ColumnFrictionStiffness)),
-            (self.rack_friction.fastest_rate(lightest_rack), "rack.frictionStiffness", Some(ParameterId::RackFrictionStiffness)),
+            (column_bristle.1, "column.frictionStiffness (its bristle damping)", Some(ParameterId::ColumnFrictionStiffness)),
+            (rack_bristle.1, "rack.frictionStiffness (its bristle damping)", Some(ParameterId::RackFrictionStiffness)),
         ];
         if let Some(assist) = &self.assist {
             let boost = 1.0 + assist.gain * if assist.location == AssistLocation::Column { 1.0 } else { ratio };
             let bar = boost * p.torsion_bar_stiffness * (1.0 / p.steering_wheel_inertia + 1.0 / p.column_inertia);
-            modes.push((bar.sqrt(), "torsionBar.stiffness with the assist gain", Some(ParameterId::TorsionBarStiffness)));
+            oscillations.push((bar.sqrt(), "torsionBar.stiffness with the assist gain", Some(ParameterId::TorsionBarStiffness)));
             let column_damping = p.column_damping + p.torsion_bar_damping * boost + assist.active_damping + p.gear_damping * ratio * ratio;
-            modes.push((column_damping / p.column_inertia, "the lower column's dampings", None));
-            modes.push((p.torsion_bar_damping / p.steering_wheel_inertia, "torsionBar.damping on the steering wheel", Some(ParameterId::TorsionBarDamping)));
+            decays.push((column_damping / p.column_inertia, "the lower column's dampings", None));
+            decays.push((p.torsion_bar_damping / p.steering_wheel_inertia, "torsionBar.damping on the steering wheel", Some(ParameterId::TorsionBarDamping)));
             if assist.time_constant > 0.0 {
-                modes.push((1.0 / assist.time_constant, "assist.timeConstant", Some(ParameterId::AssistTimeConstant)));
+                decays.push((1.0 / assist.time_constant, "assist.timeConstant", Some(ParameterId::AssistTimeConstant)));
             }
         }
-        modes.into_iter().fold((0.0, "none", None), |best, mode| if mode.0 > best.0 { mode } else { best })
+        let limits = oscillations
+            .into_iter()
+            .map(|(rate, cause, culprit)| (MAX_STEP_TIMES_RATE / rate, rate, cause, culprit))
+            .chain(decays.into_iter().map(|(rate, cause, culprit)| (MAX_STEP_TIMES_DECAY / rate, rate, cause, culprit)));
+        limits.fold((f64::INFINITY, 0.0, "none", None), |best, mode| if mode.0 < best.0 { mode } else { best })
     }
 
     /// The longest internal step this system is integrated with, s: 1 ms, or less where

@@ -98,13 +98,13 @@ impl Friction {
         }
     }
 
-    /// The fastest rate (1/s) the contact adds on a body of mass `mass`: its presliding
-    /// mode and the bristle damping.
-    pub fn fastest_rate(&self, mass: f64) -> f64 {
+    /// The rates (1/s) the contact adds on a body of mass `mass`: the frequency of its
+    /// presliding mode and the decay rate of the bristle damping (zeros when off).
+    pub fn rates(&self, mass: f64) -> (f64, f64) {
         if self.is_on() {
-            (self.stiffness / mass).sqrt().max(self.damping / mass)
+            ((self.stiffness / mass).sqrt(), self.damping / mass)
         } else {
-            0.0
+            (0.0, 0.0)
         }
     }
 }
