@@ -26,6 +26,8 @@ mod variables;
 mod xml;
 #[path = "modelDescription/documentation.rs"]
 mod documentation;
+#[path = "modelDescription/presets.rs"]
+mod presets;
 
 const NESTED: &str = "STEERING_FMU_NESTED";
 const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
@@ -75,6 +77,7 @@ fn main() {
     fs::create_dir_all(&fmu_dir).unwrap();
     fs::write(fmu_dir.join("modelDescription.xml"), &model_description).unwrap();
     fs::write(fmu_dir.join("index.html"), &documentation).unwrap();
+    fs::write(fmu_dir.join("presets.json"), presets::presets_json()).unwrap();
     let fmu = fmu_dir.join(format!("{}.fmu", variables::MODEL_NAME));
     package(&fmu, &model_description, &documentation, &library);
     println!("cargo:warning=packaged {}", fmu.display());
@@ -113,6 +116,7 @@ fn package(fmu: &Path, model_description: &str, documentation: &str, library: &P
     for (name, data) in [
         ("modelDescription.xml", model_description.as_bytes()),
         ("documentation/index.html", documentation.as_bytes()),
+        ("resources/presets.json", presets::presets_json().as_bytes()),
         (so.as_str(), binary.as_slice()),
     ] {
         zip.start_file(name, options).unwrap();

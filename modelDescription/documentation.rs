@@ -2,6 +2,7 @@
 
 use quick_xml::escape::escape;
 
+use super::presets::PRESETS;
 use super::variables::*;
 
 fn unit_cell(v: &Variable) -> String {
@@ -108,6 +109,31 @@ the classical fourth-order Runge-Kutta method with internal steps of at most 1 m
 for stiff parameter sets; communication steps of any length are split into equal internal
 steps.</p>
 
+<h3>Steering feel: torsion bar, power assist, friction, variable ratio</h3>
+<p>With assist.type 1 (column, above the Cardan joints, so the joints' ratio shapes the assist),
+2 (pinion) or 3 (rack, as the pinion-equivalent torque) the steering wheel and the lower column
+are two bodies joined by the torsion bar, and the lower column is the Cardan chain's input:</p>
+<pre>
+T_tb = k_tb (theta_sw - theta_c) + c_tb (omega_sw - omega_c)
+J_sw omega_sw_dot = T_d - c_sw omega_sw - T_tb
+J_c omega_c_dot  = T_tb - c_c omega_c - T_fc + T_a,col - i_u (T_g - T_a,pin)
+M s_ddot + M' s_dot^2/2 = q(s) (T_g + T_a,rack) - c_r s_dot - F_fr + F_ext + F_stop
+T_a* = sign(T_tb) min(T_max, G(V) max(0, |T_tb| - T_0)) + T_ext - c_a s(V) omega_c - k_a s(V) theta_c
+       (limited to +-T_max),  G(V) = G_0 / (1 + V/V_ref),  s(V) = min(1, V/V_ref),
+tau_a T_a_dot = T_a* - T_a
+</pre>
+<p>At steady state the driver holds T_tb = i_u T_g / (1 + G) with column assist and
+i_u T_g / (1 + G i_u) with pinion or rack assist. Without assist the column is rigid and the
+column friction acts on the steering wheel. Friction at column and rack is the elasto-plastic
+model (a presliding bristle: elastic up to 0.7 of the friction level, sliding at it; no events,
+no creep below breakaway, never putting energy in; system.energy includes the bristles).
+The variable-ratio rack has the pinion angle per metre q(s) = 1/r_0 within +-s_1, 1/r_1 beyond
++-s_2 and a quintic blend between, so the pinion angle theta_p(s), its integral, is an exact
+polynomial; T_g = k_g (theta_o - theta_p(s)) + c_g (omega_o - q(s) s_dot). The torsion-bar
+damping defaults to 0.5 N.m.s/rad: with the assist's lag the boosted torsion bar G k_tb acts as
+a negative damping G k_tb tau_a on the column (1.7 N.m.s/rad with the presets), which this
+outweighs.</p>
+
 <h3>Refused calls</h3>
 <p>A NaN, infinite or out-of-range value in fmi2SetReal, fmi2SetInteger or
 fmi2SetRealInputDerivatives returns fmi2Discard and changes nothing: the host goes on. A
@@ -123,6 +149,39 @@ out.</p>
 a closed loop needs, recovery) and a runnable example (examples/step_and_release.py) are in the
 FMU's source repository.</p>
 "#;
+
+/// One table: a row per parameter named by any preset, a column per preset, the defaults
+/// where a preset leaves a value as it is.
+fn presets_table() -> String {
+    let mut names: Vec<&str> = Vec::new();
+    for preset in PRESETS {
+        for (name, _) in preset.values {
+            if !names.contains(name) {
+                names.push(name);
+            }
+        }
+    }
+    let mut html = String::from("<table><tr><th>variable</th>");
+    for preset in PRESETS {
+        html.push_str(&format!("<th title=\"{}\">{}</th>", escape(preset.description), preset.name));
+    }
+    html.push_str("</tr>\n");
+    for name in names {
+        let default = VARIABLES.iter().find(|v| v.name == name).and_then(|v| v.start).unwrap_or(f64::NAN);
+        html.push_str(&format!("<tr><td><code>{name}</code></td>"));
+        for preset in PRESETS {
+            let value = preset.values.iter().find(|(n, _)| *n == name).map(|(_, v)| *v).unwrap_or(default);
+            html.push_str(&format!("<td>{value}</td>"));
+        }
+        html.push_str("</tr>\n");
+    }
+    html.push_str("</table>\n<ul>");
+    for preset in PRESETS {
+        html.push_str(&format!("<li><b>{}</b>: {}</li>", preset.name, escape(preset.description)));
+    }
+    html.push_str("</ul>");
+    html
+}
 
 fn capabilities() -> String {
     let c = &CAPABILITIES;
@@ -169,6 +228,10 @@ pre{{background:#f4f4f4;padding:0.6em}}</style></head><body>
 outputs, the inputs the value depends on directly at a communication point.</p>
 <table><tr><th>VR</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th><th>direct dependencies</th></tr>
 {rows}</table>
+<h2>Presets</h2>
+<p>Parameter sets to set in one call (also in <code>resources/presets.json</code> inside the
+.fmu; the manoeuvre harness takes them with <code>--preset NAME</code>). Values in SI units.</p>
+{presets}
 <h2>Capabilities</h2>
 <ul>{capabilities}</ul>
 <h2>Log categories</h2>
@@ -179,6 +242,7 @@ outputs, the inputs the value depends on directly at a communication point.</p>
         description = escape(MODEL_DESCRIPTION),
         equations = EQUATIONS,
         capabilities = capabilities(),
+        presets = presets_table(),
         categories = LOG_CATEGORIES
             .iter()
             .map(|(n, d)| format!("<li><code>{n}</code>: {}</li>", escape(*d)))

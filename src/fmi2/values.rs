@@ -198,8 +198,43 @@ pub fn set_input_derivative(sim: &mut Simulation, v: &Variable, order: i32, valu
 }
 
 #[cfg(test)]
+#[path = "../../modelDescription/presets.rs"]
+mod presets;
+
+#[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::{Drive, KingpinMoments, SteeringSystem};
+
+    /// Every preset names parameters only, builds, and released from 20 deg of steering at
+    /// 100 km/h against tyre-like aligning moments comes back to rest.
+    #[test]
+    fn every_preset_is_a_stable_steering_system() {
+        for preset in presets::PRESETS {
+            let mut p = Parameters::default();
+            for &(name, value) in preset.values {
+                let v = table::VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("{}: no variable {name}", preset.name));
+                let Role::Parameter(id) = v.role else { panic!("{}: {name} is not a parameter", preset.name) };
+                assert!(v.kind == Kind::Real || value.fract() == 0.0, "{}: {name} is an Integer", preset.name);
+                *p.field_mut(id) = value;
+            }
+            let system = SteeringSystem::build(&p).unwrap_or_else(|e| panic!("{}: {}", preset.name, e.message));
+            let mut loads = KingpinMoments { vehicle_speed: 100.0 / 3.6, ..Default::default() };
+            let mut state = system.rest_state(20f64.to_radians(), &loads).unwrap();
+            let drive = Drive::Torque { torque: 0.0, rate: 0.0 };
+            let mut peak_late: f64 = 0.0;
+            for k in 0..8000 {
+                let out = system.outputs(&state, drive, &loads);
+                loads.left = -2250.0 * out.wheel_angle_left;
+                loads.right = -2250.0 * out.wheel_angle_right;
+                state = system.step(&state, drive, &loads, 1e-3).unwrap();
+                if k >= 6000 {
+                    peak_late = peak_late.max(state.steering_wheel_speed.abs());
+                }
+            }
+            assert!(peak_late < 1e-2, "{}: still moving at {peak_late} rad/s 6 s after the release", preset.name);
+        }
+    }
 
     #[test]
     fn roles_agree_with_causality_and_bind_each_parameter_and_quantity_once() {

@@ -1,0 +1,116 @@
+// Parameter sets a user sets in one call (DESIGN.md 5): the study's manual steering (the
+// defaults), a typical column-EPS car, and pinion- and rack-EPS variants.
+//
+// Plain data with no dependencies. build.rs includes it to write resources/presets.json
+// into the .fmu (the manoeuvre harness and any host read it there) and the presets table
+// of the documentation page; the crate's tests check that every name is a variable and
+// every set builds.
+//
+// Why these values beyond DESIGN.md's table: with the assist's 5 ms lag the boosted
+// torsion bar acts as a negative damping G k_tb tau on the column, which the torsion-bar
+// damping of 0.5 N.m.s/rad outweighs (the default); rack assist closes its loop around the
+// gear compliance as well, which is stable only with a stiff pinion path (gear.stiffness
+// 300 N.m/rad: the torsion bar, not the gear, is then the compliance of the column).
+
+#![allow(dead_code)]
+
+pub struct Preset {
+    pub name: &'static str,
+    pub description: &'static str,
+    /// (variable name, value) in SI units; Integer variables as whole numbers.
+    pub values: &'static [(&'static str, f64)],
+}
+
+/// A typical column-EPS car: assist above the Cardan joints with active damping and
+/// return, friction at column and rack.
+const COLUMN_EPS: &[(&str, f64)] = &[
+    ("assist.type", 1.0),
+    ("assist.gain", 3.0),
+    ("assist.referenceSpeed", 15.0),
+    ("assist.deadband", 0.2),
+    ("assist.maxTorque", 60.0),
+    ("assist.timeConstant", 0.005),
+    ("assist.activeDamping", 0.3),
+    ("assist.activeReturn", 2.0),
+    ("torsionBar.stiffness", 115.0),
+    ("torsionBar.damping", 0.5),
+    ("column.inertia", 0.03),
+    ("column.damping", 0.05),
+    ("column.frictionTorque", 0.5),
+    ("column.frictionStiffness", 2000.0),
+    ("rack.frictionForce", 250.0),
+    ("rack.frictionStiffness", 2.0e6),
+];
+
+const PINION_EPS: &[(&str, f64)] = &[
+    ("assist.type", 2.0),
+    ("assist.gain", 3.0),
+    ("assist.referenceSpeed", 15.0),
+    ("assist.deadband", 0.2),
+    ("assist.maxTorque", 60.0),
+    ("assist.timeConstant", 0.005),
+    ("assist.activeDamping", 0.3),
+    ("assist.activeReturn", 2.0),
+    ("torsionBar.stiffness", 115.0),
+    ("torsionBar.damping", 0.5),
+    ("column.inertia", 0.03),
+    ("column.damping", 0.05),
+    ("column.frictionTorque", 0.5),
+    ("column.frictionStiffness", 2000.0),
+    ("rack.frictionForce", 250.0),
+    ("rack.frictionStiffness", 2.0e6),
+];
+
+const RACK_EPS: &[(&str, f64)] = &[
+    ("assist.type", 3.0),
+    ("assist.gain", 3.0),
+    ("assist.referenceSpeed", 15.0),
+    ("assist.deadband", 0.2),
+    ("assist.maxTorque", 60.0),
+    ("assist.timeConstant", 0.005),
+    ("assist.activeDamping", 0.3),
+    ("assist.activeReturn", 2.0),
+    ("torsionBar.stiffness", 115.0),
+    ("torsionBar.damping", 0.5),
+    ("column.inertia", 0.03),
+    ("column.damping", 0.05),
+    ("column.frictionTorque", 0.5),
+    ("column.frictionStiffness", 2000.0),
+    ("rack.frictionForce", 250.0),
+    ("rack.frictionStiffness", 2.0e6),
+    ("gear.stiffness", 300.0),
+];
+
+pub const PRESETS: &[Preset] = &[
+    Preset { name: "manual", description: "The study's manual steering with a rigid column (the defaults)", values: &[] },
+    Preset {
+        name: "column-eps",
+        description: "A typical column-EPS car: assist on the lower column, above the Cardan joints, with active damping and return; friction at column and rack",
+        values: COLUMN_EPS,
+    },
+    Preset {
+        name: "pinion-eps",
+        description: "The same assist on the pinion, below the Cardan joints",
+        values: PINION_EPS,
+    },
+    Preset {
+        name: "rack-eps",
+        description: "The same assist on the rack (pinion-equivalent torque), with a stiff pinion path",
+        values: RACK_EPS,
+    },
+];
+
+/// presets.json: `{"name": {"description": "...", "values": {"variable": value, ...}}, ...}`.
+pub fn presets_json() -> String {
+    let mut out = String::from("{\n");
+    for (i, p) in PRESETS.iter().enumerate() {
+        out.push_str(&format!("  \"{}\": {{\n    \"description\": \"{}\",\n    \"values\": {{", p.name, p.description));
+        let values: Vec<String> = p.values.iter().map(|(n, v)| format!("\"{n}\": {v:?}")).collect();
+        if !values.is_empty() {
+            out.push_str(&format!("\n      {}\n    ", values.join(",\n      ")));
+        }
+        out.push_str(&format!("}}\n  }}{}\n", if i + 1 < PRESETS.len() { "," } else { "" }));
+    }
+    out.push_str("}\n");
+    out
+}
