@@ -230,6 +230,35 @@ struct Balance {
     rack_friction: f64,
 }
 
+/// The friction bristles at the start of a substep, with the column angle and rack position
+/// there: within the substep each deflection is the exact map of the displacement since
+/// (`Friction::deflect`), not an integrated state, so the bristles' fast relaxation in
+/// sliding never limits the step.
+#[derive(Clone, Copy)]
+struct Bristles {
+    column_angle: f64,
+    column: f64,
+    rack_position: f64,
+    rack: f64,
+}
+
+impl Bristles {
+    /// The anchors of the state `y` (full state vector).
+    fn of(system: &SteeringSystem, y: &SVector<f64, 9>) -> Self {
+        let column_angle = if system.assist.is_some() { y[2] } else { y[0] };
+        Bristles { column_angle, column: y[7], rack_position: y[4], rack: y[8] }
+    }
+
+    /// The deflections at column angle `theta_c` and rack position `s`.
+    #[inline]
+    fn at(&self, system: &SteeringSystem, theta_c: f64, s: f64) -> (f64, f64) {
+        (
+            system.column_friction.deflect(self.column, theta_c - self.column_angle),
+            system.rack_friction.deflect(self.rack, s - self.rack_position),
+        )
+    }
+}
+
 /// Where a lower-column torque of the assist enters.
 #[derive(Clone, Copy)]
 struct AssistSplit {
@@ -491,6 +520,7 @@ impl SteeringSystem {
         &self,
         y: &SVector<f64, 9>,
         kin: &CardanKinematics,
+        bristles: &Bristles,
         driver: Option<f64>,
         path_acceleration: f64,
         moments: (f64, f64),
@@ -500,11 +530,11 @@ impl SteeringSystem {
         let (theta_sw, omega_sw) = (y[0], y[1]);
         let (theta_c, omega_c) = if self.assist.is_some() { (y[2], y[3]) } else { (theta_sw, omega_sw) };
         let (s, s_dot) = (y[4], y[5]);
-        let (column_friction, column_bristle_rate) = self.column_friction.evaluate(y[7], omega_c);
-        let (rack_friction, rack_bristle_rate) = self.rack_friction.evaluate(y[8], s_dot);
+        let (column_bristle, rack_bristle) = bristles.at(self, theta_c, s);
+        let column_friction = self.column_friction.force(column_bristle, omega_c);
+        let rack_friction = self.rack_friction.force(rack_bristle, s_dot);
+        // The bristles are no integrated states: they follow the displacement (see Bristles).
         let mut rates = SVector::<f64, 9>::zeros();
-        rates[7] = column_bristle_rate;
-        rates[8] = rack_bristle_rate;
         rates[0] = omega_sw;
         rates[4] = s_dot;
         let (torsion_bar_torque, assist_torque, rack) = match &self.assist {
@@ -652,14 +682,18 @@ impl SteeringSystem {
         for k in 0..n {
             let t0 = k as f64 * h;
             let anchor = self.cardan.anchor(y[column]);
+            let bristles = Bristles::of(self, &y);
             y = rk4_step(&y, h, |tau, y| {
                 let t = t0 + tau;
                 let kin = self.cardan.near(&anchor, y[column]);
                 match drive {
-                    Drive::Angle { acceleration, .. } => self.balance(y, &kin, None, acceleration, moments.at(t), moments).rates,
-                    Drive::Torque { torque, rate } => self.balance(y, &kin, Some(torque + rate * t), 0.0, moments.at(t), moments).rates,
+                    Drive::Angle { acceleration, .. } => self.balance(y, &kin, &bristles, None, acceleration, moments.at(t), moments).rates,
+                    Drive::Torque { torque, rate } => self.balance(y, &kin, &bristles, Some(torque + rate * t), 0.0, moments.at(t), moments).rates,
                 }
             });
+            // The column of the end of the substep (the steering wheel's without assist).
+            let column_end = if self.assist.is_some() { y[2] } else { y[0] };
+            (y[7], y[8]) = bristles.at(self, column_end, y[4]);
         }
         if let Drive::Angle { angle, speed, acceleration } = drive {
             // The prescribed path exactly, not its integral.
@@ -826,7 +860,8 @@ impl SteeringSystem {
             let gear_torque = self.gear.torque(kin.output_angle, kin.ratio * speed, state.rack_position, state.rack_velocity);
             (gear_torque, kin.ratio * gear_torque, 0.0, 0.0, 0.0)
         } else {
-            let b = self.balance(&shown.to_vector(), &kin, driver, acceleration, (moments.left, moments.right), moments);
+            let y = shown.to_vector();
+            let b = self.balance(&y, &kin, &Bristles::of(self, &y), driver, acceleration, (moments.left, moments.right), moments);
             (b.gear_torque, b.torsion_bar_torque, b.assist_torque, b.column_friction, b.rack_friction)
         };
         let steering_wheel_torque = match drive {
@@ -1090,12 +1125,12 @@ mod feel_tests {
         let level = 0.5;
         let system = system_with(|p| p.column_friction_torque = level);
         let steady = level / Parameters::default().column_friction_stiffness;
-        // A step load overshoots its static deflection by up to twice: 0.3 stays elastic.
+        // The load ramps in smoothly over 2 s (no overshoot) and then holds.
         for (share, moves) in [(0.3, false), (0.9, false), (1.1, true)] {
             let mut state = State::default();
             let mut halfway = 0.0;
-            run(&system, &mut state, 4.0, 1e-3, 0.0, |_| share * level, |t, out| {
-                if (t - 2.0).abs() < 0.5e-3 {
+            run(&system, &mut state, 8.0, 1e-3, 0.0, |t| share * level * ramp(t), |t, out| {
+                if (t - 5.0).abs() < 0.5e-3 {
                     halfway = out.steering_wheel_angle;
                 }
             });
@@ -1104,15 +1139,24 @@ mod feel_tests {
                 continue;
             }
             assert!(state.steering_wheel_speed.abs() < 1e-9, "{share}: at rest: {}", state.steering_wheel_speed);
-            assert!((state.steering_wheel_angle - halfway).abs() < 1e-12, "{share}: no creep");
-            if share < friction::BREAKAWAY_FRACTION {
-                // Elastic: the bristle alone holds the load, sigma_0 z = T.
-                assert!((state.steering_wheel_angle - share * steady).abs() < 1e-9 * steady, "{share}: {}", state.steering_wheel_angle);
-            } else {
-                // Past breakaway the bristle also yields, within a few steady deflections.
-                assert!(state.steering_wheel_angle.abs() < 4.0 * steady, "{share}: {}", state.steering_wheel_angle);
-            }
+            assert!((state.steering_wheel_angle - halfway).abs() < 1e-4 * steady, "{share}: no creep");
+            assert!((state.steering_wheel_angle - presliding(share) * steady).abs() < 0.02 * steady, "{share}: {} vs {}", state.steering_wheel_angle / steady, presliding(share));
         }
+    }
+
+    /// 0 to 1 over 2 s with zero slope at both ends, then 1.
+    fn ramp(t: f64) -> f64 {
+        let u = (t / 2.0).min(1.0);
+        u * u * (3.0 - 2.0 * u)
+    }
+
+    /// The presliding displacement (in steady deflections) under a slowly applied load of
+    /// `share` of the friction level, from the bristle's slope law: elastic to the breakaway
+    /// deflection b, then dz/dx = 1 - z/z_ss up to z = share z_ss, which takes
+    /// z_ss ln((1 - b) / (1 - share)).
+    fn presliding(share: f64) -> f64 {
+        let b = friction::BREAKAWAY_FRACTION;
+        if share <= b { share } else { b + ((1.0 - b) / (1.0 - share)).ln() }
     }
 
     #[test]
@@ -1122,12 +1166,11 @@ mod feel_tests {
         let steady = level / Parameters::default().rack_friction_stiffness;
         // The driver torque that holds the rack friction on centre: F r_p i_u (T_in = i_u T_out).
         let breakaway = level * system.gear().pinion_radius * system.cardan().drive_kinematics(0.0).ratio;
-        // A step load overshoots its static deflection by up to twice: 0.3 stays elastic.
         for (share, moves) in [(0.3, false), (0.9, false), (1.1, true)] {
             let mut state = State::default();
             let mut halfway = 0.0;
-            run(&system, &mut state, 4.0, 1e-3, 0.0, |_| share * breakaway, |t, out| {
-                if (t - 2.0).abs() < 0.5e-3 {
+            run(&system, &mut state, 8.0, 1e-3, 0.0, |t| share * breakaway * ramp(t), |t, out| {
+                if (t - 5.0).abs() < 0.5e-3 {
                     halfway = out.rack_position;
                 }
             });
@@ -1136,17 +1179,17 @@ mod feel_tests {
                 continue;
             }
             assert!(state.rack_velocity.abs() < 1e-9, "{share}: at rest");
-            assert!((state.rack_position - halfway).abs() < 1e-6 * steady, "{share}: no creep: {} then {}", halfway, state.rack_position);
-            if share < friction::BREAKAWAY_FRACTION {
-                // At rest the driver torque reaches the rack as T_d q / i_u, which the bristle
-                // alone holds: sigma_0 z = T_d q / i_u(theta_sw).
-                let i_u = system.cardan().drive_kinematics(state.steering_wheel_angle).ratio;
-                let held = share * breakaway * system.gear().ratio(0.0) / i_u / Parameters::default().rack_friction_stiffness;
-                assert!((state.rack_bristle - held).abs() < 1e-6 * steady, "{share}: sigma_0 z = F: {} vs {held}", state.rack_bristle);
-                assert!((state.rack_position - state.rack_bristle).abs() < 1e-9 * steady, "{share}: elastic, the rack moved by z: {} vs {}", state.rack_position, state.rack_bristle);
-            } else {
-                assert!(state.rack_position.abs() < 4.0 * steady, "{share}: {}", state.rack_position);
-            }
+            // Settled between 5 s and 8 s: no creep (which would run on at the load).
+            assert!((state.rack_position - halfway).abs() < 1e-4 * steady, "{share}: no creep: {} then {}", halfway, state.rack_position);
+            // At rest the driver torque reaches the rack as T_d q / i_u(theta_sw), which the
+            // bristle alone holds; the rack has moved by the presliding displacement of that.
+            let i_u = system.cardan().drive_kinematics(state.steering_wheel_angle).ratio;
+            let held = share * breakaway * system.gear().ratio(0.0) / i_u / level;
+            assert!((state.rack_bristle / steady - held).abs() < 1e-6, "{share}: sigma_0 z = F: {} vs {held}", state.rack_bristle / steady);
+            // Near the sliding level the displacement is 1 / (1 - z/z_ss), about 9, times as
+            // sensitive as the deflection: the rack's small dynamic overshoot while the load
+            // builds shows, hence 4 %.
+            assert!((state.rack_position / steady - presliding(held)).abs() < 0.04 * presliding(held), "{share}: {} vs {}", state.rack_position / steady, presliding(held));
         }
     }
 
@@ -1345,5 +1388,39 @@ mod feel_tests {
             p.variable_ratio_start = 0.05;
             p.variable_ratio_end = 0.05;
         }, "gear.variableRatioEnd");
+    }
+}
+
+/// Friction at any step: sliding fast at every internal step the FMU may take, the friction
+/// force holds its level without chatter.
+#[cfg(test)]
+mod friction_step_tests {
+    use super::*;
+
+    #[test]
+    fn sliding_friction_holds_its_level_at_every_step_size() {
+        let mut p = Parameters::default();
+        p.assist_type = 1.0;
+        p.column_friction_torque = 0.5;
+        p.rack_friction_force = 250.0;
+        let system = SteeringSystem::build(&p).unwrap();
+        for h in [1e-4, 1e-3, 1e-2, 0.1] {
+            let mut state = State::default();
+            let rate = 15.0; // rad/s, a fast steering speed
+            let mut levels = Vec::new();
+            let mut t = 0.0;
+            while t < 0.5 {
+                let drive = Drive::Angle { angle: rate * t, speed: rate, acceleration: 0.0 };
+                state = system.step(&state, drive, &KingpinMoments::default(), h).unwrap_or_else(|e| panic!("h = {h}: {e}"));
+                t += h;
+                let out = system.outputs(&state, Drive::Angle { angle: rate * t, speed: rate, acceleration: 0.0 }, &KingpinMoments::default());
+                if t > 0.25 {
+                    levels.push((out.column_friction_torque, out.rack_friction_force));
+                }
+            }
+            for (column, rack) in levels {
+                assert!((column - 0.5).abs() < 1e-3 && (rack - 250.0).abs() < 0.5, "h = {h}: {column} N.m, {rack} N");
+            }
+        }
     }
 }

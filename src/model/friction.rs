@@ -1,22 +1,27 @@
-//! Dry friction with a presliding (bristle) state, event-free: the elasto-plastic model of
-//! Dupont, Hayward, Armstrong and Altpeter (2002), with the bristle damping clamped so that
-//! it never drives.
+//! Dry friction with a presliding (bristle) state, event-free: an elasto-plastic model in
+//! the sense of Dupont, Hayward, Armstrong and Altpeter (2002), written as a map of the
+//! contact's displacement so that it is exact and stable at any step.
 //!
-//! A bristle of stiffness `sigma_0` deflects by `z` while the surface moves at `v`:
+//! A bristle of stiffness `sigma_0` deflects by `z` as the contact moves by `dx`:
 //!
 //! ```text
-//! z_dot = v (1 - g),   g = alpha(z) |z| / z_ss  when v z > 0, else 0
-//! F     = sigma_0 z + sigma_1 v max(0, 1 - g)
+//! dz/dx = 1                       while |z| < z_ba, or when moving back toward z = 0
+//! dz/dx = 1 - |z| / z_ss          beyond z_ba, moving on in the direction of z
+//! F     = sigma_0 z + sigma_1 v max(0, 1 - |z| / z_ss)
 //! ```
 //!
-//! with the steady deflection `z_ss = F_c / sigma_0` of the sliding level `F_c`. `alpha` is
-//! 0 up to the breakaway deflection `z_ba = BREAKAWAY_FRACTION z_ss`, rises smoothly to 1 at
-//! `z_ss` and stays 1 beyond. Below breakaway the bristle is a spring: under a constant load
-//! below it nothing creeps. At `z_ss` the bristle stops deflecting and the contact slides
-//! with `F = F_c`. Nothing switches, so fixed-step integration sees a smooth right-hand side
-//! (no chatter), and the model is passive: the power it takes from the moving body, `F v`,
-//! exceeds the rate of its stored energy `sigma_0 z^2 / 2` by
-//! `sigma_0 z v g + sigma_1 v^2 max(0, 1 - g) >= 0` (g > 0 only when `v z > 0`).
+//! with the steady deflection `z_ss = F_c / sigma_0` of the sliding level `F_c` and the
+//! breakaway deflection `z_ba = BREAKAWAY_FRACTION z_ss`. Below breakaway the bristle is a
+//! spring: under a constant load below it nothing creeps, and a load below `F_c` comes to
+//! rest after a finite presliding displacement. Sliding on, `z` tends to `z_ss` and `F` to
+//! `F_c`. The deflection is a function of the displacement alone, so over a displacement
+//! `dx` it has a closed form (elastic, then an exponential approach to `z_ss` over the
+//! length `z_ss`): [`Friction::deflect`] is exact for motion in one direction, and the
+//! integrator never has to resolve the bristle's relaxation, which in time runs at `|v| /
+//! z_ss`, 5e4 /s at 14 rad/s of steering speed. Nothing switches, so there is no chatter at
+//! any step. The contact is passive: the power it takes, `F v`, exceeds the rate of its
+//! stored energy `sigma_0 z^2 / 2` by `sigma_0 z v (1 - dz/dx) + sigma_1 v^2 max(0, 1 -
+//! |z|/z_ss)`, both never negative (`1 - dz/dx > 0` only when `z` and `v` agree).
 
 /// Deflection at which the bristle starts to slip, as a fraction of the steady deflection.
 pub const BREAKAWAY_FRACTION: f64 = 0.7;
@@ -62,30 +67,44 @@ impl Friction {
         self.damping
     }
 
-    /// Friction force (opposing the motion when positive along `v`) and the bristle rate
-    /// `z_dot`, at deflection `z` and surface speed `v`.
+    /// Steady deflection `z_ss = F_c / sigma_0`.
     #[inline]
-    pub fn evaluate(&self, z: f64, v: f64) -> (f64, f64) {
-        if !self.is_on() {
-            return (0.0, 0.0);
+    fn steady(&self) -> f64 {
+        self.level / self.stiffness
+    }
+
+    /// The deflection after the contact moves by `dx` from deflection `z`, exactly for
+    /// motion in one direction.
+    #[inline]
+    pub fn deflect(&self, z: f64, dx: f64) -> f64 {
+        if !self.is_on() || dx == 0.0 {
+            return z;
         }
-        let steady = self.level / self.stiffness;
-        let g = if v * z > 0.0 {
-            let w = z.abs() / steady;
-            let alpha = if w <= BREAKAWAY_FRACTION {
-                0.0
-            } else if w >= 1.0 {
-                1.0
-            } else {
-                let t = (w - BREAKAWAY_FRACTION) / (1.0 - BREAKAWAY_FRACTION);
-                t * t * (3.0 - 2.0 * t)
-            };
-            alpha * w
+        let steady = self.steady();
+        let breakaway = BREAKAWAY_FRACTION * steady;
+        // Along the motion: w is the deflection in the direction of dx, travel its length.
+        let direction = dx.signum();
+        let (w, travel) = (direction * z, dx.abs());
+        // Elastic up to the breakaway deflection (from wherever behind it w starts).
+        let elastic = (breakaway - w).max(0.0);
+        let w1 = if travel <= elastic {
+            w + travel
         } else {
-            0.0
+            // Then dw/dx = 1 - w/z_ss: w approaches z_ss exponentially over the length z_ss.
+            let start = w.max(breakaway);
+            steady - (steady - start) * (-(travel - elastic) / steady).exp()
         };
-        let rate = v * (1.0 - g);
-        (self.stiffness * z + self.damping * v * (1.0 - g).max(0.0), rate)
+        direction * w1
+    }
+
+    /// Friction force (opposing the motion when positive along `v`) at deflection `z` and
+    /// surface speed `v`.
+    #[inline]
+    pub fn force(&self, z: f64, v: f64) -> f64 {
+        if !self.is_on() {
+            return 0.0;
+        }
+        self.stiffness * z + self.damping * v * (1.0 - z.abs() / self.steady()).max(0.0)
     }
 
     /// Energy stored in the bristle, `sigma_0 z^2 / 2`.
@@ -118,18 +137,41 @@ mod tests {
     }
 
     #[test]
-    fn below_breakaway_the_bristle_is_a_spring_and_at_steady_deflection_it_slides() {
+    fn below_breakaway_the_bristle_is_a_spring_and_sliding_on_it_holds_the_level() {
         let f = contact();
         let steady = 2.0 / 1000.0;
-        let z = 0.5 * steady;
-        let (force, rate) = f.evaluate(z, 0.3);
-        assert_eq!(rate, 0.3, "elastic: the bristle follows the surface");
-        assert!((force - (1000.0 * z + f.damping() * 0.3)).abs() < 1e-12);
-        let (force, rate) = f.evaluate(steady, 0.3);
-        assert_eq!(rate, 0.0, "sliding: the bristle holds its deflection");
-        assert!((force - 2.0).abs() < 1e-12, "sliding at the friction level: {force}");
+        assert_eq!(f.deflect(0.0, 0.5 * steady), 0.5 * steady, "elastic");
+        assert!((f.deflect(0.3 * steady, -0.5 * steady) + 0.2 * steady).abs() < 1e-18, "back through zero, elastic");
+        let far = f.deflect(0.0, 40.0 * steady);
+        assert!((far - steady).abs() < 1e-12 * steady, "sliding: {far}");
+        assert!((f.force(far, 0.0) - 2.0).abs() < 1e-9, "at the friction level");
         // Moving back unloads elastically at once.
-        assert_eq!(f.evaluate(steady, -0.3).1, -0.3);
+        assert_eq!(f.deflect(far, -0.1 * steady), far - 0.1 * steady);
+    }
+
+    #[test]
+    fn the_map_is_the_flow_of_its_slope_law() {
+        // Many small moves give what one move gives: the closed form is the flow of dz/dx.
+        let f = contact();
+        let steady = 2.0 / 1000.0;
+        for (z0, dx) in [(0.0, 3.0 * steady), (0.5 * steady, 0.8 * steady), (-0.9 * steady, 2.0 * steady), (0.95 * steady, -3.0 * steady)] {
+            let n = 100_000;
+            let mut z = z0;
+            for _ in 0..n {
+                z = f.deflect(z, dx / n as f64);
+            }
+            let slope_law = {
+                let mut w = z0;
+                for _ in 0..n {
+                    let step = dx / n as f64;
+                    let slips = step * w > 0.0 && w.abs() >= BREAKAWAY_FRACTION * steady;
+                    w += step * if slips { 1.0 - w.abs() / steady } else { 1.0 };
+                }
+                w
+            };
+            assert!((z - f.deflect(z0, dx)).abs() < 1e-12 * steady, "({z0}, {dx}): {z} vs {}", f.deflect(z0, dx));
+            assert!((z - slope_law).abs() < 1e-4 * steady, "({z0}, {dx}): {z} vs Euler {slope_law}");
+        }
     }
 
     #[test]
@@ -139,16 +181,18 @@ mod tests {
         for i in -40..=40 {
             for j in -20..=20 {
                 let (z, v) = (i as f64 * 0.03 * steady, j as f64 * 0.1);
-                let (force, rate) = f.evaluate(z, v);
-                let dissipation = force * v - f.stiffness() * z * rate;
-                assert!(dissipation >= -1e-15, "z = {z}, v = {v}: {dissipation}");
+                let dx = 1e-9 * v;
+                let rate = (f.deflect(z, dx) - z) / 1e-9;
+                let dissipation = f.force(z, v) * v - f.stiffness() * z * rate;
+                assert!(dissipation >= -1e-9, "z = {z}, v = {v}: {dissipation}");
             }
         }
     }
 
     #[test]
     fn a_contact_without_level_does_nothing() {
-        assert_eq!(Friction::NONE.evaluate(0.1, 2.0), (0.0, 0.0));
+        assert_eq!(Friction::NONE.force(0.1, 2.0), 0.0);
+        assert_eq!(Friction::NONE.deflect(0.1, 2.0), 0.1);
         assert_eq!(Friction::new(0.0, 2000.0, 0.04).energy(1.0), 0.0);
     }
 }
