@@ -124,9 +124,10 @@ tau_a T_a_dot = T_a* - T_a
 </pre>
 <p>At steady state the driver holds T_tb = i_u T_g / (1 + G) with column assist and
 i_u T_g / (1 + G i_u) with pinion or rack assist. Without assist the column is rigid and the
-column friction acts on the steering wheel. Friction at column and rack is the elasto-plastic
-model (a presliding bristle: elastic up to 0.7 of the friction level, sliding at it; no events,
-no creep below breakaway, never putting energy in; system.energy includes the bristles).
+column friction acts on the steering wheel. Friction at column and rack is elasto-plastic (a
+presliding bristle, elastic up to 0.7 of the friction level, then dz/dx = 1 - |z|/z_ss toward
+sliding at it, applied in closed form over each internal step: no events, no chatter at any
+step, no creep below breakaway, never putting energy in; system.energy includes the bristles).
 The variable-ratio rack has the pinion angle per metre q(s) = 1/r_0 within +-s_1, 1/r_1 beyond
 +-s_2 and a quintic blend between, so the pinion angle theta_p(s), its integral, is an exact
 polynomial; T_g = k_g (theta_o - theta_p(s)) + c_g (omega_o - q(s) s_dot). The torsion-bar
