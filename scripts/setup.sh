@@ -3,21 +3,38 @@
 #   - libclang-dev: bindgen in the fmi-sys crate needs it;
 #   - valgrind: the memory check of the FMU binary (scripts/memcheck.sh);
 #   - python3-venv, where the system Python keeps venv apart;
+#   - the win64 cross build and its test (tests/win64): Rust's x86_64-pc-windows-gnu
+#     target, the mingw-w64 C compiler and binutils for Win64 (the linker, and bindgen's
+#     include folder), and wine64 with the `wine` launcher, without their recommends
+#     (no 32-bit wine, no fonts or GL: the test host is a console program);
 #   - .venv with the Python packages pinned in requirements.txt (fmpy, numpy, scipy,
 #     matplotlib, dask and distributed, pytest).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+if ! rustup target list --installed | grep -qx x86_64-pc-windows-gnu; then
+  echo "setup: adding Rust's x86_64-pc-windows-gnu target with rustup"
+  rustup target add x86_64-pc-windows-gnu
+fi
+
 need=()
 dpkg -s libclang-dev >/dev/null 2>&1 || need+=(libclang-dev)
 command -v valgrind >/dev/null 2>&1 || need+=(valgrind)
 python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || need+=(python3-venv)
-if ((${#need[@]})); then
+bare=()  # installed with --no-install-recommends
+command -v x86_64-w64-mingw32-gcc >/dev/null 2>&1 || bare+=(gcc-mingw-w64-x86-64-win32)
+command -v wine >/dev/null 2>&1 && [ -x /usr/lib/wine/wine64 ] || bare+=(wine wine64)
+if ((${#need[@]} + ${#bare[@]})); then
   sudo=""
   [ "$(id -u)" -ne 0 ] && sudo=sudo
-  echo "setup: installing ${need[*]} with apt-get"
+  echo "setup: installing ${need[*]} ${bare[*]} with apt-get"
   $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${need[@]}" >/dev/null
+  if ((${#need[@]})); then
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${need[@]}" >/dev/null
+  fi
+  if ((${#bare[@]})); then
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${bare[@]}" >/dev/null
+  fi
 fi
 
 if [ ! -x .venv/bin/python ] || ! cmp -s requirements.txt .venv/requirements.installed; then
