@@ -5,6 +5,11 @@
 //! So the script builds it once more in a nested `cargo build --release --lib` with a target
 //! directory of its own (target/fmu-build), then zips it. The nested build runs this script
 //! too; the environment variable STEERING_FMU_NESTED stops it from recursing.
+//!
+//! On a Linux host a second nested build cross-compiles the cdylib for Windows
+//! (x86_64-pc-windows-gnu with mingw-w64, same target directory), so the .fmu carries
+//! binaries/win64/SteeringSystem.dll beside binaries/linux64/SteeringSystem.so. Without the
+//! cross toolchain the build fails and says to run scripts/setup.sh.
 
 use std::env;
 use std::fs;
@@ -62,20 +67,116 @@ fn main() {
     }
     let manifest_dir = PathBuf::from(env::var("CARGO_MANIFEST_DIR").unwrap());
     let target_dir = env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| manifest_dir.join("target"));
-    let library = build_cdylib(&manifest_dir, &target_dir.join("fmu-build"));
+    let fmu_build = target_dir.join("fmu-build");
+    let binaries: Vec<(String, PathBuf)> = platforms()
+        .iter()
+        .map(|p| (format!("binaries/{}/{}{}", p.fmi2_dir, variables::MODEL_NAME, p.suffix), build_cdylib(&manifest_dir, &fmu_build, p)))
+        .collect();
     let fmu_dir = target_dir.join("fmu");
     fs::create_dir_all(&fmu_dir).unwrap();
     fs::write(fmu_dir.join("modelDescription.xml"), &model_description).unwrap();
     fs::write(fmu_dir.join("index.html"), &documentation).unwrap();
     let fmu = fmu_dir.join(format!("{}.fmu", variables::MODEL_NAME));
-    package(&fmu, &model_description, &documentation, &library);
+    package(&fmu, &model_description, &documentation, &binaries);
     println!("cargo:warning=packaged {}", fmu.display());
 }
 
-/// Builds the release cdylib in its own target directory and returns the path of the .so.
-fn build_cdylib(manifest_dir: &Path, target_dir: &Path) -> PathBuf {
+/// One binary of the .fmu.
+struct Platform {
+    /// Its folder under binaries/ in an FMI 2.0 .fmu.
+    fmi2_dir: &'static str,
+    /// Its folder in an FMI 3.0 .fmu (for the FMI 3.0 packaging).
+    #[allow(dead_code)]
+    fmi3_dir: &'static str,
+    /// The Rust target to cross-build for; None builds for the host.
+    target: Option<&'static str>,
+    /// Prefix and suffix of the library's file name.
+    prefix: &'static str,
+    suffix: &'static str,
+}
+
+const WIN64: &str = "x86_64-pc-windows-gnu";
+/// The mingw-w64 C compiler: the linker of the win64 build, and the source of the include
+/// folder bindgen needs (mm_malloc.h).
+const MINGW_GCC: &str = "x86_64-w64-mingw32-gcc";
+
+/// The host's binary, and on a Linux host the win64 binary too.
+fn platforms() -> Vec<Platform> {
+    let (fmi2_dir, fmi3_dir) = if cfg!(target_os = "windows") {
+        ("win64", "x86_64-windows")
+    } else if cfg!(target_os = "macos") {
+        ("darwin64", "x86_64-darwin")
+    } else {
+        ("linux64", "x86_64-linux")
+    };
+    let mut list =
+        vec![Platform { fmi2_dir, fmi3_dir, target: None, prefix: env::consts::DLL_PREFIX, suffix: env::consts::DLL_SUFFIX }];
+    if cfg!(target_os = "linux") {
+        list.push(Platform { fmi2_dir: "win64", fmi3_dir: "x86_64-windows", target: Some(WIN64), prefix: "", suffix: ".dll" });
+    }
+    list
+}
+
+fn missing_toolchain(what: &str) -> ! {
+    panic!(
+        "while packaging the FMU: the win64 binary (target {WIN64}) needs {what}. \
+         Run scripts/setup.sh, which installs Rust's {WIN64} target, mingw-w64 and wine."
+    )
+}
+
+/// The environment the cross build needs, checked before cargo starts: Rust's standard
+/// library for the target, the mingw-w64 linker, and bindgen's extra include folder.
+fn cross_env(target: &str) -> Vec<(String, String)> {
+    let rustc = env::var_os("RUSTC").unwrap_or_else(|| "rustc".into());
+    let libdir = Command::new(&rustc).args(["--print", "target-libdir", "--target", target]).output().ok();
+    let libdir = libdir.filter(|o| o.status.success()).map(|o| PathBuf::from(String::from_utf8_lossy(&o.stdout).trim()));
+    let has_std = libdir.and_then(|d| fs::read_dir(d).ok()).is_some_and(|mut entries| {
+        entries.any(|e| e.is_ok_and(|e| e.file_name().to_string_lossy().starts_with("libstd-")))
+    });
+    if !has_std {
+        missing_toolchain(&format!("Rust's standard library for {target} (`rustup target add {target}`)"));
+    }
+    let include = Command::new(MINGW_GCC).arg("-print-file-name=include").output();
+    let include = match include {
+        Ok(o) if o.status.success() => PathBuf::from(String::from_utf8_lossy(&o.stdout).trim()),
+        _ => missing_toolchain(&format!("the mingw-w64 C compiler `{MINGW_GCC}`, not found on PATH")),
+    };
+    if !include.join("mm_malloc.h").is_file() {
+        missing_toolchain(&format!("mingw-w64's GCC include folder, which `{MINGW_GCC} -print-file-name=include` did not find"));
+    }
+    let var = |prefix: &str| format!("{prefix}_{}", target.replace('-', "_"));
+    let mut vars = Vec::new();
+    for (name, value) in [
+        (var("BINDGEN_EXTRA_CLANG_ARGS"), format!("-I{}", include.display())),
+        (var("CARGO_TARGET").to_uppercase() + "_LINKER", MINGW_GCC.to_string()),
+    ] {
+        // A setting of the caller's own wins.
+        if env::var_os(&name).is_none() {
+            vars.push((name, value));
+        }
+    }
+    vars
+}
+
+/// Downloads the crates only the cross target needs (windows-link and the like), which the
+/// outer build did not fetch, so that the nested build can stay `--offline`. A no-op once
+/// they are in cargo's cache; `--locked`: Cargo.lock is never changed.
+fn fetch(manifest_dir: &Path, target: &str) {
     let cargo = env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let status = Command::new(cargo)
+        .args(["fetch", "--locked", "--target", target, "--manifest-path"])
+        .arg(manifest_dir.join("Cargo.toml"))
+        .status()
+        .unwrap_or_else(|e| panic!("while packaging the FMU: could not run `cargo fetch --target {target}`: {e}"));
+    assert!(status.success(), "while packaging the FMU: `cargo fetch --locked --target {target}` failed (offline? run it once with network)");
+}
+
+/// Builds the release cdylib for one platform in its own target directory and returns
+/// the path of the library.
+fn build_cdylib(manifest_dir: &Path, target_dir: &Path, platform: &Platform) -> PathBuf {
+    let cargo = env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let mut command = Command::new(cargo);
+    command
         .args(["build", "--release", "--lib", "--offline", "--manifest-path"])
         .arg(manifest_dir.join("Cargo.toml"))
         .arg("--target-dir")
@@ -83,18 +184,31 @@ fn build_cdylib(manifest_dir: &Path, target_dir: &Path) -> PathBuf {
         .env(NESTED, "1")
         // Settings cargo gives this build script that must not leak into the nested build.
         .env_remove("CARGO_TARGET_DIR")
-        .env_remove("CARGO_BUILD_TARGET")
-        .status()
-        .expect("while packaging the FMU: could not run the nested cargo build");
-    assert!(status.success(), "while packaging the FMU: the nested `cargo build --release --lib` failed");
-    let name = format!("{}steering_fmu{}", env::consts::DLL_PREFIX, env::consts::DLL_SUFFIX);
-    target_dir.join("release").join(name)
+        .env_remove("CARGO_BUILD_TARGET");
+    let mut out_dir = target_dir.to_path_buf();
+    if let Some(target) = platform.target {
+        let env = cross_env(target);
+        fetch(manifest_dir, target);
+        command.args(["--target", target]).envs(env);
+        out_dir.push(target);
+    }
+    let what = format!("`cargo build --release --lib{}`", platform.target.map_or(String::new(), |t| format!(" --target {t}")));
+    let status = command.status().unwrap_or_else(|e| panic!("while packaging the FMU: could not run the nested {what}: {e}"));
+    assert!(status.success(), "while packaging the FMU: the nested {what} failed");
+    out_dir.join("release").join(format!("{}steering_fmu{}", platform.prefix, platform.suffix))
 }
 
-fn package(fmu: &Path, model_description: &str, documentation: &str, library: &Path) {
-    let binary = fs::read(library).unwrap_or_else(|e| panic!("while packaging the FMU: reading {}: {e}", library.display()));
-    let platform = if cfg!(target_os = "windows") { "win64" } else if cfg!(target_os = "macos") { "darwin64" } else { "linux64" };
-    let so = format!("binaries/{platform}/{}{}", variables::MODEL_NAME, env::consts::DLL_SUFFIX);
+/// Writes the .fmu: the model description, the documentation page and the binaries, each
+/// given as (path in the archive, file to read).
+fn package(fmu: &Path, model_description: &str, documentation: &str, binaries: &[(String, PathBuf)]) {
+    let mut entries = vec![
+        ("modelDescription.xml".to_string(), model_description.as_bytes().to_vec()),
+        ("documentation/index.html".to_string(), documentation.as_bytes().to_vec()),
+    ];
+    for (name, library) in binaries {
+        let binary = fs::read(library).unwrap_or_else(|e| panic!("while packaging the FMU: reading {}: {e}", library.display()));
+        entries.push((name.clone(), binary));
+    }
     // Write beside the target, then rename: a reader never sees half an archive.
     let partial = fmu.with_extension("fmu.partial");
     let file = fs::File::create(&partial).unwrap();
@@ -102,12 +216,8 @@ fn package(fmu: &Path, model_description: &str, documentation: &str, library: &P
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .last_modified_time(zip::DateTime::default());
-    for (name, data) in [
-        ("modelDescription.xml", model_description.as_bytes()),
-        ("documentation/index.html", documentation.as_bytes()),
-        (so.as_str(), binary.as_slice()),
-    ] {
-        zip.start_file(name, options).unwrap();
+    for (name, data) in &entries {
+        zip.start_file(name.as_str(), options).unwrap();
         zip.write_all(data).unwrap();
     }
     zip.finish().unwrap();
