@@ -6,7 +6,7 @@ FMU := target/fmu/SteeringSystem.fmu
 # The manoeuvre harness is used from its source tree.
 HARNESS := PYTHONPATH=harness/src
 
-.PHONY: setup fmu study sweep test test-rust test-python memcheck bench bench-python clean
+.PHONY: setup fmu study sweep test test-rust test-python test-win64 memcheck bench bench-python clean
 
 setup:
 	bash scripts/setup.sh
@@ -25,13 +25,17 @@ study: fmu
 sweep: fmu
 	$(HARNESS) $(PYTHON) -m steering_harness sweep --step 10 --out study/sweep
 
-test: fmu test-rust test-python memcheck
+test: fmu test-rust test-python test-win64 memcheck
 
 test-rust:
 	cargo test
 
 test-python:
 	$(HARNESS) $(PYTHON) -m pytest tests/python harness/tests -q
+
+# The swept sine through binaries/win64/SteeringSystem.dll under wine against linux64.
+test-win64: fmu
+	bash tests/win64/run.sh $(FMU)
 
 # The fuzzer and 10,000 instantiate/free cycles under valgrind memcheck.
 memcheck:
