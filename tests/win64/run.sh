@@ -30,7 +30,7 @@ trap cleanup EXIT
 
 # The binaries, the GUID and the value references come from the .fmu itself.
 mkdir -p "$work/win"
-read -r -a args < <(python3 - "$FMU" "$work" <<'EOF'
+ids=$(python3 - "$FMU" "$work" <<'EOF'
 import sys, zipfile, xml.etree.ElementTree as ET
 fmu, work = sys.argv[1:]
 with zipfile.ZipFile(fmu) as z:
@@ -45,6 +45,7 @@ names = ["driver.mode", "driver.steeringWheelAngle", "kingpin.momentLeft", "king
 print(md.get("guid"), *(vr[n] for n in names))
 EOF
 )
+read -r -a args <<<"$ids"
 
 gcc -std=c99 -O2 -Wall -Wextra -o "$work/host" tests/win64/host.c -ldl -lm
 x86_64-w64-mingw32-gcc -std=c99 -O2 -Wall -Wextra -o "$work/win/host.exe" tests/win64/host.c
