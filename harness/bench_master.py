@@ -2,7 +2,7 @@
 
 Both loops run in the same process on the same FMU, the study's swept sine at 80 km/h
 and 1 ms steps: the bare loop makes exactly the master's calls per step (fmi2SetReal of
-driver input and kingpin moments, fmi2GetReal of every Real output into the record row,
+driver input and kingpin moments, fmi2SetRealInputDerivatives of the driver input's rate, fmi2GetReal of every Real output into the record row,
 fmi2DoStep, fmi2GetReal of the two wheel angles) with the same prepared ctypes arrays,
 but no vehicle, no driver and no recording of vehicle columns. Rounds alternate between
 the two and the best round of each is reported (the least disturbed by the machine).
@@ -31,7 +31,9 @@ def bare_calls(sim: CoSimulation, samples: list[float], start: int, steps: int) 
     slave = sim.instance.slave
     component = slave.component
     set_real, get_real, do_step = slave.fmi2SetReal, slave.fmi2GetReal, slave.fmi2DoStep
+    set_derivatives = slave.fmi2SetRealInputDerivatives
     vr_inputs, inputs = sim._vr_inputs[sim.mode], sim._inputs
+    vr_driver, first_order, rate = sim._vr_driver[sim.mode], sim._first_order, sim._rate
     vr_outputs, n_outputs = sim._vr_outputs, len(sim.fmu_columns)
     vr_wheels, wheels = sim._vr_wheels, sim._wheels
     rows, h = sim._rows, sim.step_size
@@ -39,7 +41,9 @@ def bare_calls(sim: CoSimulation, samples: list[float], start: int, steps: int) 
     for k in range(start, start + steps):
         t = k * h
         inputs[0] = samples[k]
+        rate[0] = (samples[k + 1] - samples[k]) / h
         set_real(component, vr_inputs, 3, inputs)
+        set_derivatives(component, vr_driver, 1, first_order, rate)
         get_real(component, vr_outputs, n_outputs, rows[k])
         do_step(component, t, h, fmi2True)
         get_real(component, vr_wheels, 2, wheels)
@@ -57,8 +61,8 @@ def main() -> None:
     steps, rounds = args.steps, args.rounds
     total = steps * rounds
     sweep = SweptSine()
-    samples = [float(x) for x in sweep.angle(np.arange(total) * 1e-3 % sweep.duration)]
-    driver = OpenLoop(samples)
+    samples = [float(x) for x in sweep.angle(np.arange(total + 1) * 1e-3 % sweep.duration)]
+    driver = OpenLoop(samples, 1e-3)
     with CoSimulation(args.fmu, speed=80 / 3.6, duration=total * 1e-3) as master, \
             CoSimulation(args.fmu, speed=80 / 3.6, duration=total * 1e-3) as bare:
         master_times, bare_times = [], []
@@ -69,7 +73,7 @@ def main() -> None:
             master_times.append(time.perf_counter() - began)
     per_bare = 1e6 * min(bare_times) / steps
     per_master = 1e6 * min(master_times) / steps
-    print(f"bare fmpy calls (setReal, getReal x2, doStep): {per_bare:6.2f} us per step")
+    print(f"bare fmpy calls (setReal, setRealInputDerivatives, getReal x2, doStep): {per_bare:6.2f} us per step")
     print(f"master loop with the Python vehicle:           {per_master:6.2f} us per step")
     print(f"ratio master / bare:                           {per_master / per_bare:6.3f} (target <= 1.5)")
     print(f"({rounds} rounds of {steps} steps each, best round; medians {1e6 * np.median(bare_times) / steps:.2f} "

@@ -1,8 +1,21 @@
 """Drivers: what sets the FMU's driver input at each communication point.
 
 A driver has one method, ``command(step, time, yaw_rate, lateral_acceleration)``, that
-returns the steering-wheel angle (rad, angle mode) or torque (N.m, torque mode) to apply
-from that point on. The closed-loop drivers carry a steady-state model of the car (the
+returns the pair ``(value, rate)``: the steering-wheel angle (rad, angle mode) or torque
+(N.m, torque mode) at that communication point and its rate over the following step (rad/s
+or N.m/s). The master sends the rate to the FMU as the input's first derivative
+(``fmi2SetRealInputDerivatives``, order 1), so inside the step the input runs along the
+straight line ``value + rate (t - t_k)``; a rate of 0 holds the value over the step (the
+FMU's zero-order hold, DESIGN.md section 3.1).
+
+- :class:`OpenLoop` plays precomputed samples with the first-order hold between them: the
+  rate is ``(samples[k+1] - samples[k]) / h``, so each step ends exactly on the next sample
+  and the input never runs past what the manoeuvre commands.
+- The closed-loop drivers (:class:`ConstantRadiusDriver`, :class:`LateralAccelerationHold`)
+  only know their command at the communication point, from the car's state there; they
+  hold it over the step (rate 0). An extrapolated rate from earlier steps is what the
+  FMU's old semantics did and what DESIGN.md 3.1 rules out as a default.
+- :class:`HandsOff` holds zero torque (rate 0). The closed-loop drivers carry a steady-state model of the car (the
 rigid single-track theory, which they need not know exactly) for their feedforward and to
 scale their feedback; their integral action removes what the model gets wrong.
 """
@@ -102,20 +115,34 @@ class SweptSine:
 
 
 class OpenLoop:
-    """Plays back a precomputed input, one sample per communication step (step 0 first)."""
+    """Plays back a precomputed input, one sample per communication point (step 0 first).
 
-    def __init__(self, samples) -> None:
-        self._samples = [float(x) for x in samples]
+    ``samples[k]`` is the input at ``t_k = k h`` (``h = step_size``, s); the rate over step k
+    is ``(samples[k+1] - samples[k]) / h`` (first-order hold), so the input reaches the next
+    sample exactly at the end of the step. Give one sample more than the steps to be run
+    (the end point of the last step); without it the last step holds its value (rate 0).
+    """
 
-    def command(self, step: int, time: float, yaw_rate: float, lateral_acceleration: float) -> float:
-        return self._samples[step]
+    def __init__(self, samples, step_size: float) -> None:
+        if not (isinstance(step_size, (int, float)) and math.isfinite(step_size) and step_size > 0.0):
+            raise ValueError(f"step_size = {step_size!r} s is refused: it must be a finite number above zero")
+        values = np.asarray(samples, dtype=float).ravel()
+        rates = np.zeros_like(values)
+        rates[:-1] = np.diff(values) / float(step_size)
+        self._commands = list(zip(values.tolist(), rates.tolist()))
+
+    def __len__(self) -> int:
+        return len(self._commands)
+
+    def command(self, step: int, time: float, yaw_rate: float, lateral_acceleration: float) -> tuple[float, float]:
+        return self._commands[step]
 
 
 class HandsOff:
-    """Torque mode with the hands off: zero torque."""
+    """Torque mode with the hands off: zero torque, held."""
 
-    def command(self, step: int, time: float, yaw_rate: float, lateral_acceleration: float) -> float:
-        return 0.0
+    def command(self, step: int, time: float, yaw_rate: float, lateral_acceleration: float) -> tuple[float, float]:
+        return 0.0, 0.0
 
 
 @dataclass(frozen=True)
@@ -166,13 +193,13 @@ class ConstantRadiusDriver:
         self._inverse_speed = 1.0 / value
         self._steer_per_curvature = self.model.steer_per_curvature(value)
 
-    def command(self, step: int, time: float, yaw_rate: float, lateral_acceleration: float) -> float:
+    def command(self, step: int, time: float, yaw_rate: float, lateral_acceleration: float) -> tuple[float, float]:
         target = 1.0 / self.radius
         if time < self.steer_in_time:
             target *= time / self.steer_in_time
         error = target - yaw_rate * self._inverse_speed
         self.integral += error * self.step_size
-        return self._steer_per_curvature * (target + self.proportional_gain * error + self.integral_gain * self.integral)
+        return self._steer_per_curvature * (target + self.proportional_gain * error + self.integral_gain * self.integral), 0.0
 
 
 class LateralAccelerationHold:
@@ -197,13 +224,13 @@ class LateralAccelerationHold:
         self.held: float | None = None
         self.angle = 0.0
 
-    def command(self, step: int, time: float, yaw_rate: float, lateral_acceleration: float) -> float:
+    def command(self, step: int, time: float, yaw_rate: float, lateral_acceleration: float) -> tuple[float, float]:
         if time >= self.hold_from:
             if self.held is None:
                 self.held = self.angle
-            return self.held
+            return self.held, 0.0
         wanted = self.target * min(1.0, time / self.ramp_time) if self.ramp_time > 0 else self.target
         error = wanted - self.speed * yaw_rate
         self.integral += error * self.step_size
         self.angle = self.steer_per_acceleration * (wanted + self.proportional_gain * error + self.integral_gain * self.integral)
-        return self.angle
+        return self.angle, 0.0

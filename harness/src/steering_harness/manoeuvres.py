@@ -116,11 +116,11 @@ def swept_sine(fmu_path, *, speed: float = 80.0 / 3.6, amplitude: float = math.r
     SteeringModel(fmu_path)
 
     steps = int(round(sweep.duration / step_size))
-    angle = sweep.angle(np.arange(steps) * step_size)
+    angle = sweep.angle(np.arange(steps + 1) * step_size)  # + the end point of the last step
     with CoSimulation(fmu_path, speed=speed, duration=steps * step_size, vehicle=vehicle,
                       steering_parameters=steering_parameters, step_size=step_size,
                       progress=_progress(progress, "swept sine", steps * step_size)) as sim:
-        sim.advance(steps, OpenLoop(angle))
+        sim.advance(steps, OpenLoop(angle, step_size))
         history = sim.history()
     if sim.progress:
         sim.progress.done()

@@ -4,10 +4,13 @@ Every communication step (default 1 ms) at time ``t_k``:
 
 1. the vehicle, from its state ``(v_y, r)_k`` and the FMU's wheel angles ``delta_L,k``,
    ``delta_R,k``, gives the tyre forces, the lateral acceleration and the kingpin moments;
-2. the driver gives the steering-wheel angle (angle mode) or torque (torque mode);
-3. ``fmi2SetReal`` sets driver input and kingpin moments, ``fmi2GetReal`` reads every Real
-   output at ``t_k`` (so outputs with direct feedthrough, such as the steering-wheel angle
-   and torque, belong to the inputs of ``t_k``);
+2. the driver gives the steering-wheel angle (angle mode) or torque (torque mode) and its
+   rate over the step (:mod:`steering_harness.drivers`);
+3. ``fmi2SetReal`` sets driver input and kingpin moments, ``fmi2SetRealInputDerivatives``
+   the driver input's first derivative (so the FMU runs the input along the driver's line
+   over the step instead of holding it, DESIGN.md section 3.1), ``fmi2GetReal`` reads every
+   Real output at ``t_k`` (so outputs with direct feedthrough, such as the steering-wheel
+   angle and torque, belong to the inputs of ``t_k``);
 4. ``fmi2DoStep`` advances the FMU to ``t_k+1`` with the kingpin moments held;
 5. ``fmi2GetReal`` reads the new wheel angles, and the vehicle advances exactly with the
    wheel angles ramped between ``t_k`` and ``t_k+1`` (see :mod:`steering_harness.vehicle`).
@@ -28,7 +31,7 @@ from typing import Callable, Mapping, Protocol
 
 import numpy as np
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import fmi2Real, fmi2True, fmi2ValueReference
+from fmpy.fmi2 import fmi2Integer, fmi2Real, fmi2True, fmi2ValueReference
 
 from .fmu import ANGLE_MODE, TORQUE_MODE, FmuError, SteeringInstance, SteeringModel
 from .vehicle import Vehicle, check_speed
@@ -49,10 +52,16 @@ CHUNK = 5000
 """Steps between progress reports."""
 
 
-class Driver(Protocol):
-    """What a driver does at each communication point: the FMU's driver input (rad or N.m)."""
+MAX_STEP_SIZE = 0.05
+"""Longest communication step the master accepts, s (the coupling-step study goes up to it;
+the study's manoeuvres use 1 ms)."""
 
-    def command(self, step: int, time: float, yaw_rate: float, lateral_acceleration: float) -> float: ...
+
+class Driver(Protocol):
+    """What a driver does at each communication point: the FMU's driver input (rad or N.m)
+    and its rate over the following step (rad/s or N.m/s; 0 holds the input)."""
+
+    def command(self, step: int, time: float, yaw_rate: float, lateral_acceleration: float) -> tuple[float, float]: ...
 
 
 class Progress:
@@ -93,8 +102,10 @@ class CoSimulation:
                  lateral_velocity: float = 0.0, yaw_rate: float = 0.0,
                  progress: Callable[[float], None] | None = None) -> None:
         check_speed(speed)
-        if not (isinstance(step_size, (int, float)) and math.isfinite(step_size) and 0.0 < step_size <= 1e-2):
-            raise ValueError(f"step_size = {step_size!r} s is refused: it must lie in (0, 0.01] s")
+        if not (isinstance(step_size, (int, float)) and math.isfinite(step_size) and 0.0 < step_size <= MAX_STEP_SIZE):
+            raise ValueError(f"step_size = {step_size!r} s is refused: the communication step must lie in "
+                             f"(0, {MAX_STEP_SIZE}] s (the manoeuvres use 1 ms; the coupling-step study shows "
+                             f"the released steering loses stability well below {MAX_STEP_SIZE} s)")
         if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration >= step_size):
             raise ValueError(f"duration = {duration!r} s is refused: it must be at least one step_size ({step_size} s)")
         model = SteeringModel(fmu_path)
@@ -139,6 +150,12 @@ class CoSimulation:
             TORQUE_MODE: (fmi2ValueReference * 3)(vr["driver.steeringWheelTorque"], vr["kingpin.momentLeft"], vr["kingpin.momentRight"]),
         }
         self._inputs = (fmi2Real * 3)()
+        self._vr_driver = {
+            ANGLE_MODE: (fmi2ValueReference * 1)(vr["driver.steeringWheelAngle"]),
+            TORQUE_MODE: (fmi2ValueReference * 1)(vr["driver.steeringWheelTorque"]),
+        }
+        self._first_order = (fmi2Integer * 1)(1)
+        self._rate = (fmi2Real * 1)()
         self._vr_outputs = (fmi2ValueReference * len(self.fmu_columns))(*[vr[n] for n in self.fmu_columns])
         self._vr_wheels = (fmi2ValueReference * 2)(vr["wheel.angleLeft"], vr["wheel.angleRight"])
         self._wheels = (fmi2Real * 2)()
@@ -188,7 +205,9 @@ class CoSimulation:
         slave = self.instance.slave
         component = slave.component
         set_real, get_real, do_step = slave.fmi2SetReal, slave.fmi2GetReal, slave.fmi2DoStep
+        set_derivatives = slave.fmi2SetRealInputDerivatives
         vr_inputs, inputs = self._vr_inputs[self.mode], self._inputs
+        vr_driver, first_order, rate = self._vr_driver[self.mode], self._first_order, self._rate
         vr_outputs, n_outputs = self._vr_outputs, len(self.fmu_columns)
         vr_wheels, wheels = self._vr_wheels, self._wheels
         rows, j = self._rows, self._vehicle_offset
@@ -205,10 +224,11 @@ class CoSimulation:
                 ay = (force_left + force_right - cr * (vy - b * r) * inv_speed) * inv_mass
                 moment_left = -trail * force_left
                 moment_right = -trail * force_right
-                inputs[0] = command(k, t, r, ay)
+                inputs[0], rate[0] = command(k, t, r, ay)
                 inputs[1] = moment_left
                 inputs[2] = moment_right
                 set_real(component, vr_inputs, 3, inputs)
+                set_derivatives(component, vr_driver, 1, first_order, rate)
                 row = rows[k]
                 get_real(component, vr_outputs, n_outputs, row)
                 do_step(component, t, h, fmi2True)
