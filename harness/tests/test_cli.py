@@ -38,3 +38,13 @@ def test_study_writes_figures_tables_and_readme(fmu_path, tmp_path):
     assert "![" in readme and "yaw_rate_magnitude_ratio" in readme
     with open(out / "indices.csv") as f:
         assert f.readline().strip() == "manoeuvre,index,value,unit,description"
+
+
+def test_coupling_step_subcommand_writes_the_plot_and_the_table(fmu_path, tmp_path, capsys):
+    plot = tmp_path / "coupling.png"
+    assert main(["coupling-step", "--fmu", fmu_path, "--steps", "5", "100", "--plot", str(plot), "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert plot.stat().st_size > 10_000
+    rows = (tmp_path / "coupling.csv").read_text().splitlines()
+    assert rows[0].startswith("step_size,growth_rate,log_decrement,frequency")
+    assert len(rows) == 1 + len(result["points"]) and 0.005 < result["stability_limit_s"] < 0.1

@@ -79,5 +79,5 @@ def test_the_master_sends_the_drivers_rate_as_the_input_derivative(fmu_path):
 
 
 def test_the_master_refuses_steps_above_its_limit(fmu_path):
-    with pytest.raises(ValueError, match=r"step_size = 0.06 s is refused: the communication step must lie in \(0, 0.05\] s"):
-        CoSimulation(fmu_path, speed=20.0, duration=1.0, step_size=0.06)
+    with pytest.raises(ValueError, match=r"step_size = 0.11 s is refused: the communication step must lie in \(0, 0.1\] s"):
+        CoSimulation(fmu_path, speed=20.0, duration=1.0, step_size=0.11)

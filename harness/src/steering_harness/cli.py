@@ -18,13 +18,17 @@ import argparse
 import csv
 import json
 import math
+import pathlib
 import sys
-from dataclasses import fields
+from dataclasses import asdict, fields
 
+from . import coupling_step as cs
+from . import plots
 from . import theory as th
 from .fmu import FmuError, read_steering_constants
 from .manoeuvres import GRAVITY, constant_radius, released_steering, steer_release, swept_sine
-from .study import default_fmu_path, study
+from .fmu import SteeringModel
+from .study import default_fmu_path, describe_setup, study
 from .sweeps import SweepError
 from .vehicle import Vehicle
 
@@ -159,6 +163,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--angle", type=float, default=5.0, help="initial steering-wheel angle, deg (default 5)")
     p.add_argument("--duration", type=float, default=8.0, help="s (default 8)")
 
+    p = sub.add_parser("coupling-step", parents=[common],
+                       help="hands-off release at 100 km/h over communication steps: growth rate, stability limit, plot")
+    p.add_argument("--plot", default="coupling_step.png", metavar="PNG", help="figure to write (default coupling_step.png)")
+    p.add_argument("--csv", default=None, metavar="CSV", help="table to write (default: the figure's path with .csv)")
+    p.add_argument("--steps", type=float, nargs="+", default=None, metavar="MS",
+                   help="communication steps, ms (default 12 log-spaced from 0.5 to 100)")
+    p.add_argument("--json", action="store_true", help="print the points as JSON")
+
     p = sub.add_parser("theory", parents=[common], help="the linear theory for the FMU's parameters")
     p.add_argument("--speed", type=float, default=80.0, help="km/h (default 80)")
     return parser
@@ -268,6 +280,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "theory":
             _print_theory(fmu, params, vehicle, args.speed / 3.6)
             return 0
+        if args.command == "coupling-step":
+            return _coupling_step(args, fmu, params, vehicle)
         options = dict(vehicle=vehicle, steering_parameters=params, step_size=args.step_size, progress=progress)
         if args.command == "swept-sine":
             history, indices = swept_sine(fmu, speed=args.speed / 3.6, amplitude=math.radians(args.amplitude),
@@ -294,6 +308,23 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     except KeyboardInterrupt:
         return 130
+
+
+def _coupling_step(args, fmu, params, vehicle: Vehicle) -> int:
+    steps = [1e-3 * h for h in args.steps] if args.steps else cs.COUPLING_STEPS
+    points, limit = cs.coupling_step_study(fmu, steps, steering_parameters=params, vehicle=vehicle)
+    csv_path = args.csv or str(pathlib.Path(args.plot).with_suffix(".csv"))
+    cs.write_csv(points, csv_path)
+    plots.coupling_step(points, limit, args.plot, setup=describe_setup(SteeringModel(fmu), params, vehicle))
+    if args.json:
+        print(json.dumps({"stability_limit_s": limit, "points": [asdict(p) for p in points]}, indent=2))
+        return 0
+    print(f"{'step, ms':>10s} {'sigma, 1/s':>11s} {'decrement':>10s} {'f, Hz':>7s}  status")
+    for p in points:
+        print(f"{1e3 * p.step_size:10.3f} {p.growth_rate:11.4f} {p.log_decrement:10.4f} {p.frequency:7.3f}  {p.status}")
+    where = "none in the steps run" if math.isnan(limit) else f"{1e3 * limit:.1f} ms"
+    print(f"stability limit (the released oscillation stops decaying): {where}; wrote {args.plot} and {csv_path}")
+    return 0
 
 
 def _sweep_index_names() -> list[str]:

@@ -155,3 +155,45 @@ def envelope_growth_rate(time, values) -> float:
         raise ValueError("too few oscillation peaks to fit a growth rate")
     slope, _ = np.polyfit(time[peaks], np.log(magnitude[peaks]), 1)
     return float(slope)
+
+
+def half_cycle_peaks(time, values) -> tuple[np.ndarray, np.ndarray]:
+    """The peaks of an oscillation about zero: for each half-cycle (the run of samples between
+    two sign changes) the time and value of its largest magnitude. The first and the last
+    half-cycle are incomplete and left out."""
+    time, values = np.asarray(time, dtype=float), np.asarray(values, dtype=float)
+    changes = np.flatnonzero(np.signbit(values[1:]) != np.signbit(values[:-1])) + 1
+    times, peaks = [], []
+    for begin, end in zip(changes[:-1], changes[1:]):
+        k = begin + int(np.argmax(np.abs(values[begin:end])))
+        times.append(time[k])
+        peaks.append(values[k])
+    return np.array(times), np.array(peaks)
+
+
+OSCILLATION_FLOOR = 1e-6
+"""Peaks below this share of the largest are left out of a growth-rate fit (they are at the
+level of the integration's and the FMU's own rounding), 1."""
+
+
+def oscillation_growth_rate(time, values, *, floor: float = OSCILLATION_FLOOR) -> tuple[float, float, int]:
+    """``(sigma, frequency, peaks)`` of an oscillation about zero from its successive peaks.
+
+    sigma (1/s, positive: growing) is the slope of a least-squares line through log|peak|
+    over the peak times (:func:`half_cycle_peaks`), the first complete half-cycle skipped
+    (the transient that starts it) and the record cut at the first peak below ``floor``
+    times the largest;
+    the frequency (Hz) is half the number of half-cycles over their time span.
+    """
+    times, peaks = half_cycle_peaks(time, values)
+    times, peaks = times[1:], np.abs(peaks[1:])
+    if peaks.size < 3:
+        raise ValueError(f"{peaks.size} complete half-cycles after the first: too few to fit a growth rate")
+    below = np.flatnonzero(peaks < floor * peaks.max())
+    if below.size:
+        times, peaks = times[:below[0]], peaks[:below[0]]
+    if peaks.size < 3:
+        raise ValueError("fewer than 3 peaks above the floor: too few to fit a growth rate")
+    slope, _ = np.polyfit(times, np.log(peaks), 1)
+    frequency = 0.5 * (peaks.size - 1) / (times[-1] - times[0])
+    return float(slope), float(frequency), int(peaks.size)

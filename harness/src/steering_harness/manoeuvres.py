@@ -300,6 +300,22 @@ def steer_release(fmu_path, *, speed: float = 100.0 / 3.6, lateral_acceleration:
     torque (hands off) and runs ``after_release`` seconds. Returns
     ``(history, SteerReleaseIndices)``.
     """
+    history, release_time = steer_release_history(
+        fmu_path, speed=speed, lateral_acceleration=lateral_acceleration, ramp_time=ramp_time,
+        settle_time=settle_time, hold_time=hold_time, after_release=after_release, vehicle=vehicle,
+        steering_parameters=steering_parameters, step_size=step_size, progress=progress)
+    return history, steer_release_indices(history, release_time=release_time)
+
+
+def steer_release_history(fmu_path, *, speed: float = 100.0 / 3.6, lateral_acceleration: float = 4.0,
+                          ramp_time: float = 2.0, settle_time: float = 5.0, hold_time: float = 2.0,
+                          after_release: float = 6.0, vehicle: Vehicle = Vehicle(),
+                          steering_parameters: Mapping[str, float] | None = None, step_size: float = 1e-3,
+                          progress: bool = False):
+    """The run of :func:`steer_release` without its indices: ``(history, release_time)`` (s).
+
+    For studies whose released oscillation need not settle (the coupling-step study).
+    """
     check_speed(speed)
     _check_positive("lateral_acceleration", lateral_acceleration, "m/s^2")
     _check_positive("ramp_time", ramp_time, "s", allow_zero=True)
@@ -325,7 +341,7 @@ def steer_release(fmu_path, *, speed: float = 100.0 / 3.6, lateral_acceleration:
         history = sim.history()
     if sim.progress:
         sim.progress.done()
-    return history, steer_release_indices(history, release_time=release_steps * step_size)
+    return history, release_steps * step_size
 
 
 def steer_release_indices(history: np.ndarray, *, release_time: float) -> SteerReleaseIndices:

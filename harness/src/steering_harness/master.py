@@ -52,9 +52,10 @@ CHUNK = 5000
 """Steps between progress reports."""
 
 
-MAX_STEP_SIZE = 0.05
-"""Longest communication step the master accepts, s (the coupling-step study goes up to it;
-the study's manoeuvres use 1 ms)."""
+MAX_STEP_SIZE = 0.1
+"""Longest communication step the master accepts, s. The study's manoeuvres use 1 ms; the
+coupling-step study (:mod:`steering_harness.coupling_step`) goes up to this limit, past the
+step where the released steering of the harness car stops decaying."""
 
 
 class Driver(Protocol):
@@ -104,8 +105,8 @@ class CoSimulation:
         check_speed(speed)
         if not (isinstance(step_size, (int, float)) and math.isfinite(step_size) and 0.0 < step_size <= MAX_STEP_SIZE):
             raise ValueError(f"step_size = {step_size!r} s is refused: the communication step must lie in "
-                             f"(0, {MAX_STEP_SIZE}] s (the manoeuvres use 1 ms; the coupling-step study shows "
-                             f"the released steering loses stability well below {MAX_STEP_SIZE} s)")
+                             f"(0, {MAX_STEP_SIZE}] s (the manoeuvres use 1 ms; longer steps let the released "
+                             f"steering oscillate without decay, see `python -m steering_harness coupling-step`)")
         if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration >= step_size):
             raise ValueError(f"duration = {duration!r} s is refused: it must be at least one step_size ({step_size} s)")
         model = SteeringModel(fmu_path)

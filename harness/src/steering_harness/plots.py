@@ -169,3 +169,28 @@ def steer_release(history, indices, path, *, setup: str, before: float = 1.0) ->
     _title(axes[0], f"Steer release at {indices.speed:.0f} km/h from a steady {indices.lateral_acceleration_at_release:.2f} m/s$^2$ "
                     f"(angle mode, wheel held at {indices.steering_wheel_angle_at_release:.1f} deg, then hands off)", setup)
     _finish(fig, path)
+
+
+def coupling_step(points, limit: float, path, *, setup: str) -> None:
+    """Growth rate of the released oscillation over the communication step (log x), zero line, limit marked."""
+    fig, ax = plt.subplots(figsize=(9.0, 5.2))
+    fitted = [p for p in points if math.isfinite(p.growth_rate)]
+    h = np.array([1e3 * p.step_size for p in fitted])
+    sigma = np.array([p.growth_rate for p in fitted])
+    ax.semilogx(h, sigma, "o-", color="C0", label="yaw-rate oscillation after the release")
+    grows = sigma >= 0.0
+    if np.any(grows):
+        ax.semilogx(h[grows], sigma[grows], "o", color="C3", label="not decaying (sigma >= 0)")
+    ax.axhline(0.0, color="k", lw=0.8)
+    if math.isfinite(limit):
+        ax.axvline(1e3 * limit, color="C3", ls="--", lw=1.0, label=f"stability limit {1e3 * limit:.1f} ms")
+    discarded = [1e3 * p.step_size for p in points if p.status == "discarded"]
+    for x in discarded:
+        ax.axvline(x, color="0.5", ls=":", lw=1.0)
+    ax.set_xlabel("communication step h, ms")
+    ax.set_ylabel("growth rate sigma, 1/s (positive: growing)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="upper left", fontsize=9)
+    ax.set_title("Hands-off release at 100 km/h from 4 m/s^2: growth rate of the released oscillation\n"
+                 + "\n".join(textwrap.wrap(setup, 100)), fontsize=10)
+    _finish(fig, path)
