@@ -25,11 +25,13 @@ from dataclasses import asdict, fields
 from . import coupling_step as cs
 from . import plots
 from . import theory as th
-from .fmu import FmuError, read_steering_constants
+from .findings import LABELS, SweepTable, recommendation, write_findings
+from .fmu import FmuError, SteeringModel, default_fmu_path, read_steering_constants
 from .manoeuvres import GRAVITY, constant_radius, released_steering, steer_release, swept_sine
-from .fmu import SteeringModel
-from .study import default_fmu_path, describe_setup, study
-from .sweeps import SweepError
+from .pareto import objectives
+from .ratio_study import CURVE_ANGLES, ratio_study
+from .study import describe_setup, study
+from .sweeps import DEFAULT_SETTINGS, SweepError, compare_settings, index_table, load_results, sweep
 from .vehicle import Vehicle
 
 
@@ -177,8 +179,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _weighing(args, known: list[str]):
-    from .pareto import objectives
-
     weights = _key_values(args.weight, "--weight")
     directions = {}
     for item in args.direction or []:
@@ -190,9 +190,6 @@ def _weighing(args, known: list[str]):
 
 
 def _recommend(args) -> int:
-    from .findings import LABELS, SweepTable, recommendation, write_findings
-    from .sweeps import load_results
-
     results = load_results(args.sweep)
     chosen = _weighing(args, list(results["indices"]))
     if args.write:
@@ -215,8 +212,6 @@ def _recommend(args) -> int:
 
 
 def _sweep_check(args, fmu) -> int:
-    from .sweeps import compare_settings
-
     designs = None
     if args.design:
         designs = []
@@ -257,15 +252,11 @@ def main(argv: list[str] | None = None) -> int:
                   sweep_step=args.sweep_step, **parallel)
             return 0
         if args.command == "ratio-study":
-            from .ratio_study import CURVE_ANGLES, ratio_study
-
             ratio_study(fmu, out=args.out, curve_angles=tuple(args.angles) if args.angles else CURVE_ANGLES,
                         summary_step=args.summary_step, span=tuple(args.span), steering_parameters=params,
                         progress=progress)
             return 0
         if args.command == "sweep":
-            from .sweeps import DEFAULT_SETTINGS, sweep
-
             chosen = _weighing(args, list(_sweep_index_names()))
             findings = sweep(fmu, out=args.out, step=args.step, phase_angles=args.phase_angles,
                              initial_angles=args.initial_angles, settings=args.settings or DEFAULT_SETTINGS,
@@ -328,8 +319,6 @@ def _coupling_step(args, fmu, params, vehicle: Vehicle) -> int:
 
 
 def _sweep_index_names() -> list[str]:
-    from .sweeps import index_table
-
     return list(index_table())
 
 

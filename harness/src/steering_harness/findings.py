@@ -26,8 +26,9 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from . import pareto
+from . import parameter_plots, pareto
 from .pareto import Objective
+from .ratio_study import fluctuation, shaft_ratio_closed_form
 
 STUDY_INDICES = tuple(o.index for o in pareto.DEFAULT_OBJECTIVES)
 """The indices mapped and reported: the study's handling indices."""
@@ -172,8 +173,6 @@ def line_correlations(table: SweepTable, a: str = YAW_GAIN, b: str = MAGNITUDE_R
 
 def design_ratio(results: Mapping, phase: float, initial: float) -> dict:
     """Amplitude and most direct point of i_u for a design, from the closed form of DESIGN.md 2.1."""
-    from .ratio_study import fluctuation, shaft_ratio_closed_form
-
     p = results["description"]["steering_parameters"]
     theta = np.linspace(-0.5 * math.pi, 0.5 * math.pi, 3601)
     ratio = shaft_ratio_closed_form(theta, bend_angle_1=p["cardan.bendAngle1"], bend_angle_2=p["cardan.bendAngle2"],
@@ -319,8 +318,6 @@ def figure_names(chosen: Sequence[Objective]) -> dict[str, str]:
 
 def write_findings(results: Mapping, out, *, objectives: Sequence[Objective] | None = None, progress: bool = True) -> dict:
     """Analyses ``results`` and writes ``findings.json``, ``findings.md`` and the figures to ``out``."""
-    from . import parameter_plots
-
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     table = SweepTable(results)

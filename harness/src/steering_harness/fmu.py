@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import collections
 import math
+import os
 import pathlib
 import shutil
 import zipfile
@@ -21,6 +22,7 @@ from typing import Mapping
 import fmpy
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
+from fmpy.logging import addLoggerProxy  # formats the variadic log message in C
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 
@@ -48,6 +50,11 @@ THEORY_PARAMETERS = {
 """SteeringConstants field -> FMU parameter."""
 
 MODEL_IDENTIFIER = "SteeringSystem"
+
+
+def default_fmu_path() -> pathlib.Path:
+    """target/fmu/SteeringSystem.fmu under $CARGO_TARGET_DIR or ./target."""
+    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", "target")) / "fmu" / f"{MODEL_IDENTIFIER}.fmu"
 
 
 class FmuError(RuntimeError):
@@ -145,7 +152,6 @@ class SteeringInstance:
         callbacks.logger = fmi2CallbackLoggerTYPE(logger)
         callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(fmpy.calloc)
         callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(fmpy.free)
-        from fmpy.logging import addLoggerProxy  # formats the variadic message in C
         addLoggerProxy(byref(callbacks))
         self._callbacks = callbacks  # the C side keeps pointers into it: keep it alive
         md = self.model.description

@@ -39,7 +39,8 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from .fmu import ANGLE_MODE, SteeringInstance, SteeringModel
+from . import parameter_plots
+from .fmu import ANGLE_MODE, SteeringInstance, SteeringModel, default_fmu_path
 
 ORIGINAL_DESIGN = (0.0, 60.0)
 """(phase angle, initial angle) of the original design, deg: the FMU's defaults."""
@@ -212,9 +213,6 @@ def ratio_study(fmu_path=None, *, out="study/ratio", curve_angles: Sequence[floa
     ``ratio_fluctuation.png``, ``ratio_fluctuation.csv`` and ``ratio_study.json``; returns the
     summary that the JSON holds.
     """
-    from . import parameter_plots
-    from .study import default_fmu_path
-
     fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
     model = SteeringModel(fmu_path)
     base = model.check_parameters(steering_parameters)

@@ -22,7 +22,6 @@ import csv
 import datetime
 import json
 import math
-import os
 import pathlib
 import sys
 import time as wallclock
@@ -32,20 +31,17 @@ from typing import Mapping
 import numpy as np
 
 from . import plots
+from . import ratio_study as rs
+from . import sweeps
 from . import theory as th
 from .drivers import SweptSine
-from .fmu import SteeringModel, read_steering_constants
+from .fmu import SteeringModel, default_fmu_path, read_steering_constants
 from .manoeuvres import constant_radius, steer_release, swept_sine
 from .vehicle import Vehicle
 
 SWEPT_SINE_SPEED = 80.0 / 3.6
 RELEASE_SPEED = 100.0 / 3.6
 CIRCLE_SETTLE_TIME = 10.0
-
-
-def default_fmu_path() -> pathlib.Path:
-    """target/fmu/SteeringSystem.fmu under $CARGO_TARGET_DIR or ./target."""
-    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", "target")) / "fmu" / "SteeringSystem.fmu"
 
 
 def describe_setup(model: SteeringModel, steering_parameters: Mapping[str, float] | None, vehicle: Vehicle) -> str:
@@ -222,9 +218,6 @@ def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_
 def _parameter_studies(fmu_path, out: pathlib.Path, *, vehicle: Vehicle, steering_parameters, step: float,
                        settings: str | None, workers: int | None, scheduler: str | None, progress: bool) -> None:
     """The ratio study and a coarse sweep beside the study, and a README section that links them."""
-    from . import ratio_study as rs
-    from . import sweeps
-
     started = wallclock.perf_counter()
     ratio = rs.ratio_study(fmu_path, out=out / "ratio", steering_parameters=steering_parameters, progress=progress)
     findings = sweeps.sweep(fmu_path, out=out / "coarse_sweep", step=step, settings=settings or sweeps.DEFAULT_SETTINGS,

@@ -55,7 +55,13 @@ from typing import Iterable, Mapping, Sequence
 
 import fmpy
 
-from .fmu import SteeringModel
+try:  # optional: only sweeps on a Dask cluster need it (pip install './harness[cluster]')
+    import distributed
+except ImportError:  # pragma: no cover - depends on the environment
+    distributed = None
+
+from .findings import write_findings
+from .fmu import SteeringModel, default_fmu_path
 from .manoeuvres import (ConstantRadiusIndices, SteerReleaseIndices, SweptSineIndices, constant_radius, steer_release,
                          swept_sine)
 from .ratio_study import ORIGINAL_DESIGN
@@ -331,13 +337,10 @@ def open_executor(workers: int | None = None, scheduler: str | None = None):
             raise
         pool.shutdown(wait=True)
         return
+    if distributed is None:
+        raise ValueError(f"scheduler = {scheduler!r} needs the distributed package: pip install './harness[cluster]'")
     try:
-        from distributed import Client
-    except ImportError as e:
-        raise ValueError(f"scheduler = {scheduler!r} needs the distributed package (pip install "
-                         f"'dask[distributed]'): {e}") from None
-    try:
-        client = Client(scheduler, timeout="20s")
+        client = distributed.Client(scheduler, timeout="20s")
     except OSError as e:
         raise ValueError(f"scheduler = {scheduler!r}: cannot connect ({e})") from None
     try:
@@ -442,8 +445,6 @@ def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_ang
     (counts, wall time, executor). Raises :class:`SweepError` if points failed, after every
     other point is cached.
     """
-    from .study import default_fmu_path
-
     fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
     model = SteeringModel(fmu_path)
     overrides = model.check_parameters(steering_parameters)
@@ -590,8 +591,6 @@ def sweep(fmu_path=None, *, out="study/sweep", objectives=None, **keywords) -> d
     ``objectives`` (see :mod:`steering_harness.pareto`) weigh the indices for the
     recommendation; the other keywords go to :func:`run_sweep`. Returns the findings.
     """
-    from .findings import write_findings
-
     results = run_sweep(fmu_path, out=out, **keywords)
     write_results(results, out)
     return write_findings(results, out, objectives=objectives, progress=keywords.get("progress", True))
@@ -609,8 +608,6 @@ def compare_settings(fmu_path=None, *, designs: Sequence[tuple[float, float]] = 
     {reference: s, candidate: s}}``; indices whose reference value is zero are compared
     absolutely.
     """
-    from .study import default_fmu_path
-
     fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
     model = SteeringModel(fmu_path)
     fingerprint = fmu_fingerprint(fmu_path)
