@@ -16,22 +16,21 @@ linkage's curvature at the wheel angles reached (about 2 deg) and, on the circle
 quasi-steady sideslip change of the slowly rising speed.
 """
 
-import math
-
 import numpy as np
 import pytest
 
+from steering_harness import indices as ix
 from steering_harness import theory as th
+from steering_harness.manoeuvres import SWEPT_SINE_SPEED as SPEED
 from steering_harness.vehicle import Vehicle
 
 CAR = Vehicle()
-SPEED = 80.0 / 3.6
 
 
 def _sweep_theory(steering, cf=None):
     i = steering.overall_ratio
     gain = abs(th.yaw_rate_transfer_function(SPEED, CAR, i, cf).frequency_response(0.2))
-    phase = math.degrees(np.angle(th.lateral_acceleration_transfer_function(SPEED, CAR, i, cf).frequency_response(1.0)))
+    phase = float(np.angle(th.lateral_acceleration_transfer_function(SPEED, CAR, i, cf).frequency_response(1.0)))
     return gain, phase
 
 
@@ -46,7 +45,7 @@ def test_stiff_gear_sweep_matches_rigid_theory(stiff_sweep, constants):
     gain, phase = _sweep_theory(constants["stiff"])
     assert indices.yaw_rate_gain == pytest.approx(gain, rel=0.01)
     assert indices.lateral_acceleration_phase == pytest.approx(phase, rel=0.01)
-    assert indices.lateral_acceleration_delay == pytest.approx(th.delay_time(phase, 1.0), rel=0.01)
+    assert indices.lateral_acceleration_delay == pytest.approx(ix.delay_time(phase, 1.0), rel=0.01)
     # what is achieved, as a guard against regressions
     assert indices.yaw_rate_gain == pytest.approx(gain, rel=1e-3)
     assert indices.lateral_acceleration_phase == pytest.approx(phase, rel=1e-3)
@@ -55,9 +54,9 @@ def test_stiff_gear_sweep_matches_rigid_theory(stiff_sweep, constants):
 def test_stiff_gear_circle_matches_rigid_theory(stiff_circle, constants):
     _, indices = stiff_circle
     i = constants["stiff"].overall_ratio
-    gradient = math.degrees(th.steering_wheel_angle_gradient(CAR, i))
+    gradient = th.steering_wheel_angle_gradient(CAR, i)
     assert indices.steering_wheel_angle_gradient == pytest.approx(gradient, rel=0.01)
-    at_low = math.degrees(th.steady_state_steering_wheel_angle(100.0, indices.gradient_low, CAR, i))
+    at_low = th.steady_state_steering_wheel_angle(100.0, indices.gradient_low, CAR, i)
     assert indices.steering_wheel_angle_at_low == pytest.approx(at_low, rel=0.01)
 
 
@@ -72,14 +71,14 @@ def test_default_gear_sweep_matches_compliance_corrected_theory(compliant_sweep,
     assert indices.yaw_rate_gain < 0.9 * rigid_gain  # the compliance matters: 16 % less gain
     r_full, ay_full = th.compliant_angle_input_response(np.array([0.2, 1.0]), SPEED, CAR, steering)
     assert indices.yaw_rate_gain == pytest.approx(abs(r_full[0]), rel=2e-3)
-    assert indices.lateral_acceleration_phase == pytest.approx(math.degrees(np.angle(ay_full[1])), rel=2e-3)
+    assert indices.lateral_acceleration_phase == pytest.approx(float(np.angle(ay_full[1])), rel=2e-3)
 
 
 def test_default_gear_circle_matches_compliance_corrected_theory(compliant_circle, constants):
     _, indices = compliant_circle
     steering = constants["compliant"]
     cf_eff = th.effective_front_cornering_stiffness(CAR, steering)
-    gradient = math.degrees(th.steering_wheel_angle_gradient(CAR, steering.overall_ratio, cf_eff))
+    gradient = th.steering_wheel_angle_gradient(CAR, steering.overall_ratio, cf_eff)
     assert indices.steering_wheel_angle_gradient == pytest.approx(gradient, rel=0.01)
-    rigid = math.degrees(th.steering_wheel_angle_gradient(CAR, steering.overall_ratio))
+    rigid = th.steering_wheel_angle_gradient(CAR, steering.overall_ratio)
     assert indices.steering_wheel_angle_gradient > 1.3 * rigid

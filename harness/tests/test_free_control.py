@@ -57,4 +57,4 @@ def test_default_steering_is_stable_hands_off(fmu_path, default_release):
     assert th.free_control_critical_speed(CAR, steering, rigid=False) is None
     history, indices = default_release
     after = history[history["time"] > indices.release_time + 4.0]
-    assert abs(after["vehicle.yawRate"]).max() < 1e-3 * abs(math.radians(indices.yaw_rate_at_release))
+    assert abs(after["vehicle.yawRate"]).max() < 1e-3 * abs(indices.yaw_rate_at_release)

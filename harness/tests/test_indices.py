@@ -35,7 +35,7 @@ def test_delay_time_of_a_pure_delay():
     steps = 50
     y = np.concatenate([np.zeros(steps), x[:-steps]])
     f, h = ix.transfer_function_estimate(x, y, rate)
-    fb, phase = ix.phase_deg(f, h, (0.3, 1.5))
+    fb, phase = ix.phase(f, h, (0.3, 1.5))
     assert ix.delay_time(ix.at_frequency(fb, phase, 1.0), 1.0) == pytest.approx(steps / rate, rel=1e-6)
 
 

@@ -247,7 +247,7 @@ def test_recommend_reads_a_finished_sweep(tiny_sweep, capsys):
     assert (only_gain["recommended"]["phase_angle"], only_gain["recommended"]["initial_angle"]) == \
         (best["phase_angle"], best["initial_angle"])
     assert only_gain["improvement_percent"]["swept_sine.yaw_rate_gain"] >= 0.0
-    assert main(["recommend", "--sweep", str(out), "--direction", "steering_wheel_angle_gradient=target:4.5"]) == 0
+    assert main(["recommend", "--sweep", str(out), "--direction", "steering_wheel_angle_gradient=target:0.0785"]) == 0
     assert "recommended: phase angle" in capsys.readouterr().out
     assert main(["recommend", "--sweep", str(out), "--weight", "no_such_index=1"]) == 2
     assert "no_such_index" in capsys.readouterr().err

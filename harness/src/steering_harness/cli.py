@@ -27,11 +27,12 @@ from . import plots
 from . import theory as th
 from .findings import LABELS, SweepTable, recommendation, write_findings
 from .fmu import FmuError, SteeringModel, default_fmu_path, read_steering_constants
-from .manoeuvres import GRAVITY, constant_radius, released_steering, steer_release, swept_sine
+from .manoeuvres import constant_radius, released_steering, steer_release, swept_sine
 from .pareto import objectives
 from .ratio_study import CURVE_ANGLES, ratio_study
 from .study import describe_setup, study
 from .sweeps import DEFAULT_SETTINGS, SweepError, compare_settings, index_table, load_results, sweep
+from .units import DEG, GRAVITY, from_kmh, to_kmh
 from .vehicle import Vehicle
 
 
@@ -58,10 +59,11 @@ def _vehicle(items: list[str] | None) -> Vehicle:
 
 
 def _print_indices(indices, as_json: bool) -> None:
+    """JSON in SI (for programs), the table in km/h and degrees (for people)."""
     if as_json:
         print(json.dumps({n: {"value": v, "unit": u} for n, v, u, _ in indices.rows()}, indent=2))
         return
-    for name, value, unit, description in indices.rows():
+    for name, value, unit, description in indices.display_rows():
         print(f"{name:40s} {value:14.6g} {unit:12s} {description}")
 
 
@@ -101,7 +103,8 @@ def build_parser() -> argparse.ArgumentParser:
     weighing.add_argument("--weight", action="append", metavar="INDEX=VALUE",
                           help="weight of an index in the recommendation, e.g. yaw_rate_gain=2 (0 leaves it out; repeatable)")
     weighing.add_argument("--direction", action="append", metavar="INDEX=DIR",
-                          help="which way an index is better: higher, lower or target:VALUE (repeatable)")
+                          help="which way an index is better: higher, lower or target:VALUE, VALUE in the index's SI unit "
+                                "(rad, rad/(m/s^2), s; repeatable)")
 
     p = sub.add_parser("study", parents=[common, pool], help="the three manoeuvres, figures and tables in a directory")
     p.add_argument("--out", default="study", help="output directory (default: study)")
@@ -269,13 +272,13 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "sweep-check":
             return _sweep_check(args, fmu)
         if args.command == "theory":
-            _print_theory(fmu, params, vehicle, args.speed / 3.6)
+            _print_theory(fmu, params, vehicle, from_kmh(args.speed))
             return 0
         if args.command == "coupling-step":
             return _coupling_step(args, fmu, params, vehicle)
         options = dict(vehicle=vehicle, steering_parameters=params, step_size=args.step_size, progress=progress)
         if args.command == "swept-sine":
-            history, indices = swept_sine(fmu, speed=args.speed / 3.6, amplitude=math.radians(args.amplitude),
+            history, indices = swept_sine(fmu, speed=from_kmh(args.speed), amplitude=args.amplitude * DEG,
                                           frequency_band=tuple(args.band), sweep_duration=args.sweep_duration,
                                           gain_frequency=args.gain_frequency, delay_frequency=args.delay_frequency, **options)
         elif args.command == "constant-radius":
@@ -283,10 +286,10 @@ def main(argv: list[str] | None = None) -> int:
                                                start_lateral_acceleration=args.ay_range[0] * GRAVITY,
                                                end_lateral_acceleration=args.ay_range[1] * GRAVITY, **options)
         elif args.command == "steer-release":
-            history, indices = steer_release(fmu, speed=args.speed / 3.6, lateral_acceleration=args.lateral_acceleration,
+            history, indices = steer_release(fmu, speed=from_kmh(args.speed), lateral_acceleration=args.lateral_acceleration,
                                              after_release=args.after_release, **options)
         else:
-            history, indices = released_steering(fmu, speed=args.speed / 3.6, steering_wheel_angle=math.radians(args.angle),
+            history, indices = released_steering(fmu, speed=from_kmh(args.speed), steering_wheel_angle=args.angle * DEG,
                                                  duration=args.duration, **options)
         _print_indices(indices, args.json)
         _write_history(history, args.history)
@@ -326,23 +329,24 @@ def _print_theory(fmu, params, vehicle: Vehicle, speed: float) -> None:
     st = read_steering_constants(fmu, params)
     i = st.overall_ratio
     cf_eff = th.effective_front_cornering_stiffness(vehicle, st)
+    kmh = to_kmh(speed)
     rows = [
         ("on-centre overall ratio i", i, "1"),
         ("gear stiffness at the wheels k_w", st.gear_stiffness_at_wheel, "N.m/rad"),
         ("effective front cornering stiffness C_f,eff", cf_eff, "N/rad"),
         ("stability factor K (rigid)", th.stability_factor(vehicle), "s^2/m^2"),
         ("stability factor K (compliant)", th.stability_factor(vehicle, cf_eff), "s^2/m^2"),
-        (f"steady yaw-rate gain at {3.6 * speed:g} km/h (rigid)", th.steady_state_yaw_rate_gain(speed, vehicle, i), "1/s"),
-        (f"steady yaw-rate gain at {3.6 * speed:g} km/h (compliant)", th.steady_state_yaw_rate_gain(speed, vehicle, i, cf_eff), "1/s"),
-        ("SW angle gradient (rigid)", math.degrees(th.steering_wheel_angle_gradient(vehicle, i)), "deg/(m/s^2)"),
-        ("SW angle gradient (compliant)", math.degrees(th.steering_wheel_angle_gradient(vehicle, i, cf_eff)), "deg/(m/s^2)"),
+        (f"steady yaw-rate gain at {kmh:g} km/h (rigid)", th.steady_state_yaw_rate_gain(speed, vehicle, i), "1/s"),
+        (f"steady yaw-rate gain at {kmh:g} km/h (compliant)", th.steady_state_yaw_rate_gain(speed, vehicle, i, cf_eff), "1/s"),
+        ("SW angle gradient (rigid)", th.steering_wheel_angle_gradient(vehicle, i) / DEG, "deg/(m/s^2)"),
+        ("SW angle gradient (compliant)", th.steering_wheel_angle_gradient(vehicle, i, cf_eff) / DEG, "deg/(m/s^2)"),
     ]
     for rigid in (True, False):
         v = th.free_control_critical_speed(vehicle, st, rigid=rigid)
         rows.append((f"free-control critical speed ({'rigid quartic' if rigid else 'full linear model'})",
-                     math.nan if v is None else 3.6 * v, "km/h (nan: none below 360)"))
+                     math.nan if v is None else to_kmh(v), "km/h (nan: none below 360)"))
     a = th.free_control_polynomial(speed, vehicle, st)
-    rows.append((f"free-control Routh Delta_3 at {3.6 * speed:g} km/h (> 0 stable)",
+    rows.append((f"free-control Routh Delta_3 at {kmh:g} km/h (> 0 stable)",
                  th.free_control_routh_condition(speed, vehicle, st), "-"))
     for name, value, unit in rows:
         print(f"{name:58s} {value:14.6g} {unit}")

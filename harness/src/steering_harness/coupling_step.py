@@ -27,15 +27,11 @@ import numpy as np
 
 from . import indices as ix
 from .fmu import FmuError
-from .manoeuvres import steer_release_history
+from .manoeuvres import RELEASE_LATERAL_ACCELERATION, RELEASE_SPEED, steer_release_history
 from .master import MAX_STEP_SIZE
 
 COUPLING_STEPS = tuple(float(h) for h in np.geomspace(5e-4, MAX_STEP_SIZE, 12))
 """Default communication steps, s: 0.5 ms to the master's limit, log-spaced."""
-RELEASE_SPEED = 100.0 / 3.6
-"""Speed of the release, m/s (100 km/h)."""
-RELEASE_LATERAL_ACCELERATION = 4.0
-"""Steady lateral acceleration before the release, m/s^2."""
 AFTER_RELEASE = 6.0
 """Simulated time after the release, s."""
 BISECTIONS = 6

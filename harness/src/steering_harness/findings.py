@@ -29,6 +29,7 @@ import numpy as np
 from . import parameter_plots, pareto
 from .pareto import Objective
 from .ratio_study import fluctuation, shaft_ratio_closed_form
+from .units import to_display
 
 STUDY_INDICES = tuple(o.index for o in pareto.DEFAULT_OBJECTIVES)
 """The indices mapped and reported: the study's handling indices."""
@@ -296,6 +297,11 @@ def _label(index: str) -> str:
     return LABELS.get(index, index)
 
 
+def _displayed(unit: str):
+    """The function that turns an SI value of ``unit`` into the unit the tables show (None stays None)."""
+    return lambda value: None if value is None else to_display(value, unit)[0]
+
+
 def _fmt(value, digits: int = 4) -> str:
     if value is None or (isinstance(value, float) and not math.isfinite(value)):
         return "-"
@@ -436,9 +442,10 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> lis
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for index, e in bw.items():
-        lines.append(f"| {_label(index)} | {e['direction']} | {e['unit']} | {_fmt(e['original'], 5)} | "
-                     f"{_design(e['best'])} | {_fmt(e['best']['value'], 5)} | {_fmt(e['best_improvement_percent'], 3)} % | "
-                     f"{_design(e['worst'])} | {_fmt(e['worst']['value'], 5)} | {_fmt(e['worst_improvement_percent'], 3)} % |")
+        shown = _displayed(e["unit"])
+        lines.append(f"| {_label(index)} | {e['direction']} | {to_display(0.0, e['unit'])[1]} | {_fmt(shown(e['original']), 5)} | "
+                     f"{_design(e['best'])} | {_fmt(shown(e['best']['value']), 5)} | {_fmt(e['best_improvement_percent'], 3)} % | "
+                     f"{_design(e['worst'])} | {_fmt(shown(e['worst']['value']), 5)} | {_fmt(e['worst_improvement_percent'], 3)} % |")
     lines += ["", "Why these directions (change them with `--direction INDEX=higher|lower|target:VALUE`):", ""]
     for index, e in bw.items():
         lines.append(f"- {_label(index)}, {e['direction']}: {e['reason']}.")

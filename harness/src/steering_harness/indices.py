@@ -85,17 +85,17 @@ def at_frequency(frequency, values, frequency_wanted: float):
     return float(np.interp(frequency_wanted, frequency, values))
 
 
-def phase_deg(frequency, response, band: tuple[float, float]):
-    """Phase (deg) of ``response`` inside ``band``, unwrapped upward from the low end,
-    starting on the branch (-180, 180] there: (frequency, phase)."""
+def phase(frequency, response, band: tuple[float, float]):
+    """Phase (rad) of ``response`` inside ``band``, unwrapped upward from the low end,
+    starting on the branch (-pi, pi] there: (frequency, phase)."""
     inside = (frequency >= band[0] - 1e-12) & (frequency <= band[1] + 1e-12)
     f = frequency[inside]
-    return f, np.degrees(np.unwrap(np.angle(response[inside])))
+    return f, np.unwrap(np.angle(response[inside]))
 
 
 def delay_time(phase: float, frequency: float) -> float:
-    """tau = -phase / (360 f), s, phase in degrees."""
-    return -phase / (360.0 * frequency)
+    """tau = -phase / (2 pi f), s, phase in rad, frequency in Hz."""
+    return -phase / (2.0 * math.pi * frequency)
 
 
 def slope_between(x, y, low: float, high: float) -> tuple[float, float]:

@@ -7,7 +7,9 @@ time histories as a numpy structured array (columns in
 Indices are computed from the FMU's outputs and the vehicle's response only; the linear
 theory appears nowhere here except as the drivers' rough idea of the car.
 
-Arguments are checked before anything runs; a bad one raises ValueError (or
+Everything is SI (m/s, rad, rad/s): the arguments, the histories and the indices; the
+units people quote (km/h, deg) appear only where a table or a figure is written
+(:mod:`steering_harness.units`). Arguments are checked before anything runs; a bad one raises ValueError (or
 FileNotFoundError for a missing .fmu) with a message that names it.
 """
 
@@ -25,10 +27,19 @@ from .drivers import (ConstantRadiusDriver, HandsOff, LateralAccelerationHold, O
 from .fmu import TORQUE_MODE, SteeringModel
 from .master import CoSimulation, Progress
 from .theory import stability_factor
+from .units import DEG, GRAVITY, from_kmh, to_display
 from .vehicle import Vehicle, check_speed
 
-GRAVITY = 9.80665
-"""Standard gravity g, m/s^2 (for indices quoted in g)."""
+SWEPT_SINE_SPEED = from_kmh(80.0)
+"""Speed of the swept sine, m/s (80 km/h)."""
+SWEPT_SINE_AMPLITUDE = 25.0 * DEG
+"""Steering-wheel amplitude of the swept sine, rad (25 deg)."""
+RELEASE_SPEED = from_kmh(100.0)
+"""Speed of the steer release, m/s (100 km/h)."""
+RELEASE_LATERAL_ACCELERATION = 4.0
+"""Steady lateral acceleration before the release, m/s^2."""
+GRADIENT_RANGE = (0.05 * GRAVITY, 0.4 * GRAVITY)
+"""Lateral accelerations between which the steering-wheel angle gradient is fitted, m/s^2."""
 
 
 def _unit(unit: str, description: str):
@@ -39,11 +50,16 @@ class IndexRecord:
     """Mixin for the indices dataclasses: the scalar indices as rows (name, value, unit, description)."""
 
     def rows(self) -> list[tuple[str, float, str, str]]:
+        """(name, value, unit, description) of every scalar index, SI."""
         out = []
         for f in fields(self):
             if "unit" in f.metadata:
                 out.append((f.name, getattr(self, f.name), f.metadata["unit"], f.metadata["description"]))
         return out
+
+    def display_rows(self) -> list[tuple[str, float, str, str]]:
+        """:meth:`rows` in the units people quote (km/h, deg, deg/s), for tables."""
+        return [(name, *to_display(value, unit), description) for name, value, unit, description in self.rows()]
 
     def as_dict(self) -> dict[str, float]:
         return {name: value for name, value, _, _ in self.rows()}
@@ -73,28 +89,28 @@ def _driver_model(sim: CoSimulation, vehicle: Vehicle) -> SteadyStateModel:
 class SweptSineIndices(IndexRecord):
     """Indices of the swept-sine manoeuvre; ``curve`` and ``coherence`` are the frequency responses."""
 
-    speed: float = _unit("km/h", "vehicle speed")
-    amplitude: float = _unit("deg", "steering-wheel amplitude")
+    speed: float = _unit("m/s", "vehicle speed")
+    amplitude: float = _unit("rad", "steering-wheel amplitude")
     frequency_low: float = _unit("Hz", "lowest frequency of the sweep")
     frequency_high: float = _unit("Hz", "highest frequency of the sweep")
     gain_frequency: float = _unit("Hz", "frequency of the yaw-rate gain index")
-    yaw_rate_gain: float = _unit("1/s", "yaw-rate gain r/theta_sw ((deg/s)/deg) at gain_frequency")
-    yaw_rate_phase_at_gain_frequency: float = _unit("deg", "yaw-rate phase at gain_frequency")
+    yaw_rate_gain: float = _unit("1/s", "yaw-rate gain r/theta_sw ((rad/s)/rad) at gain_frequency")
+    yaw_rate_phase_at_gain_frequency: float = _unit("rad", "yaw-rate phase at gain_frequency")
     delay_frequency: float = _unit("Hz", "frequency of the delay-time indices")
-    lateral_acceleration_phase: float = _unit("deg", "phase of a_y over theta_sw at delay_frequency")
-    lateral_acceleration_delay: float = _unit("s", "lateral-acceleration delay time -phase/(360 f) at delay_frequency")
-    yaw_rate_phase: float = _unit("deg", "phase of r over theta_sw at delay_frequency")
-    yaw_rate_delay: float = _unit("s", "yaw-rate delay time -phase/(360 f) at delay_frequency")
+    lateral_acceleration_phase: float = _unit("rad", "phase of a_y over theta_sw at delay_frequency")
+    lateral_acceleration_delay: float = _unit("s", "lateral-acceleration delay time -phase/(2 pi f) at delay_frequency")
+    yaw_rate_phase: float = _unit("rad", "phase of r over theta_sw at delay_frequency")
+    yaw_rate_delay: float = _unit("s", "yaw-rate delay time -phase/(2 pi f) at delay_frequency")
     coherence_yaw_rate_min: float = _unit("1", "smallest coherence of r with theta_sw in the band")
     coherence_lateral_acceleration_min: float = _unit("1", "smallest coherence of a_y with theta_sw in the band")
     coherence_at_delay_frequency: float = _unit("1", "coherence of a_y with theta_sw at delay_frequency")
     curve: np.ndarray = field(default=None, repr=False)
-    """frequency (Hz), yawRateGain (1/s), yawRatePhase (deg), lateralAccelerationGain ((m/s^2)/rad), lateralAccelerationPhase (deg)."""
+    """frequency (Hz), yawRateGain (1/s), yawRatePhase (rad), lateralAccelerationGain ((m/s^2)/rad), lateralAccelerationPhase (rad)."""
     coherence: np.ndarray = field(default=None, repr=False)
     """frequency (Hz), yawRate, lateralAcceleration: coherence with the steering-wheel angle."""
 
 
-def swept_sine(fmu_path, *, speed: float = 80.0 / 3.6, amplitude: float = math.radians(25.0),
+def swept_sine(fmu_path, *, speed: float = SWEPT_SINE_SPEED, amplitude: float = SWEPT_SINE_AMPLITUDE,
                frequency_band: tuple[float, float] = (0.2, 2.0), sweep_duration: float = 60.0,
                lead_in_cycles: int = 4, lead_out_cycles: int = 10, tail: float = 3.0, gain_frequency: float = 0.2, delay_frequency: float = 1.0,
                vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
@@ -138,8 +154,8 @@ def swept_sine_indices(history: np.ndarray, *, frequency_band: tuple[float, floa
     r, ay = history["vehicle.yawRate"], history["vehicle.lateralAcceleration"]
     f, h_r = ix.transfer_function_estimate(x, r, rate)
     _, h_ay = ix.transfer_function_estimate(x, ay, rate)
-    f_band, phase_r = ix.phase_deg(f, h_r, frequency_band)
-    _, phase_ay = ix.phase_deg(f, h_ay, frequency_band)
+    f_band, phase_r = ix.phase(f, h_r, frequency_band)
+    _, phase_ay = ix.phase(f, h_ay, frequency_band)
     inside = (f >= frequency_band[0] - 1e-12) & (f <= frequency_band[1] + 1e-12)
     curve = np.zeros(f_band.size, dtype=[("frequency", "f8"), ("yawRateGain", "f8"), ("yawRatePhase", "f8"),
                                          ("lateralAccelerationGain", "f8"), ("lateralAccelerationPhase", "f8")])
@@ -158,8 +174,8 @@ def swept_sine_indices(history: np.ndarray, *, frequency_band: tuple[float, floa
     phase_ay_at = ix.at_frequency(f_band, phase_ay, delay_frequency)
     phase_r_at = ix.at_frequency(f_band, phase_r, delay_frequency)
     return SweptSineIndices(
-        speed=float(np.mean(history["vehicle.speed"])) * 3.6,
-        amplitude=math.degrees(amplitude),
+        speed=float(np.mean(history["vehicle.speed"])),
+        amplitude=amplitude,
         frequency_low=frequency_band[0], frequency_high=frequency_band[1],
         gain_frequency=gain_frequency,
         yaw_rate_gain=abs(ix.at_frequency(f, h_r, gain_frequency)),
@@ -182,20 +198,20 @@ class ConstantRadiusIndices(IndexRecord):
     """Indices of constant-radius cornering."""
 
     radius: float = _unit("m", "radius of the circle")
-    steering_wheel_angle_gradient: float = _unit("deg/(m/s^2)", "slope of theta_sw over a_y between the gradient limits")
-    steering_wheel_angle_gradient_per_g: float = _unit("deg/g", "the same slope per g (9.80665 m/s^2)")
+    steering_wheel_angle_gradient: float = _unit("rad/(m/s^2)", "slope of theta_sw over a_y between the gradient limits")
+    steering_wheel_angle_gradient_per_g: float = _unit("rad/g", "the same slope per g (9.80665 m/s^2)")
     gradient_low: float = _unit("m/s^2", "lower limit of the gradient fit (0.05 g)")
     gradient_high: float = _unit("m/s^2", "upper limit of the gradient fit (0.4 g)")
-    steering_wheel_angle_at_low: float = _unit("deg", "steering-wheel angle at the lower limit (0.05 g)")
+    steering_wheel_angle_at_low: float = _unit("rad", "steering-wheel angle at the lower limit (0.05 g)")
     radius_deviation_max: float = _unit("%", "largest deviation of the path radius V^2/a_y from R during the speed ramp")
     yaw_rate_radius_deviation_max: float = _unit("%", "largest deviation of V/r from R during the speed ramp")
-    speed_low: float = _unit("km/h", "speed at the start of the ramp")
-    speed_high: float = _unit("km/h", "speed at the end of the ramp")
+    speed_low: float = _unit("m/s", "speed at the start of the ramp")
+    speed_high: float = _unit("m/s", "speed at the end of the ramp")
 
 
 def constant_radius(fmu_path, *, radius: float = 100.0, start_lateral_acceleration: float = 0.03 * GRAVITY,
                     end_lateral_acceleration: float = 0.45 * GRAVITY, speed_rate: float = 0.15,
-                    settle_time: float = 10.0, gradient_range: tuple[float, float] = (0.05 * GRAVITY, 0.4 * GRAVITY),
+                    settle_time: float = 10.0, gradient_range: tuple[float, float] = GRADIENT_RANGE,
                     speed_update: float = 0.005, vehicle: Vehicle = Vehicle(),
                     steering_parameters: Mapping[str, float] | None = None, step_size: float = 1e-3,
                     progress: bool = False):
@@ -247,11 +263,11 @@ def constant_radius(fmu_path, *, radius: float = 100.0, start_lateral_accelerati
 
 
 def constant_radius_indices(history: np.ndarray, *, radius: float, ramp_start: float,
-                            gradient_range: tuple[float, float] = (0.05 * GRAVITY, 0.4 * GRAVITY)) -> ConstantRadiusIndices:
+                            gradient_range: tuple[float, float] = GRADIENT_RANGE) -> ConstantRadiusIndices:
     """Steering-wheel angle gradient and radius check of a constant-radius history."""
     ramp = history[history["time"] >= ramp_start]
     ay = ramp["vehicle.lateralAcceleration"]
-    sw = np.degrees(ramp["steeringWheel.angle"])
+    sw = ramp["steeringWheel.angle"]
     low, high = gradient_range
     if ay.max() < high or ay.min() > low:
         raise ValueError(f"the run covers a_y from {ay.min():.3f} to {ay.max():.3f} m/s^2, not the gradient range {gradient_range!r}")
@@ -267,7 +283,7 @@ def constant_radius_indices(history: np.ndarray, *, radius: float, ramp_start: f
         steering_wheel_angle_at_low=ix.local_value(ay, sw, low, 0.005 * GRAVITY),
         radius_deviation_max=100.0 * float(np.max(np.abs(path_radius / radius - 1.0))),
         yaw_rate_radius_deviation_max=100.0 * float(np.max(np.abs(yaw_radius / radius - 1.0))),
-        speed_low=float(speed[0]) * 3.6, speed_high=float(speed[-1]) * 3.6)
+        speed_low=float(speed[0]), speed_high=float(speed[-1]))
 
 
 # --- 3. steer release ---------------------------------------------------------------------
@@ -276,19 +292,20 @@ def constant_radius_indices(history: np.ndarray, *, radius: float, ramp_start: f
 class SteerReleaseIndices(IndexRecord):
     """Indices of cornering with steer release."""
 
-    speed: float = _unit("km/h", "vehicle speed")
+    speed: float = _unit("m/s", "vehicle speed")
     release_time: float = _unit("s", "time of the release (switch to torque mode, 0 N.m)")
     lateral_acceleration_at_release: float = _unit("m/s^2", "lateral acceleration at the release")
-    steering_wheel_angle_at_release: float = _unit("deg", "steering-wheel angle held before the release")
-    yaw_rate_at_release: float = _unit("deg/s", "yaw rate at the release")
-    yaw_rate_first_peak: float = _unit("deg/s", "first peak of the yaw rate after the release")
+    steering_wheel_angle_at_release: float = _unit("rad", "steering-wheel angle held before the release")
+    yaw_rate_at_release: float = _unit("rad/s", "yaw rate at the release")
+    yaw_rate_first_peak: float = _unit("rad/s", "first peak of the yaw rate after the release")
     time_to_first_peak: float = _unit("s", "time from the release to the first yaw-rate peak")
-    yaw_rate_final: float = _unit("deg/s", "final steady yaw rate (mean of the last second)")
+    yaw_rate_final: float = _unit("rad/s", "final steady yaw rate (mean of the last second)")
     yaw_rate_magnitude_ratio: float = _unit("1", "(first peak - value at release)/(final value - value at release)")
-    steering_wheel_angle_first_peak: float = _unit("deg", "first steering-wheel angle peak after the release (overshoot through centre)")
+    steering_wheel_angle_first_peak: float = _unit("rad", "first steering-wheel angle peak after the release (overshoot through centre)")
 
 
-def steer_release(fmu_path, *, speed: float = 100.0 / 3.6, lateral_acceleration: float = 4.0, ramp_time: float = 2.0,
+def steer_release(fmu_path, *, speed: float = RELEASE_SPEED, lateral_acceleration: float = RELEASE_LATERAL_ACCELERATION,
+                  ramp_time: float = 2.0,
                   settle_time: float = 5.0, hold_time: float = 2.0, after_release: float = 6.0,
                   vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
                   step_size: float = 1e-3, progress: bool = False):
@@ -307,7 +324,8 @@ def steer_release(fmu_path, *, speed: float = 100.0 / 3.6, lateral_acceleration:
     return history, steer_release_indices(history, release_time=release_time)
 
 
-def steer_release_history(fmu_path, *, speed: float = 100.0 / 3.6, lateral_acceleration: float = 4.0,
+def steer_release_history(fmu_path, *, speed: float = RELEASE_SPEED,
+                          lateral_acceleration: float = RELEASE_LATERAL_ACCELERATION,
                           ramp_time: float = 2.0, settle_time: float = 5.0, hold_time: float = 2.0,
                           after_release: float = 6.0, vehicle: Vehicle = Vehicle(),
                           steering_parameters: Mapping[str, float] | None = None, step_size: float = 1e-3,
@@ -347,8 +365,8 @@ def steer_release_history(fmu_path, *, speed: float = 100.0 / 3.6, lateral_accel
 def steer_release_indices(history: np.ndarray, *, release_time: float) -> SteerReleaseIndices:
     """Yaw-rate magnitude ratio and companions of a steer-release history."""
     t = history["time"]
-    r = np.degrees(history["vehicle.yawRate"])
-    sw = np.degrees(history["steeringWheel.angle"])
+    r = history["vehicle.yawRate"]
+    sw = history["steeringWheel.angle"]
     k = int(np.searchsorted(t, release_time - 1e-9))
     last_second = t >= t[-1] - 1.0
     final = float(np.mean(r[last_second]))
@@ -356,7 +374,7 @@ def steer_release_indices(history: np.ndarray, *, release_time: float) -> SteerR
     sw_final = float(np.mean(sw[last_second]))
     _, sw_peak = ix.first_peak(t, sw, t[k], sw_final)
     return SteerReleaseIndices(
-        speed=float(history["vehicle.speed"][k]) * 3.6,
+        speed=float(history["vehicle.speed"][k]),
         release_time=float(t[k]),
         lateral_acceleration_at_release=float(history["vehicle.lateralAcceleration"][k]),
         steering_wheel_angle_at_release=float(sw[k]),
@@ -374,13 +392,13 @@ def steer_release_indices(history: np.ndarray, *, release_time: float) -> SteerR
 class ReleasedSteeringIndices(IndexRecord):
     """How the released steering's oscillation develops (free control)."""
 
-    speed: float = _unit("km/h", "vehicle speed")
-    initial_steering_wheel_angle: float = _unit("deg", "steering-wheel angle at the start, hands off")
+    speed: float = _unit("m/s", "vehicle speed")
+    initial_steering_wheel_angle: float = _unit("rad", "steering-wheel angle at the start, hands off")
     growth_rate: float = _unit("1/s", "growth rate of the steering-wheel oscillation (negative: decays)")
     frequency: float = _unit("Hz", "frequency of the steering-wheel oscillation")
 
 
-def released_steering(fmu_path, *, speed: float, steering_wheel_angle: float = math.radians(5.0),
+def released_steering(fmu_path, *, speed: float, steering_wheel_angle: float = 5.0 * DEG,
                       duration: float = 8.0, skip: float = 1.0, vehicle: Vehicle = Vehicle(),
                       steering_parameters: Mapping[str, float] | None = None, step_size: float = 1e-3,
                       progress: bool = False):
@@ -411,5 +429,5 @@ def released_steering(fmu_path, *, speed: float, steering_wheel_angle: float = m
     frequency = (0.5 * (crossings.size - 1) / (late["time"][crossings[-1]] - late["time"][crossings[0]])
                  if crossings.size >= 3 else math.nan)
     return history, ReleasedSteeringIndices(
-        speed=speed * 3.6, initial_steering_wheel_angle=math.degrees(steering_wheel_angle),
+        speed=speed, initial_steering_wheel_angle=steering_wheel_angle,
         growth_rate=ix.envelope_growth_rate(late["time"], sw), frequency=frequency)

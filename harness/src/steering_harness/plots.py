@@ -2,7 +2,8 @@
 
 Each figure says what it shows without the code: the manoeuvre and its parameters in
 the title, units on every axis, a legend for every line, the indices marked where they
-are read off.
+are read off. The histories and indices arrive in SI; the figures show km/h and degrees
+(:mod:`steering_harness.units`).
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 import numpy as np  # noqa: E402
 
-from .manoeuvres import GRAVITY  # noqa: E402
+from .units import DEG, GRAVITY, to_kmh  # noqa: E402
 
 FIGURE_DPI = 110
 
@@ -54,7 +55,7 @@ def swept_sine_time(history, indices, path, *, setup: str, sweep=None) -> None:
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper left")
-    _title(axes[0], f"Swept sine at {indices.speed:.0f} km/h, steering-wheel amplitude {indices.amplitude:.0f} deg, "
+    _title(axes[0], f"Swept sine at {to_kmh(indices.speed):.0f} km/h, steering-wheel amplitude {indices.amplitude / DEG:.0f} deg, "
                     f"{indices.frequency_low:g}-{indices.frequency_high:g} Hz", setup)
     _finish(fig, path)
 
@@ -65,22 +66,22 @@ def swept_sine_frequency_response(indices, path, *, setup: str, theory: dict[str
     f = c["frequency"]
     fig, axes = plt.subplots(4, 1, figsize=(10, 12), sharex=True)
     axes[0].plot(f, c["yawRateGain"], color="k", lw=1.6, label="co-simulation (H1 estimate)")
-    axes[1].plot(f, c["lateralAccelerationGain"] * math.pi / 180.0, color="k", lw=1.6, label="co-simulation (H1 estimate)")
-    axes[2].plot(f, c["yawRatePhase"], color="C4", lw=1.6, label="yaw rate, co-simulation")
-    axes[2].plot(f, c["lateralAccelerationPhase"], color="C5", lw=1.6, label="lateral acceleration, co-simulation")
+    axes[1].plot(f, c["lateralAccelerationGain"] * DEG, color="k", lw=1.6, label="co-simulation (H1 estimate)")
+    axes[2].plot(f, c["yawRatePhase"] / DEG, color="C4", lw=1.6, label="yaw rate, co-simulation")
+    axes[2].plot(f, c["lateralAccelerationPhase"] / DEG, color="C5", lw=1.6, label="lateral acceleration, co-simulation")
     styles = {"rigid steering, on-centre ratio": ":", "gear compliance as C_f,eff": "--",
               "full linear steering model": "-."}
     for label, (ft, h_r, h_ay) in (theory or {}).items():
         ls = styles.get(label, "--")
         axes[0].plot(ft, np.abs(h_r), color="C0", ls=ls, lw=1.1, label=f"theory: {label}")
-        axes[1].plot(ft, np.abs(h_ay) * math.pi / 180.0, color="C0", ls=ls, lw=1.1, label=f"theory: {label}")
+        axes[1].plot(ft, np.abs(h_ay) * DEG, color="C0", ls=ls, lw=1.1, label=f"theory: {label}")
         axes[2].plot(ft, np.degrees(np.unwrap(np.angle(h_r))), color="C4", ls=ls, lw=1.0, alpha=0.8)
         axes[2].plot(ft, np.degrees(np.unwrap(np.angle(h_ay))), color="C5", ls=ls, lw=1.0, alpha=0.8,
                      label=f"theory: {label}")
     axes[0].plot([indices.gain_frequency], [indices.yaw_rate_gain], "o", color="C3",
                  label=f"index: {indices.yaw_rate_gain:.4f} 1/s at {indices.gain_frequency:g} Hz")
-    axes[2].plot([indices.delay_frequency], [indices.lateral_acceleration_phase], "o", color="C3",
-                 label=f"index: {indices.lateral_acceleration_phase:.2f} deg at {indices.delay_frequency:g} Hz "
+    axes[2].plot([indices.delay_frequency], [indices.lateral_acceleration_phase / DEG], "o", color="C3",
+                 label=f"index: {indices.lateral_acceleration_phase / DEG:.2f} deg at {indices.delay_frequency:g} Hz "
                        f"(delay {1000 * indices.lateral_acceleration_delay:.1f} ms)")
     axes[3].plot(coh["frequency"], coh["yawRate"], "o-", color="C4", ms=3, label="yaw rate")
     axes[3].plot(coh["frequency"], coh["lateralAcceleration"], "s-", color="C5", ms=3, label="lateral acceleration")
@@ -94,7 +95,8 @@ def swept_sine_frequency_response(indices, path, *, setup: str, theory: dict[str
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize=8)
-    _title(axes[0], f"Frequency response, swept sine at {indices.speed:.0f} km/h, amplitude {indices.amplitude:.0f} deg", setup)
+    _title(axes[0], f"Frequency response, swept sine at {to_kmh(indices.speed):.0f} km/h, amplitude "
+                    f"{indices.amplitude / DEG:.0f} deg", setup)
     _finish(fig, path)
 
 
@@ -112,9 +114,9 @@ def constant_radius(history, indices, path, *, setup: str, ramp_start: float,
     slope, intercept = np.polyfit(ay[inside], sw[inside], 1)
     xs = np.array([lo, hi])
     ax.plot(xs, slope * xs + intercept, color="C3", lw=2.5, alpha=0.6,
-            label=f"fit 0.05-0.4 g: gradient {indices.steering_wheel_angle_gradient:.3f} deg/(m/s$^2$)")
-    ax.plot([lo], [indices.steering_wheel_angle_at_low], "o", color="C3",
-            label=f"{indices.steering_wheel_angle_at_low:.2f} deg at 0.05 g")
+            label=f"fit 0.05-0.4 g: gradient {indices.steering_wheel_angle_gradient / DEG:.3f} deg/(m/s$^2$)")
+    ax.plot([lo], [indices.steering_wheel_angle_at_low / DEG], "o", color="C3",
+            label=f"{indices.steering_wheel_angle_at_low / DEG:.2f} deg at 0.05 g")
     styles = {"rigid steering, on-centre ratio": ":", "gear compliance as C_f,eff": "--"}
     for label, (a, s) in (theory or {}).items():
         ax.plot(a, np.degrees(s), color="C0", ls=styles.get(label, "--"), lw=1.1, label=f"theory: {label}")
@@ -126,8 +128,8 @@ def constant_radius(history, indices, path, *, setup: str, ramp_start: float,
     secondary.set_xlabel("lateral acceleration [g]")
     ax.legend(loc="upper left", fontsize=9)
     ax.grid(True, alpha=0.3)
-    _title(ax, f"Constant radius R = {indices.radius:g} m, speed raised slowly from {indices.speed_low:.0f} to "
-               f"{indices.speed_high:.0f} km/h", setup, pad=28)
+    _title(ax, f"Constant radius R = {indices.radius:g} m, speed raised slowly from {to_kmh(indices.speed_low):.0f} to "
+               f"{to_kmh(indices.speed_high):.0f} km/h", setup, pad=28)
     ax = axes[1]
     ax.plot(ay, 100.0 * (ramp["vehicle.speed"] ** 2 / ay / indices.radius - 1.0), color="C0", label="path radius V$^2$/a$_y$")
     ax.plot(ay, 100.0 * (ramp["vehicle.speed"] / ramp["vehicle.yawRate"] / indices.radius - 1.0), color="C1", label="V/r")
@@ -147,10 +149,12 @@ def steer_release(history, indices, path, *, setup: str, before: float = 1.0) ->
     shown = t >= -before
     fig, axes = plt.subplots(3, 1, figsize=(10, 10), sharex=True)
     axes[0].plot(t[shown], np.degrees(history["vehicle.yawRate"][shown]), color="C4", lw=1.5, label="yaw rate")
-    axes[0].plot([0.0], [indices.yaw_rate_at_release], "o", color="k", label=f"at release {indices.yaw_rate_at_release:.2f} deg/s")
-    axes[0].plot([indices.time_to_first_peak], [indices.yaw_rate_first_peak], "v", color="C3",
-                 label=f"first peak {indices.yaw_rate_first_peak:.2f} deg/s after {indices.time_to_first_peak:.3f} s")
-    axes[0].axhline(indices.yaw_rate_final, color="0.4", ls="--", lw=0.9, label=f"final {indices.yaw_rate_final:.2f} deg/s")
+    at_release, first_peak, final = (x / DEG for x in (indices.yaw_rate_at_release, indices.yaw_rate_first_peak,
+                                                       indices.yaw_rate_final))
+    axes[0].plot([0.0], [at_release], "o", color="k", label=f"at release {at_release:.2f} deg/s")
+    axes[0].plot([indices.time_to_first_peak], [first_peak], "v", color="C3",
+                 label=f"first peak {first_peak:.2f} deg/s after {indices.time_to_first_peak:.3f} s")
+    axes[0].axhline(final, color="0.4", ls="--", lw=0.9, label=f"final {final:.2f} deg/s")
     axes[0].set_ylabel("yaw rate [deg/s]")
     axes[0].text(0.98, 0.95, f"yaw-rate magnitude ratio {indices.yaw_rate_magnitude_ratio:.3f}", transform=axes[0].transAxes,
                  ha="right", va="top", fontsize=11, bbox=dict(facecolor="white", alpha=0.8, edgecolor="0.7"))
@@ -158,7 +162,7 @@ def steer_release(history, indices, path, *, setup: str, before: float = 1.0) ->
     axes[1].plot(t[shown], np.degrees(history["wheel.angleMean"][shown]) * 10.0, color="C2", lw=1.0, ls="--",
                  label="mean road-wheel angle x 10")
     axes[1].set_ylabel("angle [deg]")
-    axes[2].plot(t[shown], history["steeringWheel.torque"][shown], color="C1", lw=1.2, label="steering-wheel torque (reaction, then 0 N.m hands off)")
+    axes[2].plot(t[shown], history["steeringWheel.torque"][shown], color="C1", lw=1.2, label="steering-wheel torque the driver applies (then 0 N.m hands off)")
     axes[2].plot(t[shown], history["vehicle.lateralAcceleration"][shown], color="C5", lw=1.2, label="lateral acceleration [m/s$^2$]")
     axes[2].set_ylabel("torque [N.m] / a$_y$ [m/s$^2$]")
     axes[2].set_xlabel("time from release [s]")
@@ -166,8 +170,9 @@ def steer_release(history, indices, path, *, setup: str, before: float = 1.0) ->
         ax.axvline(0.0, color="k", lw=0.8, ls=":")
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper right" if ax is not axes[0] else "lower right", fontsize=9)
-    _title(axes[0], f"Steer release at {indices.speed:.0f} km/h from a steady {indices.lateral_acceleration_at_release:.2f} m/s$^2$ "
-                    f"(angle mode, wheel held at {indices.steering_wheel_angle_at_release:.1f} deg, then hands off)", setup)
+    _title(axes[0], f"Steer release at {to_kmh(indices.speed):.0f} km/h from a steady "
+                    f"{indices.lateral_acceleration_at_release:.2f} m/s$^2$ (angle mode, wheel held at "
+                    f"{indices.steering_wheel_angle_at_release / DEG:.1f} deg, then hands off)", setup)
     _finish(fig, path)
 
 

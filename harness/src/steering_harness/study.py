@@ -33,15 +33,16 @@ import numpy as np
 from . import plots
 from . import ratio_study as rs
 from . import sweeps
+from . import indices as ix
 from . import theory as th
 from .drivers import SweptSine
 from .fmu import SteeringModel, default_fmu_path, read_steering_constants
-from .manoeuvres import constant_radius, steer_release, swept_sine
+from .manoeuvres import RELEASE_SPEED, SWEPT_SINE_SPEED, constant_radius, steer_release, swept_sine
+from .units import DEG, to_display, to_kmh
 from .vehicle import Vehicle
 
-SWEPT_SINE_SPEED = 80.0 / 3.6
-RELEASE_SPEED = 100.0 / 3.6
 CIRCLE_SETTLE_TIME = 10.0
+"""Straight-ahead settling on the circle before the speed ramp, s."""
 
 
 def describe_setup(model: SteeringModel, steering_parameters: Mapping[str, float] | None, vehicle: Vehicle) -> str:
@@ -62,7 +63,7 @@ def theory_check(swept, radius_indices, steering: th.SteeringConstants, vehicle:
     """Rows (quantity, unit, simulated, rigid, compliance, full linear) comparing the run with the theory."""
     i = steering.overall_ratio
     cf_eff = th.effective_front_cornering_stiffness(vehicle, steering)
-    v = swept.speed / 3.6
+    v = swept.speed
     fg, fd = swept.gain_frequency, swept.delay_frequency
 
     def responses(f):
@@ -74,12 +75,12 @@ def theory_check(swept, radius_indices, steering: th.SteeringConstants, vehicle:
         return rigid, comp, full
 
     g_rigid, g_comp, g_full = (abs(x[0]) for x in responses(fg))
-    p_rigid, p_comp, p_full = (math.degrees(np.angle(x[1])) for x in responses(fd))
-    grad_rigid = math.degrees(th.steering_wheel_angle_gradient(vehicle, i))
-    grad_comp = math.degrees(th.steering_wheel_angle_gradient(vehicle, i, cf_eff))
+    p_rigid, p_comp, p_full = (float(np.angle(x[1])) for x in responses(fd))
+    grad_rigid = th.steering_wheel_angle_gradient(vehicle, i)
+    grad_comp = th.steering_wheel_angle_gradient(vehicle, i, cf_eff)
     low = radius_indices.gradient_low
-    sw_rigid = math.degrees(th.steady_state_steering_wheel_angle(radius_indices.radius, low, vehicle, i))
-    sw_comp = math.degrees(th.steady_state_steering_wheel_angle(radius_indices.radius, low, vehicle, i, cf_eff))
+    sw_rigid = th.steady_state_steering_wheel_angle(radius_indices.radius, low, vehicle, i)
+    sw_comp = th.steady_state_steering_wheel_angle(radius_indices.radius, low, vehicle, i, cf_eff)
     v_rigid = th.free_control_critical_speed(vehicle, steering)
     v_full = th.free_control_critical_speed(vehicle, steering, rigid=False)
     ev_rigid = _steering_mode(th.free_control_eigenvalues(release_speed, vehicle, steering))
@@ -87,27 +88,30 @@ def theory_check(swept, radius_indices, steering: th.SteeringConstants, vehicle:
     nan = math.nan
 
     def row(quantity, unit, simulated, rigid, compliance, full):
-        return dict(quantity=quantity, unit=unit, simulated=simulated, rigid_theory=rigid,
-                    compliance_theory=compliance, full_linear_model=full)
+        """A table row: SI values in, the units people quote out."""
+        values = [to_display(x, unit)[0] for x in (simulated, rigid, compliance, full)]
+        return dict(quantity=quantity, unit=to_display(0.0, unit)[1], simulated=values[0], rigid_theory=values[1],
+                    compliance_theory=values[2], full_linear_model=values[3])
 
+    kmh, release_kmh = to_kmh(swept.speed), to_kmh(release_speed)
     return [
-        row(f"yaw-rate gain at {fg:g} Hz, {swept.speed:.0f} km/h", "1/s", swept.yaw_rate_gain, g_rigid, g_comp, g_full),
-        row(f"steady-state yaw-rate gain, {swept.speed:.0f} km/h", "1/s", nan,
+        row(f"yaw-rate gain at {fg:g} Hz, {kmh:.0f} km/h", "1/s", swept.yaw_rate_gain, g_rigid, g_comp, g_full),
+        row(f"steady-state yaw-rate gain, {kmh:.0f} km/h", "1/s", nan,
             th.steady_state_yaw_rate_gain(v, vehicle, i), th.steady_state_yaw_rate_gain(v, vehicle, i, cf_eff),
             abs(th.compliant_angle_input_response(1e-6, v, vehicle, steering)[0])),
-        row(f"lateral-acceleration phase at {fd:g} Hz", "deg", swept.lateral_acceleration_phase, p_rigid, p_comp, p_full),
+        row(f"lateral-acceleration phase at {fd:g} Hz", "rad", swept.lateral_acceleration_phase, p_rigid, p_comp, p_full),
         row(f"lateral-acceleration delay at {fd:g} Hz", "s", swept.lateral_acceleration_delay,
-            th.delay_time(p_rigid, fd), th.delay_time(p_comp, fd), th.delay_time(p_full, fd)),
-        row("steering-wheel angle gradient, R = %g m" % radius_indices.radius, "deg/(m/s^2)",
+            ix.delay_time(p_rigid, fd), ix.delay_time(p_comp, fd), ix.delay_time(p_full, fd)),
+        row("steering-wheel angle gradient, R = %g m" % radius_indices.radius, "rad/(m/s^2)",
             radius_indices.steering_wheel_angle_gradient, grad_rigid, grad_comp, nan),
-        row("steering-wheel angle at 0.05 g", "deg", radius_indices.steering_wheel_angle_at_low, sw_rigid, sw_comp, nan),
+        row("steering-wheel angle at 0.05 g", "rad", radius_indices.steering_wheel_angle_at_low, sw_rigid, sw_comp, nan),
         row("stability factor K", "s^2/m^2", nan, th.stability_factor(vehicle), th.stability_factor(vehicle, cf_eff), nan),
         row("effective front cornering stiffness", "N/rad", nan, vehicle.front_cornering_stiffness, cf_eff, nan),
-        row("free control: critical speed (none below 100 m/s = NaN)", "km/h", nan,
-            nan if v_rigid is None else 3.6 * v_rigid, nan, nan if v_full is None else 3.6 * v_full),
-        row(f"free control at {3.6 * release_speed:.0f} km/h: steering-mode frequency", "Hz", nan,
+        row("free control: critical speed (none below 100 m/s = NaN)", "m/s", nan,
+            nan if v_rigid is None else v_rigid, nan, nan if v_full is None else v_full),
+        row(f"free control at {release_kmh:.0f} km/h: steering-mode frequency", "Hz", nan,
             ev_rigid[0], nan, ev_full[0]),
-        row(f"free control at {3.6 * release_speed:.0f} km/h: steering-mode damping ratio", "1", nan,
+        row(f"free control at {release_kmh:.0f} km/h: steering-mode damping ratio", "1", nan,
             ev_rigid[1], nan, ev_full[1]),
     ]
 
@@ -157,7 +161,7 @@ def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_
     i = steering.overall_ratio
     cf_eff = th.effective_front_cornering_stiffness(vehicle, steering)
     f = sine.curve["frequency"]
-    v = sine.speed / 3.6
+    v = sine.speed
     sine_theory = {
         "rigid steering, on-centre ratio": (f, th.yaw_rate_transfer_function(v, vehicle, i).frequency_response(f),
                                             th.lateral_acceleration_transfer_function(v, vehicle, i).frequency_response(f)),
@@ -276,7 +280,7 @@ def _write_indices(out: pathlib.Path, manoeuvres: dict) -> None:
         writer = csv.writer(f)
         writer.writerow(["manoeuvre", "index", "value", "unit", "description"])
         for name, indices in manoeuvres.items():
-            for index, value, unit, description in indices.rows():
+            for index, value, unit, description in indices.display_rows():
                 writer.writerow([name, index, f"{value:.10g}", unit, description])
 
 
@@ -295,7 +299,8 @@ def _write_frequency_response(path: pathlib.Path, indices) -> None:
         writer.writerow(["frequency_Hz", "yaw_rate_gain_1_per_s", "yaw_rate_phase_deg",
                          "lateral_acceleration_gain_m_per_s2_per_rad", "lateral_acceleration_phase_deg"])
         for row in c:
-            writer.writerow([f"{x:.8g}" for x in row])
+            f, gain_r, phase_r, gain_ay, phase_ay = row
+            writer.writerow([f"{x:.8g}" for x in (f, gain_r, phase_r / DEG, gain_ay, phase_ay / DEG)])
 
 
 def _fmt(value: float, digits: int = 4) -> str:
@@ -349,7 +354,7 @@ def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: li
         lines.append(f"| {a} | {b} | {c} | {d} |")
     lines += ["", "## Indices", "", "| manoeuvre | index | value | unit | meaning |", "|---|---|---|---|---|"]
     for name, indices in manoeuvres.items():
-        for index, value, unit, description in indices.rows():
+        for index, value, unit, description in indices.display_rows():
             lines.append(f"| {name.replace('_', ' ')} | `{index}` | {_fmt(value, 5)} | {unit} | {description} |")
     lines += ["", "## Cross-check with the linear theory", "",
               "Rigid: single track with the FMU's on-centre overall ratio. Compliance: the gear stiffness folded "

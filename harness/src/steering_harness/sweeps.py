@@ -67,8 +67,8 @@ from .manoeuvres import (ConstantRadiusIndices, SteerReleaseIndices, SweptSineIn
 from .ratio_study import ORIGINAL_DESIGN
 from .vehicle import Vehicle
 
-CACHE_FORMAT = 1
-"""Version of the task and cache-file layout; part of every key."""
+CACHE_FORMAT = 2
+"""Version of the task and cache-file layout; part of every key (2: indices in SI units)."""
 
 MANOEUVRES = {"swept_sine": swept_sine, "constant_radius": constant_radius, "steer_release": steer_release}
 """The study's three manoeuvres, in the order a point runs them."""

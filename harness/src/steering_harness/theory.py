@@ -209,11 +209,6 @@ def lateral_acceleration_transfer_function(speed: float, vehicle: Vehicle, overa
     return TransferFunction(numerator, overall_ratio * _vehicle_denominator(speed, vehicle, cf))
 
 
-def delay_time(phase_deg: float, frequency_hz: float) -> float:
-    """tau = -phase / (360 f), s: the time delay that a phase lag (deg) at f (Hz) is worth."""
-    return -phase_deg / (360.0 * frequency_hz)
-
-
 # --- the full linear model of steering system and vehicle -----------------------------
 
 def _steering_rows(speed: float, vehicle: Vehicle, steering: SteeringConstants):
