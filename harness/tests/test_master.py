@@ -8,6 +8,7 @@ import pytest
 from steering_harness import CoSimulation
 from steering_harness.drivers import HandsOff, OpenLoop
 from steering_harness.fmu import TORQUE_MODE
+from steering_harness.vehicle import Vehicle
 
 
 def test_row_k_holds_the_inputs_and_outputs_of_t_k(fmu_path):
@@ -81,3 +82,18 @@ def test_the_master_sends_the_drivers_rate_as_the_input_derivative(fmu_path):
 def test_the_master_refuses_steps_above_its_limit(fmu_path):
     with pytest.raises(ValueError, match=r"step_size = 0.11 s is refused: the communication step must lie in \(0, 0.1\] s"):
         CoSimulation(fmu_path, speed=20.0, duration=1.0, step_size=0.11)
+
+
+def test_the_loop_uses_the_vehicles_one_tyre_model(fmu_path):
+    """Lateral acceleration and kingpin moments recorded by the hot loop are the vehicle
+    model's own, evaluated on the recorded state and wheel angles."""
+    steps, car = 500, Vehicle()
+    angle = 0.3 * np.sin(2 * np.pi * 0.8 * np.arange(steps + 1) * 1e-3)
+    with CoSimulation(fmu_path, speed=25.0, duration=steps * 1e-3, vehicle=car) as sim:
+        sim.advance(steps, OpenLoop(angle, 1e-3))
+        h = sim.history()
+    state = (h["vehicle.lateralVelocity"], h["vehicle.yawRate"], h["wheel.angleLeft"], h["wheel.angleRight"], 25.0)
+    np.testing.assert_allclose(h["vehicle.lateralAcceleration"], car.lateral_acceleration(*state), rtol=1e-12, atol=1e-12)
+    left, right = car.kingpin_moments(*state)
+    np.testing.assert_allclose(h["kingpin.momentLeft"], left, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(h["kingpin.momentRight"], right, rtol=1e-12, atol=1e-12)

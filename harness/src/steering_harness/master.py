@@ -195,9 +195,7 @@ class CoSimulation:
         v = self.vehicle
         d = self._discretisation
         speed, h = self.speed, self.step_size
-        inv_speed, inv_mass = 1.0 / speed, 1.0 / v.mass
-        half_cf, cr = 0.5 * v.front_cornering_stiffness, v.rear_cornering_stiffness
-        a, b, trail = v.cg_to_front_axle, v.cg_to_rear_axle, v.trail
+        tyre_forces, inv_mass, trail = v.tyre_forces, 1.0 / v.mass, v.trail
         # delta_m = (delta_L + delta_R)/2: the input coefficients take the sum
         (p00, p01), (p10, p11) = d.transition
         g0v, g0r = 0.5 * d.input_start
@@ -219,10 +217,8 @@ class CoSimulation:
         try:
             for k in range(self.step, self.step + steps):
                 t = k * h
-                slip_front = (vy + a * r) * inv_speed
-                force_left = half_cf * (left - slip_front)
-                force_right = half_cf * (right - slip_front)
-                ay = (force_left + force_right - cr * (vy - b * r) * inv_speed) * inv_mass
+                force_left, force_right, force_rear = tyre_forces(vy, r, left, right, speed)
+                ay = (force_left + force_right + force_rear) * inv_mass
                 moment_left = -trail * force_left
                 moment_right = -trail * force_right
                 inputs[0], rate[0] = command(k, t, r, ay)
@@ -272,12 +268,12 @@ class CoSimulation:
         vy, r = data[:, col["vehicle.lateralVelocity"]], data[:, col["vehicle.yawRate"]]
         left, right = data[:, col["wheel.angleLeft"]], data[:, col["wheel.angleRight"]]
         v = self.vehicle
-        force_left, force_right = v.front_tyre_forces(vy, r, left, right, speed)
+        force_left, force_right, force_rear = v.tyre_forces(vy, r, left, right, speed)
         slip_front = (vy + v.cg_to_front_axle * r) / speed
         derived = {
             "tyre.forceLeft": force_left,
             "tyre.forceRight": force_right,
-            "tyre.forceRear": v.rear_tyre_force(vy, r, speed),
+            "tyre.forceRear": force_rear,
             "tyre.slipAngleLeft": left - slip_front,
             "tyre.slipAngleRight": right - slip_front,
             "tyre.slipAngleRear": -(vy - v.cg_to_rear_axle * r) / speed,

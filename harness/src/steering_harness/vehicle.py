@@ -145,15 +145,25 @@ class Vehicle:
         return Discretisation(speed=speed, step_size=step_size, transition=phi,
                               input_start=gamma_a - gamma_b, input_end=gamma_b)
 
-    def front_tyre_forces(self, lateral_velocity, yaw_rate, wheel_angle_left, wheel_angle_right, speed):
-        """Lateral forces of the left and right front tyres, N (arrays or floats)."""
+    def tyre_forces(self, lateral_velocity, yaw_rate, wheel_angle_left, wheel_angle_right, speed):
+        """The tyre model: lateral forces of the left and right front tyres and of the rear axle, N.
+
+        Floats or numpy arrays alike; the master's loop calls it every step and the history
+        derives its tyre columns from it, so there is one tyre model.
+        """
         front_slip_of_axle = (lateral_velocity + self.cg_to_front_axle * yaw_rate) / speed
         half = 0.5 * self.front_cornering_stiffness
-        return half * (wheel_angle_left - front_slip_of_axle), half * (wheel_angle_right - front_slip_of_axle)
+        rear = -self.rear_cornering_stiffness * (lateral_velocity - self.cg_to_rear_axle * yaw_rate) / speed
+        return half * (wheel_angle_left - front_slip_of_axle), half * (wheel_angle_right - front_slip_of_axle), rear
+
+    def front_tyre_forces(self, lateral_velocity, yaw_rate, wheel_angle_left, wheel_angle_right, speed):
+        """Lateral forces of the left and right front tyres, N (arrays or floats)."""
+        left, right, _ = self.tyre_forces(lateral_velocity, yaw_rate, wheel_angle_left, wheel_angle_right, speed)
+        return left, right
 
     def rear_tyre_force(self, lateral_velocity, yaw_rate, speed):
         """Lateral force of the rear axle, N."""
-        return -self.rear_cornering_stiffness * (lateral_velocity - self.cg_to_rear_axle * yaw_rate) / speed
+        return self.tyre_forces(lateral_velocity, yaw_rate, 0.0, 0.0, speed)[2]
 
     def kingpin_moments(self, lateral_velocity, yaw_rate, wheel_angle_left, wheel_angle_right, speed):
         """Kingpin moments M_L, M_R = -F_y,i (t_p + t_m), N.m, positive when they steer the wheel left."""
@@ -162,8 +172,8 @@ class Vehicle:
 
     def lateral_acceleration(self, lateral_velocity, yaw_rate, wheel_angle_left, wheel_angle_right, speed):
         """Lateral acceleration a_y = v_y_dot + V r = (F_yf + F_yr) / m, m/s2."""
-        left, right = self.front_tyre_forces(lateral_velocity, yaw_rate, wheel_angle_left, wheel_angle_right, speed)
-        return (left + right + self.rear_tyre_force(lateral_velocity, yaw_rate, speed)) / self.mass
+        left, right, rear = self.tyre_forces(lateral_velocity, yaw_rate, wheel_angle_left, wheel_angle_right, speed)
+        return (left + right + rear) / self.mass
 
 
 @dataclass(frozen=True)
