@@ -15,6 +15,7 @@ import math
 import os
 import pathlib
 import shutil
+import weakref
 import zipfile
 from ctypes import byref
 from typing import Mapping
@@ -52,6 +53,11 @@ THEORY_PARAMETERS = {
 MODEL_IDENTIFIER = "SteeringSystem"
 
 
+def binary_path(model_identifier: str = MODEL_IDENTIFIER) -> str:
+    """Where an .fmu keeps its binary for this platform (a path inside the zip archive)."""
+    return f"binaries/{fmpy.platform}/{model_identifier}{fmpy.sharedLibraryExtension}"
+
+
 def default_fmu_path() -> pathlib.Path:
     """target/fmu/SteeringSystem.fmu under $CARGO_TARGET_DIR or ./target."""
     return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", "target")) / "fmu" / f"{MODEL_IDENTIFIER}.fmu"
@@ -84,7 +90,7 @@ class SteeringModel:
         if md.fmiVersion != "2.0" or md.coSimulation is None:
             raise ValueError(f"fmu_path = '{path}' is not an FMI 2.0 Co-Simulation FMU (fmiVersion {md.fmiVersion})")
         identifier = md.coSimulation.modelIdentifier
-        binary = f"binaries/{fmpy.platform}/{identifier}{fmpy.sharedLibraryExtension}"
+        binary = binary_path(identifier)
         with zipfile.ZipFile(path) as archive:
             if binary not in archive.namelist():
                 raise ValueError(f"fmu_path = '{path}' is a broken FMU: it has no {binary} for this platform")
@@ -99,6 +105,28 @@ class SteeringModel:
         self.real_outputs = tuple(v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real")
         self.parameters = {v.name: float(v.start) for v in md.modelVariables
                            if v.causality == "parameter" and v.type == "Real" and v.start is not None}
+        self._unzipped: str | None = None
+
+    @classmethod
+    def of(cls, fmu) -> "SteeringModel":
+        """``fmu`` itself if it is an open SteeringModel, else the model of the .fmu at that path.
+
+        Every manoeuvre takes either, so a sweep opens (and extracts) the FMU once per
+        worker instead of once per manoeuvre.
+        """
+        return fmu if isinstance(fmu, cls) else cls(fmu)
+
+    @property
+    def unzip_directory(self) -> str:
+        """The .fmu extracted once for this model (removed when the model is collected or at exit)."""
+        if self._unzipped is None:
+            self._unzipped = extract(str(self.path))
+            weakref.finalize(self, shutil.rmtree, self._unzipped, True)
+        return self._unzipped
+
+    def binary_path(self) -> str:
+        """The binary for this platform inside the .fmu (a path in the zip archive)."""
+        return binary_path(self.model_identifier)
 
     def check_parameters(self, parameters: Mapping[str, float] | None) -> dict[str, float]:
         """The FMU parameters to set, checked by name and value (ValueError naming the offender)."""
@@ -130,7 +158,7 @@ class SteeringInstance:
         self.parameters = dict(model.parameters)
         self.parameters.update(model.check_parameters(steering_parameters))
         self.messages: collections.deque[str] = collections.deque(maxlen=20)
-        self._unzipped = extract(str(model.path))
+        self._unzipped = model.unzip_directory
         self.slave = None
         try:
             self._instantiate(instance_name)
@@ -180,7 +208,7 @@ class SteeringInstance:
         self.mode = mode
 
     def close(self) -> None:
-        """Terminates and frees the instance and removes the extracted files (idempotent)."""
+        """Terminates and frees the instance (idempotent); the extracted files belong to the model."""
         if self.slave is not None:
             try:
                 self.slave.terminate()
@@ -191,9 +219,6 @@ class SteeringInstance:
             except Exception:
                 pass
             self.slave = None
-        if self._unzipped is not None:
-            shutil.rmtree(self._unzipped, ignore_errors=True)
-            self._unzipped = None
 
     def __enter__(self) -> "SteeringInstance":
         return self
@@ -231,6 +256,6 @@ class SteeringInstance:
 
 def read_steering_constants(fmu_path, steering_parameters: Mapping[str, float] | None = None) -> SteeringConstants:
     """On-centre constants of the FMU with ``steering_parameters``, from a fresh instance at straight ahead."""
-    with SteeringInstance(SteeringModel(fmu_path), steering_parameters=steering_parameters,
+    with SteeringInstance(SteeringModel.of(fmu_path), steering_parameters=steering_parameters,
                           instance_name="constants") as instance:
         return instance.steering_constants()

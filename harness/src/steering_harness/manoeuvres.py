@@ -9,7 +9,8 @@ theory appears nowhere here except as the drivers' rough idea of the car.
 
 Everything is SI (m/s, rad, rad/s): the arguments, the histories and the indices; the
 units people quote (km/h, deg) appear only where a table or a figure is written
-(:mod:`steering_harness.units`). Arguments are checked before anything runs; a bad one raises ValueError (or
+(:mod:`steering_harness.units`). ``fmu_path`` is the path of the .fmu or an open :class:`~steering_harness.fmu.SteeringModel`
+(a sweep opens it once per worker). Arguments are checked before anything runs; a bad one raises ValueError (or
 FileNotFoundError for a missing .fmu) with a message that names it.
 """
 
@@ -129,11 +130,11 @@ def swept_sine(fmu_path, *, speed: float = SWEPT_SINE_SPEED, amplitude: float = 
     for name, f in (("gain_frequency", gain_frequency), ("delay_frequency", delay_frequency)):
         if not (isinstance(f, (int, float)) and low <= f <= high):
             raise ValueError(f"{name} = {f!r} Hz is refused: it must lie inside frequency_band = {sweep.frequency_band!r} Hz")
-    SteeringModel(fmu_path)
+    model = SteeringModel.of(fmu_path)  # checked and opened once, extracted once
 
     steps = int(round(sweep.duration / step_size))
     angle = sweep.angle(np.arange(steps + 1) * step_size)  # + the end point of the last step
-    with CoSimulation(fmu_path, speed=speed, duration=steps * step_size, vehicle=vehicle,
+    with CoSimulation(model, speed=speed, duration=steps * step_size, vehicle=vehicle,
                       steering_parameters=steering_parameters, step_size=step_size,
                       progress=_progress(progress, "swept sine", steps * step_size)) as sim:
         sim.advance(steps, OpenLoop(angle, step_size))
@@ -239,14 +240,14 @@ def constant_radius(fmu_path, *, radius: float = 100.0, start_lateral_accelerati
     if not (start_lateral_acceleration < low < high < end_lateral_acceleration):
         raise ValueError(f"gradient_range = {gradient_range!r} m/s^2 is refused: it must lie inside the ramp "
                          f"({start_lateral_acceleration:g}, {end_lateral_acceleration:g}) m/s^2")
-    SteeringModel(fmu_path)
+    model = SteeringModel.of(fmu_path)  # checked and opened once, extracted once
 
     speed_start, speed_end = math.sqrt(radius * start_lateral_acceleration), math.sqrt(radius * end_lateral_acceleration)
     block = max(1, int(round(speed_update / step_size)))
     settle_steps = int(round(settle_time / step_size))
     ramp_blocks = int(math.ceil((speed_end - speed_start) / speed_rate / (block * step_size)))
     total = settle_steps + ramp_blocks * block
-    with CoSimulation(fmu_path, speed=speed_start, duration=total * step_size, vehicle=vehicle,
+    with CoSimulation(model, speed=speed_start, duration=total * step_size, vehicle=vehicle,
                       steering_parameters=steering_parameters, step_size=step_size,
                       progress=_progress(progress, "constant radius", total * step_size)) as sim:
         driver = ConstantRadiusDriver(radius, _driver_model(sim, vehicle), step_size=step_size, speed=sim.speed)
@@ -342,13 +343,13 @@ def steer_release_history(fmu_path, *, speed: float = RELEASE_SPEED,
     _check_positive("step_size", step_size, "s")
     if not (isinstance(after_release, (int, float)) and after_release >= 2.0):
         raise ValueError(f"after_release = {after_release!r} s is refused: at least 2 s are needed for the final value")
-    SteeringModel(fmu_path)
+    model = SteeringModel.of(fmu_path)  # checked and opened once, extracted once
 
     hold_from = ramp_time + settle_time
     release_steps = int(round((hold_from + hold_time) / step_size))
     free_steps = int(round(after_release / step_size))
     total = release_steps + free_steps
-    with CoSimulation(fmu_path, speed=speed, duration=total * step_size, vehicle=vehicle,
+    with CoSimulation(model, speed=speed, duration=total * step_size, vehicle=vehicle,
                       steering_parameters=steering_parameters, step_size=step_size,
                       progress=_progress(progress, "steer release", total * step_size)) as sim:
         driver = LateralAccelerationHold(lateral_acceleration, _driver_model(sim, vehicle), speed=speed,
@@ -413,9 +414,9 @@ def released_steering(fmu_path, *, speed: float, steering_wheel_angle: float = 5
     _check_positive("step_size", step_size, "s")
     if not (isinstance(skip, (int, float)) and 0.0 <= skip < duration):
         raise ValueError(f"skip = {skip!r} s is refused: it must lie in [0, duration)")
-    SteeringModel(fmu_path)
+    model = SteeringModel.of(fmu_path)  # checked and opened once, extracted once
     steps = int(round(duration / step_size))
-    with CoSimulation(fmu_path, speed=speed, duration=steps * step_size, vehicle=vehicle,
+    with CoSimulation(model, speed=speed, duration=steps * step_size, vehicle=vehicle,
                       steering_parameters=steering_parameters, step_size=step_size, mode=TORQUE_MODE,
                       steering_wheel_angle=steering_wheel_angle,
                       progress=_progress(progress, "released steering", steps * step_size)) as sim:

@@ -109,7 +109,7 @@ class CoSimulation:
                              f"steering oscillate without decay, see `python -m steering_harness coupling-step`)")
         if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration >= step_size):
             raise ValueError(f"duration = {duration!r} s is refused: it must be at least one step_size ({step_size} s)")
-        model = SteeringModel(fmu_path)
+        model = SteeringModel.of(fmu_path)
         self.model, self.vehicle, self.step_size = model, vehicle, float(step_size)
         self.progress = progress
         self.instance = SteeringInstance(model, steering_parameters=steering_parameters, mode=mode,

@@ -80,7 +80,7 @@ def ratio_curve(fmu_path, *, phase_angle: float, initial_angle: float,
             raise ValueError(f"{name} = {value!r} {unit} is refused: it must be a finite number above zero")
     if not (isinstance(kingpin_moment, (int, float)) and math.isfinite(kingpin_moment)):
         raise ValueError(f"kingpin_moment = {kingpin_moment!r} N.m is refused: it must be a finite number")
-    model = SteeringModel(fmu_path) if model is None else model
+    model = SteeringModel.of(fmu_path) if model is None else model
     parameters = dict(steering_parameters or {})
     parameters.update({"cardan.phaseAngle": float(phase_angle), "cardan.initialAngle": float(initial_angle)})
     start = low - LEAD_IN

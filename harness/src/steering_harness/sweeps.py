@@ -53,8 +53,6 @@ import zipfile
 from dataclasses import asdict, dataclass, fields
 from typing import Iterable, Mapping, Sequence
 
-import fmpy
-
 try:  # optional: only sweeps on a Dask cluster need it (pip install './harness[cluster]')
     import distributed
 except ImportError:  # pragma: no cover - depends on the environment
@@ -148,9 +146,8 @@ def _call_keywords(keywords: Mapping) -> dict:
 @functools.lru_cache(maxsize=8)
 def _fingerprint(path: str, modified_ns: int, size: int) -> tuple[str, str]:
     model = SteeringModel(path)
-    binary = f"binaries/{fmpy.platform}/{model.model_identifier}{fmpy.sharedLibraryExtension}"
     with zipfile.ZipFile(path) as archive:
-        digest = hashlib.sha256(archive.read(binary)).hexdigest()
+        digest = hashlib.sha256(archive.read(model.binary_path())).hexdigest()
     return model.description.guid, digest
 
 
