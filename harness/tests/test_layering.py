@@ -17,7 +17,7 @@ LAYERS = [
     {"cli"},
     {"study"},
     {"sweeps"},
-    {"findings"},
+    {"findings", "worker"},
     {"ratio_study", "coupling_step", "pareto"},
     {"parameter_plots"},
     {"plots"},

@@ -8,7 +8,7 @@ period (default step 10 deg: 18 x 18 points at 0, 10, ..., 170 deg), plus
   angle), so that it is marked and compared on any grid;
 - a few designs shifted by 180 deg in either angle or both, to check the period.
 
-Each point is one call of :func:`run_point` on one task: a plain dict holding everything
+Each point is one call of :func:`~steering_harness.worker.run_point` on one task: a plain dict holding everything
 that decides the result (the FMU's fingerprint, every FMU parameter, the vehicle and every
 keyword of the three manoeuvres). The same function is submitted to a local
 ``concurrent.futures.ProcessPoolExecutor`` (default: all cores) or, given a scheduler
@@ -20,8 +20,10 @@ SHA-256 of the task (without the .fmu's path, so that moving the file keeps the 
 The FMU's fingerprint is its GUID and the SHA-256 of its binary: the GUID fingerprints the
 model description only, the binary the physics. Only the submitting process writes the
 cache (atomically: a temporary file renamed into place), as results arrive, so an
-interrupted sweep resumes where it stopped, and remote workers need no shared disk, only
-the .fmu at the same path and this package importable.
+interrupted sweep resumes where it stopped. Remote workers need no shared disk: the .fmu
+reaches them as bytes, scattered once and cached per worker by hash
+(:mod:`steering_harness.worker`); they need this package installed, which is checked
+once before anything is submitted (:func:`check_cluster`).
 
 Settings: ``"study"`` runs the study's own manoeuvres (the functions' defaults). ``"sweep"``
 is lighter, about 2.5 times cheaper: 2 ms communication steps (the FMU still integrates in
@@ -37,7 +39,7 @@ import concurrent.futures
 import contextlib
 import csv
 import datetime
-import functools
+import importlib.util
 import hashlib
 import inspect
 import json
@@ -45,11 +47,9 @@ import math
 import os
 import pathlib
 import signal
-import socket
 import sys
 import threading
 import time as wallclock
-import zipfile
 from dataclasses import asdict, dataclass, fields
 from typing import Iterable, Mapping, Sequence
 
@@ -60,16 +60,14 @@ except ImportError:  # pragma: no cover - depends on the environment
 
 from .findings import write_findings
 from .fmu import SteeringModel, default_fmu_path
-from .manoeuvres import (ConstantRadiusIndices, SteerReleaseIndices, SweptSineIndices, constant_radius, steer_release,
-                         swept_sine)
+from .manoeuvres import ConstantRadiusIndices, SteerReleaseIndices, SweptSineIndices
 from .ratio_study import ORIGINAL_DESIGN
 from .vehicle import Vehicle
+from .worker import MANOEUVRES, content_hash, fmu_fingerprint, run_point
 
 CACHE_FORMAT = 2
 """Version of the task and cache-file layout; part of every key (2: indices in SI units)."""
 
-MANOEUVRES = {"swept_sine": swept_sine, "constant_radius": constant_radius, "steer_release": steer_release}
-"""The study's three manoeuvres, in the order a point runs them."""
 INDEX_RECORDS = {"swept_sine": SweptSineIndices, "constant_radius": ConstantRadiusIndices,
                  "steer_release": SteerReleaseIndices}
 """The indices dataclass of each manoeuvre (units and meanings)."""
@@ -138,29 +136,6 @@ def manoeuvre_settings(settings: str | Mapping[str, Mapping] = DEFAULT_SETTINGS)
     return out
 
 
-def _call_keywords(keywords: Mapping) -> dict:
-    """Task settings back to call arguments (JSON lists to tuples)."""
-    return {k: (tuple(v) if isinstance(v, list) else v) for k, v in keywords.items()}
-
-
-@functools.lru_cache(maxsize=8)
-def _fingerprint(path: str, modified_ns: int, size: int) -> tuple[str, str]:
-    model = SteeringModel(path)
-    with zipfile.ZipFile(path) as archive:
-        digest = hashlib.sha256(archive.read(model.binary_path())).hexdigest()
-    return model.description.guid, digest
-
-
-def fmu_fingerprint(fmu_path) -> dict[str, str]:
-    """The FMU's GUID and the SHA-256 of its binary for this platform."""
-    path = pathlib.Path(fmu_path).resolve()
-    if not path.is_file():
-        SteeringModel(path)  # raises the error that names fmu_path
-    stat = path.stat()
-    guid, digest = _fingerprint(str(path), stat.st_mtime_ns, stat.st_size)
-    return {"guid": guid, "binary_sha256": digest}
-
-
 def _angle(value: float) -> float:
     """Degrees rounded to 1e-9 deg, so that 0.1 + 0.2 and 0.3 name the same design."""
     return round(float(value), 9) + 0.0
@@ -188,31 +163,6 @@ def task_key(task: Mapping) -> str:
     """SHA-256 (hex) of the task without the .fmu's path."""
     content = {k: v for k, v in task.items() if k != "fmu_path"}
     return hashlib.sha256(json.dumps(content, sort_keys=True, allow_nan=False).encode()).hexdigest()
-
-
-def _finite_or_none(value):
-    return value if isinstance(value, (int, float)) and math.isfinite(value) else None
-
-
-def run_point(task: Mapping) -> dict:
-    """Runs the three manoeuvres of one task; returns its indices by manoeuvre and the wall times.
-
-    This is the function the local pool and the Dask workers run. It refuses to run if the
-    .fmu at the task's path is not the one the task was made for.
-    """
-    found = fmu_fingerprint(task["fmu_path"])
-    if found != dict(task["fmu"]):
-        raise ValueError(f"fmu_path = '{task['fmu_path']}' on {socket.gethostname()} is not the FMU of the task: "
-                         f"fingerprint {found} instead of {dict(task['fmu'])}")
-    vehicle = Vehicle(**task["vehicle"])
-    indices, wall = {}, {}
-    for name, function in MANOEUVRES.items():
-        began = wallclock.perf_counter()
-        _, record = function(task["fmu_path"], vehicle=vehicle, steering_parameters=task["steering_parameters"],
-                             progress=False, **_call_keywords(task["manoeuvres"][name]))
-        wall[name] = wallclock.perf_counter() - began
-        indices[name] = {index: _finite_or_none(float(value)) for index, value, _, _ in record.rows()}
-    return {"indices": indices, "wall_time_s": wall, "worker": f"{socket.gethostname()}:{os.getpid()}"}
 
 
 # --- the cache ------------------------------------------------------------------------------------
@@ -313,14 +263,40 @@ def available_cores() -> int:
         return os.cpu_count() or 1
 
 
+INSTALL_HINT = "install the harness on the scheduler and every worker: pip install ./harness"
+"""The fix for a cluster that cannot import steering_harness (harness/README.md, "Sweep on a cluster")."""
+
+CLUSTER_TIMEOUT = "20s"
+"""How long the client waits for the scheduler."""
+
+
+def check_cluster(client, scheduler: str) -> int:
+    """Raises one ValueError naming the fix if the scheduler or a worker cannot import the
+    harness (dask would otherwise fail every point with its own deserialisation traceback);
+    returns the number of worker threads."""
+    missing = []
+    if client.run_on_scheduler(importlib.util.find_spec, "steering_harness") is None:
+        missing.append("the scheduler")
+    workers = client.run(importlib.util.find_spec, "steering_harness")
+    missing += [f"worker {address}" for address, spec in sorted(workers.items()) if spec is None]
+    if not workers:
+        raise ValueError(f"scheduler = {scheduler!r} has no workers: start some with `dask worker {scheduler}`")
+    if missing:
+        raise ValueError(f"scheduler = {scheduler!r}: steering_harness cannot be imported on {', '.join(missing)}; "
+                         f"{INSTALL_HINT}")
+    return sum(client.nthreads().values())
+
+
 @contextlib.contextmanager
-def open_executor(workers: int | None = None, scheduler: str | None = None):
-    """A ``concurrent.futures`` executor and a description of it.
+def open_executor(fmu_path, workers: int | None = None, scheduler: str | None = None):
+    """``(submit, description)``: ``submit(task)`` runs :func:`~steering_harness.worker.run_point`
+    on ``task`` and returns a ``concurrent.futures`` future.
 
     Without ``scheduler``: a local process pool of ``workers`` processes (default: all
-    cores). With ``scheduler`` (an address such as ``tcp://host:8786``): the executor of a
-    Dask distributed client connected to that existing cluster, whose workers decide the
-    parallelism.
+    cores), which reads the .fmu at ``fmu_path``. With ``scheduler`` (an address such as
+    ``tcp://host:8786``): an existing Dask distributed cluster, checked first
+    (:func:`check_cluster`); the .fmu's bytes are scattered once to every worker, which
+    caches them by hash, so the workers need no shared path.
     """
     if scheduler is None:
         count = available_cores() if workers is None else int(workers)
@@ -328,7 +304,7 @@ def open_executor(workers: int | None = None, scheduler: str | None = None):
             raise ValueError(f"workers = {workers!r} is refused: at least 1")
         pool = concurrent.futures.ProcessPoolExecutor(max_workers=count, initializer=_ignore_interrupts)
         try:
-            yield pool, {"kind": "local process pool", "workers": count}
+            yield (lambda task: pool.submit(run_point, task)), {"kind": "local process pool", "workers": count}
         except BaseException:
             _abandon(pool)
             raise
@@ -337,13 +313,17 @@ def open_executor(workers: int | None = None, scheduler: str | None = None):
     if distributed is None:
         raise ValueError(f"scheduler = {scheduler!r} needs the distributed package: pip install './harness[cluster]'")
     try:
-        client = distributed.Client(scheduler, timeout="20s")
+        client = distributed.Client(scheduler, timeout=CLUSTER_TIMEOUT)
     except OSError as e:
         raise ValueError(f"scheduler = {scheduler!r}: cannot connect ({e})") from None
     try:
-        threads = sum(client.nthreads().values())
-        yield client.get_executor(pure=False), {"kind": "dask distributed", "scheduler": str(scheduler),
-                                                "workers": threads}
+        threads = check_cluster(client, scheduler)
+        content = pathlib.Path(fmu_path).read_bytes()
+        digest = content_hash(content)
+        scattered = client.scatter(content, broadcast=True, hash=False)
+        executor = client.get_executor(pure=False)
+        yield ((lambda task: executor.submit(run_point, task, digest, scattered)),
+               {"kind": "dask distributed", "scheduler": str(scheduler), "workers": threads})
     finally:
         client.close()
 
@@ -478,8 +458,8 @@ def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_ang
     meter = SweepProgress(len(tasks), len(from_cache), enabled=progress)
     executor_info = {"kind": "none (all points from the cache)", "workers": 0}
     if pending:
-        with open_executor(workers, scheduler) as (executor, executor_info):
-            futures = {executor.submit(run_point, tasks[k]): k for k in pending}
+        with open_executor(fmu_path, workers, scheduler) as (submit, executor_info):
+            futures = {submit(tasks[k]): k for k in pending}
             meter.update(force=True)
             try:
                 for future in concurrent.futures.as_completed(futures):
@@ -613,8 +593,8 @@ def compare_settings(fmu_path=None, *, designs: Sequence[tuple[float, float]] = 
         chosen = manoeuvre_settings(name)
         tasks = [make_task(p, i, fmu_path=fmu_path, fingerprint=fingerprint, parameters=model.parameters,
                            vehicle=Vehicle(), settings=chosen) for p, i in designs]
-        with open_executor(workers) as (executor, _):
-            table[name] = list(executor.map(run_point, tasks))
+        with open_executor(fmu_path, workers) as (submit, _):
+            table[name] = [future.result() for future in [submit(task) for task in tasks]]
         if progress:
             sys.stderr.write(f"sweep-check: {name} done\n")
     changes: dict[str, float] = {}

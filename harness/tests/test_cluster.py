@@ -1,0 +1,145 @@
+"""A sweep on a real Dask cluster: a scheduler and two workers started as separate processes on
+127.0.0.1 (``python -m distributed.cli.dask_scheduler`` / ``dask_worker``, what ``dask
+scheduler`` and ``dask worker`` run). The .fmu reaches the workers as bytes and is cached per
+worker by hash; a worker that cannot import the harness gives one clear error naming the fix.
+
+Skipped, with the reason, when no local port can be had or the cluster does not come up.
+"""
+
+import importlib.util
+import os
+import pathlib
+import shutil
+import socket
+import subprocess
+import sys
+import time
+
+import pytest
+
+from steering_harness import sweeps
+from steering_harness.worker import BYTES_CACHE, content_hash
+
+distributed = pytest.importorskip("distributed", reason="the cluster tests need the distributed package")
+
+SRC = pathlib.Path(__file__).resolve().parents[1] / "src"
+START_TIMEOUT = 60.0
+"""Seconds the scheduler and workers get to come up, s."""
+STOP_TIMEOUT = 10.0
+"""Seconds a process gets to stop before it is killed, s."""
+TINY = {
+    "swept_sine": {"frequency_band": (0.4, 2.0), "gain_frequency": 0.4, "sweep_duration": 12.0,
+                   "lead_out_cycles": 4, "tail": 2.0, "step_size": 2e-3},
+    "constant_radius": {"settle_time": 2.0, "speed_rate": 1.0, "step_size": 2e-3},
+    "steer_release": {"ramp_time": 1.0, "settle_time": 2.0, "hold_time": 0.5, "after_release": 2.0, "step_size": 2e-3},
+}
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _environment(with_harness: bool, tmpdir: pathlib.Path) -> dict:
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    if with_harness:
+        env["PYTHONPATH"] = str(SRC)
+    env["TMPDIR"] = str(tmpdir)
+    return env
+
+
+class Cluster:
+    """Processes started here and only here; stop() ends each by its own pid."""
+
+    def __init__(self, root: pathlib.Path) -> None:
+        self.root, self.processes = root, []
+        try:
+            self.port = _free_port()
+        except OSError as e:
+            pytest.skip(f"no local TCP port for a Dask scheduler: {e}")
+        self.address = f"tcp://127.0.0.1:{self.port}"
+        self._start("scheduler", [sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1",
+                                  "--port", str(self.port), "--no-dashboard"], with_harness=True)
+
+    def _start(self, name: str, command: list[str], *, with_harness: bool) -> pathlib.Path:
+        tmpdir = self.root / name
+        tmpdir.mkdir()
+        log = open(tmpdir / "log.txt", "w")
+        self.processes.append(subprocess.Popen(command, cwd=tmpdir, env=_environment(with_harness, tmpdir),
+                                               stdout=log, stderr=subprocess.STDOUT))
+        return tmpdir
+
+    def add_worker(self, name: str, *, with_harness: bool = True) -> pathlib.Path:
+        return self._start(name, [sys.executable, "-m", "distributed.cli.dask_worker", self.address, "--nthreads", "1",
+                                  "--no-dashboard", "--no-nanny", "--name", name], with_harness=with_harness)
+
+    def wait_for_workers(self, count: int) -> None:
+        deadline = time.monotonic() + START_TIMEOUT
+        while True:
+            try:
+                with distributed.Client(self.address, timeout="5s") as client:
+                    client.wait_for_workers(count, timeout=max(1.0, deadline - time.monotonic()))
+                    return
+            except (OSError, TimeoutError, distributed.TimeoutError) as e:
+                if time.monotonic() > deadline:
+                    logs = {p.name: (p / "log.txt").read_text()[-800:] for p in self.root.iterdir()}
+                    pytest.skip(f"the Dask cluster on {self.address} did not come up in {START_TIMEOUT:g} s ({e}): {logs}")
+                time.sleep(0.5)
+
+    def stop(self) -> None:
+        for process in reversed(self.processes):
+            process.terminate()
+        for process in reversed(self.processes):
+            try:
+                process.wait(timeout=STOP_TIMEOUT)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+
+
+@pytest.fixture(scope="module")
+def cluster(tmp_path_factory):
+    c = Cluster(tmp_path_factory.mktemp("cluster"))
+    try:
+        c.add_worker("worker-a")
+        c.add_worker("worker-b")
+        c.wait_for_workers(2)
+        yield c
+    finally:
+        c.stop()
+
+
+def test_a_sweep_runs_on_a_scheduler_and_two_worker_processes(cluster, fmu_path, tmp_path):
+    # the .fmu lives where only the client looks: the workers get its bytes
+    client_only = tmp_path / "client" / "SteeringSystem.fmu"
+    client_only.parent.mkdir()
+    shutil.copy(fmu_path, client_only)
+    results = sweeps.run_sweep(client_only, out=tmp_path / "sweep", settings=TINY, periodicity_points=(),
+                               phase_angles=[0.0, 90.0], initial_angles=[60.0], scheduler=cluster.address,
+                               progress=False)
+    assert results["run"]["executor"] == {"kind": "dask distributed", "scheduler": cluster.address, "workers": 2}
+    assert results["run"]["computed"] == 2
+    digest = content_hash(client_only.read_bytes())
+    cached = [cluster.root / w / BYTES_CACHE / digest / "SteeringSystem.fmu" for w in ("worker-a", "worker-b")]
+    assert any(p.is_file() for p in cached), "no worker cached the .fmu bytes under its TMPDIR"
+    for row in results["points"]:
+        assert 0.2 < row["indices"]["swept_sine.yaw_rate_gain"] < 0.4
+
+
+def test_a_worker_without_the_harness_gives_one_error_naming_the_fix(cluster, fmu_path, tmp_path):
+    probe = subprocess.run([sys.executable, "-c", "import importlib.util, sys; "
+                            "sys.exit(importlib.util.find_spec('steering_harness') is not None)"],
+                           env=_environment(False, tmp_path))
+    if probe.returncode != 0:
+        pytest.skip("steering_harness is installed in this Python, so no worker can lack it")
+    cluster.add_worker("worker-bare", with_harness=False)
+    cluster.wait_for_workers(3)
+    with pytest.raises(ValueError) as raised:
+        sweeps.run_sweep(fmu_path, out=tmp_path / "sweep", settings=TINY, periodicity_points=(), phase_angles=[0.0],
+                         initial_angles=[60.0], scheduler=cluster.address, progress=False)
+    message = str(raised.value)
+    assert "steering_harness cannot be imported on worker tcp://127.0.0.1:" in message
+    assert message.count("worker tcp://") == 1  # the bare one only, once
+    assert message.endswith("install the harness on the scheduler and every worker: pip install ./harness")
+    assert not (tmp_path / "sweep" / "points").exists() or not any((tmp_path / "sweep" / "points").iterdir())
