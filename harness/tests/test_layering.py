@@ -26,7 +26,7 @@ LAYERS = [
     {"drivers", "fmu", "indices"},
     {"theory"},
     {"vehicle"},
-    {"units"},
+    {"units", "output"},
 ]
 """Top to bottom; a module may import only from layers below its own."""
 

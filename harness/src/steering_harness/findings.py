@@ -27,9 +27,10 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from . import parameter_plots, pareto
+from .output import format_number, json_ready
 from .pareto import Objective
-from .ratio_study import fluctuation, shaft_ratio_closed_form
-from .units import to_display
+from .ratio_study import closed_form_half_turn, fluctuation, half_period_slope
+from .units import round_degrees, to_display
 
 STUDY_INDICES = tuple(o.index for o in pareto.DEFAULT_OBJECTIVES)
 """The indices mapped and reported: the study's handling indices."""
@@ -48,7 +49,7 @@ YAW_GAIN, MAGNITUDE_RATIO = "swept_sine.yaw_rate_gain", "steer_release.yaw_rate_
 
 
 def _key(phase: float, initial: float) -> tuple[float, float]:
-    return round(float(phase), 9) + 0.0, round(float(initial), 9) + 0.0
+    return round_degrees(phase), round_degrees(initial)
 
 
 class SweepTable:
@@ -156,8 +157,7 @@ def swing(table: SweepTable, chosen: Sequence[Objective]) -> dict:
                  "largest": {"phase_angle": table.phases[int(np.nanargmax(by_phase))], "percent": float(np.nanmax(by_phase))},
                  "best_initial_angle_by_phase": dict(zip((f"{p:g}" for p in table.phases), best))}
         if len(table.phases) >= 2:
-            unwrapped = np.degrees(np.unwrap(np.radians(2.0 * np.array(best)))) / 2.0
-            entry["best_initial_angle_slope_deg_per_deg"] = float(np.polyfit(table.phases, unwrapped, 1)[0])
+            entry["best_initial_angle_slope_deg_per_deg"] = half_period_slope(table.phases, best)
         out[o.index] = entry
     return out
 
@@ -175,10 +175,9 @@ def line_correlations(table: SweepTable, a: str = YAW_GAIN, b: str = MAGNITUDE_R
 def design_ratio(results: Mapping, phase: float, initial: float) -> dict:
     """Amplitude and most direct point of i_u for a design, from the closed form of DESIGN.md 2.1."""
     p = results["description"]["steering_parameters"]
-    theta = np.linspace(-0.5 * math.pi, 0.5 * math.pi, 3601)
-    ratio = shaft_ratio_closed_form(theta, bend_angle_1=p["cardan.bendAngle1"], bend_angle_2=p["cardan.bendAngle2"],
-                                    plane_angle=p["cardan.planeAngle"], phase_angle=math.radians(phase),
-                                    initial_angle=math.radians(initial))
+    theta, ratio = closed_form_half_turn(bend_angle_1=p["cardan.bendAngle1"], bend_angle_2=p["cardan.bendAngle2"],
+                                         plane_angle=p["cardan.planeAngle"], phase_angle=math.radians(phase),
+                                         initial_angle=math.radians(initial))
     f = fluctuation(theta, ratio)
     return {"amplitude_percent": f.amplitude, "most_direct_at_deg": f.peak_angle, "mean_shaft_ratio": f.mean,
             "shaft_ratio_on_centre": float(np.interp(0.0, theta, ratio))}
@@ -281,18 +280,6 @@ def analyse(results: Mapping, chosen: Sequence[Objective] | None = None) -> dict
 
 # --- writing ----------------------------------------------------------------------------------------
 
-def _clean(value):
-    if isinstance(value, dict):
-        return {k: _clean(v) for k, v in value.items() if not k.startswith("_")}
-    if isinstance(value, (list, tuple)):
-        return [_clean(v) for v in value]
-    if isinstance(value, (np.floating, np.integer, np.bool_)):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def _label(index: str) -> str:
     return LABELS.get(index, index)
 
@@ -300,12 +287,6 @@ def _label(index: str) -> str:
 def _displayed(unit: str):
     """The function that turns an SI value of ``unit`` into the unit the tables show (None stays None)."""
     return lambda value: None if value is None else to_display(value, unit)[0]
-
-
-def _fmt(value, digits: int = 4) -> str:
-    if value is None or (isinstance(value, float) and not math.isfinite(value)):
-        return "-"
-    return f"{value:.{digits}g}"
 
 
 def _design(d: Mapping) -> str:
@@ -346,7 +327,7 @@ def write_findings(results: Mapping, out, *, objectives: Sequence[Objective] | N
     parameter_plots.pareto_pairs({o.index: table.over_designs(o.index) for o in active}, active, rec["_pareto_mask"],
                                  table.designs.index(marks["recommended"]), table.designs.index(table.original),
                                  out / "pareto.png", labels=LABELS, units={o.index: table.unit(o.index) for o in active})
-    clean = _clean(findings)
+    clean = json_ready(findings)
     (out / "findings.json").write_text(json.dumps(clean, indent=1, allow_nan=False) + "\n")
     (out / "findings.md").write_text("\n".join(markdown(clean, figure_names(chosen))) + "\n")
     return clean
@@ -369,16 +350,16 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> lis
         f"180 deg shifts for the period). Manoeuvre settings `{d['settings_name']}`. "
         f"Run {run['generated']}: {run['computed']} points computed, {run['cached']} from the cache, "
         f"{run['wall_time_s']:.1f} s wall on {run['executor']['kind']} ({run['executor']['workers']} workers); "
-        f"{_fmt(run['mean_point_wall_time_s'], 3)} s per point, "
-        f"{_fmt(run['manoeuvres_per_second_per_worker'], 3)} manoeuvres per second per worker. "
+        f"{format_number(run['mean_point_wall_time_s'], 3)} s per point, "
+        f"{format_number(run['manoeuvres_per_second_per_worker'], 3)} manoeuvres per second per worker. "
         "Designs are written (phase angle, initial angle) in deg.",
         "",
         "## The study's findings, checked",
         "",
         f"**Every index repeats every 180 deg.** Largest relative difference between a design and its shift by 180 deg "
         f"in the phase angle, the initial angle or both, over {len(per['pairs'])} pairs and every index: "
-        f"{_fmt(per['max_relative'], 3)} ({per['worst_index']}); over the study's indices "
-        f"{_fmt(per['study_indices_max_relative'], 3)}.",
+        f"{format_number(per['max_relative'], 3)} ({per['worst_index']}); over the study's indices "
+        f"{format_number(per['study_indices_max_relative'], 3)}.",
         "",
         "| index | largest relative difference | largest absolute difference |",
         "|---|---|---|",
@@ -386,15 +367,15 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> lis
     for index in STUDY_INDICES:
         if index in per["by_index"]:
             e = per["by_index"][index]
-            lines.append(f"| {_label(index)} | {_fmt(e['max_relative'], 3)} | {_fmt(e['max_absolute'], 3)} |")
+            lines.append(f"| {_label(index)} | {format_number(e['max_relative'], 3)} | {format_number(e['max_absolute'], 3)} |")
     r = cor["yaw_rate_gain_vs_magnitude_ratio"]
     along = cor["yaw_rate_gain_vs_magnitude_ratio_along_fixed_phase"]
     lines += [
         "",
         f"**The yaw-rate gain and the release magnitude ratio run opposite.** Correlation coefficient of their maps "
-        f"over the grid: r = {_fmt(r, 3)}"
+        f"over the grid: r = {format_number(r, 3)}"
         + (" (they do run opposite" if r is not None and r < 0 else " (they do not run opposite here")
-        + f"; along every line of fixed phase angle r lies between {_fmt(along['min'], 3)} and {_fmt(along['max'], 3)}: "
+        + f"; along every line of fixed phase angle r lies between {format_number(along['min'], 3)} and {format_number(along['max'], 3)}: "
         "over the initial angle the two curves have the same shape at every phase angle, their extremes offset, not "
         "mirror images). All pairs:",
         "",
@@ -402,7 +383,7 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> lis
         "|---" * (len(STUDY_INDICES) + 1) + "|",
     ]
     for a in STUDY_INDICES:
-        lines.append(f"| {_label(a)} | " + " | ".join(_fmt(cor["matrix"][a][b], 2) for b in STUDY_INDICES) + " |")
+        lines.append(f"| {_label(a)} | " + " | ".join(format_number(cor["matrix"][a][b], 2) for b in STUDY_INDICES) + " |")
     lines += [
         "",
         "**The phase angle sets how much, the initial angle where.** How far each index swings over the initial "
@@ -415,9 +396,9 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> lis
     for index, e in swings.items():
         at_original = e["swing_over_initial_percent"].get(f"{o['phase_angle']:g}")
         slope = e.get("best_initial_angle_slope_deg_per_deg")
-        lines.append(f"| {_label(index)} | {_fmt(at_original, 3)} % | {_fmt(e['smallest']['percent'], 3)} % at "
-                     f"{e['smallest']['phase_angle']:g} deg | {_fmt(e['largest']['percent'], 3)} % at "
-                     f"{e['largest']['phase_angle']:g} deg | {_fmt(slope, 3)} deg per deg of phase |")
+        lines.append(f"| {_label(index)} | {format_number(at_original, 3)} % | {format_number(e['smallest']['percent'], 3)} % at "
+                     f"{e['smallest']['phase_angle']:g} deg | {format_number(e['largest']['percent'], 3)} % at "
+                     f"{e['largest']['phase_angle']:g} deg | {format_number(slope, 3)} deg per deg of phase |")
     lines += [
         "",
         "The same in the shaft ratio (ratio study): its fluctuation over a half-turn grows from the in-phase design "
@@ -430,9 +411,9 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> lis
     ]
     for index in STUDY_INDICES:
         e = eff[index]
-        lines.append(f"| {_label(index)} | {_fmt(e['phase_angle_range_percent'], 3)} | "
-                     f"{_fmt(e['initial_angle_range_percent'], 3)} | {_fmt(e['interaction_range_percent'], 3)} | "
-                     f"{_fmt(e['total_range_percent'], 3)} |")
+        lines.append(f"| {_label(index)} | {format_number(e['phase_angle_range_percent'], 3)} | "
+                     f"{format_number(e['initial_angle_range_percent'], 3)} | {format_number(e['interaction_range_percent'], 3)} | "
+                     f"{format_number(e['total_range_percent'], 3)} |")
     lines += [
         "",
         "**Best and worst design of each index** (over every design swept; improvement over the original design in %, "
@@ -443,9 +424,9 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> lis
     ]
     for index, e in bw.items():
         shown = _displayed(e["unit"])
-        lines.append(f"| {_label(index)} | {e['direction']} | {to_display(0.0, e['unit'])[1]} | {_fmt(shown(e['original']), 5)} | "
-                     f"{_design(e['best'])} | {_fmt(shown(e['best']['value']), 5)} | {_fmt(e['best_improvement_percent'], 3)} % | "
-                     f"{_design(e['worst'])} | {_fmt(shown(e['worst']['value']), 5)} | {_fmt(e['worst_improvement_percent'], 3)} % |")
+        lines.append(f"| {_label(index)} | {e['direction']} | {to_display(0.0, e['unit'])[1]} | {format_number(shown(e['original']), 5)} | "
+                     f"{_design(e['best'])} | {format_number(shown(e['best']['value']), 5)} | {format_number(e['best_improvement_percent'], 3)} % | "
+                     f"{_design(e['worst'])} | {format_number(shown(e['worst']['value']), 5)} | {format_number(e['worst_improvement_percent'], 3)} % |")
     lines += ["", "Why these directions (change them with `--direction INDEX=higher|lower|target:VALUE`):", ""]
     for index, e in bw.items():
         lines.append(f"- {_label(index)}, {e['direction']}: {e['reason']}.")
@@ -460,15 +441,15 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> lis
         "",
         "| pair | cost correlation |",
         "|---|---|",
-        *[f"| {_label(c['a'])} / {_label(c['b'])} | {_fmt(c['cost_correlation'], 2)} |" for c in rec["cost_correlations"]],
+        *[f"| {_label(c['a'])} / {_label(c['b'])} | {format_number(c['cost_correlation'], 2)} |" for c in rec["cost_correlations"]],
         "",
         f"**Pareto set.** Of {rec['designs_considered']} designs, {rec['pareto_count']} are not beaten by another in "
         f"one weighted index without losing in another ({', '.join(_label(i) for i in active)}). The original design "
         f"is {'in' if rec['original_in_pareto_set'] else 'not in'} the set.",
         "",
         f"**Recommended design: phase angle {rec['recommended']['phase_angle']:g} deg, initial angle "
-        f"{rec['recommended']['initial_angle']:g} deg** (score {_fmt(rec['recommended']['score'], 3)}; the original "
-        f"scores {_fmt(rec['original']['score'], 3)}; 0 would be best in every weighted index at once). Score: the "
+        f"{rec['recommended']['initial_angle']:g} deg** (score {format_number(rec['recommended']['score'], 3)}; the original "
+        f"scores {format_number(rec['original']['score'], 3)}; 0 would be best in every weighted index at once). Score: the "
         "weighted mean of each index's cost scaled to [0, 1] over the designs swept (0 = best, 1 = worst design of the "
         "sweep in that index). Weights (`--weight INDEX=VALUE`; 0 leaves an index out):",
         "",
@@ -476,8 +457,8 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> lis
         "|---|---|---|---|---|---|",
     ]
     for index, w in weights.items():
-        lines.append(f"| {_label(index)} | {rec['directions'][index]} | {w:g} | {_fmt(rec['original']['values'][index], 5)} | "
-                     f"{_fmt(rec['recommended']['values'][index], 5)} | {_fmt(rec['improvement_percent'][index], 3)} % |")
+        lines.append(f"| {_label(index)} | {rec['directions'][index]} | {w:g} | {format_number(rec['original']['values'][index], 5)} | "
+                     f"{format_number(rec['recommended']['values'][index], 5)} | {format_number(rec['improvement_percent'][index], 3)} % |")
     ro, rr = rec["ratio"]["original"], rec["ratio"]["recommended"]
     lines += ["", f"What the recommended design does to the shaft ratio (closed form of DESIGN.md 2.1): it fluctuates by "
               f"{rr['amplitude_percent']:.1f} % over a half-turn (original {ro['amplitude_percent']:.1f} %), its most "
@@ -492,7 +473,7 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> lis
               "| design | score | " + " | ".join(_label(i) for i in active) + " |",
               "|---" * (len(active) + 2) + "|"]
     for p in shown:
-        lines.append(f"| {_design(p)} | {_fmt(p['score'], 3)} | " + " | ".join(_fmt(p["values"][i], 5) for i in active) + " |")
+        lines.append(f"| {_design(p)} | {format_number(p['score'], 3)} | " + " | ".join(format_number(p["values"][i], 5) for i in active) + " |")
     lines += ["", "`python -m steering_harness recommend --sweep DIR --weight INDEX=VALUE ...` recomputes the "
               "recommendation from this sweep's results under other weights, without running anything.", ""]
     if figures:

@@ -184,6 +184,24 @@ def shaft_ratio_closed_form(steering_wheel_angle, *, bend_angle_1: float, bend_a
     return c1 * c2 / ((1.0 - s1 ** 2 * np.cos(theta) ** 2) * (1.0 - s2 ** 2 * np.sin(x) ** 2))
 
 
+HALF_TURN_SAMPLES = 3601
+"""Steering-wheel angles on the half-turn about straight ahead for the closed-form ratio (0.05 deg apart)."""
+
+
+def closed_form_half_turn(*, bend_angle_1: float, bend_angle_2: float, plane_angle: float, phase_angle: float,
+                          initial_angle: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(theta_sw, i_u)`` of the closed form over the half-turn about straight ahead (angles in rad)."""
+    theta = np.linspace(-0.5 * math.pi, 0.5 * math.pi, HALF_TURN_SAMPLES)
+    return theta, shaft_ratio_closed_form(theta, bend_angle_1=bend_angle_1, bend_angle_2=bend_angle_2,
+                                          plane_angle=plane_angle, phase_angle=phase_angle, initial_angle=initial_angle)
+
+
+def half_period_slope(x, angles_deg) -> float:
+    """Slope of angles (deg) that repeat every 180 deg over ``x``: unwrapped over the half period, then a straight line."""
+    unwrapped = np.degrees(np.unwrap(np.radians(2.0 * np.asarray(angles_deg, dtype=float)))) / 2.0
+    return float(np.polyfit(x, unwrapped, 1)[0])
+
+
 # --- the study -------------------------------------------------------------------------------
 
 CURVE_ANGLES = (0.0, 30.0, 60.0, 90.0, 120.0, 150.0)
@@ -268,9 +286,8 @@ def ratio_study(fmu_path=None, *, out="study/ratio", curve_angles: Sequence[floa
                  plane_angle=parameters["cardan.planeAngle"])
 
     def closed_form(phase, initial):
-        theta = np.linspace(-0.5 * math.pi, 0.5 * math.pi, 3601)
-        return fluctuation(theta, shaft_ratio_closed_form(theta, phase_angle=rad(phase), initial_angle=rad(initial), **bends),
-                           phase_angle=phase, initial_angle=initial)
+        theta, ratio = closed_form_half_turn(phase_angle=rad(phase), initial_angle=rad(initial), **bends)
+        return fluctuation(theta, ratio, phase_angle=phase, initial_angle=initial)
 
     def on_centre_spread(c):
         """(max - min)/mean of the overall ratio over the half-turn about straight ahead, %."""
@@ -282,8 +299,7 @@ def ratio_study(fmu_path=None, *, out="study/ratio", curve_angles: Sequence[floa
     amplitudes_initial = np.array([f.amplitude for f in over_initial])
     peaks_initial = np.array([f.peak_angle for f in over_initial])
     # the location moves by minus the initial angle's change: unwrap over the half period and fit a slope
-    unwrapped = np.degrees(np.unwrap(np.radians(2.0 * peaks_initial))) / 2.0
-    location_slope = float(np.polyfit(summary_angles, unwrapped, 1)[0])
+    location_slope = half_period_slope(summary_angles, peaks_initial)
     closed_phase = [closed_form(a, initial0) for a in summary_angles]
     closed_initial = [closed_form(phase0, a) for a in summary_angles]
     summary = {

@@ -30,14 +30,15 @@ from typing import Mapping
 
 import numpy as np
 
+from . import indices as ix
 from . import plots
 from . import ratio_study as rs
 from . import sweeps
-from . import indices as ix
 from . import theory as th
 from .drivers import SweptSine
 from .fmu import SteeringModel, default_fmu_path, read_steering_constants
 from .manoeuvres import RELEASE_SPEED, SWEPT_SINE_SPEED, constant_radius, steer_release, swept_sine
+from .output import format_number, json_ready
 from .units import DEG, to_display, to_kmh
 from .vehicle import Vehicle
 
@@ -208,7 +209,7 @@ def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_
                     for name, ix in manoeuvres.items()},
         "theory_check": check,
     }
-    (out / "indices.json").write_text(json.dumps(_finite(summary), indent=2, allow_nan=False) + "\n")
+    (out / "indices.json").write_text(json.dumps(json_ready(summary), indent=2, allow_nan=False) + "\n")
     _write_readme(out / "README.md", summary, manoeuvres, check, figures, setup)
     if sweep_step is not None:
         _parameter_studies(fmu_path, out, vehicle=vehicle, steering_parameters=steering_parameters, step=sweep_step,
@@ -262,19 +263,6 @@ def _parameter_studies(fmu_path, out: pathlib.Path, *, vehicle: Vehicle, steerin
         f.write("\n".join(lines))
 
 
-def _finite(value):
-    """JSON-ready copy: numpy scalars as Python numbers, NaN (no such value) as null."""
-    if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_finite(v) for v in value]
-    if isinstance(value, (np.floating, np.integer)):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def _write_indices(out: pathlib.Path, manoeuvres: dict) -> None:
     with open(out / "indices.csv", "w", newline="") as f:
         writer = csv.writer(f)
@@ -301,12 +289,6 @@ def _write_frequency_response(path: pathlib.Path, indices) -> None:
         for row in c:
             f, gain_r, phase_r, gain_ay, phase_ay = row
             writer.writerow([f"{x:.8g}" for x in (f, gain_r, phase_r / DEG, gain_ay, phase_ay / DEG)])
-
-
-def _fmt(value: float, digits: int = 4) -> str:
-    if value is None or (isinstance(value, float) and math.isnan(value)):
-        return "-"
-    return f"{value:.{digits}g}"
 
 
 def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: list[dict], figures: dict, setup: str) -> None:
@@ -355,7 +337,7 @@ def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: li
     lines += ["", "## Indices", "", "| manoeuvre | index | value | unit | meaning |", "|---|---|---|---|---|"]
     for name, indices in manoeuvres.items():
         for index, value, unit, description in indices.display_rows():
-            lines.append(f"| {name.replace('_', ' ')} | `{index}` | {_fmt(value, 5)} | {unit} | {description} |")
+            lines.append(f"| {name.replace('_', ' ')} | `{index}` | {format_number(value, 5)} | {unit} | {description} |")
     lines += ["", "## Cross-check with the linear theory", "",
               "Rigid: single track with the FMU's on-centre overall ratio. Compliance: the gear stiffness folded "
               "into the front axle, C_f,eff = C_f / (1 + C_f (t_p + t_m) / k_w). Full linear model: the steering "
@@ -364,8 +346,8 @@ def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: li
               "theory does not see: the differences measure that effect.", "",
               "| quantity | unit | simulated | rigid | compliance | full linear |", "|---|---|---|---|---|---|"]
     for row in check:
-        lines.append(f"| {row['quantity']} | {row['unit']} | {_fmt(row['simulated'], 5)} | {_fmt(row['rigid_theory'], 5)} | "
-                     f"{_fmt(row['compliance_theory'], 5)} | {_fmt(row['full_linear_model'], 5)} |")
+        lines.append(f"| {row['quantity']} | {row['unit']} | {format_number(row['simulated'], 5)} | {format_number(row['rigid_theory'], 5)} | "
+                     f"{format_number(row['compliance_theory'], 5)} | {format_number(row['full_linear_model'], 5)} |")
     lines += ["", "## Figures", ""]
     for name, caption in figures.items():
         lines += [f"**{caption}**", "", f"![{caption}]({name})", ""]

@@ -61,7 +61,9 @@ except ImportError:  # pragma: no cover - depends on the environment
 from .findings import write_findings
 from .fmu import SteeringModel, default_fmu_path
 from .manoeuvres import ConstantRadiusIndices, SteerReleaseIndices, SweptSineIndices
+from .output import json_ready
 from .ratio_study import ORIGINAL_DESIGN
+from .units import round_degrees
 from .vehicle import Vehicle
 from .worker import MANOEUVRES, content_hash, fmu_fingerprint, run_point
 
@@ -101,13 +103,6 @@ class SweepError(RuntimeError):
 
 # --- settings and tasks -------------------------------------------------------------------------
 
-def _jsonable(value):
-    """Tuples as lists, recursively: a setting as JSON stores it."""
-    if isinstance(value, (tuple, list)):
-        return [_jsonable(v) for v in value]
-    return value
-
-
 def manoeuvre_settings(settings: str | Mapping[str, Mapping] = DEFAULT_SETTINGS) -> dict[str, dict]:
     """Every keyword of each manoeuvre (its default, or the override in ``settings``), JSON-ready.
 
@@ -132,13 +127,8 @@ def manoeuvre_settings(settings: str | Mapping[str, Mapping] = DEFAULT_SETTINGS)
         if bad:
             raise ValueError(f"settings: {name} has no keyword {', '.join(sorted(bad))} (known: {', '.join(keywords)})")
         keywords.update(given)
-        out[name] = {k: _jsonable(v) for k, v in keywords.items()}
+        out[name] = {k: json_ready(v) for k, v in keywords.items()}
     return out
-
-
-def _angle(value: float) -> float:
-    """Degrees rounded to 1e-9 deg, so that 0.1 + 0.2 and 0.3 name the same design."""
-    return round(float(value), 9) + 0.0
 
 
 def make_task(phase_angle: float, initial_angle: float, *, fmu_path, fingerprint: Mapping[str, str],
@@ -151,8 +141,8 @@ def make_task(phase_angle: float, initial_angle: float, *, fmu_path, fingerprint
         "format": CACHE_FORMAT,
         "fmu_path": str(pathlib.Path(fmu_path).resolve()),
         "fmu": dict(fingerprint),
-        "phase_angle_deg": _angle(phase_angle),
-        "initial_angle_deg": _angle(initial_angle),
+        "phase_angle_deg": round_degrees(phase_angle),
+        "initial_angle_deg": round_degrees(initial_angle),
         "steering_parameters": {k: steering[k] for k in sorted(steering)},
         "vehicle": asdict(vehicle),
         "manoeuvres": {name: dict(settings[name]) for name in MANOEUVRES},
@@ -212,7 +202,7 @@ def grid_angles(step: float) -> list[float]:
     if not (isinstance(step, (int, float)) and math.isfinite(step) and 0.0 < step <= 90.0):
         raise ValueError(f"step = {step!r} deg is refused: it must lie in (0, 90]")
     count = int(math.ceil(PERIOD / step - 1e-9))
-    return [_angle(k * step) for k in range(count)]
+    return [round_degrees(k * step) for k in range(count)]
 
 
 @dataclass(frozen=True)
@@ -233,7 +223,7 @@ def sweep_points(phase_angles: Sequence[float], initial_angles: Sequence[float],
     roles: dict[tuple[float, float], list[str]] = {}
 
     def add(phase, initial, role):
-        key = (_angle(phase), _angle(initial))
+        key = (round_degrees(phase), round_degrees(initial))
         roles.setdefault(key, [])
         if role not in roles[key]:
             roles[key].append(role)
@@ -431,8 +421,8 @@ def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_ang
     parameters = dict(model.parameters)
     parameters.update(overrides)
     chosen = manoeuvre_settings(settings)
-    phases = [_angle(a) for a in phase_angles] if phase_angles is not None else grid_angles(step)
-    initials = [_angle(a) for a in initial_angles] if initial_angles is not None else grid_angles(step)
+    phases = [round_degrees(a) for a in phase_angles] if phase_angles is not None else grid_angles(step)
+    initials = [round_degrees(a) for a in initial_angles] if initial_angles is not None else grid_angles(step)
     if not phases or not initials:
         raise ValueError("phase_angles and initial_angles need at least one angle each")
     for name, angles in (("phase_angles", phases), ("initial_angles", initials)):
@@ -502,7 +492,7 @@ def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_ang
         "description": {
             "fmu": str(fmu_path), "fingerprint": fingerprint, "phase_angles_deg": phases, "initial_angles_deg": initials,
             "step_deg": step if phase_angles is None or initial_angles is None else None,
-            "original_design_deg": {"phase_angle": _angle(original[0]), "initial_angle": _angle(original[1])},
+            "original_design_deg": {"phase_angle": round_degrees(original[0]), "initial_angle": round_degrees(original[1])},
             "periodicity_points_deg": [list(p) for p in periodicity_points],
             "periodicity_shifts_deg": [list(s) for s in PERIODICITY_SHIFTS],
             "settings_name": settings if isinstance(settings, str) else "custom",
@@ -524,23 +514,11 @@ def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_ang
 
 # --- results on disk -----------------------------------------------------------------------------------
 
-def _json_ready(value):
-    if isinstance(value, dict):
-        return {k: _json_ready(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_json_ready(v) for v in value]
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
-        return _json_ready(value.item())
-    return value
-
-
 def write_results(results: Mapping, out) -> None:
     """``results.json`` (everything, for ``recommend``) and ``results.csv`` (one row per design)."""
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "results.json").write_text(json.dumps(_json_ready(dict(results)), indent=1, allow_nan=False) + "\n")
+    (out / "results.json").write_text(json.dumps(json_ready(dict(results)), indent=1, allow_nan=False) + "\n")
     names = list(results["indices"])
     with open(out / "results.csv", "w", newline="") as f:
         writer = csv.writer(f)

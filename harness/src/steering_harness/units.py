@@ -43,3 +43,9 @@ def to_display(value: float, unit: str) -> tuple[float, str]:
     """``(value, unit)`` in the unit people quote; units without an entry pass unchanged."""
     display, factor = DISPLAY.get(unit, (unit, 1.0))
     return value * factor, display
+
+
+def round_degrees(angle_deg: float) -> float:
+    """A design angle (deg) rounded to 1e-9 deg, so that 0.1 + 0.2 and 0.3 name the same design
+    (sweep keys and tables; -0.0 becomes 0.0)."""
+    return round(float(angle_deg), 9) + 0.0
