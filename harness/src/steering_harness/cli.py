@@ -77,35 +77,8 @@ def _write_history(history, path: str | None) -> None:
             writer.writerow([f"{x:.10g}" for x in row])
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m steering_harness",
-                                     description="Manoeuvres of the steering-system FMU with a single-track car (fmpy).")
-    common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("--fmu", default=None, help="path of SteeringSystem.fmu (default: target/fmu/SteeringSystem.fmu)")
-    common.add_argument("--param", action="append", metavar="NAME=VALUE",
-                        help="FMU parameter, SI units, e.g. gear.stiffness=1e5 or cardan.phaseAngle=0.5236 (repeatable)")
-    common.add_argument("--vehicle", action="append", metavar="FIELD=VALUE",
-                        help="vehicle parameter, e.g. mass=2000 (repeatable)")
-    run = argparse.ArgumentParser(add_help=False, parents=[common])
-    run.add_argument("--step-size", type=float, default=1e-3, help="communication step, s (default 0.001)")
-    run.add_argument("--json", action="store_true", help="print the indices as JSON")
-    run.add_argument("--history", metavar="CSV", help="also write the time histories to this CSV file")
-    run.add_argument("--quiet", action="store_true", help="no progress line on stderr")
-    sub = parser.add_subparsers(dest="command", required=True)
-
-    pool = argparse.ArgumentParser(add_help=False)
-    pool.add_argument("--settings", default=None, metavar="NAME",
-                      help="manoeuvre settings of the sweep: sweep (lighter, the default) or study (the study's own)")
-    pool.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
-    pool.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                      help="run on an existing Dask cluster, e.g. tcp://host:8786, instead of the local pool")
-    weighing = argparse.ArgumentParser(add_help=False)
-    weighing.add_argument("--weight", action="append", metavar="INDEX=VALUE",
-                          help="weight of an index in the recommendation, e.g. yaw_rate_gain=2 (0 leaves it out; repeatable)")
-    weighing.add_argument("--direction", action="append", metavar="INDEX=DIR",
-                          help="which way an index is better: higher, lower or target:VALUE, VALUE in the index's SI unit "
-                                "(rad, rad/(m/s^2), s; repeatable)")
-
+def _add_parameter_studies(sub, common, pool, weighing) -> None:
+    """study, ratio-study, sweep, recommend and sweep-check."""
     p = sub.add_parser("study", parents=[common, pool], help="the three manoeuvres, figures and tables in a directory")
     p.add_argument("--out", default="study", help="output directory (default: study)")
     p.add_argument("--quiet", action="store_true", help="no progress line on stderr")
@@ -144,6 +117,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--design", action="append", metavar="PHASE,INITIAL", help="a design in deg (repeatable; default four)")
     p.add_argument("--json", action="store_true", help="print the comparison as JSON")
 
+
+
+def _add_manoeuvres(sub, common, run) -> None:
+    """The single manoeuvres, coupling-step and theory."""
     p = sub.add_parser("swept-sine", parents=[run], help="swept-sine steering: yaw-rate gain, delay times")
     p.add_argument("--speed", type=float, default=80.0, help="km/h (default 80)")
     p.add_argument("--amplitude", type=float, default=25.0, help="steering-wheel amplitude, deg (default 25)")
@@ -178,6 +155,39 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("theory", parents=[common], help="the linear theory for the FMU's parameters")
     p.add_argument("--speed", type=float, default=80.0, help="km/h (default 80)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m steering_harness",
+                                     description="Manoeuvres of the steering-system FMU with a single-track car (fmpy).")
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--fmu", default=None, help="path of SteeringSystem.fmu (default: target/fmu/SteeringSystem.fmu)")
+    common.add_argument("--param", action="append", metavar="NAME=VALUE",
+                        help="FMU parameter, SI units, e.g. gear.stiffness=1e5 or cardan.phaseAngle=0.5236 (repeatable)")
+    common.add_argument("--vehicle", action="append", metavar="FIELD=VALUE",
+                        help="vehicle parameter, e.g. mass=2000 (repeatable)")
+    run = argparse.ArgumentParser(add_help=False, parents=[common])
+    run.add_argument("--step-size", type=float, default=1e-3, help="communication step, s (default 0.001)")
+    run.add_argument("--json", action="store_true", help="print the indices as JSON")
+    run.add_argument("--history", metavar="CSV", help="also write the time histories to this CSV file")
+    run.add_argument("--quiet", action="store_true", help="no progress line on stderr")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    pool = argparse.ArgumentParser(add_help=False)
+    pool.add_argument("--settings", default=None, metavar="NAME",
+                      help="manoeuvre settings of the sweep: sweep (lighter, the default) or study (the study's own)")
+    pool.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
+    pool.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                      help="run on an existing Dask cluster, e.g. tcp://host:8786, instead of the local pool")
+    weighing = argparse.ArgumentParser(add_help=False)
+    weighing.add_argument("--weight", action="append", metavar="INDEX=VALUE",
+                          help="weight of an index in the recommendation, e.g. yaw_rate_gain=2 (0 leaves it out; repeatable)")
+    weighing.add_argument("--direction", action="append", metavar="INDEX=DIR",
+                          help="which way an index is better: higher, lower or target:VALUE, VALUE in the index's SI unit "
+                                "(rad, rad/(m/s^2), s; repeatable)")
+
+    _add_parameter_studies(sub, common, pool, weighing)
+    _add_manoeuvres(sub, common, run)
     return parser
 
 

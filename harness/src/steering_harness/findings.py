@@ -333,12 +333,10 @@ def write_findings(results: Mapping, out, *, objectives: Sequence[Objective] | N
     return clean
 
 
-def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> list[str]:
-    """findings.md as lines."""
+def _markdown_period(findings: Mapping) -> list[str]:
+    """The header and the period check."""
     d, run = findings["sweep"]["description"], findings["sweep"]["run"]
-    per, cor, eff = findings["periodicity"], findings["correlation"], findings["main_effects"]
-    swings = findings["swing"]
-    bw, rec = findings["best_and_worst"], findings["recommendation"]
+    per = findings["periodicity"]
     o = d["original_design_deg"]
     phases, initials = d["phase_angles_deg"], d["initial_angles_deg"]
     lines = [
@@ -368,6 +366,13 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> lis
         if index in per["by_index"]:
             e = per["by_index"][index]
             lines.append(f"| {_label(index)} | {format_number(e['max_relative'], 3)} | {format_number(e['max_absolute'], 3)} |")
+    return lines
+
+
+def _markdown_correlation(findings: Mapping) -> list[str]:
+    """Yaw-rate gain against the magnitude ratio, and every pair of indices."""
+    cor = findings["correlation"]
+    lines: list[str] = []
     r = cor["yaw_rate_gain_vs_magnitude_ratio"]
     along = cor["yaw_rate_gain_vs_magnitude_ratio_along_fixed_phase"]
     lines += [
@@ -384,6 +389,14 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> lis
     ]
     for a in STUDY_INDICES:
         lines.append(f"| {_label(a)} | " + " | ".join(format_number(cor["matrix"][a][b], 2) for b in STUDY_INDICES) + " |")
+    return lines
+
+
+def _markdown_swing(findings: Mapping) -> list[str]:
+    """How much each index swings over the initial angle, and the main effects."""
+    o = findings["sweep"]["description"]["original_design_deg"]
+    swings, eff = findings["swing"], findings["main_effects"]
+    lines: list[str] = []
     lines += [
         "",
         "**The phase angle sets how much, the initial angle where.** How far each index swings over the initial "
@@ -414,6 +427,13 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> lis
         lines.append(f"| {_label(index)} | {format_number(e['phase_angle_range_percent'], 3)} | "
                      f"{format_number(e['initial_angle_range_percent'], 3)} | {format_number(e['interaction_range_percent'], 3)} | "
                      f"{format_number(e['total_range_percent'], 3)} |")
+    return lines
+
+
+def _markdown_best_and_worst(findings: Mapping) -> list[str]:
+    """Best and worst design of each index, and why the directions."""
+    bw = findings["best_and_worst"]
+    lines: list[str] = []
     lines += [
         "",
         "**Best and worst design of each index** (over every design swept; improvement over the original design in %, "
@@ -430,6 +450,13 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> lis
     lines += ["", "Why these directions (change them with `--direction INDEX=higher|lower|target:VALUE`):", ""]
     for index, e in bw.items():
         lines.append(f"- {_label(index)}, {e['direction']}: {e['reason']}.")
+    return lines
+
+
+def _markdown_recommendation(findings: Mapping) -> list[str]:
+    """The weighted indices: cost correlations, Pareto set, recommended design."""
+    rec = findings["recommendation"]
+    lines: list[str] = []
     weights = rec["weights"]
     active = [i for i, w in weights.items() if w > 0]
     lines += [
@@ -476,6 +503,13 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> lis
         lines.append(f"| {_design(p)} | {format_number(p['score'], 3)} | " + " | ".join(format_number(p["values"][i], 5) for i in active) + " |")
     lines += ["", "`python -m steering_harness recommend --sweep DIR --weight INDEX=VALUE ...` recomputes the "
               "recommendation from this sweep's results under other weights, without running anything.", ""]
+    return lines
+
+
+def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> list[str]:
+    """findings.md as lines."""
+    lines = (_markdown_period(findings) + _markdown_correlation(findings) + _markdown_swing(findings)
+             + _markdown_best_and_worst(findings) + _markdown_recommendation(findings))
     if figures:
         lines += ["## Figures", ""]
         for name, caption in figures.items():

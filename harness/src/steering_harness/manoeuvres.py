@@ -41,6 +41,12 @@ RELEASE_LATERAL_ACCELERATION = 4.0
 """Steady lateral acceleration before the release, m/s^2."""
 GRADIENT_RANGE = (0.05 * GRAVITY, 0.4 * GRAVITY)
 """Lateral accelerations between which the steering-wheel angle gradient is fitted, m/s^2."""
+LOCAL_FIT_HALF_WIDTH = 0.005 * GRAVITY
+"""Half width of the straight line fitted around 0.05 g for the steering-wheel angle there, m/s^2."""
+FINAL_VALUE_WINDOW = 1.0
+"""The last seconds of a release record averaged for its final steady value, s."""
+MIN_AFTER_RELEASE = 2.0
+"""Shortest run after the release that leaves a final value to average, s."""
 
 
 def _unit(unit: str, description: str):
@@ -281,7 +287,7 @@ def constant_radius_indices(history: np.ndarray, *, radius: float, ramp_start: f
         steering_wheel_angle_gradient=slope,
         steering_wheel_angle_gradient_per_g=slope * GRAVITY,
         gradient_low=low, gradient_high=high,
-        steering_wheel_angle_at_low=ix.local_value(ay, sw, low, 0.005 * GRAVITY),
+        steering_wheel_angle_at_low=ix.local_value(ay, sw, low, LOCAL_FIT_HALF_WIDTH),
         radius_deviation_max=100.0 * float(np.max(np.abs(path_radius / radius - 1.0))),
         yaw_rate_radius_deviation_max=100.0 * float(np.max(np.abs(yaw_radius / radius - 1.0))),
         speed_low=float(speed[0]), speed_high=float(speed[-1]))
@@ -341,8 +347,9 @@ def steer_release_history(fmu_path, *, speed: float = RELEASE_SPEED,
     _check_positive("settle_time", settle_time, "s")
     _check_positive("hold_time", hold_time, "s")
     _check_positive("step_size", step_size, "s")
-    if not (isinstance(after_release, (int, float)) and after_release >= 2.0):
-        raise ValueError(f"after_release = {after_release!r} s is refused: at least 2 s are needed for the final value")
+    if not (isinstance(after_release, (int, float)) and after_release >= MIN_AFTER_RELEASE):
+        raise ValueError(f"after_release = {after_release!r} s is refused: at least {MIN_AFTER_RELEASE:g} s are needed "
+                         f"for the final value")
     model = SteeringModel.of(fmu_path)  # checked and opened once, extracted once
 
     hold_from = ramp_time + settle_time
@@ -369,7 +376,7 @@ def steer_release_indices(history: np.ndarray, *, release_time: float) -> SteerR
     r = history["vehicle.yawRate"]
     sw = history["steeringWheel.angle"]
     k = int(np.searchsorted(t, release_time - 1e-9))
-    last_second = t >= t[-1] - 1.0
+    last_second = t >= t[-1] - FINAL_VALUE_WINDOW
     final = float(np.mean(r[last_second]))
     peak_time, peak = ix.first_peak(t, r, t[k], final)
     sw_final = float(np.mean(sw[last_second]))

@@ -220,6 +220,105 @@ def _progress(enabled: bool, done: int, total: int, started: float) -> None:
         sys.stderr.flush()
 
 
+def _claims(summary_angles, over_phase, over_initial, closed_phase, closed_initial, loaded, damping: float) -> dict:
+    """The study's claims about the shaft ratio, measured: amplitude by phase, location by initial
+    angle, the FMU against the closed form, and the torque ratio against 1/i_u."""
+    amplitudes_phase = np.array([f.amplitude for f in over_phase])
+    amplitudes_initial = np.array([f.amplitude for f in over_initial])
+    peaks_initial = np.array([f.peak_angle for f in over_initial])
+    # the location moves by minus the initial angle's change: unwrap over the half period and fit a slope
+    location_slope = half_period_slope(summary_angles, peaks_initial)
+    # the torque check: T_pinion / T_sw against 1 / i_u, and what the steering-wheel damping explains
+    torque_ratio = loaded["pinion.torque"] / loaded["steeringWheel.torque"]
+    inverse_shaft = 1.0 / loaded["ratio.shaft"]
+    without_drag = loaded["pinion.torque"] / (loaded["steeringWheel.torque"] - damping * loaded["steeringWheel.speed"])
+    return {
+        "phase_angle_sets_the_amplitude": {
+            "amplitude_range_percent": [float(amplitudes_phase.min()), float(amplitudes_phase.max())],
+            "smallest_at_phase_deg": summary_angles[int(np.argmin(amplitudes_phase))],
+            "largest_at_phase_deg": summary_angles[int(np.argmax(amplitudes_phase))],
+        },
+        "initial_angle_sets_the_location": {
+            "amplitude_spread_percent_points": float(amplitudes_initial.max() - amplitudes_initial.min()),
+            "location_slope_deg_per_deg": location_slope,
+            "peak_angle_range_deg": [float(peaks_initial.min()), float(peaks_initial.max())],
+        },
+        "fmu_vs_closed_form": {
+            "amplitude_max_difference_percent_points": float(max(
+                abs(f.amplitude - g.amplitude) for f, g in zip(over_phase + over_initial, closed_phase + closed_initial))),
+            "peak_angle_max_difference_deg": float(max(
+                abs(_wrap_half_turn(f.peak_angle - g.peak_angle))
+                for f, g in zip(over_phase + over_initial, closed_phase + closed_initial))),
+        },
+        "torque_ratio_is_inverse_shaft_ratio": {
+            "max_relative_difference": float(np.max(np.abs(torque_ratio / inverse_shaft - 1.0))),
+            "max_relative_difference_without_damping_drag": float(np.max(np.abs(without_drag / inverse_shaft - 1.0))),
+        },
+    }
+
+
+def _write_fluctuation_csv(path, over_phase, over_initial, closed_phase, closed_initial) -> None:
+    """ratio_fluctuation.csv: one row per summary curve, the FMU beside the closed form."""
+    with open(path, "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(["varied", "phase_angle_deg", "initial_angle_deg", "mean_shaft_ratio", "min_shaft_ratio",
+                         "max_shaft_ratio", "amplitude_percent", "second_harmonic_percent", "peak_angle_deg",
+                         "closed_form_amplitude_percent", "closed_form_peak_angle_deg"])
+        for varied, rows, closed in (("phase", over_phase, closed_phase), ("initial", over_initial, closed_initial)):
+            for r, c in zip(rows, closed):
+                writer.writerow([varied, f"{r.phase_angle:g}", f"{r.initial_angle:g}", f"{r.mean:.8f}", f"{r.minimum:.8f}",
+                                 f"{r.maximum:.8f}", f"{r.amplitude:.6f}", f"{r.second_harmonic:.6f}", f"{r.peak_angle:.4f}",
+                                 f"{c.amplitude:.6f}", f"{c.peak_angle:.4f}"])
+
+
+def _summary(fmu_path, model: SteeringModel, parameters: Mapping[str, float], original, span, curves,
+             fmu_summaries) -> dict:
+    """What ratio_study.json holds besides the claims."""
+    by_phase, by_initial = curves
+    over_phase, over_initial = fmu_summaries
+    phase0, initial0 = original
+    return {
+        "generated_in_s": None,
+        "fmu": str(fmu_path), "guid": model.description.guid,
+        "bend_angles_deg": [math.degrees(parameters["cardan.bendAngle1"]), math.degrees(parameters["cardan.bendAngle2"])],
+        "plane_angle_deg": math.degrees(parameters["cardan.planeAngle"]),
+        "original_design_deg": {"phase_angle": phase0, "initial_angle": initial0},
+        "ramp": {"span_deg": list(span), "rate_deg_per_s": math.degrees(RAMP_RATE), "step_size_s": RAMP_STEP,
+                 "torque_check_rate_deg_per_s": math.degrees(LOADED_RATE), "torque_check_kingpin_moment_Nm": LOADED_MOMENT},
+        "overall_ratio_spread_on_centre_percent": {
+            "by_phase_deg": {f"{a:g}": _on_centre_spread(c) for a, c in by_phase.items()},
+            "by_initial_deg": {f"{a:g}": _on_centre_spread(c) for a, c in by_initial.items()},
+        },
+        "over_phase": [asdict(f) for f in over_phase],
+        "over_initial": [asdict(f) for f in over_initial],
+    }
+
+
+def _on_centre_spread(curve) -> float:
+    """(max - min)/mean of the overall ratio over the half-turn about straight ahead, %."""
+    near = np.abs(curve["steeringWheel.angle"]) <= 0.5 * math.pi
+    i = curve["ratio.overall"][near]
+    return 100.0 * float((i.max() - i.min()) / i.mean())
+
+
+def _ratio_figures(out: pathlib.Path, summary: dict, curves, fmu_summaries, closed_summaries, *,
+                   original: tuple[float, float], damping: float) -> None:
+    """ratio_phase.png, ratio_initial.png and ratio_fluctuation.png."""
+    by_phase, by_initial, neutral, loaded = curves
+    over_phase, over_initial = fmu_summaries
+    closed_phase, closed_initial = closed_summaries
+    phase0, initial0 = original
+    setup = (f"bend angles {summary['bend_angles_deg'][0]:.0f}/{summary['bend_angles_deg'][1]:.0f} deg, plane angle "
+             f"{summary['plane_angle_deg']:.0f} deg; FMU in angle mode, steering-wheel ramp at "
+             f"{math.degrees(RAMP_RATE):g} deg/s, kingpins unloaded")
+    parameter_plots.ratio_curves(by_phase, neutral, out / "ratio_phase.png", vary="phase", fixed=initial0, setup=setup)
+    parameter_plots.ratio_curves(by_initial, neutral, out / "ratio_initial.png", vary="initial", fixed=phase0, setup=setup)
+    parameter_plots.ratio_fluctuation(over_phase, over_initial, closed_phase, closed_initial, loaded,
+                                      out / "ratio_fluctuation.png", original=original, setup=setup,
+                                      damping=damping, moment=LOADED_MOMENT,
+                                      rate_deg_per_s=math.degrees(LOADED_RATE))
+
+
 def ratio_study(fmu_path=None, *, out="study/ratio", curve_angles: Sequence[float] = CURVE_ANGLES,
                 summary_step: float = SUMMARY_STEP, original: tuple[float, float] = ORIGINAL_DESIGN,
                 span: tuple[float, float] = (-360.0, 360.0), steering_parameters: Mapping[str, float] | None = None,
@@ -277,11 +376,6 @@ def ratio_study(fmu_path=None, *, out="study/ratio", curve_angles: Sequence[floa
     if progress:
         sys.stderr.write("\n")
 
-    # the torque check: T_pinion / T_sw against 1 / i_u, and what the steering-wheel damping explains
-    torque_ratio = loaded["pinion.torque"] / loaded["steeringWheel.torque"]
-    inverse_shaft = 1.0 / loaded["ratio.shaft"]
-    drag = parameters["steeringWheel.damping"] * loaded["steeringWheel.speed"]
-    without_drag = loaded["pinion.torque"] / (loaded["steeringWheel.torque"] - drag)
     bends = dict(bend_angle_1=parameters["cardan.bendAngle1"], bend_angle_2=parameters["cardan.bendAngle2"],
                  plane_angle=parameters["cardan.planeAngle"])
 
@@ -289,76 +383,14 @@ def ratio_study(fmu_path=None, *, out="study/ratio", curve_angles: Sequence[floa
         theta, ratio = closed_form_half_turn(phase_angle=rad(phase), initial_angle=rad(initial), **bends)
         return fluctuation(theta, ratio, phase_angle=phase, initial_angle=initial)
 
-    def on_centre_spread(c):
-        """(max - min)/mean of the overall ratio over the half-turn about straight ahead, %."""
-        near = np.abs(c["steeringWheel.angle"]) <= 0.5 * math.pi
-        i = c["ratio.overall"][near]
-        return 100.0 * float((i.max() - i.min()) / i.mean())
-
-    amplitudes_phase = np.array([f.amplitude for f in over_phase])
-    amplitudes_initial = np.array([f.amplitude for f in over_initial])
-    peaks_initial = np.array([f.peak_angle for f in over_initial])
-    # the location moves by minus the initial angle's change: unwrap over the half period and fit a slope
-    location_slope = half_period_slope(summary_angles, peaks_initial)
     closed_phase = [closed_form(a, initial0) for a in summary_angles]
     closed_initial = [closed_form(phase0, a) for a in summary_angles]
-    summary = {
-        "generated_in_s": None,
-        "fmu": str(fmu_path), "guid": model.description.guid,
-        "bend_angles_deg": [math.degrees(parameters["cardan.bendAngle1"]), math.degrees(parameters["cardan.bendAngle2"])],
-        "plane_angle_deg": math.degrees(parameters["cardan.planeAngle"]),
-        "original_design_deg": {"phase_angle": phase0, "initial_angle": initial0},
-        "ramp": {"span_deg": list(span), "rate_deg_per_s": math.degrees(RAMP_RATE), "step_size_s": RAMP_STEP,
-                 "torque_check_rate_deg_per_s": math.degrees(LOADED_RATE), "torque_check_kingpin_moment_Nm": LOADED_MOMENT},
-        "claims": {
-            "phase_angle_sets_the_amplitude": {
-                "amplitude_range_percent": [float(amplitudes_phase.min()), float(amplitudes_phase.max())],
-                "smallest_at_phase_deg": summary_angles[int(np.argmin(amplitudes_phase))],
-                "largest_at_phase_deg": summary_angles[int(np.argmax(amplitudes_phase))],
-            },
-            "initial_angle_sets_the_location": {
-                "amplitude_spread_percent_points": float(amplitudes_initial.max() - amplitudes_initial.min()),
-                "location_slope_deg_per_deg": location_slope,
-                "peak_angle_range_deg": [float(peaks_initial.min()), float(peaks_initial.max())],
-            },
-            "fmu_vs_closed_form": {
-                "amplitude_max_difference_percent_points": float(max(
-                    abs(f.amplitude - g.amplitude) for f, g in zip(over_phase + over_initial, closed_phase + closed_initial))),
-                "peak_angle_max_difference_deg": float(max(
-                    abs(_wrap_half_turn(f.peak_angle - g.peak_angle))
-                    for f, g in zip(over_phase + over_initial, closed_phase + closed_initial))),
-            },
-            "torque_ratio_is_inverse_shaft_ratio": {
-                "max_relative_difference": float(np.max(np.abs(torque_ratio / inverse_shaft - 1.0))),
-                "max_relative_difference_without_damping_drag": float(np.max(np.abs(without_drag / inverse_shaft - 1.0))),
-            },
-        },
-        "overall_ratio_spread_on_centre_percent": {
-            "by_phase_deg": {f"{a:g}": on_centre_spread(c) for a, c in by_phase.items()},
-            "by_initial_deg": {f"{a:g}": on_centre_spread(c) for a, c in by_initial.items()},
-        },
-        "over_phase": [asdict(f) for f in over_phase],
-        "over_initial": [asdict(f) for f in over_initial],
-    }
-    setup = (f"bend angles {summary['bend_angles_deg'][0]:.0f}/{summary['bend_angles_deg'][1]:.0f} deg, plane angle "
-             f"{summary['plane_angle_deg']:.0f} deg; FMU in angle mode, steering-wheel ramp at "
-             f"{math.degrees(RAMP_RATE):g} deg/s, kingpins unloaded")
-    parameter_plots.ratio_curves(by_phase, neutral, out / "ratio_phase.png", vary="phase", fixed=initial0, setup=setup)
-    parameter_plots.ratio_curves(by_initial, neutral, out / "ratio_initial.png", vary="initial", fixed=phase0, setup=setup)
-    parameter_plots.ratio_fluctuation(over_phase, over_initial, closed_phase, closed_initial, loaded,
-                                      out / "ratio_fluctuation.png", original=original, setup=setup,
-                                      damping=parameters["steeringWheel.damping"], moment=LOADED_MOMENT,
-                                      rate_deg_per_s=math.degrees(LOADED_RATE))
-    with open(out / "ratio_fluctuation.csv", "w", newline="") as f:
-        writer = csv.writer(f)
-        writer.writerow(["varied", "phase_angle_deg", "initial_angle_deg", "mean_shaft_ratio", "min_shaft_ratio",
-                         "max_shaft_ratio", "amplitude_percent", "second_harmonic_percent", "peak_angle_deg",
-                         "closed_form_amplitude_percent", "closed_form_peak_angle_deg"])
-        for varied, rows, closed in (("phase", over_phase, closed_phase), ("initial", over_initial, closed_initial)):
-            for r, c in zip(rows, closed):
-                writer.writerow([varied, f"{r.phase_angle:g}", f"{r.initial_angle:g}", f"{r.mean:.8f}", f"{r.minimum:.8f}",
-                                 f"{r.maximum:.8f}", f"{r.amplitude:.6f}", f"{r.second_harmonic:.6f}", f"{r.peak_angle:.4f}",
-                                 f"{c.amplitude:.6f}", f"{c.peak_angle:.4f}"])
+    summary = _summary(fmu_path, model, parameters, original, span, (by_phase, by_initial), (over_phase, over_initial))
+    summary["claims"] = _claims(summary_angles, over_phase, over_initial, closed_phase, closed_initial, loaded,
+                                parameters["steeringWheel.damping"])
+    _ratio_figures(out, summary, (by_phase, by_initial, neutral, loaded), (over_phase, over_initial),
+                   (closed_phase, closed_initial), original=original, damping=parameters["steeringWheel.damping"])
+    _write_fluctuation_csv(out / "ratio_fluctuation.csv", over_phase, over_initial, closed_phase, closed_initial)
     summary["generated_in_s"] = wallclock.perf_counter() - started
     (out / "ratio_study.json").write_text(json.dumps(summary, indent=2) + "\n")
     if progress:

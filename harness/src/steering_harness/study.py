@@ -126,39 +126,12 @@ def _steering_mode(eigenvalues) -> tuple[float, float]:
     return abs(e) / (2 * math.pi), -e.real / abs(e)
 
 
-def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
-          progress: bool = True, sweep_step: float | None = None, sweep_settings: str | None = None,
-          workers: int | None = None, scheduler: str | None = None) -> dict:
-    """Runs the three manoeuvres and writes the study directory ``out``; returns the indices by manoeuvre.
-
-    ``sweep_step`` (deg) adds the ratio study and a coarse sweep (module docstring) with
-    ``sweep_settings`` (default: the sweep's), on ``workers`` local processes or the Dask
-    cluster at ``scheduler``.
-    """
-    fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
-    model = SteeringModel(fmu_path)
-    model.check_parameters(steering_parameters)
-    out = pathlib.Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    started = wallclock.perf_counter()
-    setup = describe_setup(model, steering_parameters, vehicle)
-    steering = read_steering_constants(fmu_path, steering_parameters)
-
-    sweep = SweptSine()
-    t0 = wallclock.perf_counter()
-    sine_history, sine = swept_sine(fmu_path, speed=SWEPT_SINE_SPEED, vehicle=vehicle,
-                                    steering_parameters=steering_parameters, progress=progress)
-    t1 = wallclock.perf_counter()
-    radius_history, radius = constant_radius(fmu_path, settle_time=CIRCLE_SETTLE_TIME, vehicle=vehicle,
-                                             steering_parameters=steering_parameters, progress=progress)
-    t2 = wallclock.perf_counter()
-    release_history, release = steer_release(fmu_path, speed=RELEASE_SPEED, vehicle=vehicle,
-                                             steering_parameters=steering_parameters, progress=progress)
-    t3 = wallclock.perf_counter()
-    ramp_start = CIRCLE_SETTLE_TIME
-
-    if progress:
-        sys.stderr.write("study: writing figures and tables\n")
+def _figures(out: pathlib.Path, setup: str, steering: th.SteeringConstants, vehicle: Vehicle, swept, circle, release,
+             *, sweep: SweptSine, ramp_start: float) -> dict[str, str]:
+    """The study's four figures, with the linear theory drawn beside the runs; returns name -> caption."""
+    sine_history, sine = swept
+    radius_history, radius = circle
+    release_history, release = release
     i = steering.overall_ratio
     cf_eff = th.effective_front_cornering_stiffness(vehicle, steering)
     f = sine.curve["frequency"]
@@ -189,6 +162,44 @@ def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_
     plots.constant_radius(radius_history, radius, out / "constant_radius.png", setup=setup, ramp_start=ramp_start,
                           theory=radius_theory)
     plots.steer_release(release_history, release, out / "steer_release.png", setup=setup)
+    return figures
+
+
+def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
+          progress: bool = True, sweep_step: float | None = None, sweep_settings: str | None = None,
+          workers: int | None = None, scheduler: str | None = None) -> dict:
+    """Runs the three manoeuvres and writes the study directory ``out``; returns the indices by manoeuvre.
+
+    ``sweep_step`` (deg) adds the ratio study and a coarse sweep (module docstring) with
+    ``sweep_settings`` (default: the sweep's), on ``workers`` local processes or the Dask
+    cluster at ``scheduler``.
+    """
+    fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
+    model = SteeringModel(fmu_path)
+    model.check_parameters(steering_parameters)
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    started = wallclock.perf_counter()
+    setup = describe_setup(model, steering_parameters, vehicle)
+    steering = read_steering_constants(model, steering_parameters)
+
+    sweep = SweptSine()
+    t0 = wallclock.perf_counter()
+    sine_history, sine = swept_sine(model, speed=SWEPT_SINE_SPEED, vehicle=vehicle,
+                                    steering_parameters=steering_parameters, progress=progress)
+    t1 = wallclock.perf_counter()
+    radius_history, radius = constant_radius(model, settle_time=CIRCLE_SETTLE_TIME, vehicle=vehicle,
+                                             steering_parameters=steering_parameters, progress=progress)
+    t2 = wallclock.perf_counter()
+    release_history, release = steer_release(model, speed=RELEASE_SPEED, vehicle=vehicle,
+                                             steering_parameters=steering_parameters, progress=progress)
+    t3 = wallclock.perf_counter()
+    ramp_start = CIRCLE_SETTLE_TIME
+
+    if progress:
+        sys.stderr.write("study: writing figures and tables\n")
+    figures = _figures(out, setup, steering, vehicle, (sine_history, sine), (radius_history, radius),
+                       (release_history, release), sweep=sweep, ramp_start=ramp_start)
 
     manoeuvres = {"swept_sine": sine, "constant_radius": radius, "steer_release": release}
     check = theory_check(sine, radius, steering, vehicle)
@@ -291,24 +302,13 @@ def _write_frequency_response(path: pathlib.Path, indices) -> None:
             writer.writerow([f"{x:.8g}" for x in (f, gain_r, phase_r / DEG, gain_ay, phase_ay / DEG)])
 
 
-def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: list[dict], figures: dict, setup: str) -> None:
+def _setup_table(summary: dict) -> list[str]:
+    """The README's set-up section: FMU parameters and on-centre constants beside the car."""
     p = summary["steering_parameters"]
     vehicle = summary["vehicle"]
     st = summary["steering_constants"]
-    wall = summary["wall_time_s"]
     deg = math.degrees
     lines = [
-        "# Steering-system study: swept sine, constant radius, steer release",
-        "",
-        f"Generated by `python -m steering_harness study` on {summary['generated']} from `{summary['fmu']}` "
-        f"(guid {summary['guid']}) in {wall['total']:.1f} s wall time "
-        f"(swept sine {wall['swept_sine']:.1f} s, constant radius {wall['constant_radius']:.1f} s, "
-        f"steer release {wall['steer_release']:.1f} s).",
-        "",
-        "Sign convention ISO 8855: positive angles, yaw rate and lateral acceleration mean left. "
-        "Each manoeuvre co-simulates the steering FMU with a 2-DOF single-track car at 1 ms; every index "
-        "below comes from the FMU's outputs and the car's response.",
-        "",
         "## Set-up",
         "",
         "| steering (FMU parameters) | value | car | value |",
@@ -334,6 +334,26 @@ def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: li
     ]
     for (a, b), (c, d) in zip(left, right):
         lines.append(f"| {a} | {b} | {c} | {d} |")
+    return lines
+
+
+def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: list[dict], figures: dict, setup: str) -> None:
+    """The study's README.md: set-up, indices, the theory check, figures and how the indices are obtained."""
+    wall = summary["wall_time_s"]
+    lines = [
+        "# Steering-system study: swept sine, constant radius, steer release",
+        "",
+        f"Generated by `python -m steering_harness study` on {summary['generated']} from `{summary['fmu']}` "
+        f"(guid {summary['guid']}) in {wall['total']:.1f} s wall time "
+        f"(swept sine {wall['swept_sine']:.1f} s, constant radius {wall['constant_radius']:.1f} s, "
+        f"steer release {wall['steer_release']:.1f} s).",
+        "",
+        "Sign convention ISO 8855: positive angles, yaw rate and lateral acceleration mean left. "
+        "Each manoeuvre co-simulates the steering FMU with a 2-DOF single-track car at 1 ms; every index "
+        "below comes from the FMU's outputs and the car's response.",
+        "",
+    ]
+    lines += _setup_table(summary)
     lines += ["", "## Indices", "", "| manoeuvre | index | value | unit | meaning |", "|---|---|---|---|---|"]
     for name, indices in manoeuvres.items():
         for index, value, unit, description in indices.display_rows():

@@ -396,6 +396,76 @@ def index_table() -> dict[str, dict[str, str]]:
     return table
 
 
+def _grid(step: float, phase_angles, initial_angles) -> tuple[list[float], list[float]]:
+    """The phase and initial angles of the grid (deg), checked."""
+    phases = [round_degrees(a) for a in phase_angles] if phase_angles is not None else grid_angles(step)
+    initials = [round_degrees(a) for a in initial_angles] if initial_angles is not None else grid_angles(step)
+    if not phases or not initials:
+        raise ValueError("phase_angles and initial_angles need at least one angle each")
+    for name, angles in (("phase_angles", phases), ("initial_angles", initials)):
+        if any(not (0.0 <= a < PERIOD) or not math.isfinite(a) for a in angles):
+            raise ValueError(f"{name} = {angles!r} deg is refused: the grid covers one period, 0 <= angle < 180")
+    return phases, initials
+
+
+def _swept_parameters(model: SteeringModel, steering_parameters) -> dict[str, float]:
+    """Every FMU parameter of the sweep's points, without the two the sweep varies."""
+    overrides = model.check_parameters(steering_parameters)
+    for name in ("cardan.phaseAngle", "cardan.initialAngle"):
+        if name in overrides:
+            raise ValueError(f"steering_parameters: {name} is what the sweep varies; give phase_angles/initial_angles")
+    parameters = dict(model.parameters)
+    parameters.update(overrides)
+    return parameters
+
+
+def _run_pending(fmu_path, tasks: list[dict], points: list[SweepPoint], pending: list[int], results: dict,
+                 cache: PointCache, meter: SweepProgress, workers, scheduler) -> tuple[dict, list[str]]:
+    """Runs the pending tasks, storing each result in ``results`` and the cache as it arrives.
+
+    Returns the executor's description and the failures (a point's failure loses no other).
+    """
+    failures: list[str] = []
+    with open_executor(fmu_path, workers, scheduler) as (submit, executor_info):
+        futures = {submit(tasks[k]): k for k in pending}
+        meter.update(force=True)
+        try:
+            for future in concurrent.futures.as_completed(futures):
+                k = futures[future]
+                try:
+                    result = future.result()
+                except Exception as e:  # a point's failure must not lose the others
+                    failures.append(f"phase {points[k].phase_angle:g} deg, initial {points[k].initial_angle:g} deg: "
+                                    f"{type(e).__name__}: {e}")
+                    continue
+                cache.store(tasks[k], result)
+                results[k] = result
+                meter.computed += 1
+                meter.update()
+        except BaseException as e:
+            for future in futures:
+                future.cancel()
+            if isinstance(e, KeyboardInterrupt):
+                meter.done()
+                sys.stderr.write(f"sweep: interrupted; {len(results)} of {len(tasks)} points are in the cache "
+                                 f"{cache.directory}, the same command resumes from there\n")
+            raise
+    return executor_info, failures
+
+
+def _point_rows(points: list[SweepPoint], tasks: list[dict], results: dict, from_cache: set[int]) -> list[dict]:
+    """One row per design: its roles, key, cost, worker and flat ``manoeuvre.index`` values."""
+    rows = []
+    for k, (point, task) in enumerate(zip(points, tasks)):
+        result = results[k]
+        flat = {f"{m}.{i}": (math.nan if v is None else v) for m, values in result["indices"].items() for i, v in values.items()}
+        rows.append({"phase_angle": point.phase_angle, "initial_angle": point.initial_angle, "roles": list(point.roles),
+                     "key": task_key(task), "cached": k in from_cache, "wall_time_s": sum(result["wall_time_s"].values()),
+                     "manoeuvre_wall_time_s": result["wall_time_s"], "worker": result.get("worker", ""),
+                     "indices": flat})
+    return rows
+
+
 def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_angles: Sequence[float] | None = None,
               initial_angles: Sequence[float] | None = None, settings: str | Mapping[str, Mapping] = DEFAULT_SETTINGS,
               vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
@@ -413,21 +483,9 @@ def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_ang
     other point is cached.
     """
     fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
-    model = SteeringModel(fmu_path)
-    overrides = model.check_parameters(steering_parameters)
-    for name in ("cardan.phaseAngle", "cardan.initialAngle"):
-        if name in overrides:
-            raise ValueError(f"steering_parameters: {name} is what the sweep varies; give phase_angles/initial_angles")
-    parameters = dict(model.parameters)
-    parameters.update(overrides)
+    parameters = _swept_parameters(SteeringModel(fmu_path), steering_parameters)
     chosen = manoeuvre_settings(settings)
-    phases = [round_degrees(a) for a in phase_angles] if phase_angles is not None else grid_angles(step)
-    initials = [round_degrees(a) for a in initial_angles] if initial_angles is not None else grid_angles(step)
-    if not phases or not initials:
-        raise ValueError("phase_angles and initial_angles need at least one angle each")
-    for name, angles in (("phase_angles", phases), ("initial_angles", initials)):
-        if any(not (0.0 <= a < PERIOD) or not math.isfinite(a) for a in angles):
-            raise ValueError(f"{name} = {angles!r} deg is refused: the grid covers one period, 0 <= angle < 180")
+    phases, initials = _grid(step, phase_angles, initial_angles)
     periodicity_points = tuple(periodicity_points)
     points = sweep_points(phases, initials, original=original, periodicity_points=periodicity_points)
     fingerprint = fmu_fingerprint(fmu_path)
@@ -436,56 +494,20 @@ def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_ang
                        parameters=parameters, vehicle=vehicle, settings=chosen) for p in points]
 
     started = wallclock.perf_counter()
-    results: dict[int, dict] = {}
-    from_cache: set[int] = set()
-    for k, task in enumerate(tasks):
-        stored = cache.load(task)
-        if stored is not None:
-            results[k] = stored
-            from_cache.add(k)
+    results = {k: stored for k, stored in ((k, cache.load(task)) for k, task in enumerate(tasks)) if stored is not None}
+    from_cache = set(results)
     pending = [k for k in range(len(tasks)) if k not in results]
-    failures: list[str] = []
     meter = SweepProgress(len(tasks), len(from_cache), enabled=progress)
-    executor_info = {"kind": "none (all points from the cache)", "workers": 0}
+    executor_info, failures = {"kind": "none (all points from the cache)", "workers": 0}, []
     if pending:
-        with open_executor(fmu_path, workers, scheduler) as (submit, executor_info):
-            futures = {submit(tasks[k]): k for k in pending}
-            meter.update(force=True)
-            try:
-                for future in concurrent.futures.as_completed(futures):
-                    k = futures[future]
-                    try:
-                        result = future.result()
-                    except Exception as e:  # a point's failure must not lose the others
-                        failures.append(f"phase {points[k].phase_angle:g} deg, initial {points[k].initial_angle:g} deg: "
-                                        f"{type(e).__name__}: {e}")
-                        continue
-                    cache.store(tasks[k], result)
-                    results[k] = result
-                    meter.computed += 1
-                    meter.update()
-            except BaseException as e:
-                for future in futures:
-                    future.cancel()
-                if isinstance(e, KeyboardInterrupt):
-                    meter.done()
-                    sys.stderr.write(f"sweep: interrupted; {len(results)} of {len(tasks)} points are in the cache "
-                                     f"{cache.directory}, the same command resumes from there\n")
-                raise
+        executor_info, failures = _run_pending(fmu_path, tasks, points, pending, results, cache, meter, workers, scheduler)
     meter.done()
     wall = wallclock.perf_counter() - started
     if failures:
         raise SweepError(f"{len(failures)} of {len(tasks)} points failed (the other points are cached in "
                          f"{cache.directory}; running the sweep again retries only these):\n  " + "\n  ".join(failures))
 
-    rows = []
-    for k, (point, task) in enumerate(zip(points, tasks)):
-        result = results[k]
-        flat = {f"{m}.{i}": (math.nan if v is None else v) for m, values in result["indices"].items() for i, v in values.items()}
-        rows.append({"phase_angle": point.phase_angle, "initial_angle": point.initial_angle, "roles": list(point.roles),
-                     "key": task_key(task), "cached": k in from_cache, "wall_time_s": sum(result["wall_time_s"].values()),
-                     "manoeuvre_wall_time_s": result["wall_time_s"], "worker": result.get("worker", ""),
-                     "indices": flat})
+    rows = _point_rows(points, tasks, results, from_cache)
     computed = [r for r in rows if not r["cached"]]
     point_cost = (sum(r["wall_time_s"] for r in computed) / len(computed)) if computed else math.nan
     return {
