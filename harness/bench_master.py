@@ -16,6 +16,7 @@ import argparse
 import pathlib
 import sys
 import time
+from ctypes import byref, c_double, c_size_t
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent / "src"))
 
@@ -27,26 +28,23 @@ from steering_harness.master import CoSimulation  # noqa: E402
 
 
 def bare_calls(sim: CoSimulation, samples: list[float], start: int, steps: int) -> float:
-    """The master's FMU calls alone over ``steps`` steps; returns seconds."""
-    slave = sim.instance.slave
-    component = slave.component
-    set_real, get_real, do_step = slave.fmi2SetReal, slave.fmi2GetReal, slave.fmi2DoStep
-    set_derivatives = slave.fmi2SetRealInputDerivatives
-    vr_inputs, inputs = sim._vr_inputs[sim.mode], sim._inputs
-    vr_driver, first_order, rate = sim._vr_driver[sim.mode], sim._first_order, sim._rate
-    vr_outputs, n_outputs = sim._vr_outputs, len(sim.fmu_columns)
-    vr_wheels, wheels = sim._vr_wheels, sim._wheels
-    rows, h = sim._rows, sim.step_size
+    """The master's FMU calls alone over ``steps`` steps (the same ctypes functions, arrays and
+    record offsets as its loop); returns seconds."""
+    (_, _, _, component, set_real, get_real, do_step, set_derivatives, vr_inputs, inputs, vr_driver, first_order,
+     rate, vr_outputs, n_outputs, vr_wheels, wheels, record, row_bytes, outputs_byte) = sim._loop_constants(sim.mode)
+    one, two, three = c_size_t(1), c_size_t(2), c_size_t(3)
+    h = sim.step_size
+    step = c_double(h)
     began = time.perf_counter()
     for k in range(start, start + steps):
         t = k * h
         inputs[0] = samples[k]
         rate[0] = (samples[k + 1] - samples[k]) / h
-        set_real(component, vr_inputs, 3, inputs)
-        set_derivatives(component, vr_driver, 1, first_order, rate)
-        get_real(component, vr_outputs, n_outputs, rows[k])
-        do_step(component, t, h, fmi2True)
-        get_real(component, vr_wheels, 2, wheels)
+        set_real(component, vr_inputs, three, inputs)
+        set_derivatives(component, vr_driver, one, first_order, rate)
+        get_real(component, vr_outputs, n_outputs, byref(record, k * row_bytes + outputs_byte))
+        do_step(component, c_double(t), step, fmi2True)
+        get_real(component, vr_wheels, two, wheels)
     elapsed = time.perf_counter() - began
     sim.step = start + steps
     return elapsed

@@ -16,9 +16,11 @@ Every communication step (default 1 ms) at time ``t_k``:
    wheel angles ramped between ``t_k`` and ``t_k+1`` (see :mod:`steering_harness.vehicle`).
 
 Row k of the record is the communication point ``t_k``: FMU outputs, vehicle state and
-kingpin moments there. The value-reference arrays and the per-row output buffers are
-ctypes arrays prepared once; ``fmi2GetReal`` writes straight into the numpy record, so the
-loop allocates nothing but Python floats. Speed is constant within :meth:`advance`;
+kingpin moments there. The value-reference arrays are ctypes arrays prepared once;
+``fmi2GetReal`` writes straight into the numpy record (one ctypes view of the whole record,
+addressed by byte offset), the vehicle columns are collected per chunk and written with one
+numpy assignment. The loop calls the FMU's C functions directly (fmpy's ctypes functions,
+without its per-call Python wrapper) and checks each status itself. Speed is constant within :meth:`advance`;
 :meth:`set_speed` re-discretises the vehicle between calls.
 """
 
@@ -27,14 +29,14 @@ from __future__ import annotations
 import math
 import sys
 import time as wallclock
+from ctypes import byref, c_double, c_int, c_size_t, c_void_p
 from typing import Callable, Mapping, Protocol
 
 import numpy as np
-from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import fmi2Integer, fmi2Real, fmi2True, fmi2ValueReference
+from fmpy.fmi2 import fmi2Integer, fmi2Real, fmi2True, fmi2ValueReference, fmi2Warning
 
 from .fmu import ANGLE_MODE, TORQUE_MODE, FmuError, SteeringInstance, SteeringModel
-from .vehicle import Vehicle, check_speed
+from .vehicle import Vehicle, check_speed, loop_coefficients
 
 RECORDED_VEHICLE = ("vehicle.lateralVelocity", "vehicle.yawRate", "vehicle.lateralAcceleration",
                     "kingpin.momentLeft", "kingpin.momentRight")
@@ -50,6 +52,21 @@ DERIVED = ("tyre.forceLeft", "tyre.forceRight", "tyre.forceRear", "tyre.slipAngl
 
 CHUNK = 5000
 """Steps between progress reports."""
+
+ONE, TWO, THREE = c_size_t(1), c_size_t(2), c_size_t(3)
+"""Value-reference counts of the loop's calls, as the C type the FMI functions take."""
+
+
+def _bare_function(slave, name: str):
+    """A new ctypes function object for the FMU library's ``name``: returns fmi2Status, no argtypes."""
+    function = slave.dll[name]  # item access makes a new object; fmpy's own keep their argtypes
+    function.restype = c_int
+    function.argtypes = None
+    return function
+
+
+STATUS_NAMES = {0: "OK", 1: "Warning", 2: "Discard", 3: "Error", 4: "Fatal", 5: "Pending"}
+"""fmi2Status values by name, for error messages."""
 
 
 MAX_STEP_SIZE = 0.1
@@ -135,14 +152,13 @@ class CoSimulation:
         self.columns = names
         self.capacity = steps
         self._buffer = np.full((steps, len(names)), np.nan)
-        first = len(LEADING)
-        width = len(names) - first
-        row_type = fmi2Real * width
-        stride = len(names) * 8
-        # One ctypes view per row, starting at the first FMU output: fmi2GetReal fills its
-        # head, the loop writes the vehicle columns after it.
-        self._rows = [row_type.from_buffer(self._buffer, k * stride + first * 8) for k in range(steps)]
-        self._vehicle_offset = len(self.fmu_columns)
+        # A ctypes double at the record's first byte: byref(record, offset) is a pointer to
+        # double anywhere in the record, so fmi2GetReal writes row k's FMU outputs at byte
+        # k * row_bytes + outputs_byte; the vehicle columns follow them.
+        self._record = fmi2Real.from_buffer(self._buffer)
+        self._row_bytes = len(names) * self._buffer.itemsize
+        self._outputs_byte = len(LEADING) * self._buffer.itemsize
+        self._vehicle_column = len(LEADING) + len(self.fmu_columns)
 
     def _prepare_calls(self) -> None:
         vr = self.model.value_references
@@ -157,6 +173,7 @@ class CoSimulation:
         }
         self._first_order = (fmi2Integer * 1)(1)
         self._rate = (fmi2Real * 1)()
+        self._constants: dict[int, tuple] = {}
         self._vr_outputs = (fmi2ValueReference * len(self.fmu_columns))(*[vr[n] for n in self.fmu_columns])
         self._vr_wheels = (fmi2ValueReference * 2)(vr["wheel.angleLeft"], vr["wheel.angleRight"])
         self._wheels = (fmi2Real * 2)()
@@ -171,7 +188,7 @@ class CoSimulation:
     def set_speed(self, speed: float) -> None:
         """Sets the vehicle speed (m/s) for the following steps."""
         self.speed = check_speed(speed)
-        self._discretisation = self.vehicle.discretise(self.speed, self.step_size)
+        self._coefficients = loop_coefficients(self.vehicle, self.speed, self.step_size)
 
     def set_mode(self, mode: int) -> None:
         """Switches driver.mode at the current communication point (1 angle, 2 torque)."""
@@ -190,32 +207,42 @@ class CoSimulation:
             if self.progress is not None:
                 self.progress(self.time)
 
+    def _loop_constants(self, mode: int) -> tuple:
+        """What the loop needs besides the speed's coefficients, gathered once per mode.
+
+        The FMU's functions are fresh ctypes function objects of its library (not fmpy's, which
+        stay as they are) without argtypes: every argument goes in as a ctypes object already
+        (handle, sizes and the step as c_void_p, c_size_t, c_double; arrays and byref pointers),
+        which halves the cost of a call against ctypes' per-call argument conversion.
+        """
+        v, slave = self.vehicle, self.instance.slave
+        set_real, get_real, do_step, set_derivatives = (
+            _bare_function(slave, name) for name in ("fmi2SetReal", "fmi2GetReal", "fmi2DoStep",
+                                                     "fmi2SetRealInputDerivatives"))
+        return (v.tyre_forces, 1.0 / v.mass, v.trail, c_void_p(slave.component), set_real, get_real, do_step,
+                set_derivatives, self._vr_inputs[mode], self._inputs, self._vr_driver[mode], self._first_order,
+                self._rate, self._vr_outputs, c_size_t(len(self.fmu_columns)), self._vr_wheels, self._wheels,
+                self._record, self._row_bytes, self._outputs_byte)
+
     def _run(self, steps: int, driver: Driver) -> None:
         """The hot loop (module docstring); locals only, no allocation but floats."""
-        v = self.vehicle
-        d = self._discretisation
         speed, h = self.speed, self.step_size
-        tyre_forces, inv_mass, trail = v.tyre_forces, 1.0 / v.mass, v.trail
-        # delta_m = (delta_L + delta_R)/2: the input coefficients take the sum
-        (p00, p01), (p10, p11) = d.transition
-        g0v, g0r = 0.5 * d.input_start
-        g1v, g1r = 0.5 * d.input_end
-        p00, p01, p10, p11, g0v, g0r, g1v, g1r = map(float, (p00, p01, p10, p11, g0v, g0r, g1v, g1r))
-        slave = self.instance.slave
-        component = slave.component
-        set_real, get_real, do_step = slave.fmi2SetReal, slave.fmi2GetReal, slave.fmi2DoStep
-        set_derivatives = slave.fmi2SetRealInputDerivatives
-        vr_inputs, inputs = self._vr_inputs[self.mode], self._inputs
-        vr_driver, first_order, rate = self._vr_driver[self.mode], self._first_order, self._rate
-        vr_outputs, n_outputs = self._vr_outputs, len(self.fmu_columns)
-        vr_wheels, wheels = self._vr_wheels, self._wheels
-        rows, j = self._rows, self._vehicle_offset
+        step = c_double(h)
+        p00, p01, p10, p11, g0v, g0r, g1v, g1r = self._coefficients
+        constants = self._constants.get(self.mode)
+        if constants is None:
+            constants = self._constants[self.mode] = self._loop_constants(self.mode)
+        (tyre_forces, inv_mass, trail, component, set_real, get_real, do_step, set_derivatives, vr_inputs, inputs,
+         vr_driver, first_order, rate, vr_outputs, n_outputs, vr_wheels, wheels, record, row_bytes,
+         outputs_byte) = constants
         command = driver.command
         vy, r = self.lateral_velocity, self.yaw_rate
         left, right = self.wheel_angles
-        k = self.step
+        begin = k = self.step
+        vehicle_rows = []
+        keep = vehicle_rows.append
         try:
-            for k in range(self.step, self.step + steps):
+            for k in range(begin, begin + steps):
                 t = k * h
                 force_left, force_right, force_rear = tyre_forces(vy, r, left, right, speed)
                 ay = (force_left + force_right + force_rear) * inv_mass
@@ -224,17 +251,22 @@ class CoSimulation:
                 inputs[0], rate[0] = command(k, t, r, ay)
                 inputs[1] = moment_left
                 inputs[2] = moment_right
-                set_real(component, vr_inputs, 3, inputs)
-                set_derivatives(component, vr_driver, 1, first_order, rate)
-                row = rows[k]
-                get_real(component, vr_outputs, n_outputs, row)
-                do_step(component, t, h, fmi2True)
-                get_real(component, vr_wheels, 2, wheels)
-                row[j] = vy
-                row[j + 1] = r
-                row[j + 2] = ay
-                row[j + 3] = moment_left
-                row[j + 4] = moment_right
+                status = set_real(component, vr_inputs, THREE, inputs)
+                if status > fmi2Warning:
+                    self._refused("fmi2SetReal", status, t)
+                status = set_derivatives(component, vr_driver, ONE, first_order, rate)
+                if status > fmi2Warning:
+                    self._refused("fmi2SetRealInputDerivatives", status, t)
+                status = get_real(component, vr_outputs, n_outputs, byref(record, k * row_bytes + outputs_byte))
+                if status > fmi2Warning:
+                    self._refused("fmi2GetReal", status, t)
+                status = do_step(component, c_double(t), step, fmi2True)
+                if status > fmi2Warning:
+                    self._refused("fmi2DoStep", status, t)
+                status = get_real(component, vr_wheels, TWO, wheels)
+                if status > fmi2Warning:
+                    self._refused("fmi2GetReal", status, t)
+                keep((vy, r, ay, moment_left, moment_right))
                 steer_sum = left + right
                 left = wheels[0]
                 right = wheels[1]
@@ -242,12 +274,18 @@ class CoSimulation:
                 vy, r = (p00 * vy + p01 * r + g0v * steer_sum + g1v * new_sum,
                          p10 * vy + p11 * r + g0r * steer_sum + g1r * new_sum)
             k += 1
-        except FMICallException as e:
-            self.step = k
-            raise FmuError(f"the FMU refused {e} at t = {k * h:.4f} s: {self.instance.last_messages()}") from e
-        self.step = k
+        finally:
+            if vehicle_rows:
+                j = self._vehicle_column
+                self._buffer[begin:begin + len(vehicle_rows), j:j + len(RECORDED_VEHICLE)] = vehicle_rows
+            self.step = begin + len(vehicle_rows)
         self.lateral_velocity, self.yaw_rate = vy, r
         self.wheel_angles = (left, right)
+
+    def _refused(self, function: str, status: int, time: float) -> None:
+        """Raises FmuError for a call the FMU refused (status above fmi2Warning), with its log."""
+        label = STATUS_NAMES.get(status, str(status))
+        raise FmuError(f"the FMU refused {function} (status {label}) at t = {time:.4f} s: {self.instance.last_messages()}")
 
     # -- results ---------------------------------------------------------------------------
 

@@ -30,6 +30,7 @@ gain in cost, since the coefficients are computed once per speed.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, fields
 
@@ -98,36 +99,52 @@ class Vehicle:
         ``Gamma_a = h sum P_n / (n + 1) B`` and to a unit ramp over the step
         ``Gamma_b = h sum P_n / ((n + 1)(n + 2)) B``, summed in plain floats until the terms
         vanish in double precision (|A h| is about 0.01 at 1 ms, so a handful of terms);
-        cheap enough to redo every few steps while the speed changes. Steps with
-        ``|A h| > 1/2`` go through :meth:`discretise_by_exponential` (same map, scaling and squaring).
+        cheap enough to redo every few steps while the speed changes (the constant-radius
+        ramp does, thousands of times). Steps with ``|A h| > 1/2`` go through
+        :meth:`discretise_by_exponential` (same map, scaling and squaring).
         """
         if not (isinstance(step_size, (int, float)) and step_size > 0.0 and math.isfinite(step_size)):
             raise ValueError(f"step_size = {step_size!r} s is refused: it must be a finite number above zero")
-        a_matrix, b_vector = self.state_space(speed)
+        v = check_speed(speed)
         h = float(step_size)
-        (a11, a12), (a21, a22) = (a_matrix * h).tolist()
-        b1, b2 = b_vector.tolist()
+        m, a, b, iz = self.mass, self.cg_to_front_axle, self.cg_to_rear_axle, self.yaw_inertia
+        cf, cr = self.front_cornering_stiffness, self.rear_cornering_stiffness
+        # A h and B (state_space, written out in floats)
+        a11 = -(cf + cr) / (m * v) * h
+        a12 = (-(a * cf - b * cr) / (m * v) - v) * h
+        a21 = -(a * cf - b * cr) / (iz * v) * h
+        a22 = -(a * a * cf + b * b * cr) / (iz * v) * h
+        b1, b2 = cf / m, a * cf / iz
         if max(abs(a11) + abs(a12), abs(a21) + abs(a22)) > 0.5:
             return self.discretise_by_exponential(speed, step_size)
         p11, p12, p21, p22 = 1.0, 0.0, 0.0, 1.0  # P_0
-        phi = [0.0, 0.0, 0.0, 0.0]
-        held = [0.0, 0.0, 0.0, 0.0]
-        ramp = [0.0, 0.0, 0.0, 0.0]
-        for n in range(40):
+        f11 = f12 = f21 = f22 = 0.0  # Phi
+        h11 = h12 = h21 = h22 = 0.0  # sum P_n / (n + 1)
+        r11 = r12 = r21 = r22 = 0.0  # sum P_n / ((n + 1)(n + 2))
+        for n in range(TAYLOR_TERMS):
             w_held, w_ramp = 1.0 / (n + 1), 1.0 / ((n + 1) * (n + 2))
-            for i, p in enumerate((p11, p12, p21, p22)):
-                phi[i] += p
-                held[i] += w_held * p
-                ramp[i] += w_ramp * p
-            if max(abs(p11), abs(p12), abs(p21), abs(p22)) < 1e-18:
+            f11 += p11
+            f12 += p12
+            f21 += p21
+            f22 += p22
+            h11 += w_held * p11
+            h12 += w_held * p12
+            h21 += w_held * p21
+            h22 += w_held * p22
+            r11 += w_ramp * p11
+            r12 += w_ramp * p12
+            r21 += w_ramp * p21
+            r22 += w_ramp * p22
+            if max(abs(p11), abs(p12), abs(p21), abs(p22)) < TAYLOR_TERM_FLOOR:
                 break
             k = 1.0 / (n + 1)
             p11, p12, p21, p22 = ((p11 * a11 + p12 * a21) * k, (p11 * a12 + p12 * a22) * k,
                                   (p21 * a11 + p22 * a21) * k, (p21 * a12 + p22 * a22) * k)
-        gamma_a = np.array([h * (held[0] * b1 + held[1] * b2), h * (held[2] * b1 + held[3] * b2)])
-        gamma_b = np.array([h * (ramp[0] * b1 + ramp[1] * b2), h * (ramp[2] * b1 + ramp[3] * b2)])
-        return Discretisation(speed=speed, step_size=h, transition=np.array([[phi[0], phi[1]], [phi[2], phi[3]]]),
-                              input_start=gamma_a - gamma_b, input_end=gamma_b)
+        held = (h * (h11 * b1 + h12 * b2), h * (h21 * b1 + h22 * b2))
+        ramp = (h * (r11 * b1 + r12 * b2), h * (r21 * b1 + r22 * b2))
+        return Discretisation(speed=v, step_size=h, transition=np.array([[f11, f12], [f21, f22]]),
+                              input_start=np.array([held[0] - ramp[0], held[1] - ramp[1]]),
+                              input_end=np.array(ramp))
 
     def discretise_by_exponential(self, speed: float, step_size: float) -> "Discretisation":
         """The same discretisation from the exponential of the augmented matrix (a reference for tests).
@@ -176,6 +193,12 @@ class Vehicle:
         return (left + right + rear) / self.mass
 
 
+TAYLOR_TERMS = 40
+"""Most terms of the discretisation's series (at |A h| <= 1/2 fewer than 30 reach the floor)."""
+TAYLOR_TERM_FLOOR = 1e-18
+"""A series term below this (relative to the identity's 1) no longer changes a double."""
+
+
 @dataclass(frozen=True)
 class Discretisation:
     """``x_{k+1} = transition x_k + input_start delta_m,k + input_end delta_m,k+1``, x = (v_y, r)."""
@@ -185,6 +208,28 @@ class Discretisation:
     transition: np.ndarray
     input_start: np.ndarray
     input_end: np.ndarray
+
+    @property
+    def loop_coefficients(self) -> tuple[float, ...]:
+        """``(p00, p01, p10, p11, g0v, g0r, g1v, g1r)`` as Python floats for the master's loop,
+        the input coefficients halved: the loop feeds them the sum delta_L + delta_R."""
+        (p00, p01), (p10, p11) = self.transition.tolist()
+        g0v, g0r = (0.5 * self.input_start).tolist()
+        g1v, g1r = (0.5 * self.input_end).tolist()
+        return p00, p01, p10, p11, g0v, g0r, g1v, g1r
+
+
+DISCRETISATIONS_KEPT = 1 << 16
+"""Discretisations kept per process by :func:`loop_coefficients` (a constant-radius ramp needs
+about 13 000, the same at every point of a sweep)."""
+
+
+@functools.lru_cache(maxsize=DISCRETISATIONS_KEPT)
+def loop_coefficients(vehicle: Vehicle, speed: float, step_size: float) -> tuple[float, ...]:
+    """:attr:`Discretisation.loop_coefficients` of ``vehicle.discretise(speed, step_size)``,
+    remembered per process: a sweep's points run the same speed ramp, so after the first point
+    the ramp costs no discretisation at all (same numbers, computed once)."""
+    return vehicle.discretise(speed, step_size).loop_coefficients
 
 
 def matrix_exponential(matrix: np.ndarray) -> np.ndarray:
