@@ -3,12 +3,12 @@
 The manoeuvre runs are session-scoped: each runs once however many tests look at it.
 """
 
-import os
 import pathlib
 
 import pytest
 
 from steering_harness import constant_radius, read_steering_constants, steer_release, swept_sine
+from steering_harness.fmu import default_fmu_path
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -19,11 +19,19 @@ STIFF_STEP = 2.5e-4
 internal step for that; the stiff runs also exchange with the car every 0.25 ms, which keeps
 the co-simulation's exchange lag at the stiff gear's scale."""
 
+TINY = {
+    "swept_sine": {"frequency_band": (0.4, 2.0), "gain_frequency": 0.4, "sweep_duration": 12.0,
+                   "lead_out_cycles": 4, "tail": 2.0, "step_size": 2e-3},
+    "constant_radius": {"settle_time": 2.0, "speed_rate": 1.0, "step_size": 2e-3},
+    "steer_release": {"ramp_time": 1.0, "settle_time": 2.0, "hold_time": 0.5, "after_release": 2.0, "step_size": 2e-3},
+}
+"""Short, light manoeuvre settings (2 ms steps, about 0.3 s a point) for the sweep machinery's
+tests: what they test holds for any settings."""
+
 
 @pytest.fixture(scope="session")
 def fmu_path() -> str:
-    target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
-    path = target / "fmu" / "SteeringSystem.fmu"
+    path = default_fmu_path(ROOT)
     if not path.exists():
         pytest.fail(f"{path} is missing: run `cargo build --release` first (make test does)")
     return str(path)

@@ -16,6 +16,7 @@ import sys
 import time
 
 import pytest
+from conftest import TINY
 
 from steering_harness import sweeps
 from steering_harness.worker import BYTES_CACHE, content_hash
@@ -27,12 +28,6 @@ START_TIMEOUT = 60.0
 """Seconds the scheduler and workers get to come up, s."""
 STOP_TIMEOUT = 10.0
 """Seconds a process gets to stop before it is killed, s."""
-TINY = {
-    "swept_sine": {"frequency_band": (0.4, 2.0), "gain_frequency": 0.4, "sweep_duration": 12.0,
-                   "lead_out_cycles": 4, "tail": 2.0, "step_size": 2e-3},
-    "constant_radius": {"settle_time": 2.0, "speed_rate": 1.0, "step_size": 2e-3},
-    "steer_release": {"ramp_time": 1.0, "settle_time": 2.0, "hold_time": 0.5, "after_release": 2.0, "step_size": 2e-3},
-}
 
 
 def _free_port() -> int:

@@ -15,18 +15,13 @@ import sys
 import time
 
 import pytest
+from conftest import TINY
 
 from steering_harness import sweeps
 from steering_harness.cli import main
 from steering_harness.findings import STUDY_INDICES, SweepTable, periodicity
 from steering_harness.sweeps import PointCache, make_task, manoeuvre_settings, run_sweep, task_key
 
-TINY = {
-    "swept_sine": {"frequency_band": (0.4, 2.0), "gain_frequency": 0.4, "sweep_duration": 12.0,
-                   "lead_out_cycles": 4, "tail": 2.0, "step_size": 2e-3},
-    "constant_radius": {"settle_time": 2.0, "speed_rate": 1.0, "step_size": 2e-3},
-    "steer_release": {"ramp_time": 1.0, "settle_time": 2.0, "hold_time": 0.5, "after_release": 2.0, "step_size": 2e-3},
-}
 GRID = {"phase_angles": [0.0, 90.0], "initial_angles": [0.0, 60.0]}
 PERIODICITY = [(0.0, 60.0), (110.0, 20.0)]
 

@@ -58,9 +58,11 @@ def binary_path(model_identifier: str = MODEL_IDENTIFIER) -> str:
     return f"binaries/{fmpy.platform}/{model_identifier}{fmpy.sharedLibraryExtension}"
 
 
-def default_fmu_path() -> pathlib.Path:
-    """target/fmu/SteeringSystem.fmu under $CARGO_TARGET_DIR or ./target."""
-    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", "target")) / "fmu" / f"{MODEL_IDENTIFIER}.fmu"
+def default_fmu_path(root=".") -> pathlib.Path:
+    """fmu/SteeringSystem.fmu under $CARGO_TARGET_DIR, else under ``root``/target (where
+    ``cargo build --release`` leaves it)."""
+    target = os.environ.get("CARGO_TARGET_DIR") or pathlib.Path(root) / "target"
+    return pathlib.Path(target) / "fmu" / f"{MODEL_IDENTIFIER}.fmu"
 
 
 class FmuError(RuntimeError):
