@@ -20,7 +20,7 @@ fmu: setup
 study: fmu
 	$(HARNESS) $(PYTHON) -m steering_harness study --out study --sweep-step 45
 
-# The full 18 x 18 sweep over phase and initial angle (about 4 minutes on 2 cores),
+# The full 18 x 18 sweep over phase and initial angle (about 2 minutes on 2 idle cores),
 # cached per point in study/sweep/points: an interrupted run resumes.
 sweep: fmu
 	$(HARNESS) $(PYTHON) -m steering_harness sweep --step 10 --out study/sweep
