@@ -18,7 +18,7 @@ import time
 import pytest
 from conftest import TINY
 
-from steering_harness import sweeps
+from steering_harness import sweeps, worker
 from steering_harness.worker import BYTES_CACHE, content_hash
 
 distributed = pytest.importorskip("distributed", reason="the cluster tests need the distributed package")
@@ -138,3 +138,14 @@ def test_a_worker_without_the_harness_gives_one_error_naming_the_fix(cluster, fm
     assert message.count("worker tcp://") == 1  # the bare one only, once
     assert message.endswith("install the harness on the scheduler and every worker: pip install ./harness")
     assert not (tmp_path / "sweep" / "points").exists() or not any((tmp_path / "sweep" / "points").iterdir())
+
+
+def test_the_fmu_bytes_are_cached_by_hash_and_checked(fmu_path, tmp_path, monkeypatch):
+    monkeypatch.setattr("tempfile.tempdir", str(tmp_path))
+    content = pathlib.Path(fmu_path).read_bytes()
+    digest = content_hash(content)
+    first = worker.model_from_bytes(content, digest)
+    assert first.path == (tmp_path / BYTES_CACHE / digest / "SteeringSystem.fmu").resolve()
+    assert worker.model_from_bytes(content, digest) is first  # opened once per process
+    with pytest.raises(ValueError, match="do not hash to"):
+        worker.model_from_bytes(content[:-1], "0" * 64)
