@@ -7,7 +7,10 @@ import numpy as np
 import pytest
 
 from steering_harness import indices as ix
-from steering_harness.coupling_step import coupling_step_point, coupling_step_study
+from steering_harness import theory as th
+from steering_harness.coupling_step import coupling_step_study
+from steering_harness.manoeuvres import RELEASE_SPEED
+from steering_harness.vehicle import Vehicle
 
 SHORT = dict(settle_time=2.0, hold_time=1.0, after_release=4.0)
 
@@ -20,11 +23,17 @@ def test_growth_rate_of_a_known_damped_oscillation():
     assert peaks > 10
 
 
-def test_a_short_step_decays_and_the_longest_does_not(fmu_path):
+def test_a_short_step_decays_as_the_linear_theory_says_and_the_longest_does_not(fmu_path, constants):
+    """At a short step the released oscillation is the free-control steering mode of the full
+    linear model (measured: -2.2165 1/s at 1.174 Hz against -2.2157 1/s at 1.1735 Hz at 0.5 ms)."""
     points, limit = coupling_step_study(fmu_path, (5e-3, 0.1), bisections=0, **SHORT)
     short, long = points
-    assert short.status == "decays" and short.growth_rate < -1.5
-    assert 1.0 < short.frequency < 1.5
+    modes = [e for e in th.free_control_eigenvalues(RELEASE_SPEED, Vehicle(), constants["default"], rigid=False)
+             if e.imag > 1e-6]
+    mode = max(modes, key=lambda e: e.real)
+    assert short.status == "decays"
+    assert short.growth_rate == pytest.approx(mode.real, rel=0.01)
+    assert short.frequency == pytest.approx(mode.imag / (2 * math.pi), rel=0.01)
     assert long.status in ("grows", "discarded") and not long.growth_rate < 0.0
     assert 5e-3 < limit < 0.1
 
