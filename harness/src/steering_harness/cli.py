@@ -32,7 +32,7 @@ from .pareto import objectives
 from .ratio_study import CURVE_ANGLES, ratio_study
 from .study import describe_setup, study
 from .sweeps import DEFAULT_SETTINGS, SweepError, compare_settings, index_table, load_results, sweep
-from .units import DEG, GRAVITY, from_kmh, to_kmh
+from .units import DEG, GRAVITY, from_kmh, to_display, to_kmh
 from .vehicle import Vehicle
 
 
@@ -217,10 +217,12 @@ def _recommend(args) -> int:
           f"(original design {'in' if rec['original_in_pareto_set'] else 'not in'} it)")
     print(f"recommended: phase angle {r['phase_angle']:g} deg, initial angle {r['initial_angle']:g} deg "
           f"(score {r['score']:.4f}; original ({o['phase_angle']:g}, {o['initial_angle']:g}) deg scores {o['score']:.4f})")
-    print(f"{'index':44s} {'better':18s} {'weight':>6s} {'original':>12s} {'recommended':>12s} {'improvement':>12s}")
+    print(f"{'index':44s} {'better':18s} {'weight':>6s} {'original':>12s} {'recommended':>12s} {'improvement':>12s}  unit")
     for index, weight in rec["weights"].items():
-        print(f"{LABELS.get(index, index):44s} {rec['directions'][index]:18s} {weight:6g} {o['values'][index]:12.6g} "
-              f"{r['values'][index]:12.6g} {rec['improvement_percent'][index]:+11.3f}%")
+        unit = results["indices"].get(index, {}).get("unit", "")
+        (original, shown_unit), (recommended, _) = to_display(o["values"][index], unit), to_display(r["values"][index], unit)
+        print(f"{LABELS.get(index, index):44s} {rec['directions'][index]:18s} {weight:6g} {original:12.6g} "
+              f"{recommended:12.6g} {rec['improvement_percent'][index]:+11.3f}%  {shown_unit}")
     return 0
 
 

@@ -454,8 +454,9 @@ def _markdown_best_and_worst(findings: Mapping) -> list[str]:
 
 
 def _markdown_recommendation(findings: Mapping) -> list[str]:
-    """The weighted indices: cost correlations, Pareto set, recommended design."""
+    """The weighted indices: cost correlations, Pareto set, recommended design (values in display units)."""
     rec = findings["recommendation"]
+    units = {index: e["unit"] for index, e in findings["best_and_worst"].items()}
     lines: list[str] = []
     weights = rec["weights"]
     active = [i for i, w in weights.items() if w > 0]
@@ -480,12 +481,16 @@ def _markdown_recommendation(findings: Mapping) -> list[str]:
         "weighted mean of each index's cost scaled to [0, 1] over the designs swept (0 = best, 1 = worst design of the "
         "sweep in that index). Weights (`--weight INDEX=VALUE`; 0 leaves an index out):",
         "",
-        "| index | better | weight | original | recommended | improvement |",
-        "|---|---|---|---|---|---|",
+        "| index | better | weight | unit | original | recommended | improvement |",
+        "|---|---|---|---|---|---|---|",
     ]
     for index, w in weights.items():
-        lines.append(f"| {_label(index)} | {rec['directions'][index]} | {w:g} | {format_number(rec['original']['values'][index], 5)} | "
-                     f"{format_number(rec['recommended']['values'][index], 5)} | {format_number(rec['improvement_percent'][index], 3)} % |")
+        unit = units.get(index, "")
+        shown = _displayed(unit)
+        lines.append(f"| {_label(index)} | {rec['directions'][index]} | {w:g} | {to_display(0.0, unit)[1]} | "
+                     f"{format_number(shown(rec['original']['values'][index]), 5)} | "
+                     f"{format_number(shown(rec['recommended']['values'][index]), 5)} | "
+                     f"{format_number(rec['improvement_percent'][index], 3)} % |")
     ro, rr = rec["ratio"]["original"], rec["ratio"]["recommended"]
     lines += ["", f"What the recommended design does to the shaft ratio (closed form of DESIGN.md 2.1): it fluctuates by "
               f"{rr['amplitude_percent']:.1f} % over a half-turn (original {ro['amplitude_percent']:.1f} %), its most "
@@ -497,10 +502,11 @@ def _markdown_recommendation(findings: Mapping) -> list[str]:
         lines.append(f"- {_label(index)} x 2: {_design(design)}")
     shown = rec["pareto_designs"][:15]
     lines += ["", f"The Pareto designs by score ({len(shown)} of {rec['pareto_count']} shown; all in findings.json):", "",
-              "| design | score | " + " | ".join(_label(i) for i in active) + " |",
+              "| design | score | " + " | ".join(f"{_label(i)} ({to_display(0.0, units.get(i, ''))[1]})" for i in active) + " |",
               "|---" * (len(active) + 2) + "|"]
     for p in shown:
-        lines.append(f"| {_design(p)} | {format_number(p['score'], 3)} | " + " | ".join(format_number(p["values"][i], 5) for i in active) + " |")
+        lines.append(f"| {_design(p)} | {format_number(p['score'], 3)} | "
+                     + " | ".join(format_number(_displayed(units.get(i, ""))(p["values"][i]), 5) for i in active) + " |")
     lines += ["", "`python -m steering_harness recommend --sweep DIR --weight INDEX=VALUE ...` recomputes the "
               "recommendation from this sweep's results under other weights, without running anything.", ""]
     return lines
