@@ -26,9 +26,10 @@ from typing import Sequence
 import numpy as np
 
 from . import indices as ix
-from .fmu import FmuError
+from .fmu import FmuError, SteeringModel
 from .manoeuvres import RELEASE_LATERAL_ACCELERATION, RELEASE_SPEED, steer_release_history
 from .master import MAX_STEP_SIZE
+from .vehicle import Vehicle
 
 COUPLING_STEPS = tuple(float(h) for h in np.geomspace(5e-4, MAX_STEP_SIZE, 12))
 """Default communication steps, s: 0.5 ms to the master's limit, log-spaced."""
@@ -63,14 +64,13 @@ class CouplingStepPoint:
 def coupling_step_point(fmu_path, step_size: float, *, speed: float = RELEASE_SPEED,
                         lateral_acceleration: float = RELEASE_LATERAL_ACCELERATION,
                         after_release: float = AFTER_RELEASE, settle_time: float = 5.0,
-                        hold_time: float = 2.0, steering_parameters=None, vehicle=None) -> CouplingStepPoint:
+                        hold_time: float = 2.0, steering_parameters=None, vehicle: Vehicle = Vehicle()) -> CouplingStepPoint:
     """Runs the release at ``step_size`` (s) and fits the growth rate of its oscillation."""
-    keywords = {} if vehicle is None else {"vehicle": vehicle}
     try:
         history, release_time = steer_release_history(
             fmu_path, speed=speed, lateral_acceleration=lateral_acceleration, settle_time=settle_time,
             hold_time=hold_time, after_release=after_release, step_size=step_size,
-            steering_parameters=steering_parameters, **keywords)
+            steering_parameters=steering_parameters, vehicle=vehicle)
     except FmuError:
         return CouplingStepPoint(step_size, math.inf, -math.inf, math.nan, 0, "discarded")
     free = history[history["time"] >= release_time - 1e-9]
@@ -107,8 +107,9 @@ def coupling_step_study(fmu_path, steps: Sequence[float] = COUPLING_STEPS, *, bi
     for h in steps:
         if not (isinstance(h, (int, float)) and 0.0 < h <= MAX_STEP_SIZE):
             raise ValueError(f"step {h!r} s is refused: the coupling steps must lie in (0, {MAX_STEP_SIZE}] s")
-    points = [coupling_step_point(fmu_path, float(h), **keywords) for h in steps]
-    limit, extra = stability_limit(fmu_path, points, bisections=bisections, **keywords)
+    model = SteeringModel.of(fmu_path)  # opened once for every step
+    points = [coupling_step_point(model, float(h), **keywords) for h in steps]
+    limit, extra = stability_limit(model, points, bisections=bisections, **keywords)
     return sorted(points + extra, key=lambda p: p.step_size), limit
 
 
