@@ -7,6 +7,7 @@ Skipped, with the reason, when no local port can be had or the cluster does not 
 """
 
 import importlib.util
+import math
 import os
 import pathlib
 import shutil
@@ -111,7 +112,8 @@ def test_a_sweep_runs_on_a_scheduler_and_two_worker_processes(cluster, fmu_path,
     client_only.parent.mkdir()
     shutil.copy(fmu_path, client_only)
     results = sweeps.run_sweep(client_only, out=tmp_path / "sweep", settings=TINY, periodicity_points=(),
-                               phase_angles=[0.0, 90.0], initial_angles=[60.0], scheduler=cluster.address,
+                               phase_angles=[0.0, math.radians(90.0)], initial_angles=[math.radians(60.0)],
+                               scheduler=cluster.address,
                                progress=False)
     assert results["run"]["executor"] == {"kind": "dask distributed", "scheduler": cluster.address, "workers": 2}
     assert results["run"]["computed"] == 2
@@ -132,7 +134,7 @@ def test_a_worker_without_the_harness_gives_one_error_naming_the_fix(cluster, fm
     cluster.wait_for_workers(3)
     with pytest.raises(ValueError) as raised:
         sweeps.run_sweep(fmu_path, out=tmp_path / "sweep", settings=TINY, periodicity_points=(), phase_angles=[0.0],
-                         initial_angles=[60.0], scheduler=cluster.address, progress=False)
+                         initial_angles=[math.radians(60.0)], scheduler=cluster.address, progress=False)
     message = str(raised.value)
     assert "steering_harness cannot be imported on worker tcp://127.0.0.1:" in message
     assert message.count("worker tcp://") == 1  # the bare one only, once

@@ -126,7 +126,8 @@ def test_ratio_curve_refuses_bad_arguments(fmu_path):
 
 
 def test_ratio_study_writes_its_figures_and_claims(fmu_path, tmp_path):
-    summary = ratio_study(fmu_path, out=tmp_path, curve_angles=(0.0, 90.0), summary_step=45.0, progress=False)
+    summary = ratio_study(fmu_path, out=tmp_path, curve_angles=(0.0, math.radians(90.0)), summary_step=math.radians(45.0),
+                          progress=False)
     for name in ("ratio_phase.png", "ratio_initial.png", "ratio_fluctuation.png", "ratio_fluctuation.csv",
                  "ratio_study.json"):
         assert (tmp_path / name).stat().st_size > 0, name

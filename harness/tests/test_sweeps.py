@@ -22,8 +22,9 @@ from steering_harness.cli import main
 from steering_harness.findings import STUDY_INDICES, SweepTable, periodicity
 from steering_harness.sweeps import PointCache, make_task, manoeuvre_settings, run_sweep, task_key
 
-GRID = {"phase_angles": [0.0, 90.0], "initial_angles": [0.0, 60.0]}
-PERIODICITY = [(0.0, 60.0), (110.0, 20.0)]
+GRID = {"phase_angles": [0.0, math.radians(90.0)], "initial_angles": [0.0, math.radians(60.0)]}
+PERIODICITY = [(0.0, math.radians(60.0)), (math.radians(110.0), math.radians(20.0))]
+"""Designs in rad as the functions take them; the results key them in deg."""
 
 
 @pytest.fixture(scope="module")
@@ -205,7 +206,7 @@ def test_bad_sweep_arguments_are_named(fmu_path, tmp_path):
     with pytest.raises(ValueError, match="cardan.phaseAngle"):
         run_sweep(fmu_path, out=tmp_path, steering_parameters={"cardan.phaseAngle": 0.1})
     with pytest.raises(ValueError, match="initial_angles"):
-        run_sweep(fmu_path, out=tmp_path, initial_angles=[200.0])
+        run_sweep(fmu_path, out=tmp_path, initial_angles=[math.radians(200.0)])
     with pytest.raises(ValueError, match="swept_sine has no keyword"):
         manoeuvre_settings({"swept_sine": {"sweep_time": 3.0}})
 

@@ -49,6 +49,11 @@ def _key_values(items: list[str] | None, what: str) -> dict[str, float]:
     return out
 
 
+def _radians(angles_deg):
+    """Angles typed in degrees, as the functions take them (rad); None stays None."""
+    return None if angles_deg is None else tuple(a * DEG for a in angles_deg)
+
+
 def _vehicle(items: list[str] | None) -> Vehicle:
     values = _key_values(items, "--vehicle")
     known = {f.name for f in fields(Vehicle)}
@@ -235,7 +240,7 @@ def _sweep_check(args, fmu) -> int:
                 phase, initial = (float(x) for x in item.split(","))
             except ValueError:
                 raise ValueError(f"--design '{item}' is refused: write PHASE,INITIAL in deg") from None
-            designs.append((phase, initial))
+            designs.append((phase * DEG, initial * DEG))
     keywords = {"designs": designs} if designs else {}
     result = compare_settings(fmu, workers=args.workers, **keywords)
     if args.json:
@@ -264,17 +269,17 @@ def main(argv: list[str] | None = None) -> int:
             if args.settings:
                 parallel["sweep_settings"] = args.settings
             study(fmu, out=args.out, vehicle=vehicle, steering_parameters=params, progress=progress,
-                  sweep_step=args.sweep_step, **parallel)
+                  sweep_step=None if args.sweep_step is None else args.sweep_step * DEG, **parallel)
             return 0
         if args.command == "ratio-study":
-            ratio_study(fmu, out=args.out, curve_angles=tuple(args.angles) if args.angles else CURVE_ANGLES,
-                        summary_step=args.summary_step, span=tuple(args.span), steering_parameters=params,
+            ratio_study(fmu, out=args.out, curve_angles=_radians(args.angles) if args.angles else CURVE_ANGLES,
+                        summary_step=args.summary_step * DEG, span=_radians(args.span), steering_parameters=params,
                         progress=progress)
             return 0
         if args.command == "sweep":
             chosen = _weighing(args, list(_sweep_index_names()))
-            findings = sweep(fmu, out=args.out, step=args.step, phase_angles=args.phase_angles,
-                             initial_angles=args.initial_angles, settings=args.settings or DEFAULT_SETTINGS,
+            findings = sweep(fmu, out=args.out, step=args.step * DEG, phase_angles=_radians(args.phase_angles),
+                             initial_angles=_radians(args.initial_angles), settings=args.settings or DEFAULT_SETTINGS,
                              vehicle=vehicle, steering_parameters=params, workers=args.workers, scheduler=args.scheduler,
                              cache_dir=args.cache, progress=progress, objectives=chosen)
             rec = findings["recommendation"]["recommended"]

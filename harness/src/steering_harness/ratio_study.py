@@ -41,9 +41,10 @@ import numpy as np
 
 from . import parameter_plots
 from .fmu import ANGLE_MODE, SteeringInstance, SteeringModel, default_fmu_path
+from .units import DEG, round_degrees
 
-ORIGINAL_DESIGN = (0.0, 60.0)
-"""(phase angle, initial angle) of the original design, deg: the FMU's defaults."""
+ORIGINAL_DESIGN = (0.0, 60.0 * DEG)
+"""(phase angle, initial angle) of the original design, rad: the FMU's defaults."""
 
 RECORDED = ("steeringWheel.angle", "steeringWheel.speed", "steeringWheel.torque", "wheel.angleMean",
             "ratio.shaft", "ratio.linkage", "ratio.overall", "pinion.angle", "pinion.torque")
@@ -204,10 +205,12 @@ def half_period_slope(x, angles_deg) -> float:
 
 # --- the study -------------------------------------------------------------------------------
 
-CURVE_ANGLES = (0.0, 30.0, 60.0, 90.0, 120.0, 150.0)
-"""Phase angles and initial angles of the curves over the steering-wheel angle, deg."""
-SUMMARY_STEP = 10.0
-"""Step of the amplitude and location summaries over the half period, deg."""
+CURVE_ANGLES = tuple(a * DEG for a in (0.0, 30.0, 60.0, 90.0, 120.0, 150.0))
+"""Phase angles and initial angles of the curves over the steering-wheel angle, rad."""
+SUMMARY_STEP = 10.0 * DEG
+"""Step of the amplitude and location summaries over the half period, rad."""
+CURVE_SPAN = (-2.0 * math.pi, 2.0 * math.pi)
+"""Steering-wheel angles the curves cover, rad (a turn either way)."""
 LOADED_MOMENT = -50.0
 """Kingpin moment on each wheel of the torque check, N.m (a rack load that tends to steer right)."""
 LOADED_RATE = math.radians(2.0)
@@ -321,12 +324,13 @@ def _ratio_figures(out: pathlib.Path, summary: dict, curves, fmu_summaries, clos
 
 def ratio_study(fmu_path=None, *, out="study/ratio", curve_angles: Sequence[float] = CURVE_ANGLES,
                 summary_step: float = SUMMARY_STEP, original: tuple[float, float] = ORIGINAL_DESIGN,
-                span: tuple[float, float] = (-360.0, 360.0), steering_parameters: Mapping[str, float] | None = None,
+                span: tuple[float, float] = CURVE_SPAN, steering_parameters: Mapping[str, float] | None = None,
                 progress: bool = True) -> dict:
     """Ratio curves and fluctuation summaries over the phase and initial angles, written to ``out``.
 
-    Angles in degrees here (``curve_angles``, ``summary_step``, ``original`` = (phase, initial),
-    ``span`` of the steering wheel). Writes ``ratio_phase.png``, ``ratio_initial.png``,
+    Angles in rad (``curve_angles``, ``summary_step``, ``original`` = (phase, initial), ``span``
+    of the steering wheel); the summaries, the files and the figures label the designs in
+    degrees. Writes ``ratio_phase.png``, ``ratio_initial.png``,
     ``ratio_fluctuation.png``, ``ratio_fluctuation.csv`` and ``ratio_study.json``; returns the
     summary that the JSON holds.
     """
@@ -335,8 +339,12 @@ def ratio_study(fmu_path=None, *, out="study/ratio", curve_angles: Sequence[floa
     base = model.check_parameters(steering_parameters)
     for name in ("cardan.phaseAngle", "cardan.initialAngle"):
         base.pop(name, None)
-    if not (isinstance(summary_step, (int, float)) and 0.0 < summary_step <= 90.0):
-        raise ValueError(f"summary_step = {summary_step!r} deg is refused: it must lie in (0, 90]")
+    if not (isinstance(summary_step, (int, float)) and 0.0 < summary_step <= 0.5 * math.pi):
+        raise ValueError(f"summary_step = {summary_step!r} rad is refused: it must lie in (0, pi/2]")
+    # the designs as the summaries and files label them: deg, rounded
+    curve_angles = [round_degrees(a / DEG) for a in curve_angles]
+    original = (round_degrees(original[0] / DEG), round_degrees(original[1] / DEG))
+    span_rad, span = (float(span[0]), float(span[1])), (span[0] / DEG, span[1] / DEG)
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     parameters = dict(model.parameters)
@@ -344,8 +352,7 @@ def ratio_study(fmu_path=None, *, out="study/ratio", curve_angles: Sequence[floa
     phase0, initial0 = original
     rad = math.radians
     started = wallclock.perf_counter()
-    span_rad = (rad(span[0]), rad(span[1]))
-    summary_angles = [float(a) for a in np.arange(0.0, 180.0 - 1e-9, summary_step)]
+    summary_angles = [round_degrees(a) for a in np.arange(0.0, 180.0 - 1e-9, summary_step / DEG)]
     total = 2 * len(curve_angles) + 2 * len(summary_angles) + 2
     done = 0
 

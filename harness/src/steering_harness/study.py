@@ -170,7 +170,7 @@ def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_
           workers: int | None = None, scheduler: str | None = None) -> dict:
     """Runs the three manoeuvres and writes the study directory ``out``; returns the indices by manoeuvre.
 
-    ``sweep_step`` (deg) adds the ratio study and a coarse sweep (module docstring) with
+    ``sweep_step`` (rad) adds the ratio study and a coarse sweep (module docstring) with
     ``sweep_settings`` (default: the sweep's), on ``workers`` local processes or the Dask
     cluster at ``scheduler``.
     """

@@ -8,6 +8,10 @@ period (default step 10 deg: 18 x 18 points at 0, 10, ..., 170 deg), plus
   angle), so that it is marked and compared on any grid;
 - a few designs shifted by 180 deg in either angle or both, to check the period.
 
+The functions take the angles in rad like everything else; a design's key (in the task, the
+cache file's name, ``results.json`` and the findings) is its pair of angles in degrees
+rounded to 1e-9 deg, so 0.1 + 0.2 and 0.3 name the same design and a reader sees degrees.
+
 Each point is one call of :func:`~steering_harness.worker.run_point` on one task: a plain dict holding everything
 that decides the result (the FMU's fingerprint, every FMU parameter, the vehicle and every
 keyword of the three manoeuvres). The same function is submitted to a local
@@ -63,7 +67,7 @@ from .fmu import SteeringModel, default_fmu_path
 from .manoeuvres import ConstantRadiusIndices, SteerReleaseIndices, SweptSineIndices
 from .output import json_ready
 from .ratio_study import ORIGINAL_DESIGN
-from .units import round_degrees
+from .units import DEG, round_degrees
 from .vehicle import Vehicle
 from .worker import MANOEUVRES, content_hash, fmu_fingerprint, run_point
 
@@ -88,13 +92,19 @@ SETTINGS = {
 DEFAULT_SETTINGS = "sweep"
 """The settings of ``python -m steering_harness sweep`` unless told otherwise."""
 
-PERIODICITY_POINTS = ((0.0, 60.0), (30.0, 150.0), (110.0, 20.0))
-"""(phase, initial) designs, deg, whose 180 deg shifts are run to check the period."""
+PERIODICITY_POINTS = tuple((p * DEG, i * DEG) for p, i in ((0.0, 60.0), (30.0, 150.0), (110.0, 20.0)))
+"""(phase, initial) designs, rad, whose 180 deg shifts are run to check the period."""
 PERIODICITY_SHIFTS = ((180.0, 0.0), (0.0, 180.0), (180.0, 180.0))
 """Shifts of the phase and initial angle, deg, applied to each periodicity design."""
 
 PERIOD = 180.0
-"""Period of the phase and initial angles, deg."""
+"""Period of the phase and initial angles, deg (the designs' keys)."""
+
+GRID_STEP = 10.0 * DEG
+"""Default step of the grid over the phase and initial angles, rad (18 x 18)."""
+
+CHECK_DESIGNS = tuple((p * DEG, i * DEG) for p, i in ((0.0, 60.0), (90.0, 0.0), (45.0, 135.0), (150.0, 100.0)))
+"""(phase, initial) designs, rad, at which ``sweep-check`` compares the settings."""
 
 
 class SweepError(RuntimeError):
@@ -133,7 +143,7 @@ def manoeuvre_settings(settings: str | Mapping[str, Mapping] = DEFAULT_SETTINGS)
 
 def make_task(phase_angle: float, initial_angle: float, *, fmu_path, fingerprint: Mapping[str, str],
               parameters: Mapping[str, float], vehicle: Vehicle, settings: Mapping[str, Mapping]) -> dict:
-    """The task of one point: everything that decides its indices (angles in deg)."""
+    """The task of one point: everything that decides its indices (the design's key angles in deg)."""
     steering = dict(parameters)
     steering["cardan.phaseAngle"] = math.radians(phase_angle)
     steering["cardan.initialAngle"] = math.radians(initial_angle)
@@ -215,11 +225,11 @@ class SweepPoint:
     """Any of grid, original, line (through the original design), periodicity (a base design), shifted."""
 
 
-def sweep_points(phase_angles: Sequence[float], initial_angles: Sequence[float], *,
-                 original: tuple[float, float] = ORIGINAL_DESIGN,
-                 periodicity_points: Iterable[tuple[float, float]] = PERIODICITY_POINTS,
+def sweep_points(phase_angles: Sequence[float], initial_angles: Sequence[float], *, original: tuple[float, float],
+                 periodicity_points: Iterable[tuple[float, float]],
                  periodicity_shifts: Iterable[tuple[float, float]] = PERIODICITY_SHIFTS) -> list[SweepPoint]:
-    """The grid, the original design and the lines through it, the periodicity designs and their shifts."""
+    """The grid, the original design and the lines through it, the periodicity designs and their shifts
+    (all in deg: the designs' keys)."""
     roles: dict[tuple[float, float], list[str]] = {}
 
     def add(phase, initial, role):
@@ -396,8 +406,13 @@ def index_table() -> dict[str, dict[str, str]]:
     return table
 
 
+def _degrees(angles):
+    """Angles (rad) as the design keys (deg), None passed through."""
+    return None if angles is None else [a / DEG for a in angles]
+
+
 def _grid(step: float, phase_angles, initial_angles) -> tuple[list[float], list[float]]:
-    """The phase and initial angles of the grid (deg), checked."""
+    """The phase and initial angles of the grid (deg, the designs' keys), checked."""
     phases = [round_degrees(a) for a in phase_angles] if phase_angles is not None else grid_angles(step)
     initials = [round_degrees(a) for a in initial_angles] if initial_angles is not None else grid_angles(step)
     if not phases or not initials:
@@ -466,7 +481,7 @@ def _point_rows(points: list[SweepPoint], tasks: list[dict], results: dict, from
     return rows
 
 
-def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_angles: Sequence[float] | None = None,
+def run_sweep(fmu_path=None, *, out="study/sweep", step: float = GRID_STEP, phase_angles: Sequence[float] | None = None,
               initial_angles: Sequence[float] | None = None, settings: str | Mapping[str, Mapping] = DEFAULT_SETTINGS,
               vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
               workers: int | None = None, scheduler: str | None = None, original: tuple[float, float] = ORIGINAL_DESIGN,
@@ -474,7 +489,10 @@ def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_ang
               progress: bool = True) -> dict:
     """Runs (or takes from the cache) every point of the sweep; returns the results (module docstring).
 
-    Angles in degrees. ``phase_angles`` / ``initial_angles`` default to the grid of ``step``.
+    Angles in rad (``step``, ``phase_angles``, ``initial_angles``, ``original`` and
+    ``periodicity_points`` as (phase, initial) pairs); the designs are keyed and reported in
+    degrees rounded to 1e-9 deg (the cache files, ``results.json``, the findings).
+    ``phase_angles`` / ``initial_angles`` default to the grid of ``step``.
     ``workers`` sizes the local pool (default all cores); ``scheduler`` sends the points to a
     Dask cluster instead. The cache is ``cache_dir`` (default ``<out>/points``). The result is
     a dict: ``description`` (what was swept), ``points`` (one row per design with its
@@ -485,8 +503,9 @@ def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_ang
     fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
     parameters = _swept_parameters(SteeringModel(fmu_path), steering_parameters)
     chosen = manoeuvre_settings(settings)
-    phases, initials = _grid(step, phase_angles, initial_angles)
-    periodicity_points = tuple(periodicity_points)
+    phases, initials = _grid(step / DEG, _degrees(phase_angles), _degrees(initial_angles))
+    periodicity_points = tuple((p / DEG, i / DEG) for p, i in periodicity_points)
+    original = (original[0] / DEG, original[1] / DEG)
     points = sweep_points(phases, initials, original=original, periodicity_points=periodicity_points)
     fingerprint = fmu_fingerprint(fmu_path)
     cache = PointCache(pathlib.Path(out) / "points" if cache_dir is None else cache_dir)
@@ -513,9 +532,9 @@ def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_ang
     return {
         "description": {
             "fmu": str(fmu_path), "fingerprint": fingerprint, "phase_angles_deg": phases, "initial_angles_deg": initials,
-            "step_deg": step if phase_angles is None or initial_angles is None else None,
+            "step_deg": round_degrees(step / DEG) if phase_angles is None or initial_angles is None else None,
             "original_design_deg": {"phase_angle": round_degrees(original[0]), "initial_angle": round_degrees(original[1])},
-            "periodicity_points_deg": [list(p) for p in periodicity_points],
+            "periodicity_points_deg": [[round_degrees(p), round_degrees(i)] for p, i in periodicity_points],
             "periodicity_shifts_deg": [list(s) for s in PERIODICITY_SHIFTS],
             "settings_name": settings if isinstance(settings, str) else "custom",
             "settings": chosen, "steering_parameters": parameters, "vehicle": asdict(vehicle),
@@ -575,11 +594,11 @@ def sweep(fmu_path=None, *, out="study/sweep", objectives=None, **keywords) -> d
 
 # --- lighter settings, checked -----------------------------------------------------------------------
 
-def compare_settings(fmu_path=None, *, designs: Sequence[tuple[float, float]] = ((0.0, 60.0), (90.0, 0.0),
-                                                                                   (45.0, 135.0), (150.0, 100.0)),
+def compare_settings(fmu_path=None, *, designs: Sequence[tuple[float, float]] = CHECK_DESIGNS,
                      reference: str = "study", candidate: str = DEFAULT_SETTINGS, workers: int | None = None,
                      progress: bool = True) -> dict:
-    """Runs ``designs`` (phase, initial in deg) with both settings; relative change of each index and cost.
+    """Runs ``designs`` ((phase, initial) in rad) with both settings; relative change of each index and cost
+    (the designs reported in deg).
 
     Returns ``{"designs": [...], "max_relative_change": {index: value}, "point_wall_time_s":
     {reference: s, candidate: s}}``; indices whose reference value is zero are compared
@@ -589,6 +608,7 @@ def compare_settings(fmu_path=None, *, designs: Sequence[tuple[float, float]] = 
     model = SteeringModel(fmu_path)
     fingerprint = fmu_fingerprint(fmu_path)
     table = {}
+    designs = [(round_degrees(p / DEG), round_degrees(i / DEG)) for p, i in designs]
     for name in (reference, candidate):
         chosen = manoeuvre_settings(name)
         tasks = [make_task(p, i, fmu_path=fmu_path, fingerprint=fingerprint, parameters=model.parameters,
