@@ -15,20 +15,16 @@ import sys
 import time
 
 import pytest
+from conftest import TINY
 
 from steering_harness import sweeps
 from steering_harness.cli import main
 from steering_harness.findings import STUDY_INDICES, SweepTable, periodicity
 from steering_harness.sweeps import PointCache, make_task, manoeuvre_settings, run_sweep, task_key
 
-TINY = {
-    "swept_sine": {"frequency_band": (0.4, 2.0), "gain_frequency": 0.4, "sweep_duration": 12.0,
-                   "lead_out_cycles": 4, "tail": 2.0, "step_size": 2e-3},
-    "constant_radius": {"settle_time": 2.0, "speed_rate": 1.0, "step_size": 2e-3},
-    "steer_release": {"ramp_time": 1.0, "settle_time": 2.0, "hold_time": 0.5, "after_release": 2.0, "step_size": 2e-3},
-}
-GRID = {"phase_angles": [0.0, 90.0], "initial_angles": [0.0, 60.0]}
-PERIODICITY = [(0.0, 60.0), (110.0, 20.0)]
+GRID = {"phase_angles": [0.0, math.radians(90.0)], "initial_angles": [0.0, math.radians(60.0)]}
+PERIODICITY = [(0.0, math.radians(60.0)), (math.radians(110.0), math.radians(20.0))]
+"""Designs in rad as the functions take them; the results key them in deg."""
 
 
 @pytest.fixture(scope="module")
@@ -210,7 +206,7 @@ def test_bad_sweep_arguments_are_named(fmu_path, tmp_path):
     with pytest.raises(ValueError, match="cardan.phaseAngle"):
         run_sweep(fmu_path, out=tmp_path, steering_parameters={"cardan.phaseAngle": 0.1})
     with pytest.raises(ValueError, match="initial_angles"):
-        run_sweep(fmu_path, out=tmp_path, initial_angles=[200.0])
+        run_sweep(fmu_path, out=tmp_path, initial_angles=[math.radians(200.0)])
     with pytest.raises(ValueError, match="swept_sine has no keyword"):
         manoeuvre_settings({"swept_sine": {"sweep_time": 3.0}})
 
@@ -247,7 +243,7 @@ def test_recommend_reads_a_finished_sweep(tiny_sweep, capsys):
     assert (only_gain["recommended"]["phase_angle"], only_gain["recommended"]["initial_angle"]) == \
         (best["phase_angle"], best["initial_angle"])
     assert only_gain["improvement_percent"]["swept_sine.yaw_rate_gain"] >= 0.0
-    assert main(["recommend", "--sweep", str(out), "--direction", "steering_wheel_angle_gradient=target:4.5"]) == 0
+    assert main(["recommend", "--sweep", str(out), "--direction", "steering_wheel_angle_gradient=target:0.0785"]) == 0
     assert "recommended: phase angle" in capsys.readouterr().out
     assert main(["recommend", "--sweep", str(out), "--weight", "no_such_index=1"]) == 2
     assert "no_such_index" in capsys.readouterr().err

@@ -18,14 +18,21 @@ import argparse
 import csv
 import json
 import math
+import pathlib
 import sys
-from dataclasses import fields
+from dataclasses import asdict, fields
 
+from . import coupling_step as cs
+from . import plots
 from . import theory as th
-from .fmu import FmuError, read_steering_constants
-from .manoeuvres import GRAVITY, constant_radius, released_steering, steer_release, swept_sine
-from .study import default_fmu_path, study
-from .sweeps import SweepError
+from .findings import LABELS, SweepTable, recommendation, write_findings
+from .fmu import FmuError, SteeringModel, default_fmu_path, read_steering_constants
+from .manoeuvres import constant_radius, released_steering, steer_release, swept_sine
+from .pareto import objectives
+from .ratio_study import CURVE_ANGLES, ratio_study
+from .study import describe_setup, study
+from .sweeps import DEFAULT_SETTINGS, SweepError, compare_settings, index_table, load_results, sweep
+from .units import DEG, GRAVITY, from_kmh, to_display, to_kmh
 from .vehicle import Vehicle
 
 
@@ -42,6 +49,11 @@ def _key_values(items: list[str] | None, what: str) -> dict[str, float]:
     return out
 
 
+def _radians(angles_deg):
+    """Angles typed in degrees, as the functions take them (rad); None stays None."""
+    return None if angles_deg is None else tuple(a * DEG for a in angles_deg)
+
+
 def _vehicle(items: list[str] | None) -> Vehicle:
     values = _key_values(items, "--vehicle")
     known = {f.name for f in fields(Vehicle)}
@@ -52,10 +64,11 @@ def _vehicle(items: list[str] | None) -> Vehicle:
 
 
 def _print_indices(indices, as_json: bool) -> None:
+    """JSON in SI (for programs), the table in km/h and degrees (for people)."""
     if as_json:
         print(json.dumps({n: {"value": v, "unit": u} for n, v, u, _ in indices.rows()}, indent=2))
         return
-    for name, value, unit, description in indices.rows():
+    for name, value, unit, description in indices.display_rows():
         print(f"{name:40s} {value:14.6g} {unit:12s} {description}")
 
 
@@ -69,34 +82,8 @@ def _write_history(history, path: str | None) -> None:
             writer.writerow([f"{x:.10g}" for x in row])
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m steering_harness",
-                                     description="Manoeuvres of the steering-system FMU with a single-track car (fmpy).")
-    common = argparse.ArgumentParser(add_help=False)
-    common.add_argument("--fmu", default=None, help="path of SteeringSystem.fmu (default: target/fmu/SteeringSystem.fmu)")
-    common.add_argument("--param", action="append", metavar="NAME=VALUE",
-                        help="FMU parameter, SI units, e.g. gear.stiffness=1e5 or cardan.phaseAngle=0.5236 (repeatable)")
-    common.add_argument("--vehicle", action="append", metavar="FIELD=VALUE",
-                        help="vehicle parameter, e.g. mass=2000 (repeatable)")
-    run = argparse.ArgumentParser(add_help=False, parents=[common])
-    run.add_argument("--step-size", type=float, default=1e-3, help="communication step, s (default 0.001)")
-    run.add_argument("--json", action="store_true", help="print the indices as JSON")
-    run.add_argument("--history", metavar="CSV", help="also write the time histories to this CSV file")
-    run.add_argument("--quiet", action="store_true", help="no progress line on stderr")
-    sub = parser.add_subparsers(dest="command", required=True)
-
-    pool = argparse.ArgumentParser(add_help=False)
-    pool.add_argument("--settings", default=None, metavar="NAME",
-                      help="manoeuvre settings of the sweep: sweep (lighter, the default) or study (the study's own)")
-    pool.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
-    pool.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                      help="run on an existing Dask cluster, e.g. tcp://host:8786, instead of the local pool")
-    weighing = argparse.ArgumentParser(add_help=False)
-    weighing.add_argument("--weight", action="append", metavar="INDEX=VALUE",
-                          help="weight of an index in the recommendation, e.g. yaw_rate_gain=2 (0 leaves it out; repeatable)")
-    weighing.add_argument("--direction", action="append", metavar="INDEX=DIR",
-                          help="which way an index is better: higher, lower or target:VALUE (repeatable)")
-
+def _add_parameter_studies(sub, common, pool, weighing) -> None:
+    """study, ratio-study, sweep, recommend and sweep-check."""
     p = sub.add_parser("study", parents=[common, pool], help="the three manoeuvres, figures and tables in a directory")
     p.add_argument("--out", default="study", help="output directory (default: study)")
     p.add_argument("--quiet", action="store_true", help="no progress line on stderr")
@@ -135,6 +122,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--design", action="append", metavar="PHASE,INITIAL", help="a design in deg (repeatable; default four)")
     p.add_argument("--json", action="store_true", help="print the comparison as JSON")
 
+
+
+def _add_manoeuvres(sub, common, run) -> None:
+    """The single manoeuvres, coupling-step and theory."""
     p = sub.add_parser("swept-sine", parents=[run], help="swept-sine steering: yaw-rate gain, delay times")
     p.add_argument("--speed", type=float, default=80.0, help="km/h (default 80)")
     p.add_argument("--amplitude", type=float, default=25.0, help="steering-wheel amplitude, deg (default 25)")
@@ -159,14 +150,53 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--angle", type=float, default=5.0, help="initial steering-wheel angle, deg (default 5)")
     p.add_argument("--duration", type=float, default=8.0, help="s (default 8)")
 
+    p = sub.add_parser("coupling-step", parents=[common],
+                       help="hands-off release at 100 km/h over communication steps: growth rate, stability limit, plot")
+    p.add_argument("--plot", default="coupling_step.png", metavar="PNG", help="figure to write (default coupling_step.png)")
+    p.add_argument("--csv", default=None, metavar="CSV", help="table to write (default: the figure's path with .csv)")
+    p.add_argument("--steps", type=float, nargs="+", default=None, metavar="MS",
+                   help="communication steps, ms (default 12 log-spaced from 0.5 to 100)")
+    p.add_argument("--json", action="store_true", help="print the points as JSON")
+
     p = sub.add_parser("theory", parents=[common], help="the linear theory for the FMU's parameters")
     p.add_argument("--speed", type=float, default=80.0, help="km/h (default 80)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m steering_harness",
+                                     description="Manoeuvres of the steering-system FMU with a single-track car (fmpy).")
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--fmu", default=None, help="path of SteeringSystem.fmu (default: target/fmu/SteeringSystem.fmu)")
+    common.add_argument("--param", action="append", metavar="NAME=VALUE",
+                        help="FMU parameter, SI units, e.g. gear.stiffness=1e5 or cardan.phaseAngle=0.5236 (repeatable)")
+    common.add_argument("--vehicle", action="append", metavar="FIELD=VALUE",
+                        help="vehicle parameter, e.g. mass=2000 (repeatable)")
+    run = argparse.ArgumentParser(add_help=False, parents=[common])
+    run.add_argument("--step-size", type=float, default=1e-3, help="communication step, s (default 0.001)")
+    run.add_argument("--json", action="store_true", help="print the indices as JSON")
+    run.add_argument("--history", metavar="CSV", help="also write the time histories to this CSV file")
+    run.add_argument("--quiet", action="store_true", help="no progress line on stderr")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    pool = argparse.ArgumentParser(add_help=False)
+    pool.add_argument("--settings", default=None, metavar="NAME",
+                      help="manoeuvre settings of the sweep: sweep (lighter, the default) or study (the study's own)")
+    pool.add_argument("--workers", type=int, default=None, help="local worker processes (default: all cores)")
+    pool.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                      help="run on an existing Dask cluster, e.g. tcp://host:8786, instead of the local pool")
+    weighing = argparse.ArgumentParser(add_help=False)
+    weighing.add_argument("--weight", action="append", metavar="INDEX=VALUE",
+                          help="weight of an index in the recommendation, e.g. yaw_rate_gain=2 (0 leaves it out; repeatable)")
+    weighing.add_argument("--direction", action="append", metavar="INDEX=DIR",
+                          help="which way an index is better: higher, lower or target:VALUE, VALUE in the index's SI unit "
+                                "(rad, rad/(m/s^2), s; repeatable)")
+
+    _add_parameter_studies(sub, common, pool, weighing)
+    _add_manoeuvres(sub, common, run)
     return parser
 
 
 def _weighing(args, known: list[str]):
-    from .pareto import objectives
-
     weights = _key_values(args.weight, "--weight")
     directions = {}
     for item in args.direction or []:
@@ -178,9 +208,6 @@ def _weighing(args, known: list[str]):
 
 
 def _recommend(args) -> int:
-    from .findings import LABELS, SweepTable, recommendation, write_findings
-    from .sweeps import load_results
-
     results = load_results(args.sweep)
     chosen = _weighing(args, list(results["indices"]))
     if args.write:
@@ -195,16 +222,16 @@ def _recommend(args) -> int:
           f"(original design {'in' if rec['original_in_pareto_set'] else 'not in'} it)")
     print(f"recommended: phase angle {r['phase_angle']:g} deg, initial angle {r['initial_angle']:g} deg "
           f"(score {r['score']:.4f}; original ({o['phase_angle']:g}, {o['initial_angle']:g}) deg scores {o['score']:.4f})")
-    print(f"{'index':44s} {'better':18s} {'weight':>6s} {'original':>12s} {'recommended':>12s} {'improvement':>12s}")
+    print(f"{'index':44s} {'better':18s} {'weight':>6s} {'original':>12s} {'recommended':>12s} {'improvement':>12s}  unit")
     for index, weight in rec["weights"].items():
-        print(f"{LABELS.get(index, index):44s} {rec['directions'][index]:18s} {weight:6g} {o['values'][index]:12.6g} "
-              f"{r['values'][index]:12.6g} {rec['improvement_percent'][index]:+11.3f}%")
+        unit = results["indices"].get(index, {}).get("unit", "")
+        (original, shown_unit), (recommended, _) = to_display(o["values"][index], unit), to_display(r["values"][index], unit)
+        print(f"{LABELS.get(index, index):44s} {rec['directions'][index]:18s} {weight:6g} {original:12.6g} "
+              f"{recommended:12.6g} {rec['improvement_percent'][index]:+11.3f}%  {shown_unit}")
     return 0
 
 
 def _sweep_check(args, fmu) -> int:
-    from .sweeps import compare_settings
-
     designs = None
     if args.design:
         designs = []
@@ -213,7 +240,7 @@ def _sweep_check(args, fmu) -> int:
                 phase, initial = (float(x) for x in item.split(","))
             except ValueError:
                 raise ValueError(f"--design '{item}' is refused: write PHASE,INITIAL in deg") from None
-            designs.append((phase, initial))
+            designs.append((phase * DEG, initial * DEG))
     keywords = {"designs": designs} if designs else {}
     result = compare_settings(fmu, workers=args.workers, **keywords)
     if args.json:
@@ -242,21 +269,17 @@ def main(argv: list[str] | None = None) -> int:
             if args.settings:
                 parallel["sweep_settings"] = args.settings
             study(fmu, out=args.out, vehicle=vehicle, steering_parameters=params, progress=progress,
-                  sweep_step=args.sweep_step, **parallel)
+                  sweep_step=None if args.sweep_step is None else args.sweep_step * DEG, **parallel)
             return 0
         if args.command == "ratio-study":
-            from .ratio_study import CURVE_ANGLES, ratio_study
-
-            ratio_study(fmu, out=args.out, curve_angles=tuple(args.angles) if args.angles else CURVE_ANGLES,
-                        summary_step=args.summary_step, span=tuple(args.span), steering_parameters=params,
+            ratio_study(fmu, out=args.out, curve_angles=_radians(args.angles) if args.angles else CURVE_ANGLES,
+                        summary_step=args.summary_step * DEG, span=_radians(args.span), steering_parameters=params,
                         progress=progress)
             return 0
         if args.command == "sweep":
-            from .sweeps import DEFAULT_SETTINGS, sweep
-
             chosen = _weighing(args, list(_sweep_index_names()))
-            findings = sweep(fmu, out=args.out, step=args.step, phase_angles=args.phase_angles,
-                             initial_angles=args.initial_angles, settings=args.settings or DEFAULT_SETTINGS,
+            findings = sweep(fmu, out=args.out, step=args.step * DEG, phase_angles=_radians(args.phase_angles),
+                             initial_angles=_radians(args.initial_angles), settings=args.settings or DEFAULT_SETTINGS,
                              vehicle=vehicle, steering_parameters=params, workers=args.workers, scheduler=args.scheduler,
                              cache_dir=args.cache, progress=progress, objectives=chosen)
             rec = findings["recommendation"]["recommended"]
@@ -266,11 +289,13 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "sweep-check":
             return _sweep_check(args, fmu)
         if args.command == "theory":
-            _print_theory(fmu, params, vehicle, args.speed / 3.6)
+            _print_theory(fmu, params, vehicle, from_kmh(args.speed))
             return 0
+        if args.command == "coupling-step":
+            return _coupling_step(args, fmu, params, vehicle)
         options = dict(vehicle=vehicle, steering_parameters=params, step_size=args.step_size, progress=progress)
         if args.command == "swept-sine":
-            history, indices = swept_sine(fmu, speed=args.speed / 3.6, amplitude=math.radians(args.amplitude),
+            history, indices = swept_sine(fmu, speed=from_kmh(args.speed), amplitude=args.amplitude * DEG,
                                           frequency_band=tuple(args.band), sweep_duration=args.sweep_duration,
                                           gain_frequency=args.gain_frequency, delay_frequency=args.delay_frequency, **options)
         elif args.command == "constant-radius":
@@ -278,10 +303,10 @@ def main(argv: list[str] | None = None) -> int:
                                                start_lateral_acceleration=args.ay_range[0] * GRAVITY,
                                                end_lateral_acceleration=args.ay_range[1] * GRAVITY, **options)
         elif args.command == "steer-release":
-            history, indices = steer_release(fmu, speed=args.speed / 3.6, lateral_acceleration=args.lateral_acceleration,
+            history, indices = steer_release(fmu, speed=from_kmh(args.speed), lateral_acceleration=args.lateral_acceleration,
                                              after_release=args.after_release, **options)
         else:
-            history, indices = released_steering(fmu, speed=args.speed / 3.6, steering_wheel_angle=math.radians(args.angle),
+            history, indices = released_steering(fmu, speed=from_kmh(args.speed), steering_wheel_angle=args.angle * DEG,
                                                  duration=args.duration, **options)
         _print_indices(indices, args.json)
         _write_history(history, args.history)
@@ -296,9 +321,24 @@ def main(argv: list[str] | None = None) -> int:
         return 130
 
 
-def _sweep_index_names() -> list[str]:
-    from .sweeps import index_table
+def _coupling_step(args, fmu, params, vehicle: Vehicle) -> int:
+    steps = [1e-3 * h for h in args.steps] if args.steps else cs.COUPLING_STEPS
+    points, limit = cs.coupling_step_study(fmu, steps, steering_parameters=params, vehicle=vehicle)
+    csv_path = args.csv or str(pathlib.Path(args.plot).with_suffix(".csv"))
+    cs.write_csv(points, csv_path)
+    plots.coupling_step(points, limit, args.plot, setup=describe_setup(SteeringModel(fmu), params, vehicle))
+    if args.json:
+        print(json.dumps({"stability_limit_s": limit, "points": [asdict(p) for p in points]}, indent=2))
+        return 0
+    print(f"{'step, ms':>10s} {'sigma, 1/s':>11s} {'decrement':>10s} {'f, Hz':>7s}  status")
+    for p in points:
+        print(f"{1e3 * p.step_size:10.3f} {p.growth_rate:11.4f} {p.log_decrement:10.4f} {p.frequency:7.3f}  {p.status}")
+    where = "none in the steps run" if math.isnan(limit) else f"{1e3 * limit:.1f} ms"
+    print(f"stability limit (the released oscillation stops decaying): {where}; wrote {args.plot} and {csv_path}")
+    return 0
 
+
+def _sweep_index_names() -> list[str]:
     return list(index_table())
 
 
@@ -306,23 +346,24 @@ def _print_theory(fmu, params, vehicle: Vehicle, speed: float) -> None:
     st = read_steering_constants(fmu, params)
     i = st.overall_ratio
     cf_eff = th.effective_front_cornering_stiffness(vehicle, st)
+    kmh = to_kmh(speed)
     rows = [
         ("on-centre overall ratio i", i, "1"),
         ("gear stiffness at the wheels k_w", st.gear_stiffness_at_wheel, "N.m/rad"),
         ("effective front cornering stiffness C_f,eff", cf_eff, "N/rad"),
         ("stability factor K (rigid)", th.stability_factor(vehicle), "s^2/m^2"),
         ("stability factor K (compliant)", th.stability_factor(vehicle, cf_eff), "s^2/m^2"),
-        (f"steady yaw-rate gain at {3.6 * speed:g} km/h (rigid)", th.steady_state_yaw_rate_gain(speed, vehicle, i), "1/s"),
-        (f"steady yaw-rate gain at {3.6 * speed:g} km/h (compliant)", th.steady_state_yaw_rate_gain(speed, vehicle, i, cf_eff), "1/s"),
-        ("SW angle gradient (rigid)", math.degrees(th.steering_wheel_angle_gradient(vehicle, i)), "deg/(m/s^2)"),
-        ("SW angle gradient (compliant)", math.degrees(th.steering_wheel_angle_gradient(vehicle, i, cf_eff)), "deg/(m/s^2)"),
+        (f"steady yaw-rate gain at {kmh:g} km/h (rigid)", th.steady_state_yaw_rate_gain(speed, vehicle, i), "1/s"),
+        (f"steady yaw-rate gain at {kmh:g} km/h (compliant)", th.steady_state_yaw_rate_gain(speed, vehicle, i, cf_eff), "1/s"),
+        ("SW angle gradient (rigid)", th.steering_wheel_angle_gradient(vehicle, i) / DEG, "deg/(m/s^2)"),
+        ("SW angle gradient (compliant)", th.steering_wheel_angle_gradient(vehicle, i, cf_eff) / DEG, "deg/(m/s^2)"),
     ]
     for rigid in (True, False):
         v = th.free_control_critical_speed(vehicle, st, rigid=rigid)
         rows.append((f"free-control critical speed ({'rigid quartic' if rigid else 'full linear model'})",
-                     math.nan if v is None else 3.6 * v, "km/h (nan: none below 360)"))
+                     math.nan if v is None else to_kmh(v), "km/h (nan: none below 360)"))
     a = th.free_control_polynomial(speed, vehicle, st)
-    rows.append((f"free-control Routh Delta_3 at {3.6 * speed:g} km/h (> 0 stable)",
+    rows.append((f"free-control Routh Delta_3 at {kmh:g} km/h (> 0 stable)",
                  th.free_control_routh_condition(speed, vehicle, st), "-"))
     for name, value, unit in rows:
         print(f"{name:58s} {value:14.6g} {unit}")

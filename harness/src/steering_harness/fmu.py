@@ -12,8 +12,10 @@ from __future__ import annotations
 
 import collections
 import math
+import os
 import pathlib
 import shutil
+import weakref
 import zipfile
 from ctypes import byref
 from typing import Mapping
@@ -21,6 +23,7 @@ from typing import Mapping
 import fmpy
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
+from fmpy.logging import addLoggerProxy  # formats the variadic log message in C
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 
@@ -50,6 +53,18 @@ THEORY_PARAMETERS = {
 MODEL_IDENTIFIER = "SteeringSystem"
 
 
+def binary_path(model_identifier: str = MODEL_IDENTIFIER) -> str:
+    """Where an .fmu keeps its binary for this platform (a path inside the zip archive)."""
+    return f"binaries/{fmpy.platform}/{model_identifier}{fmpy.sharedLibraryExtension}"
+
+
+def default_fmu_path(root=".") -> pathlib.Path:
+    """fmu/SteeringSystem.fmu under $CARGO_TARGET_DIR, else under ``root``/target (where
+    ``cargo build --release`` leaves it)."""
+    target = os.environ.get("CARGO_TARGET_DIR") or pathlib.Path(root) / "target"
+    return pathlib.Path(target) / "fmu" / f"{MODEL_IDENTIFIER}.fmu"
+
+
 class FmuError(RuntimeError):
     """The FMU refused a call during a run; the message carries its log."""
 
@@ -77,7 +92,7 @@ class SteeringModel:
         if md.fmiVersion != "2.0" or md.coSimulation is None:
             raise ValueError(f"fmu_path = '{path}' is not an FMI 2.0 Co-Simulation FMU (fmiVersion {md.fmiVersion})")
         identifier = md.coSimulation.modelIdentifier
-        binary = f"binaries/{fmpy.platform}/{identifier}{fmpy.sharedLibraryExtension}"
+        binary = binary_path(identifier)
         with zipfile.ZipFile(path) as archive:
             if binary not in archive.namelist():
                 raise ValueError(f"fmu_path = '{path}' is a broken FMU: it has no {binary} for this platform")
@@ -92,6 +107,28 @@ class SteeringModel:
         self.real_outputs = tuple(v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real")
         self.parameters = {v.name: float(v.start) for v in md.modelVariables
                            if v.causality == "parameter" and v.type == "Real" and v.start is not None}
+        self._unzipped: str | None = None
+
+    @classmethod
+    def of(cls, fmu) -> "SteeringModel":
+        """``fmu`` itself if it is an open SteeringModel, else the model of the .fmu at that path.
+
+        Every manoeuvre takes either, so a sweep opens (and extracts) the FMU once per
+        worker instead of once per manoeuvre.
+        """
+        return fmu if isinstance(fmu, cls) else cls(fmu)
+
+    @property
+    def unzip_directory(self) -> str:
+        """The .fmu extracted once for this model (removed when the model is collected or at exit)."""
+        if self._unzipped is None:
+            self._unzipped = extract(str(self.path))
+            weakref.finalize(self, shutil.rmtree, self._unzipped, True)
+        return self._unzipped
+
+    def binary_path(self) -> str:
+        """The binary for this platform inside the .fmu (a path in the zip archive)."""
+        return binary_path(self.model_identifier)
 
     def check_parameters(self, parameters: Mapping[str, float] | None) -> dict[str, float]:
         """The FMU parameters to set, checked by name and value (ValueError naming the offender)."""
@@ -123,7 +160,7 @@ class SteeringInstance:
         self.parameters = dict(model.parameters)
         self.parameters.update(model.check_parameters(steering_parameters))
         self.messages: collections.deque[str] = collections.deque(maxlen=20)
-        self._unzipped = extract(str(model.path))
+        self._unzipped = model.unzip_directory
         self.slave = None
         try:
             self._instantiate(instance_name)
@@ -145,7 +182,6 @@ class SteeringInstance:
         callbacks.logger = fmi2CallbackLoggerTYPE(logger)
         callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(fmpy.calloc)
         callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(fmpy.free)
-        from fmpy.logging import addLoggerProxy  # formats the variadic message in C
         addLoggerProxy(byref(callbacks))
         self._callbacks = callbacks  # the C side keeps pointers into it: keep it alive
         md = self.model.description
@@ -174,7 +210,7 @@ class SteeringInstance:
         self.mode = mode
 
     def close(self) -> None:
-        """Terminates and frees the instance and removes the extracted files (idempotent)."""
+        """Terminates and frees the instance (idempotent); the extracted files belong to the model."""
         if self.slave is not None:
             try:
                 self.slave.terminate()
@@ -185,9 +221,6 @@ class SteeringInstance:
             except Exception:
                 pass
             self.slave = None
-        if self._unzipped is not None:
-            shutil.rmtree(self._unzipped, ignore_errors=True)
-            self._unzipped = None
 
     def __enter__(self) -> "SteeringInstance":
         return self
@@ -225,6 +258,6 @@ class SteeringInstance:
 
 def read_steering_constants(fmu_path, steering_parameters: Mapping[str, float] | None = None) -> SteeringConstants:
     """On-centre constants of the FMU with ``steering_parameters``, from a fresh instance at straight ahead."""
-    with SteeringInstance(SteeringModel(fmu_path), steering_parameters=steering_parameters,
+    with SteeringInstance(SteeringModel.of(fmu_path), steering_parameters=steering_parameters,
                           instance_name="constants") as instance:
         return instance.steering_constants()

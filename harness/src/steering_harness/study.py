@@ -22,7 +22,6 @@ import csv
 import datetime
 import json
 import math
-import os
 import pathlib
 import sys
 import time as wallclock
@@ -31,21 +30,20 @@ from typing import Mapping
 
 import numpy as np
 
+from . import indices as ix
 from . import plots
+from . import ratio_study as rs
+from . import sweeps
 from . import theory as th
 from .drivers import SweptSine
-from .fmu import SteeringModel, read_steering_constants
-from .manoeuvres import constant_radius, steer_release, swept_sine
+from .fmu import SteeringModel, default_fmu_path, read_steering_constants
+from .manoeuvres import RELEASE_SPEED, SWEPT_SINE_SPEED, constant_radius, steer_release, swept_sine
+from .output import format_number, json_ready
+from .units import DEG, to_display, to_kmh
 from .vehicle import Vehicle
 
-SWEPT_SINE_SPEED = 80.0 / 3.6
-RELEASE_SPEED = 100.0 / 3.6
 CIRCLE_SETTLE_TIME = 10.0
-
-
-def default_fmu_path() -> pathlib.Path:
-    """target/fmu/SteeringSystem.fmu under $CARGO_TARGET_DIR or ./target."""
-    return pathlib.Path(os.environ.get("CARGO_TARGET_DIR", "target")) / "fmu" / "SteeringSystem.fmu"
+"""Straight-ahead settling on the circle before the speed ramp, s."""
 
 
 def describe_setup(model: SteeringModel, steering_parameters: Mapping[str, float] | None, vehicle: Vehicle) -> str:
@@ -66,7 +64,7 @@ def theory_check(swept, radius_indices, steering: th.SteeringConstants, vehicle:
     """Rows (quantity, unit, simulated, rigid, compliance, full linear) comparing the run with the theory."""
     i = steering.overall_ratio
     cf_eff = th.effective_front_cornering_stiffness(vehicle, steering)
-    v = swept.speed / 3.6
+    v = swept.speed
     fg, fd = swept.gain_frequency, swept.delay_frequency
 
     def responses(f):
@@ -78,12 +76,12 @@ def theory_check(swept, radius_indices, steering: th.SteeringConstants, vehicle:
         return rigid, comp, full
 
     g_rigid, g_comp, g_full = (abs(x[0]) for x in responses(fg))
-    p_rigid, p_comp, p_full = (math.degrees(np.angle(x[1])) for x in responses(fd))
-    grad_rigid = math.degrees(th.steering_wheel_angle_gradient(vehicle, i))
-    grad_comp = math.degrees(th.steering_wheel_angle_gradient(vehicle, i, cf_eff))
+    p_rigid, p_comp, p_full = (float(np.angle(x[1])) for x in responses(fd))
+    grad_rigid = th.steering_wheel_angle_gradient(vehicle, i)
+    grad_comp = th.steering_wheel_angle_gradient(vehicle, i, cf_eff)
     low = radius_indices.gradient_low
-    sw_rigid = math.degrees(th.steady_state_steering_wheel_angle(radius_indices.radius, low, vehicle, i))
-    sw_comp = math.degrees(th.steady_state_steering_wheel_angle(radius_indices.radius, low, vehicle, i, cf_eff))
+    sw_rigid = th.steady_state_steering_wheel_angle(radius_indices.radius, low, vehicle, i)
+    sw_comp = th.steady_state_steering_wheel_angle(radius_indices.radius, low, vehicle, i, cf_eff)
     v_rigid = th.free_control_critical_speed(vehicle, steering)
     v_full = th.free_control_critical_speed(vehicle, steering, rigid=False)
     ev_rigid = _steering_mode(th.free_control_eigenvalues(release_speed, vehicle, steering))
@@ -91,27 +89,30 @@ def theory_check(swept, radius_indices, steering: th.SteeringConstants, vehicle:
     nan = math.nan
 
     def row(quantity, unit, simulated, rigid, compliance, full):
-        return dict(quantity=quantity, unit=unit, simulated=simulated, rigid_theory=rigid,
-                    compliance_theory=compliance, full_linear_model=full)
+        """A table row: SI values in, the units people quote out."""
+        values = [to_display(x, unit)[0] for x in (simulated, rigid, compliance, full)]
+        return dict(quantity=quantity, unit=to_display(0.0, unit)[1], simulated=values[0], rigid_theory=values[1],
+                    compliance_theory=values[2], full_linear_model=values[3])
 
+    kmh, release_kmh = to_kmh(swept.speed), to_kmh(release_speed)
     return [
-        row(f"yaw-rate gain at {fg:g} Hz, {swept.speed:.0f} km/h", "1/s", swept.yaw_rate_gain, g_rigid, g_comp, g_full),
-        row(f"steady-state yaw-rate gain, {swept.speed:.0f} km/h", "1/s", nan,
+        row(f"yaw-rate gain at {fg:g} Hz, {kmh:.0f} km/h", "1/s", swept.yaw_rate_gain, g_rigid, g_comp, g_full),
+        row(f"steady-state yaw-rate gain, {kmh:.0f} km/h", "1/s", nan,
             th.steady_state_yaw_rate_gain(v, vehicle, i), th.steady_state_yaw_rate_gain(v, vehicle, i, cf_eff),
             abs(th.compliant_angle_input_response(1e-6, v, vehicle, steering)[0])),
-        row(f"lateral-acceleration phase at {fd:g} Hz", "deg", swept.lateral_acceleration_phase, p_rigid, p_comp, p_full),
+        row(f"lateral-acceleration phase at {fd:g} Hz", "rad", swept.lateral_acceleration_phase, p_rigid, p_comp, p_full),
         row(f"lateral-acceleration delay at {fd:g} Hz", "s", swept.lateral_acceleration_delay,
-            th.delay_time(p_rigid, fd), th.delay_time(p_comp, fd), th.delay_time(p_full, fd)),
-        row("steering-wheel angle gradient, R = %g m" % radius_indices.radius, "deg/(m/s^2)",
+            ix.delay_time(p_rigid, fd), ix.delay_time(p_comp, fd), ix.delay_time(p_full, fd)),
+        row("steering-wheel angle gradient, R = %g m" % radius_indices.radius, "rad/(m/s^2)",
             radius_indices.steering_wheel_angle_gradient, grad_rigid, grad_comp, nan),
-        row("steering-wheel angle at 0.05 g", "deg", radius_indices.steering_wheel_angle_at_low, sw_rigid, sw_comp, nan),
+        row("steering-wheel angle at 0.05 g", "rad", radius_indices.steering_wheel_angle_at_low, sw_rigid, sw_comp, nan),
         row("stability factor K", "s^2/m^2", nan, th.stability_factor(vehicle), th.stability_factor(vehicle, cf_eff), nan),
         row("effective front cornering stiffness", "N/rad", nan, vehicle.front_cornering_stiffness, cf_eff, nan),
-        row("free control: critical speed (none below 100 m/s = NaN)", "km/h", nan,
-            nan if v_rigid is None else 3.6 * v_rigid, nan, nan if v_full is None else 3.6 * v_full),
-        row(f"free control at {3.6 * release_speed:.0f} km/h: steering-mode frequency", "Hz", nan,
+        row("free control: critical speed (none below 100 m/s = NaN)", "m/s", nan,
+            nan if v_rigid is None else v_rigid, nan, nan if v_full is None else v_full),
+        row(f"free control at {release_kmh:.0f} km/h: steering-mode frequency", "Hz", nan,
             ev_rigid[0], nan, ev_full[0]),
-        row(f"free control at {3.6 * release_speed:.0f} km/h: steering-mode damping ratio", "1", nan,
+        row(f"free control at {release_kmh:.0f} km/h: steering-mode damping ratio", "1", nan,
             ev_rigid[1], nan, ev_full[1]),
     ]
 
@@ -125,43 +126,16 @@ def _steering_mode(eigenvalues) -> tuple[float, float]:
     return abs(e) / (2 * math.pi), -e.real / abs(e)
 
 
-def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
-          progress: bool = True, sweep_step: float | None = None, sweep_settings: str | None = None,
-          workers: int | None = None, scheduler: str | None = None) -> dict:
-    """Runs the three manoeuvres and writes the study directory ``out``; returns the indices by manoeuvre.
-
-    ``sweep_step`` (deg) adds the ratio study and a coarse sweep (module docstring) with
-    ``sweep_settings`` (default: the sweep's), on ``workers`` local processes or the Dask
-    cluster at ``scheduler``.
-    """
-    fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
-    model = SteeringModel(fmu_path)
-    model.check_parameters(steering_parameters)
-    out = pathlib.Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    started = wallclock.perf_counter()
-    setup = describe_setup(model, steering_parameters, vehicle)
-    steering = read_steering_constants(fmu_path, steering_parameters)
-
-    sweep = SweptSine()
-    t0 = wallclock.perf_counter()
-    sine_history, sine = swept_sine(fmu_path, speed=SWEPT_SINE_SPEED, vehicle=vehicle,
-                                    steering_parameters=steering_parameters, progress=progress)
-    t1 = wallclock.perf_counter()
-    radius_history, radius = constant_radius(fmu_path, settle_time=CIRCLE_SETTLE_TIME, vehicle=vehicle,
-                                             steering_parameters=steering_parameters, progress=progress)
-    t2 = wallclock.perf_counter()
-    release_history, release = steer_release(fmu_path, speed=RELEASE_SPEED, vehicle=vehicle,
-                                             steering_parameters=steering_parameters, progress=progress)
-    t3 = wallclock.perf_counter()
-    ramp_start = CIRCLE_SETTLE_TIME
-
-    if progress:
-        sys.stderr.write("study: writing figures and tables\n")
+def _figures(out: pathlib.Path, setup: str, steering: th.SteeringConstants, vehicle: Vehicle, swept, circle, release,
+             *, sweep: SweptSine, ramp_start: float) -> dict[str, str]:
+    """The study's four figures, with the linear theory drawn beside the runs; returns name -> caption."""
+    sine_history, sine = swept
+    radius_history, radius = circle
+    release_history, release = release
     i = steering.overall_ratio
     cf_eff = th.effective_front_cornering_stiffness(vehicle, steering)
     f = sine.curve["frequency"]
-    v = sine.speed / 3.6
+    v = sine.speed
     sine_theory = {
         "rigid steering, on-centre ratio": (f, th.yaw_rate_transfer_function(v, vehicle, i).frequency_response(f),
                                             th.lateral_acceleration_transfer_function(v, vehicle, i).frequency_response(f)),
@@ -188,6 +162,44 @@ def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_
     plots.constant_radius(radius_history, radius, out / "constant_radius.png", setup=setup, ramp_start=ramp_start,
                           theory=radius_theory)
     plots.steer_release(release_history, release, out / "steer_release.png", setup=setup)
+    return figures
+
+
+def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
+          progress: bool = True, sweep_step: float | None = None, sweep_settings: str | None = None,
+          workers: int | None = None, scheduler: str | None = None) -> dict:
+    """Runs the three manoeuvres and writes the study directory ``out``; returns the indices by manoeuvre.
+
+    ``sweep_step`` (rad) adds the ratio study and a coarse sweep (module docstring) with
+    ``sweep_settings`` (default: the sweep's), on ``workers`` local processes or the Dask
+    cluster at ``scheduler``.
+    """
+    fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
+    model = SteeringModel(fmu_path)
+    model.check_parameters(steering_parameters)
+    out = pathlib.Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    started = wallclock.perf_counter()
+    setup = describe_setup(model, steering_parameters, vehicle)
+    steering = read_steering_constants(model, steering_parameters)
+
+    sweep = SweptSine()
+    t0 = wallclock.perf_counter()
+    sine_history, sine = swept_sine(model, speed=SWEPT_SINE_SPEED, vehicle=vehicle,
+                                    steering_parameters=steering_parameters, progress=progress)
+    t1 = wallclock.perf_counter()
+    radius_history, radius = constant_radius(model, settle_time=CIRCLE_SETTLE_TIME, vehicle=vehicle,
+                                             steering_parameters=steering_parameters, progress=progress)
+    t2 = wallclock.perf_counter()
+    release_history, release = steer_release(model, speed=RELEASE_SPEED, vehicle=vehicle,
+                                             steering_parameters=steering_parameters, progress=progress)
+    t3 = wallclock.perf_counter()
+    ramp_start = CIRCLE_SETTLE_TIME
+
+    if progress:
+        sys.stderr.write("study: writing figures and tables\n")
+    figures = _figures(out, setup, steering, vehicle, (sine_history, sine), (radius_history, radius),
+                       (release_history, release), sweep=sweep, ramp_start=ramp_start)
 
     manoeuvres = {"swept_sine": sine, "constant_radius": radius, "steer_release": release}
     check = theory_check(sine, radius, steering, vehicle)
@@ -208,7 +220,7 @@ def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_
                     for name, ix in manoeuvres.items()},
         "theory_check": check,
     }
-    (out / "indices.json").write_text(json.dumps(_finite(summary), indent=2, allow_nan=False) + "\n")
+    (out / "indices.json").write_text(json.dumps(json_ready(summary), indent=2, allow_nan=False) + "\n")
     _write_readme(out / "README.md", summary, manoeuvres, check, figures, setup)
     if sweep_step is not None:
         _parameter_studies(fmu_path, out, vehicle=vehicle, steering_parameters=steering_parameters, step=sweep_step,
@@ -222,9 +234,6 @@ def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_
 def _parameter_studies(fmu_path, out: pathlib.Path, *, vehicle: Vehicle, steering_parameters, step: float,
                        settings: str | None, workers: int | None, scheduler: str | None, progress: bool) -> None:
     """The ratio study and a coarse sweep beside the study, and a README section that links them."""
-    from . import ratio_study as rs
-    from . import sweeps
-
     started = wallclock.perf_counter()
     ratio = rs.ratio_study(fmu_path, out=out / "ratio", steering_parameters=steering_parameters, progress=progress)
     findings = sweeps.sweep(fmu_path, out=out / "coarse_sweep", step=step, settings=settings or sweeps.DEFAULT_SETTINGS,
@@ -265,25 +274,12 @@ def _parameter_studies(fmu_path, out: pathlib.Path, *, vehicle: Vehicle, steerin
         f.write("\n".join(lines))
 
 
-def _finite(value):
-    """JSON-ready copy: numpy scalars as Python numbers, NaN (no such value) as null."""
-    if isinstance(value, dict):
-        return {k: _finite(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_finite(v) for v in value]
-    if isinstance(value, (np.floating, np.integer)):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
 def _write_indices(out: pathlib.Path, manoeuvres: dict) -> None:
     with open(out / "indices.csv", "w", newline="") as f:
         writer = csv.writer(f)
         writer.writerow(["manoeuvre", "index", "value", "unit", "description"])
         for name, indices in manoeuvres.items():
-            for index, value, unit, description in indices.rows():
+            for index, value, unit, description in indices.display_rows():
                 writer.writerow([name, index, f"{value:.10g}", unit, description])
 
 
@@ -302,33 +298,17 @@ def _write_frequency_response(path: pathlib.Path, indices) -> None:
         writer.writerow(["frequency_Hz", "yaw_rate_gain_1_per_s", "yaw_rate_phase_deg",
                          "lateral_acceleration_gain_m_per_s2_per_rad", "lateral_acceleration_phase_deg"])
         for row in c:
-            writer.writerow([f"{x:.8g}" for x in row])
+            f, gain_r, phase_r, gain_ay, phase_ay = row
+            writer.writerow([f"{x:.8g}" for x in (f, gain_r, phase_r / DEG, gain_ay, phase_ay / DEG)])
 
 
-def _fmt(value: float, digits: int = 4) -> str:
-    if value is None or (isinstance(value, float) and math.isnan(value)):
-        return "-"
-    return f"{value:.{digits}g}"
-
-
-def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: list[dict], figures: dict, setup: str) -> None:
+def _setup_table(summary: dict) -> list[str]:
+    """The README's set-up section: FMU parameters and on-centre constants beside the car."""
     p = summary["steering_parameters"]
     vehicle = summary["vehicle"]
     st = summary["steering_constants"]
-    wall = summary["wall_time_s"]
     deg = math.degrees
     lines = [
-        "# Steering-system study: swept sine, constant radius, steer release",
-        "",
-        f"Generated by `python -m steering_harness study` on {summary['generated']} from `{summary['fmu']}` "
-        f"(guid {summary['guid']}) in {wall['total']:.1f} s wall time "
-        f"(swept sine {wall['swept_sine']:.1f} s, constant radius {wall['constant_radius']:.1f} s, "
-        f"steer release {wall['steer_release']:.1f} s).",
-        "",
-        "Sign convention ISO 8855: positive angles, yaw rate and lateral acceleration mean left. "
-        "Each manoeuvre co-simulates the steering FMU with a 2-DOF single-track car at 1 ms; every index "
-        "below comes from the FMU's outputs and the car's response.",
-        "",
         "## Set-up",
         "",
         "| steering (FMU parameters) | value | car | value |",
@@ -354,10 +334,30 @@ def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: li
     ]
     for (a, b), (c, d) in zip(left, right):
         lines.append(f"| {a} | {b} | {c} | {d} |")
+    return lines
+
+
+def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: list[dict], figures: dict, setup: str) -> None:
+    """The study's README.md: set-up, indices, the theory check, figures and how the indices are obtained."""
+    wall = summary["wall_time_s"]
+    lines = [
+        "# Steering-system study: swept sine, constant radius, steer release",
+        "",
+        f"Generated by `python -m steering_harness study` on {summary['generated']} from `{summary['fmu']}` "
+        f"(guid {summary['guid']}) in {wall['total']:.1f} s wall time "
+        f"(swept sine {wall['swept_sine']:.1f} s, constant radius {wall['constant_radius']:.1f} s, "
+        f"steer release {wall['steer_release']:.1f} s).",
+        "",
+        "Sign convention ISO 8855: positive angles, yaw rate and lateral acceleration mean left. "
+        "Each manoeuvre co-simulates the steering FMU with a 2-DOF single-track car at 1 ms; every index "
+        "below comes from the FMU's outputs and the car's response.",
+        "",
+    ]
+    lines += _setup_table(summary)
     lines += ["", "## Indices", "", "| manoeuvre | index | value | unit | meaning |", "|---|---|---|---|---|"]
     for name, indices in manoeuvres.items():
-        for index, value, unit, description in indices.rows():
-            lines.append(f"| {name.replace('_', ' ')} | `{index}` | {_fmt(value, 5)} | {unit} | {description} |")
+        for index, value, unit, description in indices.display_rows():
+            lines.append(f"| {name.replace('_', ' ')} | `{index}` | {format_number(value, 5)} | {unit} | {description} |")
     lines += ["", "## Cross-check with the linear theory", "",
               "Rigid: single track with the FMU's on-centre overall ratio. Compliance: the gear stiffness folded "
               "into the front axle, C_f,eff = C_f / (1 + C_f (t_p + t_m) / k_w). Full linear model: the steering "
@@ -366,8 +366,8 @@ def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: li
               "theory does not see: the differences measure that effect.", "",
               "| quantity | unit | simulated | rigid | compliance | full linear |", "|---|---|---|---|---|---|"]
     for row in check:
-        lines.append(f"| {row['quantity']} | {row['unit']} | {_fmt(row['simulated'], 5)} | {_fmt(row['rigid_theory'], 5)} | "
-                     f"{_fmt(row['compliance_theory'], 5)} | {_fmt(row['full_linear_model'], 5)} |")
+        lines.append(f"| {row['quantity']} | {row['unit']} | {format_number(row['simulated'], 5)} | {format_number(row['rigid_theory'], 5)} | "
+                     f"{format_number(row['compliance_theory'], 5)} | {format_number(row['full_linear_model'], 5)} |")
     lines += ["", "## Figures", ""]
     for name, caption in figures.items():
         lines += [f"**{caption}**", "", f"![{caption}]({name})", ""]

@@ -8,7 +8,11 @@ period (default step 10 deg: 18 x 18 points at 0, 10, ..., 170 deg), plus
   angle), so that it is marked and compared on any grid;
 - a few designs shifted by 180 deg in either angle or both, to check the period.
 
-Each point is one call of :func:`run_point` on one task: a plain dict holding everything
+The functions take the angles in rad like everything else; a design's key (in the task, the
+cache file's name, ``results.json`` and the findings) is its pair of angles in degrees
+rounded to 1e-9 deg, so 0.1 + 0.2 and 0.3 name the same design and a reader sees degrees.
+
+Each point is one call of :func:`~steering_harness.worker.run_point` on one task: a plain dict holding everything
 that decides the result (the FMU's fingerprint, every FMU parameter, the vehicle and every
 keyword of the three manoeuvres). The same function is submitted to a local
 ``concurrent.futures.ProcessPoolExecutor`` (default: all cores) or, given a scheduler
@@ -20,8 +24,10 @@ SHA-256 of the task (without the .fmu's path, so that moving the file keeps the 
 The FMU's fingerprint is its GUID and the SHA-256 of its binary: the GUID fingerprints the
 model description only, the binary the physics. Only the submitting process writes the
 cache (atomically: a temporary file renamed into place), as results arrive, so an
-interrupted sweep resumes where it stopped, and remote workers need no shared disk, only
-the .fmu at the same path and this package importable.
+interrupted sweep resumes where it stopped. Remote workers need no shared disk: the .fmu
+reaches them as bytes, scattered once and cached per worker by hash
+(:mod:`steering_harness.worker`); they need this package installed, which is checked
+once before anything is submitted (:func:`check_cluster`).
 
 Settings: ``"study"`` runs the study's own manoeuvres (the functions' defaults). ``"sweep"``
 is lighter, about 2.5 times cheaper: 2 ms communication steps (the FMU still integrates in
@@ -37,7 +43,7 @@ import concurrent.futures
 import contextlib
 import csv
 import datetime
-import functools
+import importlib.util
 import hashlib
 import inspect
 import json
@@ -45,27 +51,29 @@ import math
 import os
 import pathlib
 import signal
-import socket
 import sys
 import threading
 import time as wallclock
-import zipfile
 from dataclasses import asdict, dataclass, fields
 from typing import Iterable, Mapping, Sequence
 
-import fmpy
+try:  # optional: only sweeps on a Dask cluster need it (pip install './harness[cluster]')
+    import distributed
+except ImportError:  # pragma: no cover - depends on the environment
+    distributed = None
 
-from .fmu import SteeringModel
-from .manoeuvres import (ConstantRadiusIndices, SteerReleaseIndices, SweptSineIndices, constant_radius, steer_release,
-                         swept_sine)
+from .findings import write_findings
+from .fmu import SteeringModel, default_fmu_path
+from .manoeuvres import ConstantRadiusIndices, SteerReleaseIndices, SweptSineIndices
+from .output import json_ready
 from .ratio_study import ORIGINAL_DESIGN
+from .units import DEG, round_degrees
 from .vehicle import Vehicle
+from .worker import MANOEUVRES, content_hash, fmu_fingerprint, run_point
 
-CACHE_FORMAT = 1
-"""Version of the task and cache-file layout; part of every key."""
+CACHE_FORMAT = 2
+"""Version of the task and cache-file layout; part of every key (2: indices in SI units)."""
 
-MANOEUVRES = {"swept_sine": swept_sine, "constant_radius": constant_radius, "steer_release": steer_release}
-"""The study's three manoeuvres, in the order a point runs them."""
 INDEX_RECORDS = {"swept_sine": SweptSineIndices, "constant_radius": ConstantRadiusIndices,
                  "steer_release": SteerReleaseIndices}
 """The indices dataclass of each manoeuvre (units and meanings)."""
@@ -84,13 +92,19 @@ SETTINGS = {
 DEFAULT_SETTINGS = "sweep"
 """The settings of ``python -m steering_harness sweep`` unless told otherwise."""
 
-PERIODICITY_POINTS = ((0.0, 60.0), (30.0, 150.0), (110.0, 20.0))
-"""(phase, initial) designs, deg, whose 180 deg shifts are run to check the period."""
+PERIODICITY_POINTS = tuple((p * DEG, i * DEG) for p, i in ((0.0, 60.0), (30.0, 150.0), (110.0, 20.0)))
+"""(phase, initial) designs, rad, whose 180 deg shifts are run to check the period."""
 PERIODICITY_SHIFTS = ((180.0, 0.0), (0.0, 180.0), (180.0, 180.0))
 """Shifts of the phase and initial angle, deg, applied to each periodicity design."""
 
 PERIOD = 180.0
-"""Period of the phase and initial angles, deg."""
+"""Period of the phase and initial angles, deg (the designs' keys)."""
+
+GRID_STEP = 10.0 * DEG
+"""Default step of the grid over the phase and initial angles, rad (18 x 18)."""
+
+CHECK_DESIGNS = tuple((p * DEG, i * DEG) for p, i in ((0.0, 60.0), (90.0, 0.0), (45.0, 135.0), (150.0, 100.0)))
+"""(phase, initial) designs, rad, at which ``sweep-check`` compares the settings."""
 
 
 class SweepError(RuntimeError):
@@ -98,13 +112,6 @@ class SweepError(RuntimeError):
 
 
 # --- settings and tasks -------------------------------------------------------------------------
-
-def _jsonable(value):
-    """Tuples as lists, recursively: a setting as JSON stores it."""
-    if isinstance(value, (tuple, list)):
-        return [_jsonable(v) for v in value]
-    return value
-
 
 def manoeuvre_settings(settings: str | Mapping[str, Mapping] = DEFAULT_SETTINGS) -> dict[str, dict]:
     """Every keyword of each manoeuvre (its default, or the override in ``settings``), JSON-ready.
@@ -130,42 +137,13 @@ def manoeuvre_settings(settings: str | Mapping[str, Mapping] = DEFAULT_SETTINGS)
         if bad:
             raise ValueError(f"settings: {name} has no keyword {', '.join(sorted(bad))} (known: {', '.join(keywords)})")
         keywords.update(given)
-        out[name] = {k: _jsonable(v) for k, v in keywords.items()}
+        out[name] = {k: json_ready(v) for k, v in keywords.items()}
     return out
-
-
-def _call_keywords(keywords: Mapping) -> dict:
-    """Task settings back to call arguments (JSON lists to tuples)."""
-    return {k: (tuple(v) if isinstance(v, list) else v) for k, v in keywords.items()}
-
-
-@functools.lru_cache(maxsize=8)
-def _fingerprint(path: str, modified_ns: int, size: int) -> tuple[str, str]:
-    model = SteeringModel(path)
-    binary = f"binaries/{fmpy.platform}/{model.model_identifier}{fmpy.sharedLibraryExtension}"
-    with zipfile.ZipFile(path) as archive:
-        digest = hashlib.sha256(archive.read(binary)).hexdigest()
-    return model.description.guid, digest
-
-
-def fmu_fingerprint(fmu_path) -> dict[str, str]:
-    """The FMU's GUID and the SHA-256 of its binary for this platform."""
-    path = pathlib.Path(fmu_path).resolve()
-    if not path.is_file():
-        SteeringModel(path)  # raises the error that names fmu_path
-    stat = path.stat()
-    guid, digest = _fingerprint(str(path), stat.st_mtime_ns, stat.st_size)
-    return {"guid": guid, "binary_sha256": digest}
-
-
-def _angle(value: float) -> float:
-    """Degrees rounded to 1e-9 deg, so that 0.1 + 0.2 and 0.3 name the same design."""
-    return round(float(value), 9) + 0.0
 
 
 def make_task(phase_angle: float, initial_angle: float, *, fmu_path, fingerprint: Mapping[str, str],
               parameters: Mapping[str, float], vehicle: Vehicle, settings: Mapping[str, Mapping]) -> dict:
-    """The task of one point: everything that decides its indices (angles in deg)."""
+    """The task of one point: everything that decides its indices (the design's key angles in deg)."""
     steering = dict(parameters)
     steering["cardan.phaseAngle"] = math.radians(phase_angle)
     steering["cardan.initialAngle"] = math.radians(initial_angle)
@@ -173,8 +151,8 @@ def make_task(phase_angle: float, initial_angle: float, *, fmu_path, fingerprint
         "format": CACHE_FORMAT,
         "fmu_path": str(pathlib.Path(fmu_path).resolve()),
         "fmu": dict(fingerprint),
-        "phase_angle_deg": _angle(phase_angle),
-        "initial_angle_deg": _angle(initial_angle),
+        "phase_angle_deg": round_degrees(phase_angle),
+        "initial_angle_deg": round_degrees(initial_angle),
         "steering_parameters": {k: steering[k] for k in sorted(steering)},
         "vehicle": asdict(vehicle),
         "manoeuvres": {name: dict(settings[name]) for name in MANOEUVRES},
@@ -185,31 +163,6 @@ def task_key(task: Mapping) -> str:
     """SHA-256 (hex) of the task without the .fmu's path."""
     content = {k: v for k, v in task.items() if k != "fmu_path"}
     return hashlib.sha256(json.dumps(content, sort_keys=True, allow_nan=False).encode()).hexdigest()
-
-
-def _finite_or_none(value):
-    return value if isinstance(value, (int, float)) and math.isfinite(value) else None
-
-
-def run_point(task: Mapping) -> dict:
-    """Runs the three manoeuvres of one task; returns its indices by manoeuvre and the wall times.
-
-    This is the function the local pool and the Dask workers run. It refuses to run if the
-    .fmu at the task's path is not the one the task was made for.
-    """
-    found = fmu_fingerprint(task["fmu_path"])
-    if found != dict(task["fmu"]):
-        raise ValueError(f"fmu_path = '{task['fmu_path']}' on {socket.gethostname()} is not the FMU of the task: "
-                         f"fingerprint {found} instead of {dict(task['fmu'])}")
-    vehicle = Vehicle(**task["vehicle"])
-    indices, wall = {}, {}
-    for name, function in MANOEUVRES.items():
-        began = wallclock.perf_counter()
-        _, record = function(task["fmu_path"], vehicle=vehicle, steering_parameters=task["steering_parameters"],
-                             progress=False, **_call_keywords(task["manoeuvres"][name]))
-        wall[name] = wallclock.perf_counter() - began
-        indices[name] = {index: _finite_or_none(float(value)) for index, value, _, _ in record.rows()}
-    return {"indices": indices, "wall_time_s": wall, "worker": f"{socket.gethostname()}:{os.getpid()}"}
 
 
 # --- the cache ------------------------------------------------------------------------------------
@@ -259,7 +212,7 @@ def grid_angles(step: float) -> list[float]:
     if not (isinstance(step, (int, float)) and math.isfinite(step) and 0.0 < step <= 90.0):
         raise ValueError(f"step = {step!r} deg is refused: it must lie in (0, 90]")
     count = int(math.ceil(PERIOD / step - 1e-9))
-    return [_angle(k * step) for k in range(count)]
+    return [round_degrees(k * step) for k in range(count)]
 
 
 @dataclass(frozen=True)
@@ -272,15 +225,15 @@ class SweepPoint:
     """Any of grid, original, line (through the original design), periodicity (a base design), shifted."""
 
 
-def sweep_points(phase_angles: Sequence[float], initial_angles: Sequence[float], *,
-                 original: tuple[float, float] = ORIGINAL_DESIGN,
-                 periodicity_points: Iterable[tuple[float, float]] = PERIODICITY_POINTS,
+def sweep_points(phase_angles: Sequence[float], initial_angles: Sequence[float], *, original: tuple[float, float],
+                 periodicity_points: Iterable[tuple[float, float]],
                  periodicity_shifts: Iterable[tuple[float, float]] = PERIODICITY_SHIFTS) -> list[SweepPoint]:
-    """The grid, the original design and the lines through it, the periodicity designs and their shifts."""
+    """The grid, the original design and the lines through it, the periodicity designs and their shifts
+    (all in deg: the designs' keys)."""
     roles: dict[tuple[float, float], list[str]] = {}
 
     def add(phase, initial, role):
-        key = (_angle(phase), _angle(initial))
+        key = (round_degrees(phase), round_degrees(initial))
         roles.setdefault(key, [])
         if role not in roles[key]:
             roles[key].append(role)
@@ -310,14 +263,40 @@ def available_cores() -> int:
         return os.cpu_count() or 1
 
 
+INSTALL_HINT = "install the harness on the scheduler and every worker: pip install ./harness"
+"""The fix for a cluster that cannot import steering_harness (harness/README.md, "Sweep on a cluster")."""
+
+CLUSTER_TIMEOUT = "20s"
+"""How long the client waits for the scheduler."""
+
+
+def check_cluster(client, scheduler: str) -> int:
+    """Raises one ValueError naming the fix if the scheduler or a worker cannot import the
+    harness (dask would otherwise fail every point with its own deserialisation traceback);
+    returns the number of worker threads."""
+    missing = []
+    if client.run_on_scheduler(importlib.util.find_spec, "steering_harness") is None:
+        missing.append("the scheduler")
+    workers = client.run(importlib.util.find_spec, "steering_harness")
+    missing += [f"worker {address}" for address, spec in sorted(workers.items()) if spec is None]
+    if not workers:
+        raise ValueError(f"scheduler = {scheduler!r} has no workers: start some with `dask worker {scheduler}`")
+    if missing:
+        raise ValueError(f"scheduler = {scheduler!r}: steering_harness cannot be imported on {', '.join(missing)}; "
+                         f"{INSTALL_HINT}")
+    return sum(client.nthreads().values())
+
+
 @contextlib.contextmanager
-def open_executor(workers: int | None = None, scheduler: str | None = None):
-    """A ``concurrent.futures`` executor and a description of it.
+def open_executor(fmu_path, workers: int | None = None, scheduler: str | None = None):
+    """``(submit, description)``: ``submit(task)`` runs :func:`~steering_harness.worker.run_point`
+    on ``task`` and returns a ``concurrent.futures`` future.
 
     Without ``scheduler``: a local process pool of ``workers`` processes (default: all
-    cores). With ``scheduler`` (an address such as ``tcp://host:8786``): the executor of a
-    Dask distributed client connected to that existing cluster, whose workers decide the
-    parallelism.
+    cores), which reads the .fmu at ``fmu_path``. With ``scheduler`` (an address such as
+    ``tcp://host:8786``): an existing Dask distributed cluster, checked first
+    (:func:`check_cluster`); the .fmu's bytes are scattered once to every worker, which
+    caches them by hash, so the workers need no shared path.
     """
     if scheduler is None:
         count = available_cores() if workers is None else int(workers)
@@ -325,25 +304,26 @@ def open_executor(workers: int | None = None, scheduler: str | None = None):
             raise ValueError(f"workers = {workers!r} is refused: at least 1")
         pool = concurrent.futures.ProcessPoolExecutor(max_workers=count, initializer=_ignore_interrupts)
         try:
-            yield pool, {"kind": "local process pool", "workers": count}
+            yield (lambda task: pool.submit(run_point, task)), {"kind": "local process pool", "workers": count}
         except BaseException:
             _abandon(pool)
             raise
         pool.shutdown(wait=True)
         return
+    if distributed is None:
+        raise ValueError(f"scheduler = {scheduler!r} needs the distributed package: pip install './harness[cluster]'")
     try:
-        from distributed import Client
-    except ImportError as e:
-        raise ValueError(f"scheduler = {scheduler!r} needs the distributed package (pip install "
-                         f"'dask[distributed]'): {e}") from None
-    try:
-        client = Client(scheduler, timeout="20s")
+        client = distributed.Client(scheduler, timeout=CLUSTER_TIMEOUT)
     except OSError as e:
         raise ValueError(f"scheduler = {scheduler!r}: cannot connect ({e})") from None
     try:
-        threads = sum(client.nthreads().values())
-        yield client.get_executor(pure=False), {"kind": "dask distributed", "scheduler": str(scheduler),
-                                                "workers": threads}
+        threads = check_cluster(client, scheduler)
+        content = pathlib.Path(fmu_path).read_bytes()
+        digest = content_hash(content)
+        scattered = client.scatter(content, broadcast=True, hash=False)
+        executor = client.get_executor(pure=False)
+        yield ((lambda task: executor.submit(run_point, task, digest, scattered)),
+               {"kind": "dask distributed", "scheduler": str(scheduler), "workers": threads})
     finally:
         client.close()
 
@@ -426,90 +406,70 @@ def index_table() -> dict[str, dict[str, str]]:
     return table
 
 
-def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_angles: Sequence[float] | None = None,
-              initial_angles: Sequence[float] | None = None, settings: str | Mapping[str, Mapping] = DEFAULT_SETTINGS,
-              vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
-              workers: int | None = None, scheduler: str | None = None, original: tuple[float, float] = ORIGINAL_DESIGN,
-              periodicity_points: Iterable[tuple[float, float]] = PERIODICITY_POINTS, cache_dir=None,
-              progress: bool = True) -> dict:
-    """Runs (or takes from the cache) every point of the sweep; returns the results (module docstring).
+def _degrees(angles):
+    """Angles (rad) as the design keys (deg), None passed through."""
+    return None if angles is None else [a / DEG for a in angles]
 
-    Angles in degrees. ``phase_angles`` / ``initial_angles`` default to the grid of ``step``.
-    ``workers`` sizes the local pool (default all cores); ``scheduler`` sends the points to a
-    Dask cluster instead. The cache is ``cache_dir`` (default ``<out>/points``). The result is
-    a dict: ``description`` (what was swept), ``points`` (one row per design with its
-    indices, flat ``manoeuvre.index`` names), ``indices`` (units and meanings) and ``run``
-    (counts, wall time, executor). Raises :class:`SweepError` if points failed, after every
-    other point is cached.
-    """
-    from .study import default_fmu_path
 
-    fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
-    model = SteeringModel(fmu_path)
+def _grid(step: float, phase_angles, initial_angles) -> tuple[list[float], list[float]]:
+    """The phase and initial angles of the grid (deg, the designs' keys), checked."""
+    phases = [round_degrees(a) for a in phase_angles] if phase_angles is not None else grid_angles(step)
+    initials = [round_degrees(a) for a in initial_angles] if initial_angles is not None else grid_angles(step)
+    if not phases or not initials:
+        raise ValueError("phase_angles and initial_angles need at least one angle each")
+    for name, angles in (("phase_angles", phases), ("initial_angles", initials)):
+        if any(not (0.0 <= a < PERIOD) or not math.isfinite(a) for a in angles):
+            raise ValueError(f"{name} = {angles!r} deg is refused: the grid covers one period, 0 <= angle < 180")
+    return phases, initials
+
+
+def _swept_parameters(model: SteeringModel, steering_parameters) -> dict[str, float]:
+    """Every FMU parameter of the sweep's points, without the two the sweep varies."""
     overrides = model.check_parameters(steering_parameters)
     for name in ("cardan.phaseAngle", "cardan.initialAngle"):
         if name in overrides:
             raise ValueError(f"steering_parameters: {name} is what the sweep varies; give phase_angles/initial_angles")
     parameters = dict(model.parameters)
     parameters.update(overrides)
-    chosen = manoeuvre_settings(settings)
-    phases = [_angle(a) for a in phase_angles] if phase_angles is not None else grid_angles(step)
-    initials = [_angle(a) for a in initial_angles] if initial_angles is not None else grid_angles(step)
-    if not phases or not initials:
-        raise ValueError("phase_angles and initial_angles need at least one angle each")
-    for name, angles in (("phase_angles", phases), ("initial_angles", initials)):
-        if any(not (0.0 <= a < PERIOD) or not math.isfinite(a) for a in angles):
-            raise ValueError(f"{name} = {angles!r} deg is refused: the grid covers one period, 0 <= angle < 180")
-    periodicity_points = tuple(periodicity_points)
-    points = sweep_points(phases, initials, original=original, periodicity_points=periodicity_points)
-    fingerprint = fmu_fingerprint(fmu_path)
-    cache = PointCache(pathlib.Path(out) / "points" if cache_dir is None else cache_dir)
-    tasks = [make_task(p.phase_angle, p.initial_angle, fmu_path=fmu_path, fingerprint=fingerprint,
-                       parameters=parameters, vehicle=vehicle, settings=chosen) for p in points]
+    return parameters
 
-    started = wallclock.perf_counter()
-    results: dict[int, dict] = {}
-    from_cache: set[int] = set()
-    for k, task in enumerate(tasks):
-        stored = cache.load(task)
-        if stored is not None:
-            results[k] = stored
-            from_cache.add(k)
-    pending = [k for k in range(len(tasks)) if k not in results]
+
+def _run_pending(fmu_path, tasks: list[dict], points: list[SweepPoint], pending: list[int], results: dict,
+                 cache: PointCache, meter: SweepProgress, workers, scheduler) -> tuple[dict, list[str]]:
+    """Runs the pending tasks, storing each result in ``results`` and the cache as it arrives.
+
+    Returns the executor's description and the failures (a point's failure loses no other).
+    """
     failures: list[str] = []
-    meter = SweepProgress(len(tasks), len(from_cache), enabled=progress)
-    executor_info = {"kind": "none (all points from the cache)", "workers": 0}
-    if pending:
-        with open_executor(workers, scheduler) as (executor, executor_info):
-            futures = {executor.submit(run_point, tasks[k]): k for k in pending}
-            meter.update(force=True)
-            try:
-                for future in concurrent.futures.as_completed(futures):
-                    k = futures[future]
-                    try:
-                        result = future.result()
-                    except Exception as e:  # a point's failure must not lose the others
-                        failures.append(f"phase {points[k].phase_angle:g} deg, initial {points[k].initial_angle:g} deg: "
-                                        f"{type(e).__name__}: {e}")
-                        continue
-                    cache.store(tasks[k], result)
-                    results[k] = result
-                    meter.computed += 1
-                    meter.update()
-            except BaseException as e:
-                for future in futures:
-                    future.cancel()
-                if isinstance(e, KeyboardInterrupt):
-                    meter.done()
-                    sys.stderr.write(f"sweep: interrupted; {len(results)} of {len(tasks)} points are in the cache "
-                                     f"{cache.directory}, the same command resumes from there\n")
-                raise
-    meter.done()
-    wall = wallclock.perf_counter() - started
-    if failures:
-        raise SweepError(f"{len(failures)} of {len(tasks)} points failed (the other points are cached in "
-                         f"{cache.directory}; running the sweep again retries only these):\n  " + "\n  ".join(failures))
+    with open_executor(fmu_path, workers, scheduler) as (submit, executor_info):
+        futures = {submit(tasks[k]): k for k in pending}
+        meter.update(force=True)
+        try:
+            for future in concurrent.futures.as_completed(futures):
+                k = futures[future]
+                try:
+                    result = future.result()
+                except Exception as e:  # a point's failure must not lose the others
+                    failures.append(f"phase {points[k].phase_angle:g} deg, initial {points[k].initial_angle:g} deg: "
+                                    f"{type(e).__name__}: {e}")
+                    continue
+                cache.store(tasks[k], result)
+                results[k] = result
+                meter.computed += 1
+                meter.update()
+        except BaseException as e:
+            for future in futures:
+                future.cancel()
+            if isinstance(e, KeyboardInterrupt):
+                meter.done()
+                sys.stderr.write(f"sweep: interrupted; {len(results)} of {len(tasks)} points are in the cache "
+                                 f"{cache.directory}, the same command resumes from there\n")
+            raise
+    return executor_info, failures
 
+
+def _point_rows(points: list[SweepPoint], tasks: list[dict], results: dict, from_cache: set[int]) -> list[dict]:
+    """One row per design: its roles, key, cost, worker and flat ``manoeuvre.index`` values."""
     rows = []
     for k, (point, task) in enumerate(zip(points, tasks)):
         result = results[k]
@@ -518,14 +478,63 @@ def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_ang
                      "key": task_key(task), "cached": k in from_cache, "wall_time_s": sum(result["wall_time_s"].values()),
                      "manoeuvre_wall_time_s": result["wall_time_s"], "worker": result.get("worker", ""),
                      "indices": flat})
+    return rows
+
+
+def run_sweep(fmu_path=None, *, out="study/sweep", step: float = GRID_STEP, phase_angles: Sequence[float] | None = None,
+              initial_angles: Sequence[float] | None = None, settings: str | Mapping[str, Mapping] = DEFAULT_SETTINGS,
+              vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
+              workers: int | None = None, scheduler: str | None = None, original: tuple[float, float] = ORIGINAL_DESIGN,
+              periodicity_points: Iterable[tuple[float, float]] = PERIODICITY_POINTS, cache_dir=None,
+              progress: bool = True) -> dict:
+    """Runs (or takes from the cache) every point of the sweep; returns the results (module docstring).
+
+    Angles in rad (``step``, ``phase_angles``, ``initial_angles``, ``original`` and
+    ``periodicity_points`` as (phase, initial) pairs); the designs are keyed and reported in
+    degrees rounded to 1e-9 deg (the cache files, ``results.json``, the findings).
+    ``phase_angles`` / ``initial_angles`` default to the grid of ``step``.
+    ``workers`` sizes the local pool (default all cores); ``scheduler`` sends the points to a
+    Dask cluster instead. The cache is ``cache_dir`` (default ``<out>/points``). The result is
+    a dict: ``description`` (what was swept), ``points`` (one row per design with its
+    indices, flat ``manoeuvre.index`` names), ``indices`` (units and meanings) and ``run``
+    (counts, wall time, executor). Raises :class:`SweepError` if points failed, after every
+    other point is cached.
+    """
+    fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
+    parameters = _swept_parameters(SteeringModel(fmu_path), steering_parameters)
+    chosen = manoeuvre_settings(settings)
+    phases, initials = _grid(step / DEG, _degrees(phase_angles), _degrees(initial_angles))
+    periodicity_points = tuple((p / DEG, i / DEG) for p, i in periodicity_points)
+    original = (original[0] / DEG, original[1] / DEG)
+    points = sweep_points(phases, initials, original=original, periodicity_points=periodicity_points)
+    fingerprint = fmu_fingerprint(fmu_path)
+    cache = PointCache(pathlib.Path(out) / "points" if cache_dir is None else cache_dir)
+    tasks = [make_task(p.phase_angle, p.initial_angle, fmu_path=fmu_path, fingerprint=fingerprint,
+                       parameters=parameters, vehicle=vehicle, settings=chosen) for p in points]
+
+    started = wallclock.perf_counter()
+    results = {k: stored for k, stored in ((k, cache.load(task)) for k, task in enumerate(tasks)) if stored is not None}
+    from_cache = set(results)
+    pending = [k for k in range(len(tasks)) if k not in results]
+    meter = SweepProgress(len(tasks), len(from_cache), enabled=progress)
+    executor_info, failures = {"kind": "none (all points from the cache)", "workers": 0}, []
+    if pending:
+        executor_info, failures = _run_pending(fmu_path, tasks, points, pending, results, cache, meter, workers, scheduler)
+    meter.done()
+    wall = wallclock.perf_counter() - started
+    if failures:
+        raise SweepError(f"{len(failures)} of {len(tasks)} points failed (the other points are cached in "
+                         f"{cache.directory}; running the sweep again retries only these):\n  " + "\n  ".join(failures))
+
+    rows = _point_rows(points, tasks, results, from_cache)
     computed = [r for r in rows if not r["cached"]]
     point_cost = (sum(r["wall_time_s"] for r in computed) / len(computed)) if computed else math.nan
     return {
         "description": {
             "fmu": str(fmu_path), "fingerprint": fingerprint, "phase_angles_deg": phases, "initial_angles_deg": initials,
-            "step_deg": step if phase_angles is None or initial_angles is None else None,
-            "original_design_deg": {"phase_angle": _angle(original[0]), "initial_angle": _angle(original[1])},
-            "periodicity_points_deg": [list(p) for p in periodicity_points],
+            "step_deg": round_degrees(step / DEG) if phase_angles is None or initial_angles is None else None,
+            "original_design_deg": {"phase_angle": round_degrees(original[0]), "initial_angle": round_degrees(original[1])},
+            "periodicity_points_deg": [[round_degrees(p), round_degrees(i)] for p, i in periodicity_points],
             "periodicity_shifts_deg": [list(s) for s in PERIODICITY_SHIFTS],
             "settings_name": settings if isinstance(settings, str) else "custom",
             "settings": chosen, "steering_parameters": parameters, "vehicle": asdict(vehicle),
@@ -546,23 +555,11 @@ def run_sweep(fmu_path=None, *, out="study/sweep", step: float = 10.0, phase_ang
 
 # --- results on disk -----------------------------------------------------------------------------------
 
-def _json_ready(value):
-    if isinstance(value, dict):
-        return {k: _json_ready(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_json_ready(v) for v in value]
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
-        return _json_ready(value.item())
-    return value
-
-
 def write_results(results: Mapping, out) -> None:
     """``results.json`` (everything, for ``recommend``) and ``results.csv`` (one row per design)."""
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "results.json").write_text(json.dumps(_json_ready(dict(results)), indent=1, allow_nan=False) + "\n")
+    (out / "results.json").write_text(json.dumps(json_ready(dict(results)), indent=1, allow_nan=False) + "\n")
     names = list(results["indices"])
     with open(out / "results.csv", "w", newline="") as f:
         writer = csv.writer(f)
@@ -590,8 +587,6 @@ def sweep(fmu_path=None, *, out="study/sweep", objectives=None, **keywords) -> d
     ``objectives`` (see :mod:`steering_harness.pareto`) weigh the indices for the
     recommendation; the other keywords go to :func:`run_sweep`. Returns the findings.
     """
-    from .findings import write_findings
-
     results = run_sweep(fmu_path, out=out, **keywords)
     write_results(results, out)
     return write_findings(results, out, objectives=objectives, progress=keywords.get("progress", True))
@@ -599,28 +594,27 @@ def sweep(fmu_path=None, *, out="study/sweep", objectives=None, **keywords) -> d
 
 # --- lighter settings, checked -----------------------------------------------------------------------
 
-def compare_settings(fmu_path=None, *, designs: Sequence[tuple[float, float]] = ((0.0, 60.0), (90.0, 0.0),
-                                                                                   (45.0, 135.0), (150.0, 100.0)),
+def compare_settings(fmu_path=None, *, designs: Sequence[tuple[float, float]] = CHECK_DESIGNS,
                      reference: str = "study", candidate: str = DEFAULT_SETTINGS, workers: int | None = None,
                      progress: bool = True) -> dict:
-    """Runs ``designs`` (phase, initial in deg) with both settings; relative change of each index and cost.
+    """Runs ``designs`` ((phase, initial) in rad) with both settings; relative change of each index and cost
+    (the designs reported in deg).
 
     Returns ``{"designs": [...], "max_relative_change": {index: value}, "point_wall_time_s":
     {reference: s, candidate: s}}``; indices whose reference value is zero are compared
     absolutely.
     """
-    from .study import default_fmu_path
-
     fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
     model = SteeringModel(fmu_path)
     fingerprint = fmu_fingerprint(fmu_path)
     table = {}
+    designs = [(round_degrees(p / DEG), round_degrees(i / DEG)) for p, i in designs]
     for name in (reference, candidate):
         chosen = manoeuvre_settings(name)
         tasks = [make_task(p, i, fmu_path=fmu_path, fingerprint=fingerprint, parameters=model.parameters,
                            vehicle=Vehicle(), settings=chosen) for p, i in designs]
-        with open_executor(workers) as (executor, _):
-            table[name] = list(executor.map(run_point, tasks))
+        with open_executor(fmu_path, workers) as (submit, _):
+            table[name] = [future.result() for future in [submit(task) for task in tasks]]
         if progress:
             sys.stderr.write(f"sweep-check: {name} done\n")
     changes: dict[str, float] = {}
