@@ -69,50 +69,9 @@ pub fn model_description(guid: &str, version: &str) -> io::Result<String> {
         .with_attribute(("variableNamingConvention", "structured"))
         .with_attribute(("numberOfEventIndicators", "0"))
         .write_inner_content(|w| {
-            let c = &CAPABILITIES;
-            w.create_element("CoSimulation")
-                .with_attribute(("modelIdentifier", MODEL_NAME))
-                .with_attribute(("needsExecutionTool", "false"))
-                .with_attribute(("canHandleVariableCommunicationStepSize", flag(c.can_handle_variable_communication_step_size)))
-                .with_attribute(("canInterpolateInputs", flag(c.can_interpolate_inputs)))
-                .with_attribute(("maxOutputDerivativeOrder", c.max_output_derivative_order.to_string().as_str()))
-                .with_attribute(("canRunAsynchronuously", "false"))
-                .with_attribute(("canBeInstantiatedOnlyOncePerProcess", "false"))
-                .with_attribute(("canNotUseMemoryManagementFunctions", "true"))
-                .with_attribute(("canGetAndSetFMUstate", flag(c.can_get_and_set_fmu_state)))
-                .with_attribute(("canSerializeFMUstate", flag(c.can_serialize_fmu_state)))
-                .with_attribute(("providesDirectionalDerivative", flag(c.provides_directional_derivative)))
-                .write_empty()?;
-            w.create_element("UnitDefinitions").write_inner_content(|w| {
-                for unit in UNITS {
-                    w.create_element("Unit").with_attribute(("name", unit.name)).write_inner_content(|w| {
-                        let mut base = w.create_element("BaseUnit");
-                        for (name, exponent) in [("kg", unit.kg), ("m", unit.m), ("s", unit.s), ("rad", unit.rad)] {
-                            if exponent != 0 {
-                                base = base.with_attribute((name, exponent.to_string().as_str()));
-                            }
-                        }
-                        base.write_empty()?;
-                        for (name, factor) in unit.display {
-                            w.create_element("DisplayUnit")
-                                .with_attribute(("name", *name))
-                                .with_attribute(("factor", number(*factor).as_str()))
-                                .write_empty()?;
-                        }
-                        Ok(())
-                    })?;
-                }
-                Ok(())
-            })?;
-            w.create_element("LogCategories").write_inner_content(|w| {
-                for (name, description) in LOG_CATEGORIES {
-                    w.create_element("Category")
-                        .with_attribute(("name", *name))
-                        .with_attribute(("description", *description))
-                        .write_empty()?;
-                }
-                Ok(())
-            })?;
+            co_simulation(w)?;
+            unit_definitions(w)?;
+            log_categories(w)?;
             w.create_element("DefaultExperiment")
                 .with_attribute(("startTime", "0.0"))
                 .with_attribute(("stopTime", number(DEFAULT_STOP_TIME).as_str()))
@@ -124,35 +83,100 @@ pub fn model_description(guid: &str, version: &str) -> io::Result<String> {
                 }
                 Ok(())
             })?;
-            w.create_element("ModelStructure").write_inner_content(|w| {
-                w.create_element("Outputs").write_inner_content(|w| {
-                    for v in VARIABLES.iter().filter(|v| v.causality == Causality::Output) {
-                        w.create_element("Unknown")
-                            .with_attribute(("index", index(v.var).as_str()))
-                            .with_attribute(("dependencies", dependencies(v.depends_on).as_str()))
-                            .write_empty()?;
-                    }
-                    Ok(())
-                })?;
-                w.create_element("InitialUnknowns").write_inner_content(|w| {
-                    for v in VARIABLES.iter().filter(|v| initial(v) == Some("calculated")) {
-                        let mut unknown = w.create_element("Unknown").with_attribute(("index", index(v.var).as_str()));
-                        // Outputs at initialisation depend on every input and parameter (the
-                        // rack starts in static equilibrium): no attribute says exactly that.
-                        if v.causality == Causality::CalculatedParameter {
-                            unknown = unknown.with_attribute(("dependencies", dependencies(v.depends_on).as_str()));
-                        }
-                        unknown.write_empty()?;
-                    }
-                    Ok(())
-                })?;
-                Ok(())
-            })?;
-            Ok(())
+            model_structure(w)
         })?;
     let mut text = String::from_utf8(w.into_inner()).expect("the writer emits UTF-8");
     text.push('\n');
     Ok(text)
+}
+
+type Xml = Writer<Vec<u8>>;
+
+/// The CoSimulation element: what the FMU can do, from CAPABILITIES.
+fn co_simulation(w: &mut Xml) -> io::Result<()> {
+    let c = &CAPABILITIES;
+    w.create_element("CoSimulation")
+        .with_attribute(("modelIdentifier", MODEL_NAME))
+        .with_attribute(("needsExecutionTool", "false"))
+        .with_attribute(("canHandleVariableCommunicationStepSize", flag(c.can_handle_variable_communication_step_size)))
+        .with_attribute(("canInterpolateInputs", flag(c.can_interpolate_inputs)))
+        .with_attribute(("maxOutputDerivativeOrder", c.max_output_derivative_order.to_string().as_str()))
+        .with_attribute(("canRunAsynchronuously", "false"))
+        .with_attribute(("canBeInstantiatedOnlyOncePerProcess", "false"))
+        .with_attribute(("canNotUseMemoryManagementFunctions", "true"))
+        .with_attribute(("canGetAndSetFMUstate", flag(c.can_get_and_set_fmu_state)))
+        .with_attribute(("canSerializeFMUstate", flag(c.can_serialize_fmu_state)))
+        .with_attribute(("providesDirectionalDerivative", flag(c.provides_directional_derivative)))
+        .write_empty()?;
+    Ok(())
+}
+
+/// Every unit with its SI base-unit exponents and display units.
+fn unit_definitions(w: &mut Xml) -> io::Result<()> {
+    w.create_element("UnitDefinitions").write_inner_content(|w| {
+        for unit in UNITS {
+            w.create_element("Unit").with_attribute(("name", unit.name)).write_inner_content(|w| {
+                let mut base = w.create_element("BaseUnit");
+                for (name, exponent) in [("kg", unit.kg), ("m", unit.m), ("s", unit.s), ("rad", unit.rad)] {
+                    if exponent != 0 {
+                        base = base.with_attribute((name, exponent.to_string().as_str()));
+                    }
+                }
+                base.write_empty()?;
+                for (name, factor) in unit.display {
+                    w.create_element("DisplayUnit")
+                        .with_attribute(("name", *name))
+                        .with_attribute(("factor", number(*factor).as_str()))
+                        .write_empty()?;
+                }
+                Ok(())
+            })?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+fn log_categories(w: &mut Xml) -> io::Result<()> {
+    w.create_element("LogCategories").write_inner_content(|w| {
+        for (name, description) in LOG_CATEGORIES {
+            w.create_element("Category")
+                .with_attribute(("name", *name))
+                .with_attribute(("description", *description))
+                .write_empty()?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+/// Outputs with their direct dependencies, and the initial unknowns.
+fn model_structure(w: &mut Xml) -> io::Result<()> {
+    w.create_element("ModelStructure").write_inner_content(|w| {
+        w.create_element("Outputs").write_inner_content(|w| {
+            for v in VARIABLES.iter().filter(|v| v.causality == Causality::Output) {
+                w.create_element("Unknown")
+                    .with_attribute(("index", index(v.var).as_str()))
+                    .with_attribute(("dependencies", dependencies(v.depends_on).as_str()))
+                    .write_empty()?;
+            }
+            Ok(())
+        })?;
+        w.create_element("InitialUnknowns").write_inner_content(|w| {
+            for v in VARIABLES.iter().filter(|v| initial(v) == Some("calculated")) {
+                let mut unknown = w.create_element("Unknown").with_attribute(("index", index(v.var).as_str()));
+                // Outputs at initialisation depend on every input and parameter (the
+                // rack starts in static equilibrium): no attribute says exactly that.
+                if v.causality == Causality::CalculatedParameter {
+                    unknown = unknown.with_attribute(("dependencies", dependencies(v.depends_on).as_str()));
+                }
+                unknown.write_empty()?;
+            }
+            Ok(())
+        })?;
+        Ok(())
+    })?;
+    Ok(())
 }
 
 fn scalar_variable(w: &mut Writer<Vec<u8>>, v: &Variable) -> io::Result<()> {

@@ -151,7 +151,14 @@ impl<'a> Reader<'a> {
 }
 
 /// The simulation a blob describes, or why it is refused.
+/// Reads a blob back into a simulation, or says why it cannot.
 pub fn deserialize(bytes: &[u8]) -> Result<Simulation, String> {
+    let found = read_records(bytes)?;
+    simulation_from(&found)
+}
+
+/// Checks the header and checksum and reads every named record.
+fn read_records(bytes: &[u8]) -> Result<HashMap<&str, Value>, String> {
     if bytes.len() < MAGIC.len() + 4 || &bytes[..MAGIC.len()] != MAGIC {
         return Err("not a SteeringSystem FMU state (no STEERFMU header)".into());
     }
@@ -199,6 +206,11 @@ pub fn deserialize(bytes: &[u8]) -> Result<Simulation, String> {
             return Err(format!("unknown record {name}"));
         }
     }
+    Ok(found)
+}
+
+/// The simulation the records describe.
+fn simulation_from(found: &HashMap<&str, Value>) -> Result<Simulation, String> {
     let get = |name: &str| found.get(name).copied().ok_or_else(|| format!("record {name} is missing"));
     let real = |name: &str| match get(name)? {
         Value::Real(x) if x.is_finite() => Ok(x),

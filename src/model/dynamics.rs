@@ -259,6 +259,42 @@ impl Bristles {
     }
 }
 
+/// The rack and pinion the parameters describe.
+fn gear_of(p: &Parameters, variable_ratio: bool) -> RackAndPinion {
+    if variable_ratio {
+        RackAndPinion::with_variable_ratio(
+            p.pinion_radius,
+            p.gear_stiffness,
+            p.gear_damping,
+            p.pinion_radius_end,
+            p.variable_ratio_start,
+            p.variable_ratio_end,
+        )
+    } else {
+        RackAndPinion::new(p.pinion_radius, p.gear_stiffness, p.gear_damping)
+    }
+}
+
+/// The assist law the parameters describe, if `assist.type` asks for one.
+fn assist_of(p: &Parameters) -> Option<AssistLaw> {
+    let location = match p.assist_type as i64 {
+        1 => AssistLocation::Column,
+        2 => AssistLocation::Pinion,
+        3 => AssistLocation::Rack,
+        _ => return None,
+    };
+    Some(AssistLaw {
+        location,
+        gain: p.assist_gain,
+        reference_speed: p.assist_reference_speed,
+        deadband: p.assist_deadband,
+        max_torque: p.assist_max_torque,
+        time_constant: p.assist_time_constant,
+        active_damping: p.assist_active_damping,
+        active_return: p.assist_active_return,
+    })
+}
+
 /// Where a lower-column torque of the assist enters.
 #[derive(Clone, Copy)]
 struct AssistSplit {
@@ -301,34 +337,8 @@ impl SteeringSystem {
         )
         .map_err(|e| ParameterError { message: e.to_string(), culprit: None })?;
         let cardan = DoubleCardan::new(p.bend_angle_1, p.bend_angle_2, p.phase_angle, p.plane_angle, p.initial_angle);
-        let gear = if variable_ratio {
-            RackAndPinion::with_variable_ratio(
-                p.pinion_radius,
-                p.gear_stiffness,
-                p.gear_damping,
-                p.pinion_radius_end,
-                p.variable_ratio_start,
-                p.variable_ratio_end,
-            )
-        } else {
-            RackAndPinion::new(p.pinion_radius, p.gear_stiffness, p.gear_damping)
-        };
-        let location = match p.assist_type as i64 {
-            1 => Some(AssistLocation::Column),
-            2 => Some(AssistLocation::Pinion),
-            3 => Some(AssistLocation::Rack),
-            _ => None,
-        };
-        let assist = location.map(|location| AssistLaw {
-            location,
-            gain: p.assist_gain,
-            reference_speed: p.assist_reference_speed,
-            deadband: p.assist_deadband,
-            max_torque: p.assist_max_torque,
-            time_constant: p.assist_time_constant,
-            active_damping: p.assist_active_damping,
-            active_return: p.assist_active_return,
-        });
+        let gear = gear_of(p, variable_ratio);
+        let assist = assist_of(p);
         let mut system = SteeringSystem {
             parameters: *p,
             cardan,
