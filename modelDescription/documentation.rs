@@ -156,8 +156,8 @@ FMU's source repository.</p>
 fn presets_table() -> String {
     let mut names: Vec<&str> = Vec::new();
     for preset in PRESETS {
-        for (name, _) in preset.values {
-            if !names.contains(name) {
+        for (name, _) in preset.values() {
+            if !names.contains(&name) {
                 names.push(name);
             }
         }
@@ -171,7 +171,7 @@ fn presets_table() -> String {
         let default = VARIABLES.iter().find(|v| v.name == name).and_then(|v| v.start).unwrap_or(f64::NAN);
         html.push_str(&format!("<tr><td><code>{name}</code></td>"));
         for preset in PRESETS {
-            let value = preset.values.iter().find(|(n, _)| *n == name).map(|(_, v)| *v).unwrap_or(default);
+            let value = preset.values().iter().find(|(n, _)| *n == name).map(|(_, v)| *v).unwrap_or(default);
             html.push_str(&format!("<td>{value}</td>"));
         }
         html.push_str("</tr>\n");

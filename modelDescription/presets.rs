@@ -17,14 +17,15 @@
 pub struct Preset {
     pub name: &'static str,
     pub description: &'static str,
+    /// Whether the preset is an EPS car: it then takes EPS_CAR after its own values.
+    pub eps: bool,
     /// (variable name, value) in SI units; Integer variables as whole numbers.
-    pub values: &'static [(&'static str, f64)],
+    pub own: &'static [(&'static str, f64)],
 }
 
-/// A typical column-EPS car: assist above the Cardan joints with active damping and
-/// return, friction at column and rack.
-const COLUMN_EPS: &[(&str, f64)] = &[
-    ("assist.type", 1.0),
+/// What every EPS preset shares: the assist law with active damping and return, the
+/// torsion bar and lower column, friction at column and rack.
+const EPS_CAR: &[(&str, f64)] = &[
     ("assist.gain", 3.0),
     ("assist.referenceSpeed", 15.0),
     ("assist.deadband", 0.2),
@@ -40,72 +41,39 @@ const COLUMN_EPS: &[(&str, f64)] = &[
     ("column.frictionStiffness", 2000.0),
     ("rack.frictionForce", 250.0),
     ("rack.frictionStiffness", 2.0e6),
-];
-
-const PINION_EPS: &[(&str, f64)] = &[
-    ("assist.type", 2.0),
-    ("assist.gain", 3.0),
-    ("assist.referenceSpeed", 15.0),
-    ("assist.deadband", 0.2),
-    ("assist.maxTorque", 60.0),
-    ("assist.timeConstant", 0.005),
-    ("assist.activeDamping", 0.3),
-    ("assist.activeReturn", 2.0),
-    ("torsionBar.stiffness", 115.0),
-    ("torsionBar.damping", 0.5),
-    ("column.inertia", 0.03),
-    ("column.damping", 0.05),
-    ("column.frictionTorque", 0.5),
-    ("column.frictionStiffness", 2000.0),
-    ("rack.frictionForce", 250.0),
-    ("rack.frictionStiffness", 2.0e6),
-];
-
-const RACK_EPS: &[(&str, f64)] = &[
-    ("assist.type", 3.0),
-    ("assist.gain", 3.0),
-    ("assist.referenceSpeed", 15.0),
-    ("assist.deadband", 0.2),
-    ("assist.maxTorque", 60.0),
-    ("assist.timeConstant", 0.005),
-    ("assist.activeDamping", 0.3),
-    ("assist.activeReturn", 2.0),
-    ("torsionBar.stiffness", 115.0),
-    ("torsionBar.damping", 0.5),
-    ("column.inertia", 0.03),
-    ("column.damping", 0.05),
-    ("column.frictionTorque", 0.5),
-    ("column.frictionStiffness", 2000.0),
-    ("rack.frictionForce", 250.0),
-    ("rack.frictionStiffness", 2.0e6),
-    ("gear.stiffness", 300.0),
 ];
 
 pub const PRESETS: &[Preset] = &[
-    Preset { name: "manual", description: "The study's manual steering with a rigid column (the defaults)", values: &[] },
+    Preset { name: "manual", description: "The study's manual steering with a rigid column (the defaults)", eps: false, own: &[] },
     Preset {
         name: "column-eps",
         description: "A typical column-EPS car: assist on the lower column, above the Cardan joints, with active damping and return; friction at column and rack",
-        values: COLUMN_EPS,
+        eps: true,
+        own: &[("assist.type", 1.0)],
     },
-    Preset {
-        name: "pinion-eps",
-        description: "The same assist on the pinion, below the Cardan joints",
-        values: PINION_EPS,
-    },
+    Preset { name: "pinion-eps", description: "The same assist on the pinion, below the Cardan joints", eps: true, own: &[("assist.type", 2.0)] },
     Preset {
         name: "rack-eps",
         description: "The same assist on the rack (pinion-equivalent torque), with a stiff pinion path",
-        values: RACK_EPS,
+        eps: true,
+        own: &[("assist.type", 3.0), ("gear.stiffness", 300.0)],
     },
 ];
+
+impl Preset {
+    /// Every value the preset sets: its own, then the shared EPS ones.
+    pub fn values(&self) -> Vec<(&'static str, f64)> {
+        let shared: &[(&str, f64)] = if self.eps { EPS_CAR } else { &[] };
+        self.own.iter().chain(shared).copied().collect()
+    }
+}
 
 /// presets.json: `{"name": {"description": "...", "values": {"variable": value, ...}}, ...}`.
 pub fn presets_json() -> String {
     let mut out = String::from("{\n");
     for (i, p) in PRESETS.iter().enumerate() {
         out.push_str(&format!("  \"{}\": {{\n    \"description\": \"{}\",\n    \"values\": {{", p.name, p.description));
-        let values: Vec<String> = p.values.iter().map(|(n, v)| format!("\"{n}\": {v:?}")).collect();
+        let values: Vec<String> = p.values().iter().map(|(n, v)| format!("\"{n}\": {v:?}")).collect();
         if !values.is_empty() {
             out.push_str(&format!("\n      {}\n    ", values.join(",\n      ")));
         }

@@ -212,7 +212,7 @@ mod tests {
     fn every_preset_is_a_stable_steering_system() {
         for preset in presets::PRESETS {
             let mut p = Parameters::default();
-            for &(name, value) in preset.values {
+            for (name, value) in preset.values() {
                 let v = table::VARIABLES.iter().find(|v| v.name == name).unwrap_or_else(|| panic!("{}: no variable {name}", preset.name));
                 let Role::Parameter(id) = v.role else { panic!("{}: {name} is not a parameter", preset.name) };
                 assert!(v.kind == Kind::Real || value.fract() == 0.0, "{}: {name} is an Integer", preset.name);
