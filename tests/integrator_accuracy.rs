@@ -85,6 +85,7 @@ fn swept_sine_wheel_angles_within_1e_7_rad_of_microsecond_reference_and_fourth_o
     assert!(peak > 0.02, "the manoeuvre steers the wheels ({peak} rad)");
     assert!(e1 < 1e-7, "wheel angles {e1:e} rad from the reference at a 1 ms internal step");
     let order = (e1 / e2).log2();
+    eprintln!("swept sine at 1 ms with input derivatives: wheel-angle error {e1:.3e} rad against the 1 us reference, {e2:.3e} at 0.5 ms, order {order:.2}");
     assert!((order - 4.0).abs() < 0.5, "observed order {order} ({e1:e} -> {e2:e})");
 }
 
