@@ -113,17 +113,18 @@ fn load(path: &std::path::Path) -> Fmu {
     }
 }
 
-/// The GUID and the value references by name, from the packaged modelDescription.xml.
-fn model_description(target: &std::path::Path) -> (String, impl Fn(&str) -> u32) {
+/// The GUID and the value references by name (None for a variable the FMU lacks), from
+/// the packaged modelDescription.xml.
+fn model_description(target: &std::path::Path) -> (String, impl Fn(&str) -> Option<u32>) {
     let xml = std::fs::read_to_string(target.join("fmu/modelDescription.xml")).expect("run cargo build --release first");
     let attribute = |text: &str, name: &str| -> String {
         let start = text.find(&format!("{name}=\"")).unwrap() + name.len() + 2;
         text[start..start + text[start..].find('"').unwrap()].to_string()
     };
     let guid = attribute(&xml, "guid");
-    let lookup = move |variable: &str| -> u32 {
-        let at = xml.find(&format!("name=\"{variable}\"")).unwrap_or_else(|| panic!("no variable {variable}"));
-        attribute(&xml[at..], "valueReference").parse().unwrap()
+    let lookup = move |variable: &str| -> Option<u32> {
+        let at = xml.find(&format!("name=\"{variable}\""))?;
+        Some(attribute(&xml[at..], "valueReference").parse().unwrap())
     };
     (guid, lookup)
 }
@@ -134,11 +135,16 @@ fn median(mut xs: Vec<f64>) -> f64 {
 }
 
 fn main() {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
+    // STEERING_BENCH_TARGET times the FMU of another build (scripts/bench_against.sh).
+    let target = std::env::var_os("STEERING_BENCH_TARGET")
+        .or_else(|| std::env::var_os("CARGO_TARGET_DIR"))
         .map(std::path::PathBuf::from)
         .unwrap_or_else(|| std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
+    println!("FMU: {}", target.join("fmu-build/release/libsteering_fmu.so").display());
     let fmu = load(&target.join("fmu-build/release/libsteering_fmu.so"));
-    let (guid, vr) = model_description(&target);
+    let (guid, lookup) = model_description(&target);
+    let vr = |name: &str| lookup(name).unwrap_or_else(|| panic!("no variable {name}"));
+    let has_feel = lookup("assist.type").is_some();
     let (angle_vr, left_vr, right_vr) = (vr("driver.steeringWheelAngle"), vr("wheel.angleLeft"), vr("wheel.angleRight"));
 
     let callbacks = fmi2CallbackFunctions {
@@ -171,6 +177,7 @@ fn main() {
         let featured = (fmu.instantiate)(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
         assert_eq!((fmu.setup)(featured, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
         assert_eq!((fmu.enter)(featured), fmi2Status_fmi2OK);
+        if has_feel {
         assert_eq!((fmu.set_integer)(featured, &vr("assist.type"), 1, &1), fmi2Status_fmi2OK);
         for (variable, value) in [
             ("column.frictionTorque", 0.5),
@@ -181,6 +188,7 @@ fn main() {
             ("vehicle.speed", 80.0 / 3.6),
         ] {
             assert_eq!((fmu.set_real)(featured, &vr(variable), 1, &value), fmi2Status_fmi2OK, "{variable}");
+        }
         }
         assert_eq!((fmu.exit)(featured), fmi2Status_fmi2OK);
         let mut t = 0.0;
@@ -219,7 +227,7 @@ fn main() {
             call_ns.push(in_calls / steps_per_round as f64);
             // The featured instance over the same inputs, timed the same way.
             let mut in_featured = 0.0;
-            for j in 0..steps_per_round as u64 {
+            for j in 0..if has_feel { steps_per_round as u64 } else { 0 } {
                 let time = j as f64 * h;
                 let phase = std::f64::consts::TAU * (0.2 * time + 0.09 * time * time);
                 let amplitude = 25f64.to_radians();
@@ -235,7 +243,9 @@ fn main() {
                 (fmu.get_real)(featured, [left_vr, right_vr].as_ptr(), 2, wheels.as_mut_ptr());
                 sink += wheels[0] - wheels[1];
             }
-            featured_ns.push(in_featured / steps_per_round as f64);
+            if has_feel {
+                featured_ns.push(in_featured / steps_per_round as f64);
+            }
             // The trivial call, timed the same way (one Instant pair per call).
             let mut in_trivial = 0.0;
             for _ in 0..steps_per_round {
@@ -273,11 +283,13 @@ fn main() {
     let (step, trivial, state, calls) = (median(step_ns), median(trivial_ns), median(state_ns), median(call_ns));
     println!("fmi2DoStep (h = 1 ms, swept sine, angle input with its rate): {step:.0} ns per call (median of {rounds} rounds of {steps_per_round})");
     println!("fmi2SetReal + fmi2SetRealInputDerivatives + fmi2DoStep: {calls:.0} ns per step");
-    let featured = median(featured_ns);
-    println!(
-        "the same with every feature on (column assist, frictions, variable ratio): {featured:.0} ns per step, {:.2} x the manual default",
-        featured / calls
-    );
+    if has_feel {
+        let featured = median(featured_ns);
+        println!(
+            "the same with every feature on (column assist, frictions, variable ratio): {featured:.0} ns per step, {:.2} x the manual default",
+            featured / calls
+        );
+    }
     println!("fmi2GetTypesPlatform (trivial call, same timing loop): {trivial:.0} ns per call");
     println!("ratio fmi2DoStep / trivial call: {:.1}", step / trivial);
     println!("fmi2GetFMUstate + fmi2SetFMUstate round trip: {state:.0} ns ({:.2} x fmi2DoStep); serialized state: {state_bytes} bytes", state / step);
