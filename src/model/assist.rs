@@ -57,7 +57,20 @@ pub struct AssistInputs {
     pub external: f64,
 }
 
+/// The speed-dependent factors of the law at one vehicle speed: `G(V)` and `s(V)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AtSpeed {
+    pub gain: f64,
+    pub schedule: f64,
+}
+
 impl AssistLaw {
+    /// `G(V)` and `s(V)` at the vehicle speed `V` (m/s).
+    #[inline]
+    pub fn at_speed(&self, vehicle_speed: f64) -> AtSpeed {
+        AtSpeed { gain: self.gain_at(vehicle_speed), schedule: self.schedule(vehicle_speed) }
+    }
+
     /// Boost gain `G(V) = G_0 / (1 + V / V_ref)`.
     #[inline]
     pub fn gain_at(&self, vehicle_speed: f64) -> f64 {
@@ -73,10 +86,15 @@ impl AssistLaw {
     /// The assist torque the law asks for, `T_a*` (before the lag), N.m.
     #[inline]
     pub fn demand(&self, i: &AssistInputs) -> f64 {
+        self.demand_at(&self.at_speed(i.vehicle_speed), i)
+    }
+
+    /// [`Self::demand`] with the speed factors known (they hold over a step).
+    #[inline]
+    pub fn demand_at(&self, at: &AtSpeed, i: &AssistInputs) -> f64 {
         let t = i.torsion_bar_torque;
-        let boost = t.signum() * (self.gain_at(i.vehicle_speed) * (t.abs() - self.deadband).max(0.0)).min(self.max_torque);
-        let schedule = self.schedule(i.vehicle_speed);
-        let total = boost + i.external - schedule * (self.active_damping * i.column_speed + self.active_return * i.column_angle);
+        let boost = t.signum() * (at.gain * (t.abs() - self.deadband).max(0.0)).min(self.max_torque);
+        let total = boost + i.external - at.schedule * (self.active_damping * i.column_speed + self.active_return * i.column_angle);
         total.clamp(-self.max_torque, self.max_torque)
     }
 

@@ -28,7 +28,7 @@
 
 use nalgebra::{SVector, Vector2, Vector4};
 
-use super::assist::{AssistInputs, AssistLaw, AssistLocation};
+use super::assist::{AssistInputs, AssistLaw, AssistLocation, AtSpeed};
 use super::cardan::{CardanAnchor, CardanKinematics, DoubleCardan};
 use super::friction::Friction;
 use super::gear::RackAndPinion;
@@ -240,13 +240,16 @@ struct Bristles {
     column: f64,
     rack_position: f64,
     rack: f64,
+    /// The assist's speed factors, which hold over the step too.
+    speed: AtSpeed,
 }
 
 impl Bristles {
     /// The anchors of the state `y` (full state vector).
-    fn of(system: &SteeringSystem, y: &SVector<f64, 9>) -> Self {
+    fn of(system: &SteeringSystem, y: &SVector<f64, 9>, loads: &KingpinMoments) -> Self {
         let column_angle = if system.assist.is_some() { y[2] } else { y[0] };
-        Bristles { column_angle, column: y[7], rack_position: y[4], rack: y[8] }
+        let speed = system.assist.map_or(AtSpeed { gain: 0.0, schedule: 0.0 }, |law| law.at_speed(loads.vehicle_speed));
+        Bristles { column_angle, column: y[7], rack_position: y[4], rack: y[8], speed }
     }
 
     /// The deflections at column angle `theta_c` and rack position `s`.
@@ -501,8 +504,8 @@ impl SteeringSystem {
     fn rack_balance(&self, output_angle: f64, output_speed: f64, s: f64, s_dot: f64, moments: (f64, f64), rack_assist: f64, friction: f64) -> RackBalance {
         let linkage = self.linkage.rates(s);
         let (m, dm) = self.rack_inertia(&linkage);
-        let gear_torque = self.gear.torque(output_angle, output_speed, s, s_dot);
-        let force = self.gear.rack_force(gear_torque + rack_assist, s) - self.parameters.rack_damping * s_dot - friction
+        let (gear_torque, gear_force) = self.gear.torque_and_rack_force(output_angle, output_speed, s, s_dot, rack_assist);
+        let force = gear_force - self.parameters.rack_damping * s_dot - friction
             + linkage.rack_force(moments.0, moments.1)
             + self.stop_force(s, s_dot)
             - 0.5 * dm * s_dot * s_dot;
@@ -513,7 +516,7 @@ impl SteeringSystem {
     #[inline]
     fn split(&self, torque: f64) -> AssistSplit {
         let none = AssistSplit { column: 0.0, pinion: 0.0, rack: 0.0 };
-        match self.assist.map(|a| a.location) {
+        match self.assist.as_ref().map(|a| a.location) {
             None => none,
             Some(AssistLocation::Column) => AssistSplit { column: torque, ..none },
             Some(AssistLocation::Pinion) => AssistSplit { pinion: torque, ..none },
@@ -560,7 +563,7 @@ impl SteeringSystem {
             }
             Some(law) => {
                 let torsion_bar = p.torsion_bar_stiffness * (theta_sw - theta_c) + p.torsion_bar_damping * (omega_sw - omega_c);
-                let demand = law.demand(&AssistInputs {
+                let demand = law.demand_at(&bristles.speed, &AssistInputs {
                     torsion_bar_torque: torsion_bar,
                     vehicle_speed: loads.vehicle_speed,
                     column_angle: theta_c,
@@ -692,7 +695,7 @@ impl SteeringSystem {
         for k in 0..n {
             let t0 = k as f64 * h;
             let anchor = self.cardan.anchor(y[column]);
-            let bristles = Bristles::of(self, &y);
+            let bristles = Bristles::of(self, &y, moments);
             y = rk4_step(&y, h, |tau, y| {
                 let t = t0 + tau;
                 let kin = self.cardan.near(&anchor, y[column]);
@@ -871,7 +874,7 @@ impl SteeringSystem {
             (gear_torque, kin.ratio * gear_torque, 0.0, 0.0, 0.0)
         } else {
             let y = shown.to_vector();
-            let b = self.balance(&y, &kin, &Bristles::of(self, &y), driver, acceleration, (moments.left, moments.right), moments);
+            let b = self.balance(&y, &kin, &Bristles::of(self, &y, moments), driver, acceleration, (moments.left, moments.right), moments);
             (b.gear_torque, b.torsion_bar_torque, b.assist_torque, b.column_friction, b.rack_friction)
         };
         let steering_wheel_torque = match drive {

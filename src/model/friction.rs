@@ -39,17 +39,29 @@ pub struct Friction {
     stiffness: f64,
     /// Bristle damping `sigma_1` (N.s/m or N.m.s/rad).
     damping: f64,
+    /// Steady deflection `z_ss = F_c / sigma_0`, its inverse and the breakaway deflection.
+    steady: f64,
+    inverse_steady: f64,
+    breakaway: f64,
 }
 
 impl Friction {
     /// A contact of sliding level `level` and bristle stiffness `stiffness` on a body of
     /// mass (or inertia) `mass`.
     pub fn new(level: f64, stiffness: f64, mass: f64) -> Self {
-        Friction { level, stiffness, damping: 2.0 * BRISTLE_DAMPING_RATIO * (stiffness * mass).sqrt() }
+        let steady = level / stiffness;
+        Friction {
+            level,
+            stiffness,
+            damping: 2.0 * BRISTLE_DAMPING_RATIO * (stiffness * mass).sqrt(),
+            steady,
+            inverse_steady: if steady > 0.0 { 1.0 / steady } else { 0.0 },
+            breakaway: BREAKAWAY_FRACTION * steady,
+        }
     }
 
     /// No friction.
-    pub const NONE: Friction = Friction { level: 0.0, stiffness: 1.0, damping: 0.0 };
+    pub const NONE: Friction = Friction { level: 0.0, stiffness: 1.0, damping: 0.0, steady: 0.0, inverse_steady: 0.0, breakaway: 0.0 };
 
     /// True when the contact has a sliding level.
     #[inline]
@@ -67,12 +79,6 @@ impl Friction {
         self.damping
     }
 
-    /// Steady deflection `z_ss = F_c / sigma_0`.
-    #[inline]
-    fn steady(&self) -> f64 {
-        self.level / self.stiffness
-    }
-
     /// The deflection after the contact moves by `dx` from deflection `z`, exactly for
     /// motion in one direction.
     #[inline]
@@ -80,8 +86,7 @@ impl Friction {
         if !self.is_on() || dx == 0.0 {
             return z;
         }
-        let steady = self.steady();
-        let breakaway = BREAKAWAY_FRACTION * steady;
+        let (steady, breakaway) = (self.steady, self.breakaway);
         // Along the motion: w is the deflection in the direction of dx, travel its length.
         let direction = dx.signum();
         let (w, travel) = (direction * z, dx.abs());
@@ -92,7 +97,7 @@ impl Friction {
         } else {
             // Then dw/dx = 1 - w/z_ss: w approaches z_ss exponentially over the length z_ss.
             let start = w.max(breakaway);
-            steady - (steady - start) * (-(travel - elastic) / steady).exp()
+            steady - (steady - start) * (-(travel - elastic) * self.inverse_steady).exp()
         };
         direction * w1
     }
@@ -104,7 +109,7 @@ impl Friction {
         if !self.is_on() {
             return 0.0;
         }
-        self.stiffness * z + self.damping * v * (1.0 - z.abs() / self.steady()).max(0.0)
+        self.stiffness * z + self.damping * v * (1.0 - z.abs() * self.inverse_steady).max(0.0)
     }
 
     /// Energy stored in the bristle, `sigma_0 z^2 / 2`.

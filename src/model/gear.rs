@@ -99,6 +99,43 @@ impl RackAndPinion {
         }
     }
 
+    /// Pinion angle `theta_p(s)` and its slope `q(s)` together, for a blend (one evaluation of
+    /// where `s` is).
+    #[inline]
+    fn blend(&self, rack_position: f64, start: f64, end: f64, step: f64) -> (f64, f64) {
+        let base = rack_position / self.pinion_radius;
+        let base_ratio = 1.0 / self.pinion_radius;
+        let x = rack_position.abs();
+        if x <= start {
+            return (base, base_ratio);
+        }
+        let width = end - start;
+        if x < end {
+            let u = (x - start) / width;
+            (base + rack_position.signum() * step * width * smoothstep_integral(u), base_ratio + step * smoothstep(u))
+        } else {
+            (base + rack_position.signum() * step * (0.5 * width + (x - end)), base_ratio + step)
+        }
+    }
+
+    /// Gear torque (see [`Self::torque`]) and the force it puts on the rack with a further
+    /// pinion-equivalent torque `extra`, `(T_g, q(s) (T_g + extra))`: the rack equation's
+    /// two uses of the gear at one evaluation of the ratio.
+    #[inline]
+    pub fn torque_and_rack_force(&self, output_angle: f64, output_speed: f64, rack_position: f64, rack_velocity: f64, extra: f64) -> (f64, f64) {
+        match self.ratio {
+            VariableRatio::Constant => {
+                let torque = self.torque(output_angle, output_speed, rack_position, rack_velocity);
+                (torque, (torque + extra) / self.pinion_radius)
+            }
+            VariableRatio::Blend { start, end, step } => {
+                let (angle, q) = self.blend(rack_position, start, end, step);
+                let torque = self.stiffness * (output_angle - angle) + self.damping * (output_speed - q * rack_velocity);
+                (torque, q * (torque + extra))
+            }
+        }
+    }
+
     /// Rack travel per pinion angle at `s`, `1/q(s)`, m/rad (the local pinion radius).
     pub fn local_radius(&self, rack_position: f64) -> f64 {
         match self.ratio {
@@ -187,6 +224,18 @@ mod tests {
             assert!(slope(edge).abs() < 1e-3 * slope(0.035).abs(), "q' at {edge}");
         }
         assert_eq!(g.pinion_angle(-0.06), -g.pinion_angle(0.06));
+    }
+
+    #[test]
+    fn torque_and_rack_force_together_are_the_two_apart() {
+        for g in [gear(), variable()] {
+            for s in [0.0, 0.012, 0.03, 0.049, 0.06, -0.04] {
+                let (t, f) = g.torque_and_rack_force(0.3, 1.2, s, 0.05, 0.7);
+                let apart = g.torque(0.3, 1.2, s, 0.05);
+                assert!((t - apart).abs() <= 1e-12 * apart.abs().max(1.0), "{s}: {t} vs {apart}");
+                assert!((f - g.rack_force(apart + 0.7, s)).abs() <= 1e-12 * f.abs().max(1.0), "{s}");
+            }
+        }
     }
 
     #[test]

@@ -99,6 +99,10 @@ struct Side {
 pub struct TieRodLinkage {
     arm_length: f64,
     tie_rod_length: f64,
+    /// The law of cosines at the kingpin as `cos(mu) = a / r + r / (2 q)`: `a = (q^2 - j^2) /
+    /// (2 q)` and `1 / (2 q)`, m and 1/m.
+    cosine_offset: f64,
+    half_inverse_arm: f64,
     /// Trapezoid base angle `gamma0` between arm and axle line at straight ahead, rad.
     base_angle: f64,
     left: Side,
@@ -154,6 +158,8 @@ impl TieRodLinkage {
         let mut linkage = TieRodLinkage {
             arm_length: q,
             tie_rod_length: j,
+            cosine_offset: (q * q - j * j) / (2.0 * q),
+            half_inverse_arm: 0.5 / q,
             base_angle,
             left: build_side(1.0),
             right: build_side(-1.0),
@@ -214,12 +220,12 @@ impl TieRodLinkage {
     /// The unit vector along the knuckle arm of `side` at rack position `s`: the unit
     /// vector from kingpin toward the rack joint turned by `branch * mu` (law of cosines).
     fn arm_direction(&self, side: &Side, rack_position: f64) -> Vector2<f64> {
-        let (q, j) = (self.arm_length, self.tie_rod_length);
         let c = side.rack_joint_at_centre + RACK_DIRECTION * rack_position - side.kingpin;
         let r = c.norm_squared().sqrt();
-        let g = (q * q - j * j) / (2.0 * q) / r + r / (2.0 * q);
+        let inverse_r = 1.0 / r;
+        let g = self.cosine_offset * inverse_r + r * self.half_inverse_arm;
         let sin_mu = (1.0 - g * g).sqrt();
-        let u = c / r;
+        let u = c * inverse_r;
         Vector2::new(u.x * g - side.branch * u.y * sin_mu, u.y * g + side.branch * u.x * sin_mu)
     }
 
@@ -259,18 +265,19 @@ impl TieRodLinkage {
     /// One wheel at rack position `s`; the angle itself (one `atan2`) only `WITH_ANGLE`.
     #[inline]
     fn wheel<const WITH_ANGLE: bool>(&self, side: &Side, rack_position: f64) -> WheelKinematics {
-        let (q, j) = (self.arm_length, self.tie_rod_length);
         let m = RACK_DIRECTION;
         let c = side.rack_joint_at_centre + m * rack_position - side.kingpin;
         let r2 = c.norm_squared();
         let r = r2.sqrt();
+        let inverse_r = 1.0 / r;
+        let inverse_r2 = inverse_r * inverse_r;
         // Law of cosines at the kingpin: cos(mu) = g = (q^2 + r^2 - j^2) / (2 q r).
-        let a = (q * q - j * j) / (2.0 * q);
-        let g = a / r + r / (2.0 * q);
+        let a = self.cosine_offset;
+        let g = a * inverse_r + r * self.half_inverse_arm;
         let sin_mu = (1.0 - g * g).sqrt();
         let angle = if WITH_ANGLE {
             // Arm direction: the unit vector toward the rack joint turned by branch * mu.
-            let u = c / r;
+            let u = c * inverse_r;
             let arm = Vector2::new(
                 u.x * g - side.branch * u.y * sin_mu,
                 u.y * g + side.branch * u.x * sin_mu,
@@ -283,16 +290,17 @@ impl TieRodLinkage {
         // delta(s) = theta_c(s) + branch * mu(s) + const, differentiated in closed form.
         let c_cross_m = cross(&c, &m);
         let c_dot_m = c.dot(&m);
-        let theta_c_1 = c_cross_m / r2;
-        let theta_c_2 = -2.0 * c_cross_m * c_dot_m / (r2 * r2);
-        let r_1 = c_dot_m / r;
-        let r_2 = (1.0 - r_1 * r_1) / r;
-        let g_r = -a / r2 + 1.0 / (2.0 * q);
-        let g_rr = 2.0 * a / (r2 * r);
+        let theta_c_1 = c_cross_m * inverse_r2;
+        let theta_c_2 = -2.0 * c_cross_m * c_dot_m * inverse_r2 * inverse_r2;
+        let r_1 = c_dot_m * inverse_r;
+        let r_2 = (1.0 - r_1 * r_1) * inverse_r;
+        let g_r = -a * inverse_r2 + self.half_inverse_arm;
+        let g_rr = 2.0 * a * inverse_r2 * inverse_r;
         let g_1 = g_r * r_1;
         let g_2 = g_rr * r_1 * r_1 + g_r * r_2;
-        let mu_1 = -g_1 / sin_mu;
-        let mu_2 = -g_2 / sin_mu - g * g_1 * g_1 / (sin_mu * sin_mu * sin_mu);
+        let inverse_sin = 1.0 / sin_mu;
+        let mu_1 = -g_1 * inverse_sin;
+        let mu_2 = -(g_2 + g * g_1 * g_1 * inverse_sin * inverse_sin) * inverse_sin;
         WheelKinematics {
             angle,
             rate: theta_c_1 + side.branch * mu_1,
