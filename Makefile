@@ -6,7 +6,7 @@ FMU := target/fmu/SteeringSystem.fmu
 # The manoeuvre harness is used from its source tree.
 HARNESS := PYTHONPATH=harness/src
 
-.PHONY: setup fmu study sweep test test-rust test-python test-win64 memcheck bench bench-python clean
+.PHONY: setup fmu study sweep test test-rust test-python test-win64 memcheck bench bench-python bench-fmpy clean
 
 setup:
 	bash scripts/setup.sh
@@ -47,6 +47,11 @@ bench: fmu
 # The master loop with the Python vehicle against the bare fmpy calls.
 bench-python: fmu
 	$(HARNESS) $(PYTHON) harness/bench_master.py
+
+# SteeringSystem.fmu through fmpy against a trivial Van der Pol FMU of our own
+# (benches/trivial_fmu, built and packed by the script): cost per step and the ratio.
+bench-fmpy: fmu
+	$(PYTHON) scripts/bench_fmpy.py
 
 clean:
 	cargo clean
