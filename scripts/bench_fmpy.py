@@ -17,7 +17,8 @@ Rounds alternate the FMUs (and which goes first), the garbage collector is off w
 timing, and each figure is the median over rounds of the mean cost per step; the ratio is
 taken per round between the two adjacent runs, its median, min and max reported. The
 doStep-only loop through the bare pointers gives the FMU's native doStep cost beside the
-trivial FMU's (the difference is SteeringSystem's extra work per step).
+trivial FMU's, and doStep + getReal less that the cost of a getReal after a step: the
+differences are SteeringSystem's extra work per call.
 
 Usage: .venv/bin/python scripts/bench_fmpy.py [--rounds 7] [--steps 20000] [--no-build]
 """
@@ -178,18 +179,21 @@ def loop_set_real(b: Bench, u: list[float]) -> float:
     return elapsed
 
 
-def loop_get_real(b: Bench, u: list[float]) -> float:
-    """getReal of the two outputs alone through the bare pointer (no doStep between)."""
-    c = b.slave.component
-    _, _, get_real = _raw(b)
+def loop_step_get(b: Bench, u: list[float]) -> float:
+    """doStep then getReal of the two outputs through the bare pointers, the input held:
+    less doStep alone, what a getReal costs after a step (an FMU that evaluates its
+    outputs lazily pays for them here, not in a getReal repeated without a step)."""
+    c, k0 = b.slave.component, b.step
+    _, do_step, get_real = _raw(b)
     _, _, vr_out, outputs = _prepared(b)
     bad = 0
     began = time.perf_counter()
-    for _ in u:
+    for k in range(k0, k0 + len(u)):
+        bad |= do_step(c, k * H, H, fmi2True)
         bad |= get_real(c, vr_out, 2, outputs)
     elapsed = time.perf_counter() - began
     if bad:
-        raise RuntimeError(f"{b.name}: fmi2GetReal returned an error status")
+        raise RuntimeError(f"{b.name}: fmi2DoStep or fmi2GetReal returned an error status")
     return elapsed
 
 
@@ -199,7 +203,7 @@ VARIANTS = {
     "ctypes direct": loop_ctypes,
     "doStep only (ctypes)": loop_do_step,
     "setReal only (ctypes)": loop_set_real,
-    "getReal only (ctypes)": loop_get_real,
+    "doStep + getReal (ctypes)": loop_step_get,
 }
 
 
@@ -218,7 +222,7 @@ def run(benches: dict[str, Bench], rounds: int, steps: int, warmup: int) -> dict
                     elapsed = loop(b, u)
                 finally:
                     gc.enable()
-                if loop not in (loop_set_real, loop_get_real):
+                if loop is not loop_set_real:
                     b.step += n_steps
                 if r >= 0:
                     per_step[variant][name].append(1e6 * elapsed / n_steps)
@@ -257,13 +261,13 @@ def main() -> None:
         ratios = [a / b for a, b in zip(s, t)]
         print(f"{variant}: SteeringSystem {statistics.median(s):.3f} us, Trivial {statistics.median(t):.3f} us "
               f"per step: ratio {statistics.median(ratios):.3f} (rounds {min(ratios):.3f} to {max(ratios):.3f})")
-    extra = []
-    for call in ("doStep", "setReal", "getReal"):
-        d_s, d_t = (statistics.median(per_step[f"{call} only (ctypes)"][n]) for n in ("SteeringSystem", "Trivial"))
-        extra.append(f"{call} {1e3 * (d_s - d_t):+.0f} ns")
-    print(f"SteeringSystem minus Trivial per call through the same bare ctypes pointer: {', '.join(extra)} "
-          f"(native doStep: `make bench`)")
-
+    def extra(variant: str) -> float:
+        return 1e3 * (statistics.median(per_step[variant]["SteeringSystem"])
+                      - statistics.median(per_step[variant]["Trivial"]))
+    do_step = extra("doStep only (ctypes)")
+    print(f"SteeringSystem minus Trivial per call through the same bare ctypes pointers: "
+          f"doStep {do_step:+.0f} ns, getReal after a doStep {extra('doStep + getReal (ctypes)') - do_step:+.0f} ns, "
+          f"setReal {extra('setReal only (ctypes)'):+.0f} ns")
 
 if __name__ == "__main__":
     main()
