@@ -216,7 +216,9 @@ def run(benches: dict[str, Bench], rounds: int, steps: int, warmup: int) -> dict
         for variant, loop in VARIANTS.items():
             for name in (order if r % 2 == 0 else order[::-1]):
                 b = benches[name]
-                u = b.samples(n_steps)
+                # The loops without a step hold the input at its present value: a jump
+                # (the sine 20 s ahead) would leave a transient for the loops after them.
+                u = b.samples(n_steps) if loop is not loop_set_real else [b.signal(b.step * H)] * n_steps
                 gc.disable()
                 try:
                     elapsed = loop(b, u)
