@@ -15,10 +15,11 @@ Trivial: mu, x0 and x1). Three ways of calling:
 
 Rounds alternate the FMUs (and which goes first), the garbage collector is off while
 timing, and each figure is the median over rounds of the mean cost per step; the ratio is
-taken per round between the two adjacent runs, its median, min and max reported. The
-doStep-only loop through the bare pointers gives the FMU's native doStep cost beside the
-trivial FMU's, and doStep + getReal less that the cost of a getReal after a step: the
-differences are SteeringSystem's extra work per call.
+taken per round between the two adjacent runs, its median, min and max reported. Two
+more loops through the bare pointers split SteeringSystem's extra cost by call: setReal
+alone (no step, the input held at its present value), setReal + doStep (the input moving)
+and, by difference with the full loop, getReal after a step (SteeringSystem evaluates its
+outputs there, so a getReal repeated without a step would miss that cost).
 
 Usage: .venv/bin/python scripts/bench_fmpy.py [--rounds 7] [--steps 20000] [--no-build]
 """
@@ -149,17 +150,22 @@ def loop_ctypes(b: Bench, u: list[float]) -> float:
     return time.perf_counter() - began
 
 
-def loop_do_step(b: Bench, u: list[float]) -> float:
-    """doStep alone through the bare pointer, the input held (statuses checked after)."""
+def loop_set_step(b: Bench, u: list[float]) -> float:
+    """setReal and doStep through the bare pointers, the input moving as in the full loop
+    (held, SteeringSystem comes to rest and its decaying rack velocity can reach subnormal
+    numbers, which make each step over 1 us dearer: not the case a master runs)."""
     c, k0 = b.slave.component, b.step
-    _, do_step, _ = _raw(b)
+    set_real, do_step, _ = _raw(b)
+    vr_in, inputs, _, _ = _prepared(b)
     bad = 0
     began = time.perf_counter()
-    for k in range(k0, k0 + len(u)):
+    for k, x in enumerate(u, k0):
+        inputs[0] = x
+        bad |= set_real(c, vr_in, 1, inputs)
         bad |= do_step(c, k * H, H, fmi2True)
     elapsed = time.perf_counter() - began
     if bad:
-        raise RuntimeError(f"{b.name}: fmi2DoStep returned an error status")
+        raise RuntimeError(f"{b.name}: fmi2SetReal or fmi2DoStep returned an error status")
     return elapsed
 
 
@@ -179,31 +185,12 @@ def loop_set_real(b: Bench, u: list[float]) -> float:
     return elapsed
 
 
-def loop_step_get(b: Bench, u: list[float]) -> float:
-    """doStep then getReal of the two outputs through the bare pointers, the input held:
-    less doStep alone, what a getReal costs after a step (an FMU that evaluates its
-    outputs lazily pays for them here, not in a getReal repeated without a step)."""
-    c, k0 = b.slave.component, b.step
-    _, do_step, get_real = _raw(b)
-    _, _, vr_out, outputs = _prepared(b)
-    bad = 0
-    began = time.perf_counter()
-    for k in range(k0, k0 + len(u)):
-        bad |= do_step(c, k * H, H, fmi2True)
-        bad |= get_real(c, vr_out, 2, outputs)
-    elapsed = time.perf_counter() - began
-    if bad:
-        raise RuntimeError(f"{b.name}: fmi2DoStep or fmi2GetReal returned an error status")
-    return elapsed
-
-
 VARIANTS = {
     "fmpy methods": loop_methods,
     "fmpy fmi2 functions": loop_functions,
     "ctypes direct": loop_ctypes,
-    "doStep only (ctypes)": loop_do_step,
+    "setReal + doStep (ctypes)": loop_set_step,
     "setReal only (ctypes)": loop_set_real,
-    "doStep + getReal (ctypes)": loop_step_get,
 }
 
 
@@ -266,10 +253,10 @@ def main() -> None:
     def extra(variant: str) -> float:
         return 1e3 * (statistics.median(per_step[variant]["SteeringSystem"])
                       - statistics.median(per_step[variant]["Trivial"]))
-    do_step = extra("doStep only (ctypes)")
+    set_real, set_step = extra("setReal only (ctypes)"), extra("setReal + doStep (ctypes)")
     print(f"SteeringSystem minus Trivial per call through the same bare ctypes pointers: "
-          f"doStep {do_step:+.0f} ns, getReal after a doStep {extra('doStep + getReal (ctypes)') - do_step:+.0f} ns, "
-          f"setReal {extra('setReal only (ctypes)'):+.0f} ns")
+          f"setReal {set_real:+.0f} ns, doStep {set_step - set_real:+.0f} ns, "
+          f"getReal after a doStep {extra('ctypes direct') - set_step:+.0f} ns")
 
 if __name__ == "__main__":
     main()
