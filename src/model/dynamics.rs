@@ -103,7 +103,34 @@ pub struct State {
     pub rack_bristle: f64,
 }
 
+/// State components smaller than this are set to zero after each step. A system at rest
+/// decays toward zero exponentially; below about 1e-154 the squares in the equations (the
+/// rack's `M' s_dot^2 / 2`) turn subnormal, where the processor's arithmetic is some fifty
+/// times slower, and fmi2DoStep went from 0.86 to 2.1 us. 1e-150 of a metre, a radian or a
+/// newton-metre is no physical quantity.
+const TINY: f64 = 1e-150;
+
 impl State {
+    /// Sets every component below [`TINY`] to zero.
+    #[inline]
+    fn flush_tiny(&mut self) {
+        for x in [
+            &mut self.steering_wheel_angle,
+            &mut self.steering_wheel_speed,
+            &mut self.column_angle,
+            &mut self.column_speed,
+            &mut self.rack_position,
+            &mut self.rack_velocity,
+            &mut self.assist_torque,
+            &mut self.column_bristle,
+            &mut self.rack_bristle,
+        ] {
+            if x.abs() < TINY {
+                *x = 0.0;
+            }
+        }
+    }
+
     /// True when every component is a finite number.
     pub fn is_finite(&self) -> bool {
         self.to_vector().iter().all(|x| x.is_finite())
@@ -614,7 +641,8 @@ impl SteeringSystem {
         n: usize,
     ) -> Result<State, StepError> {
         let n = n.max(1);
-        let next = if self.is_plain() { self.plain_step(state, drive, moments, dt, n) } else { self.full_step(state, drive, moments, dt, n) };
+        let mut next = if self.is_plain() { self.plain_step(state, drive, moments, dt, n) } else { self.full_step(state, drive, moments, dt, n) };
+        next.flush_tiny();
         if next.is_finite() && self.linkage.closes_at(next.rack_position) {
             Ok(next)
         } else {
@@ -1401,6 +1429,28 @@ mod feel_tests {
             p.variable_ratio_start = 0.05;
             p.variable_ratio_end = 0.05;
         }, "gear.variableRatioEnd");
+    }
+}
+
+/// At rest the state decays to exact zeros, never into subnormal numbers.
+#[cfg(test)]
+mod rest_tests {
+    use super::*;
+
+    #[test]
+    fn a_system_left_at_rest_settles_to_zeros_not_subnormals() {
+        // Centred, a small disturbance decays toward exact zeros (off centre rounding keeps
+        // a noise of 1e-17 instead, far above the subnormals).
+        let system = SteeringSystem::build(&Parameters::default()).unwrap();
+        let mut state = State { rack_velocity: 1e-3, ..State::default() };
+        let drive = Drive::Angle { angle: 0.0, speed: 0.0, acceleration: 0.0 };
+        for _ in 0..60_000 {
+            state = system.step(&state, drive, &KingpinMoments::default(), 1e-3).unwrap();
+            for x in [state.rack_velocity, state.rack_position] {
+                assert!(x == 0.0 || x.abs() >= f64::MIN_POSITIVE, "subnormal {x:e}");
+            }
+        }
+        assert_eq!((state.rack_position, state.rack_velocity), (0.0, 0.0), "settled to exactly zero");
     }
 }
 
