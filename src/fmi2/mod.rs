@@ -148,7 +148,10 @@ fn set_all<T: Copy>(
     set: impl Fn(&mut Simulation, &values::Variable, T) -> Result<(), Refusal>,
 ) -> Result<fmi2Status, String> {
     let inputs_only = vrs.iter().all(|&vr| values::variable(vr, kind).is_ok_and(|v| matches!(v.role, Role::Input(_))));
-    let outcome = if inputs_only {
+    let outcome = if inputs_only && vrs.len() == 1 {
+        // One input is refused before anything is written: nothing to undo.
+        set_each(&mut component.sim, vrs, &value_at, kind, &set)
+    } else if inputs_only {
         let saved = component.sim.input_snapshot();
         let outcome = set_each(&mut component.sim, vrs, &value_at, kind, &set);
         if outcome.is_err() {

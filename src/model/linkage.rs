@@ -103,6 +103,8 @@ pub struct TieRodLinkage {
     /// (2 q)` and `1 / (2 q)`, m and 1/m.
     cosine_offset: f64,
     half_inverse_arm: f64,
+    /// The rack travel `+-s_max` the linkage was checked over, m.
+    travel: f64,
     /// Trapezoid base angle `gamma0` between arm and axle line at straight ahead, rad.
     base_angle: f64,
     left: Side,
@@ -160,6 +162,7 @@ impl TieRodLinkage {
             tie_rod_length: j,
             cosine_offset: (q * q - j * j) / (2.0 * q),
             half_inverse_arm: 0.5 / q,
+            travel,
             base_angle,
             left: build_side(1.0),
             right: build_side(-1.0),
@@ -210,6 +213,10 @@ impl TieRodLinkage {
     /// (beyond, the wheel angles do not exist). Cheaper than [`Self::kinematics`].
     #[inline]
     pub fn closes_at(&self, rack_position: f64) -> bool {
+        // Within the travel the linkage was checked to close, clear of its toggle.
+        if rack_position.abs() <= self.travel {
+            return true;
+        }
         let (q, j) = (self.arm_length, self.tie_rod_length);
         [&self.left, &self.right].iter().all(|side| {
             let r = (side.rack_joint_at_centre + RACK_DIRECTION * rack_position - side.kingpin).norm();
