@@ -91,3 +91,40 @@ def test_slope_and_local_value():
     y = 3.0 * x + 1.0
     assert ix.slope_between(x, y, 1.0, 4.0) == pytest.approx((3.0, 1.0))
     assert ix.local_value(x, y, 2.0, 0.1) == pytest.approx(7.0)
+
+
+# --- on-centre weave ----------------------------------------------------------------------
+
+def _synthetic_weave(cycles=4, samples_per_cycle=2000, peak=2.0, k=1.5, c=0.4, sensitivity=0.9, h=0.05):
+    """A loop with known widths: torque = k a_y + c sign(da_y/dt), angle = a_y/S + (h/2) sign(da_y/dt)."""
+    t = np.arange(cycles * samples_per_cycle) / samples_per_cycle  # cycles of 1 s
+    ay = peak * np.sin(2 * np.pi * t + 0.1)  # phase off the samples so no sample sits on a peak
+    direction = np.sign(np.cos(2 * np.pi * t + 0.1))
+    return ay, k * ay + c * direction, ay / sensitivity + 0.5 * h * direction
+
+
+def test_weave_indices_of_a_hand_computed_loop():
+    from steering_harness.indices import weave_indices
+    ay, torque, angle = _synthetic_weave()
+    got = weave_indices(ay, torque, angle)
+    # at a_y = 0 the torque is +c rising, -c falling: width 2c, half c
+    assert got["torque_at_zero_ay"] == pytest.approx(0.4, abs=1e-9)
+    assert got["torque_gradient_at_zero_ay"] == pytest.approx(1.5, rel=1e-9)
+    # torque 0 at a_y = -c/k rising, +c/k falling: half width c/k
+    assert got["ay_at_zero_torque"] == pytest.approx(0.4 / 1.5, rel=1e-6)
+    assert got["steering_sensitivity"] == pytest.approx(0.9, rel=1e-9)
+    assert got["angle_hysteresis"] == pytest.approx(0.05, abs=1e-9)
+    assert got["cycles"] == 4
+    assert got["peak_lateral_acceleration"] == pytest.approx(2.0, rel=1e-5)
+
+
+def test_weave_indices_of_an_ellipse():
+    """angle = B sin(wt + phi) over a_y = A sin(wt): width at a_y = 0 is 2 B sin(phi)."""
+    from steering_harness.indices import weave_indices
+    t = np.linspace(0.0, 3.0, 30001)[:-1] + 1e-4
+    ay = 2.0 * np.sin(2 * np.pi * t)
+    angle = 0.3 * np.sin(2 * np.pi * t + 0.2)
+    got = weave_indices(ay, ay, angle)
+    assert got["angle_hysteresis"] == pytest.approx(2 * 0.3 * np.sin(0.2), rel=1e-6)
+    assert got["torque_at_zero_ay"] == pytest.approx(0.0, abs=1e-12)
+    assert np.isnan(weave_indices(ay, ay + 5.0, angle)["ay_at_zero_torque"])  # torque never changes sign

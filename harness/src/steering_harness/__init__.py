@@ -27,7 +27,7 @@ top down (each imports only from below it; ``tests/test_layering.py`` checks tha
 from .coupling_step import CouplingStepPoint, coupling_step_study
 from .fmu import ANGLE_MODE, TORQUE_MODE, FmuError, SteeringInstance, SteeringModel, default_fmu_path, read_steering_constants
 from .manoeuvres import (ConstantRadiusIndices, ReleasedSteeringIndices, SteerReleaseIndices, SweptSineIndices,
-                         constant_radius, released_steering, steer_release, swept_sine)
+                         WeaveIndices, constant_radius, released_steering, steer_release, swept_sine, weave)
 from .master import CoSimulation
 from .study import study
 from .theory import SteeringConstants
@@ -40,4 +40,5 @@ __all__ = [
     "ReleasedSteeringIndices", "coupling_step_study", "default_fmu_path",
     "SteerReleaseIndices", "SteeringConstants", "SteeringInstance", "SteeringModel", "SweptSineIndices", "Vehicle",
     "constant_radius", "read_steering_constants", "released_steering", "steer_release", "study", "swept_sine",
+    "WeaveIndices", "weave",
 ]

@@ -27,7 +27,7 @@ from . import plots
 from . import theory as th
 from .findings import LABELS, SweepTable, recommendation, write_findings
 from .fmu import FmuError, SteeringModel, default_fmu_path, read_steering_constants
-from .manoeuvres import constant_radius, released_steering, steer_release, swept_sine
+from .manoeuvres import constant_radius, released_steering, steer_release, swept_sine, weave
 from .pareto import objectives
 from .ratio_study import CURVE_ANGLES, ratio_study
 from .study import describe_setup, study
@@ -145,6 +145,15 @@ def _add_manoeuvres(sub, common, run) -> None:
     p.add_argument("--lateral-acceleration", type=float, default=4.0, help="m/s^2 (default 4)")
     p.add_argument("--after-release", type=float, default=6.0, help="s (default 6)")
 
+    p = sub.add_parser("weave", parents=[run], help="on-centre weave (ISO 13674-1 style): torque and angle over a_y, indices")
+    p.add_argument("--speed", type=float, default=100.0, help="km/h (default 100)")
+    p.add_argument("--frequency", type=float, default=0.2, help="Hz (default 0.2)")
+    p.add_argument("--lateral-acceleration", type=float, default=2.0, help="peak a_y the amplitude is sized for, m/s^2 (default 2)")
+    p.add_argument("--amplitude", type=float, default=None, help="steering-wheel amplitude, deg (default: sized for the peak a_y)")
+    p.add_argument("--cycles", type=int, nargs=2, default=(2, 4), metavar=("SETTLE", "MEASURED"),
+                   help="cycles to settle and cycles measured (default 2 4)")
+    p.add_argument("--plot", default=None, metavar="PNG", help="also draw the cross plots to this file")
+
     p = sub.add_parser("released-steering", parents=[run], help="free control from straight running: growth rate")
     p.add_argument("--speed", type=float, required=True, help="km/h")
     p.add_argument("--angle", type=float, default=5.0, help="initial steering-wheel angle, deg (default 5)")
@@ -176,6 +185,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--json", action="store_true", help="print the indices as JSON")
     run.add_argument("--history", metavar="CSV", help="also write the time histories to this CSV file")
     run.add_argument("--quiet", action="store_true", help="no progress line on stderr")
+    run.add_argument("--preset", default=None, metavar="NAME",
+                     help="parameter set from the .fmu's resources/presets.json (manual, column-eps, pinion-eps, "
+                          "rack-eps); --param overrides single values")
     sub = parser.add_subparsers(dest="command", required=True)
 
     pool = argparse.ArgumentParser(add_help=False)
@@ -293,7 +305,8 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         if args.command == "coupling-step":
             return _coupling_step(args, fmu, params, vehicle)
-        options = dict(vehicle=vehicle, steering_parameters=params, step_size=args.step_size, progress=progress)
+        options = dict(vehicle=vehicle, steering_parameters=params, preset=args.preset, step_size=args.step_size,
+                       progress=progress)
         if args.command == "swept-sine":
             history, indices = swept_sine(fmu, speed=from_kmh(args.speed), amplitude=args.amplitude * DEG,
                                           frequency_band=tuple(args.band), sweep_duration=args.sweep_duration,
@@ -305,6 +318,15 @@ def main(argv: list[str] | None = None) -> int:
         elif args.command == "steer-release":
             history, indices = steer_release(fmu, speed=from_kmh(args.speed), lateral_acceleration=args.lateral_acceleration,
                                              after_release=args.after_release, **options)
+        elif args.command == "weave":
+            history, indices = weave(fmu, speed=from_kmh(args.speed), frequency=args.frequency,
+                                     lateral_acceleration=args.lateral_acceleration,
+                                     amplitude=None if args.amplitude is None else args.amplitude * DEG,
+                                     settle_cycles=args.cycles[0], measured_cycles=args.cycles[1], **options)
+            if args.plot:
+                label = args.preset or "defaults (manual)"
+                plots.weave_cross_plots({label: (history, indices)}, args.plot,
+                                        setup=f"{label}; " + describe_setup(SteeringModel(fmu), params, vehicle))
         else:
             history, indices = released_steering(fmu, speed=from_kmh(args.speed), steering_wheel_angle=args.angle * DEG,
                                                  duration=args.duration, **options)

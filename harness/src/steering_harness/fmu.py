@@ -11,6 +11,7 @@ The hot loop of the co-simulation is in :mod:`steering_harness.master`.
 from __future__ import annotations
 
 import collections
+import json
 import math
 import os
 import pathlib
@@ -107,7 +108,11 @@ class SteeringModel:
         self.real_outputs = tuple(v.name for v in md.modelVariables if v.causality == "output" and v.type == "Real")
         self.parameters = {v.name: float(v.start) for v in md.modelVariables
                            if v.causality == "parameter" and v.type == "Real" and v.start is not None}
+        self.integer_parameters = {v.name: int(v.start) for v in md.modelVariables
+                                   if v.causality == "parameter" and v.type == "Integer" and v.start is not None}
+        """Integer parameters (``assist.type``) and their start values; set with fmi2SetInteger."""
         self._unzipped: str | None = None
+        self._presets: dict | None = None
 
     @classmethod
     def of(cls, fmu) -> "SteeringModel":
@@ -131,16 +136,54 @@ class SteeringModel:
         return binary_path(self.model_identifier)
 
     def check_parameters(self, parameters: Mapping[str, float] | None) -> dict[str, float]:
-        """The FMU parameters to set, checked by name and value (ValueError naming the offender)."""
+        """The FMU parameters to set, checked by name and value (ValueError naming the offender).
+
+        Real parameters come back as float, Integer ones (``assist.type``) as int; an Integer
+        parameter takes only a whole number (3 or 3.0, not 2.5).
+        """
         checked: dict[str, float] = {}
         for name, value in (parameters or {}).items():
-            if name not in self.parameters:
-                known = ", ".join(sorted(self.parameters))
+            if name not in self.parameters and name not in self.integer_parameters:
+                known = ", ".join(sorted([*self.parameters, *self.integer_parameters]))
                 raise ValueError(f"steering_parameters: '{name}' is not a parameter of the FMU (known: {known})")
-            if not isinstance(value, (int, float)) or not math.isfinite(value):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise ValueError(f"steering_parameters: {name} = {value!r} is refused: it must be a finite number")
-            checked[name] = float(value)
+            if name in self.integer_parameters:
+                if value != int(value):
+                    raise ValueError(f"steering_parameters: {name} = {value!r} is refused: it is an Integer parameter")
+                checked[name] = int(value)
+            else:
+                checked[name] = float(value)
         return checked
+
+    @property
+    def presets(self) -> dict[str, dict]:
+        """The parameter sets the .fmu carries in resources/presets.json:
+        ``{name: {"description": str, "values": {variable: value}}}`` (empty when it has none)."""
+        if self._presets is None:
+            with zipfile.ZipFile(self.path) as archive:
+                try:
+                    text = archive.read("resources/presets.json")
+                except KeyError:
+                    text = b"{}"
+            try:
+                self._presets = json.loads(text)
+            except ValueError as e:
+                raise ValueError(f"fmu_path = '{self.path}' is a broken FMU: resources/presets.json is not JSON ({e})") from e
+        return self._presets
+
+    def parameter_set(self, preset: str | None = None,
+                      parameters: Mapping[str, float] | None = None) -> dict[str, float]:
+        """The values of ``preset`` (a name in :attr:`presets`; None: none) overridden by
+        ``parameters``, checked. ValueError for an unknown preset, listing the known ones."""
+        values: dict[str, float] = {}
+        if preset is not None:
+            if preset not in self.presets:
+                known = ", ".join(sorted(self.presets)) or "none: the .fmu has no resources/presets.json"
+                raise ValueError(f"preset = {preset!r} is not a preset of the FMU (known: {known})")
+            values.update(self.presets[preset]["values"])
+        values.update(parameters or {})
+        return self.check_parameters(values)
 
 
 class SteeringInstance:
@@ -153,7 +196,7 @@ class SteeringInstance:
     def __init__(self, model: SteeringModel, *, steering_parameters: Mapping[str, float] | None = None,
                  mode: int = ANGLE_MODE, steering_wheel_angle: float = 0.0, steering_wheel_torque: float = 0.0,
                  kingpin_moments: tuple[float, float] = (0.0, 0.0), start_time: float = 0.0,
-                 instance_name: str = "steering_harness") -> None:
+                 vehicle_speed: float = 0.0, instance_name: str = "steering_harness") -> None:
         if mode not in (ANGLE_MODE, TORQUE_MODE):
             raise ValueError(f"mode = {mode!r} is refused: 1 (angle input) or 2 (torque input)")
         self.model = model
@@ -165,7 +208,7 @@ class SteeringInstance:
         try:
             self._instantiate(instance_name)
             self._initialise(model.check_parameters(steering_parameters), mode, steering_wheel_angle,
-                             steering_wheel_torque, kingpin_moments, start_time)
+                             steering_wheel_torque, kingpin_moments, start_time, vehicle_speed)
         except BaseException:
             self.close()
             raise
@@ -189,20 +232,25 @@ class SteeringInstance:
                                modelIdentifier=self.model.model_identifier, instanceName=instance_name)
         self.slave.instantiate(callbacks=callbacks)
 
-    def _initialise(self, parameters, mode, steering_wheel_angle, steering_wheel_torque, kingpin_moments, start_time):
+    def _initialise(self, parameters, mode, steering_wheel_angle, steering_wheel_torque, kingpin_moments, start_time,
+                    vehicle_speed):
         vr = self.model.value_references
         s = self.slave
         s.setupExperiment(startTime=start_time)
         s.enterInitializationMode()
         for name, value in parameters.items():
             try:
-                s.setReal([vr[name]], [value])
+                if name in self.model.integer_parameters:
+                    s.setInteger([vr[name]], [value])
+                else:
+                    s.setReal([vr[name]], [value])
             except FMICallException as e:
                 raise ValueError(f"steering_parameters: the FMU refuses {name} = {value!r}: {self.last_messages()}") from e
         s.setInteger([vr["driver.mode"]], [mode])
         s.setReal([vr["driver.steeringWheelAngle"], vr["driver.steeringWheelTorque"],
                    vr["kingpin.momentLeft"], vr["kingpin.momentRight"]],
                   [steering_wheel_angle, steering_wheel_torque, kingpin_moments[0], kingpin_moments[1]])
+        self.set_vehicle_speed(vehicle_speed)
         try:
             s.exitInitializationMode()
         except FMICallException as e:
@@ -238,6 +286,17 @@ class SteeringInstance:
         """Real values by name (not for the hot loop)."""
         vr = self.model.value_references
         return self.slave.getReal([vr[n] for n in names])
+
+    def get_integer(self, *names: str) -> list[int]:
+        """Integer values by name (``assist.type``, ``driver.mode``)."""
+        vr = self.model.value_references
+        return self.slave.getInteger([vr[n] for n in names])
+
+    def set_vehicle_speed(self, speed: float) -> None:
+        """Sets the input ``vehicle.speed`` (m/s, read by the assist), if the FMU has it."""
+        vr = self.model.value_references.get("vehicle.speed")
+        if vr is not None:
+            self.slave.setReal([vr], [float(speed)])
 
     def set_mode(self, mode: int) -> None:
         """Switches driver.mode at the current communication point."""

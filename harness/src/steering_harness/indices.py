@@ -197,3 +197,87 @@ def oscillation_growth_rate(time, values, *, floor: float = OSCILLATION_FLOOR) -
     slope, _ = np.polyfit(times, np.log(peaks), 1)
     frequency = 0.5 * (peaks.size - 1) / (times[-1] - times[0])
     return float(slope), float(frequency), int(peaks.size)
+
+
+# --- on-centre weave (cross plots) -------------------------------------------------------
+
+def _crossings(x, y):
+    """Where ``x`` crosses zero between samples: (values of ``y`` interpolated there, +1 for
+    an upward crossing of ``x``, -1 for a downward one). Samples exactly at zero count with
+    the interval they start."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    k = np.flatnonzero(((x[:-1] < 0.0) & (x[1:] >= 0.0)) | ((x[:-1] >= 0.0) & (x[1:] < 0.0)))
+    w = x[k] / (x[k] - x[k + 1])
+    return y[k] + w * (y[k + 1] - y[k]), np.where(x[k + 1] > x[k], 1.0, -1.0)
+
+
+def _branch_width(x, y, what: str) -> tuple[float, float]:
+    """(y at x = 0 on the rising branch of x) - (y at x = 0 on the falling branch), each the
+    mean over the crossings, and the number of crossings of the rarer direction."""
+    values, direction = _crossings(x, y)
+    up, down = values[direction > 0], values[direction < 0]
+    if up.size == 0 or down.size == 0:
+        raise ValueError(f"the record never crosses {what} = 0 in both directions: no loop to measure")
+    return float(np.mean(up) - np.mean(down)), min(up.size, down.size)
+
+
+def _branch_slope(x, y, rising, half_width: float, what: str) -> float:
+    """Mean over the two branches (``rising`` True/False) of the slope dy/dx fitted through
+    the samples with |x| <= half_width."""
+    near = np.abs(x) <= half_width
+    slopes = []
+    for branch in (rising, ~rising):
+        inside = near & branch
+        if np.count_nonzero(inside) < 3:
+            raise ValueError(f"too few samples with |{what}| <= {half_width:g} on a branch of the loop to fit a slope")
+        slopes.append(np.polyfit(x[inside], y[inside], 1)[0])
+    return float(np.mean(slopes))
+
+
+def weave_indices(lateral_acceleration, torque, angle, *, fit_half_width: float | None = None) -> dict[str, float]:
+    """On-centre indices of a weave record (ISO 13674-1 style), from its cross plots (SI).
+
+    ``lateral_acceleration`` (m/s^2), steering-wheel ``torque`` (N.m) and ``angle`` (rad) are
+    samples over whole measured cycles. The branches of a loop are told apart by the sign of
+    the lateral acceleration's rate (``numpy.gradient``); values "at zero" are interpolated
+    linearly at every crossing and averaged per direction. ``fit_half_width`` (m/s^2; default a
+    quarter of the peak |a_y|) bounds the samples the slopes near 0 g are fitted through.
+
+    - ``torque_at_zero_ay`` (N.m): half the loop's width in torque at a_y = 0;
+    - ``torque_gradient_at_zero_ay`` (N.m/(m/s^2)): slope of torque over a_y with |a_y| <= the
+      half width, the mean of the rising and the falling branch;
+    - ``ay_at_zero_torque`` (m/s^2): half the loop's width in a_y at torque = 0 (NaN when the
+      torque never changes sign);
+    - ``steering_sensitivity`` ((m/s^2)/rad): slope of a_y over the angle near 0 g, mean of
+      both branches (times 100 deg: per 100 deg);
+    - ``angle_hysteresis`` (rad): the loop's width in angle at a_y = 0;
+    - ``peak_lateral_acceleration`` (m/s^2), ``peak_torque`` (N.m), ``peak_angle`` (rad):
+      half the peak-to-peak values; ``cycles``: loops measured (the rarer crossing direction).
+    """
+    ay = np.asarray(lateral_acceleration, dtype=float)
+    tq = np.asarray(torque, dtype=float)
+    sw = np.asarray(angle, dtype=float)
+    if not (ay.shape == tq.shape == sw.shape and ay.ndim == 1 and ay.size >= 8):
+        raise ValueError("lateral_acceleration, torque and angle must be 1-D arrays of one length (at least 8 samples)")
+    peak_ay = 0.5 * float(ay.max() - ay.min())
+    half_width = 0.25 * peak_ay if fit_half_width is None else float(fit_half_width)
+    rising = np.gradient(ay) > 0.0
+    torque_width, cycles = _branch_width(ay, tq, "the lateral acceleration")
+    angle_width, _ = _branch_width(ay, sw, "the lateral acceleration")
+    torque_values, torque_direction = _crossings(tq, ay)
+    if np.any(torque_direction > 0) and np.any(torque_direction < 0):
+        ay_width = float(np.mean(torque_values[torque_direction > 0]) - np.mean(torque_values[torque_direction < 0]))
+        ay_at_zero_torque = 0.5 * abs(ay_width)
+    else:
+        ay_at_zero_torque = math.nan
+    return {
+        "torque_at_zero_ay": 0.5 * abs(torque_width),
+        "torque_gradient_at_zero_ay": _branch_slope(ay, tq, rising, half_width, "a_y"),
+        "ay_at_zero_torque": ay_at_zero_torque,
+        "steering_sensitivity": 1.0 / _branch_slope(ay, sw, rising, half_width, "a_y"),
+        "angle_hysteresis": abs(angle_width),
+        "peak_lateral_acceleration": peak_ay,
+        "peak_torque": 0.5 * float(tq.max() - tq.min()),
+        "peak_angle": 0.5 * float(sw.max() - sw.min()),
+        "cycles": float(cycles),
+    }

@@ -1,4 +1,4 @@
-"""The study's three manoeuvres, and the released steering of the free-control check.
+"""The study's three manoeuvres, the on-centre weave, and the released steering of the free-control check.
 
 Each function runs the steering FMU with the single-track vehicle through
 :class:`~steering_harness.master.CoSimulation` and returns ``(history, indices)``: the
@@ -25,9 +25,9 @@ import numpy as np
 from . import indices as ix
 from .drivers import (ConstantRadiusDriver, HandsOff, LateralAccelerationHold, OpenLoop, SteadyStateModel,
                       SweptSine)
-from .fmu import TORQUE_MODE, SteeringModel
+from .fmu import TORQUE_MODE, SteeringModel, read_steering_constants
 from .master import CoSimulation, Progress
-from .theory import stability_factor
+from .theory import compliant_angle_input_response, stability_factor
 from .units import DEG, GRAVITY, from_kmh, to_display
 from .vehicle import Vehicle, check_speed
 
@@ -120,7 +120,7 @@ class SweptSineIndices(IndexRecord):
 def swept_sine(fmu_path, *, speed: float = SWEPT_SINE_SPEED, amplitude: float = SWEPT_SINE_AMPLITUDE,
                frequency_band: tuple[float, float] = (0.2, 2.0), sweep_duration: float = 60.0,
                lead_in_cycles: int = 4, lead_out_cycles: int = 10, tail: float = 3.0, gain_frequency: float = 0.2, delay_frequency: float = 1.0,
-               vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
+               vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None, preset: str | None = None,
                step_size: float = 1e-3, progress: bool = False):
     """Swept-sine steering in angle mode (ISO 7401 style): yaw-rate gain and delay times.
 
@@ -137,6 +137,7 @@ def swept_sine(fmu_path, *, speed: float = SWEPT_SINE_SPEED, amplitude: float = 
         if not (isinstance(f, (int, float)) and low <= f <= high):
             raise ValueError(f"{name} = {f!r} Hz is refused: it must lie inside frequency_band = {sweep.frequency_band!r} Hz")
     model = SteeringModel.of(fmu_path)  # checked and opened once, extracted once
+    steering_parameters = model.parameter_set(preset, steering_parameters)  # the preset, then single values
 
     steps = int(round(sweep.duration / step_size))
     angle = sweep.angle(np.arange(steps + 1) * step_size)  # + the end point of the last step
@@ -220,7 +221,7 @@ def constant_radius(fmu_path, *, radius: float = 100.0, start_lateral_accelerati
                     end_lateral_acceleration: float = 0.45 * GRAVITY, speed_rate: float = 0.15,
                     settle_time: float = 10.0, gradient_range: tuple[float, float] = GRADIENT_RANGE,
                     speed_update: float = 0.005, vehicle: Vehicle = Vehicle(),
-                    steering_parameters: Mapping[str, float] | None = None, step_size: float = 1e-3,
+                    steering_parameters: Mapping[str, float] | None = None, preset: str | None = None, step_size: float = 1e-3,
                     progress: bool = False):
     """Constant-radius cornering (ISO 4138 style) with the speed raised slowly.
 
@@ -247,6 +248,7 @@ def constant_radius(fmu_path, *, radius: float = 100.0, start_lateral_accelerati
         raise ValueError(f"gradient_range = {gradient_range!r} m/s^2 is refused: it must lie inside the ramp "
                          f"({start_lateral_acceleration:g}, {end_lateral_acceleration:g}) m/s^2")
     model = SteeringModel.of(fmu_path)  # checked and opened once, extracted once
+    steering_parameters = model.parameter_set(preset, steering_parameters)  # the preset, then single values
 
     speed_start, speed_end = math.sqrt(radius * start_lateral_acceleration), math.sqrt(radius * end_lateral_acceleration)
     block = max(1, int(round(speed_update / step_size)))
@@ -314,7 +316,7 @@ class SteerReleaseIndices(IndexRecord):
 def steer_release(fmu_path, *, speed: float = RELEASE_SPEED, lateral_acceleration: float = RELEASE_LATERAL_ACCELERATION,
                   ramp_time: float = 2.0,
                   settle_time: float = 5.0, hold_time: float = 2.0, after_release: float = 6.0,
-                  vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
+                  vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None, preset: str | None = None,
                   step_size: float = 1e-3, progress: bool = False):
     """Cornering with steer release (ISO 17288 style).
 
@@ -327,7 +329,7 @@ def steer_release(fmu_path, *, speed: float = RELEASE_SPEED, lateral_acceleratio
     history, release_time = steer_release_history(
         fmu_path, speed=speed, lateral_acceleration=lateral_acceleration, ramp_time=ramp_time,
         settle_time=settle_time, hold_time=hold_time, after_release=after_release, vehicle=vehicle,
-        steering_parameters=steering_parameters, step_size=step_size, progress=progress)
+        steering_parameters=steering_parameters, preset=preset, step_size=step_size, progress=progress)
     return history, steer_release_indices(history, release_time=release_time)
 
 
@@ -335,7 +337,7 @@ def steer_release_history(fmu_path, *, speed: float = RELEASE_SPEED,
                           lateral_acceleration: float = RELEASE_LATERAL_ACCELERATION,
                           ramp_time: float = 2.0, settle_time: float = 5.0, hold_time: float = 2.0,
                           after_release: float = 6.0, vehicle: Vehicle = Vehicle(),
-                          steering_parameters: Mapping[str, float] | None = None, step_size: float = 1e-3,
+                          steering_parameters: Mapping[str, float] | None = None, preset: str | None = None, step_size: float = 1e-3,
                           progress: bool = False):
     """The run of :func:`steer_release` without its indices: ``(history, release_time)`` (s).
 
@@ -351,6 +353,7 @@ def steer_release_history(fmu_path, *, speed: float = RELEASE_SPEED,
         raise ValueError(f"after_release = {after_release!r} s is refused: at least {MIN_AFTER_RELEASE:g} s are needed "
                          f"for the final value")
     model = SteeringModel.of(fmu_path)  # checked and opened once, extracted once
+    steering_parameters = model.parameter_set(preset, steering_parameters)  # the preset, then single values
 
     hold_from = ramp_time + settle_time
     release_steps = int(round((hold_from + hold_time) / step_size))
@@ -408,7 +411,7 @@ class ReleasedSteeringIndices(IndexRecord):
 
 def released_steering(fmu_path, *, speed: float, steering_wheel_angle: float = 5.0 * DEG,
                       duration: float = 8.0, skip: float = 1.0, vehicle: Vehicle = Vehicle(),
-                      steering_parameters: Mapping[str, float] | None = None, step_size: float = 1e-3,
+                      steering_parameters: Mapping[str, float] | None = None, preset: str | None = None, step_size: float = 1e-3,
                       progress: bool = False):
     """Free control: hands off from the start (torque mode, zero torque) with the steering wheel
     turned to ``steering_wheel_angle`` (rad) and the car running straight at ``speed`` (m/s).
@@ -422,6 +425,7 @@ def released_steering(fmu_path, *, speed: float, steering_wheel_angle: float = 5
     if not (isinstance(skip, (int, float)) and 0.0 <= skip < duration):
         raise ValueError(f"skip = {skip!r} s is refused: it must lie in [0, duration)")
     model = SteeringModel.of(fmu_path)  # checked and opened once, extracted once
+    steering_parameters = model.parameter_set(preset, steering_parameters)  # the preset, then single values
     steps = int(round(duration / step_size))
     with CoSimulation(model, speed=speed, duration=steps * step_size, vehicle=vehicle,
                       steering_parameters=steering_parameters, step_size=step_size, mode=TORQUE_MODE,
@@ -439,3 +443,95 @@ def released_steering(fmu_path, *, speed: float, steering_wheel_angle: float = 5
     return history, ReleasedSteeringIndices(
         speed=speed, initial_steering_wheel_angle=steering_wheel_angle,
         growth_rate=ix.envelope_growth_rate(late["time"], sw), frequency=frequency)
+
+
+# --- 4. on-centre weave ------------------------------------------------------------------
+
+WEAVE_SPEED = from_kmh(100.0)
+"""Speed of the on-centre weave, m/s (100 km/h)."""
+WEAVE_FREQUENCY = 0.2
+"""Steering frequency of the weave, Hz."""
+WEAVE_LATERAL_ACCELERATION = 2.0
+"""Peak lateral acceleration the weave's amplitude is sized for, m/s^2."""
+
+
+@dataclass(frozen=True)
+class WeaveIndices(IndexRecord):
+    """On-centre indices of the weave, from its cross plots over the measured cycles."""
+
+    speed: float = _unit("m/s", "vehicle speed")
+    frequency: float = _unit("Hz", "steering frequency")
+    amplitude: float = _unit("rad", "steering-wheel amplitude (sized for the peak lateral acceleration)")
+    peak_lateral_acceleration: float = _unit("m/s^2", "peak lateral acceleration reached (half peak to peak)")
+    peak_torque: float = _unit("N.m", "peak steering-wheel torque (half peak to peak)")
+    torque_at_zero_ay: float = _unit("N.m", "steering-wheel torque at 0 g: half the loop's width in torque at a_y = 0")
+    torque_gradient_at_zero_ay: float = _unit("N.m/(m/s^2)", "slope of torque over a_y near 0 g, mean of both branches")
+    ay_at_zero_torque: float = _unit("m/s^2", "lateral acceleration at 0 N.m: half the loop's width in a_y at torque 0")
+    steering_sensitivity: float = _unit("(m/s^2)/rad", "a_y per steering-wheel angle near 0 g, mean of both branches")
+    angle_hysteresis: float = _unit("rad", "steering-wheel angle hysteresis: the loop's width in angle at a_y = 0")
+    measured_from: float = _unit("s", "start of the measured cycles")
+
+
+def weave(fmu_path, *, speed: float = WEAVE_SPEED, frequency: float = WEAVE_FREQUENCY,
+          lateral_acceleration: float = WEAVE_LATERAL_ACCELERATION, amplitude: float | None = None,
+          settle_cycles: int = 2, measured_cycles: int = 4, vehicle: Vehicle = Vehicle(),
+          steering_parameters: Mapping[str, float] | None = None, preset: str | None = None,
+          step_size: float = 1e-3, progress: bool = False):
+    """On-centre weave (ISO 13674-1 style): a steering-wheel sine in angle mode.
+
+    ``speed`` m/s, ``frequency`` Hz; the amplitude (rad) is sized so that the linear model of
+    steering and car (:func:`~steering_harness.theory.compliant_angle_input_response`, with the
+    FMU's on-centre constants) reaches ``lateral_acceleration`` (m/s^2) at ``frequency``, then
+    scaled once by what a first run reaches (the torsion bar, assist and friction are not in the
+    linear model), unless ``amplitude`` is given. ``settle_cycles`` run first, the indices come from the
+    ``measured_cycles`` after them (:func:`~steering_harness.indices.weave_indices`). Returns
+    ``(history, WeaveIndices)``.
+    """
+    check_speed(speed)
+    _check_positive("frequency", frequency, "Hz")
+    _check_positive("lateral_acceleration", lateral_acceleration, "m/s^2")
+    _check_positive("step_size", step_size, "s")
+    if amplitude is not None:
+        _check_positive("amplitude", amplitude, "rad")
+    for name, n in (("settle_cycles", settle_cycles), ("measured_cycles", measured_cycles)):
+        if not (isinstance(n, int) and n >= (0 if name == "settle_cycles" else 1)):
+            raise ValueError(f"{name} = {n!r} is refused: a whole number of cycles (measured at least 1)")
+    model = SteeringModel.of(fmu_path)  # checked and opened once, extracted once
+    steering_parameters = model.parameter_set(preset, steering_parameters)  # the preset, then single values
+
+    settle = settle_cycles / frequency
+    steps = int(round((settle_cycles + measured_cycles) / frequency / step_size))
+    if amplitude is None:  # the linear model's amplitude, then one calibration run that scales it
+        steering = read_steering_constants(model, steering_parameters)
+        _, ay_per_angle = compliant_angle_input_response(frequency, speed, vehicle, steering)
+        amplitude = lateral_acceleration / abs(ay_per_angle)
+        history = _weave_run(model, amplitude, frequency, steps, speed, vehicle, steering_parameters, step_size, None)
+        reached = weave_indices(history, measured_from=settle, frequency=frequency, amplitude=amplitude)
+        amplitude *= lateral_acceleration / reached.peak_lateral_acceleration
+    history = _weave_run(model, amplitude, frequency, steps, speed, vehicle, steering_parameters, step_size,
+                         _progress(progress, "weave", steps * step_size))
+    return history, weave_indices(history, measured_from=settle, frequency=frequency, amplitude=amplitude)
+
+
+def _weave_run(model, amplitude, frequency, steps, speed, vehicle, steering_parameters, step_size, progress):
+    with CoSimulation(model, speed=speed, duration=steps * step_size, vehicle=vehicle,
+                      steering_parameters=steering_parameters, step_size=step_size, progress=progress) as sim:
+        t = np.arange(steps + 1) * step_size
+        sim.advance(steps, OpenLoop(amplitude * np.sin(2.0 * math.pi * frequency * t), step_size))
+        history = sim.history()
+    if progress:
+        progress.done()
+    return history
+
+
+def weave_indices(history: np.ndarray, *, measured_from: float, frequency: float, amplitude: float) -> WeaveIndices:
+    """The weave's indices from the part of ``history`` from ``measured_from`` (s) on."""
+    part = history[history["time"] >= measured_from - 1e-9]
+    got = ix.weave_indices(part["vehicle.lateralAcceleration"], part["steeringWheel.torque"],
+                           part["steeringWheel.angle"])
+    return WeaveIndices(
+        speed=float(np.mean(part["vehicle.speed"])), frequency=frequency, amplitude=amplitude,
+        peak_lateral_acceleration=got["peak_lateral_acceleration"], peak_torque=got["peak_torque"],
+        torque_at_zero_ay=got["torque_at_zero_ay"], torque_gradient_at_zero_ay=got["torque_gradient_at_zero_ay"],
+        ay_at_zero_torque=got["ay_at_zero_torque"], steering_sensitivity=got["steering_sensitivity"],
+        angle_hysteresis=got["angle_hysteresis"], measured_from=measured_from)

@@ -130,7 +130,7 @@ class CoSimulation:
         self.model, self.vehicle, self.step_size = model, vehicle, float(step_size)
         self.progress = progress
         self.instance = SteeringInstance(model, steering_parameters=steering_parameters, mode=mode,
-                                         steering_wheel_angle=steering_wheel_angle)
+                                         steering_wheel_angle=steering_wheel_angle, vehicle_speed=speed)
         try:
             self.steering = self.instance.steering_constants() if steering_wheel_angle == 0.0 else None
             self._prepare_record(int(round(duration / self.step_size)))
@@ -186,8 +186,10 @@ class CoSimulation:
         return self.step * self.step_size
 
     def set_speed(self, speed: float) -> None:
-        """Sets the vehicle speed (m/s) for the following steps."""
+        """Sets the vehicle speed (m/s) for the following steps, and the FMU's input
+        ``vehicle.speed`` with it (the assist reads it)."""
         self.speed = check_speed(speed)
+        self.instance.set_vehicle_speed(self.speed)
         self._coefficients = loop_coefficients(self.vehicle, self.speed, self.step_size)
 
     def set_mode(self, mode: int) -> None:

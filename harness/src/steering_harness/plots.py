@@ -199,3 +199,55 @@ def coupling_step(points, limit: float, path, *, setup: str) -> None:
     ax.set_title("Hands-off release at 100 km/h from 4 m/s^2: growth rate of the released oscillation\n"
                  + "\n".join(textwrap.wrap(setup, 100)), fontsize=10)
     _finish(fig, path)
+
+
+def weave_cross_plots(runs, path, *, setup: str) -> None:
+    """Cross plots of the on-centre weave over its measured cycles: torque over a_y, angle over
+    a_y, torque over angle; ``runs`` maps a label (preset) to ``(history, WeaveIndices)``."""
+    fig, axes = plt.subplots(1, 3, figsize=(16, 5.8))
+    first = next(iter(runs.values()))[1]
+    for n, (label, (history, indices)) in enumerate(runs.items()):
+        part = history[history["time"] >= indices.measured_from - 1e-9]
+        ay, torque, angle = (part["vehicle.lateralAcceleration"], part["steeringWheel.torque"],
+                             part["steeringWheel.angle"] / DEG)
+        text = (f"{label}: {indices.torque_at_zero_ay:.2f} N.m at 0 g, {indices.torque_gradient_at_zero_ay:.2f} "
+                f"N.m/(m/s$^2$), hyst. {indices.angle_hysteresis / DEG:.2f} deg")
+        axes[0].plot(ay, torque, color=f"C{n}", lw=1.0, label=text)
+        axes[1].plot(ay, angle, color=f"C{n}", lw=1.0, label=f"{label}: sensitivity "
+                     f"{indices.steering_sensitivity * 100 * DEG:.2f} (m/s$^2$)/100 deg")
+        axes[2].plot(angle, torque, color=f"C{n}", lw=1.0, label=label)
+    axes[0].set_xlabel("lateral acceleration [m/s$^2$]")
+    axes[0].set_ylabel("steering-wheel torque [N.m]")
+    axes[1].set_xlabel("lateral acceleration [m/s$^2$]")
+    axes[1].set_ylabel("steering-wheel angle [deg]")
+    axes[2].set_xlabel("steering-wheel angle [deg]")
+    axes[2].set_ylabel("steering-wheel torque [N.m]")
+    for ax in axes:
+        ax.axhline(0.0, color="k", lw=0.6)
+        ax.axvline(0.0, color="k", lw=0.6)
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left", fontsize=7)
+    fig.suptitle(f"On-centre weave (ISO 13674-1 style) at {to_kmh(first.speed):.0f} km/h, {first.frequency:g} Hz, "
+                 f"sized for 2 m/s$^2$ peak lateral acceleration (measured cycles from {first.measured_from:g} s)\n"
+                 + "\n".join(textwrap.wrap(setup, 160)), fontsize=10)
+    _finish(fig, path)
+
+
+def torque_ripple(curves, path, *, setup: str) -> None:
+    """Steering-wheel torque over the steering-wheel angle of slow ramps (top) and its ripple
+    after the smooth fit is taken out (bottom); ``curves`` maps a label to
+    ``(angle rad, torque N.m, ripple N.m)``."""
+    fig, axes = plt.subplots(2, 1, figsize=(11, 8.5), sharex=True)
+    for n, (label, (angle, torque, ripple)) in enumerate(curves.items()):
+        axes[0].plot(angle / DEG, torque, color=f"C{n}", lw=1.0, label=label)
+        axes[1].plot(angle / DEG, ripple, color=f"C{n}", lw=1.0,
+                     label=f"{label}: {np.ptp(ripple):.3f} N.m peak to peak")
+    axes[0].set_ylabel("steering-wheel torque [N.m]")
+    axes[1].set_ylabel("torque ripple (smooth fit removed) [N.m]")
+    axes[1].set_xlabel("steering-wheel angle [deg]")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left", fontsize=8)
+    _title(axes[0], "Torque ripple of the Cardan joints: slow steering-wheel ramp, column against pinion assist, "
+                    "at two phase angles", setup)
+    _finish(fig, path)

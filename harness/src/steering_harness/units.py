@@ -35,6 +35,7 @@ DISPLAY = {
     "rad/s": ("deg/s", 1.0 / DEG),
     "rad/(m/s^2)": ("deg/(m/s^2)", 1.0 / DEG),
     "rad/g": ("deg/g", 1.0 / DEG),
+    "(m/s^2)/rad": ("(m/s^2)/100deg", 100.0 * DEG),
 }
 """SI unit -> (display unit, factor): display value = factor * SI value."""
 

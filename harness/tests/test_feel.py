@@ -1,0 +1,89 @@
+"""Steering feel in the harness (issue 9): presets and the vehicle speed, the on-centre weave."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from steering_harness import SteeringModel
+from steering_harness.cli import main
+from steering_harness.fmu import SteeringInstance
+from steering_harness.manoeuvres import steer_release_history, weave
+from steering_harness.master import CoSimulation
+from steering_harness.units import DEG, GRAVITY, from_kmh
+
+
+@pytest.fixture(scope="module")
+def model(fmu_path):
+    return SteeringModel(fmu_path)
+
+
+def test_the_fmu_carries_the_four_presets(model):
+    assert {"manual", "column-eps", "pinion-eps", "rack-eps"} <= set(model.presets)
+    assert "assist.type" in model.integer_parameters
+
+
+def test_a_preset_sets_its_values_and_param_overrides_one(model):
+    values = model.parameter_set("pinion-eps", {"assist.gain": 2.0})
+    assert values["assist.type"] == 2 and isinstance(values["assist.type"], int)
+    with CoSimulation(model, speed=from_kmh(80.0), duration=0.01, steering_parameters=values) as sim:
+        assert sim.instance.get_integer("assist.type") == [2]
+        preset = model.presets["pinion-eps"]["values"]
+        reals = [n for n in preset if n != "assist.type"]
+        got = dict(zip(reals, sim.instance.get(*reals)))
+        for name in reals:
+            assert got[name] == pytest.approx(2.0 if name == "assist.gain" else preset[name]), name
+        assert sim.instance.get("vehicle.speed") == [pytest.approx(from_kmh(80.0))]
+        sim.set_speed(30.0)
+        assert sim.instance.get("vehicle.speed") == [pytest.approx(30.0)]
+
+
+def test_an_unknown_preset_is_refused_with_the_known_ones(model, fmu_path, capsys):
+    with pytest.raises(ValueError, match="column-eps.*manual.*pinion-eps.*rack-eps"):
+        model.parameter_set("sporty")
+    assert main(["weave", "--fmu", fmu_path, "--preset", "sporty", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "sporty" in err and "column-eps" in err
+    with pytest.raises(ValueError, match="Integer"):
+        model.check_parameters({"assist.type": 1.5})
+
+
+def test_column_eps_assists_in_a_steady_turn_at_80_kmh(model):
+    history, release = steer_release_history(model, preset="column-eps", speed=from_kmh(80.0),
+                                             lateral_acceleration=0.3 * GRAVITY, ramp_time=1.0, settle_time=3.0,
+                                             hold_time=0.5, after_release=2.0)
+    held = history[(history["time"] > release - 0.4) & (history["time"] < release)]
+    assert np.all(np.abs(held["assist.torque"]) > 1.0)  # N.m, where the manual system has none
+    # the assist carries G(V) = 3 / (1 + 22.2/15) = 1.21 times the torsion-bar torque, less the dead band
+    gain = 3.0 / (1.0 + from_kmh(80.0) / 15.0)
+    tb = np.mean(held["torsionBar.torque"])
+    assert np.mean(held["assist.torque"]) == pytest.approx(gain * (abs(tb) - 0.2) * np.sign(tb)
+                                                           - 2.0 * np.mean(held["column.angle"]), rel=0.05)
+
+
+@pytest.fixture(scope="module")
+def weaves(model):
+    return {p: weave(model, preset=p) for p in (None, "column-eps")}
+
+
+def test_weave_reaches_its_lateral_acceleration_and_period(weaves):
+    for preset, (history, indices) in weaves.items():
+        assert indices.peak_lateral_acceleration == pytest.approx(2.0, rel=0.05), preset
+        assert history["time"][-1] == pytest.approx(30.0, abs=0.01)
+        assert indices.measured_from == 10.0
+
+
+def test_weave_friction_and_assist_widen_the_loop_and_lighten_the_gradient(weaves):
+    manual, eps = weaves[None][1], weaves["column-eps"][1]
+    assert eps.torque_at_zero_ay > manual.torque_at_zero_ay
+    assert eps.torque_gradient_at_zero_ay < manual.torque_gradient_at_zero_ay
+    assert eps.angle_hysteresis > manual.angle_hysteresis
+    # sensitivity ~ the steady a_y per steering-wheel angle of the car: 1/(0.2 .. 0.3 rad per 2 m/s^2)
+    assert 5.0 < manual.steering_sensitivity < 12.0
+
+
+def test_weave_subcommand_prints_json(fmu_path, capsys):
+    assert main(["weave", "--fmu", fmu_path, "--preset", "column-eps", "--cycles", "1", "2", "--quiet", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["torque_at_zero_ay"]["unit"] == "N.m" and out["torque_at_zero_ay"]["value"] > 0.5
