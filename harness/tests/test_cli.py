@@ -38,6 +38,16 @@ def test_study_writes_figures_tables_and_readme(fmu_path, tmp_path):
     assert "![" in readme and "yaw_rate_magnitude_ratio" in readme
     with open(out / "indices.csv") as f:
         assert f.readline().strip() == "manoeuvre,index,value,unit,description"
+    for name in ("weave_indices.csv", "weave_indices.json", "weave_cross_plots.png", "torque_ripple.csv",
+                 "torque_ripple.json", "torque_ripple.png"):
+        assert (out / "feel" / name).stat().st_size > 0, name
+    assert "## Steering feel" in readme and "feel/weave_cross_plots.png" in readme
+    feel = summary["steering_feel"]
+    assert set(feel["weave"]) == {"manual", "column-eps", "pinion-eps", "rack-eps"}
+    ripple = {(r["preset"], round(r["phase_angle_deg"])): r["peak_to_peak_Nm"] for r in feel["torque_ripple"]}
+    # the assist above the joints passes their ratio's fluctuation on; on the pinion it mostly cancels
+    assert ripple[("column-eps", 0)] > 2 * ripple[("pinion-eps", 0)]
+    assert ripple[("column-eps", 90)] > 2 * ripple[("pinion-eps", 90)]
 
 
 def test_coupling_step_subcommand_writes_the_plot_and_the_table(fmu_path, tmp_path, capsys):

@@ -128,3 +128,12 @@ def test_weave_indices_of_an_ellipse():
     assert got["angle_hysteresis"] == pytest.approx(2 * 0.3 * np.sin(0.2), rel=1e-6)
     assert got["torque_at_zero_ay"] == pytest.approx(0.0, abs=1e-12)
     assert np.isnan(weave_indices(ay, ay + 5.0, angle)["ay_at_zero_torque"])  # torque never changes sign
+
+
+def test_ripple_takes_out_the_trend_and_keeps_the_180_deg_ripple():
+    angle = np.linspace(-np.pi, np.pi, 3601)
+    trend = 3.0 + 0.8 * angle - 0.2 * angle ** 3
+    wave = 0.15 * np.cos(2 * angle - 0.4)
+    got, ptp = ix.ripple(angle, trend + wave)
+    assert ptp == pytest.approx(0.3, rel=1e-5)  # 0.3 between the samples nearest the extremes
+    assert np.max(np.abs(got - wave)) < 1e-9

@@ -281,3 +281,22 @@ def weave_indices(lateral_acceleration, torque, angle, *, fit_half_width: float 
         "peak_angle": 0.5 * float(sw.max() - sw.min()),
         "cycles": float(cycles),
     }
+
+
+# --- torque ripple over the steering-wheel angle ------------------------------------------
+
+def ripple(angle, values, *, period: float = math.pi, degree: int = 3, harmonics: int = 3):
+    """The ripple of ``values`` over ``angle`` (rad): what is left when the smooth trend is
+    taken out. The trend is a polynomial of ``degree`` in the angle, fitted by least squares
+    together with ``harmonics`` harmonics of ``period`` (180 deg: the Cardan joints' period),
+    so that the polynomial does not soak up the ripple; the ripple is ``values`` minus the
+    polynomial. Returns (ripple, its peak to peak)."""
+    x, y = np.asarray(angle, dtype=float), np.asarray(values, dtype=float)
+    span = 0.5 * (x.max() - x.min()) or 1.0
+    u = (x - 0.5 * (x.max() + x.min())) / span
+    poly = np.vander(u, degree + 1)
+    waves = [f(2.0 * math.pi * n * x / period) for n in range(1, harmonics + 1) for f in (np.cos, np.sin)]
+    design = np.column_stack([poly, *waves])
+    coefficients, *_ = np.linalg.lstsq(design, y, rcond=None)
+    residual = y - poly @ coefficients[:degree + 1]
+    return residual, float(np.ptp(residual))

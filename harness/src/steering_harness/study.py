@@ -30,6 +30,7 @@ from typing import Mapping
 
 import numpy as np
 
+from . import feel
 from . import indices as ix
 from . import plots
 from . import ratio_study as rs
@@ -167,8 +168,11 @@ def _figures(out: pathlib.Path, setup: str, steering: th.SteeringConstants, vehi
 
 def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
           progress: bool = True, sweep_step: float | None = None, sweep_settings: str | None = None,
-          workers: int | None = None, scheduler: str | None = None) -> dict:
+          workers: int | None = None, scheduler: str | None = None, steering_feel: bool = True) -> dict:
     """Runs the three manoeuvres and writes the study directory ``out``; returns the indices by manoeuvre.
+
+    ``steering_feel`` adds the steering-feel part in ``out``/feel (:mod:`steering_harness.feel`:
+    the weave on the manual system and the three EPS presets, the joints' torque ripple).
 
     ``sweep_step`` (rad) adds the ratio study and a coarse sweep (module docstring) with
     ``sweep_settings`` (default: the sweep's), on ``workers`` local processes or the Dask
@@ -207,6 +211,11 @@ def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_
     _write_indices(out, manoeuvres)
     _write_theory_check(out / "theory_check.csv", check)
     _write_frequency_response(out / "frequency_response.csv", sine)
+    t4 = wallclock.perf_counter()
+    feel_summary = (feel.feel_study(model, out / "feel", vehicle=vehicle, steering_parameters=steering_parameters,
+                                    setup=setup) if steering_feel else None)
+    if feel_summary is not None:
+        wall["steering_feel"] = wallclock.perf_counter() - t4
     total = wallclock.perf_counter() - started
     parameters = dict(model.parameters)
     parameters.update(steering_parameters or {})
@@ -220,8 +229,11 @@ def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_
                     for name, ix in manoeuvres.items()},
         "theory_check": check,
     }
+    if feel_summary is not None:
+        summary["steering_feel"] = feel_summary
     (out / "indices.json").write_text(json.dumps(json_ready(summary), indent=2, allow_nan=False) + "\n")
-    _write_readme(out / "README.md", summary, manoeuvres, check, figures, setup)
+    _write_readme(out / "README.md", summary, manoeuvres, check, figures, setup,
+                  feel.readme_lines(feel_summary) if feel_summary is not None else [])
     if sweep_step is not None:
         _parameter_studies(fmu_path, out, vehicle=vehicle, steering_parameters=steering_parameters, step=sweep_step,
                            settings=sweep_settings, workers=workers, scheduler=scheduler, progress=progress)
@@ -337,7 +349,8 @@ def _setup_table(summary: dict) -> list[str]:
     return lines
 
 
-def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: list[dict], figures: dict, setup: str) -> None:
+def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: list[dict], figures: dict, setup: str,
+                  feel_lines: list[str]) -> None:
     """The study's README.md: set-up, indices, the theory check, figures and how the indices are obtained."""
     wall = summary["wall_time_s"]
     lines = [
@@ -371,6 +384,7 @@ def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: li
     lines += ["", "## Figures", ""]
     for name, caption in figures.items():
         lines += [f"**{caption}**", "", f"![{caption}]({name})", ""]
+    lines += feel_lines
     lines += [
         "## How the indices are obtained", "",
         "- Swept sine (ISO 7401 style): angle input, 4 cycles at the lowest frequency, a linear sweep, 10 cycles "
