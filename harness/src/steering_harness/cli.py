@@ -23,6 +23,7 @@ import sys
 from dataclasses import asdict, fields
 
 from . import coupling_step as cs
+from . import hardpoints as hp
 from . import plots
 from . import theory as th
 from .findings import LABELS, SweepTable, recommendation, write_findings
@@ -167,6 +168,12 @@ def _add_manoeuvres(sub, common, run) -> None:
                    help="communication steps, ms (default 12 log-spaced from 0.5 to 100)")
     p.add_argument("--json", action="store_true", help="print the points as JSON")
 
+    p = sub.add_parser("phasing", help="column hardpoints -> bend, plane and best phase angle, and the i_u fluctuation left")
+    p.add_argument("hardpoints", metavar="JSON",
+                   help='{"steering_wheel_axis": {"point": [x,y,z], "direction": [x,y,z]}, "joint1": [x,y,z], '
+                        '"joint2": [x,y,z], "pinion_axis": {"point": [x,y,z], "direction": [x,y,z]}} in m, vehicle axes')
+    p.add_argument("--json", action="store_true", help="print SI (rad) as JSON")
+
     p = sub.add_parser("theory", parents=[common], help="the linear theory for the FMU's parameters")
     p.add_argument("--speed", type=float, default=80.0, help="km/h (default 80)")
 
@@ -188,6 +195,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--preset", default=None, metavar="NAME",
                      help="parameter set from the .fmu's resources/presets.json (manual, column-eps, pinion-eps, "
                           "rack-eps); --param overrides single values")
+    run.add_argument("--hardpoints", default=None, metavar="JSON",
+                     help="column hardpoints (see the phasing subcommand): set cardan.bendAngle1/2, planeAngle and "
+                          "the best phaseAngle from them; --param overrides single values")
     sub = parser.add_subparsers(dest="command", required=True)
 
     pool = argparse.ArgumentParser(add_help=False)
@@ -272,6 +282,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.command == "recommend":
             return _recommend(args)
+        if args.command == "phasing":
+            return _phasing(args)
         fmu = args.fmu if args.fmu else default_fmu_path()
         params = _key_values(args.param, "--param")
         vehicle = _vehicle(args.vehicle)
@@ -305,6 +317,8 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         if args.command == "coupling-step":
             return _coupling_step(args, fmu, params, vehicle)
+        if getattr(args, "hardpoints", None):
+            params = {**hp.column_geometry(**hp.load_hardpoints(args.hardpoints)).fmu_parameters(), **params}
         options = dict(vehicle=vehicle, steering_parameters=params, preset=args.preset, step_size=args.step_size,
                        progress=progress)
         if args.command == "swept-sine":
@@ -357,6 +371,25 @@ def _coupling_step(args, fmu, params, vehicle: Vehicle) -> int:
         print(f"{1e3 * p.step_size:10.3f} {p.growth_rate:11.4f} {p.log_decrement:10.4f} {p.frequency:7.3f}  {p.status}")
     where = "none in the steps run" if math.isnan(limit) else f"{1e3 * limit:.1f} ms"
     print(f"stability limit (the released oscillation stops decaying): {where}; wrote {args.plot} and {csv_path}")
+    return 0
+
+
+def _phasing(args) -> int:
+    geometry = hp.column_geometry(**hp.load_hardpoints(args.hardpoints))
+    if args.json:
+        print(json.dumps({**geometry.as_dict(), "parameters": geometry.fmu_parameters()}, indent=2))
+        return 0
+    rows = [("bend angle beta1 (cardan.bendAngle1)", geometry.bend_angle_1 / DEG, "deg"),
+            ("bend angle beta2 (cardan.bendAngle2)", geometry.bend_angle_2 / DEG, "deg"),
+            ("plane angle psi (cardan.planeAngle)", geometry.plane_angle / DEG, "deg"),
+            ("best phase angle alpha (cardan.phaseAngle)", geometry.phase_angle / DEG, "deg"),
+            ("fluctuation of i_u left (max - min over a turn)", geometry.fluctuation, "1"),
+            ("fluctuation of i_u with the yokes in phase (alpha = 0)", geometry.fluctuation_in_phase, "1"),
+            ("mean i_u", geometry.mean_ratio, "1")]
+    for name, value, unit in rows:
+        print(f"{name:58s} {value:14.6g} {unit}")
+    params = " ".join(f"--param {k}={v:.10g}" for k, v in geometry.fmu_parameters().items())
+    print(f"for a manoeuvre: --hardpoints {args.hardpoints}  (or {params})")
     return 0
 
 
