@@ -1,17 +1,16 @@
 """Steering feel in the harness (issue 9): presets and the vehicle speed, the on-centre weave."""
 
 import json
-import math
 
 import numpy as np
 import pytest
 
 from steering_harness import SteeringModel
 from steering_harness.cli import main
-from steering_harness.fmu import SteeringInstance
+from steering_harness.feel import friction_hysteresis, torque_step
 from steering_harness.manoeuvres import steer_release_history, weave
 from steering_harness.master import CoSimulation
-from steering_harness.units import DEG, GRAVITY, from_kmh
+from steering_harness.units import GRAVITY, from_kmh
 
 
 @pytest.fixture(scope="module")
@@ -87,3 +86,16 @@ def test_weave_subcommand_prints_json(fmu_path, capsys):
     assert main(["weave", "--fmu", fmu_path, "--preset", "column-eps", "--cycles", "1", "2", "--quiet", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["torque_at_zero_ay"]["unit"] == "N.m" and out["torque_at_zero_ay"]["value"] > 0.5
+
+
+def test_slow_sweep_hysteresis_is_twice_the_column_friction(model):
+    base = friction_hysteresis(model)  # the dampings' share at 2 deg/s
+    width = friction_hysteresis(model, steering_parameters={"column.frictionTorque": 0.5})
+    assert width - base == pytest.approx(1.0, rel=0.02)
+
+
+def test_a_hand_torque_step_overshoots_less_with_column_eps(model):
+    manual = torque_step(model, speed=from_kmh(100.0), duration=6.0)
+    eps = torque_step(model, speed=from_kmh(100.0), duration=6.0, preset="column-eps")
+    assert eps["final"] > manual["final"] > 0  # the assist turns the wheel further for the same hand torque
+    assert eps["overshoot"] < 0.5 * manual["overshoot"]

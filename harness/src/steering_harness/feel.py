@@ -27,11 +27,12 @@ import numpy as np
 
 from . import indices as ix
 from . import plots
-from .fmu import SteeringModel
-from .manoeuvres import weave
+from .fmu import ANGLE_MODE, TORQUE_MODE, SteeringInstance, SteeringModel
+from .manoeuvres import steer_release_history, steer_release_indices, weave
+from .master import CoSimulation
 from .output import format_number, json_ready
 from .ratio_study import ratio_curve
-from .units import DEG, to_display
+from .units import DEG, GRAVITY, from_kmh, to_display
 from .vehicle import Vehicle
 
 FEEL_PRESETS = ("manual", "column-eps", "pinion-eps", "rack-eps")
@@ -132,3 +133,114 @@ def readme_lines(summary: dict, folder: str = "feel") -> list[str]:
                      f"{format_number(row['mean_torque_Nm'], 4)} |")
     lines += ["", f"![Torque ripple]({folder}/torque_ripple.png)", ""]
     return lines
+
+
+# --- the figures of the closing note (scripts/feel_figures.py) ------------------------------
+
+class ConstantTorque:
+    """Torque mode: a constant hand torque (N.m) from the start, held."""
+
+    def __init__(self, torque: float) -> None:
+        self.torque = float(torque)
+
+    def command(self, step: int, time: float, yaw_rate: float, lateral_acceleration: float) -> tuple[float, float]:
+        return self.torque, 0.0
+
+
+def steady_turn(fmu_path, *, speed: float, lateral_acceleration: float, preset: str | None = None,
+                steering_parameters: Mapping[str, float] | None = None, vehicle: Vehicle = Vehicle()) -> dict:
+    """A steady turn in angle mode (the steer release's driver, held 2 s): the steering-wheel
+    torque (N.m), angle (rad) and lateral acceleration (m/s^2), means over the last 0.5 s held."""
+    history, release = steer_release_history(fmu_path, speed=speed, lateral_acceleration=lateral_acceleration,
+                                             preset=preset, steering_parameters=steering_parameters,
+                                             vehicle=vehicle, after_release=2.0)
+    held = history[(history["time"] >= release - 0.5) & (history["time"] < release)]
+    return {"torque": float(np.mean(held["steeringWheel.torque"])),
+            "angle": float(np.mean(held["steeringWheel.angle"])),
+            "lateral_acceleration": float(np.mean(held["vehicle.lateralAcceleration"]))}
+
+
+def torque_gradient(fmu_path, *, speed: float, low: float = 0.1 * GRAVITY, high: float = 0.3 * GRAVITY,
+                    preset: str | None = None, steering_parameters: Mapping[str, float] | None = None,
+                    vehicle: Vehicle = Vehicle()) -> dict:
+    """Steering-wheel torque at two steady lateral accelerations and the gradient between them
+    (N.m per m/s^2; both approached from straight ahead, so the friction acts the same way)."""
+    a = steady_turn(fmu_path, speed=speed, lateral_acceleration=low, preset=preset,
+                    steering_parameters=steering_parameters, vehicle=vehicle)
+    b = steady_turn(fmu_path, speed=speed, lateral_acceleration=high, preset=preset,
+                    steering_parameters=steering_parameters, vehicle=vehicle)
+    return {"low": a, "high": b, "gradient": (b["torque"] - a["torque"])
+            / (b["lateral_acceleration"] - a["lateral_acceleration"])}
+
+
+def release_from_angle(fmu_path, *, speed: float, angle: float = 20.0 * DEG, preset: str | None = None,
+                       steering_parameters: Mapping[str, float] | None = None, vehicle: Vehicle = Vehicle(),
+                       after_release: float = 6.0) -> dict:
+    """Hands off from a steady turn held at about ``angle`` (rad; the lateral acceleration is
+    scaled once from a first run): the steering-wheel angle at release and its first peak
+    after (rad), the overshoot ``-peak/angle`` (1) and the ratios of successive half-cycle
+    peaks of the steering-wheel angle about its final value (1, smaller decays faster)."""
+    target = 3.0
+    for _ in range(2):
+        history, release = steer_release_history(fmu_path, speed=speed, lateral_acceleration=target, preset=preset,
+                                                 steering_parameters=steering_parameters, vehicle=vehicle,
+                                                 after_release=after_release)
+        indices = steer_release_indices(history, release_time=release)
+        target *= angle / indices.steering_wheel_angle_at_release
+    after = history[history["time"] >= release]
+    final = float(np.mean(after["steeringWheel.angle"][after["time"] >= after["time"][-1] - 1.0]))
+    _, peaks = ix.half_cycle_peaks(after["time"], after["steeringWheel.angle"] - final)
+    # the first extremum after the release is the angle's first swing through centre (peaks[0]
+    # is the incomplete half-cycle at release, left out by half_cycle_peaks)
+    big = np.abs(peaks) > 1e-3 * abs(indices.steering_wheel_angle_at_release)
+    peaks = peaks[big]
+    ratios = np.abs(peaks[1:] / peaks[:-1]) if peaks.size >= 2 else np.array([])
+    return {"angle_at_release": indices.steering_wheel_angle_at_release,
+            "lateral_acceleration_at_release": indices.lateral_acceleration_at_release,
+            "first_peak": indices.steering_wheel_angle_first_peak,
+            "overshoot": -indices.steering_wheel_angle_first_peak / indices.steering_wheel_angle_at_release,
+            "half_cycle_ratios": ratios.tolist()}
+
+
+def torque_step(fmu_path, *, speed: float, torque: float = 5.0, duration: float = 8.0, preset: str | None = None,
+                steering_parameters: Mapping[str, float] | None = None, vehicle: Vehicle = Vehicle()) -> dict:
+    """A hand-torque step of ``torque`` N.m (torque mode) from straight running: the
+    steering-wheel angle's peak and final value (rad, the mean of the last second) and the
+    overshoot ``peak/final - 1`` (1)."""
+    model = SteeringModel.of(fmu_path)
+    parameters = model.parameter_set(preset, steering_parameters)
+    steps = int(round(duration / 1e-3))
+    with CoSimulation(model, speed=speed, duration=steps * 1e-3, vehicle=vehicle, steering_parameters=parameters,
+                      mode=TORQUE_MODE) as sim:
+        sim.advance(steps, ConstantTorque(torque))
+        history = sim.history()
+    angle = history["steeringWheel.angle"]
+    final = float(np.mean(angle[history["time"] >= history["time"][-1] - 1.0]))
+    peak = float(angle[np.argmax(np.abs(angle))])
+    return {"peak": peak, "final": final, "overshoot": peak / final - 1.0}
+
+
+def friction_hysteresis(fmu_path, *, preset: str | None = None, steering_parameters: Mapping[str, float] | None = None,
+                        amplitude: float = 20.0 * DEG, period: float = 60.0, step_size: float = 0.01) -> float:
+    """The width (N.m) of the steering-wheel torque's loop over the angle at angle 0 in a slow
+    sinusoidal sweep (the FMU alone, standstill, kingpins unloaded, angle mode): 1.25 cycles,
+    the last full cycle measured. With ``amplitude`` 20 deg and ``period`` 60 s the wheel turns at
+    2.1 deg/s at most, where the column damping (0.3 N.m.s/rad) adds 0.02 N.m to the width."""
+    model = SteeringModel.of(fmu_path)
+    parameters = model.parameter_set(preset, steering_parameters)
+    steps = int(round(1.25 * period / step_size))
+    w = 2.0 * math.pi / period
+    vr = model.value_references
+    angle_vr, out_vr = [vr["driver.steeringWheelAngle"]], [vr["steeringWheel.angle"], vr["steeringWheel.torque"]]
+    data = np.empty((steps, 3))
+    with SteeringInstance(model, steering_parameters=parameters, mode=ANGLE_MODE, instance_name="hysteresis") as inst:
+        slave = inst.slave
+        for k in range(steps):
+            t = k * step_size
+            slave.setReal(angle_vr, [amplitude * math.sin(w * t)])
+            slave.setRealInputDerivatives(angle_vr, [1], [amplitude * w * math.cos(w * t)])
+            data[k, 0] = t
+            data[k, 1:] = slave.getReal(out_vr)
+            slave.doStep(t, step_size)
+    last = data[data[:, 0] >= 0.25 * period - 1e-9]
+    return ix.loop_width(last[:, 1], last[:, 2])

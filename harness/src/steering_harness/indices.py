@@ -211,6 +211,12 @@ def _crossings(x, y):
     return y[k] + w * (y[k + 1] - y[k]), np.where(x[k + 1] > x[k], 1.0, -1.0)
 
 
+def loop_width(x, y) -> float:
+    """The width of a hysteresis loop of ``y`` over ``x`` at ``x = 0``: the mean of ``y`` where
+    ``x`` crosses zero upward less its mean where ``x`` crosses downward."""
+    return _branch_width(x, y, "x")[0]
+
+
 def _branch_width(x, y, what: str) -> tuple[float, float]:
     """(y at x = 0 on the rising branch of x) - (y at x = 0 on the falling branch), each the
     mean over the crossings, and the number of crossings of the rarer direction."""
