@@ -73,7 +73,9 @@ pub fn presets_json() -> String {
     let mut out = String::from("{\n");
     for (i, p) in PRESETS.iter().enumerate() {
         out.push_str(&format!("  \"{}\": {{\n    \"description\": \"{}\",\n    \"values\": {{", p.name, p.description));
-        let values: Vec<String> = p.values().iter().map(|(n, v)| format!("\"{n}\": {v:?}")).collect();
+        // Whole numbers as JSON integers (assist.type is an Integer variable), others in full.
+        let number = |v: f64| if v.fract() == 0.0 && v.abs() < 1e15 { format!("{}", v as i64) } else { format!("{v:?}") };
+        let values: Vec<String> = p.values().iter().map(|(n, v)| format!("\"{n}\": {}", number(*v))).collect();
         if !values.is_empty() {
             out.push_str(&format!("\n      {}\n    ", values.join(",\n      ")));
         }
