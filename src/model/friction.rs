@@ -94,6 +94,9 @@ impl Friction {
         let elastic = (breakaway - w).max(0.0);
         let w1 = if travel <= elastic {
             w + travel
+        } else if w >= steady {
+            // Sliding on at the steady deflection: it stays there (and exp is not needed).
+            steady
         } else {
             // Then dw/dx = 1 - w/z_ss: w approaches z_ss exponentially over the length z_ss.
             let start = w.max(breakaway);
