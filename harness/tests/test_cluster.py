@@ -14,6 +14,7 @@ import shutil
 import socket
 import subprocess
 import sys
+import threading
 import time
 
 import pytest
@@ -151,3 +152,29 @@ def test_the_fmu_bytes_are_cached_by_hash_and_checked(fmu_path, tmp_path, monkey
     assert worker.model_from_bytes(content, digest) is first  # opened once per process
     with pytest.raises(ValueError, match="do not hash to"):
         worker.model_from_bytes(content[:-1], "0" * 64)
+
+
+def test_threads_of_one_worker_write_the_cached_fmu_at_once(fmu_path, tmp_path, monkeypatch):
+    """The threads of one Dask worker share a process id: each must write a temporary file
+    of its own before the rename (a shared name made one of them fail in CI)."""
+    monkeypatch.setattr("tempfile.tempdir", str(tmp_path))
+    content = pathlib.Path(fmu_path).read_bytes()
+    digest = content_hash(content)
+    errors = []
+    barrier = threading.Barrier(8)
+
+    def write():
+        barrier.wait()
+        try:
+            worker.model_from_bytes(content, digest)
+        except Exception as error:  # collected and asserted below
+            errors.append(error)
+
+    threads = [threading.Thread(target=write) for _ in range(8)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert errors == []
+    assert (tmp_path / BYTES_CACHE / digest / "SteeringSystem.fmu").read_bytes() == content
+    assert not list((tmp_path / BYTES_CACHE / digest).glob(".*.tmp")), "no temporary file left"

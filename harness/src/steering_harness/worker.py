@@ -65,9 +65,12 @@ def model_from_bytes(content: bytes, digest: str) -> SteeringModel:
         if content_hash(content) != digest:
             raise ValueError(f"the .fmu bytes received on {socket.gethostname()} do not hash to {digest}")
         directory.mkdir(parents=True, exist_ok=True)
-        temporary = directory / f".{os.getpid()}.tmp"
-        temporary.write_bytes(content)
-        os.replace(temporary, path)  # atomic: another process on the host may write the same file
+        # A temporary file of its own for every writer (threads of one worker share a pid),
+        # then an atomic rename: another writer may put the same bytes there first.
+        handle, temporary = tempfile.mkstemp(dir=directory, prefix=".", suffix=".tmp")
+        with os.fdopen(handle, "wb") as file:
+            file.write(content)
+        os.replace(temporary, path)
     return model_at_path(path)
 
 
