@@ -35,8 +35,9 @@ pub struct AssistLaw {
     pub deadband: f64,
     /// `T_max`, N.m.
     pub max_torque: f64,
-    /// `tau_a`, s.
+    /// `tau_a`, s, and its inverse (0 without a lag).
     pub time_constant: f64,
+    pub inverse_time_constant: f64,
     /// `c_a`, N.m.s/rad.
     pub active_damping: f64,
     /// `k_a`, N.m/rad.
@@ -102,7 +103,7 @@ impl AssistLaw {
     /// `T_a = T_a*`).
     #[inline]
     pub fn lag_rate(&self, assist: f64, demand: f64) -> Option<f64> {
-        (self.time_constant > 0.0).then(|| (demand - assist) / self.time_constant)
+        (self.time_constant > 0.0).then(|| (demand - assist) * self.inverse_time_constant)
     }
 }
 
@@ -118,6 +119,7 @@ mod tests {
             deadband: 0.2,
             max_torque: 60.0,
             time_constant: 0.005,
+            inverse_time_constant: 200.0,
             active_damping: 0.3,
             active_return: 2.0,
         }

@@ -161,9 +161,12 @@ impl DoubleCardan {
             return self.drive_kinematics(steering_wheel_angle);
         }
         let d2 = d * d;
-        // sin d and cos d to |d|^9 / 9! and |d|^10 / 10!: below 1e-17 for |d| <= 0.05.
-        let sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
-        let cos_d = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
+        // sin d and cos d to |d|^9 / 9! and |d|^10 / 10!: below 1e-17 for |d| <= 0.05. The
+        // coefficients are reciprocals (a product, not a division, per term).
+        const S: [f64; 4] = [1.0 / 6.0, 1.0 / 20.0, 1.0 / 42.0, 1.0 / 72.0];
+        const C: [f64; 5] = [1.0 / 2.0, 1.0 / 12.0, 1.0 / 30.0, 1.0 / 56.0, 1.0 / 90.0];
+        let sin_d = d * (1.0 - d2 * S[0] * (1.0 - d2 * S[1] * (1.0 - d2 * S[2] * (1.0 - d2 * S[3]))));
+        let cos_d = 1.0 - d2 * C[0] * (1.0 - d2 * C[1] * (1.0 - d2 * C[2] * (1.0 - d2 * C[3] * (1.0 - d2 * C[4]))));
         let s = anchor.sin * cos_d + anchor.cos * sin_d;
         let c = anchor.cos * cos_d - anchor.sin * sin_d;
         let terms = self.output_terms(s, c);
@@ -173,7 +176,8 @@ impl DoubleCardan {
         let x = im / re;
         let change = if re > 0.0 && x.abs() <= NEAR_ANGLE {
             let x2 = x * x;
-            x * (1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0 - x2 * (1.0 / 7.0 - x2 * (1.0 / 9.0 - x2 * (1.0 / 11.0 - x2 / 13.0))))))
+            const A: [f64; 6] = [1.0 / 3.0, 1.0 / 5.0, 1.0 / 7.0, 1.0 / 9.0, 1.0 / 11.0, 1.0 / 13.0];
+            x * (1.0 - x2 * (A[0] - x2 * (A[1] - x2 * (A[2] - x2 * (A[3] - x2 * (A[4] - x2 * A[5]))))))
         } else {
             return self.drive_kinematics(steering_wheel_angle);
         };

@@ -237,6 +237,9 @@ pub struct SteeringSystem {
     assist: Option<AssistLaw>,
     column_friction: Friction,
     rack_friction: Friction,
+    /// `1 / J_sw` and `1 / J_c`, for the equations of motion.
+    inverse_wheel_inertia: f64,
+    inverse_column_inertia: f64,
     max_internal_step: f64,
 }
 
@@ -320,6 +323,7 @@ fn assist_of(p: &Parameters) -> Option<AssistLaw> {
         deadband: p.assist_deadband,
         max_torque: p.assist_max_torque,
         time_constant: p.assist_time_constant,
+        inverse_time_constant: if p.assist_time_constant > 0.0 { 1.0 / p.assist_time_constant } else { 0.0 },
         active_damping: p.assist_active_damping,
         active_return: p.assist_active_return,
     })
@@ -377,6 +381,8 @@ impl SteeringSystem {
             assist,
             column_friction: Friction::NONE,
             rack_friction: Friction::NONE,
+            inverse_wheel_inertia: 1.0 / p.steering_wheel_inertia,
+            inverse_column_inertia: 1.0 / p.column_inertia,
             max_internal_step: MAX_INTERNAL_STEP,
         };
         let column_body = if assist.is_some() { p.column_inertia } else { p.steering_wheel_inertia };
@@ -581,7 +587,7 @@ impl SteeringSystem {
             None => {
                 let rack = self.rack_balance(kin.output_angle, kin.ratio * omega_sw, s, s_dot, moments, 0.0, rack_friction);
                 rates[1] = match driver {
-                    Some(torque) => (torque - p.steering_wheel_damping * omega_sw - column_friction - kin.ratio * rack.gear_torque) / p.steering_wheel_inertia,
+                    Some(torque) => (torque - p.steering_wheel_damping * omega_sw - column_friction - kin.ratio * rack.gear_torque) * self.inverse_wheel_inertia,
                     None => path_acceleration,
                 };
                 rates[2] = omega_sw;
@@ -607,13 +613,13 @@ impl SteeringSystem {
                 let split = self.split(assist);
                 let rack = self.rack_balance(kin.output_angle, kin.ratio * omega_c, s, s_dot, moments, split.rack, rack_friction);
                 rates[1] = match driver {
-                    Some(torque) => (torque - p.steering_wheel_damping * omega_sw - torsion_bar) / p.steering_wheel_inertia,
+                    Some(torque) => (torque - p.steering_wheel_damping * omega_sw - torsion_bar) * self.inverse_wheel_inertia,
                     None => path_acceleration,
                 };
                 rates[2] = omega_c;
                 rates[3] = (torsion_bar - p.column_damping * omega_c - column_friction + split.column
                     - kin.ratio * (rack.gear_torque - split.pinion))
-                    / p.column_inertia;
+                    * self.inverse_column_inertia;
                 (torsion_bar, assist, rack)
             }
         };
@@ -693,7 +699,7 @@ impl SteeringSystem {
                         let kin = self.cardan.near(&anchor, y[0]);
                         let rack = self.rack_balance(kin.output_angle, kin.ratio * y[1], y[2], y[3], moments.at(t), 0.0, 0.0);
                         let wheel_acceleration =
-                            (torque + rate * t - p.steering_wheel_damping * y[1] - kin.ratio * rack.gear_torque) / p.steering_wheel_inertia;
+                            (torque + rate * t - p.steering_wheel_damping * y[1] - kin.ratio * rack.gear_torque) * self.inverse_wheel_inertia;
                         Vector4::new(y[1], wheel_acceleration, y[3], rack.acceleration)
                     });
                 }
