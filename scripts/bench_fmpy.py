@@ -118,10 +118,9 @@ def _prepared(b: Bench):
     return vr_in, (ctypes.c_double * 1)(), vr_out, (ctypes.c_double * 2)()
 
 
-def loop_functions(b: Bench, u: list[float]) -> float:
-    slave, k0 = b.slave, b.step
-    c = slave.component
-    set_real, do_step, get_real = slave.fmi2SetReal, slave.fmi2DoStep, slave.fmi2GetReal
+def _full_loop(b: Bench, u: list[float], set_real, do_step, get_real) -> float:
+    """Times set, doStep and get per step through the given function pointers."""
+    c, k0 = b.slave.component, b.step
     vr_in, inputs, vr_out, outputs = _prepared(b)
     began = time.perf_counter()
     for k, x in enumerate(u, k0):
@@ -130,6 +129,12 @@ def loop_functions(b: Bench, u: list[float]) -> float:
         do_step(c, k * H, H, fmi2True)
         get_real(c, vr_out, 2, outputs)
     return time.perf_counter() - began
+
+
+def loop_functions(b: Bench, u: list[float]) -> float:
+    """Through fmpy's fmi2 wrappers, arrays prepared once (as the harness master calls them)."""
+    slave = b.slave
+    return _full_loop(b, u, slave.fmi2SetReal, slave.fmi2DoStep, slave.fmi2GetReal)
 
 
 def _raw(b: Bench):
@@ -138,16 +143,8 @@ def _raw(b: Bench):
 
 
 def loop_ctypes(b: Bench, u: list[float]) -> float:
-    c, k0 = b.slave.component, b.step
-    set_real, do_step, get_real = _raw(b)
-    vr_in, inputs, vr_out, outputs = _prepared(b)
-    began = time.perf_counter()
-    for k, x in enumerate(u, k0):
-        inputs[0] = x
-        set_real(c, vr_in, 1, inputs)
-        do_step(c, k * H, H, fmi2True)
-        get_real(c, vr_out, 2, outputs)
-    return time.perf_counter() - began
+    """Through the bare ctypes function pointers."""
+    return _full_loop(b, u, *_raw(b))
 
 
 def loop_set_step(b: Bench, u: list[float]) -> float:
