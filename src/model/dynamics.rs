@@ -802,7 +802,7 @@ impl SteeringSystem {
     /// equation), if one exists within the linkage's range.
     fn rack_at_rest(&self, output_angle: f64, rack_assist: f64, moments: &KingpinMoments) -> Option<f64> {
         let residual = |s: f64| {
-            self.gear.rack_force(self.gear.torque(output_angle, 0.0, s, 0.0) + rack_assist, s)
+            self.gear.torque_and_rack_force(output_angle, 0.0, s, 0.0, rack_assist).1
                 + self.linkage.kinematics(s).rack_force(moments.left, moments.right)
                 + self.stop_force(s, 0.0)
         };

@@ -65,37 +65,18 @@ impl RackAndPinion {
     /// Pinion angle `theta_p(s)` (rad) that meshes with rack position `s` (m).
     #[inline]
     pub fn pinion_angle(&self, rack_position: f64) -> f64 {
-        let base = rack_position / self.pinion_radius;
         match self.ratio {
-            VariableRatio::Constant => base,
-            VariableRatio::Blend { start, end, step } => {
-                let x = rack_position.abs();
-                if x <= start {
-                    return base;
-                }
-                let width = end - start;
-                let blended = if x < end { width * smoothstep_integral((x - start) / width) } else { 0.5 * width + (x - end) };
-                base + rack_position.signum() * step * blended
-            }
+            VariableRatio::Constant => rack_position / self.pinion_radius,
+            VariableRatio::Blend { start, end, step } => self.blend(rack_position, start, end, step).0,
         }
     }
 
     /// Pinion angle per metre of rack `q(s) = d theta_p / ds`, rad/m.
     #[inline]
     pub fn ratio(&self, rack_position: f64) -> f64 {
-        let base = 1.0 / self.pinion_radius;
         match self.ratio {
-            VariableRatio::Constant => base,
-            VariableRatio::Blend { start, end, step } => {
-                let x = rack_position.abs();
-                if x <= start {
-                    base
-                } else if x < end {
-                    base + step * smoothstep((x - start) / (end - start))
-                } else {
-                    base + step
-                }
-            }
+            VariableRatio::Constant => 1.0 / self.pinion_radius,
+            VariableRatio::Blend { start, end, step } => self.blend(rack_position, start, end, step).1,
         }
     }
 
@@ -159,11 +140,13 @@ impl RackAndPinion {
     /// from the output-shaft angle and speed and the rack position and velocity.
     #[inline]
     pub fn torque(&self, output_angle: f64, output_speed: f64, rack_position: f64, rack_velocity: f64) -> f64 {
-        let pinion_speed = match self.ratio {
-            VariableRatio::Constant => rack_velocity / self.pinion_radius,
-            VariableRatio::Blend { .. } => self.ratio(rack_position) * rack_velocity,
-        };
-        self.stiffness * self.windup(output_angle, rack_position) + self.damping * (output_speed - pinion_speed)
+        match self.ratio {
+            VariableRatio::Constant => {
+                self.stiffness * (output_angle - rack_position / self.pinion_radius)
+                    + self.damping * (output_speed - rack_velocity / self.pinion_radius)
+            }
+            VariableRatio::Blend { .. } => self.torque_and_rack_force(output_angle, output_speed, rack_position, rack_velocity, 0.0).0,
+        }
     }
 
     /// Force on the rack of a torque on the pinion, `q(s) T`, N.
