@@ -10,7 +10,7 @@
 //! input, not of the integrator.
 
 use steering_fmu::model::integrator::substeps;
-use steering_fmu::model::{Drive, KingpinMoments, Parameters, SteeringSystem};
+use steering_fmu::model::{Drive, Loads, Parameters, SteeringSystem};
 
 const STEP: f64 = 1e-3;
 const DURATION: f64 = 10.0;
@@ -46,8 +46,8 @@ enum Host {
 
 /// Left and right wheel angles at every communication point.
 fn run(system: &SteeringSystem, substeps: usize, host: Host) -> Vec<(f64, f64)> {
-    let mut state = system.rest_state(0.0, &KingpinMoments::default()).unwrap();
-    let mut moments = KingpinMoments::default();
+    let mut state = system.rest_state(0.0, &Loads::default()).unwrap();
+    let mut moments = Loads::default();
     let n = (DURATION / STEP).round() as usize;
     let mut wheels = Vec::with_capacity(n);
     for k in 0..n {
@@ -62,7 +62,7 @@ fn run(system: &SteeringSystem, substeps: usize, host: Host) -> Vec<(f64, f64)> 
         };
         let out = system.outputs(&state, drive, &moments);
         wheels.push((out.wheel_angle_left, out.wheel_angle_right));
-        moments = KingpinMoments::new(-ALIGNING_STIFFNESS * out.wheel_angle_left, -ALIGNING_STIFFNESS * out.wheel_angle_right);
+        moments = Loads::new(-ALIGNING_STIFFNESS * out.wheel_angle_left, -ALIGNING_STIFFNESS * out.wheel_angle_right);
         state = system.step_with_substeps(&state, drive, &moments, STEP, substeps).unwrap();
     }
     wheels

@@ -3,7 +3,7 @@
 //! copy of it. No C types here; `mod.rs` does the pointer work and the logging.
 
 use super::state_machine::ModelState;
-use crate::model::{ParameterId, Drive, KingpinMoments, Outputs, Parameters, State, StepError, SteeringSystem};
+use crate::model::{ParameterId, Drive, Loads, Outputs, Parameters, State, StepError, SteeringSystem};
 
 /// The driver's input mode (variable driver.mode).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -183,9 +183,9 @@ impl Simulation {
         self.outputs = None;
     }
 
-    fn moments(&self) -> KingpinMoments {
+    fn moments(&self) -> Loads {
         let d = &self.derivatives;
-        KingpinMoments {
+        Loads {
             left: self.inputs.moment_left,
             right: self.inputs.moment_right,
             left_rate: d.moment_left_rate.unwrap_or(0.0),

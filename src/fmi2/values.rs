@@ -204,7 +204,7 @@ mod presets;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{Drive, KingpinMoments, SteeringSystem};
+    use crate::model::{Drive, Loads, SteeringSystem};
 
     /// Every preset names parameters only, builds, and released from 20 deg of steering at
     /// 100 km/h against tyre-like aligning moments comes back to rest.
@@ -219,7 +219,7 @@ mod tests {
                 *p.field_mut(id) = value;
             }
             let system = SteeringSystem::build(&p).unwrap_or_else(|e| panic!("{}: {}", preset.name, e.message));
-            let mut loads = KingpinMoments { vehicle_speed: 100.0 / 3.6, ..Default::default() };
+            let mut loads = Loads { vehicle_speed: 100.0 / 3.6, ..Default::default() };
             let mut state = system.rest_state(20f64.to_radians(), &loads).unwrap();
             let drive = Drive::Torque { torque: 0.0, rate: 0.0 };
             let mut peak_late: f64 = 0.0;

@@ -165,11 +165,12 @@ impl State {
     }
 }
 
-/// Kingpin moments from the tyres, N.m, positive when they steer that wheel left, with
-/// their rates (N.m/s) for the moments' course within a communication step; and what the
-/// assist reads from the car: its speed and a host's own assist torque.
+/// What acts on the steering from the car over a communication step: the kingpin moments
+/// from the tyres, N.m, positive when they steer that wheel left, with their rates (N.m/s)
+/// for the moments' course within the step; and what the assist reads: the vehicle speed and
+/// a host's own assist torque.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct KingpinMoments {
+pub struct Loads {
     pub left: f64,
     pub right: f64,
     pub left_rate: f64,
@@ -180,10 +181,10 @@ pub struct KingpinMoments {
     pub external_assist: f64,
 }
 
-impl KingpinMoments {
+impl Loads {
     /// Constant moments.
     pub fn new(left: f64, right: f64) -> Self {
-        KingpinMoments { left, right, ..Default::default() }
+        Loads { left, right, ..Default::default() }
     }
 
     /// The moments `t` seconds after the start of the step.
@@ -260,12 +261,12 @@ struct Balance {
     rack_friction: f64,
 }
 
-/// The friction bristles at the start of a substep, with the column angle and rack position
-/// there: within the substep each deflection is the exact map of the displacement since
-/// (`Friction::deflect`), not an integrated state, so the bristles' fast relaxation in
-/// sliding never limits the step.
+/// What holds over a substep, taken at its start: the friction bristles with the column
+/// angle and rack position there (within the substep each deflection is the exact map of
+/// the displacement since, `Friction::deflect`, not an integrated state, so the bristles'
+/// fast relaxation in sliding never limits the step), and the assist's speed factors.
 #[derive(Clone, Copy)]
-struct Bristles {
+struct SubstepAnchors {
     column_angle: f64,
     column: f64,
     rack_position: f64,
@@ -274,12 +275,12 @@ struct Bristles {
     speed: AtSpeed,
 }
 
-impl Bristles {
+impl SubstepAnchors {
     /// The anchors of the state `y` (full state vector).
-    fn of(system: &SteeringSystem, y: &SVector<f64, 9>, loads: &KingpinMoments) -> Self {
+    fn of(system: &SteeringSystem, y: &SVector<f64, 9>, loads: &Loads) -> Self {
         let column_angle = if system.assist.is_some() { y[2] } else { y[0] };
         let speed = system.assist.map_or(AtSpeed { gain: 0.0, schedule: 0.0 }, |law| law.at_speed(loads.vehicle_speed));
-        Bristles { column_angle, column: y[7], rack_position: y[4], rack: y[8], speed }
+        SubstepAnchors { column_angle, column: y[7], rack_position: y[4], rack: y[8], speed }
     }
 
     /// The deflections at column angle `theta_c` and rack position `s`.
@@ -566,11 +567,11 @@ impl SteeringSystem {
         &self,
         y: &SVector<f64, 9>,
         kin: &CardanKinematics,
-        bristles: &Bristles,
+        bristles: &SubstepAnchors,
         driver: Option<f64>,
         path_acceleration: f64,
         moments: (f64, f64),
-        loads: &KingpinMoments,
+        loads: &Loads,
     ) -> Balance {
         let p = &self.parameters;
         let (theta_sw, omega_sw) = (y[0], y[1]);
@@ -579,7 +580,7 @@ impl SteeringSystem {
         let (column_bristle, rack_bristle) = bristles.at(self, theta_c, s);
         let column_friction = self.column_friction.force(column_bristle, omega_c);
         let rack_friction = self.rack_friction.force(rack_bristle, s_dot);
-        // The bristles are no integrated states: they follow the displacement (see Bristles).
+        // The bristles are no integrated states: they follow the displacement (see SubstepAnchors).
         let mut rates = SVector::<f64, 9>::zeros();
         rates[0] = omega_sw;
         rates[4] = s_dot;
@@ -629,7 +630,7 @@ impl SteeringSystem {
 
     /// Advances `state` by `dt` under `drive` and constant kingpin `moments`. On failure the
     /// caller keeps its old state.
-    pub fn step(&self, state: &State, drive: Drive, moments: &KingpinMoments, dt: f64) -> Result<State, StepError> {
+    pub fn step(&self, state: &State, drive: Drive, moments: &Loads, dt: f64) -> Result<State, StepError> {
         let needed = dt / self.max_internal_step;
         if !(needed <= MAX_SUBSTEPS as f64) {
             return Err(StepError::TooLong { substeps: needed });
@@ -642,7 +643,7 @@ impl SteeringSystem {
         &self,
         state: &State,
         drive: Drive,
-        moments: &KingpinMoments,
+        moments: &Loads,
         dt: f64,
         n: usize,
     ) -> Result<State, StepError> {
@@ -657,7 +658,7 @@ impl SteeringSystem {
     }
 
     /// The manual system without friction on its own small state.
-    fn plain_step(&self, state: &State, drive: Drive, moments: &KingpinMoments, dt: f64, n: usize) -> State {
+    fn plain_step(&self, state: &State, drive: Drive, moments: &Loads, dt: f64, n: usize) -> State {
         let h = dt / n as f64;
         let (angle, speed, rack_position, rack_velocity) = match drive {
             Drive::Angle { angle, speed, acceleration } => {
@@ -718,7 +719,7 @@ impl SteeringSystem {
     }
 
     /// Assist, torsion bar and friction on the full state.
-    fn full_step(&self, state: &State, drive: Drive, moments: &KingpinMoments, dt: f64, n: usize) -> State {
+    fn full_step(&self, state: &State, drive: Drive, moments: &Loads, dt: f64, n: usize) -> State {
         let h = dt / n as f64;
         let mut y = state.to_vector();
         if let Drive::Angle { angle, speed, .. } = drive {
@@ -729,7 +730,7 @@ impl SteeringSystem {
         for k in 0..n {
             let t0 = k as f64 * h;
             let anchor = self.cardan.anchor(y[column]);
-            let bristles = Bristles::of(self, &y, moments);
+            let bristles = SubstepAnchors::of(self, &y, moments);
             y = rk4_step(&y, h, |tau, y| {
                 let t = t0 + tau;
                 let kin = self.cardan.near(&anchor, y[column]);
@@ -800,7 +801,7 @@ impl SteeringSystem {
     /// The rack position where gear torque (with a pinion-equivalent rack assist), kingpin
     /// moments and end stops balance for an output-shaft angle (Newton on the static rack
     /// equation), if one exists within the linkage's range.
-    fn rack_at_rest(&self, output_angle: f64, rack_assist: f64, moments: &KingpinMoments) -> Option<f64> {
+    fn rack_at_rest(&self, output_angle: f64, rack_assist: f64, moments: &Loads) -> Option<f64> {
         let residual = |s: f64| {
             self.gear.torque_and_rack_force(output_angle, 0.0, s, 0.0, rack_assist).1
                 + self.linkage.kinematics(s).rack_force(moments.left, moments.right)
@@ -837,7 +838,7 @@ impl SteeringSystem {
     /// gear torque, kingpin moments and end stops balance, and with assist the lower column
     /// where torsion bar, assist and gear balance; friction bristles relaxed. Fails when no
     /// such rack position exists within the linkage's range.
-    pub fn rest_state(&self, steering_wheel_angle: f64, moments: &KingpinMoments) -> Result<State, StepError> {
+    pub fn rest_state(&self, steering_wheel_angle: f64, moments: &Loads) -> Result<State, StepError> {
         let Some(law) = self.assist else {
             let output_angle = self.cardan.drive_kinematics(steering_wheel_angle).output_angle;
             let s = self.rack_at_rest(output_angle, 0.0, moments).ok_or(StepError::NonFinite)?;
@@ -889,7 +890,7 @@ impl SteeringSystem {
 
     /// What the model reports for `state` under `drive` and `moments`. In angle input the
     /// steering wheel's angle, speed and acceleration are the drive's.
-    pub fn outputs(&self, state: &State, drive: Drive, moments: &KingpinMoments) -> Outputs {
+    pub fn outputs(&self, state: &State, drive: Drive, moments: &Loads) -> Outputs {
         let (angle, speed) = match drive {
             Drive::Angle { angle, speed, .. } => (angle, speed),
             Drive::Torque { .. } => (state.steering_wheel_angle, state.steering_wheel_speed),
@@ -908,7 +909,7 @@ impl SteeringSystem {
             (gear_torque, kin.ratio * gear_torque, 0.0, 0.0, 0.0)
         } else {
             let y = shown.to_vector();
-            let b = self.balance(&y, &kin, &Bristles::of(self, &y, moments), driver, acceleration, (moments.left, moments.right), moments);
+            let b = self.balance(&y, &kin, &SubstepAnchors::of(self, &y, moments), driver, acceleration, (moments.left, moments.right), moments);
             (b.gear_torque, b.torsion_bar_torque, b.assist_torque, b.column_friction, b.rack_friction)
         };
         let steering_wheel_torque = match drive {
@@ -989,7 +990,7 @@ mod tests {
     #[test]
     fn on_centre_overall_ratio_matches_design() {
         let system = system_with(|_| {});
-        let out = system.outputs(&State::default(), Drive::Angle { angle: 0.0, speed: 0.0, acceleration: 0.0 }, &KingpinMoments::default());
+        let out = system.outputs(&State::default(), Drive::Angle { angle: 0.0, speed: 0.0, acceleration: 0.0 }, &Loads::default());
         assert!((out.overall_ratio - 14.9).abs() < 0.15, "overall ratio {}", out.overall_ratio);
     }
 
@@ -1003,7 +1004,7 @@ mod tests {
         // Start wound up: steering wheel turned 6 deg against a centred rack, both at rest.
         let mut state = State { steering_wheel_angle: 0.1, column_angle: 0.1, ..State::default() };
         let e0 = system.energy(&state);
-        let moments = KingpinMoments::default();
+        let moments = Loads::default();
         let mut worst: f64 = 0.0;
         // 0.1 ms steps: the undamped gear mode (about 210 rad/s) is resolved to |h lambda| = 0.02,
         // where RK4's amplitude error over 10 s is of order 1e-7.
@@ -1027,7 +1028,7 @@ mod tests {
             let mut state = start;
             let n = (0.5 / dt).round() as usize;
             for _ in 0..n {
-                state = system.step(&state, Drive::Torque { torque: 0.0, rate: 0.0 }, &KingpinMoments::default(), dt).unwrap();
+                state = system.step(&state, Drive::Torque { torque: 0.0, rate: 0.0 }, &Loads::default(), dt).unwrap();
             }
             (system.energy(&state) - system.energy(&start)).abs()
         };
@@ -1041,7 +1042,7 @@ mod tests {
         // Torque mode, constant kingpin moments, damped to equilibrium: the driver torque must
         // balance -i_u r_p (M_L delta_L' + M_R delta_R').
         let system = system_with(|_| {});
-        let moments = KingpinMoments::new(-15.0, -10.0);
+        let moments = Loads::new(-15.0, -10.0);
         let torque = 1.6;
         let mut state = system.rest_state(0.3, &moments).unwrap();
         for _ in 0..60_000 {
@@ -1057,7 +1058,7 @@ mod tests {
     #[test]
     fn rest_state_balances_the_rack() {
         let system = system_with(|_| {});
-        let moments = KingpinMoments::new(30.0, -10.0);
+        let moments = Loads::new(30.0, -10.0);
         let state = system.rest_state(0.8, &moments).unwrap();
         let out = system.outputs(&state, Drive::Angle { angle: 0.8, speed: 0.0, acceleration: 0.0 }, &moments);
         let residual = out.pinion_torque / system.gear().pinion_radius + out.rack_force;
@@ -1067,7 +1068,7 @@ mod tests {
     #[test]
     fn end_stop_holds_the_rack_near_its_limit() {
         let system = system_with(|_| {});
-        let moments = KingpinMoments::default();
+        let moments = Loads::default();
         // A large steady driver torque drives the rack into the left stop.
         let mut state = State::default();
         for _ in 0..5_000 {
@@ -1089,10 +1090,10 @@ mod tests {
         // Rack on gear: sqrt(k_g / (r_p^2 M)) is about 6000 rad/s with M near 36 kg.
         assert!(stiff.max_internal_step() < 0.1e-3, "{}", stiff.max_internal_step());
         // And the stiff system integrates stably at a 1 ms communication step.
-        let mut state = stiff.rest_state(0.0, &KingpinMoments::default()).unwrap();
+        let mut state = stiff.rest_state(0.0, &Loads::default()).unwrap();
         for k in 0..2000 {
             let angle = 0.3 * (k as f64 * 1e-3 * 6.0).sin();
-            state = stiff.step(&state, Drive::Angle { angle, speed: 1.8 * (k as f64 * 6e-3).cos(), acceleration: 0.0 }, &KingpinMoments::default(), 1e-3).unwrap();
+            state = stiff.step(&state, Drive::Angle { angle, speed: 1.8 * (k as f64 * 6e-3).cos(), acceleration: 0.0 }, &Loads::default(), 1e-3).unwrap();
         }
         let windup = stiff.gear().windup(stiff.cardan().kinematics(state.steering_wheel_angle).output_angle, state.rack_position);
         assert!(windup.abs() < 1e-3, "the stiff gear barely winds up: {windup}");
@@ -1105,25 +1106,25 @@ mod tests {
         let err = SteeringSystem::build(&p).unwrap_err();
         assert!(err.message.contains("rack.stopStiffness"), "{}", err.message);
         let stiff = system_with(|p| p.gear_stiffness = 1e7);
-        let state = stiff.rest_state(0.0, &KingpinMoments::default()).unwrap();
+        let state = stiff.rest_state(0.0, &Loads::default()).unwrap();
         let drive = Drive::Torque { torque: 0.0, rate: 0.0 };
-        assert!(matches!(stiff.step(&state, drive, &KingpinMoments::default(), 1e4), Err(StepError::TooLong { .. })));
+        assert!(matches!(stiff.step(&state, drive, &Loads::default(), 1e4), Err(StepError::TooLong { .. })));
     }
 
     #[test]
     fn non_finite_state_is_refused() {
         let system = system_with(|_| {});
         let state = State::default();
-        let err = system.step(&state, Drive::Torque { torque: f64::NAN, rate: 0.0 }, &KingpinMoments::default(), 1e-3);
+        let err = system.step(&state, Drive::Torque { torque: f64::NAN, rate: 0.0 }, &Loads::default(), 1e-3);
         assert_eq!(err, Err(StepError::NonFinite));
     }
 
     #[test]
     fn angle_input_follows_the_prescribed_path() {
         let system = system_with(|_| {});
-        let state = system.rest_state(0.0, &KingpinMoments::default()).unwrap();
+        let state = system.rest_state(0.0, &Loads::default()).unwrap();
         let next = system
-            .step(&state, Drive::Angle { angle: 0.1, speed: 2.0, acceleration: -4.0 }, &KingpinMoments::default(), 0.01)
+            .step(&state, Drive::Angle { angle: 0.1, speed: 2.0, acceleration: -4.0 }, &Loads::default(), 0.01)
             .unwrap();
         assert!((next.steering_wheel_angle - (0.1 + 0.02 - 0.0002)).abs() < 1e-15);
         assert!((next.steering_wheel_speed - (2.0 - 0.04)).abs() < 1e-15);
@@ -1160,8 +1161,8 @@ mod feel_tests {
         for k in 0..n {
             let t = k as f64 * h;
             let drive = Drive::Torque { torque: torque(t), rate: 0.0 };
-            let wheels = system.outputs(state, drive, &KingpinMoments::default());
-            let moments = KingpinMoments::new(-aligning * wheels.wheel_angle_left, -aligning * wheels.wheel_angle_right);
+            let wheels = system.outputs(state, drive, &Loads::default());
+            let moments = Loads::new(-aligning * wheels.wheel_angle_left, -aligning * wheels.wheel_angle_right);
             *state = system.step(state, drive, &moments, h).unwrap();
             watch(t + h, &system.outputs(state, Drive::Torque { torque: torque(t + h), rate: 0.0 }, &moments));
         }
@@ -1353,7 +1354,7 @@ mod feel_tests {
             p.assist_gain = 0.0;
             p.assist_time_constant = 0.005;
         });
-        let mut moments = KingpinMoments::default();
+        let mut moments = Loads::default();
         moments.external_assist = 5.0;
         let mut state = State::default();
         let drive = Drive::Angle { angle: 0.0, speed: 0.0, acceleration: 0.0 };
@@ -1385,13 +1386,13 @@ mod feel_tests {
             p.rack_damping = 0.0;
         });
         // Wound up 0.2 rad at 4 rad of steering wheel, the rack in the blend at rest.
-        let rest = system.rest_state(4.0, &KingpinMoments::default()).unwrap();
+        let rest = system.rest_state(4.0, &Loads::default()).unwrap();
         assert!(rest.rack_position > 0.02 && rest.rack_position < 0.05, "in the blend: {}", rest.rack_position);
         let mut state = State { steering_wheel_angle: 4.2, column_angle: 4.2, ..rest };
         let e0 = system.energy(&state);
         let mut worst: f64 = 0.0;
         for _ in 0..20_000 {
-            state = system.step(&state, Drive::Torque { torque: 0.0, rate: 0.0 }, &KingpinMoments::default(), 1e-4).unwrap();
+            state = system.step(&state, Drive::Torque { torque: 0.0, rate: 0.0 }, &Loads::default(), 1e-4).unwrap();
             worst = worst.max((system.energy(&state) - e0).abs() / e0);
         }
         assert!(worst < 1e-6, "relative energy drift {worst:e}");
@@ -1401,12 +1402,12 @@ mod feel_tests {
     fn the_overall_ratio_is_the_derivative_of_steering_wheel_over_mean_wheel_angle() {
         let system = system_with(variable_ratio);
         let mean = |angle: f64| {
-            let state = system.rest_state(angle, &KingpinMoments::default()).unwrap();
-            system.outputs(&state, Drive::Angle { angle, speed: 0.0, acceleration: 0.0 }, &KingpinMoments::default()).wheel_angle_mean
+            let state = system.rest_state(angle, &Loads::default()).unwrap();
+            system.outputs(&state, Drive::Angle { angle, speed: 0.0, acceleration: 0.0 }, &Loads::default()).wheel_angle_mean
         };
         for angle in [0.5, 2.9, 4.0, 6.0, -5.0] {
-            let state = system.rest_state(angle, &KingpinMoments::default()).unwrap();
-            let out = system.outputs(&state, Drive::Angle { angle, speed: 0.0, acceleration: 0.0 }, &KingpinMoments::default());
+            let state = system.rest_state(angle, &Loads::default()).unwrap();
+            let out = system.outputs(&state, Drive::Angle { angle, speed: 0.0, acceleration: 0.0 }, &Loads::default());
             let h = 1e-4;
             let numeric = 2.0 * h / (mean(angle + h) - mean(angle - h));
             assert!((numeric - out.overall_ratio).abs() < 1e-6 * numeric, "at {angle} rad: {numeric} vs {}", out.overall_ratio);
@@ -1451,7 +1452,7 @@ mod rest_tests {
         let mut state = State { rack_velocity: 1e-3, ..State::default() };
         let drive = Drive::Angle { angle: 0.0, speed: 0.0, acceleration: 0.0 };
         for _ in 0..60_000 {
-            state = system.step(&state, drive, &KingpinMoments::default(), 1e-3).unwrap();
+            state = system.step(&state, drive, &Loads::default(), 1e-3).unwrap();
             for x in [state.rack_velocity, state.rack_position] {
                 assert!(x == 0.0 || x.abs() >= f64::MIN_POSITIVE, "subnormal {x:e}");
             }
@@ -1480,9 +1481,9 @@ mod friction_step_tests {
             let mut t = 0.0;
             while t < 0.5 {
                 let drive = Drive::Angle { angle: rate * t, speed: rate, acceleration: 0.0 };
-                state = system.step(&state, drive, &KingpinMoments::default(), h).unwrap_or_else(|e| panic!("h = {h}: {e}"));
+                state = system.step(&state, drive, &Loads::default(), h).unwrap_or_else(|e| panic!("h = {h}: {e}"));
                 t += h;
-                let out = system.outputs(&state, Drive::Angle { angle: rate * t, speed: rate, acceleration: 0.0 }, &KingpinMoments::default());
+                let out = system.outputs(&state, Drive::Angle { angle: rate * t, speed: rate, acceleration: 0.0 }, &Loads::default());
                 if t > 0.25 {
                     levels.push((out.column_friction_torque, out.rack_friction_force));
                 }

@@ -11,6 +11,6 @@ pub mod linkage;
 pub mod outputs;
 pub mod params;
 
-pub use dynamics::{Drive, KingpinMoments, State, StepError, SteeringSystem};
+pub use dynamics::{Drive, Loads, State, StepError, SteeringSystem};
 pub use outputs::{OutputId, Outputs};
 pub use params::{ParameterError, ParameterId, Parameters};
