@@ -178,17 +178,17 @@ fn main() {
         assert_eq!((fmu.setup)(featured, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
         assert_eq!((fmu.enter)(featured), fmi2Status_fmi2OK);
         if has_feel {
-        assert_eq!((fmu.set_integer)(featured, &vr("assist.type"), 1, &1), fmi2Status_fmi2OK);
-        for (variable, value) in [
-            ("column.frictionTorque", 0.5),
-            ("rack.frictionForce", 250.0),
-            ("assist.activeDamping", 0.3),
-            ("assist.activeReturn", 2.0),
-            ("gear.pinionRadiusEnd", 0.0065),
-            ("vehicle.speed", 80.0 / 3.6),
-        ] {
-            assert_eq!((fmu.set_real)(featured, &vr(variable), 1, &value), fmi2Status_fmi2OK, "{variable}");
-        }
+            assert_eq!((fmu.set_integer)(featured, &vr("assist.type"), 1, &1), fmi2Status_fmi2OK);
+            for (variable, value) in [
+                ("column.frictionTorque", 0.5),
+                ("rack.frictionForce", 250.0),
+                ("assist.activeDamping", 0.3),
+                ("assist.activeReturn", 2.0),
+                ("gear.pinionRadiusEnd", 0.0065),
+                ("vehicle.speed", 80.0 / 3.6),
+            ] {
+                assert_eq!((fmu.set_real)(featured, &vr(variable), 1, &value), fmi2Status_fmi2OK, "{variable}");
+            }
         }
         assert_eq!((fmu.exit)(featured), fmi2Status_fmi2OK);
         let mut t = 0.0;
