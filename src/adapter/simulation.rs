@@ -2,7 +2,7 @@
 //! the call state, in one plain `Copy` struct with no pointers, so a saved FMU state is a
 //! copy of it. No C types here; `mod.rs` does the pointer work and the logging.
 
-use super::state_machine::ModelState;
+use super::state_machine::{Interface, ModelState};
 use crate::model::{ParameterId, Drive, Loads, Outputs, Parameters, State, StepError, SteeringSystem};
 
 /// The driver's input mode (variable driver.mode).
@@ -62,6 +62,8 @@ pub enum StepRefusal {
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Simulation {
+    /// The standard and kind of instance the host asked for.
+    pub interface: Interface,
     pub model_state: ModelState,
     pub parameters: Parameters,
     /// Built from `parameters` when initialisation ends; None before.
@@ -86,9 +88,17 @@ pub struct Simulation {
     pub(super) outputs: Option<Outputs>,
 }
 
+impl Simulation {
+    /// A simulation just instantiated for `interface`.
+    pub fn new(interface: Interface) -> Self {
+        Simulation { interface, ..Simulation::default() }
+    }
+}
+
 impl Default for Simulation {
     fn default() -> Self {
         Simulation {
+            interface: Interface::Fmi2CoSimulation,
             model_state: ModelState::Instantiated,
             parameters: Parameters::default(),
             system: None,

@@ -24,11 +24,11 @@ use std::collections::HashMap;
 
 use super::simulation::{Mode, Simulation};
 use crate::model::SteeringSystem;
-use super::state_machine::ModelState;
+use super::state_machine::{Interface, ModelState};
 use super::values::{self, InputId, Role, GUID, MODEL_NAME};
 
 const MAGIC: &[u8; 8] = b"STEERFMU";
-pub const FORMAT_VERSION: u16 = 3;
+pub const FORMAT_VERSION: u16 = 4;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Value {
@@ -55,6 +55,7 @@ fn model_state_from(code: i64) -> Option<ModelState> {
 fn records(sim: &Simulation) -> Vec<(String, Value)> {
     let mut r: Vec<(String, Value)> = Vec::with_capacity(64);
     let mut push = |name: &str, value: Value| r.push((name.to_string(), value));
+    push("fmi.interface", Value::Int(sim.interface as i64));
     push("fmi.modelState", Value::Int(model_state_code(sim.model_state)));
     push("fmi.initialised", Value::Int(sim.system.is_some() as i64));
     for v in values::all_variables() {
@@ -232,6 +233,8 @@ fn simulation_from(found: &HashMap<&str, Value>) -> Result<Simulation, String> {
     };
 
     let mut sim = Simulation::default();
+    let interface = int("fmi.interface")?;
+    sim.interface = Interface::ALL.iter().copied().find(|i| *i as i64 == interface).ok_or("record fmi.interface names no interface")?;
     sim.model_state = model_state_from(int("fmi.modelState")?).ok_or("record fmi.modelState names no state")?;
     for v in values::all_variables() {
         match v.role {

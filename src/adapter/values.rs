@@ -83,6 +83,10 @@ fn settable(v: &Variable, state: ModelState) -> Result<(), String> {
         (ModelState::Instantiated | ModelState::InitializationMode, _) => true,
         (ModelState::StepComplete, Causality::Input) => true,
         (ModelState::StepComplete, Causality::Parameter) => v.variability == Variability::Tunable,
+        // Model Exchange: inputs and tunable parameters at events, continuous inputs between.
+        (ModelState::EventMode, Causality::Input) => true,
+        (ModelState::EventMode, Causality::Parameter) => v.variability == Variability::Tunable,
+        (ModelState::ContinuousTimeMode, Causality::Input) => v.variability == Variability::Continuous,
         _ => false,
     };
     if ok {

@@ -1,0 +1,346 @@
+//! What every FMI interface of the FMU shares, whichever standard and kind of instance the
+//! host asked for: the instance behind the C pointer, the call wrapper that checks the state
+//! table and catches panics, all-or-nothing set calls, saved states, logging, and the
+//! simulation that sits over the physics core. `crate::fmi2` and `crate::fmi3` export the C
+//! functions of their standards over this; neither owns any physics.
+
+pub mod logging;
+pub mod saved_state;
+pub mod simulation;
+pub mod state_machine;
+pub mod values;
+
+use std::ffi::{c_void, CStr};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ptr;
+
+use logging::{Category, Logger};
+use simulation::Simulation;
+use state_machine::{Function, Interface, ModelState};
+use values::{Kind, Refusal, Role};
+
+/// The status of a call, the same numbers in FMI 2.0 and 3.0.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u32)]
+pub enum Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+}
+
+/// Marks a live instance, so a stale or foreign pointer is refused instead of used.
+const MAGIC: u64 = 0x5354_4545_5249_4e47; // "STEERING"
+
+/// What an `fmi2Component` or `fmi3Instance` points to.
+pub struct Instance {
+    magic: u64,
+    pub logger: Logger,
+    pub logging_on: bool,
+    pub sim: Simulation,
+}
+
+impl Instance {
+    /// A new instance on the heap, as the host's pointer.
+    pub fn create(logger: Logger, logging_on: bool, interface: Interface) -> *mut c_void {
+        Box::into_raw(Box::new(Instance { magic: MAGIC, logger, logging_on, sim: Simulation::new(interface) })) as *mut c_void
+    }
+
+    /// Frees the instance behind `c`, if it is one of ours.
+    ///
+    /// # Safety
+    /// `c` must be null or a pointer from [`Instance::create`] not yet freed.
+    pub unsafe fn free(c: *mut c_void) {
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            if let Some(instance) = instance(c) {
+                instance.logger.event("freeing the instance");
+                instance.magic = 0;
+                drop(Box::from_raw(instance as *mut Instance));
+            }
+        }));
+    }
+
+    /// Logs `message` as an error of `function` and enters the error state.
+    pub fn error(&mut self, function: &str, message: &str) -> Status {
+        self.logger.log(Category::StatusError, Status::Error, &format!("{function}: {message}"));
+        if self.sim.model_state != ModelState::Fatal {
+            self.sim.model_state = ModelState::Error;
+        }
+        Status::Error
+    }
+
+    /// Logs `message` as a discard of `function`.
+    pub fn discard(&self, function: &str, message: &str) -> Status {
+        self.logger.log(Category::StatusDiscard, Status::Discard, &format!("{function}: {message}"));
+        Status::Discard
+    }
+
+    /// Back to the state after instantiation (the interface is kept).
+    pub fn reset(&mut self) {
+        self.sim = Simulation::new(self.sim.interface);
+        self.logger.reset(self.logging_on);
+        self.logger.event("reset to the state after instantiation");
+    }
+}
+
+/// The instance behind `c`, if it is one of ours and alive.
+///
+/// # Safety
+/// `c` must be null or a pointer returned by [`Instance::create`] and not yet freed.
+unsafe fn instance<'a>(c: *mut c_void) -> Option<&'a mut Instance> {
+    let instance = (c as *mut Instance).as_mut()?;
+    (instance.magic == MAGIC).then_some(instance)
+}
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
+
+/// Runs `body` for the instance `c` if `function` is allowed in its state; turns an `Err`
+/// or a panic into a logged error.
+pub fn call(c: *mut c_void, function: Function, name: &str, body: impl FnOnce(&mut Instance) -> Result<Status, String>) -> Status {
+    // SAFETY: the standard requires c to come from Instantiate; null and foreign pointers
+    // are refused.
+    let Some(instance) = (unsafe { instance(c) }) else {
+        return Status::Error;
+    };
+    let (interface, state) = (instance.sim.interface, instance.sim.model_state);
+    if !function.is_allowed_in(interface, state) {
+        let message = format!("not allowed in state {state:?} (allowed in: {})", function.allowed_states(interface));
+        return instance.error(name, &message);
+    }
+    if instance.logger.is_enabled(Category::All) {
+        instance.logger.log(Category::All, Status::Ok, &format!("{name} in state {state:?}"));
+    }
+    let instance_ptr = instance as *mut Instance;
+    match catch_unwind(AssertUnwindSafe(|| body(instance))) {
+        Ok(Ok(status)) => status,
+        Ok(Err(message)) => {
+            // SAFETY: the body has returned, so no other borrow of the instance is alive.
+            unsafe { &mut *instance_ptr }.error(name, &message)
+        }
+        Err(payload) => {
+            let message = format!("internal error: {}", panic_message(payload.as_ref()));
+            // SAFETY: as above; the panicking borrow has unwound.
+            unsafe { &mut *instance_ptr }.error(name, &message)
+        }
+    }
+}
+
+/// A slice from a C array, refusing null when elements are expected.
+///
+/// # Safety
+/// `p` must point to `n` valid elements when not null.
+pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+    if n == 0 {
+        Ok(&[])
+    } else if p.is_null() {
+        Err(format!("{what} is a null pointer for {n} elements"))
+    } else {
+        Ok(std::slice::from_raw_parts(p, n))
+    }
+}
+
+/// # Safety
+/// As [`slice`], for writing.
+pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+    if n == 0 {
+        Ok(&mut [])
+    } else if p.is_null() {
+        Err(format!("{what} is a null pointer for {n} elements"))
+    } else {
+        Ok(std::slice::from_raw_parts_mut(p, n))
+    }
+}
+
+/// # Safety
+/// `p` must be null or a NUL-terminated string.
+pub unsafe fn c_string<'a>(p: *const std::ffi::c_char) -> Option<&'a str> {
+    if p.is_null() {
+        None
+    } else {
+        CStr::from_ptr(p).to_str().ok()
+    }
+}
+
+/// Writes `value` to `out` and answers OK, or refuses a null pointer.
+pub fn answer<T>(out: *mut T, value: T) -> Result<Status, String> {
+    // SAFETY: the host passes a pointer to one T (checked for null).
+    match unsafe { out.as_mut() } {
+        Some(out) => {
+            *out = value;
+            Ok(Status::Ok)
+        }
+        None => Err("value is a null pointer".into()),
+    }
+}
+
+/// Applies `set` to every value reference of `vrs` with its value `value_at(i)`, all or
+/// nothing: a refused value leaves every variable as it was. A refused value is a discard
+/// (the instance goes on as if the call had not been made); a call the standard does not
+/// allow is an error.
+///
+/// A batch of inputs only (what a master sends every step) is applied in place, with the
+/// few fields inputs touch saved to undo a refusal; any other batch runs on a copy of the
+/// simulation, which is kept only if every value is accepted (a parameter may rebuild the
+/// system and fail).
+pub fn set_all<T: Copy>(
+    instance: &mut Instance,
+    function: &str,
+    vrs: &[u32],
+    value_at: impl Fn(usize) -> T,
+    kind: Kind,
+    set: impl Fn(&mut Simulation, &values::Variable, T) -> Result<(), Refusal>,
+) -> Result<Status, String> {
+    let inputs_only = vrs.iter().all(|&vr| values::variable(vr, kind).is_ok_and(|v| matches!(v.role, Role::Input(_))));
+    let outcome = if inputs_only && vrs.len() == 1 {
+        // One input is refused before anything is written: nothing to undo.
+        set_each(&mut instance.sim, vrs, &value_at, kind, &set)
+    } else if inputs_only {
+        let saved = instance.sim.input_snapshot();
+        let outcome = set_each(&mut instance.sim, vrs, &value_at, kind, &set);
+        if outcome.is_err() {
+            instance.sim.restore_inputs(saved);
+        }
+        outcome
+    } else {
+        let mut trial = instance.sim;
+        let outcome = set_each(&mut trial, vrs, &value_at, kind, &set);
+        if outcome.is_ok() {
+            instance.sim = trial;
+        }
+        outcome
+    };
+    match outcome {
+        Ok(()) => Ok(Status::Ok),
+        Err(Refusal::Call(message)) => Err(message),
+        Err(Refusal::Value(message)) => Ok(instance.discard(function, &format!("{message}; nothing was changed"))),
+    }
+}
+
+fn set_each<T: Copy>(
+    sim: &mut Simulation,
+    vrs: &[u32],
+    value_at: &impl Fn(usize) -> T,
+    kind: Kind,
+    set: &impl Fn(&mut Simulation, &values::Variable, T) -> Result<(), Refusal>,
+) -> Result<(), Refusal> {
+    for (i, &vr) in vrs.iter().enumerate() {
+        set(sim, values::variable(vr, kind)?, value_at(i))?;
+    }
+    Ok(())
+}
+
+/// The model has no variables of `kind` (Boolean, String, ...): any value reference is
+/// unknown.
+pub fn no_variables_of(kind: &str, vrs: &[u32]) -> Result<Status, String> {
+    match vrs.first() {
+        None => Ok(Status::Ok),
+        Some(vr) => Err(format!("unknown value reference {vr}: {} has no {kind} variables", values::MODEL_NAME)),
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Saved FMU states
+// ---------------------------------------------------------------------------------------
+
+/// What an `fmi2FMUstate` / `fmi3FMUState` points to: a copy of an instance's whole
+/// simulation.
+struct SavedState {
+    magic: u64,
+    sim: Simulation,
+}
+
+const SAVED_MAGIC: u64 = 0x5354_4545_5253_4156; // "STEERSAV"
+
+/// The saved state behind `p`, if it is one of ours.
+///
+/// # Safety
+/// `p` must be null or a pointer from [`store`] not yet freed.
+unsafe fn saved<'a>(p: *mut c_void) -> Result<&'a mut SavedState, String> {
+    match (p as *mut SavedState).as_mut() {
+        Some(s) if s.magic == SAVED_MAGIC => Ok(s),
+        Some(_) => Err("the FMU state pointer is not a state of this FMU".into()),
+        None => Err("the FMU state is a null pointer".into()),
+    }
+}
+
+/// Stores `sim` in `*slot`: into the state already there, or a new one.
+///
+/// # Safety
+/// `slot` must be null or point to a writable state pointer.
+pub unsafe fn store(slot: *mut *mut c_void, sim: Simulation) -> Result<Status, String> {
+    let slot = slot.as_mut().ok_or("FMUstate is a null pointer")?;
+    if slot.is_null() {
+        *slot = Box::into_raw(Box::new(SavedState { magic: SAVED_MAGIC, sim })) as *mut c_void;
+    } else {
+        saved(*slot)?.sim = sim;
+    }
+    Ok(Status::Ok)
+}
+
+/// The simulation saved in `state`, ready to be made the instance's.
+///
+/// # Safety
+/// As [`saved`].
+pub unsafe fn restore(instance: &mut Instance, state: *mut c_void) -> Result<Status, String> {
+    let mut sim = saved(state)?.sim;
+    if sim.interface != instance.sim.interface {
+        return Err(format!("the FMU state was saved by a {:?} instance; this one is {:?}", sim.interface, instance.sim.interface));
+    }
+    sim.invalidate_outputs();
+    instance.sim = sim;
+    Ok(Status::Ok)
+}
+
+/// Frees the state in `*slot` and sets it to null.
+///
+/// # Safety
+/// `slot` must be null or point to a state pointer from [`store`] or null.
+pub unsafe fn free_state(slot: *mut *mut c_void) -> Result<Status, String> {
+    let Some(slot) = slot.as_mut() else { return Ok(Status::Ok) };
+    if slot.is_null() {
+        return Ok(Status::Ok);
+    }
+    let s = saved(*slot)?;
+    s.magic = 0;
+    drop(Box::from_raw(s as *mut SavedState));
+    *slot = ptr::null_mut();
+    Ok(Status::Ok)
+}
+
+/// The serialized form of `state`.
+///
+/// # Safety
+/// As [`saved`].
+pub unsafe fn serialized(state: *mut c_void) -> Result<Vec<u8>, String> {
+    Ok(saved_state::serialize(&saved(state)?.sim))
+}
+
+/// Copies the serialized `state` into the host's buffer of `size` bytes.
+///
+/// # Safety
+/// `bytes` must point to `size` writable bytes; `state` as [`saved`].
+pub unsafe fn serialize_into(state: *mut c_void, bytes: *mut u8, size: usize) -> Result<Status, String> {
+    let blob = serialized(state)?;
+    if size != blob.len() {
+        return Err(format!("size = {size} does not match the serialized size {} (ask for the serialized size first)", blob.len()));
+    }
+    slice_mut(bytes, size, "serializedState")?.copy_from_slice(&blob);
+    Ok(Status::Ok)
+}
+
+/// Reads a serialized state into `*slot`.
+///
+/// # Safety
+/// `bytes` must point to `size` bytes; `slot` as [`store`].
+pub unsafe fn deserialize_into(bytes: *const u8, size: usize, slot: *mut *mut c_void) -> Result<Status, String> {
+    let blob = slice(bytes, size, "serializedState")?;
+    let sim = saved_state::deserialize(blob).map_err(|e| format!("the serialized state is refused: {e}"))?;
+    store(slot, sim)
+}
