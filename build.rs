@@ -27,6 +27,8 @@ mod params;
 mod outputs;
 #[path = "modelDescription/variables.rs"]
 mod variables;
+#[path = "modelDescription/structure.rs"]
+mod structure;
 #[path = "modelDescription/xml.rs"]
 mod xml;
 #[path = "modelDescription/documentation.rs"]

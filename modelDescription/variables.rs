@@ -19,6 +19,8 @@ pub enum Causality {
     CalculatedParameter,
     Input,
     Output,
+    /// Neither input nor output: the state derivatives, readable but never set.
+    Local,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -51,13 +53,16 @@ const DEG: f64 = 180.0 / std::f64::consts::PI;
 pub const UNITS: &[Unit] = &[
     Unit { name: "rad", kg: 0, m: 0, s: 0, rad: 1, display: &[("deg", DEG)] },
     Unit { name: "rad/s", kg: 0, m: 0, s: -1, rad: 1, display: &[("deg/s", DEG)] },
+    Unit { name: "rad/s2", kg: 0, m: 0, s: -2, rad: 1, display: &[("deg/s2", DEG)] },
     Unit { name: "rad/m", kg: 0, m: -1, s: 0, rad: 1, display: &[("deg/mm", DEG / 1000.0)] },
     Unit { name: "m", kg: 0, m: 1, s: 0, rad: 0, display: &[("mm", 1000.0)] },
     Unit { name: "m/s", kg: 0, m: 1, s: -1, rad: 0, display: &[("mm/s", 1000.0), ("km/h", 3.6)] },
+    Unit { name: "m/s2", kg: 0, m: 1, s: -2, rad: 0, display: &[("mm/s2", 1000.0)] },
     Unit { name: "m/rad", kg: 0, m: 1, s: 0, rad: -1, display: &[("mm/deg", 1000.0 / DEG)] },
     Unit { name: "s", kg: 0, m: 0, s: 1, rad: 0, display: &[] },
     Unit { name: "N", kg: 1, m: 1, s: -2, rad: 0, display: &[] },
     Unit { name: "N.m", kg: 1, m: 2, s: -2, rad: 0, display: &[] },
+    Unit { name: "N.m/s", kg: 1, m: 2, s: -3, rad: 0, display: &[] },
     Unit { name: "J", kg: 1, m: 2, s: -2, rad: 0, display: &[] },
     Unit { name: "kg", kg: 1, m: 0, s: 0, rad: 0, display: &[] },
     Unit { name: "kg.m2", kg: 1, m: 2, s: 0, rad: 0, display: &[] },
@@ -82,13 +87,18 @@ pub enum InputId {
 }
 
 /// What a variable is bound to: an input, a quantity of the model's outputs, a parameter
-/// of the physics core, or the calculated base angle of the linkage.
+/// of the physics core, the calculated base angle of the linkage, a continuous state that
+/// no output quantity reports, or a state derivative.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Role {
     Input(InputId),
     Output(OutputId),
     Parameter(ParameterId),
     LinkageBaseAngle,
+    /// Element `i` of the continuous state vector (see [`STATES`]).
+    State(usize),
+    /// Derivative of element `i` of the continuous state vector: `der(STATES[i])`.
+    Derivative(usize),
 }
 
 pub struct Variable {
@@ -106,8 +116,10 @@ pub struct Variable {
     pub max: Option<f64>,
     pub description: &'static str,
     /// For outputs: the inputs it depends on directly (no state in between) at a
-    /// communication point; everything else an output shows comes from the state. For
-    /// calculated parameters: the parameters it is calculated from.
+    /// communication point; everything else an output shows comes from the state (the
+    /// ModelStructure adds the states, see structure.rs). For state derivatives: every
+    /// known (states and inputs) it depends on. For calculated parameters: the parameters
+    /// it is calculated from.
     pub depends_on: &'static [Var],
 }
 
@@ -183,6 +195,33 @@ const fn parameter(
     }
 }
 
+/// A state-derivative row `der(<state>)`: local (read, never set), continuous, in the
+/// state's unit per second; `depends_on` lists every state and input it depends on.
+const fn derivative(
+    state: usize,
+    name: &'static str,
+    unit: &'static str,
+    display_unit: Option<&'static str>,
+    depends_on: &'static [Var],
+    description: &'static str,
+) -> Variable {
+    Variable {
+        var: UNSET,
+        role: Role::Derivative(state),
+        name,
+        kind: Kind::Real,
+        causality: Causality::Local,
+        variability: Variability::Continuous,
+        unit,
+        display_unit,
+        start: None,
+        min: None,
+        max: None,
+        description,
+        depends_on,
+    }
+}
+
 /// Declares the table: each row's identifier becomes a variant of [`Var`] in row order,
 /// which is the value reference, so a new variable is one row.
 macro_rules! variables {
@@ -210,6 +249,26 @@ const MOMENTS: &[Var] = &[KingpinMomentLeft, KingpinMomentRight];
 /// the host's torque at once.
 const ASSIST_INPUTS: &[Var] = &[DriverMode, DriverSteeringWheelAngle, VehicleSpeed, AssistTorqueExternal];
 const STATE_ONLY: &[Var] = &[];
+
+// What each state derivative depends on (states and inputs; parameters are not knowns in
+// FMI 2.0). The steering wheel's and the rack's positions integrate their speeds; the
+// steering wheel's acceleration sees the torsion bar (both bodies' angles and speeds), the
+// gear (the rack) and the driver; the lower column, the rack and the assist see
+// everything the assist reads as well, and the rack the kingpin moments.
+const DER_SW_SPEED: &[Var] = &[
+    SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity,
+    DriverMode, DriverSteeringWheelAngle, DriverSteeringWheelTorque,
+];
+const DER_COLUMN_ANGLE: &[Var] = &[SteeringWheelSpeed, ColumnSpeed];
+const DER_WITH_ASSIST: &[Var] = &[
+    SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity, AssistTorque,
+    DriverMode, DriverSteeringWheelAngle, DriverSteeringWheelTorque, VehicleSpeed, AssistTorqueExternal,
+];
+const DER_RACK_VELOCITY: &[Var] = &[
+    SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity, AssistTorque,
+    DriverMode, DriverSteeringWheelAngle, DriverSteeringWheelTorque, KingpinMomentLeft, KingpinMomentRight,
+    VehicleSpeed, AssistTorqueExternal,
+];
 
 variables! {
     DriverMode => Variable {
@@ -374,6 +433,80 @@ variables! {
         "Rack travel s_1 where the ratio blend starts (the pinion radius is gear.pinionRadius within +-s_1)"),
     GearVariableRatioEnd => parameter(ParameterId::VariableRatioEnd, Fixed, "m", Some("mm"),
         "Rack travel s_2 where the ratio blend ends (greater than s_1 when the ratio varies)"),
+    // Model Exchange: the one state no output quantity reports, and the state derivatives
+    // in state order (STATES). Appended: value references are positions.
+    ColumnSpeed => Variable {
+        var: UNSET,
+        role: Role::State(3),
+        name: "column.speed",
+        kind: Kind::Real,
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        unit: "rad/s",
+        display_unit: Some("deg/s"),
+        start: None,
+        min: None,
+        max: None,
+        description: "Lower-column speed omega_c (the steering wheel's without assist)",
+        depends_on: ANGLE_PATH,
+    },
+    DerSteeringWheelAngle => derivative(0, "der(steeringWheel.angle)", "rad/s", Some("deg/s"), &[SteeringWheelSpeed],
+        "Derivative of the continuous state steeringWheel.angle"),
+    DerSteeringWheelSpeed => derivative(1, "der(steeringWheel.speed)", "rad/s2", Some("deg/s2"), DER_SW_SPEED,
+        "Derivative of the continuous state steeringWheel.speed: the steering wheel's angular acceleration"),
+    DerColumnAngle => derivative(2, "der(column.angle)", "rad/s", Some("deg/s"), DER_COLUMN_ANGLE,
+        "Derivative of the continuous state column.angle"),
+    DerColumnSpeed => derivative(3, "der(column.speed)", "rad/s2", Some("deg/s2"), DER_WITH_ASSIST,
+        "Derivative of the continuous state column.speed: the lower column's angular acceleration"),
+    DerRackPosition => derivative(4, "der(rack.position)", "m/s", Some("mm/s"), &[RackVelocity],
+        "Derivative of the continuous state rack.position"),
+    DerRackVelocity => derivative(5, "der(rack.velocity)", "m/s2", Some("mm/s2"), DER_RACK_VELOCITY,
+        "Derivative of the continuous state rack.velocity: the rack's acceleration"),
+    DerAssistTorque => derivative(6, "der(assist.torque)", "N.m/s", None, DER_WITH_ASSIST,
+        "Derivative of the continuous state assist.torque (the assist's first-order lag)"),
+}
+
+/// The continuous state vector of Model Exchange, in the order of fmi2GetContinuousStates
+/// (and of ModelStructure's Derivatives): the variable each element is.
+pub const STATES: [Var; 7] =
+    [SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity, AssistTorque];
+
+/// The derivative variable of each state, in the same order.
+pub const DERIVATIVES: [Var; 7] =
+    [DerSteeringWheelAngle, DerSteeringWheelSpeed, DerColumnAngle, DerColumnSpeed, DerRackPosition, DerRackVelocity, DerAssistTorque];
+
+/// FMI 3.0 declares the independent variable `time` as a variable of its own. It is not a
+/// row of the table (FMI 2.0 leaves it implicit), so it takes a value reference outside
+/// the table's range: rows appended later keep theirs, and time keeps its own.
+pub const TIME_VALUE_REFERENCE: u32 = 1000;
+
+// Compile-time checks: every state-derivative row is der(STATES[i]) at DERIVATIVES[i], a
+// Role::State row sits where STATES says, every state is a continuous Real output, and the
+// table stays below time's value reference.
+const _: () = {
+    assert!(VARIABLES.len() < TIME_VALUE_REFERENCE as usize, "the table has reached time's FMI 3.0 value reference");
+    let mut i = 0;
+    while i < VARIABLES.len() {
+        match VARIABLES[i].role {
+            Role::Derivative(k) => assert!(k < DERIVATIVES.len() && DERIVATIVES[k] as usize == i, "a derivative row out of place"),
+            Role::State(k) => assert!(k < STATES.len() && STATES[k] as usize == i, "a state row out of place"),
+            _ => {}
+        }
+        i += 1;
+    }
+    let mut k = 0;
+    while k < STATES.len() {
+        let state = &VARIABLES[STATES[k] as usize];
+        assert!(matches!(state.kind, Kind::Real) && matches!(state.variability, Variability::Continuous));
+        assert!(matches!(state.causality, Causality::Output), "every state is an output");
+        assert!(matches!(VARIABLES[DERIVATIVES[k] as usize].role, Role::Derivative(j) if j == k));
+        k += 1;
+    }
+};
+
+/// The position of `var` in the continuous state vector, if it is a state.
+pub fn state_index(var: Var) -> Option<usize> {
+    STATES.iter().position(|&s| s == var)
 }
 
 impl Var {
@@ -390,8 +523,8 @@ impl Var {
 /// Log categories declared in modelDescription.xml, with descriptions.
 pub const LOG_CATEGORIES: &[(&str, &str)] = &[
     ("logEvents", "Mode switches, initialisation and resets"),
-    ("logStatusDiscard", "Calls that return fmi2Discard: refused values (NaN, infinite, out of range), which change nothing, and steps that would leave the linkage's reach"),
-    ("logStatusError", "Calls that return fmi2Error: calls in the wrong state, null pointers, unknown value references"),
+    ("logStatusDiscard", "Calls that return Discard (fmi2Discard, fmi3Discard): refused values (NaN, infinite, out of range), which change nothing, and steps that would leave the linkage's reach"),
+    ("logStatusError", "Calls that return Error (fmi2Error, fmi3Error): calls in the wrong state, null pointers, unknown value references"),
     ("logAll", "Every call into the FMU"),
 ];
 
@@ -402,8 +535,15 @@ pub const MODEL_DESCRIPTION: &str =
 pub const DEFAULT_STOP_TIME: f64 = 10.0;
 pub const DEFAULT_STEP_SIZE: f64 = 1.0e-3;
 
-/// What the FMU can do: written into the CoSimulation element and obeyed by the adapter.
+/// What the FMU can do: written into the ModelExchange and CoSimulation elements of both
+/// model descriptions (FMI 2.0 and 3.0) and obeyed by the adapter. Co-Simulation flags that
+/// FMI 3.0 dropped (canInterpolateInputs) are FMI 2.0 only; the FMI 3.0 ones this struct has
+/// no field for are false (no intermediate update, no early return, no event mode).
 pub struct Capabilities {
+    /// Model Exchange: the FMU needs fmi2CompletedIntegratorStep / fmi3CompletedIntegratorStep
+    /// after every accepted integrator step (FMI 2.0 writes the negation,
+    /// completedIntegratorStepNotNeeded).
+    pub needs_completed_integrator_step: bool,
     pub can_handle_variable_communication_step_size: bool,
     pub can_interpolate_inputs: bool,
     pub max_output_derivative_order: u32,
@@ -413,10 +553,11 @@ pub struct Capabilities {
 }
 
 pub const CAPABILITIES: Capabilities = Capabilities {
+    needs_completed_integrator_step: true,
     can_handle_variable_communication_step_size: true,
     can_interpolate_inputs: true,
     max_output_derivative_order: 0,
     can_get_and_set_fmu_state: true,
     can_serialize_fmu_state: true,
-    provides_directional_derivative: false,
+    provides_directional_derivative: true,
 };

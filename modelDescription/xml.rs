@@ -1,17 +1,21 @@
-// Writes modelDescription.xml from the variable table (variables.rs). Used by build.rs.
+// Writes the FMI 2.0 modelDescription.xml (Model Exchange and Co-Simulation) from the
+// variable table (variables.rs), and holds what the FMI 3.0 writer (xml3.rs) shares with
+// it: numbers, flags, causality and variability names, units, log categories and the
+// default experiment. Used by build.rs.
 
 use std::io;
 
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 
+use super::structure::{self, initial, Unknown};
 use super::variables::*;
 
-fn number(x: f64) -> String {
+pub fn number(x: f64) -> String {
     format!("{x:?}")
 }
 
-fn flag(b: bool) -> &'static str {
+pub fn flag(b: bool) -> &'static str {
     if b {
         "true"
     } else {
@@ -19,30 +23,22 @@ fn flag(b: bool) -> &'static str {
     }
 }
 
-fn causality(c: Causality) -> &'static str {
+pub fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculatedParameter",
         Causality::Input => "input",
         Causality::Output => "output",
+        Causality::Local => "local",
     }
 }
 
-fn variability(v: Variability) -> &'static str {
+pub fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Fixed => "fixed",
         Variability::Tunable => "tunable",
         Variability::Discrete => "discrete",
         Variability::Continuous => "continuous",
-    }
-}
-
-/// The `initial` attribute, where the standard allows one (never on inputs).
-pub fn initial(v: &Variable) -> Option<&'static str> {
-    match v.causality {
-        Causality::Input => None,
-        Causality::Parameter => Some("exact"),
-        Causality::CalculatedParameter | Causality::Output => Some("calculated"),
     }
 }
 
@@ -69,14 +65,11 @@ pub fn model_description(guid: &str, version: &str) -> io::Result<String> {
         .with_attribute(("variableNamingConvention", "structured"))
         .with_attribute(("numberOfEventIndicators", "0"))
         .write_inner_content(|w| {
+            model_exchange(w)?;
             co_simulation(w)?;
             unit_definitions(w)?;
             log_categories(w)?;
-            w.create_element("DefaultExperiment")
-                .with_attribute(("startTime", "0.0"))
-                .with_attribute(("stopTime", number(DEFAULT_STOP_TIME).as_str()))
-                .with_attribute(("stepSize", number(DEFAULT_STEP_SIZE).as_str()))
-                .write_empty()?;
+            default_experiment(w)?;
             w.create_element("ModelVariables").write_inner_content(|w| {
                 for v in VARIABLES {
                     scalar_variable(w, v)?;
@@ -90,7 +83,23 @@ pub fn model_description(guid: &str, version: &str) -> io::Result<String> {
     Ok(text)
 }
 
-type Xml = Writer<Vec<u8>>;
+pub type Xml = Writer<Vec<u8>>;
+
+/// The ModelExchange element: what the FMU can do, from CAPABILITIES.
+fn model_exchange(w: &mut Xml) -> io::Result<()> {
+    let c = &CAPABILITIES;
+    w.create_element("ModelExchange")
+        .with_attribute(("modelIdentifier", MODEL_NAME))
+        .with_attribute(("needsExecutionTool", "false"))
+        .with_attribute(("completedIntegratorStepNotNeeded", flag(!c.needs_completed_integrator_step)))
+        .with_attribute(("canBeInstantiatedOnlyOncePerProcess", "false"))
+        .with_attribute(("canNotUseMemoryManagementFunctions", "true"))
+        .with_attribute(("canGetAndSetFMUstate", flag(c.can_get_and_set_fmu_state)))
+        .with_attribute(("canSerializeFMUstate", flag(c.can_serialize_fmu_state)))
+        .with_attribute(("providesDirectionalDerivative", flag(c.provides_directional_derivative)))
+        .write_empty()?;
+    Ok(())
+}
 
 /// The CoSimulation element: what the FMU can do, from CAPABILITIES.
 fn co_simulation(w: &mut Xml) -> io::Result<()> {
@@ -111,8 +120,8 @@ fn co_simulation(w: &mut Xml) -> io::Result<()> {
     Ok(())
 }
 
-/// Every unit with its SI base-unit exponents and display units.
-fn unit_definitions(w: &mut Xml) -> io::Result<()> {
+/// Every unit with its SI base-unit exponents and display units (the same in FMI 3.0).
+pub fn unit_definitions(w: &mut Xml) -> io::Result<()> {
     w.create_element("UnitDefinitions").write_inner_content(|w| {
         for unit in UNITS {
             w.create_element("Unit").with_attribute(("name", unit.name)).write_inner_content(|w| {
@@ -137,7 +146,7 @@ fn unit_definitions(w: &mut Xml) -> io::Result<()> {
     Ok(())
 }
 
-fn log_categories(w: &mut Xml) -> io::Result<()> {
+pub fn log_categories(w: &mut Xml) -> io::Result<()> {
     w.create_element("LogCategories").write_inner_content(|w| {
         for (name, description) in LOG_CATEGORIES {
             w.create_element("Category")
@@ -150,30 +159,40 @@ fn log_categories(w: &mut Xml) -> io::Result<()> {
     Ok(())
 }
 
-/// Outputs with their direct dependencies, and the initial unknowns.
+/// 10 s at a 1 ms step (the same in FMI 3.0).
+pub fn default_experiment(w: &mut Xml) -> io::Result<()> {
+    w.create_element("DefaultExperiment")
+        .with_attribute(("startTime", "0.0"))
+        .with_attribute(("stopTime", number(DEFAULT_STOP_TIME).as_str()))
+        .with_attribute(("stepSize", number(DEFAULT_STEP_SIZE).as_str()))
+        .write_empty()?;
+    Ok(())
+}
+
+/// One `<Unknown>` of the ModelStructure.
+fn unknown(w: &mut Xml, u: &Unknown) -> io::Result<()> {
+    let mut e = w.create_element("Unknown").with_attribute(("index", index(u.var).as_str()));
+    if let Some(list) = &u.dependencies {
+        e = e.with_attribute(("dependencies", dependencies(list).as_str()));
+    }
+    e.write_empty()?;
+    Ok(())
+}
+
+/// Outputs and state derivatives with their dependencies, and the initial unknowns
+/// (structure.rs says which and on what).
 fn model_structure(w: &mut Xml) -> io::Result<()> {
     w.create_element("ModelStructure").write_inner_content(|w| {
-        w.create_element("Outputs").write_inner_content(|w| {
-            for v in VARIABLES.iter().filter(|v| v.causality == Causality::Output) {
-                w.create_element("Unknown")
-                    .with_attribute(("index", index(v.var).as_str()))
-                    .with_attribute(("dependencies", dependencies(v.depends_on).as_str()))
-                    .write_empty()?;
-            }
-            Ok(())
-        })?;
-        w.create_element("InitialUnknowns").write_inner_content(|w| {
-            for v in VARIABLES.iter().filter(|v| initial(v) == Some("calculated")) {
-                let mut unknown = w.create_element("Unknown").with_attribute(("index", index(v.var).as_str()));
-                // Outputs at initialisation depend on every input and parameter (the
-                // rack starts in static equilibrium): no attribute says exactly that.
-                if v.causality == Causality::CalculatedParameter {
-                    unknown = unknown.with_attribute(("dependencies", dependencies(v.depends_on).as_str()));
+        for (element, list) in
+            [("Outputs", structure::outputs()), ("Derivatives", structure::derivatives()), ("InitialUnknowns", structure::initial_unknowns())]
+        {
+            w.create_element(element).write_inner_content(|w| {
+                for u in &list {
+                    unknown(w, u)?;
                 }
-                unknown.write_empty()?;
-            }
-            Ok(())
-        })?;
+                Ok(())
+            })?;
+        }
         Ok(())
     })?;
     Ok(())
@@ -199,6 +218,9 @@ fn scalar_variable(w: &mut Writer<Vec<u8>>, v: &Variable) -> io::Result<()> {
                 }
                 if let Some(d) = v.display_unit {
                     e = e.with_attribute(("displayUnit", d));
+                }
+                if let Some(state) = structure::derivative_of(v) {
+                    e = e.with_attribute(("derivative", index(state).as_str()));
                 }
                 e
             }

@@ -62,7 +62,7 @@ fn records(sim: &Simulation) -> Vec<(String, Value)> {
             Role::Parameter(id) => push(v.name, Value::Real(sim.parameters.get(id))),
             Role::Input(InputId::Mode) => push(v.name, Value::Int(sim.inputs.mode as i64)),
             Role::Input(input) => push(v.name, Value::Real(values::input_value(&sim.inputs, input).expect("a Real input has a field"))),
-            Role::Output(_) | Role::LinkageBaseAngle => {}
+            Role::Output(_) | Role::LinkageBaseAngle | Role::State(_) | Role::Derivative(_) => {}
         }
     }
     let d = &sim.derivatives;
@@ -238,7 +238,7 @@ fn simulation_from(found: &HashMap<&str, Value>) -> Result<Simulation, String> {
             Role::Parameter(id) => *sim.parameters.field_mut(id) = real(v.name)?,
             Role::Input(InputId::Mode) => sim.inputs.mode = mode(int(v.name)?).ok_or("record driver.mode must be 1 or 2")?,
             Role::Input(input) => values::set_input_value(&mut sim.inputs, input, real(v.name)?),
-            Role::Output(_) | Role::LinkageBaseAngle => {}
+            Role::Output(_) | Role::LinkageBaseAngle | Role::State(_) | Role::Derivative(_) => {}
         }
     }
     sim.parameters.check_each().map_err(|e| e.message)?;

@@ -105,6 +105,9 @@ pub fn get_real(sim: &mut Simulation, v: &Variable) -> Result<f64, String> {
         Role::Input(input) => input_value(&sim.inputs, input).ok_or_else(|| format!("{} has no Real value", v.name)),
         Role::Output(quantity) => Ok(sim.outputs()?.get(quantity)),
         Role::LinkageBaseAngle => Ok(sim.system()?.linkage().base_angle()),
+        // Placeholders until the adapter reads the state vector.
+        Role::State(i) => Err(format!("{} (continuous state {i}) cannot be read yet: the state vector is not wired up", v.name)),
+        Role::Derivative(_) => Err(format!("{} is available in Model Exchange only", v.name)),
     }
 }
 
@@ -122,7 +125,9 @@ pub fn set_real(sim: &mut Simulation, v: &Variable, value: f64) -> Result<(), Re
             }
         }
         Role::Parameter(id) => set_parameter(sim, id, value)?,
-        Role::Output(_) | Role::LinkageBaseAngle => return Err(Refusal::Call(format!("{} cannot be set", v.name))),
+        Role::Output(_) | Role::LinkageBaseAngle | Role::State(_) | Role::Derivative(_) => {
+            return Err(Refusal::Call(format!("{} cannot be set", v.name)))
+        }
     }
     sim.invalidate_outputs();
     Ok(())
@@ -254,6 +259,8 @@ mod tests {
                     Causality::Parameter
                 }
                 Role::LinkageBaseAngle => Causality::CalculatedParameter,
+                Role::State(_) => Causality::Output,
+                Role::Derivative(_) => Causality::Local,
             };
             assert_eq!(v.causality, expected, "{}", v.name);
         }
