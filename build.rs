@@ -1,10 +1,14 @@
-//! Build script: writes modelDescription.xml and the documentation page from the variable
-//! table, hands the GUID to the crate, and packages target/fmu/SteeringSystem.fmu.
+//! Build script: writes both model descriptions (FMI 2.0 and FMI 3.0) and the documentation
+//! page from the variable table, hands the GUID and the instantiation token to the crate,
+//! and packages target/fmu/SteeringSystem.fmu (FMI 2.0, Model Exchange and Co-Simulation)
+//! and target/fmu/SteeringSystem-fmi3.fmu (FMI 3.0, the same) around the same binaries:
+//! the one cdylib exports the fmi2* and the fmi3* functions.
 //!
 //! Packaging needs the crate's own cdylib, which does not exist yet while this script runs.
 //! So the script builds it once more in a nested `cargo build --release --lib` with a target
 //! directory of its own (target/fmu-build), then zips it. The nested build runs this script
-//! too; the environment variable STEERING_FMU_NESTED stops it from recursing.
+//! too; the environment variable STEERING_FMU_NESTED stops it from recursing. Each library
+//! is built once and zipped into both archives, under FMI 2.0's and FMI 3.0's folder names.
 //!
 //! On a Linux host a second nested build cross-compiles the cdylib for Windows
 //! (x86_64-pc-windows-gnu with mingw-w64, same target directory), so the .fmu carries
@@ -31,6 +35,8 @@ mod variables;
 mod structure;
 #[path = "modelDescription/xml.rs"]
 mod xml;
+#[path = "modelDescription/xml3.rs"]
+mod xml3;
 #[path = "modelDescription/documentation.rs"]
 mod documentation;
 #[path = "modelDescription/presets.rs"]
@@ -65,14 +71,21 @@ fn main() {
     // visible to the dynamically loaded FMU.
     println!("cargo:rustc-link-arg-benches=-Wl,--export-dynamic");
     let version = env::var("CARGO_PKG_VERSION").unwrap();
+    // Each model description's token fingerprints that document (with the placeholder in
+    // its place), so it changes exactly when that interface does.
     let draft = xml::model_description(GUID_PLACEHOLDER, &version).expect("write modelDescription.xml");
     let guid = guid_of(&draft);
     let model_description = draft.replace(GUID_PLACEHOLDER, &guid);
-    let documentation = documentation::index_html(&guid, &version);
+    let draft3 = xml3::model_description(GUID_PLACEHOLDER, &version).expect("write the FMI 3.0 modelDescription.xml");
+    let token = guid_of(&draft3);
+    let model_description3 = draft3.replace(GUID_PLACEHOLDER, &token);
+    let documentation = documentation::index_html(&guid, &token, &version);
 
     let out_dir = PathBuf::from(env::var("OUT_DIR").unwrap());
     fs::write(out_dir.join("guid.txt"), &guid).unwrap();
+    fs::write(out_dir.join("instantiation_token.txt"), &token).unwrap();
     fs::write(out_dir.join("modelDescription.xml"), &model_description).unwrap();
+    fs::write(out_dir.join("modelDescription-fmi3.xml"), &model_description3).unwrap();
 
     if env::var_os(NESTED).is_some() {
         return;
@@ -80,26 +93,40 @@ fn main() {
     let manifest_dir = PathBuf::from(env::var("CARGO_MANIFEST_DIR").unwrap());
     let target_dir = env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| manifest_dir.join("target"));
     let fmu_build = target_dir.join("fmu-build");
-    let binaries: Vec<(String, PathBuf)> = platforms()
-        .iter()
-        .map(|p| (format!("binaries/{}/{}{}", p.fmi2_dir, variables::MODEL_NAME, p.suffix), build_cdylib(&manifest_dir, &fmu_build, p)))
+    // (platform, library): each built once, packaged twice.
+    let libraries: Vec<(Platform, PathBuf)> = platforms()
+        .into_iter()
+        .map(|p| {
+            let library = build_cdylib(&manifest_dir, &fmu_build, &p);
+            (p, library)
+        })
         .collect();
+    let binaries = |folder: fn(&Platform) -> &'static str| -> Vec<(String, PathBuf)> {
+        libraries
+            .iter()
+            .map(|(p, library)| (format!("binaries/{}/{}{}", folder(p), variables::MODEL_NAME, p.suffix), library.clone()))
+            .collect()
+    };
     let fmu_dir = target_dir.join("fmu");
     fs::create_dir_all(&fmu_dir).unwrap();
     fs::write(fmu_dir.join("modelDescription.xml"), &model_description).unwrap();
+    fs::write(fmu_dir.join("modelDescription-fmi3.xml"), &model_description3).unwrap();
     fs::write(fmu_dir.join("index.html"), &documentation).unwrap();
     fs::write(fmu_dir.join("presets.json"), presets::presets_json()).unwrap();
-    let fmu = fmu_dir.join(format!("{}.fmu", variables::MODEL_NAME));
-    package(&fmu, &model_description, &documentation, &binaries);
-    println!("cargo:warning=packaged {}", fmu.display());
+    for (fmu, model_description, binaries) in [
+        (fmu_dir.join(format!("{}.fmu", variables::MODEL_NAME)), &model_description, binaries(|p| p.fmi2_dir)),
+        (fmu_dir.join(format!("{}-fmi3.fmu", variables::MODEL_NAME)), &model_description3, binaries(|p| p.fmi3_dir)),
+    ] {
+        package(&fmu, model_description, &documentation, &binaries);
+        println!("cargo:warning=packaged {}", fmu.display());
+    }
 }
 
 /// One binary of the .fmu.
 struct Platform {
     /// Its folder under binaries/ in an FMI 2.0 .fmu.
     fmi2_dir: &'static str,
-    /// Its folder in an FMI 3.0 .fmu (for the FMI 3.0 packaging).
-    #[allow(dead_code)]
+    /// Its folder in an FMI 3.0 .fmu.
     fmi3_dir: &'static str,
     /// The Rust target to cross-build for; None builds for the host.
     target: Option<&'static str>,
@@ -211,7 +238,8 @@ fn build_cdylib(manifest_dir: &Path, target_dir: &Path, platform: &Platform) -> 
     out_dir.join("release").join(format!("{}steering_fmu{}", platform.prefix, platform.suffix))
 }
 
-/// Writes the .fmu: the model description, the documentation page and the binaries, each
+/// Writes one .fmu (FMI 2.0 or 3.0: the same layout but for the binaries' folder names):
+/// the model description, the documentation page, the presets and the binaries, each
 /// given as (path in the archive, file to read).
 fn package(fmu: &Path, model_description: &str, documentation: &str, binaries: &[(String, PathBuf)]) {
     let mut entries = vec![

@@ -25,7 +25,7 @@ fn start_cell(v: &Variable) -> String {
 fn dependency_cell(v: &Variable) -> String {
     match v.causality {
         Causality::Output if v.depends_on.is_empty() => "state only".into(),
-        Causality::Output | Causality::CalculatedParameter => {
+        Causality::Output | Causality::CalculatedParameter | Causality::Local => {
             v.depends_on.iter().map(|d| d.spec().name).collect::<Vec<_>>().join(", ")
         }
         _ => String::new(),
@@ -184,23 +184,47 @@ fn presets_table() -> String {
     html
 }
 
+/// The continuous states of Model Exchange in state-vector order, each with its derivative.
+fn states_list() -> String {
+    STATES
+        .iter()
+        .zip(DERIVATIVES)
+        .enumerate()
+        .map(|(i, (s, d))| {
+            let (s, d) = (s.spec(), d.spec());
+            format!(
+                "<li>{i}: <code>{}</code> ({}, VR {}), derivative <code>{}</code> ({}, VR {})</li>",
+                escape(s.name),
+                s.unit,
+                s.var as u32,
+                escape(d.name),
+                d.unit,
+                d.var as u32
+            )
+        })
+        .collect()
+}
+
 fn capabilities() -> String {
     let c = &CAPABILITIES;
     let yes_no = |b: bool| if b { "yes" } else { "no" };
     [
-        ("variable communication step sizes", yes_no(c.can_handle_variable_communication_step_size).to_string()),
-        ("input derivatives (fmi2SetRealInputDerivatives)", yes_no(c.can_interpolate_inputs).to_string()),
-        ("output derivatives, highest order", c.max_output_derivative_order.to_string()),
+        ("Model Exchange: fmi2CompletedIntegratorStep / fmi3CompletedIntegratorStep needed after each step", yes_no(c.needs_completed_integrator_step).to_string()),
+        ("Co-Simulation: variable communication step sizes", yes_no(c.can_handle_variable_communication_step_size).to_string()),
+        ("Co-Simulation: input derivatives (FMI 2.0 fmi2SetRealInputDerivatives; FMI 3.0 has no such function)", yes_no(c.can_interpolate_inputs).to_string()),
+        ("Co-Simulation: output derivatives, highest order", c.max_output_derivative_order.to_string()),
         ("get, set and free the FMU state", yes_no(c.can_get_and_set_fmu_state).to_string()),
         ("serialize the FMU state (versioned, checked format)", yes_no(c.can_serialize_fmu_state).to_string()),
-        ("directional derivatives", yes_no(c.provides_directional_derivative).to_string()),
+        ("directional derivatives (Model Exchange and Co-Simulation)", yes_no(c.provides_directional_derivative).to_string()),
     ]
     .iter()
     .map(|(what, value)| format!("<li>{what}: {value}</li>"))
     .collect()
 }
 
-pub fn index_html(guid: &str, version: &str) -> String {
+/// The page, the same in both .fmu files: `guid` is the FMI 2.0 model description's,
+/// `token` the FMI 3.0 one's instantiationToken.
+pub fn index_html(guid: &str, token: &str, version: &str) -> String {
     let mut rows = String::new();
     for v in VARIABLES {
         rows.push_str(&format!(
@@ -217,18 +241,31 @@ pub fn index_html(guid: &str, version: &str) -> String {
     }
     format!(
         r#"<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8"><title>{name} - FMI 2.0 Co-Simulation</title>
+<html lang="en"><head><meta charset="utf-8"><title>{name} - FMI 2.0 and 3.0, Model Exchange and Co-Simulation</title>
 <style>body{{font-family:sans-serif;max-width:72em;margin:2em auto;line-height:1.4}}
 table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:0.2em 0.5em;vertical-align:top}}
 pre{{background:#f4f4f4;padding:0.6em}}</style></head><body>
 <h1>{name}</h1>
-<p>{description}. FMI 2.0 Co-Simulation, version {version}, GUID <code>{guid}</code>.</p>
+<p>{description}. Version {version}. Two archives with the same binaries and variables:
+<code>{name}.fmu</code>, FMI 2.0 Model Exchange and Co-Simulation, GUID <code>{guid}</code>;
+<code>{name}-fmi3.fmu</code>, FMI 3.0 Model Exchange and Co-Simulation, instantiationToken
+<code>{token}</code>.</p>
 {equations}
 <h2>Variables</h2>
-<p>Value reference, name, causality, variability, unit, start value, description and, for
-outputs, the inputs the value depends on directly at a communication point.</p>
+<p>Value reference (the same in FMI 2.0 and FMI 3.0), name, causality, variability, unit,
+start value, description and the direct dependencies: for outputs the inputs the value
+depends on directly at a communication point (in the ModelStructure every output also
+depends on the continuous states, an output that is a state on itself), for state
+derivatives the states and inputs, for the calculated parameter its parameters. FMI 3.0
+also declares the independent variable <code>time</code> (unit s) with value reference
+{time_vr}, outside the table so that its rows keep theirs.</p>
 <table><tr><th>VR</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>description</th><th>direct dependencies</th></tr>
 {rows}</table>
+<h2>Model Exchange: continuous states</h2>
+<p>The state vector of fmi2GetContinuousStates / fmi3GetContinuousStates and its
+derivatives, in order; the states are calculated at initialisation (the model starts at
+rest).</p>
+<ul>{states}</ul>
 <h2>Presets</h2>
 <p>Parameter sets to set in one call (also in <code>resources/presets.json</code> inside the
 .fmu; the manoeuvre harness takes them with <code>--preset NAME</code>). Values in SI units.</p>
@@ -242,6 +279,8 @@ outputs, the inputs the value depends on directly at a communication point.</p>
         name = MODEL_NAME,
         description = escape(MODEL_DESCRIPTION),
         equations = EQUATIONS,
+        time_vr = TIME_VALUE_REFERENCE,
+        states = states_list(),
         capabilities = capabilities(),
         presets = presets_table(),
         categories = LOG_CATEGORIES
