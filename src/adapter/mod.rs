@@ -61,11 +61,12 @@ impl Instance {
         }));
     }
 
-    /// Logs `message` as an error of `function` and enters the error state.
+    /// Logs `message` as an error of `function` and enters the error state (FMI 3.0:
+    /// Terminated).
     pub fn error(&mut self, function: &str, message: &str) -> Status {
         self.logger.log(Category::StatusError, Status::Error, &format!("{function}: {message}"));
         if self.sim.model_state != ModelState::Fatal {
-            self.sim.model_state = ModelState::Error;
+            self.sim.model_state = self.sim.interface.error_state();
         }
         Status::Error
     }
