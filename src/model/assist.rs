@@ -10,7 +10,10 @@
 //!
 //! The boost falls with speed; active damping and active return grow with it and hold above
 //! `V_ref`. `T_ext` is a host's own EPS controller. Where the torque acts (column, pinion or
-//! rack, as the pinion-equivalent torque) is the system's business, not the law's.
+//! rack, as the pinion-equivalent torque) is the system's business, not the law's. Generic
+//! over the scalar ([`Real`]) for directional derivatives.
+
+use super::scalar::Real;
 
 /// Where the assist acts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -46,63 +49,63 @@ pub struct AssistLaw {
 
 /// What the law reads at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct AssistInputs {
+pub struct AssistInputs<T = f64> {
     /// Torsion-bar torque `T_tb`, N.m.
-    pub torsion_bar_torque: f64,
+    pub torsion_bar_torque: T,
     /// Vehicle speed `V`, m/s (its magnitude is used).
-    pub vehicle_speed: f64,
+    pub vehicle_speed: T,
     /// Lower-column angle `theta_c` and speed `omega_c`, rad and rad/s.
-    pub column_angle: f64,
-    pub column_speed: f64,
+    pub column_angle: T,
+    pub column_speed: T,
     /// The host's own assist torque `T_ext`, N.m.
-    pub external: f64,
+    pub external: T,
 }
 
 /// The speed-dependent factors of the law at one vehicle speed: `G(V)` and `s(V)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AtSpeed {
-    pub gain: f64,
-    pub schedule: f64,
+pub struct AtSpeed<T = f64> {
+    pub gain: T,
+    pub schedule: T,
 }
 
 impl AssistLaw {
     /// `G(V)` and `s(V)` at the vehicle speed `V` (m/s).
     #[inline]
-    pub fn at_speed(&self, vehicle_speed: f64) -> AtSpeed {
+    pub fn at_speed<T: Real>(&self, vehicle_speed: T) -> AtSpeed<T> {
         AtSpeed { gain: self.gain_at(vehicle_speed), schedule: self.schedule(vehicle_speed) }
     }
 
     /// Boost gain `G(V) = G_0 / (1 + V / V_ref)`.
     #[inline]
-    pub fn gain_at(&self, vehicle_speed: f64) -> f64 {
-        self.gain / (1.0 + vehicle_speed.abs() / self.reference_speed)
+    pub fn gain_at<T: Real>(&self, vehicle_speed: T) -> T {
+        T::from(self.gain) / (vehicle_speed.abs() / self.reference_speed + 1.0)
     }
 
     /// Speed schedule of active damping and return, `s(V) = min(1, V / V_ref)`.
     #[inline]
-    pub fn schedule(&self, vehicle_speed: f64) -> f64 {
-        (vehicle_speed.abs() / self.reference_speed).min(1.0)
+    pub fn schedule<T: Real>(&self, vehicle_speed: T) -> T {
+        (vehicle_speed.abs() / self.reference_speed).at_most(1.0)
     }
 
     /// The assist torque the law asks for, `T_a*` (before the lag), N.m.
     #[inline]
-    pub fn demand(&self, i: &AssistInputs) -> f64 {
+    pub fn demand<T: Real>(&self, i: &AssistInputs<T>) -> T {
         self.demand_at(&self.at_speed(i.vehicle_speed), i)
     }
 
     /// [`Self::demand`] with the speed factors known (they hold over a step).
     #[inline]
-    pub fn demand_at(&self, at: &AtSpeed, i: &AssistInputs) -> f64 {
+    pub fn demand_at<T: Real>(&self, at: &AtSpeed<T>, i: &AssistInputs<T>) -> T {
         let t = i.torsion_bar_torque;
-        let boost = t.signum() * (at.gain * (t.abs() - self.deadband).max(0.0)).min(self.max_torque);
-        let total = boost + i.external - at.schedule * (self.active_damping * i.column_speed + self.active_return * i.column_angle);
-        total.clamp(-self.max_torque, self.max_torque)
+        let boost = (at.gain * (t.abs() - self.deadband).at_least(0.0)).at_most(self.max_torque) * t.signum();
+        let total = boost + i.external - at.schedule * (i.column_speed * self.active_damping + i.column_angle * self.active_return);
+        total.clamp_to(-self.max_torque, self.max_torque)
     }
 
     /// The rate of the lagged assist torque `T_a`, or None when there is no lag (then
     /// `T_a = T_a*`).
     #[inline]
-    pub fn lag_rate(&self, assist: f64, demand: f64) -> Option<f64> {
+    pub fn lag_rate<T: Real>(&self, assist: T, demand: T) -> Option<T> {
         (self.time_constant > 0.0).then(|| (demand - assist) * self.inverse_time_constant)
     }
 }

@@ -6,16 +6,23 @@
 //! the intermediate shaft, gives `tan(theta3) = cos(beta2) tan(phi + delta)`. Both are
 //! written here as a continuous correction `phi - theta` (always inside +-90 deg), so the
 //! angles never jump at the branch cuts of `atan`.
+//!
+//! The exact kinematics ([`DoubleCardan::kinematics`], [`DoubleCardan::drive_kinematics`])
+//! are generic over the scalar ([`Real`]) for their directional derivatives; the anchor and
+//! its series ([`DoubleCardan::anchor`], [`DoubleCardan::near`]) are the simulation's `f64`
+//! shortcut.
+
+use super::scalar::Real;
 
 /// Kinematics of the output of a double Cardan joint at one input angle.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CardanKinematics {
+pub struct CardanKinematics<T = f64> {
     /// Intermediate-shaft angle `phi` relative to straight ahead, rad.
-    pub intermediate_angle: f64,
+    pub intermediate_angle: T,
     /// Output-shaft (pinion-side) angle `theta_o` relative to straight ahead, rad.
-    pub output_angle: f64,
+    pub output_angle: T,
     /// Shaft ratio `i_u = d theta_o / d theta_sw` (output speed over input speed), 1.
-    pub ratio: f64,
+    pub ratio: T,
 }
 
 /// A double Cardan joint with its bend angles, relative phase and initial angle.
@@ -53,17 +60,17 @@ pub struct CardanAnchor {
 }
 
 /// The output direction relative to `theta + delta`, unnormalised, and the shaft ratio.
-struct OutputTerms {
-    re: f64,
-    im: f64,
-    ratio: f64,
+struct OutputTerms<T> {
+    re: T,
+    im: T,
+    ratio: T,
 }
 
 /// The output shaft at one input-yoke angle: its correction `theta3 - theta - delta`
 /// (inside +-180 deg: each joint adds less than 90 deg) and the shaft ratio.
-struct OutputShaft {
-    total_correction: f64,
-    ratio: f64,
+struct OutputShaft<T> {
+    total_correction: T,
+    ratio: T,
 }
 
 /// `atan(tan(t) / c) - t` on its continuous branch, for `c > 0`.
@@ -71,8 +78,8 @@ struct OutputShaft {
 /// Equals `atan(sin t cos t (1 - c) / (c cos^2 t + sin^2 t))`; the denominator is positive
 /// for every `t`, so the correction stays inside (-90 deg, 90 deg).
 #[inline]
-fn joint_correction(sin_t: f64, cos_t: f64, c: f64) -> f64 {
-    (sin_t * cos_t * (1.0 - c)).atan2(c * cos_t * cos_t + sin_t * sin_t)
+fn joint_correction<T: Real>(sin_t: T, cos_t: T, c: f64) -> T {
+    (sin_t * cos_t * (1.0 - c)).atan2(cos_t * c * cos_t + sin_t * sin_t)
 }
 
 impl DoubleCardan {
@@ -113,7 +120,7 @@ impl DoubleCardan {
     /// The shaft ratio `i_u = c1 c2 / ((1 - s1^2 cos^2 theta)(1 - s2^2 sin^2 x))` uses the
     /// same values.
     #[inline]
-    fn output_shaft(&self, s: f64, c: f64) -> OutputShaft {
+    fn output_shaft<T: Real>(&self, s: T, c: T) -> OutputShaft<T> {
         let terms = self.output_terms(s, c);
         OutputShaft { total_correction: terms.im.atan2(terms.re), ratio: terms.ratio }
     }
@@ -121,13 +128,14 @@ impl DoubleCardan {
     /// The output shaft's direction relative to `theta + delta` as `re + i im` (unnormalised:
     /// its argument is the total correction) and the shaft ratio, with no trigonometric call.
     #[inline]
-    fn output_terms(&self, s: f64, c: f64) -> OutputTerms {
-        let (cp, sp) = (self.cos_bend_1 * c, s);
+    fn output_terms<T: Real>(&self, s: T, c: T) -> OutputTerms<T> {
+        let (cp, sp) = (c * self.cos_bend_1, s);
         let (cx, sx) = (cp * self.cos_phase - sp * self.sin_phase, sp * self.cos_phase + cp * self.sin_phase);
-        let (c3, s3) = (cx, self.cos_bend_2 * sx);
+        let (c3, s3) = (cx, sx * self.cos_bend_2);
         let (cr, sr) = (c * self.cos_phase - s * self.sin_phase, s * self.cos_phase + c * self.sin_phase);
         let sin2_x = sx * sx / (cx * cx + sx * sx);
-        let ratio = self.cos_bend_1 * self.cos_bend_2 / ((1.0 - self.sin2_bend_1 * c * c) * (1.0 - self.sin2_bend_2 * sin2_x));
+        let one = T::from(1.0);
+        let ratio = T::from(self.cos_bend_1 * self.cos_bend_2) / ((one - c * self.sin2_bend_1 * c) * (one - sin2_x * self.sin2_bend_2));
         OutputTerms { re: cr * c3 + sr * s3, im: cr * s3 - sr * c3, ratio }
     }
 
@@ -192,11 +200,11 @@ impl DoubleCardan {
     /// positive = steer left): what the equations of motion need, one `sin_cos` and one
     /// `atan2`. The intermediate angle is left NaN; [`Self::kinematics`] has it.
     #[inline]
-    pub fn drive_kinematics(&self, steering_wheel_angle: f64) -> CardanKinematics {
+    pub fn drive_kinematics<T: Real>(&self, steering_wheel_angle: T) -> CardanKinematics<T> {
         let (s, c) = (steering_wheel_angle + self.initial_angle).sin_cos();
         let shaft = self.output_shaft(s, c);
         CardanKinematics {
-            intermediate_angle: f64::NAN,
+            intermediate_angle: T::from(f64::NAN),
             // theta_o = theta3(theta) - theta3(theta0) = theta_sw + (correction - its centre value)
             output_angle: steering_wheel_angle + (shaft.total_correction - self.total_correction_at_centre),
             ratio: shaft.ratio,
@@ -206,7 +214,7 @@ impl DoubleCardan {
     /// Kinematics at steering-wheel angle `theta_sw` (rad, positive = steer left), with the
     /// intermediate-shaft angle (one more `atan2`).
     #[inline]
-    pub fn kinematics(&self, steering_wheel_angle: f64) -> CardanKinematics {
+    pub fn kinematics<T: Real>(&self, steering_wheel_angle: T) -> CardanKinematics<T> {
         let (s, c) = (steering_wheel_angle + self.initial_angle).sin_cos();
         let shaft = self.output_shaft(s, c);
         CardanKinematics {

@@ -23,6 +23,8 @@
 //! stored energy `sigma_0 z^2 / 2` by `sigma_0 z v (1 - dz/dx) + sigma_1 v^2 max(0, 1 -
 //! |z|/z_ss)`, both never negative (`1 - dz/dx > 0` only when `z` and `v` agree).
 
+use super::scalar::Real;
+
 /// Deflection at which the bristle starts to slip, as a fraction of the steady deflection.
 pub const BREAKAWAY_FRACTION: f64 = 0.7;
 
@@ -82,46 +84,46 @@ impl Friction {
     /// The deflection after the contact moves by `dx` from deflection `z`, exactly for
     /// motion in one direction.
     #[inline]
-    pub fn deflect(&self, z: f64, dx: f64) -> f64 {
-        if !self.is_on() || dx == 0.0 {
+    pub fn deflect<T: Real>(&self, z: T, dx: T) -> T {
+        if !self.is_on() || dx.is_zero() {
             return z;
         }
         let (steady, breakaway) = (self.steady, self.breakaway);
         // Along the motion: w is the deflection in the direction of dx, travel its length.
         let direction = dx.signum();
-        let (w, travel) = (direction * z, dx.abs());
+        let (w, travel) = (z * direction, dx.abs());
         // Elastic up to the breakaway deflection (from wherever behind it w starts).
-        let elastic = (breakaway - w).max(0.0);
-        let w1 = if travel <= elastic {
+        let elastic = (T::from(breakaway) - w).at_least(0.0);
+        let w1 = if travel.no_more_than(elastic) {
             w + travel
-        } else if w >= steady {
+        } else if T::from(steady).no_more_than(w) {
             // Sliding on at the steady deflection: it stays there (and exp is not needed).
-            steady
+            T::from(steady)
         } else {
             // Then dw/dx = 1 - w/z_ss: w approaches z_ss exponentially over the length z_ss.
-            let start = w.max(breakaway);
-            steady - (steady - start) * (-(travel - elastic) * self.inverse_steady).exp()
+            let start = w.at_least(breakaway);
+            T::from(steady) - (T::from(steady) - start) * (-(travel - elastic) * self.inverse_steady).exp()
         };
-        direction * w1
+        w1 * direction
     }
 
     /// Friction force (opposing the motion when positive along `v`) at deflection `z` and
     /// surface speed `v`.
     #[inline]
-    pub fn force(&self, z: f64, v: f64) -> f64 {
+    pub fn force<T: Real>(&self, z: T, v: T) -> T {
         if !self.is_on() {
-            return 0.0;
+            return T::from(0.0);
         }
-        self.stiffness * z + self.damping * v * (1.0 - z.abs() * self.inverse_steady).max(0.0)
+        z * self.stiffness + v * self.damping * (T::from(1.0) - z.abs() * self.inverse_steady).at_least(0.0)
     }
 
     /// Energy stored in the bristle, `sigma_0 z^2 / 2`.
     #[inline]
-    pub fn energy(&self, z: f64) -> f64 {
+    pub fn energy<T: Real>(&self, z: T) -> T {
         if self.is_on() {
-            0.5 * self.stiffness * z * z
+            z * (0.5 * self.stiffness) * z
         } else {
-            0.0
+            T::from(0.0)
         }
     }
 

@@ -6,7 +6,10 @@
 //! blend (C2: value, slope and curvature of `q` match at both ends), so `theta_p(s)`, the
 //! integral of `q`, is a polynomial and exact. The one compliance of the model sits between
 //! the output shaft of the universal gearing and the rack, as a torsional spring `k_g` and
-//! damper `c_g` acting on the pinion; the rack feels `q(s) T_g`.
+//! damper `c_g` acting on the pinion; the rack feels `q(s) T_g`. Generic over the scalar
+//! ([`Real`]) for directional derivatives.
+
+use super::scalar::Real;
 
 /// Rack and pinion with a compliant pinion shaft and, optionally, a variable ratio.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -36,14 +39,14 @@ enum VariableRatio {
 /// The quintic smoothstep `S(u) = 10u^3 - 15u^4 + 6u^5` on [0, 1]: 0 to 1 with zero slope
 /// and curvature at both ends.
 #[inline]
-fn smoothstep(u: f64) -> f64 {
-    u * u * u * (10.0 + u * (-15.0 + 6.0 * u))
+fn smoothstep<T: Real>(u: T) -> T {
+    u * u * u * ((u * 6.0 + -15.0) * u + 10.0)
 }
 
 /// `integral of S from 0 to u = 2.5u^4 - 3u^5 + u^6`.
 #[inline]
-fn smoothstep_integral(u: f64) -> f64 {
-    u * u * u * u * (2.5 + u * (-3.0 + u))
+fn smoothstep_integral<T: Real>(u: T) -> T {
+    u * u * u * u * ((u + -3.0) * u + 2.5)
 }
 
 impl RackAndPinion {
@@ -64,7 +67,7 @@ impl RackAndPinion {
 
     /// Pinion angle `theta_p(s)` (rad) that meshes with rack position `s` (m).
     #[inline]
-    pub fn pinion_angle(&self, rack_position: f64) -> f64 {
+    pub fn pinion_angle<T: Real>(&self, rack_position: T) -> T {
         match self.ratio {
             VariableRatio::Constant => rack_position / self.pinion_radius,
             VariableRatio::Blend { start, end, step } => self.blend(rack_position, start, end, step).0,
@@ -73,9 +76,9 @@ impl RackAndPinion {
 
     /// Pinion angle per metre of rack `q(s) = d theta_p / ds`, rad/m.
     #[inline]
-    pub fn ratio(&self, rack_position: f64) -> f64 {
+    pub fn ratio<T: Real>(&self, rack_position: T) -> T {
         match self.ratio {
-            VariableRatio::Constant => 1.0 / self.pinion_radius,
+            VariableRatio::Constant => T::from(1.0 / self.pinion_radius),
             VariableRatio::Blend { start, end, step } => self.blend(rack_position, start, end, step).1,
         }
     }
@@ -83,19 +86,20 @@ impl RackAndPinion {
     /// Pinion angle `theta_p(s)` and its slope `q(s)` together, for a blend (one evaluation of
     /// where `s` is).
     #[inline]
-    fn blend(&self, rack_position: f64, start: f64, end: f64, step: f64) -> (f64, f64) {
+    fn blend<T: Real>(&self, rack_position: T, start: f64, end: f64, step: f64) -> (T, T) {
         let base = rack_position / self.pinion_radius;
         let base_ratio = 1.0 / self.pinion_radius;
         let x = rack_position.abs();
-        if x <= start {
-            return (base, base_ratio);
+        if x.no_more_than(T::from(start)) {
+            return (base, T::from(base_ratio));
         }
         let width = end - start;
-        if x < end {
+        let sign = rack_position.signum();
+        if !T::from(end).no_more_than(x) {
             let u = (x - start) / width;
-            (base + rack_position.signum() * step * width * smoothstep_integral(u), base_ratio + step * smoothstep(u))
+            (base + smoothstep_integral(u) * (sign * step * width), smoothstep(u) * step + base_ratio)
         } else {
-            (base + rack_position.signum() * step * (0.5 * width + (x - end)), base_ratio + step)
+            (base + (x - end + 0.5 * width) * (sign * step), T::from(base_ratio + step))
         }
     }
 
@@ -103,7 +107,7 @@ impl RackAndPinion {
     /// pinion-equivalent torque `extra`, `(T_g, q(s) (T_g + extra))`: the rack equation's
     /// two uses of the gear at one evaluation of the ratio.
     #[inline]
-    pub fn torque_and_rack_force(&self, output_angle: f64, output_speed: f64, rack_position: f64, rack_velocity: f64, extra: f64) -> (f64, f64) {
+    pub fn torque_and_rack_force<T: Real>(&self, output_angle: T, output_speed: T, rack_position: T, rack_velocity: T, extra: T) -> (T, T) {
         match self.ratio {
             VariableRatio::Constant => {
                 let torque = self.torque(output_angle, output_speed, rack_position, rack_velocity);
@@ -111,17 +115,17 @@ impl RackAndPinion {
             }
             VariableRatio::Blend { start, end, step } => {
                 let (angle, q) = self.blend(rack_position, start, end, step);
-                let torque = self.stiffness * (output_angle - angle) + self.damping * (output_speed - q * rack_velocity);
+                let torque = (output_angle - angle) * self.stiffness + (output_speed - q * rack_velocity) * self.damping;
                 (torque, q * (torque + extra))
             }
         }
     }
 
     /// Rack travel per pinion angle at `s`, `1/q(s)`, m/rad (the local pinion radius).
-    pub fn local_radius(&self, rack_position: f64) -> f64 {
+    pub fn local_radius<T: Real>(&self, rack_position: T) -> T {
         match self.ratio {
-            VariableRatio::Constant => self.pinion_radius,
-            VariableRatio::Blend { .. } => 1.0 / self.ratio(rack_position),
+            VariableRatio::Constant => T::from(self.pinion_radius),
+            VariableRatio::Blend { .. } => T::from(1.0) / self.ratio(rack_position),
         }
     }
 
@@ -132,26 +136,26 @@ impl RackAndPinion {
 
     /// Torsional windup `theta_o - theta_p(s)` of the compliant pinion shaft, rad.
     #[inline]
-    pub fn windup(&self, output_angle: f64, rack_position: f64) -> f64 {
+    pub fn windup<T: Real>(&self, output_angle: T, rack_position: T) -> T {
         output_angle - self.pinion_angle(rack_position)
     }
 
     /// Gear torque `T_g = k_g (theta_o - theta_p(s)) + c_g (omega_o - q(s) s_dot)`, N.m,
     /// from the output-shaft angle and speed and the rack position and velocity.
     #[inline]
-    pub fn torque(&self, output_angle: f64, output_speed: f64, rack_position: f64, rack_velocity: f64) -> f64 {
+    pub fn torque<T: Real>(&self, output_angle: T, output_speed: T, rack_position: T, rack_velocity: T) -> T {
         match self.ratio {
             VariableRatio::Constant => {
-                self.stiffness * (output_angle - rack_position / self.pinion_radius)
-                    + self.damping * (output_speed - rack_velocity / self.pinion_radius)
+                (output_angle - rack_position / self.pinion_radius) * self.stiffness
+                    + (output_speed - rack_velocity / self.pinion_radius) * self.damping
             }
-            VariableRatio::Blend { .. } => self.torque_and_rack_force(output_angle, output_speed, rack_position, rack_velocity, 0.0).0,
+            VariableRatio::Blend { .. } => self.torque_and_rack_force(output_angle, output_speed, rack_position, rack_velocity, T::from(0.0)).0,
         }
     }
 
     /// Force on the rack of a torque on the pinion, `q(s) T`, N.
     #[inline]
-    pub fn rack_force(&self, pinion_torque: f64, rack_position: f64) -> f64 {
+    pub fn rack_force<T: Real>(&self, pinion_torque: T, rack_position: T) -> T {
         match self.ratio {
             VariableRatio::Constant => pinion_torque / self.pinion_radius,
             VariableRatio::Blend { .. } => self.ratio(rack_position) * pinion_torque,
@@ -167,8 +171,9 @@ impl RackAndPinion {
     }
 
     /// Elastic energy stored in the pinion shaft, J.
-    pub fn elastic_energy(&self, output_angle: f64, rack_position: f64) -> f64 {
-        0.5 * self.stiffness * self.windup(output_angle, rack_position).powi(2)
+    pub fn elastic_energy<T: Real>(&self, output_angle: T, rack_position: T) -> T {
+        let windup = self.windup(output_angle, rack_position);
+        windup * windup * (0.5 * self.stiffness)
     }
 }
 

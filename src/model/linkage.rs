@@ -7,9 +7,12 @@
 //! kingpin follows from the law of cosines, so the wheel angle has a closed form, and so do
 //! its first and second derivatives in `s` (needed for the generalised rack inertia and
 //! its rate). Both sides are computed from their own coordinates: the mirror symmetry of
-//! the result is a property of the geometry, not of the code.
+//! the result is a property of the geometry, not of the code. The wheel angles and their
+//! derivatives are generic over the scalar ([`Real`]) for directional derivatives.
 
 use nalgebra::Vector2;
+
+use super::scalar::Real;
 
 /// The smallest angle allowed between tie rod and knuckle arm anywhere in the rack travel.
 /// Near the toggle (0 or 180 deg) the linkage ratio goes to infinity.
@@ -17,36 +20,36 @@ pub const MIN_TRANSMISSION_ANGLE: f64 = 10.0 * std::f64::consts::PI / 180.0;
 
 /// Wheel angle of one side and its derivatives with respect to rack position.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct WheelKinematics {
+pub struct WheelKinematics<T = f64> {
     /// Wheel angle `delta` about the kingpin, rad, positive = steer left.
-    pub angle: f64,
+    pub angle: T,
     /// `d delta / ds`, rad/m.
-    pub rate: f64,
+    pub rate: T,
     /// `d^2 delta / ds^2`, rad/m^2.
-    pub curvature: f64,
+    pub curvature: T,
 }
 
 /// Both wheels at one rack position.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct LinkageKinematics {
-    pub left: WheelKinematics,
-    pub right: WheelKinematics,
+pub struct LinkageKinematics<T = f64> {
+    pub left: WheelKinematics<T>,
+    pub right: WheelKinematics<T>,
 }
 
-impl LinkageKinematics {
+impl<T: Real> LinkageKinematics<T> {
     /// Mean wheel angle `delta_m = (delta_L + delta_R) / 2`, rad.
-    pub fn mean_angle(&self) -> f64 {
-        0.5 * (self.left.angle + self.right.angle)
+    pub fn mean_angle(&self) -> T {
+        (self.left.angle + self.right.angle) * 0.5
     }
 
     /// Linkage ratio `d delta_m / ds`, rad/m.
-    pub fn ratio(&self) -> f64 {
-        0.5 * (self.left.rate + self.right.rate)
+    pub fn ratio(&self) -> T {
+        (self.left.rate + self.right.rate) * 0.5
     }
 
     /// Rack force of the two kingpin moments by virtual work,
     /// `F_ext = M_L delta_L' + M_R delta_R'`, N.
-    pub fn rack_force(&self, moment_left: f64, moment_right: f64) -> f64 {
+    pub fn rack_force(&self, moment_left: T, moment_right: T) -> T {
         moment_left * self.left.rate + moment_right * self.right.rate
     }
 }
@@ -271,65 +274,62 @@ impl TieRodLinkage {
 
     /// One wheel at rack position `s`; the angle itself (one `atan2`) only `WITH_ANGLE`.
     #[inline]
-    fn wheel<const WITH_ANGLE: bool>(&self, side: &Side, rack_position: f64) -> WheelKinematics {
-        let m = RACK_DIRECTION;
-        let c = side.rack_joint_at_centre + m * rack_position - side.kingpin;
-        let r2 = c.norm_squared();
+    fn wheel<T: Real, const WITH_ANGLE: bool>(&self, side: &Side, rack_position: T) -> WheelKinematics<T> {
+        // c = rack joint - kingpin; the rack moves the joint along RACK_DIRECTION = -y.
+        let (cx, cy) = (T::from(side.rack_joint_at_centre.x - side.kingpin.x), T::from(side.rack_joint_at_centre.y) - rack_position - side.kingpin.y);
+        let r2 = cx * cx + cy * cy;
         let r = r2.sqrt();
-        let inverse_r = 1.0 / r;
+        let inverse_r = T::from(1.0) / r;
         let inverse_r2 = inverse_r * inverse_r;
         // Law of cosines at the kingpin: cos(mu) = g = (q^2 + r^2 - j^2) / (2 q r).
         let a = self.cosine_offset;
-        let g = a * inverse_r + r * self.half_inverse_arm;
-        let sin_mu = (1.0 - g * g).sqrt();
+        let g = inverse_r * a + r * self.half_inverse_arm;
+        let sin_mu = (T::from(1.0) - g * g).sqrt();
         let angle = if WITH_ANGLE {
             // Arm direction: the unit vector toward the rack joint turned by branch * mu.
-            let u = c * inverse_r;
-            let arm = Vector2::new(
-                u.x * g - side.branch * u.y * sin_mu,
-                u.y * g + side.branch * u.x * sin_mu,
-            );
+            let (ux, uy) = (cx * inverse_r, cy * inverse_r);
+            let (arm_x, arm_y) = (ux * g - uy * side.branch * sin_mu, uy * g + ux * side.branch * sin_mu);
             let a0 = side.arm_direction_at_centre;
-            cross(&a0, &arm).atan2(a0.dot(&arm))
+            (arm_y * a0.x - arm_x * a0.y).atan2(arm_x * a0.x + arm_y * a0.y)
         } else {
-            f64::NAN
+            T::from(f64::NAN)
         };
-        // delta(s) = theta_c(s) + branch * mu(s) + const, differentiated in closed form.
-        let c_cross_m = cross(&c, &m);
-        let c_dot_m = c.dot(&m);
-        let theta_c_1 = c_cross_m * inverse_r2;
-        let theta_c_2 = -2.0 * c_cross_m * c_dot_m * inverse_r2 * inverse_r2;
+        // delta(s) = theta_c(s) + branch * mu(s) + const, differentiated in closed form, with
+        // c x m = -c_x and c . m = -c_y.
+        let (c_cross_m, c_dot_m) = (-(side.rack_joint_at_centre.x - side.kingpin.x), -cy);
+        let theta_c_1 = inverse_r2 * c_cross_m;
+        let theta_c_2 = c_dot_m * (-2.0 * c_cross_m) * inverse_r2 * inverse_r2;
         let r_1 = c_dot_m * inverse_r;
-        let r_2 = (1.0 - r_1 * r_1) * inverse_r;
-        let g_r = -a * inverse_r2 + self.half_inverse_arm;
-        let g_rr = 2.0 * a * inverse_r2 * inverse_r;
+        let r_2 = (T::from(1.0) - r_1 * r_1) * inverse_r;
+        let g_r = inverse_r2 * -a + self.half_inverse_arm;
+        let g_rr = inverse_r2 * (2.0 * a) * inverse_r;
         let g_1 = g_r * r_1;
         let g_2 = g_rr * r_1 * r_1 + g_r * r_2;
-        let inverse_sin = 1.0 / sin_mu;
+        let inverse_sin = T::from(1.0) / sin_mu;
         let mu_1 = -g_1 * inverse_sin;
         let mu_2 = -(g_2 + g * g_1 * g_1 * inverse_sin * inverse_sin) * inverse_sin;
         WheelKinematics {
             angle,
-            rate: theta_c_1 + side.branch * mu_1,
-            curvature: theta_c_2 + side.branch * mu_2,
+            rate: theta_c_1 + mu_1 * side.branch,
+            curvature: theta_c_2 + mu_2 * side.branch,
         }
     }
 
     /// Both wheel angles and their derivatives at rack position `s` (m, positive = left).
-    pub fn kinematics(&self, rack_position: f64) -> LinkageKinematics {
+    pub fn kinematics<T: Real>(&self, rack_position: T) -> LinkageKinematics<T> {
         LinkageKinematics {
-            left: self.wheel::<true>(&self.left, rack_position),
-            right: self.wheel::<true>(&self.right, rack_position),
+            left: self.wheel::<T, true>(&self.left, rack_position),
+            right: self.wheel::<T, true>(&self.right, rack_position),
         }
     }
 
     /// Like [`Self::kinematics`] but without the wheel angles (left NaN): what the
     /// equations of motion need, one `atan2` per wheel cheaper.
     #[inline]
-    pub fn rates(&self, rack_position: f64) -> LinkageKinematics {
+    pub fn rates<T: Real>(&self, rack_position: T) -> LinkageKinematics<T> {
         LinkageKinematics {
-            left: self.wheel::<false>(&self.left, rack_position),
-            right: self.wheel::<false>(&self.right, rack_position),
+            left: self.wheel::<T, false>(&self.left, rack_position),
+            right: self.wheel::<T, false>(&self.right, rack_position),
         }
     }
 }

@@ -10,6 +10,7 @@ pub mod integrator;
 pub mod linkage;
 pub mod outputs;
 pub mod params;
+pub mod scalar;
 
 pub use dynamics::{Drive, Loads, State, StepError, SteeringSystem};
 pub use outputs::{OutputId, Outputs};
