@@ -66,6 +66,7 @@ pub const UNITS: &[Unit] = &[
     Unit { name: "N/m", kg: 1, m: 0, s: -2, rad: 0, display: &[] },
     Unit { name: "N.s/m", kg: 1, m: 0, s: -1, rad: 0, display: &[] },
     Unit { name: "1", kg: 0, m: 0, s: 0, rad: 0, display: &[] },
+    Unit { name: "Hz", kg: 0, m: 0, s: -1, rad: 0, display: &[] },
 ];
 
 
@@ -374,6 +375,8 @@ variables! {
         "Rack travel s_1 where the ratio blend starts (the pinion radius is gear.pinionRadius within +-s_1)"),
     GearVariableRatioEnd => parameter(ParameterId::VariableRatioEnd, Fixed, "m", Some("mm"),
         "Rack travel s_2 where the ratio blend ends (greater than s_1 when the ratio varies)"),
+    DriverAngleFilterFrequency => parameter(ParameterId::AngleFilterFrequency, Tunable, "Hz", None,
+        "Model Exchange, angle input: frequency f of the critically damped second-order filter the steering wheel follows driver.steeringWheelAngle through (w = 2 pi f; greater than 0)"),
 }
 
 impl Var {

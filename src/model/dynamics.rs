@@ -25,17 +25,24 @@
 //! friction is integrated on its own small state (the rack alone in angle input, four
 //! states in torque input): the study's system at the cost it always had. Everything else
 //! is integrated on the full state of nine.
+//!
+//! The equations at one instant ([`SteeringSystem::balance`]) and what is reported
+//! ([`SteeringSystem::outputs`]) are generic over the scalar ([`Real`]): in `f64` they are
+//! the simulation, in dual numbers their exact directional derivatives (see
+//! [`super::continuous`]).
 
 use nalgebra::{SVector, Vector2, Vector4};
 
 use super::assist::{AssistInputs, AssistLaw, AssistLocation, AtSpeed};
 use super::cardan::{CardanAnchor, CardanKinematics, DoubleCardan};
+use super::continuous::{Anchors, Direction};
 use super::friction::Friction;
 use super::gear::RackAndPinion;
 use super::integrator::{rk4_step, substeps};
 use super::linkage::{LinkageKinematics, TieRodLinkage};
 use super::outputs::Outputs;
 use super::params::{ParameterError, ParameterId, Parameters};
+use super::scalar::{dual, Real};
 
 /// The longest internal integration step, s. A communication step longer than this is
 /// split into equal substeps; stiff parameter sets shorten it further (see
@@ -136,7 +143,7 @@ impl State {
         self.to_vector().iter().all(|x| x.is_finite())
     }
 
-    fn to_vector(self) -> SVector<f64, 9> {
+    pub(super) fn to_vector(self) -> SVector<f64, 9> {
         SVector::<f64, 9>::from([
             self.steering_wheel_angle,
             self.steering_wheel_speed,
@@ -230,14 +237,14 @@ impl std::fmt::Display for StepError {
 /// A steering system with validated parameters. Build it with [`SteeringSystem::build`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SteeringSystem {
-    parameters: Parameters,
-    cardan: DoubleCardan,
+    pub(super) parameters: Parameters,
+    pub(super) cardan: DoubleCardan,
     gear: RackAndPinion,
     linkage: TieRodLinkage,
     /// The power assist, if any (then the column has a torsion bar).
-    assist: Option<AssistLaw>,
-    column_friction: Friction,
-    rack_friction: Friction,
+    pub(super) assist: Option<AssistLaw>,
+    pub(super) column_friction: Friction,
+    pub(super) rack_friction: Friction,
     /// `1 / J_sw` and `1 / J_c`, for the equations of motion.
     inverse_wheel_inertia: f64,
     inverse_column_inertia: f64,
@@ -245,20 +252,48 @@ pub struct SteeringSystem {
 }
 
 /// Rack-side quantities at one instant.
-struct RackBalance {
-    acceleration: f64,
-    gear_torque: f64,
+struct RackBalance<T> {
+    acceleration: T,
+    gear_torque: T,
 }
 
 /// Everything the full equations give at one instant.
-struct Balance {
+pub(super) struct Balance<T> {
     /// `d/dt` of the full state.
-    rates: SVector<f64, 9>,
-    gear_torque: f64,
-    torsion_bar_torque: f64,
-    assist_torque: f64,
-    column_friction: f64,
-    rack_friction: f64,
+    pub(super) rates: SVector<T, 9>,
+    gear_torque: T,
+    torsion_bar_torque: T,
+    assist_torque: T,
+    column_friction: T,
+    rack_friction: T,
+}
+
+/// What acts on the system at one instant of the full equations.
+#[derive(Clone, Copy)]
+pub(super) struct Actions<T> {
+    /// The driver's torque on the rim in torque input, N.m, or None when the steering wheel
+    /// is prescribed.
+    pub(super) driver: Option<T>,
+    /// The prescribed steering-wheel acceleration `alpha_sw` (when `driver` is None), rad/s^2.
+    pub(super) path_acceleration: T,
+    /// Kingpin moments (left, right), N.m.
+    pub(super) moments: (T, T),
+    /// A host's own assist torque `T_ext`, N.m.
+    pub(super) external: T,
+    /// The assist's speed factors at the vehicle speed.
+    pub(super) speed: AtSpeed<T>,
+}
+
+/// The rigid-column or torsion-bar part of [`SteeringSystem::balance`]: the steering-wheel
+/// and column accelerations with the torques reported.
+struct ColumnBalance<T> {
+    wheel_acceleration: T,
+    column_speed: T,
+    column_acceleration: T,
+    assist_rate: T,
+    torsion_bar_torque: T,
+    assist_torque: T,
+    rack: RackBalance<T>,
 }
 
 /// What holds over a substep, taken at its start: the friction bristles with the column
@@ -267,10 +302,7 @@ struct Balance {
 /// fast relaxation in sliding never limits the step), and the assist's speed factors.
 #[derive(Clone, Copy)]
 struct SubstepAnchors {
-    column_angle: f64,
-    column: f64,
-    rack_position: f64,
-    rack: f64,
+    friction: Anchors,
     /// The assist's speed factors, which hold over the step too.
     speed: AtSpeed,
 }
@@ -279,17 +311,50 @@ impl SubstepAnchors {
     /// The anchors of the state `y` (full state vector).
     fn of(system: &SteeringSystem, y: &SVector<f64, 9>, loads: &Loads) -> Self {
         let column_angle = if system.assist.is_some() { y[2] } else { y[0] };
-        let speed = system.assist.map_or(AtSpeed { gain: 0.0, schedule: 0.0 }, |law| law.at_speed(loads.vehicle_speed));
-        SubstepAnchors { column_angle, column: y[7], rack_position: y[4], rack: y[8], speed }
+        let friction = Anchors { column_angle, column_bristle: y[7], rack_position: y[4], rack_bristle: y[8] };
+        SubstepAnchors { friction, speed: system.speed_factors(loads.vehicle_speed) }
     }
+}
 
-    /// The deflections at column angle `theta_c` and rack position `s`.
-    #[inline]
-    fn at(&self, system: &SteeringSystem, theta_c: f64, s: f64) -> (f64, f64) {
-        (
-            system.column_friction.deflect(self.column, theta_c - self.column_angle),
-            system.rack_friction.deflect(self.rack, s - self.rack_position),
-        )
+/// The torques and forces reported at one instant, N.m and N.
+struct Torques<T> {
+    gear_torque: T,
+    torsion_bar_torque: T,
+    assist_torque: T,
+    column_friction: T,
+    rack_friction: T,
+    steering_wheel_torque: T,
+}
+
+/// How the steering wheel moves where outputs are taken.
+#[derive(Clone, Copy)]
+pub(super) enum WheelMotion<T> {
+    /// Prescribed (angle input), with its acceleration `alpha_sw`, rad/s^2.
+    Prescribed { acceleration: T },
+    /// Driven by the driver's torque on the rim (torque input), N.m.
+    Driven { torque: T },
+}
+
+/// The loads at one instant as scalars: kingpin moments (N.m), vehicle speed (m/s) and a
+/// host's assist torque (N.m).
+#[derive(Clone, Copy)]
+pub(super) struct LoadValues<T> {
+    pub(super) left: T,
+    pub(super) right: T,
+    pub(super) vehicle_speed: T,
+    pub(super) external: T,
+}
+
+impl<T: Real> LoadValues<T> {
+    /// `loads` (their rates aside) with the derivative seeds of `direction` where `lift` puts
+    /// them (`f64`: none).
+    pub(super) fn of(loads: &Loads, direction: &Direction, lift: impl Fn(f64, f64) -> T) -> Self {
+        LoadValues {
+            left: lift(loads.left, direction.moment_left),
+            right: lift(loads.right, direction.moment_right),
+            vehicle_speed: lift(loads.vehicle_speed, direction.vehicle_speed),
+            external: lift(loads.external_assist, direction.external_assist),
+        }
     }
 }
 
@@ -332,10 +397,10 @@ fn assist_of(p: &Parameters) -> Option<AssistLaw> {
 
 /// Where a lower-column torque of the assist enters.
 #[derive(Clone, Copy)]
-struct AssistSplit {
-    column: f64,
-    pinion: f64,
-    rack: f64,
+struct AssistSplit<T> {
+    column: T,
+    pinion: T,
+    rack: T,
 }
 
 impl SteeringSystem {
@@ -512,44 +577,62 @@ impl SteeringSystem {
 
     /// Generalised rack inertia `M(s)` and its slope `M'(s)`.
     #[inline]
-    fn rack_inertia(&self, linkage: &LinkageKinematics) -> (f64, f64) {
+    fn rack_inertia<T: Real>(&self, linkage: &LinkageKinematics<T>) -> (T, T) {
         let j = self.parameters.kingpin_inertia;
         let (l, r) = (&linkage.left, &linkage.right);
-        let m = self.parameters.rack_mass + j * (l.rate * l.rate + r.rate * r.rate);
-        let dm = 2.0 * j * (l.rate * l.curvature + r.rate * r.curvature);
+        let m = (l.rate * l.rate + r.rate * r.rate) * j + self.parameters.rack_mass;
+        let dm = (l.rate * l.curvature + r.rate * r.curvature) * (2.0 * j);
         (m, dm)
     }
 
     /// End-stop force `F_stop(s, s_dot)`: zero inside `+-s_max`, a stiff spring-damper beyond.
     #[inline]
-    pub fn stop_force(&self, rack_position: f64, rack_velocity: f64) -> f64 {
+    pub fn stop_force<T: Real>(&self, rack_position: T, rack_velocity: T) -> T {
         let p = &self.parameters;
         let penetration = rack_position.abs() - p.travel_limit;
-        if penetration <= 0.0 {
-            return 0.0;
+        if penetration.no_more_than(T::from(0.0)) {
+            return T::from(0.0);
         }
-        let engagement = (penetration / STOP_DAMPING_RAMP).min(1.0);
-        -rack_position.signum() * p.stop_stiffness * penetration - engagement * p.stop_damping * rack_velocity
+        let engagement = (penetration / STOP_DAMPING_RAMP).at_most(1.0);
+        penetration * (-rack_position.signum() * p.stop_stiffness) - engagement * p.stop_damping * rack_velocity
     }
 
     /// Rack acceleration from the rack equation, given the output-shaft angle and speed, a
     /// pinion-equivalent assist torque on the rack and the rack friction force.
     #[inline]
-    fn rack_balance(&self, output_angle: f64, output_speed: f64, s: f64, s_dot: f64, moments: (f64, f64), rack_assist: f64, friction: f64) -> RackBalance {
+    fn rack_balance<T: Real>(&self, output_angle: T, output_speed: T, s: T, s_dot: T, moments: (T, T), rack_assist: T, friction: T) -> RackBalance<T> {
         let linkage = self.linkage.rates(s);
         let (m, dm) = self.rack_inertia(&linkage);
         let (gear_torque, gear_force) = self.gear.torque_and_rack_force(output_angle, output_speed, s, s_dot, rack_assist);
-        let force = gear_force - self.parameters.rack_damping * s_dot - friction
+        let force = gear_force - s_dot * self.parameters.rack_damping - friction
             + linkage.rack_force(moments.0, moments.1)
             + self.stop_force(s, s_dot)
-            - 0.5 * dm * s_dot * s_dot;
+            - dm * 0.5 * s_dot * s_dot;
         RackBalance { acceleration: force / m, gear_torque }
+    }
+
+    /// The assist's speed factors `G(V)`, `s(V)` at vehicle speed `V` (zeros without assist).
+    #[inline]
+    pub(super) fn speed_factors<T: Real>(&self, vehicle_speed: T) -> AtSpeed<T> {
+        let zero = T::from(0.0);
+        self.assist.map_or(AtSpeed { gain: zero, schedule: zero }, |law| law.at_speed(vehicle_speed))
+    }
+
+    /// What acts on the system with the steering wheel moving as `wheel` says under `loads`.
+    #[inline]
+    pub(super) fn actions<T: Real>(&self, wheel: WheelMotion<T>, loads: &LoadValues<T>) -> Actions<T> {
+        let (driver, path_acceleration) = match wheel {
+            WheelMotion::Prescribed { acceleration } => (None, acceleration),
+            WheelMotion::Driven { torque } => (Some(torque), T::from(0.0)),
+        };
+        Actions { driver, path_acceleration, moments: (loads.left, loads.right), external: loads.external, speed: self.speed_factors(loads.vehicle_speed) }
     }
 
     /// Splits the assist torque by where it acts.
     #[inline]
-    fn split(&self, torque: f64) -> AssistSplit {
-        let none = AssistSplit { column: 0.0, pinion: 0.0, rack: 0.0 };
+    fn split<T: Real>(&self, torque: T) -> AssistSplit<T> {
+        let zero = T::from(0.0);
+        let none = AssistSplit { column: zero, pinion: zero, rack: zero };
         match self.assist.as_ref().map(|a| a.location) {
             None => none,
             Some(AssistLocation::Column) => AssistSplit { column: torque, ..none },
@@ -558,74 +641,92 @@ impl SteeringSystem {
         }
     }
 
-    /// The full equations at time `t` into the step with state `y` and the Cardan
-    /// kinematics at its lower-column angle; `driver` is the
-    /// driver torque in torque input, or None when the steering wheel is prescribed (its
-    /// rates are then the path's: `path_acceleration`).
+    /// The full equations with state `y` (its bristle entries aside: the deflections are
+    /// `bristles`, column and rack), the Cardan kinematics at its lower-column angle and what
+    /// acts on the system.
     #[inline]
-    fn balance(
-        &self,
-        y: &SVector<f64, 9>,
-        kin: &CardanKinematics,
-        bristles: &SubstepAnchors,
-        driver: Option<f64>,
-        path_acceleration: f64,
-        moments: (f64, f64),
-        loads: &Loads,
-    ) -> Balance {
-        let p = &self.parameters;
-        let (theta_sw, omega_sw) = (y[0], y[1]);
-        let (theta_c, omega_c) = if self.assist.is_some() { (y[2], y[3]) } else { (theta_sw, omega_sw) };
-        let (s, s_dot) = (y[4], y[5]);
-        let (column_bristle, rack_bristle) = bristles.at(self, theta_c, s);
-        let column_friction = self.column_friction.force(column_bristle, omega_c);
-        let rack_friction = self.rack_friction.force(rack_bristle, s_dot);
+    pub(super) fn balance<T: Real>(&self, y: &SVector<T, 9>, kin: &CardanKinematics<T>, bristles: (T, T), actions: &Actions<T>) -> Balance<T> {
+        let omega_sw = y[1];
+        let omega_c = if self.assist.is_some() { y[3] } else { omega_sw };
+        let s_dot = y[5];
+        let column_friction = self.column_friction.force(bristles.0, omega_c);
+        let rack_friction = self.rack_friction.force(bristles.1, s_dot);
         // The bristles are no integrated states: they follow the displacement (see SubstepAnchors).
-        let mut rates = SVector::<f64, 9>::zeros();
+        let mut rates = SVector::<T, 9>::from_element(T::from(0.0));
         rates[0] = omega_sw;
         rates[4] = s_dot;
-        let (torsion_bar_torque, assist_torque, rack) = match &self.assist {
-            None => {
-                let rack = self.rack_balance(kin.output_angle, kin.ratio * omega_sw, s, s_dot, moments, 0.0, rack_friction);
-                rates[1] = match driver {
-                    Some(torque) => (torque - p.steering_wheel_damping * omega_sw - column_friction - kin.ratio * rack.gear_torque) * self.inverse_wheel_inertia,
-                    None => path_acceleration,
-                };
-                rates[2] = omega_sw;
-                rates[3] = rates[1];
-                (kin.ratio * rack.gear_torque, 0.0, rack)
-            }
-            Some(law) => {
-                let torsion_bar = p.torsion_bar_stiffness * (theta_sw - theta_c) + p.torsion_bar_damping * (omega_sw - omega_c);
-                let demand = law.demand_at(&bristles.speed, &AssistInputs {
-                    torsion_bar_torque: torsion_bar,
-                    vehicle_speed: loads.vehicle_speed,
-                    column_angle: theta_c,
-                    column_speed: omega_c,
-                    external: loads.external_assist,
-                });
-                let assist = match law.lag_rate(y[6], demand) {
-                    Some(rate) => {
-                        rates[6] = rate;
-                        y[6]
-                    }
-                    None => demand,
-                };
-                let split = self.split(assist);
-                let rack = self.rack_balance(kin.output_angle, kin.ratio * omega_c, s, s_dot, moments, split.rack, rack_friction);
-                rates[1] = match driver {
-                    Some(torque) => (torque - p.steering_wheel_damping * omega_sw - torsion_bar) * self.inverse_wheel_inertia,
-                    None => path_acceleration,
-                };
-                rates[2] = omega_c;
-                rates[3] = (torsion_bar - p.column_damping * omega_c - column_friction + split.column
-                    - kin.ratio * (rack.gear_torque - split.pinion))
-                    * self.inverse_column_inertia;
-                (torsion_bar, assist, rack)
-            }
+        let column = match &self.assist {
+            None => self.rigid_column(y, kin, column_friction, rack_friction, actions),
+            Some(law) => self.torsion_bar_column(law, y, kin, column_friction, rack_friction, actions),
         };
-        rates[5] = rack.acceleration;
-        Balance { rates, gear_torque: rack.gear_torque, torsion_bar_torque, assist_torque, column_friction, rack_friction }
+        rates[1] = match actions.driver {
+            Some(_) => column.wheel_acceleration,
+            None => actions.path_acceleration,
+        };
+        rates[2] = column.column_speed;
+        rates[3] = if self.assist.is_some() { column.column_acceleration } else { rates[1] };
+        rates[5] = column.rack.acceleration;
+        rates[6] = column.assist_rate;
+        Balance {
+            rates,
+            gear_torque: column.rack.gear_torque,
+            torsion_bar_torque: column.torsion_bar_torque,
+            assist_torque: column.assist_torque,
+            column_friction,
+            rack_friction,
+        }
+    }
+
+    /// [`Self::balance`] without assist: the steering wheel and the column are one body.
+    #[inline]
+    fn rigid_column<T: Real>(&self, y: &SVector<T, 9>, kin: &CardanKinematics<T>, column_friction: T, rack_friction: T, actions: &Actions<T>) -> ColumnBalance<T> {
+        let zero = T::from(0.0);
+        let omega_sw = y[1];
+        let rack = self.rack_balance(kin.output_angle, kin.ratio * omega_sw, y[4], y[5], actions.moments, zero, rack_friction);
+        let wheel_acceleration = match actions.driver {
+            Some(torque) => (torque - omega_sw * self.parameters.steering_wheel_damping - column_friction - kin.ratio * rack.gear_torque) * self.inverse_wheel_inertia,
+            None => zero,
+        };
+        let torsion_bar_torque = kin.ratio * rack.gear_torque;
+        ColumnBalance { wheel_acceleration, column_speed: omega_sw, column_acceleration: zero, assist_rate: zero, torsion_bar_torque, assist_torque: zero, rack }
+    }
+
+    /// [`Self::balance`] with assist: steering wheel and lower column joined by the torsion
+    /// bar, the assist from its law (lagged, if it has a lag).
+    #[inline]
+    fn torsion_bar_column<T: Real>(
+        &self,
+        law: &AssistLaw,
+        y: &SVector<T, 9>,
+        kin: &CardanKinematics<T>,
+        column_friction: T,
+        rack_friction: T,
+        actions: &Actions<T>,
+    ) -> ColumnBalance<T> {
+        let p = &self.parameters;
+        let (theta_sw, omega_sw, theta_c, omega_c) = (y[0], y[1], y[2], y[3]);
+        let torsion_bar = (theta_sw - theta_c) * p.torsion_bar_stiffness + (omega_sw - omega_c) * p.torsion_bar_damping;
+        let demand = law.demand_at(&actions.speed, &AssistInputs {
+            torsion_bar_torque: torsion_bar,
+            vehicle_speed: T::from(0.0),
+            column_angle: theta_c,
+            column_speed: omega_c,
+            external: actions.external,
+        });
+        let (assist, assist_rate) = match law.lag_rate(y[6], demand) {
+            Some(rate) => (y[6], rate),
+            None => (demand, T::from(0.0)),
+        };
+        let split = self.split(assist);
+        let rack = self.rack_balance(kin.output_angle, kin.ratio * omega_c, y[4], y[5], actions.moments, split.rack, rack_friction);
+        let wheel_acceleration = match actions.driver {
+            Some(torque) => (torque - omega_sw * p.steering_wheel_damping - torsion_bar) * self.inverse_wheel_inertia,
+            None => T::from(0.0),
+        };
+        let column_acceleration = (torsion_bar - omega_c * p.column_damping - column_friction + split.column
+            - kin.ratio * (rack.gear_torque - split.pinion))
+            * self.inverse_column_inertia;
+        ColumnBalance { wheel_acceleration, column_speed: omega_c, column_acceleration, assist_rate, torsion_bar_torque: torsion_bar, assist_torque: assist, rack }
     }
 
     /// Advances `state` by `dt` under `drive` and constant kingpin `moments`. On failure the
@@ -734,14 +835,16 @@ impl SteeringSystem {
             y = rk4_step(&y, h, |tau, y| {
                 let t = t0 + tau;
                 let kin = self.cardan.near(&anchor, y[column]);
-                match drive {
-                    Drive::Angle { acceleration, .. } => self.balance(y, &kin, &bristles, None, acceleration, moments.at(t), moments).rates,
-                    Drive::Torque { torque, rate } => self.balance(y, &kin, &bristles, Some(torque + rate * t), 0.0, moments.at(t), moments).rates,
-                }
+                let (driver, path_acceleration) = match drive {
+                    Drive::Angle { acceleration, .. } => (None, acceleration),
+                    Drive::Torque { torque, rate } => (Some(torque + rate * t), 0.0),
+                };
+                let actions = Actions { driver, path_acceleration, moments: moments.at(t), external: moments.external_assist, speed: bristles.speed };
+                self.balance(y, &kin, bristles.friction.at(self, y[column], y[4]), &actions).rates
             });
             // The column of the end of the substep (the steering wheel's without assist).
             let column_end = if self.assist.is_some() { y[2] } else { y[0] };
-            (y[7], y[8]) = bristles.at(self, column_end, y[4]);
+            (y[7], y[8]) = bristles.friction.at(self, column_end, y[4]);
         }
         if let Drive::Angle { angle, speed, acceleration } = drive {
             // The prescribed path exactly, not its integral.
@@ -764,12 +867,12 @@ impl SteeringSystem {
     /// the friction bristles.
     pub fn energy(&self, state: &State) -> f64 {
         let output_angle = self.cardan.drive_kinematics(self.column_of(state).0).output_angle;
-        self.energy_at(state, output_angle, &self.linkage.rates(state.rack_position))
+        self.energy_at(&state.to_vector(), output_angle, &self.linkage.rates(state.rack_position))
     }
 
     /// The lower column's angle and speed: its own with assist, the steering wheel's without.
     #[inline]
-    fn column_of(&self, state: &State) -> (f64, f64) {
+    pub(super) fn column_of(&self, state: &State) -> (f64, f64) {
         if self.assist.is_some() {
             (state.column_angle, state.column_speed)
         } else {
@@ -777,25 +880,24 @@ impl SteeringSystem {
         }
     }
 
-    /// [`Self::energy`] with the output-shaft angle and the linkage at the state known.
+    /// [`Self::energy`] of the full state `y` with the output-shaft angle and the linkage at
+    /// it known.
     #[inline]
-    fn energy_at(&self, state: &State, output_angle: f64, linkage: &LinkageKinematics) -> f64 {
+    fn energy_at<T: Real>(&self, y: &SVector<T, 9>, output_angle: T, linkage: &LinkageKinematics<T>) -> T {
         let p = &self.parameters;
         let (m, _) = self.rack_inertia(linkage);
-        let manual = 0.5 * p.steering_wheel_inertia * state.steering_wheel_speed.powi(2)
-            + 0.5 * m * state.rack_velocity.powi(2)
-            + self.gear.elastic_energy(output_angle, state.rack_position);
+        let (omega_sw, omega_c, s_dot, windup) = (y[1], y[3], y[5], y[0] - y[2]);
+        let manual = omega_sw * omega_sw * (0.5 * p.steering_wheel_inertia)
+            + m * 0.5 * (s_dot * s_dot)
+            + self.gear.elastic_energy(output_angle, y[4]);
         if self.is_plain() {
             return manual;
         }
         let column = match self.assist {
-            Some(_) => {
-                0.5 * p.column_inertia * state.column_speed.powi(2)
-                    + 0.5 * p.torsion_bar_stiffness * (state.steering_wheel_angle - state.column_angle).powi(2)
-            }
-            None => 0.0,
+            Some(_) => omega_c * omega_c * (0.5 * p.column_inertia) + windup * windup * (0.5 * p.torsion_bar_stiffness),
+            None => T::from(0.0),
         };
-        manual + column + self.column_friction.energy(state.column_bristle) + self.rack_friction.energy(state.rack_bristle)
+        manual + column + self.column_friction.energy(y[7]) + self.rack_friction.energy(y[8])
     }
 
     /// The rack position where gear torque (with a pinion-equivalent rack assist), kingpin
@@ -891,65 +993,108 @@ impl SteeringSystem {
     /// What the model reports for `state` under `drive` and `moments`. In angle input the
     /// steering wheel's angle, speed and acceleration are the drive's.
     pub fn outputs(&self, state: &State, drive: Drive, moments: &Loads) -> Outputs {
-        let (angle, speed) = match drive {
-            Drive::Angle { angle, speed, .. } => (angle, speed),
-            Drive::Torque { .. } => (state.steering_wheel_angle, state.steering_wheel_speed),
+        self.communication_outputs(state, drive, moments, &Direction::default(), |value, _| value, |x| x)
+    }
+
+    /// The derivatives of [`Self::outputs`] along the input part of `direction` (the
+    /// steering-wheel angle in angle input, its torque in torque input, the kingpin moments,
+    /// vehicle speed and external assist; `direction.state` is ignored: at a communication
+    /// point the state is no unknown of the outputs). Each field of the result is the
+    /// derivative of that output. Exact (dual numbers through the same equations).
+    pub fn output_directional_derivative(&self, state: &State, drive: Drive, loads: &Loads, direction: &Direction) -> Outputs {
+        self.communication_outputs(state, drive, loads, direction, dual, |x| x.eps)
+    }
+
+    /// [`Self::outputs`] in the scalar `T`: `lift(value, seed)` makes a known of its value and
+    /// its seed in `direction`, `value` reads a result.
+    fn communication_outputs<T: Real>(
+        &self,
+        state: &State,
+        drive: Drive,
+        loads: &Loads,
+        direction: &Direction,
+        lift: impl Fn(f64, f64) -> T,
+        value: impl Fn(T) -> f64,
+    ) -> Outputs {
+        let fixed = |x: f64| lift(x, 0.0);
+        let (angle, speed, wheel) = match drive {
+            Drive::Angle { angle, speed, acceleration } => {
+                (lift(angle, direction.steering_wheel_angle), fixed(speed), WheelMotion::Prescribed { acceleration: fixed(acceleration) })
+            }
+            Drive::Torque { torque, .. } => (
+                fixed(state.steering_wheel_angle),
+                fixed(state.steering_wheel_speed),
+                WheelMotion::Driven { torque: lift(torque, direction.steering_wheel_torque) },
+            ),
         };
-        let shown = State { steering_wheel_angle: angle, steering_wheel_speed: speed, ..*state };
-        let column_angle = if self.assist.is_some() { state.column_angle } else { angle };
-        let kin: CardanKinematics = self.cardan.kinematics(column_angle);
-        let linkage = self.linkage.kinematics(state.rack_position);
-        let p = &self.parameters;
-        let (acceleration, driver) = match drive {
-            Drive::Angle { acceleration, .. } => (acceleration, None),
-            Drive::Torque { torque, .. } => (0.0, Some(torque)),
-        };
+        let mut y = state.to_vector().map(fixed);
+        (y[0], y[1]) = (angle, speed);
+        self.outputs_of(&y, wheel, &LoadValues::of(loads, direction, lift), value)
+    }
+
+    /// What the model reports at the full state `y` (steering wheel where it is shown, the
+    /// bristles as they are deflected there) with the wheel moving as `wheel` says; each
+    /// quantity read out by `value`.
+    pub(super) fn outputs_of<T: Real>(&self, y: &SVector<T, 9>, wheel: WheelMotion<T>, loads: &LoadValues<T>, value: impl Fn(T) -> f64) -> Outputs {
+        let (angle, speed, s, s_dot) = (y[0], y[1], y[4], y[5]);
+        let column_angle = if self.assist.is_some() { y[2] } else { angle };
+        let kin = self.cardan.kinematics(column_angle);
+        let linkage = self.linkage.kinematics(s);
+        let torques = self.torques_at(y, &kin, wheel, loads);
+        let linkage_ratio = linkage.ratio();
+        let local_radius = self.gear.local_radius(s);
+        let Torques { gear_torque, torsion_bar_torque, assist_torque, column_friction, rack_friction, steering_wheel_torque } = torques;
+        Outputs {
+            wheel_angle_left: value(linkage.left.angle),
+            wheel_angle_right: value(linkage.right.angle),
+            wheel_angle_mean: value(linkage.mean_angle()),
+            steering_wheel_angle: value(angle),
+            steering_wheel_speed: value(speed),
+            steering_wheel_torque: value(steering_wheel_torque),
+            intermediate_angle: value(kin.intermediate_angle),
+            output_angle: value(kin.output_angle),
+            pinion_angle: value(self.gear.pinion_angle(s)),
+            pinion_torque: value(gear_torque),
+            rack_position: value(s),
+            rack_velocity: value(s_dot),
+            rack_force: value(linkage.rack_force(loads.left, loads.right)),
+            stop_force: value(self.stop_force(s, s_dot)),
+            shaft_ratio: value(kin.ratio),
+            linkage_ratio: value(linkage_ratio),
+            // i = d theta_sw / d delta_m = 1 / (i_u (ds / d theta_p) d delta_m / ds)
+            overall_ratio: value(T::from(1.0) / (kin.ratio * local_radius * linkage_ratio)),
+            gear_ratio: value(local_radius),
+            torsion_bar_torque: value(torsion_bar_torque),
+            assist_torque: value(assist_torque),
+            column_angle: value(column_angle),
+            column_friction_torque: value(column_friction),
+            rack_friction_force: value(rack_friction),
+            energy: value(self.energy_at(y, kin.output_angle, &linkage)),
+        }
+    }
+
+    /// The torques and forces [`Self::outputs_of`] reports, from the full equations (the gear
+    /// alone for the manual system without friction).
+    fn torques_at<T: Real>(&self, y: &SVector<T, 9>, kin: &CardanKinematics<T>, wheel: WheelMotion<T>, loads: &LoadValues<T>) -> Torques<T> {
+        let zero = T::from(0.0);
+        let speed = y[1];
         let (gear_torque, torsion_bar_torque, assist_torque, column_friction, rack_friction) = if self.is_plain() {
-            let gear_torque = self.gear.torque(kin.output_angle, kin.ratio * speed, state.rack_position, state.rack_velocity);
-            (gear_torque, kin.ratio * gear_torque, 0.0, 0.0, 0.0)
+            let gear_torque = self.gear.torque(kin.output_angle, kin.ratio * speed, y[4], y[5]);
+            (gear_torque, kin.ratio * gear_torque, zero, zero, zero)
         } else {
-            let y = shown.to_vector();
-            let b = self.balance(&y, &kin, &SubstepAnchors::of(self, &y, moments), driver, acceleration, (moments.left, moments.right), moments);
+            let b = self.balance(y, kin, (y[7], y[8]), &self.actions(wheel, loads));
             (b.gear_torque, b.torsion_bar_torque, b.assist_torque, b.column_friction, b.rack_friction)
         };
-        let steering_wheel_torque = match drive {
+        let p = &self.parameters;
+        let steering_wheel_torque = match wheel {
             // T_sw = J_sw alpha_sw + c_sw omega_sw + (i_u T_g + T_fc without assist, T_tb with)
-            Drive::Angle { acceleration, .. } => {
+            WheelMotion::Prescribed { acceleration } => {
                 let column = if self.assist.is_some() { torsion_bar_torque } else { torsion_bar_torque + column_friction };
-                p.steering_wheel_inertia * acceleration + p.steering_wheel_damping * speed + column
+                acceleration * p.steering_wheel_inertia + speed * p.steering_wheel_damping + column
             }
-            Drive::Torque { torque, .. } => torque,
+            WheelMotion::Driven { torque } => torque,
         };
-        let linkage_ratio = linkage.ratio();
-        let local_radius = self.gear.local_radius(state.rack_position);
-        let energy = self.energy_at(&shown, kin.output_angle, &linkage);
-        Outputs {
-            wheel_angle_left: linkage.left.angle,
-            wheel_angle_right: linkage.right.angle,
-            wheel_angle_mean: linkage.mean_angle(),
-            steering_wheel_angle: angle,
-            steering_wheel_speed: speed,
-            steering_wheel_torque,
-            intermediate_angle: kin.intermediate_angle,
-            output_angle: kin.output_angle,
-            pinion_angle: self.gear.pinion_angle(state.rack_position),
-            pinion_torque: gear_torque,
-            rack_position: state.rack_position,
-            rack_velocity: state.rack_velocity,
-            rack_force: linkage.rack_force(moments.left, moments.right),
-            stop_force: self.stop_force(state.rack_position, state.rack_velocity),
-            shaft_ratio: kin.ratio,
-            linkage_ratio,
-            // i = d theta_sw / d delta_m = 1 / (i_u (ds / d theta_p) d delta_m / ds)
-            overall_ratio: 1.0 / (kin.ratio * local_radius * linkage_ratio),
-            gear_ratio: local_radius,
-            torsion_bar_torque,
-            assist_torque,
-            column_angle,
-            column_friction_torque: column_friction,
-            rack_friction_force: rack_friction,
-            energy,
-        }
+        Torques { gear_torque, torsion_bar_torque, assist_torque, column_friction, rack_friction, steering_wheel_torque }
     }
 }
 

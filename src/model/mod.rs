@@ -3,6 +3,7 @@
 
 pub mod assist;
 pub mod cardan;
+pub mod continuous;
 pub mod dynamics;
 pub mod friction;
 pub mod gear;
@@ -12,6 +13,7 @@ pub mod outputs;
 pub mod params;
 pub mod scalar;
 
+pub use continuous::{Anchors, ContinuousState, Direction, Steer, CONTINUOUS_STATES, STATE_NAMES};
 pub use dynamics::{Drive, Loads, State, StepError, SteeringSystem};
 pub use outputs::{OutputId, Outputs};
 pub use params::{ParameterError, ParameterId, Parameters};

@@ -152,6 +152,11 @@ parameters! {
     variable_ratio_start: VariableRatioStart = ("gear.variableRatioStart", 0.02, NonNegative),
     /// Rack travel `s_2` where the ratio blend ends, m.
     variable_ratio_end: VariableRatioEnd = ("gear.variableRatioEnd", 0.05, Positive),
+    /// Frequency `f` of the critically damped second-order filter the steering wheel follows
+    /// the angle input through when the host integrates the model (Model Exchange, angle
+    /// input: there are no input derivatives), Hz: `w = 2 pi f`, `theta_sw'' = w^2 (u -
+    /// theta_sw) - 2 w omega_sw`. Co-Simulation does not use it.
+    angle_filter_frequency: AngleFilterFrequency = ("driver.angleFilterFrequency", 200.0, Positive),
 }
 
 impl Default for Parameters {
