@@ -433,8 +433,10 @@ mod tests {
         (0..columns[0].len()).map(|i| (0..KNOWNS).map(|j| (columns[j][i] * TYPICAL[j]).abs()).fold(0.0, f64::max)).collect()
     }
 
-    /// The worst relative error of the exact Jacobian against central differences at one
-    /// point, and how many of its columns were skipped because a kink lies in the stencil.
+    /// The worst relative error of the exact derivatives (`exact` along a direction) of what
+    /// `evaluate` gives against central differences at one point, over the columns of the
+    /// `knowns` (indices of [`along`]), and how many columns were skipped because a kink
+    /// lies in the stencil.
     ///
     /// The differences are the five-point central ones, `(8 (f(x+h) - f(x-h)) - (f(x+2h) -
     /// f(x-2h))) / 12h`, whose truncation error is `h^4 f^(5) / 30`: at the steps of `STEPS`
@@ -449,20 +451,14 @@ mod tests {
     /// A kink in the stencil (a branch of the friction map, an end stop, the assist curve)
     /// shows as second-order forward and backward differences that disagree by more than
     /// 1e-4 of `max(|fd|, scale)`; for smooth entries they agree to `(h / z_ss)^2`, 5e-5.
-    fn worst_error_at(system: &SteeringSystem, point: &Point) -> (f64, usize) {
-        let exact: Vec<Vec<f64>> = (0..KNOWNS)
-            .map(|j| {
-                let (d, _) = along(point, j, 0.0);
-                let (dx, dy) = system.continuous_directional_derivative(&point.x, &point.anchors, point.steer, &point.loads, &d);
-                dx.iter().copied().chain(quantities(&dy)).collect()
-            })
-            .collect();
+    fn worst_error(point: &Point, knowns: std::ops::Range<usize>, exact: impl Fn(&Direction) -> Vec<f64>, evaluate: impl Fn(&Point) -> Vec<f64>) -> (f64, usize) {
+        let exact: Vec<Vec<f64>> = (0..KNOWNS).map(|j| exact(&along(point, j, 0.0).0)).collect();
         let scales = row_scales(&exact);
-        let centre = evaluate(system, point);
+        let centre = evaluate(point);
         let (mut worst, mut skipped) = (0.0f64, 0);
-        for j in 0..KNOWNS {
+        for j in knowns {
             let h = STEPS[j];
-            let at = |k: f64| evaluate(system, &along(point, j, k * h).1);
+            let at = |k: f64| evaluate(&along(point, j, k * h).1);
             let (m2, m1, p1, p2) = (at(-2.0), at(-1.0), at(1.0), at(2.0));
             let (mut column_worst, mut kink) = (0.0f64, false);
             for i in 0..centre.len() {
@@ -483,23 +479,55 @@ mod tests {
         (worst, skipped)
     }
 
-    #[test]
-    fn the_exact_jacobian_matches_central_differences() {
-        let mut rng = Lcg(20261215);
+    /// Runs `check` (worst relative error and skipped columns at one point) at 25 random
+    /// points per Jacobian case and input mode, over the knowns `knowns`; at
+    /// most a tenth of the columns may be skipped.
+    fn at_random_points(label: &str, seed: u64, knowns: std::ops::Range<usize>, check: impl Fn(&SteeringSystem, &Point) -> (f64, usize)) {
+        let mut rng = Lcg(seed);
+        let (points, columns) = (25, knowns.len());
         for (name, system) in jacobian_cases() {
             for angle_input in [false, true] {
-                let (mut worst, mut skipped, points) = (0.0f64, 0, 25);
+                let (mut worst, mut skipped) = (0.0f64, 0);
                 for _ in 0..points {
-                    let point = random_point(&system, &mut rng, angle_input);
-                    let (error, kinks) = worst_error_at(&system, &point);
+                    let (error, kinks) = check(&system, &random_point(&system, &mut rng, angle_input));
                     worst = worst.max(error);
                     skipped += kinks;
                 }
-                println!("{name}, angle input {angle_input}: worst relative error {worst:.2e}, {skipped} of {} columns skipped", points * KNOWNS);
-                assert!(worst <= 1e-5, "{name}, angle input {angle_input}: {worst:e}");
-                assert!(skipped * 10 <= points * KNOWNS, "{name}: {skipped} columns with a kink in the stencil");
+                println!("{label}, {name}, angle input {angle_input}: worst relative error {worst:.2e}, {skipped} of {} columns skipped", points * columns);
+                assert!(worst <= 1e-5, "{label}, {name}, angle input {angle_input}: {worst:e}");
+                assert!(skipped * 10 <= points * columns, "{label}, {name}: {skipped} columns with a kink in the stencil");
             }
         }
+    }
+
+    #[test]
+    fn the_exact_jacobian_matches_central_differences() {
+        at_random_points("ME derivatives and outputs", 20261215, 0..KNOWNS, |system, point| {
+            let exact = |d: &Direction| {
+                let (dx, dy) = system.continuous_directional_derivative(&point.x, &point.anchors, point.steer, &point.loads, d);
+                dx.iter().copied().chain(quantities(&dy)).collect()
+            };
+            worst_error(point, 0..KNOWNS, exact, |p| evaluate(system, p))
+        });
+    }
+
+    /// The Co-Simulation drive of a point's driver input (angle input with a speed and an
+    /// acceleration of its own).
+    fn drive_of(point: &Point) -> Drive {
+        match point.steer {
+            Steer::Angle(angle) => Drive::Angle { angle, speed: point.x[1], acceleration: 40.0 },
+            Steer::Torque(torque) => Drive::Torque { torque, rate: 0.0 },
+        }
+    }
+
+    #[test]
+    fn the_output_derivatives_at_a_communication_point_match_central_differences() {
+        at_random_points("CS outputs", 4711, CONTINUOUS_STATES..KNOWNS, |system, point| {
+            let state = system.state_at(&point.x, &point.anchors);
+            let exact = |d: &Direction| quantities(&system.output_directional_derivative(&state, drive_of(point), &point.loads, d)).to_vec();
+            let outputs = |p: &Point| quantities(&system.outputs(&state, drive_of(p), &p.loads)).to_vec();
+            worst_error(point, CONTINUOUS_STATES..KNOWNS, exact, outputs)
+        });
     }
 
     /// `x + k h`.
