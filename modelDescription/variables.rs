@@ -71,6 +71,7 @@ pub const UNITS: &[Unit] = &[
     Unit { name: "N/m", kg: 1, m: 0, s: -2, rad: 0, display: &[] },
     Unit { name: "N.s/m", kg: 1, m: 0, s: -1, rad: 0, display: &[] },
     Unit { name: "1", kg: 0, m: 0, s: 0, rad: 0, display: &[] },
+    Unit { name: "Hz", kg: 0, m: 0, s: -1, rad: 0, display: &[] },
 ];
 
 
@@ -464,6 +465,8 @@ variables! {
         "Derivative of the continuous state rack.velocity: the rack's acceleration"),
     DerAssistTorque => derivative(6, "der(assist.torque)", "N.m/s", None, DER_WITH_ASSIST,
         "Derivative of the continuous state assist.torque (the assist's first-order lag)"),
+    DriverAngleFilterFrequency => parameter(ParameterId::AngleFilterFrequency, Tunable, "Hz", None,
+        "Model Exchange, angle input: frequency f of the critically damped second-order filter the steering wheel follows driver.steeringWheelAngle through (w = 2 pi f; greater than 0)"),
 }
 
 /// The continuous state vector of Model Exchange, in the order of fmi2GetContinuousStates
