@@ -262,11 +262,11 @@ const DER_SW_SPEED: &[Var] = &[
 ];
 const DER_COLUMN_ANGLE: &[Var] = &[SteeringWheelSpeed, ColumnSpeed];
 const DER_WITH_ASSIST: &[Var] = &[
-    SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity, AssistTorque,
+    SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity, AssistLaggedTorque,
     DriverMode, DriverSteeringWheelAngle, DriverSteeringWheelTorque, VehicleSpeed, AssistTorqueExternal,
 ];
 const DER_RACK_VELOCITY: &[Var] = &[
-    SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity, AssistTorque,
+    SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity, AssistLaggedTorque,
     DriverMode, DriverSteeringWheelAngle, DriverSteeringWheelTorque, KingpinMomentLeft, KingpinMomentRight,
     VehicleSpeed, AssistTorqueExternal,
 ];
@@ -463,16 +463,33 @@ variables! {
         "Derivative of the continuous state rack.position"),
     DerRackVelocity => derivative(5, "der(rack.velocity)", "m/s2", Some("mm/s2"), DER_RACK_VELOCITY,
         "Derivative of the continuous state rack.velocity: the rack's acceleration"),
-    DerAssistTorque => derivative(6, "der(assist.torque)", "N.m/s", None, DER_WITH_ASSIST,
-        "Derivative of the continuous state assist.torque (the assist's first-order lag)"),
+    DerAssistTorque => derivative(6, "der(assist.laggedTorque)", "N.m/s", None, DER_WITH_ASSIST,
+        "Derivative of the continuous state assist.laggedTorque (the assist's first-order lag)"),
     DriverAngleFilterFrequency => parameter(ParameterId::AngleFilterFrequency, Tunable, "Hz", None,
         "Model Exchange, angle input: frequency f of the critically damped second-order filter the steering wheel follows driver.steeringWheelAngle through (w = 2 pi f; greater than 0)"),
+    // The assist lag's state: assist.torque itself follows the demand at once when there is
+    // no lag, so it cannot be the state.
+    AssistLaggedTorque => Variable {
+        var: UNSET,
+        role: Role::State(6),
+        name: "assist.laggedTorque",
+        kind: Kind::Real,
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        unit: "N.m",
+        display_unit: None,
+        start: None,
+        min: None,
+        max: None,
+        description: "Assist torque after its first-order lag (assist.timeConstant), the lag's continuous state; it stays 0 without a lag, when assist.torque follows the demand at once",
+        depends_on: STATE_ONLY,
+    },
 }
 
 /// The continuous state vector of Model Exchange, in the order of fmi2GetContinuousStates
 /// (and of ModelStructure's Derivatives): the variable each element is.
 pub const STATES: [Var; 7] =
-    [SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity, AssistTorque];
+    [SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity, AssistLaggedTorque];
 
 /// The derivative variable of each state, in the same order.
 pub const DERIVATIVES: [Var; 7] =

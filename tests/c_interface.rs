@@ -15,8 +15,9 @@
 //!
 //! Tests:
 //! - `version_and_types_platform`: "default" and "2.0".
-//! - `instantiate_refuses_bad_arguments`: wrong or missing GUID, fmi2ModelExchange, null
-//!   or blank instance name, null callbacks: NULL, with a logged reason.
+//! - `instantiate_refuses_bad_arguments`: wrong or missing GUID, an fmuType that is
+//!   neither interface, null or blank instance name, null callbacks: NULL, with a logged
+//!   reason; both interfaces of the FMU are accepted.
 //! - `null_instance_is_refused_by_every_function`: every function that takes an instance
 //!   returns fmi2Error for NULL; fmi2FreeInstance(NULL) is a no-op.
 //! - `null_arrays_are_refused`: null value-reference, value and status pointers.
@@ -88,10 +89,14 @@ fn instantiate_refuses_bad_arguments() {
     assert!(c.is_null());
     assert!(has(&messages, &["fmi2Instantiate", "GUID"]), "{messages:#?}");
 
-    // Model Exchange from a Co-Simulation-only FMU.
-    let (c, messages) = fmu.instantiate_raw(Some(name), fmi2Type_fmi2ModelExchange, Some(&fmu.guid), true);
-    assert!(c.is_null(), "fmi2ModelExchange must be refused");
-    assert!(has(&messages, &["fmi2Instantiate", "fmi2ModelExchange"]), "{messages:#?}");
+    // Both interfaces are there; an fmuType that is neither is refused.
+    for fmu_type in [fmi2Type_fmi2ModelExchange, fmi2Type_fmi2CoSimulation] {
+        let (c, messages) = fmu.instantiate_raw(Some(name), fmu_type, Some(&fmu.guid), true);
+        assert!(!c.is_null(), "fmuType {fmu_type} must be accepted: {messages:#?}");
+    }
+    let (c, messages) = fmu.instantiate_raw(Some(name), 7, Some(&fmu.guid), true);
+    assert!(c.is_null(), "fmuType 7 must be refused");
+    assert!(has(&messages, &["fmi2Instantiate", "fmuType = 7"]), "{messages:#?}");
 
     // A null or empty instance name.
     let (c, messages) = fmu.instantiate_raw(None, fmi2Type_fmi2CoSimulation, Some(&fmu.guid), true);

@@ -1,15 +1,20 @@
-//! A randomised call-sequence fuzzer over the built .so's C interface.
+//! A randomised call-sequence fuzzer over the built .so's FMI 2.0 C interface, Co-Simulation
+//! and Model Exchange instances side by side.
 //!
-//! Random functions on up to four instances (and null), random value references, counts,
+//! Random functions on up to four instances of either kind (and null), random value references, counts,
 //! values (NaN, infinities, huge and tiny numbers), step sizes and communication points,
 //! null arrays where the FMU must check for them, saved states and serialized blobs (some
 //! corrupted), instances freed and made anew. Beside the FMU runs a shadow of the
-//! standard's state machine (the table in tests/common), and every call is checked:
-//! - it returns OK, Discard or Error, nothing else, and Discard only from fmi2DoStep;
+//! standard's state machine of the instance's kind (the tables in tests/common), and every
+//! call is checked:
+//! - it returns OK, Discard or Error, nothing else, and Discard only where a refused value
+//!   or a discarded step can cause it;
 //! - a call the standard does not allow in the shadow state returns fmi2Error;
 //! - every fmi2Error of an instance whose error logging is on was explained in the log,
 //!   through the "%s" format;
-//! - every value fmi2GetReal returns with OK is finite;
+//! - every value fmi2GetReal, fmi2GetDerivatives or fmi2GetContinuousStates returns with
+//!   OK is finite;
+//! - a saved state is taken only by an instance of the kind that saved it;
 //! - an intact blob deserializes, an altered one never does.
 //!
 //! FUZZ_CALLS sets the number of calls (default 1,000,000), FUZZ_SEED the seed. The run
@@ -61,6 +66,8 @@ const STEPS: [f64; 12] = [1e-3, 1e-3, 1e-3, 1e-3, 5e-4, 2e-3, 0.05, 5.0, 0.0, -1
 /// One instance slot: the FMU's pointer, its log, and what the shadow knows of it.
 struct Slot {
     c: fmi2Component,
+    /// A Model Exchange instance (else Co-Simulation).
+    me: bool,
     log: Box<Log>,
     state: State,
     time: f64,
@@ -72,15 +79,17 @@ struct Saved {
     state: fmi2FMUstate,
     shadow: State,
     time: f64,
+    me: bool,
 }
 
 struct Blob {
     bytes: Vec<fmi2Byte>,
     shadow: State,
     time: f64,
+    me: bool,
 }
 
-const FUNCTIONS: [&str; 34] = [
+const FUNCTIONS: [&str; 44] = [
     "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
     "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset",
     "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
@@ -88,6 +97,21 @@ const FUNCTIONS: [&str; 34] = [
     "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative",
     "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus",
     "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+    "fmi2EnterEventMode", "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep",
+    "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates", "fmi2GetNominalsOfContinuousStates",
+];
+
+/// The shadow's states, Co-Simulation's and Model Exchange's, for the coverage count.
+const ALL_STATES: [State; 8] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::StepComplete,
+    State::StepFailed,
+    State::Terminated,
+    State::Error,
+    State::EventMode,
+    State::ContinuousTimeMode,
 ];
 
 fn function_index(name: &str) -> usize {
@@ -103,8 +127,11 @@ struct Fuzzer<'a> {
     n_variables: u32,
     calls: u64,
     sequences: HashSet<[usize; 3]>,
-    pairs: HashSet<(usize, usize)>,
+    /// (Model Exchange, function, state) triples called.
+    pairs: HashSet<(bool, usize, usize)>,
     statuses: [u64; 3],
+    /// Calls on Model Exchange instances.
+    me_calls: u64,
 }
 
 impl<'a> Fuzzer<'a> {
@@ -120,6 +147,7 @@ impl<'a> Fuzzer<'a> {
             sequences: HashSet::new(),
             pairs: HashSet::new(),
             statuses: [0; 3],
+            me_calls: 0,
         }
     }
 
@@ -167,18 +195,23 @@ impl<'a> Fuzzer<'a> {
         let good = self.rng.chance(90);
         let name = CString::new(if self.rng.chance(95) { "fuzzed" } else { "" }).unwrap();
         let guid = if good { self.fmu.guid.clone() } else { CString::new("{not-the-guid}").unwrap() };
-        let fmu_type = if self.rng.chance(95) { fmi2Type_fmi2CoSimulation } else { self.rng.pick(&[fmi2Type_fmi2ModelExchange, 7]) };
+        let fmu_type = if self.rng.chance(97) {
+            self.rng.pick(&[fmi2Type_fmi2CoSimulation, fmi2Type_fmi2ModelExchange])
+        } else {
+            self.rng.pick(&[7, u32::MAX as fmi2Type])
+        };
         let logging_on = self.rng.chance(10) as fmi2Boolean;
         let c = ffi!(self.fmu, fmi2Instantiate(name.as_ptr(), fmu_type, guid.as_ptr(), self.fmu.resources.as_ptr(), &functions, 0, logging_on));
         self.calls += 1;
-        let valid = good && !name.as_bytes().is_empty() && fmu_type == fmi2Type_fmi2CoSimulation;
+        let me = fmu_type == fmi2Type_fmi2ModelExchange;
+        let valid = good && !name.as_bytes().is_empty() && (me || fmu_type == fmi2Type_fmi2CoSimulation);
         assert_eq!(!c.is_null(), valid, "fmi2Instantiate must succeed exactly for valid arguments");
         if c.is_null() {
             let messages = log.take();
             assert!(messages.iter().any(|m| m.status == ERROR && m.text.contains("fmi2Instantiate")), "{messages:?}");
             return;
         }
-        self.slots[slot] = Some(Slot { c, log, state: State::Instantiated, time: 0.0, errors_logged: true, last: [99, 99] });
+        self.slots[slot] = Some(Slot { c, me, log, state: State::Instantiated, time: 0.0, errors_logged: true, last: [99, 99] });
     }
 
     fn free(&mut self, slot: usize) {
@@ -195,7 +228,10 @@ impl<'a> Fuzzer<'a> {
             return;
         }
         let use_null = self.rng.chance(2);
-        let shadow_now = self.slots[slot].as_ref().unwrap().state;
+        let (shadow_now, me) = {
+            let s = self.slots[slot].as_ref().unwrap();
+            (s.state, s.me)
+        };
         // Half the time, a call that moves this instance on, so that every state is visited
         // often; the other half anything at all.
         let onward: &[&str] = match shadow_now {
@@ -204,11 +240,22 @@ impl<'a> Fuzzer<'a> {
             State::StepComplete => &["fmi2DoStep", "fmi2DoStep", "fmi2SetReal", "fmi2GetReal", "fmi2GetFMUstate"],
             State::StepFailed | State::Terminated => &["fmi2Reset", "fmi2SetFMUstate", "fmi2GetReal", "fmi2Terminate"],
             State::Error => &["fmi2Reset", "fmi2SetFMUstate", "fmi2FreeInstance"],
+            State::EventMode => &["fmi2EnterContinuousTimeMode", "fmi2NewDiscreteStates", "fmi2SetReal", "fmi2SetInteger", "fmi2GetDerivatives"],
+            State::ContinuousTimeMode => &[
+                "fmi2SetContinuousStates",
+                "fmi2GetDerivatives",
+                "fmi2SetTime",
+                "fmi2CompletedIntegratorStep",
+                "fmi2GetReal",
+                "fmi2SetReal",
+                "fmi2EnterEventMode",
+                "fmi2GetDirectionalDerivative",
+            ],
         };
         let function = if self.rng.chance(50) {
             self.rng.pick(onward)
         } else if self.rng.chance(30) {
-            "fmi2DoStep"
+            if me { self.rng.pick(&["fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2CompletedIntegratorStep"]) } else { "fmi2DoStep" }
         } else if self.rng.chance(20) {
             self.rng.pick(&["fmi2SetReal", "fmi2GetReal", "fmi2SetInteger"])
         } else {
@@ -232,8 +279,9 @@ impl<'a> Fuzzer<'a> {
             let s = self.slots[slot].as_ref().unwrap();
             (if use_null { ptr::null_mut() } else { s.c }, s.state, s.time)
         };
-        let (status, next) = self.call(function, c, shadow, time);
+        let (status, next) = self.call(function, c, shadow, time, me);
         self.calls += 1;
+        self.me_calls += me as u64;
         if function == "fmi2GetTypesPlatform" || function == "fmi2GetVersion" {
             return;
         }
@@ -243,7 +291,16 @@ impl<'a> Fuzzer<'a> {
                 || (status == fmi2Status_fmi2Discard
                     && (function == "fmi2DoStep"
                         || function.ends_with("Status")
-                        || matches!(function, "fmi2SetReal" | "fmi2SetInteger" | "fmi2SetRealInputDerivatives"))),
+                        || matches!(
+                            function,
+                            "fmi2SetReal"
+                                | "fmi2SetInteger"
+                                | "fmi2SetRealInputDerivatives"
+                                | "fmi2SetContinuousStates"
+                                | "fmi2SetTime"
+                                | "fmi2GetDerivatives"
+                                | "fmi2GetDirectionalDerivative"
+                        ))),
             "{function} returned {status} in {shadow:?}"
         );
         match status {
@@ -255,7 +312,8 @@ impl<'a> Fuzzer<'a> {
             assert_eq!(status, ERROR, "{function} with a null instance");
             return;
         }
-        if !allowed(function, shadow) {
+        let allowed_here = if me { allowed_me(function, shadow) } else { allowed(function, shadow) };
+        if !allowed_here {
             assert_eq!(status, ERROR, "{function} is not allowed in {shadow:?} and must be refused");
         }
         let s = self.slots[slot].as_mut().unwrap();
@@ -269,7 +327,7 @@ impl<'a> Fuzzer<'a> {
         }
         let f = function_index(function);
         self.sequences.insert([s.last[0], s.last[1], f]);
-        self.pairs.insert((f, STATES.iter().position(|x| *x == shadow).unwrap()));
+        self.pairs.insert((me, f, ALL_STATES.iter().position(|x| *x == shadow).unwrap()));
         s.last = [s.last[1], f];
         // The shadow state machine.
         if status == ERROR {
@@ -281,7 +339,7 @@ impl<'a> Fuzzer<'a> {
     }
 
     /// Makes the call; returns its status and, for OK, the shadow's next (state, time).
-    fn call(&mut self, function: &str, c: fmi2Component, shadow: State, time: f64) -> (fmi2Status, Option<(State, f64)>) {
+    fn call(&mut self, function: &str, c: fmi2Component, shadow: State, time: f64, me: bool) -> (fmi2Status, Option<(State, f64)>) {
         let fmu = self.fmu;
         let stay = Some((shadow, time));
         match function {
@@ -319,7 +377,10 @@ impl<'a> Fuzzer<'a> {
                 (status, Some((shadow, start)))
             }
             "fmi2EnterInitializationMode" => (ffi!(fmu, fmi2EnterInitializationMode(c)), Some((State::InitializationMode, time))),
-            "fmi2ExitInitializationMode" => (ffi!(fmu, fmi2ExitInitializationMode(c)), Some((State::StepComplete, time))),
+            "fmi2ExitInitializationMode" => {
+                let next = if me { State::EventMode } else { State::StepComplete };
+                (ffi!(fmu, fmi2ExitInitializationMode(c)), Some((next, time)))
+            }
             "fmi2Terminate" => (ffi!(fmu, fmi2Terminate(c)), Some((State::Terminated, time))),
             "fmi2Reset" => {
                 let status = ffi!(fmu, fmi2Reset(c));
@@ -393,7 +454,7 @@ impl<'a> Fuzzer<'a> {
                 let target: *mut fmi2FMUstate = if self.rng.chance(3) { ptr::null_mut() } else { &mut state };
                 let status = ffi!(fmu, fmi2GetFMUstate(c, target));
                 if status == OK {
-                    let saved = Saved { state, shadow, time };
+                    let saved = Saved { state, shadow, time, me };
                     if reuse {
                         self.saved[0] = saved;
                     } else if self.saved.len() < 4 {
@@ -411,7 +472,11 @@ impl<'a> Fuzzer<'a> {
                 }
                 let k = self.rng.below(self.saved.len());
                 let (state, next) = (self.saved[k].state, (self.saved[k].shadow, self.saved[k].time));
-                (ffi!(fmu, fmi2SetFMUstate(c, state)), Some(next))
+                let status = ffi!(fmu, fmi2SetFMUstate(c, state));
+                if self.saved[k].me != me && !c.is_null() {
+                    assert_eq!(status, ERROR, "a state saved by the other kind of instance is refused");
+                }
+                (status, Some(next))
             }
             "fmi2FreeFMUstate" => {
                 if self.saved.is_empty() || self.rng.chance(10) {
@@ -437,7 +502,7 @@ impl<'a> Fuzzer<'a> {
                     return (ffi!(fmu, fmi2SerializeFMUstate(c, ptr::null_mut(), ptr::null_mut(), 0)), stay);
                 }
                 let k = self.rng.below(self.saved.len());
-                let (state, blob_shadow, blob_time) = (self.saved[k].state, self.saved[k].shadow, self.saved[k].time);
+                let (state, blob_shadow, blob_time, blob_me) = (self.saved[k].state, self.saved[k].shadow, self.saved[k].time, self.saved[k].me);
                 let mut size = 0;
                 let sized = ffi!(fmu, fmi2SerializedFMUstateSize(c, state, &mut size));
                 if sized != OK {
@@ -448,7 +513,7 @@ impl<'a> Fuzzer<'a> {
                 let status = ffi!(fmu, fmi2SerializeFMUstate(c, state, bytes.as_mut_ptr(), bytes.len()));
                 assert!(status == ERROR || !wrong, "a buffer of the wrong size is refused");
                 if status == OK && self.blobs.len() < 4 {
-                    self.blobs.push(Blob { bytes, shadow: blob_shadow, time: blob_time });
+                    self.blobs.push(Blob { bytes, shadow: blob_shadow, time: blob_time, me: blob_me });
                 }
                 (status, stay)
             }
@@ -470,13 +535,14 @@ impl<'a> Fuzzer<'a> {
                 }
                 let mut state: fmi2FMUstate = ptr::null_mut();
                 let status = ffi!(fmu, fmi2DeSerializeFMUstate(c, bytes.as_ptr(), bytes.len(), &mut state));
-                if allowed(function, shadow) && c != ptr::null_mut() {
+                let allowed_here = if me { allowed_me(function, shadow) } else { allowed(function, shadow) };
+                if allowed_here && c != ptr::null_mut() {
                     let why = self.slot_of(c).map(|s| s.log.messages.lock().unwrap().clone()).unwrap_or_default();
                     assert_eq!(status == OK, !altered, "an intact blob is read back, an altered one refused: {why:?}");
                 }
                 if status == OK {
                     if self.saved.len() < 4 {
-                        self.saved.push(Saved { state, shadow: self.blobs[k].shadow, time: self.blobs[k].time });
+                        self.saved.push(Saved { state, shadow: self.blobs[k].shadow, time: self.blobs[k].time, me: self.blobs[k].me });
                     } else {
                         assert_eq!(ffi!(fmu, fmi2FreeFMUstate(c, &mut state)), OK);
                     }
@@ -484,8 +550,15 @@ impl<'a> Fuzzer<'a> {
                 (status, stay)
             }
             "fmi2GetDirectionalDerivative" => {
-                let mut out = [0.0];
-                (ffi!(fmu, fmi2GetDirectionalDerivative(c, &0, 1, &1, 1, &1.0, out.as_mut_ptr())), stay)
+                let (unknowns, knowns) = (self.vrs(), self.vrs());
+                let seeds: Vec<f64> = knowns.iter().map(|_| self.value()).collect();
+                let mut out = vec![0.0; unknowns.len()];
+                let (pu, pk, ps, po) = (self.ptr(&unknowns), self.ptr(&knowns), self.ptr(&seeds), self.ptr_mut(&mut out));
+                let status = ffi!(fmu, fmi2GetDirectionalDerivative(c, pu, unknowns.len(), pk, knowns.len(), ps, po));
+                if status == OK && seeds.iter().all(|s| s.abs() < 1e6) {
+                    assert!(out.iter().all(|v| v.is_finite()), "directional derivative {out:?} for {unknowns:?} over {knowns:?}");
+                }
+                (status, stay)
             }
             "fmi2SetRealInputDerivatives" => {
                 let vrs = self.vrs();
@@ -532,6 +605,65 @@ impl<'a> Fuzzer<'a> {
                 let mut value: fmi2String = ptr::null();
                 (ffi!(fmu, fmi2GetStringStatus(c, self.rng.below(5) as fmi2StatusKind, &mut value)), stay)
             }
+            "fmi2EnterEventMode" => (ffi!(fmu, fmi2EnterEventMode(c)), Some((State::EventMode, time))),
+            "fmi2EnterContinuousTimeMode" => (ffi!(fmu, fmi2EnterContinuousTimeMode(c)), Some((State::ContinuousTimeMode, time))),
+            "fmi2NewDiscreteStates" => {
+                let mut info = fmi2EventInfo {
+                    newDiscreteStatesNeeded: 1,
+                    terminateSimulation: 1,
+                    nominalsOfContinuousStatesChanged: 1,
+                    valuesOfContinuousStatesChanged: 1,
+                    nextEventTimeDefined: 1,
+                    nextEventTime: f64::NAN,
+                };
+                let p: *mut fmi2EventInfo = if self.rng.chance(5) { ptr::null_mut() } else { &mut info };
+                (ffi!(fmu, fmi2NewDiscreteStates(c, p)), stay)
+            }
+            "fmi2CompletedIntegratorStep" => {
+                let (mut enter, mut terminate) = (1, 1);
+                let p: *mut fmi2Boolean = if self.rng.chance(3) { ptr::null_mut() } else { &mut enter };
+                let status = ffi!(fmu, fmi2CompletedIntegratorStep(c, 1, p, &mut terminate));
+                if status == OK {
+                    assert_eq!((enter, terminate), (0, 0));
+                }
+                (status, stay)
+            }
+            "fmi2SetTime" => {
+                let t = if self.rng.chance(90) { time + self.rng.pick(&[1e-3, 1e-4, 0.0]) } else { self.rng.pick(&[f64::NAN, -1.0, 1e300]) };
+                let status = ffi!(fmu, fmi2SetTime(c, t));
+                (status, Some((shadow, if status == OK { t } else { time })))
+            }
+            "fmi2SetContinuousStates" => {
+                // Mostly near the current states (a solver's trial points), sometimes anything.
+                let mut x = [0.0; 7];
+                let _ = ffi!(fmu, fmi2GetContinuousStates(c, x.as_mut_ptr(), 7));
+                for v in x.iter_mut() {
+                    *v = if self.rng.chance(90) { *v + 1e-3 * self.value().clamp(-1.0, 1.0) } else { self.value() };
+                }
+                let n = if self.rng.chance(95) { 7 } else { self.rng.pick(&[0, 6, 8]) };
+                let p = self.ptr(&x[..n.min(7)]);
+                (ffi!(fmu, fmi2SetContinuousStates(c, p, n)), stay)
+            }
+            "fmi2GetDerivatives" | "fmi2GetContinuousStates" | "fmi2GetNominalsOfContinuousStates" => {
+                let n = if self.rng.chance(95) { 7 } else { self.rng.pick(&[0, 6, 8]) };
+                let mut out = vec![0.0; n];
+                let p = self.ptr_mut(&mut out);
+                let status = match function {
+                    "fmi2GetDerivatives" => ffi!(fmu, fmi2GetDerivatives(c, p, n)),
+                    "fmi2GetContinuousStates" => ffi!(fmu, fmi2GetContinuousStates(c, p, n)),
+                    _ => ffi!(fmu, fmi2GetNominalsOfContinuousStates(c, p, n)),
+                };
+                if status == OK {
+                    assert_eq!(n, 7, "{function} with {n} elements must be refused");
+                    assert!(out.iter().all(|v| v.is_finite()), "{function} gave {out:?}");
+                }
+                (status, stay)
+            }
+            "fmi2GetEventIndicators" => {
+                let n = self.rng.pick(&[0, 0, 1]);
+                let mut out = [0.0; 1];
+                (ffi!(fmu, fmi2GetEventIndicators(c, out.as_mut_ptr(), n)), stay)
+            }
             other => panic!("no call for {other}"),
         }
     }
@@ -567,11 +699,14 @@ fn a_million_random_calls_never_crash_and_always_answer_by_the_standard() {
         fuzzer.step();
     }
     fuzzer.finish();
-    let possible_pairs = FUNCTIONS.len() * STATES.len();
+    let possible_pairs = FUNCTIONS.len() * (STATES.len() + ME_STATES.len());
+    let me_pairs = fuzzer.pairs.iter().filter(|p| p.0).count();
     println!(
-        "fuzzer: {} calls (seed {seed:#x}); OK {}, Discard {}, Error {}; {} distinct call sequences (function triples on one instance); {} of {} (function, state) pairs",
-        fuzzer.calls, fuzzer.statuses[0], fuzzer.statuses[1], fuzzer.statuses[2], fuzzer.sequences.len(), fuzzer.pairs.len(), possible_pairs
+        "fuzzer: {} calls (seed {seed:#x}), {} of them on Model Exchange instances; OK {}, Discard {}, Error {}; {} distinct call sequences (function triples on one instance); {} of {} (kind, function, state) triples, {me_pairs} of them Model Exchange",
+        fuzzer.calls, fuzzer.me_calls, fuzzer.statuses[0], fuzzer.statuses[1], fuzzer.statuses[2], fuzzer.sequences.len(), fuzzer.pairs.len(), possible_pairs
     );
+    assert!(fuzzer.me_calls > calls / 4, "Model Exchange instances get their share of the calls");
+    assert!(me_pairs > FUNCTIONS.len() * ME_STATES.len() / 2, "the Model Exchange state machine is covered");
     assert!(fuzzer.statuses[0] > calls / 10, "the fuzzer mostly gets through to the model, not only refusals");
     assert!(fuzzer.statuses[1] > 0, "some steps were discarded");
     assert!(fuzzer.pairs.len() > possible_pairs / 2);

@@ -32,7 +32,7 @@ const FMI2: &str = include_str!(concat!(env!("OUT_DIR"), "/modelDescription.xml"
 const FMI3: &str = include_str!(concat!(env!("OUT_DIR"), "/modelDescription-fmi3.xml"));
 
 const STATES: [&str; 7] =
-    ["steeringWheel.angle", "steeringWheel.speed", "column.angle", "column.speed", "rack.position", "rack.velocity", "assist.torque"];
+    ["steeringWheel.angle", "steeringWheel.speed", "column.angle", "column.speed", "rack.position", "rack.velocity", "assist.laggedTorque"];
 
 #[derive(Debug, Clone)]
 struct Variable {
@@ -372,7 +372,7 @@ fn derivative_dependencies_are_the_decided_ones() {
         ("der(column.speed)", all(&[&inputs, &assist])),
         ("der(rack.position)", set(&["rack.velocity"])),
         ("der(rack.velocity)", all(&[&inputs, &moments, &assist])),
-        ("der(assist.torque)", all(&[&inputs, &assist])),
+        ("der(assist.laggedTorque)", all(&[&inputs, &assist])),
     ];
     for m in [Model::fmi2(), Model::fmi3()] {
         let got = m.named(&m.md.derivatives);

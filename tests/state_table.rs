@@ -1,12 +1,15 @@
-//! The FMI 2.0 Co-Simulation call-state table (standard section 4.2.4), checked through the
-//! built .so: every function called in every state the FMU can reach (instantiated,
-//! initialisation mode, step complete, step failed, terminated, error). A call the standard
-//! does not allow must return fmi2Error with a message naming the function and the state;
-//! an allowed call must not be refused for its state.
+//! The FMI 2.0 call-state tables, Co-Simulation (standard section 4.2.4) and Model Exchange
+//! (section 3.2.3), checked through the built .so: every function called in every state the
+//! FMU can reach (Co-Simulation: instantiated, initialisation mode, step complete, step
+//! failed, terminated, error; Model Exchange: instantiated, initialisation mode, event
+//! mode, continuous-time mode, terminated, error). A call the standard does not allow must
+//! return fmi2Error with a message naming the function and the state; an allowed call must
+//! not be refused for its state.
 //!
-//! The expected table below is written out from the standard, independently of the FMU's
-//! own table in src/fmi2/state_machine.rs. Step in progress, step canceled and fatal are
-//! never reached: the FMU does not run asynchronously and never returns fmi2Fatal.
+//! The expected tables (tests/common) are written out from the standard, independently of
+//! the FMU's own in src/adapter/state_machine.rs. Step in progress, step canceled and
+//! fatal are never reached: the FMU does not run asynchronously and never returns
+//! fmi2Fatal.
 
 #![cfg(all(target_os = "linux", any(target_arch = "x86_64", target_arch = "aarch64")))]
 
@@ -17,7 +20,32 @@ use std::ptr;
 use common::*;
 use fmi_sys::fmi2::*;
 
-/// A fresh instance brought into `state`.
+/// A fresh Model Exchange instance brought into `state`.
+fn in_me_state<'a>(fmu: &'a Fmu, state: State) -> Instance<'a> {
+    let mut i = fmu.instance_of("table", fmi2Type_fmi2ModelExchange);
+    match state {
+        State::Instantiated => {}
+        State::InitializationMode => {
+            i.assert_ok(i.setup(0.0), "setup");
+            i.assert_ok(i.enter(), "enter");
+        }
+        State::EventMode => i.initialise(&[]),
+        State::ContinuousTimeMode => {
+            i.initialise(&[]);
+            assert_eq!(ffi!(fmu, fmi2EnterContinuousTimeMode(i.c)), OK);
+        }
+        State::Terminated => {
+            i.initialise(&[]);
+            assert_eq!(ffi!(fmu, fmi2Terminate(i.c)), OK);
+        }
+        State::Error => assert_eq!(ffi!(fmu, fmi2DoStep(i.c, 0.0, H, 1)), ERROR),
+        other => panic!("{other:?} is no Model Exchange state"),
+    }
+    i.messages();
+    i
+}
+
+/// A fresh Co-Simulation instance brought into `state`.
 fn in_state<'a>(fmu: &'a Fmu, state: State) -> Instance<'a> {
     let mut i = fmu.instance("table");
     match state {
@@ -45,6 +73,7 @@ fn in_state<'a>(fmu: &'a Fmu, state: State) -> Instance<'a> {
             // Any refused call puts the instance into the error state.
             assert_eq!(ffi!(fmu, fmi2DoStep(i.c, 0.0, H, 1)), ERROR);
         }
+        other => panic!("{other:?} is no Co-Simulation state"),
     }
     i.messages();
     i
@@ -121,6 +150,45 @@ fn call(fmu: &Fmu, donor: &Instance, i: &Instance, function: &str) -> fmi2Status
         "fmi2GetIntegerStatus" => ffi!(fmu, fmi2GetIntegerStatus(c, fmi2StatusKind_fmi2DoStepStatus, &mut integer)),
         "fmi2GetBooleanStatus" => ffi!(fmu, fmi2GetBooleanStatus(c, fmi2StatusKind_fmi2Terminated, &mut boolean)),
         "fmi2GetStringStatus" => ffi!(fmu, fmi2GetStringStatus(c, fmi2StatusKind_fmi2PendingStatus, &mut string)),
+        "fmi2EnterEventMode" => ffi!(fmu, fmi2EnterEventMode(c)),
+        "fmi2NewDiscreteStates" => {
+            let mut info = fmi2EventInfo {
+                newDiscreteStatesNeeded: 1,
+                terminateSimulation: 1,
+                nominalsOfContinuousStatesChanged: 1,
+                valuesOfContinuousStatesChanged: 1,
+                nextEventTimeDefined: 1,
+                nextEventTime: 0.0,
+            };
+            let status = ffi!(fmu, fmi2NewDiscreteStates(c, &mut info));
+            if status == OK {
+                assert_eq!((info.newDiscreteStatesNeeded, info.terminateSimulation, info.nextEventTimeDefined), (0, 0, 0));
+            }
+            status
+        }
+        "fmi2EnterContinuousTimeMode" => ffi!(fmu, fmi2EnterContinuousTimeMode(c)),
+        "fmi2CompletedIntegratorStep" => {
+            let (mut enter, mut terminate) = (1, 1);
+            ffi!(fmu, fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate))
+        }
+        "fmi2SetTime" => ffi!(fmu, fmi2SetTime(c, 0.0)),
+        "fmi2SetContinuousStates" => {
+            let x = [0.0; 7];
+            ffi!(fmu, fmi2SetContinuousStates(c, x.as_ptr(), 7))
+        }
+        "fmi2GetDerivatives" => {
+            let mut dx = [0.0; 7];
+            ffi!(fmu, fmi2GetDerivatives(c, dx.as_mut_ptr(), 7))
+        }
+        "fmi2GetEventIndicators" => ffi!(fmu, fmi2GetEventIndicators(c, ptr::null_mut(), 0)),
+        "fmi2GetContinuousStates" => {
+            let mut x = [0.0; 7];
+            ffi!(fmu, fmi2GetContinuousStates(c, x.as_mut_ptr(), 7))
+        }
+        "fmi2GetNominalsOfContinuousStates" => {
+            let mut x = [0.0; 7];
+            ffi!(fmu, fmi2GetNominalsOfContinuousStates(c, x.as_mut_ptr(), 7))
+        }
         other => panic!("no call for {other}"),
     };
     assert_eq!(ffi!(fmu, fmi2FreeFMUstate(donor.c, &mut donor_state)), OK);
@@ -128,12 +196,12 @@ fn call(fmu: &Fmu, donor: &Instance, i: &Instance, function: &str) -> fmi2Status
     result
 }
 
-/// What an allowed call returns: OK, except the two capabilities the FMU does not have
-/// (refused for that reason, not for the state) and the status queries a synchronous FMU
-/// cannot answer (fmi2Discard, as section 4.2.3 asks).
+/// What an allowed call returns: OK, except the capability the FMU does not have (output
+/// derivatives, refused for that reason, not for the state) and the status queries a
+/// synchronous FMU cannot answer (fmi2Discard, as section 4.2.3 asks).
 fn expected_when_allowed(function: &str) -> fmi2Status {
     match function {
-        "fmi2GetDirectionalDerivative" | "fmi2GetRealOutputDerivatives" => ERROR,
+        "fmi2GetRealOutputDerivatives" => ERROR,
         "fmi2GetStatus" | "fmi2GetIntegerStatus" | "fmi2GetStringStatus" => fmi2Status_fmi2Discard,
         _ => OK,
     }
@@ -167,6 +235,40 @@ fn every_function_in_every_reachable_state_follows_the_standard_table() {
         }
     }
     assert_eq!(checked, TABLE.len() * STATES.len());
+}
+
+#[test]
+fn every_function_in_every_reachable_model_exchange_state_follows_the_standard_table() {
+    let fmu = Fmu::load();
+    let donor = fmu.instance_of("donor", fmi2Type_fmi2ModelExchange);
+    let mut donor = donor;
+    donor.initialise(&[]);
+    let functions: Vec<&str> = TABLE.iter().map(|(f, _)| *f).chain(ME_FUNCTIONS).collect();
+    for function in functions {
+        for state in ME_STATES {
+            let i = in_me_state(&fmu, state);
+            let status = call(&fmu, &donor, &i, function);
+            let messages = i.messages();
+            let refused_for_state = messages.iter().any(|m| m.text.contains("not allowed in state"));
+            if function == "fmi2SetInteger" && state == State::ContinuousTimeMode {
+                // Allowed, but only for continuous-time inputs, and an Integer never is one:
+                // the discrete driver.mode waits for event mode.
+                assert!(!refused_for_state, "{messages:#?}");
+                assert!(status == ERROR && messages.iter().any(|m| m.text.contains("driver.mode cannot be set in state ContinuousTimeMode")), "{messages:#?}");
+            } else if allowed_me(function, state) {
+                assert!(!refused_for_state, "{function} must be allowed in {state:?}: {messages:#?}");
+                assert_eq!(status, OK, "{function} in {state:?}: {messages:#?}");
+            } else {
+                assert_eq!(status, ERROR, "{function} must be refused in {state:?}");
+                assert!(
+                    messages.iter().any(|m| m.status == ERROR
+                        && m.text.contains(function)
+                        && m.text.contains(&format!("not allowed in state {state:?}"))),
+                    "{function} in {state:?}: the refusal must name the function and the state: {messages:#?}"
+                );
+            }
+        }
+    }
 }
 
 #[test]

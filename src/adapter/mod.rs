@@ -4,6 +4,7 @@
 //! simulation that sits over the physics core. `crate::fmi2` and `crate::fmi3` export the C
 //! functions of their standards over this; neither owns any physics.
 
+pub mod continuous;
 pub mod logging;
 pub mod saved_state;
 pub mod simulation;
@@ -19,15 +20,14 @@ use simulation::Simulation;
 use state_machine::{Function, Interface, ModelState};
 use values::{Kind, Refusal, Role};
 
-/// The status of a call, the same numbers in FMI 2.0 and 3.0.
+/// The status of a call, the same numbers in FMI 2.0 and 3.0. The FMU never warns and
+/// never fails fatally, so fmi2Warning (1) and fmi2Fatal (4) have no variant.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(u32)]
 pub enum Status {
     Ok = 0,
-    Warning = 1,
     Discard = 2,
     Error = 3,
-    Fatal = 4,
 }
 
 /// Marks a live instance, so a stale or foreign pointer is refused instead of used.
@@ -54,6 +54,7 @@ impl Instance {
     pub unsafe fn free(c: *mut c_void) {
         let _ = catch_unwind(AssertUnwindSafe(|| {
             if let Some(instance) = instance(c) {
+                debug_assert!(Function::FreeInstance.is_allowed_in(instance.sim.interface, instance.sim.model_state));
                 instance.logger.event("freeing the instance");
                 instance.magic = 0;
                 drop(Box::from_raw(instance as *mut Instance));

@@ -23,7 +23,7 @@
 use std::collections::HashMap;
 
 use super::simulation::{Mode, Simulation};
-use crate::model::SteeringSystem;
+use crate::model::{SteeringSystem, STATE_NAMES};
 use super::state_machine::{Interface, ModelState};
 use super::values::{self, InputId, Role, GUID, MODEL_NAME};
 
@@ -57,6 +57,14 @@ fn records(sim: &Simulation) -> Vec<(String, Value)> {
     let mut push = |name: &str, value: Value| r.push((name.to_string(), value));
     push("fmi.interface", Value::Int(sim.interface as i64));
     push("fmi.modelState", Value::Int(model_state_code(sim.model_state)));
+    for (name, x) in STATE_NAMES.iter().zip(sim.continuous) {
+        push(&format!("continuous.{name}"), Value::Real(x));
+    }
+    let a = &sim.anchors;
+    push("anchor.columnAngle", Value::Real(a.column_angle));
+    push("anchor.columnBristle", Value::Real(a.column_bristle));
+    push("anchor.rackPosition", Value::Real(a.rack_position));
+    push("anchor.rackBristle", Value::Real(a.rack_bristle));
     push("fmi.initialised", Value::Int(sim.system.is_some() as i64));
     for v in values::all_variables() {
         match v.role {
@@ -235,6 +243,13 @@ fn simulation_from(found: &HashMap<&str, Value>) -> Result<Simulation, String> {
     let mut sim = Simulation::default();
     let interface = int("fmi.interface")?;
     sim.interface = Interface::ALL.iter().copied().find(|i| *i as i64 == interface).ok_or("record fmi.interface names no interface")?;
+    for (i, name) in STATE_NAMES.iter().enumerate() {
+        sim.continuous[i] = real(&format!("continuous.{name}"))?;
+    }
+    sim.anchors.column_angle = real("anchor.columnAngle")?;
+    sim.anchors.column_bristle = real("anchor.columnBristle")?;
+    sim.anchors.rack_position = real("anchor.rackPosition")?;
+    sim.anchors.rack_bristle = real("anchor.rackBristle")?;
     sim.model_state = model_state_from(int("fmi.modelState")?).ok_or("record fmi.modelState names no state")?;
     for v in values::all_variables() {
         match v.role {

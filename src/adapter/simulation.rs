@@ -3,7 +3,7 @@
 //! copy of it. No C types here; `mod.rs` does the pointer work and the logging.
 
 use super::state_machine::{Interface, ModelState};
-use crate::model::{ParameterId, Drive, Loads, Outputs, Parameters, State, StepError, SteeringSystem};
+use crate::model::{Anchors, ContinuousState, ParameterId, Drive, Loads, Outputs, Parameters, State, StepError, SteeringSystem};
 
 /// The driver's input mode (variable driver.mode).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -86,6 +86,10 @@ pub struct Simulation {
     /// then the angle input is where the last step left the steering wheel.
     pub angle_input_fresh: bool,
     pub(super) outputs: Option<Outputs>,
+    /// Model Exchange: the continuous states the host integrates, and the friction's
+    /// anchors (moved at completed integrator steps and events).
+    pub continuous: ContinuousState,
+    pub anchors: Anchors,
 }
 
 impl Simulation {
@@ -113,6 +117,8 @@ impl Default for Simulation {
             last_mode: None,
             angle_input_fresh: true,
             outputs: None,
+            continuous: ContinuousState::default(),
+            anchors: Anchors::default(),
         }
     }
 }
@@ -320,6 +326,14 @@ impl Simulation {
         }
     }
 
+    /// What the outputs are computed from at this point in Co-Simulation: the state, the
+    /// drive as reported and the loads. Before initialisation has ended the state is the
+    /// one initialisation would start from.
+    pub(super) fn reported(&self, system: &SteeringSystem) -> Result<(State, Drive, Loads), String> {
+        let state = if self.system.is_some() { self.state } else { self.initial_state(system)? };
+        Ok((state, self.reported_drive(), self.moments()))
+    }
+
     /// The outputs at the current communication point (cached until an input changes).
     pub fn outputs(&mut self) -> Result<Outputs, String> {
         if let Some(outputs) = self.outputs {
@@ -328,11 +342,12 @@ impl Simulation {
         // Before initialisation has ended the system is built for the look; after, it is
         // borrowed, not copied.
         let (outputs, state) = match &self.system {
+            Some(system) if self.interface.is_model_exchange() => (self.continuous_outputs(system), self.state),
             Some(system) => (system.outputs(&self.state, self.reported_drive(), &self.moments()), self.state),
             None => {
                 let system = self.system()?;
-                let state = self.initial_state(&system)?;
-                (system.outputs(&state, self.reported_drive(), &self.moments()), state)
+                let (state, drive, loads) = self.reported(&system)?;
+                (system.outputs(&state, drive, &loads), state)
             }
         };
         if !outputs.is_finite() {
@@ -343,6 +358,50 @@ impl Simulation {
         }
         self.outputs = Some(outputs);
         Ok(outputs)
+    }
+
+    /// Continuous state `i` at this point: the host's in Model Exchange, the one the
+    /// Co-Simulation state carries otherwise.
+    pub fn continuous_state_value(&self, i: usize) -> Result<f64, String> {
+        if self.interface.is_model_exchange() && self.system.is_some() {
+            return Ok(self.continuous[i]);
+        }
+        let system = self.system()?;
+        let (mut state, drive, _) = self.reported(&system)?;
+        if let Drive::Angle { angle, speed, .. } = drive {
+            state.steering_wheel_angle = angle;
+            state.steering_wheel_speed = speed;
+        }
+        Ok(system.continuous_state(&state)[i])
+    }
+
+    /// The time derivatives of the states at this point (variables `der(...)`): in Model
+    /// Exchange what the host integrates; in Co-Simulation those of the state reached, with
+    /// the steering wheel's from the drive in angle input.
+    pub fn state_derivatives(&mut self) -> Result<ContinuousState, String> {
+        let system = self.system()?;
+        if self.interface.is_model_exchange() && self.system.is_some() {
+            return Ok(system.state_derivatives(&self.continuous, &self.anchors, self.steer(), &self.loads_now()));
+        }
+        let (mut state, drive, loads) = self.reported(&system)?;
+        let path = match drive {
+            Drive::Angle { angle, speed, acceleration } => {
+                state.steering_wheel_angle = angle;
+                state.steering_wheel_speed = speed;
+                Some((speed, acceleration))
+            }
+            Drive::Torque { .. } => None,
+        };
+        let x = system.continuous_state(&state);
+        let mut dx = system.state_derivatives(&x, &system.anchors(&state), self.steer(), &loads);
+        if let Some((speed, acceleration)) = path {
+            dx[0] = speed;
+            dx[1] = acceleration;
+            if system.assist().is_none() {
+                (dx[2], dx[3]) = (speed, acceleration);
+            }
+        }
+        Ok(dx)
     }
 
     pub fn setup_experiment(&mut self, start_time: f64, stop_time: Option<f64>) -> Result<(), String> {
@@ -365,6 +424,7 @@ impl Simulation {
     pub fn exit_initialization(&mut self) -> Result<(), String> {
         let system = SteeringSystem::build(&self.parameters).map_err(|e| format!("the parameters do not describe a steering system: {}", e.message))?;
         self.state = self.initial_state(&system)?;
+        self.start_continuous(&system);
         self.system = Some(system);
         self.time = self.start_time;
         self.path_acceleration = None;

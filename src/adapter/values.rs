@@ -10,7 +10,7 @@ use crate::model::{outputs, params};
 #[path = "../../modelDescription/variables.rs"]
 mod table;
 
-pub use table::{Causality, InputId, Kind, Role, Var, Variability, Variable, CAPABILITIES, LOG_CATEGORIES};
+pub use table::{state_index, Causality, InputId, Kind, Role, Var, Variability, Variable, CAPABILITIES, LOG_CATEGORIES};
 
 use super::simulation::{Inputs, Mode, Simulation};
 use super::state_machine::ModelState;
@@ -79,7 +79,7 @@ pub fn variable(vr: u32, kind: Kind) -> Result<&'static Variable, String> {
 /// May the variable be set in `state`? (Conditions of the standard's state table.)
 fn settable(v: &Variable, state: ModelState) -> Result<(), String> {
     let ok = match (state, v.causality) {
-        (_, Causality::Output | Causality::CalculatedParameter) => false,
+        (_, Causality::Output | Causality::CalculatedParameter | Causality::Local) => false,
         (ModelState::Instantiated | ModelState::InitializationMode, _) => true,
         (ModelState::StepComplete, Causality::Input) => true,
         (ModelState::StepComplete, Causality::Parameter) => v.variability == Variability::Tunable,
@@ -94,6 +94,7 @@ fn settable(v: &Variable, state: ModelState) -> Result<(), String> {
     }
     Err(match v.causality {
         Causality::Output => format!("{} is an output and cannot be set", v.name),
+        Causality::Local => format!("{} is computed by the model and cannot be set", v.name),
         Causality::CalculatedParameter => format!("{} is calculated from the linkage geometry and cannot be set", v.name),
         Causality::Parameter if v.variability == Variability::Fixed => {
             format!("{} is a fixed parameter and cannot be set after initialisation (state {state:?})", v.name)
@@ -107,11 +108,14 @@ pub fn get_real(sim: &mut Simulation, v: &Variable) -> Result<f64, String> {
         Role::Parameter(_) if v.kind == Kind::Integer => Err(format!("{} has no Real value", v.name)),
         Role::Parameter(id) => Ok(sim.parameters.get(id)),
         Role::Input(input) => input_value(&sim.inputs, input).ok_or_else(|| format!("{} has no Real value", v.name)),
+        // In Model Exchange a state reads as the state the host set.
+        Role::Output(_) if sim.interface.is_model_exchange() && sim.system.is_some() && state_index(v.var).is_some() => {
+            Ok(sim.continuous[state_index(v.var).unwrap_or_default()])
+        }
         Role::Output(quantity) => Ok(sim.outputs()?.get(quantity)),
         Role::LinkageBaseAngle => Ok(sim.system()?.linkage().base_angle()),
-        // Placeholders until the adapter reads the state vector.
-        Role::State(i) => Err(format!("{} (continuous state {i}) cannot be read yet: the state vector is not wired up", v.name)),
-        Role::Derivative(_) => Err(format!("{} is available in Model Exchange only", v.name)),
+        Role::State(i) => Ok(sim.continuous_state_value(i)?),
+        Role::Derivative(i) => Ok(sim.state_derivatives()?[i]),
     }
 }
 
@@ -281,6 +285,13 @@ mod tests {
             assert_eq!(Var::from_value_reference(i as u32).unwrap().name, v.name);
         }
         assert!(Var::from_value_reference(table::VARIABLES.len() as u32).is_none());
+    }
+
+    #[test]
+    fn the_core_names_its_states_as_the_variable_table_does() {
+        for (i, var) in table::STATES.iter().enumerate() {
+            assert_eq!(crate::model::STATE_NAMES[i], var.spec().name);
+        }
     }
 
     #[test]

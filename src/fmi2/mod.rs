@@ -16,6 +16,7 @@ use crate::adapter::logging::{Category, Logger, Sink};
 use crate::adapter::simulation::{Mode, StepRefusal};
 use crate::adapter::state_machine::{Function, Interface, ModelState};
 use crate::adapter::values::{self, Kind, CAPABILITIES, GUID, MODEL_NAME};
+use crate::adapter::continuous::{self, settle};
 use crate::adapter::{self as adapter, answer, c_string, set_all, slice, slice_mut, Instance, Status};
 
 const _: () = assert!(CAPABILITIES.can_get_and_set_fmu_state && CAPABILITIES.can_serialize_fmu_state);
@@ -95,9 +96,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
         let interface = match fmu_type {
             t if t == fmi2Type_fmi2CoSimulation => Interface::Fmi2CoSimulation,
-            t if t == fmi2Type_fmi2ModelExchange => {
-                return refuse(format!("{MODEL_NAME} is a Co-Simulation FMU only; fmuType = {t} (fmi2ModelExchange) is refused"))
-            }
+            t if t == fmi2Type_fmi2ModelExchange => Interface::Fmi2ModelExchange,
             other => return refuse(format!("fmuType = {other} is neither fmi2ModelExchange nor fmi2CoSimulation")),
         };
         match c_string(fmu_guid) {
@@ -287,16 +286,19 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
-    _unknowns: *const fmi2ValueReference,
-    _n_unknowns: usize,
-    _knowns: *const fmi2ValueReference,
-    _n_knowns: usize,
-    _dv_known: *const fmi2Real,
-    _dv_unknown: *mut fmi2Real,
+    unknowns: *const fmi2ValueReference,
+    n_unknowns: usize,
+    knowns: *const fmi2ValueReference,
+    n_knowns: usize,
+    dv_known: *const fmi2Real,
+    dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
-    debug_assert!(!CAPABILITIES.provides_directional_derivative);
-    call(c, Function::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", |_| {
-        Err("directional derivatives are not provided (providesDirectionalDerivative = false)".into())
+    debug_assert!(CAPABILITIES.provides_directional_derivative);
+    call(c, Function::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", |instance| {
+        let (unknowns, knowns) = (slice(unknowns, n_unknowns, "vUnknown_ref")?, slice(knowns, n_knowns, "vKnown_ref")?);
+        let (seeds, out) = (slice(dv_known, n_knowns, "dvKnown")?, slice_mut(dv_unknown, n_unknowns, "dvUnknown")?);
+        let outcome = continuous::directional_derivative(&mut instance.sim, unknowns, knowns, seeds, out);
+        settle(instance, "fmi2GetDirectionalDerivative", outcome)
     })
 }
 
@@ -397,6 +399,105 @@ pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, _kind: fmi2Status
     call(c, Function::GetStatus, "fmi2GetStringStatus", |_| Ok(Status::Discard))
 }
 
+// ---------------------------------------------------------------------------------------
+// Model Exchange
+// ---------------------------------------------------------------------------------------
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+    call(c, Function::EnterEventMode, "fmi2EnterEventMode", |instance| {
+        let outcome = continuous::enter_event_mode(&mut instance.sim);
+        settle(instance, "fmi2EnterEventMode", outcome)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, event_info: *mut fmi2EventInfo) -> fmi2Status {
+    call(c, Function::NewDiscreteStates, "fmi2NewDiscreteStates", |_| {
+        // No discrete states and no time events: the event iteration ends at once.
+        let info = fmi2EventInfo {
+            newDiscreteStatesNeeded: 0,
+            terminateSimulation: 0,
+            nominalsOfContinuousStatesChanged: 0,
+            valuesOfContinuousStatesChanged: 0,
+            nextEventTimeDefined: 0,
+            nextEventTime: 0.0,
+        };
+        answer(event_info, info)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+    call(c, Function::EnterContinuousTimeMode, "fmi2EnterContinuousTimeMode", |instance| {
+        let outcome = continuous::enter_continuous_time_mode(&mut instance.sim);
+        settle(instance, "fmi2EnterContinuousTimeMode", outcome)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: fmi2Component,
+    _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+    enter_event_mode: *mut fmi2Boolean,
+    terminate_simulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    call(c, Function::CompletedIntegratorStep, "fmi2CompletedIntegratorStep", |instance| {
+        answer(enter_event_mode, 0)?;
+        answer(terminate_simulation, 0)?;
+        let outcome = continuous::completed_integrator_step(&mut instance.sim);
+        settle(instance, "fmi2CompletedIntegratorStep", outcome)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    call(c, Function::SetTime, "fmi2SetTime", |instance| {
+        let outcome = continuous::set_time(&mut instance.sim, time);
+        settle(instance, "fmi2SetTime", outcome)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
+    call(c, Function::SetContinuousStates, "fmi2SetContinuousStates", |instance| {
+        let outcome = continuous::set_continuous_states(&mut instance.sim, slice(x, nx, "x")?);
+        settle(instance, "fmi2SetContinuousStates", outcome)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
+    call(c, Function::GetDerivatives, "fmi2GetDerivatives", |instance| {
+        let outcome = continuous::get_derivatives(&mut instance.sim, slice_mut(derivatives, nx, "derivatives")?);
+        settle(instance, "fmi2GetDerivatives", outcome)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetEventIndicators(c: fmi2Component, _event_indicators: *mut fmi2Real, ni: usize) -> fmi2Status {
+    call(c, Function::GetEventIndicators, "fmi2GetEventIndicators", |_| match ni {
+        0 => Ok(Status::Ok),
+        n => Err(format!("ni = {n}: the model has no event indicators (numberOfEventIndicators = 0)")),
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+    call(c, Function::GetContinuousStates, "fmi2GetContinuousStates", |instance| {
+        let outcome = continuous::get_continuous_states(&mut instance.sim, slice_mut(x, nx, "x")?);
+        settle(instance, "fmi2GetContinuousStates", outcome)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status {
+    call(c, Function::GetNominalsOfContinuousStates, "fmi2GetNominalsOfContinuousStates", |instance| {
+        let outcome = continuous::get_nominals(&mut instance.sim, slice_mut(x_nominal, nx, "x_nominal")?);
+        settle(instance, "fmi2GetNominalsOfContinuousStates", outcome)
+    })
+}
+
 // Every export against the function-pointer type of the standard's header: a wrong
 // signature is a compile error here.
 const _: fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform);
@@ -433,3 +534,14 @@ const _: fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
 const _: fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
 const _: fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
 const _: fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
+const _: fmi2EnterEventModeTYPE = Some(fmi2EnterEventMode);
+const _: fmi2NewDiscreteStatesTYPE = Some(fmi2NewDiscreteStates);
+const _: fmi2EnterContinuousTimeModeTYPE = Some(fmi2EnterContinuousTimeMode);
+const _: fmi2CompletedIntegratorStepTYPE = Some(fmi2CompletedIntegratorStep);
+const _: fmi2SetTimeTYPE = Some(fmi2SetTime);
+const _: fmi2SetContinuousStatesTYPE = Some(fmi2SetContinuousStates);
+const _: fmi2GetDerivativesTYPE = Some(fmi2GetDerivatives);
+const _: fmi2GetEventIndicatorsTYPE = Some(fmi2GetEventIndicators);
+const _: fmi2GetContinuousStatesTYPE = Some(fmi2GetContinuousStates);
+const _: fmi2GetNominalsOfContinuousStatesTYPE = Some(fmi2GetNominalsOfContinuousStates);
+

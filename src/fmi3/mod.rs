@@ -25,7 +25,8 @@ use crate::adapter::logging::{Category, Logger, Sink};
 use crate::adapter::simulation::{Mode, StepRefusal};
 use crate::adapter::state_machine::{Function, Interface, ModelState};
 use crate::adapter::values::{self, Causality, Kind, CAPABILITIES, GUID, MODEL_NAME};
-use crate::adapter::{self as adapter, answer, c_string, continuous, set_all, slice, slice_mut, Instance, Status};
+use crate::adapter::continuous::{self, settle};
+use crate::adapter::{self as adapter, answer, c_string, set_all, slice, slice_mut, Instance, Status};
 
 const _: () = assert!(CAPABILITIES.can_get_and_set_fmu_state && CAPABILITIES.can_serialize_fmu_state);
 
@@ -287,9 +288,8 @@ pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Statu
                 "the instance was created with eventModeUsed = false ({MODEL_NAME} has hasEventMode = false), so the standard forbids Event Mode in Co-Simulation; stay in Step Mode"
             ));
         }
-        let status = continuous::enter_event_mode(&mut instance.sim)?;
-        instance.sim.model_state = ModelState::EventMode;
-        Ok(status)
+        let outcome = continuous::enter_event_mode(&mut instance.sim);
+        settle(instance, "fmi3EnterEventMode", outcome)
     })
 }
 
@@ -512,7 +512,8 @@ fn dependencies(instance: &Instance, vr: u32) -> Result<Vec<u32>, String> {
             .filter(|u| matches!(u.causality, Causality::Input | Causality::Parameter))
             .map(|u| u.var as u32)
             .collect(),
-        Causality::Output | Causality::CalculatedParameter => v.depends_on.iter().map(|&u| u as u32).collect(),
+        // A state derivative's list names the states and inputs it depends on.
+        Causality::Output | Causality::CalculatedParameter | Causality::Local => v.depends_on.iter().map(|&u| u as u32).collect(),
         Causality::Input | Causality::Parameter => Vec::new(),
     })
 }
@@ -635,7 +636,8 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
         let knowns = slice(knowns, n_knowns, "knowns")?;
         let seed = slice(seed, n_seed, "seed")?;
         let sensitivity = slice_mut(sensitivity, n_sensitivity, "sensitivity")?;
-        continuous::directional_derivative(&mut instance.sim, unknowns, knowns, seed, sensitivity)
+        let outcome = continuous::directional_derivative(&mut instance.sim, unknowns, knowns, seed, sensitivity);
+        settle(instance, "fmi3GetDirectionalDerivative", outcome)
     })
 }
 
@@ -809,9 +811,8 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
     call(instance, Function::EnterContinuousTimeMode, "fmi3EnterContinuousTimeMode", |instance| {
-        let status = continuous::enter_continuous_time_mode(&mut instance.sim)?;
-        instance.sim.model_state = ModelState::ContinuousTimeMode;
-        Ok(status)
+        let outcome = continuous::enter_continuous_time_mode(&mut instance.sim);
+        settle(instance, "fmi3EnterContinuousTimeMode", outcome)
     })
 }
 
@@ -826,13 +827,17 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     call(instance, Function::CompletedIntegratorStep, "fmi3CompletedIntegratorStep", |instance| {
         let out = [(enter_event_mode, "enterEventMode"), (terminate_simulation, "terminateSimulation")];
         flags(&out, false)?;
-        continuous::completed_integrator_step(&mut instance.sim)
+        let outcome = continuous::completed_integrator_step(&mut instance.sim);
+        settle(instance, "fmi3CompletedIntegratorStep", outcome)
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
-    call(instance, Function::SetTime, "fmi3SetTime", |instance| continuous::set_time(&mut instance.sim, time))
+    call(instance, Function::SetTime, "fmi3SetTime", |instance| {
+        let outcome = continuous::set_time(&mut instance.sim, time);
+        settle(instance, "fmi3SetTime", outcome)
+    })
 }
 
 #[no_mangle]
@@ -843,10 +848,8 @@ pub unsafe extern "C" fn fmi3SetContinuousStates(
 ) -> fmi3Status {
     call(instance, Function::SetContinuousStates, "fmi3SetContinuousStates", |instance| {
         let x = slice(continuous_states, n_continuous_states, "continuousStates")?;
-        match continuous::set_continuous_states(&mut instance.sim, x) {
-            Ok(Status::Discard) => Ok(instance.discard("fmi3SetContinuousStates", "continuous states refused; nothing was changed")),
-            other => other,
-        }
+        let outcome = continuous::set_continuous_states(&mut instance.sim, x);
+        settle(instance, "fmi3SetContinuousStates", outcome)
     })
 }
 
@@ -858,7 +861,8 @@ pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
 ) -> fmi3Status {
     call(instance, Function::GetDerivatives, "fmi3GetContinuousStateDerivatives", |instance| {
         let out = slice_mut(derivatives, n_continuous_states, "derivatives")?;
-        continuous::get_derivatives(&mut instance.sim, out)
+        let outcome = continuous::get_derivatives(&mut instance.sim, out);
+        settle(instance, "fmi3GetContinuousStateDerivatives", outcome)
     })
 }
 
@@ -882,7 +886,8 @@ pub unsafe extern "C" fn fmi3GetContinuousStates(
 ) -> fmi3Status {
     call(instance, Function::GetContinuousStates, "fmi3GetContinuousStates", |instance| {
         let out = slice_mut(continuous_states, n_continuous_states, "continuousStates")?;
-        continuous::get_continuous_states(&mut instance.sim, out)
+        let outcome = continuous::get_continuous_states(&mut instance.sim, out);
+        settle(instance, "fmi3GetContinuousStates", outcome)
     })
 }
 
@@ -894,7 +899,8 @@ pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
 ) -> fmi3Status {
     call(instance, Function::GetNominalsOfContinuousStates, "fmi3GetNominalsOfContinuousStates", |instance| {
         let out = slice_mut(nominals, n_continuous_states, "nominals")?;
-        continuous::get_nominals(&mut instance.sim, out)
+        let outcome = continuous::get_nominals(&mut instance.sim, out);
+        settle(instance, "fmi3GetNominalsOfContinuousStates", outcome)
     })
 }
 

@@ -71,7 +71,7 @@ pub const STATE_NAMES: [&str; CONTINUOUS_STATES] = [
     "column.speed",
     "rack.position",
     "rack.velocity",
-    "assist.torque",
+    "assist.laggedTorque",
 ];
 
 /// The number of entries of the full (Co-Simulation) state vector: the continuous states and

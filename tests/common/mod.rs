@@ -134,7 +134,8 @@ pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
 
 macro_rules! api {
     ($($name:ident: $ty:ident),* $(,)?) => {
-        /// Every function of the FMI 2.0 Co-Simulation interface, with the header's types.
+        /// Every function of the FMI 2.0 interfaces (Co-Simulation and Model Exchange), with
+        /// the header's types.
         #[allow(non_snake_case)]
         pub struct Api { $(pub $name: $ty,)* }
 
@@ -188,6 +189,16 @@ api! {
     fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE,
     fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE,
     fmi2GetStringStatus: fmi2GetStringStatusTYPE,
+    fmi2EnterEventMode: fmi2EnterEventModeTYPE,
+    fmi2NewDiscreteStates: fmi2NewDiscreteStatesTYPE,
+    fmi2EnterContinuousTimeMode: fmi2EnterContinuousTimeModeTYPE,
+    fmi2CompletedIntegratorStep: fmi2CompletedIntegratorStepTYPE,
+    fmi2SetTime: fmi2SetTimeTYPE,
+    fmi2SetContinuousStates: fmi2SetContinuousStatesTYPE,
+    fmi2GetDerivatives: fmi2GetDerivativesTYPE,
+    fmi2GetEventIndicators: fmi2GetEventIndicatorsTYPE,
+    fmi2GetContinuousStates: fmi2GetContinuousStatesTYPE,
+    fmi2GetNominalsOfContinuousStates: fmi2GetNominalsOfContinuousStatesTYPE,
 }
 
 /// Calls an FMI function of `$fmu` (checked non-null when loaded).
@@ -210,6 +221,11 @@ pub struct Fmu {
     pub reals: Vec<String>,
     /// Names of the outputs.
     pub outputs: Vec<String>,
+    /// Names of the variables in value-reference order (index = position + 1).
+    pub names: Vec<String>,
+    /// ModelStructure: every output and every state derivative (Model Exchange) by name,
+    /// with the names of the knowns it depends on.
+    pub dependencies: Vec<(String, Vec<String>)>,
     // Dropped last: the library is closed only after every function pointer is gone, then
     // the unpacked archive is removed.
     pub _library: Library,
@@ -241,8 +257,22 @@ impl Fmu {
             .filter(|v| v.causality == fmi::fmi2::schema::Causality::Output)
             .map(|v| v.name.clone())
             .collect();
+        let names: Vec<String> = md.get_model_variables().map(|v| v.name.clone()).collect();
+        let structure = &md.model_structure;
+        let dependencies = structure
+            .outputs
+            .unknowns
+            .iter()
+            .chain(structure.derivatives.unknowns.iter())
+            .map(|u| {
+                let name = |index: u32| names[index as usize - 1].clone();
+                (name(u.index), u.dependencies.iter().map(|&d| name(d)).collect())
+            })
+            .collect();
         Fmu {
             outputs,
+            names,
+            dependencies,
             api,
             guid: CString::new(md.guid.clone()).unwrap(),
             resources: CString::new(unpacked.canonical_resource_path_string()).unwrap(),
@@ -291,12 +321,17 @@ impl Fmu {
     }
 
     pub fn instance(&self, name: &str) -> Instance<'_> {
+        self.instance_of(name, fmi2Type_fmi2CoSimulation)
+    }
+
+    /// An instance of the interface `fmu_type` (Co-Simulation or Model Exchange).
+    pub fn instance_of(&self, name: &str, fmu_type: fmi2Type) -> Instance<'_> {
         let log = Box::<Log>::default();
         let functions = callbacks(&log);
         let name = CString::new(name).unwrap();
         let c = ffi!(self, fmi2Instantiate(
             name.as_ptr(),
-            fmi2Type_fmi2CoSimulation,
+            fmu_type,
             self.guid.as_ptr(),
             self.resources.as_ptr(),
             &functions,
@@ -453,6 +488,8 @@ pub enum State {
     StepFailed,
     Terminated,
     Error,
+    EventMode,
+    ContinuousTimeMode,
 }
 
 pub const STATES: [State; 6] =
@@ -494,10 +531,74 @@ pub const TABLE: &[(&str, [bool; 6])] = &[
     ("fmi2GetStringStatus", [false, false, true, true, true, false]),
 ];
 
-/// May `function` be called in `state`, by the standard?
+/// May `function` be called in `state` of a Co-Simulation instance, by the standard?
 pub fn allowed(function: &str, state: State) -> bool {
+    if ME_FUNCTIONS.contains(&function) {
+        return false;
+    }
     let row = TABLE.iter().find(|(f, _)| *f == function).unwrap_or_else(|| panic!("{function} is not in the table"));
-    row.1[STATES.iter().position(|s| *s == state).unwrap()]
+    STATES.iter().position(|s| *s == state).is_some_and(|k| row.1[k])
+}
+
+/// The states of a Model Exchange instance.
+pub const ME_STATES: [State; 6] =
+    [State::Instantiated, State::InitializationMode, State::EventMode, State::ContinuousTimeMode, State::Terminated, State::Error];
+
+/// The functions of Model Exchange only.
+pub const ME_FUNCTIONS: [&str; 10] = [
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
+];
+
+/// The standard's Model Exchange call-state table (FMI 2.0.4 section 3.2.3), written out
+/// apart from the FMU's own: columns in the order of ME_STATES: I, N, V (event mode), K
+/// (continuous-time mode), T, E. Co-Simulation's own functions are allowed nowhere.
+pub const ME_TABLE: &[(&str, [bool; 6])] = &[
+    ("fmi2SetDebugLogging", [true, true, true, true, true, true]),
+    ("fmi2SetupExperiment", [true, false, false, false, false, false]),
+    ("fmi2EnterInitializationMode", [true, false, false, false, false, false]),
+    ("fmi2ExitInitializationMode", [false, true, false, false, false, false]),
+    ("fmi2Terminate", [false, false, true, true, false, false]),
+    ("fmi2Reset", [true, true, true, true, true, true]),
+    ("fmi2GetReal", [false, true, true, true, true, true]),
+    ("fmi2GetInteger", [false, true, true, true, true, true]),
+    ("fmi2GetBoolean", [false, true, true, true, true, true]),
+    ("fmi2GetString", [false, true, true, true, true, true]),
+    ("fmi2SetReal", [true, true, true, true, false, false]),
+    ("fmi2SetInteger", [true, true, true, true, false, false]),
+    ("fmi2SetBoolean", [true, true, true, true, false, false]),
+    ("fmi2SetString", [true, true, true, true, false, false]),
+    ("fmi2GetFMUstate", [true, true, true, true, true, true]),
+    ("fmi2SetFMUstate", [true, true, true, true, true, true]),
+    ("fmi2FreeFMUstate", [true, true, true, true, true, true]),
+    ("fmi2SerializedFMUstateSize", [true, true, true, true, true, true]),
+    ("fmi2SerializeFMUstate", [true, true, true, true, true, true]),
+    ("fmi2DeSerializeFMUstate", [true, true, true, true, true, true]),
+    ("fmi2GetDirectionalDerivative", [false, true, true, true, true, true]),
+    ("fmi2EnterEventMode", [false, false, true, true, false, false]),
+    ("fmi2NewDiscreteStates", [false, false, true, false, false, false]),
+    ("fmi2EnterContinuousTimeMode", [false, false, true, false, false, false]),
+    ("fmi2CompletedIntegratorStep", [false, false, false, true, false, false]),
+    ("fmi2SetTime", [false, false, true, true, false, false]),
+    ("fmi2SetContinuousStates", [false, false, false, true, false, false]),
+    ("fmi2GetDerivatives", [false, false, true, true, true, true]),
+    ("fmi2GetEventIndicators", [false, true, true, true, true, true]),
+    ("fmi2GetContinuousStates", [false, true, true, true, true, true]),
+    ("fmi2GetNominalsOfContinuousStates", [true, false, true, true, true, true]),
+];
+
+/// May `function` be called in `state` of a Model Exchange instance, by the standard?
+pub fn allowed_me(function: &str, state: State) -> bool {
+    let Some(row) = ME_TABLE.iter().find(|(f, _)| *f == function) else { return false };
+    ME_STATES.iter().position(|s| *s == state).is_some_and(|k| row.1[k])
 }
 
 pub fn deg(x: f64) -> f64 {
