@@ -123,8 +123,9 @@ pub struct Direction {
     pub steering_wheel_angle: f64,
     /// Along the driver's torque input, N.m (torque input).
     pub steering_wheel_torque: f64,
-    /// Along the kingpin moments, N.m.
+    /// Along the left kingpin moment, N.m.
     pub moment_left: f64,
+    /// Along the right kingpin moment, N.m.
     pub moment_right: f64,
     /// Along the vehicle speed, m/s.
     pub vehicle_speed: f64,
