@@ -177,7 +177,7 @@ fn saved_state_round_trip_through_serialization_continues_bit_for_bit() {
 #[test]
 fn instantiation_refusals_are_logged() {
     let fmu = Fmu3::load();
-    let token = fmu.fmu2.guid.to_str().unwrap().to_string();
+    let token = fmu.token.to_str().unwrap().to_string();
     let log = Log3::default();
     let c = fmu.instantiate_cs_raw(&log, "wrong", Some("{00000000-0000-0000-0000-000000000000}"), false, false);
     assert!(c.is_null());
@@ -196,7 +196,7 @@ fn instantiation_refusals_are_logged() {
     let name = c"se";
     let c = ffi3!(fmu, fmi3InstantiateScheduledExecution(
         name.as_ptr(),
-        fmu.fmu2.guid.as_ptr(),
+        fmu.token.as_ptr(),
         ptr::null(),
         false,
         true,

@@ -35,6 +35,8 @@ impl From<String> for Refusal {
 
 /// The GUID build.rs wrote into modelDescription.xml.
 pub const GUID: &str = include_str!(concat!(env!("OUT_DIR"), "/guid.txt"));
+/// The instantiationToken build.rs wrote into the FMI 3.0 modelDescription.xml.
+pub const INSTANTIATION_TOKEN: &str = include_str!(concat!(env!("OUT_DIR"), "/instantiation_token.txt"));
 pub const MODEL_NAME: &str = table::MODEL_NAME;
 
 /// The field of `Inputs` behind a Real input; None for the Integer driver.mode.

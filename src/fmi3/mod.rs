@@ -24,7 +24,7 @@ use fmi_sys::fmi3::*;
 use crate::adapter::logging::{Category, Logger, Sink};
 use crate::adapter::simulation::{Mode, StepRefusal};
 use crate::adapter::state_machine::{Function, Interface, ModelState};
-use crate::adapter::values::{self, Causality, Kind, CAPABILITIES, GUID, MODEL_NAME};
+use crate::adapter::values::{self, Causality, Kind, CAPABILITIES, INSTANTIATION_TOKEN, MODEL_NAME};
 use crate::adapter::continuous::{self, settle};
 use crate::adapter::{self as adapter, answer, c_string, set_all, slice, slice_mut, Instance, Status};
 
@@ -123,11 +123,11 @@ unsafe fn instantiate(
             return refuse("instanceName must be a non-empty string".into());
         }
         match c_string(instantiation_token) {
-            Some(token) if token == GUID => {}
+            Some(token) if token == INSTANTIATION_TOKEN => {}
             other => {
                 let given = other.map_or("NULL".to_string(), |g| format!("\"{g}\""));
                 return refuse(format!(
-                    "instantiationToken {given} does not match this binary's token {GUID}: the modelDescription.xml and the binary are from different builds"
+                    "instantiationToken {given} does not match this binary's token {INSTANTIATION_TOKEN}: the modelDescription.xml and the binary are from different builds"
                 ));
             }
         }
@@ -139,7 +139,7 @@ unsafe fn instantiate(
         if !logging_on {
             logger.set(false, &[]).expect("all categories");
         }
-        logger.event(&format!("instantiated {MODEL_NAME} {GUID} ({name}) for {interface:?}"));
+        logger.event(&format!("instantiated {MODEL_NAME} {INSTANTIATION_TOKEN} ({name}) for {interface:?}"));
         Some(Instance::create(logger, logging_on, interface))
     }));
     result.ok().flatten().unwrap_or(ptr::null_mut())

@@ -182,6 +182,20 @@ macro_rules! ffi3 {
 pub struct Fmu3 {
     pub api3: Api3,
     pub fmu2: common::Fmu,
+    /// The instantiationToken of SteeringSystem-fmi3.fmu's modelDescription.xml.
+    pub token: CString,
+}
+
+/// The instantiationToken of the FMI 3.0 .fmu packaged beside the FMI 2.0 one.
+fn instantiation_token() -> CString {
+    let path = common::fmu_path().with_file_name("SteeringSystem-fmi3.fmu");
+    let file = std::fs::File::open(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut archive = zip::ZipArchive::new(file).expect("the FMI 3.0 .fmu is a zip archive");
+    let mut xml = String::new();
+    std::io::Read::read_to_string(&mut archive.by_name("modelDescription.xml").expect("modelDescription.xml"), &mut xml).unwrap();
+    let start = xml.find("instantiationToken=\"").expect("an instantiationToken") + "instantiationToken=\"".len();
+    let end = start + xml[start..].find('"').unwrap();
+    CString::new(&xml[start..end]).unwrap()
 }
 
 impl Fmu3 {
@@ -189,7 +203,7 @@ impl Fmu3 {
         let fmu2 = common::Fmu::load();
         // SAFETY: the FMU's binary, its FMI 3.0 exports checked against the header at build.
         let api3 = unsafe { Api3::load(&fmu2._library) };
-        Fmu3 { api3, fmu2 }
+        Fmu3 { api3, fmu2, token: instantiation_token() }
     }
 
     pub fn vr(&self, name: &str) -> u32 {
@@ -220,7 +234,7 @@ impl Fmu3 {
     /// callback given and early return allowed.
     pub fn instance(&self, name: &str) -> Instance3<'_> {
         let log = Box::<Log3>::default();
-        let token = self.fmu2.guid.to_str().unwrap();
+        let token = self.token.to_str().unwrap();
         let c = self.instantiate_cs_raw(&log, name, Some(token), false, true);
         assert!(!c.is_null(), "fmi3InstantiateCoSimulation failed: {:?}", log.take());
         log.take();
@@ -233,7 +247,7 @@ impl Fmu3 {
         let name = CString::new(name).unwrap();
         let c = ffi3!(self, fmi3InstantiateModelExchange(
             name.as_ptr(),
-            self.fmu2.guid.as_ptr(),
+            self.token.as_ptr(),
             self.fmu2.resources.as_ptr(),
             false,
             true,

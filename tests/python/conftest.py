@@ -27,3 +27,12 @@ def model_description(fmu_path):
 def vr(model_description):
     """Value reference by variable name."""
     return {v.name: v.valueReference for v in model_description.modelVariables}
+
+
+@pytest.fixture(scope="session")
+def fmu3_path(fmu_path) -> str:
+    """The FMI 3.0 .fmu build.rs packages beside the FMI 2.0 one."""
+    path = pathlib.Path(fmu_path).with_name("SteeringSystem-fmi3.fmu")
+    if not path.exists():
+        pytest.fail(f"{path} is missing: run `cargo build --release` first (make test does)")
+    return str(path)

@@ -1,0 +1,42 @@
+"""SteeringSystem-fmi3.fmu through fmpy: valid, and the same results as the FMI 2.0 .fmu.
+
+Both archives carry the same binary, which exports both standards' functions over one
+simulation, so for the same input table the two must agree bit for bit, in Co-Simulation
+(fmpy's fixed-step master) and in Model Exchange (fmpy's CVode).
+"""
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+from fmpy.validation import validate_fmu
+
+OUTPUTS = ["wheel.angleLeft", "wheel.angleRight", "steeringWheel.torque", "rack.force", "pinion.torque"]
+
+
+def test_fmpy_finds_no_problem_in_the_fmi3_fmu(fmu3_path):
+    assert validate_fmu(fmu3_path) == []
+
+
+def test_both_model_descriptions_name_the_same_variables_with_the_same_value_references(fmu_path, fmu3_path):
+    two = {v.name: v.valueReference for v in read_model_description(fmu_path).modelVariables}
+    three = {v.name: v.valueReference for v in read_model_description(fmu3_path).modelVariables}
+    assert three.pop("time") == 1000
+    assert two == three
+
+
+@pytest.mark.parametrize("fmi_type", ["CoSimulation", "ModelExchange"])
+def test_fmi3_gives_what_fmi2_gives_for_the_same_input_table(fmu_path, fmu3_path, fmi_type):
+    # A steering-wheel angle ramped out and back with a kingpin moment on the left wheel.
+    signal = np.array(
+        [(0.0, 0.0, 0.0), (1.0, 0.5, 10.0), (2.0, -0.3, -20.0), (3.0, 0.0, 0.0)],
+        dtype=[("time", np.float64), ("driver.steeringWheelAngle", np.float64), ("kingpin.momentLeft", np.float64)],
+    )
+    runs = [
+        simulate_fmu(path, fmi_type=fmi_type, input=signal, stop_time=3.0, output_interval=1e-3, output=OUTPUTS)
+        for path in (fmu_path, fmu3_path)
+    ]
+    two, three = runs
+    assert len(two) == len(three) == 3001
+    assert max(abs(two["wheel.angleLeft"])) > 0.03, "the wheels must move"
+    for name in ["time", *OUTPUTS]:
+        assert np.array_equal(two[name], three[name]), name
