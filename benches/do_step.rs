@@ -82,6 +82,17 @@ struct Fmu {
     free_state: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status,
     state_size: unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> fmi2Status,
     free: unsafe extern "C" fn(fmi2Component),
+    enter_continuous_time_mode: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
+    get_derivatives: unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status,
+    directional_derivative: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *const fmi2ValueReference,
+        usize,
+        *const fmi2Real,
+        *mut fmi2Real,
+    ) -> fmi2Status,
 }
 
 fn load(path: &std::path::Path) -> Fmu {
@@ -108,6 +119,9 @@ fn load(path: &std::path::Path) -> Fmu {
             free_state: f!(b"fmi2FreeFMUstate"),
             state_size: f!(b"fmi2SerializedFMUstateSize"),
             free: f!(b"fmi2FreeInstance"),
+            enter_continuous_time_mode: f!(b"fmi2EnterContinuousTimeMode"),
+            get_derivatives: f!(b"fmi2GetDerivatives"),
+            directional_derivative: f!(b"fmi2GetDirectionalDerivative"),
             _library: library,
         }
     }
@@ -295,4 +309,60 @@ fn main() {
     println!("fmi2GetFMUstate + fmi2SetFMUstate round trip: {state:.0} ns ({:.2} x fmi2DoStep); serialized state: {state_bytes} bytes", state / step);
     println!("heap allocations inside {steps_per_round} fmi2DoStep calls: {allocations} (counter control: fmi2Instantiate made {control})");
     println!("target: at most 1000 ns per fmi2DoStep: {}", if step <= 1000.0 { "met" } else { "NOT met" });
+    if lookup("der(steeringWheel.angle)").is_some() {
+        model_exchange_costs(&fmu, &name, &guid, &callbacks, &vr);
+    }
+}
+
+/// Model Exchange: what one evaluation of the state derivatives costs beside one
+/// directional derivative (a column of the Jacobian) and the whole Jacobian of the
+/// derivatives over the 7 states and 6 Real inputs, at a state off rest in torque input.
+fn model_exchange_costs(fmu: &Fmu, name: &CString, guid: &CString, callbacks: &fmi2CallbackFunctions, vr: &impl Fn(&str) -> u32) {
+    const STATES: [&str; 7] =
+        ["steeringWheel.angle", "steeringWheel.speed", "column.angle", "column.speed", "rack.position", "rack.velocity", "assist.laggedTorque"];
+    const INPUTS: [&str; 6] =
+        ["driver.steeringWheelAngle", "driver.steeringWheelTorque", "kingpin.momentLeft", "kingpin.momentRight", "vehicle.speed", "assist.torqueExternal"];
+    let derivatives: Vec<u32> = STATES.iter().map(|s| vr(&format!("der({s})"))).collect();
+    let knowns: Vec<u32> = STATES.iter().chain(INPUTS.iter()).map(|s| vr(s)).collect();
+    let calls = 100_000;
+    let (mut plain, mut column, mut jacobian) = (Vec::new(), Vec::new(), Vec::new());
+    unsafe {
+        let c = (fmu.instantiate)(name.as_ptr(), fmi2Type_fmi2ModelExchange, guid.as_ptr(), std::ptr::null(), callbacks, 0, 0);
+        assert!(!c.is_null());
+        assert_eq!((fmu.setup)(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
+        assert_eq!((fmu.enter)(c), fmi2Status_fmi2OK);
+        assert_eq!((fmu.set_integer)(c, &vr("driver.mode"), 1, &2), fmi2Status_fmi2OK);
+        for (variable, value) in [("driver.steeringWheelTorque", 2.0), ("kingpin.momentLeft", -20.0), ("kingpin.momentRight", -20.0)] {
+            assert_eq!((fmu.set_real)(c, &vr(variable), 1, &value), fmi2Status_fmi2OK);
+        }
+        assert_eq!((fmu.exit)(c), fmi2Status_fmi2OK);
+        assert_eq!((fmu.enter_continuous_time_mode)(c), fmi2Status_fmi2OK);
+        let (mut dx, mut sink) = ([0.0; 7], 0.0);
+        for _ in 0..7 {
+            let start = Instant::now();
+            for _ in 0..calls {
+                (fmu.get_derivatives)(c, dx.as_mut_ptr(), 7);
+                sink += dx[5];
+            }
+            plain.push(start.elapsed().as_nanos() as f64 / calls as f64);
+            let start = Instant::now();
+            for _ in 0..calls {
+                (fmu.directional_derivative)(c, derivatives.as_ptr(), 7, &knowns[4], 1, &1.0, dx.as_mut_ptr());
+                sink += dx[5];
+            }
+            column.push(start.elapsed().as_nanos() as f64 / calls as f64);
+            let start = Instant::now();
+            for _ in 0..calls / 10 {
+                for known in &knowns {
+                    (fmu.directional_derivative)(c, derivatives.as_ptr(), 7, known, 1, &1.0, dx.as_mut_ptr());
+                    sink += dx[5];
+                }
+            }
+            jacobian.push(start.elapsed().as_nanos() as f64 / (calls / 10) as f64);
+        }
+        std::hint::black_box(sink);
+        (fmu.free)(c);
+    }
+    let (plain, column, jacobian) = (median(plain), median(column), median(jacobian));
+    println!("Model Exchange: fmi2GetDerivatives {plain:.0} ns; one directional derivative (7 derivatives along one known) {column:.0} ns ({:.1} x); the Jacobian of the derivatives over 7 states and 6 inputs (13 calls) {jacobian:.0} ns ({:.1} x)", column / plain, jacobian / plain);
 }

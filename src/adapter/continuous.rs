@@ -25,8 +25,8 @@ const NOMINALS: [f64; STATES] = [1.0, 1.0, 1.0, 1.0, 0.01, 0.1, 1.0];
 
 impl Simulation {
     /// The built system; Model Exchange calls come only after initialisation.
-    fn initialised_system(&self) -> Result<SteeringSystem, String> {
-        self.system.ok_or_else(|| "initialisation has not ended (fmi2ExitInitializationMode / fmi3ExitInitializationMode)".to_string())
+    fn initialised_system(&self) -> Result<&SteeringSystem, String> {
+        self.system.as_ref().ok_or_else(|| "initialisation has not ended (fmi2ExitInitializationMode / fmi3ExitInitializationMode)".to_string())
     }
 
     /// What the driver does now, held by the host (Model Exchange has no input derivatives).
@@ -142,8 +142,8 @@ pub fn get_derivatives(sim: &mut Simulation, out: &mut [f64]) -> Result<Status, 
 
 /// The host accepted its step: the friction is re-anchored at the states reached.
 pub fn completed_integrator_step(sim: &mut Simulation) -> Result<Status, Refusal> {
-    let system = sim.initialised_system()?;
-    sim.anchors = system.complete_integrator_step(&sim.continuous, &sim.anchors);
+    let anchors = sim.initialised_system()?.complete_integrator_step(&sim.continuous, &sim.anchors);
+    sim.anchors = anchors;
     sim.invalidate_outputs();
     Ok(Status::Ok)
 }
@@ -206,7 +206,7 @@ pub fn directional_derivative(sim: &mut Simulation, unknowns: &[u32], knowns: &[
         }
         seed(&mut direction, values::variable(vr, Kind::Real)?, model_exchange, value)?;
     }
-    let (d_derivatives, d_outputs) = match sim.system {
+    let (d_derivatives, d_outputs) = match sim.system.as_ref() {
         Some(system) if model_exchange => {
             system.continuous_directional_derivative(&sim.continuous, &sim.anchors, sim.steer(), &sim.loads_now(), &direction)
         }

@@ -379,10 +379,11 @@ impl Simulation {
     /// Exchange what the host integrates; in Co-Simulation those of the state reached, with
     /// the steering wheel's from the drive in angle input.
     pub fn state_derivatives(&mut self) -> Result<ContinuousState, String> {
-        let system = self.system()?;
-        if self.interface.is_model_exchange() && self.system.is_some() {
+        if let (true, Some(system)) = (self.interface.is_model_exchange(), self.system.as_ref()) {
+            // Borrowed, not copied: this is the call a solver makes most.
             return Ok(system.state_derivatives(&self.continuous, &self.anchors, self.steer(), &self.loads_now()));
         }
+        let system = self.system()?;
         let (mut state, drive, loads) = self.reported(&system)?;
         let path = match drive {
             Drive::Angle { angle, speed, acceleration } => {
