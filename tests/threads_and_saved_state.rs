@@ -1,6 +1,6 @@
 //! Instances share nothing, and saved states hold up, through the built .so:
-//! - 64 instances stepped from 8 threads give results bit for bit equal to running them one
-//!   after another;
+//! - 64 instances, a third of them Model Exchange integrated by the test itself, stepped
+//!   from 8 threads give results bit for bit equal to running them one after another;
 //! - fmi2GetFMUstate / fmi2SetFMUstate rewind exactly; a serialized state restored into
 //!   another instance continues bit for bit;
 //! - truncated, corrupted and foreign blobs are refused with fmi2Error, and the instance's
@@ -43,10 +43,58 @@ fn run(fmu: &Fmu, k: usize) -> Vec<[u64; 3]> {
     trace
 }
 
+/// Instance `k` as Model Exchange: torque input of its own, tyre-like kingpin moments fed
+/// back, integrated by Heun's method at 1 ms with a completed step after each.
+fn run_model_exchange(fmu: &Fmu, k: usize) -> Vec<[u64; 3]> {
+    let i = fmu.instance_of(&format!("me{k}"), fmi2Type_fmi2ModelExchange);
+    i.assert_ok(i.setup(0.0), "setup");
+    i.assert_ok(i.enter(), "enter");
+    assert_eq!(i.set("cardan.phaseAngle", deg(5.0 * k as f64)), OK);
+    assert_eq!(ffi!(fmu, fmi2SetInteger(i.c, &fmu.vr("driver.mode"), 1, &2)), OK);
+    i.assert_ok(i.exit(), "exit");
+    assert_eq!(ffi!(fmu, fmi2EnterContinuousTimeMode(i.c)), OK);
+    let derivatives = |i: &Instance| {
+        let mut dx = [0.0; 7];
+        assert_eq!(ffi!(fmu, fmi2GetDerivatives(i.c, dx.as_mut_ptr(), 7)), OK);
+        dx
+    };
+    let (amplitude, frequency) = (0.5 + 0.02 * k as f64, 0.3 + 0.05 * k as f64);
+    let mut trace = Vec::with_capacity(STEPS);
+    for n in 0..STEPS {
+        let t = n as f64 * H;
+        assert_eq!(ffi!(fmu, fmi2SetTime(i.c, t)), OK);
+        assert_eq!(i.set("driver.steeringWheelTorque", amplitude * (std::f64::consts::TAU * frequency * t).sin()), OK);
+        let (left, right) = (i.get("wheel.angleLeft"), i.get("wheel.angleRight"));
+        assert_eq!(i.set("kingpin.momentLeft", -2250.0 * left), OK);
+        assert_eq!(i.set("kingpin.momentRight", -2250.0 * right), OK);
+        let mut x = [0.0; 7];
+        assert_eq!(ffi!(fmu, fmi2GetContinuousStates(i.c, x.as_mut_ptr(), 7)), OK);
+        let k1 = derivatives(&i);
+        let trial: Vec<f64> = x.iter().zip(k1).map(|(x, d)| x + H * d).collect();
+        assert_eq!(ffi!(fmu, fmi2SetContinuousStates(i.c, trial.as_ptr(), 7)), OK);
+        let k2 = derivatives(&i);
+        let next: Vec<f64> = (0..7).map(|j| x[j] + 0.5 * H * (k1[j] + k2[j])).collect();
+        assert_eq!(ffi!(fmu, fmi2SetContinuousStates(i.c, next.as_ptr(), 7)), OK);
+        let (mut enter, mut terminate) = (0, 0);
+        assert_eq!(ffi!(fmu, fmi2CompletedIntegratorStep(i.c, 1, &mut enter, &mut terminate)), OK);
+        trace.push([i.get("wheel.angleLeft").to_bits(), i.get("wheel.angleRight").to_bits(), i.get("rack.force").to_bits()]);
+    }
+    trace
+}
+
+/// Every third instance is Model Exchange.
+fn run_any(fmu: &Fmu, k: usize) -> Vec<[u64; 3]> {
+    if k % 3 == 2 {
+        run_model_exchange(fmu, k)
+    } else {
+        run(fmu, k)
+    }
+}
+
 #[test]
 fn sixty_four_instances_on_eight_threads_match_sequential_runs_bit_for_bit() {
     let fmu = Fmu::load();
-    let sequential: Vec<_> = (0..INSTANCES).map(|k| run(&fmu, k)).collect();
+    let sequential: Vec<_> = (0..INSTANCES).map(|k| run_any(&fmu, k)).collect();
     let parallel: Vec<Vec<[u64; 3]>> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..THREADS)
             .map(|thread| {
@@ -54,7 +102,7 @@ fn sixty_four_instances_on_eight_threads_match_sequential_runs_bit_for_bit() {
                 scope.spawn(move || {
                     // Each thread steps its share of the instances interleaved, one step of
                     // each in turn, to mix the calls as much as possible.
-                    (thread..INSTANCES).step_by(THREADS).map(|k| (k, run(fmu, k))).collect::<Vec<_>>()
+                    (thread..INSTANCES).step_by(THREADS).map(|k| (k, run_any(fmu, k))).collect::<Vec<_>>()
                 })
             })
             .collect();
@@ -67,6 +115,7 @@ fn sixty_four_instances_on_eight_threads_match_sequential_runs_bit_for_bit() {
         assert!(parallel[k] == sequential[k], "instance {k} differs when run on threads");
     }
     assert!(sequential[0] != sequential[1], "the instances do different things");
+    assert!(sequential[2] != sequential[5], "the Model Exchange instances do different things");
 }
 
 /// The serialized form of `i`'s current state.
