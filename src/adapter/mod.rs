@@ -78,6 +78,31 @@ impl Instance {
         Status::Discard
     }
 
+    /// Initialisation Mode: the parameters and start values may be set.
+    pub fn enter_initialization(&mut self) -> Result<Status, String> {
+        self.sim.model_state = ModelState::InitializationMode;
+        self.sim.invalidate_outputs();
+        Ok(Status::Ok)
+    }
+
+    /// Ends initialisation: the system is built and put at rest (Step Mode in
+    /// Co-Simulation, Event Mode in Model Exchange).
+    pub fn exit_initialization(&mut self) -> Result<Status, String> {
+        self.sim.exit_initialization()?;
+        self.sim.model_state = self.sim.interface.initialised();
+        self.logger.event(&format!(
+            "initialised at t = {} s: steering wheel {} rad, rack {} m, {:?} input",
+            self.sim.time, self.sim.state.steering_wheel_angle, self.sim.state.rack_position, self.sim.inputs.mode
+        ));
+        Ok(Status::Ok)
+    }
+
+    pub fn terminate(&mut self) -> Result<Status, String> {
+        self.sim.model_state = ModelState::Terminated;
+        self.logger.event(&format!("terminated at t = {} s", self.sim.time));
+        Ok(Status::Ok)
+    }
+
     /// Back to the state after instantiation (the interface is kept).
     pub fn reset(&mut self) {
         self.sim = Simulation::new(self.sim.interface);

@@ -141,31 +141,21 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
     call(c, Function::EnterInitializationMode, "fmi2EnterInitializationMode", |instance| {
-        instance.sim.model_state = ModelState::InitializationMode;
-        instance.sim.invalidate_outputs();
-        Ok(Status::Ok)
+        instance.enter_initialization()
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     call(c, Function::ExitInitializationMode, "fmi2ExitInitializationMode", |instance| {
-        instance.sim.exit_initialization()?;
-        instance.sim.model_state = instance.sim.interface.initialised();
-        instance.logger.event(&format!(
-            "initialised at t = {} s: steering wheel {} rad, rack {} m, {:?} input",
-            instance.sim.time, instance.sim.state.steering_wheel_angle, instance.sim.state.rack_position, instance.sim.inputs.mode
-        ));
-        Ok(Status::Ok)
+        instance.exit_initialization()
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
     call(c, Function::Terminate, "fmi2Terminate", |instance| {
-        instance.sim.model_state = ModelState::Terminated;
-        instance.logger.event(&format!("terminated at t = {} s", instance.sim.time));
-        Ok(Status::Ok)
+        instance.terminate()
     })
 }
 

@@ -259,22 +259,14 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
 ) -> fmi3Status {
     call(instance, Function::EnterInitializationMode, "fmi3EnterInitializationMode", |instance| {
         instance.sim.setup_experiment(start_time, stop_time_defined.then_some(stop_time))?;
-        instance.sim.model_state = ModelState::InitializationMode;
-        instance.sim.invalidate_outputs();
-        Ok(Status::Ok)
+        instance.enter_initialization()
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
     call(instance, Function::ExitInitializationMode, "fmi3ExitInitializationMode", |instance| {
-        instance.sim.exit_initialization()?;
-        instance.sim.model_state = instance.sim.interface.initialised();
-        instance.logger.event(&format!(
-            "initialised at t = {} s: steering wheel {} rad, rack {} m, {:?} input",
-            instance.sim.time, instance.sim.state.steering_wheel_angle, instance.sim.state.rack_position, instance.sim.inputs.mode
-        ));
-        Ok(Status::Ok)
+        instance.exit_initialization()
     })
 }
 
@@ -296,9 +288,7 @@ pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Statu
 #[no_mangle]
 pub unsafe extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
     call(instance, Function::Terminate, "fmi3Terminate", |instance| {
-        instance.sim.model_state = ModelState::Terminated;
-        instance.logger.event(&format!("terminated at t = {} s", instance.sim.time));
-        Ok(Status::Ok)
+        instance.terminate()
     })
 }
 
