@@ -52,27 +52,9 @@ use std::f64::consts::TAU;
 use nalgebra::SVector;
 
 use super::dynamics::{LoadValues, Loads, State, SteeringSystem, WheelMotion};
+use super::states::{Anchors, ContinuousState, Direction, CONTINUOUS_STATES};
 use super::outputs::Outputs;
 use super::scalar::{dual, Real};
-
-/// The number of continuous states, fixed whatever the parameters are.
-pub const CONTINUOUS_STATES: usize = 7;
-
-/// The continuous state `x = [theta_sw, omega_sw, theta_c, omega_c, s, s_dot, T_a]` (rad,
-/// rad/s, rad, rad/s, m, m/s, N.m).
-pub type ContinuousState = [f64; CONTINUOUS_STATES];
-
-/// The interface names of the variables that are the states, in the order of
-/// [`ContinuousState`].
-pub const STATE_NAMES: [&str; CONTINUOUS_STATES] = [
-    "steeringWheel.angle",
-    "steeringWheel.speed",
-    "column.angle",
-    "column.speed",
-    "rack.position",
-    "rack.velocity",
-    "assist.laggedTorque",
-];
 
 /// The number of entries of the full (Co-Simulation) state vector: the continuous states and
 /// the two bristle deflections.
@@ -85,52 +67,6 @@ pub enum Steer {
     Angle(f64),
     /// The driver's torque on the rim, N.m; zero is hands off.
     Torque(f64),
-}
-
-/// The friction anchors: each bristle's deflection with the column angle (rad) or rack
-/// position (m) where it was taken. Without assist the column angle is the steering wheel's.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Anchors {
-    /// Lower-column angle at the anchor, rad.
-    pub column_angle: f64,
-    /// Column bristle deflection at the anchor, rad.
-    pub column_bristle: f64,
-    /// Rack position at the anchor, m.
-    pub rack_position: f64,
-    /// Rack bristle deflection at the anchor, m.
-    pub rack_bristle: f64,
-}
-
-impl Anchors {
-    /// The bristle deflections (column, rack) at column angle `theta_c` and rack position `s`:
-    /// the exact map of the displacement since the anchor.
-    #[inline]
-    pub(super) fn at<T: Real>(&self, system: &SteeringSystem, theta_c: T, s: T) -> (T, T) {
-        (
-            system.column_friction.deflect(T::from(self.column_bristle), theta_c - self.column_angle),
-            system.rack_friction.deflect(T::from(self.rack_bristle), s - self.rack_position),
-        )
-    }
-}
-
-/// The seeds of a directional derivative: a direction in the knowns (the states and the
-/// inputs). Each field is the change of that known per unit of the direction's parameter.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Direction {
-    /// Along the continuous states, in the order of [`ContinuousState`].
-    pub state: ContinuousState,
-    /// Along the steering-wheel angle input, rad (angle input).
-    pub steering_wheel_angle: f64,
-    /// Along the driver's torque input, N.m (torque input).
-    pub steering_wheel_torque: f64,
-    /// Along the left kingpin moment, N.m.
-    pub moment_left: f64,
-    /// Along the right kingpin moment, N.m.
-    pub moment_right: f64,
-    /// Along the vehicle speed, m/s.
-    pub vehicle_speed: f64,
-    /// Along a host's own assist torque, N.m.
-    pub external_assist: f64,
 }
 
 /// The driver's input as a scalar of the evaluation.

@@ -35,7 +35,7 @@ use nalgebra::{SVector, Vector2, Vector4};
 
 use super::assist::{AssistInputs, AssistLaw, AssistLocation, AtSpeed};
 use super::cardan::{CardanAnchor, CardanKinematics, DoubleCardan};
-use super::continuous::{Anchors, Direction};
+use super::states::{Anchors, Direction};
 use super::friction::Friction;
 use super::gear::RackAndPinion;
 use super::integrator::{rk4_step, substeps};
@@ -305,6 +305,18 @@ struct SubstepAnchors {
     friction: Anchors,
     /// The assist's speed factors, which hold over the step too.
     speed: AtSpeed,
+}
+
+impl Anchors {
+    /// The bristle deflections (column, rack) at column angle `theta_c` and rack position `s`:
+    /// the exact map of the displacement since the anchor.
+    #[inline]
+    pub(super) fn at<T: Real>(&self, system: &SteeringSystem, theta_c: T, s: T) -> (T, T) {
+        (
+            system.column_friction.deflect(T::from(self.column_bristle), theta_c - self.column_angle),
+            system.rack_friction.deflect(T::from(self.rack_bristle), s - self.rack_position),
+        )
+    }
 }
 
 impl SubstepAnchors {

@@ -12,8 +12,10 @@ pub mod linkage;
 pub mod outputs;
 pub mod params;
 pub mod scalar;
+pub mod states;
 
-pub use continuous::{Anchors, ContinuousState, Direction, Steer, CONTINUOUS_STATES, STATE_NAMES};
+pub use continuous::Steer;
+pub use states::{Anchors, ContinuousState, Direction, CONTINUOUS_STATES, STATE_NAMES};
 pub use dynamics::{Drive, Loads, State, StepError, SteeringSystem};
 pub use outputs::{OutputId, Outputs};
 pub use params::{ParameterError, ParameterId, Parameters};
