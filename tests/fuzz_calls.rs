@@ -30,33 +30,9 @@ use std::collections::HashSet;
 use std::ffi::{c_char, CString};
 use std::ptr;
 
+use common::rng::Rng;
 use common::*;
 use fmi_sys::fmi2::*;
-
-/// splitmix64: small, fast and good enough to drive a fuzzer reproducibly.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-
-    fn chance(&mut self, percent: u64) -> bool {
-        self.next() % 100 < percent
-    }
-
-    fn pick<T: Copy>(&mut self, items: &[T]) -> T {
-        items[self.below(items.len())]
-    }
-}
 
 const VALUES: [f64; 16] = [
     0.0, 1.0, -1.0, 0.5, 1e-3, -0.3, 1.5707963267948966, 1.6, 2.0, 115.0, 1e6, -1e6, 1e300, f64::NAN, f64::INFINITY, f64::NEG_INFINITY,
@@ -683,10 +659,6 @@ impl<'a> Fuzzer<'a> {
             self.free(k);
         }
     }
-}
-
-fn env_number(name: &str, default: u64) -> u64 {
-    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
 }
 
 #[test]

@@ -8,6 +8,9 @@
 
 #![allow(dead_code)]
 
+pub mod jacobian;
+pub mod rng;
+
 use std::collections::HashMap;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
@@ -339,7 +342,7 @@ impl Fmu {
             0,
         ));
         assert!(!c.is_null(), "fmi2Instantiate failed: {:?}", log.take());
-        Instance { fmu: self, c, log, time: 0.0 }
+        Instance { fmu: self, c, log, time: 0.0, me: fmu_type == fmi2Type_fmi2ModelExchange }
     }
 
     /// An instance in stepComplete at t = 0, with `values` (Real, by name) set during
@@ -358,6 +361,8 @@ pub struct Instance<'a> {
     pub c: fmi2Component,
     pub log: Box<Log>,
     pub time: f64,
+    /// A Model Exchange instance.
+    pub me: bool,
 }
 
 impl Drop for Instance<'_> {
@@ -599,6 +604,12 @@ pub const ME_TABLE: &[(&str, [bool; 6])] = &[
 pub fn allowed_me(function: &str, state: State) -> bool {
     let Some(row) = ME_TABLE.iter().find(|(f, _)| *f == function) else { return false };
     ME_STATES.iter().position(|s| *s == state).is_some_and(|k| row.1[k])
+}
+
+/// A number from the environment (the fuzzers' FUZZ_CALLS, FUZZ_SEED, FREE_CYCLES), or the
+/// default.
+pub fn env_number(name: &str, default: u64) -> u64 {
+    std::env::var(name).ok().and_then(|v| v.parse().ok()).unwrap_or(default)
 }
 
 pub fn deg(x: f64) -> f64 {
