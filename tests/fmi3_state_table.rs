@@ -5,8 +5,9 @@
 //! state). A call the standard does not allow must return fmi3Error with a message naming
 //! the function and the state; an allowed call must not be refused for its state.
 //!
-//! The expected table is written out here from the standard, apart from the FMU's own in
-//! src/adapter/state_machine.rs. Event Mode, Configuration and Reconfiguration Mode,
+//! The expected table is written out from the standard in tests/common3/table.rs (shared
+//! with the FMI 3.0 fuzzer), apart from the FMU's own in src/adapter/state_machine.rs.
+//! Event Mode, Configuration and Reconfiguration Mode,
 //! Intermediate Update Mode are never reached (no eventModeUsed, no structural
 //! parameters, no intermediate update).
 
@@ -18,6 +19,7 @@ mod common3;
 use std::ptr;
 
 use common::H;
+use common3::table::{allowed3, Allow, State3};
 use common3::*;
 use fmi_sys::fmi3::*;
 
@@ -43,57 +45,57 @@ fn state_name(state: State) -> &'static str {
     }
 }
 
-const ALL: [bool; 5] = [true; 5];
-const NONE: [bool; 5] = [false; 5];
-
-/// Columns in the order of STATES: I, N, S (Step Mode), T, T (after an error).
-const TABLE: &[(&str, [bool; 5])] = &[
-    // Super state FMU State Settable.
-    ("fmi3SetDebugLogging", ALL),
-    ("fmi3Reset", ALL),
-    ("fmi3GetFMUState", ALL),
-    ("fmi3SetFMUState", ALL),
-    ("fmi3FreeFMUState", ALL),
-    ("fmi3SerializedFMUStateSize", ALL),
-    ("fmi3SerializeFMUState", ALL),
-    ("fmi3DeserializeFMUState", ALL),
-    ("fmi3EnterInitializationMode", [true, false, false, false, false]),
-    ("fmi3ExitInitializationMode", [false, true, false, false, false]),
-    // From the super state Initialized (Step Mode here).
-    ("fmi3Terminate", [false, false, true, false, false]),
-    // Getters: start values in Instantiated, final values in Terminated.
-    ("fmi3GetFloat64", ALL),
-    ("fmi3GetInt32", ALL),
-    ("fmi3GetBoolean", ALL),
-    ("fmi3GetBinary", ALL),
-    ("fmi3SetFloat64", [true, true, true, false, false]),
-    ("fmi3SetInt32", [true, true, true, false, false]),
-    ("fmi3SetString", [true, true, true, false, false]),
-    ("fmi3GetDirectionalDerivative", [false, true, true, true, true]),
-    ("fmi3GetAdjointDerivative", [false, true, true, true, true]),
-    ("fmi3GetOutputDerivatives", [false, false, true, true, true]),
-    ("fmi3DoStep", [false, false, true, false, false]),
-    // From Step Mode, if eventModeUsed (the call then refuses for that reason).
-    ("fmi3EnterEventMode", [false, false, true, false, false]),
-    // Event Mode only.
-    ("fmi3EnterStepMode", NONE),
-    ("fmi3UpdateDiscreteStates", NONE),
-    ("fmi3EvaluateDiscreteStates", NONE),
-    // Into (Re)Configuration Mode from Instantiated and Step Mode; out only from there.
-    ("fmi3EnterConfigurationMode", [true, false, true, false, false]),
-    ("fmi3ExitConfigurationMode", NONE),
-    // Model Exchange and Scheduled Execution functions.
-    ("fmi3SetTime", NONE),
-    ("fmi3GetContinuousStates", NONE),
-    ("fmi3GetNumberOfContinuousStates", NONE),
-    ("fmi3CompletedIntegratorStep", NONE),
-    ("fmi3ActivateModelPartition", NONE),
-    // Not tied to a state by the standard; this FMU answers them in any live state.
-    ("fmi3GetNumberOfVariableDependencies", ALL),
-    // The FMU has no clocks: the calls say so in any live state.
-    ("fmi3GetClock", ALL),
-    ("fmi3GetIntervalDecimal", ALL),
+/// The functions walked through every state; which states allow them is the shared table
+/// of the standard (tests/common3/table.rs, Co-Simulation columns).
+const FUNCTIONS: &[&str] = &[
+    "fmi3SetDebugLogging",
+    "fmi3Reset",
+    "fmi3GetFMUState",
+    "fmi3SetFMUState",
+    "fmi3FreeFMUState",
+    "fmi3SerializedFMUStateSize",
+    "fmi3SerializeFMUState",
+    "fmi3DeserializeFMUState",
+    "fmi3EnterInitializationMode",
+    "fmi3ExitInitializationMode",
+    "fmi3Terminate",
+    "fmi3GetFloat64",
+    "fmi3GetInt32",
+    "fmi3GetBoolean",
+    "fmi3GetBinary",
+    "fmi3SetFloat64",
+    "fmi3SetInt32",
+    "fmi3SetString",
+    "fmi3GetDirectionalDerivative",
+    "fmi3GetAdjointDerivative",
+    "fmi3GetOutputDerivatives",
+    "fmi3DoStep",
+    "fmi3EnterEventMode",
+    "fmi3EnterStepMode",
+    "fmi3UpdateDiscreteStates",
+    "fmi3EvaluateDiscreteStates",
+    "fmi3EnterConfigurationMode",
+    "fmi3ExitConfigurationMode",
+    "fmi3SetTime",
+    "fmi3GetContinuousStates",
+    "fmi3GetNumberOfContinuousStates",
+    "fmi3CompletedIntegratorStep",
+    "fmi3ActivateModelPartition",
+    "fmi3GetNumberOfVariableDependencies",
+    "fmi3GetClock",
+    "fmi3GetIntervalDecimal",
 ];
+
+/// The standard's answer for `function` in `state` (Terminated after an error is Terminated).
+fn allowed(function: &str, state: State) -> Allow {
+    let state = match state {
+        State::Instantiated => State3::Instantiated,
+        State::InitializationMode => State3::InitializationMode,
+        State::StepMode => State3::StepMode,
+        State::Terminated | State::TerminatedByError => State3::Terminated,
+    };
+    allowed3(function, false, state)
+}
 
 /// What an allowed call returns; None where it depends on a module not written here
 /// (directional derivatives come from adapter::continuous).
@@ -220,18 +222,19 @@ fn every_function_in_every_reachable_state_follows_the_fmi3_table() {
     let fmu = Fmu3::load();
     let donor = fmu.initialised("donor", &[]);
     let mut checked = 0;
-    for (function, allowed) in TABLE {
-        for (column, state) in STATES.iter().enumerate() {
+    for function in FUNCTIONS {
+        for state in &STATES {
             let i = in_state(&fmu, *state);
             let status = call(&fmu, &donor, &i, function);
             let messages = i.refusals();
             let refused_for_state = messages.iter().any(|m| m.text.contains("not allowed in state"));
-            if allowed[column] {
+            let allowed = allowed(function, *state);
+            if allowed == Allow::Yes {
                 assert!(!refused_for_state, "{function} must be allowed in {state:?}: {messages:#?}");
                 if let Some(expected) = expected_when_allowed(function) {
                     assert_eq!(status, expected, "{function} in {state:?}: {messages:#?}");
                 }
-            } else {
+            } else if allowed == Allow::No {
                 assert_eq!(status, ERROR3, "{function} must be refused in {state:?}");
                 let needle = format!("not allowed in state {}", state_name(*state));
                 assert!(
@@ -242,7 +245,7 @@ fn every_function_in_every_reachable_state_follows_the_fmi3_table() {
             checked += 1;
         }
     }
-    assert_eq!(checked, TABLE.len() * STATES.len());
+    assert_eq!(checked, FUNCTIONS.len() * STATES.len());
 }
 
 /// An error leaves the instance Terminated (FMI 3.0 has no error state): only the

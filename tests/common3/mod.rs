@@ -9,6 +9,8 @@
 
 #![allow(dead_code)]
 
+pub mod table;
+
 use std::ffi::{c_void, CString};
 use std::ptr;
 use std::sync::Mutex;
