@@ -216,7 +216,7 @@ impl<'a> Fuzzer<'a> {
         let token_kind = if self.rng.chance(92) { 0 } else { self.rng.pick(&[1, 2]) };
         let bad_token = CString::new("{not-the-token}").unwrap();
         let token = match token_kind {
-            0 => fmu.fmu2.guid.as_ptr(),
+            0 => fmu.token.as_ptr(),
             1 => bad_token.as_ptr(),
             _ => ptr::null(),
         };
