@@ -3,7 +3,8 @@
 //! copy of it. No C types here; `mod.rs` does the pointer work and the logging.
 
 use super::state_machine::{Interface, ModelState};
-use crate::model::{Anchors, ContinuousState, ParameterId, Drive, Loads, Outputs, Parameters, State, StepError, SteeringSystem};
+use crate::model::linkage::WheelAngleCache;
+use crate::model::{Anchors, ContinuousState, OutputId, RACK_POSITION, ParameterId, Drive, Loads, Outputs, Parameters, State, StepError, SteeringSystem};
 
 /// The driver's input mode (variable driver.mode).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -86,6 +87,9 @@ pub struct Simulation {
     /// then the angle input is where the last step left the steering wheel.
     pub angle_input_fresh: bool,
     pub(super) outputs: Option<Outputs>,
+    /// The wheel angles' anchor and last result, so reading the wheel angles after a step
+    /// costs the linkage alone (no result depends on it).
+    pub(super) wheel_angles: WheelAngleCache,
     /// Model Exchange: the continuous states the host integrates, and the friction's
     /// anchors (moved at completed integrator steps and events).
     pub continuous: ContinuousState,
@@ -117,6 +121,7 @@ impl Default for Simulation {
             last_mode: None,
             angle_input_fresh: true,
             outputs: None,
+            wheel_angles: WheelAngleCache::default(),
             continuous: ContinuousState::default(),
             anchors: Anchors::default(),
         }
@@ -334,10 +339,40 @@ impl Simulation {
         Ok((state, self.reported_drive(), self.moments()))
     }
 
+    /// The wheel angles (left, right) at this point, rad: after initialisation the
+    /// linkage's alone, bit for bit what [`Self::outputs`] reports; before, from the outputs.
+    pub fn wheel_angles(&mut self) -> Result<(f64, f64), String> {
+        if let Some(outputs) = &self.outputs {
+            return Ok((outputs.wheel_angle_left, outputs.wheel_angle_right));
+        }
+        if let Some(system) = &self.system {
+            // Model Exchange reports the host's rack position.
+            let s = if self.interface.is_model_exchange() { self.continuous[RACK_POSITION] } else { self.state.rack_position };
+            let (left, right) = system.linkage().wheel_angles(&mut self.wheel_angles, s);
+            if left.is_finite() && right.is_finite() {
+                return Ok((left, right));
+            }
+        }
+        let outputs = self.outputs()?;
+        Ok((outputs.wheel_angle_left, outputs.wheel_angle_right))
+    }
+
+    /// One output at this point: the wheel angles from the linkage alone, the others from
+    /// every output at once (cached until an input or the state changes).
+    pub fn output(&mut self, id: OutputId) -> Result<f64, String> {
+        match id {
+            OutputId::WheelAngleLeft => Ok(self.wheel_angles()?.0),
+            OutputId::WheelAngleRight => Ok(self.wheel_angles()?.1),
+            // As LinkageKinematics::mean_angle.
+            OutputId::WheelAngleMean => self.wheel_angles().map(|(left, right)| (left + right) * 0.5),
+            _ => Ok(self.outputs()?.get(id)),
+        }
+    }
+
     /// The outputs at the current communication point (cached until an input changes).
-    pub fn outputs(&mut self) -> Result<Outputs, String> {
-        if let Some(outputs) = self.outputs {
-            return Ok(outputs);
+    pub fn outputs(&mut self) -> Result<&Outputs, String> {
+        if self.outputs.is_some() {
+            return Ok(self.outputs.as_ref().expect("checked"));
         }
         // Before initialisation has ended the system is built for the look; after, it is
         // borrowed, not copied.
@@ -356,8 +391,7 @@ impl Simulation {
                 state.steering_wheel_angle, state.rack_position
             ));
         }
-        self.outputs = Some(outputs);
-        Ok(outputs)
+        Ok(self.outputs.insert(outputs))
     }
 
     /// Continuous state `i` at this point: the host's in Model Exchange, the one the
@@ -432,6 +466,7 @@ impl Simulation {
         self.last_mode = None;
         self.angle_input_fresh = true;
         self.outputs = None;
+        self.wheel_angles = WheelAngleCache::default();
         Ok(())
     }
 

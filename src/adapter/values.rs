@@ -114,7 +114,7 @@ pub fn get_real(sim: &mut Simulation, v: &Variable) -> Result<f64, String> {
         Role::Output(_) if sim.interface.is_model_exchange() && sim.system.is_some() && state_index(v.var).is_some() => {
             Ok(sim.continuous[state_index(v.var).unwrap_or_default()])
         }
-        Role::Output(quantity) => Ok(sim.outputs()?.get(quantity)),
+        Role::Output(quantity) => sim.output(quantity),
         Role::LinkageBaseAngle => Ok(sim.system()?.linkage().base_angle()),
         Role::State(i) => Ok(sim.continuous_state_value(i)?),
         Role::Derivative(i) => Ok(sim.state_derivatives()?[i]),

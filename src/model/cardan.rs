@@ -12,7 +12,7 @@
 //! its series ([`DoubleCardan::anchor`], [`DoubleCardan::near`]) are the simulation's `f64`
 //! shortcut.
 
-use super::scalar::Real;
+use super::scalar::{small_atan, Real, SMALL_ANGLE};
 
 /// Kinematics of the output of a double Cardan joint at one input angle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -182,10 +182,8 @@ impl DoubleCardan {
         let re = terms.re * anchor.re + terms.im * anchor.im;
         let im = terms.im * anchor.re - terms.re * anchor.im;
         let x = im / re;
-        let change = if re > 0.0 && x.abs() <= NEAR_ANGLE {
-            let x2 = x * x;
-            const A: [f64; 6] = [1.0 / 3.0, 1.0 / 5.0, 1.0 / 7.0, 1.0 / 9.0, 1.0 / 11.0, 1.0 / 13.0];
-            x * (1.0 - x2 * (A[0] - x2 * (A[1] - x2 * (A[2] - x2 * (A[3] - x2 * (A[4] - x2 * A[5]))))))
+        let change = if re > 0.0 && x.abs() <= SMALL_ANGLE {
+            small_atan(x)
         } else {
             return self.drive_kinematics(steering_wheel_angle);
         };

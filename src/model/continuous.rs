@@ -62,6 +62,9 @@ pub const CONTINUOUS_STATES: usize = 7;
 /// rad/s, rad, rad/s, m, m/s, N.m).
 pub type ContinuousState = [f64; CONTINUOUS_STATES];
 
+/// Where the rack position `s` sits in [`ContinuousState`].
+pub const RACK_POSITION: usize = 4;
+
 /// The interface names of the variables that are the states, in the order of
 /// [`ContinuousState`].
 pub const STATE_NAMES: [&str; CONTINUOUS_STATES] = [

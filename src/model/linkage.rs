@@ -12,7 +12,7 @@
 
 use nalgebra::Vector2;
 
-use super::scalar::Real;
+use super::scalar::{small_atan, Real, SMALL_ANGLE};
 
 /// The smallest angle allowed between tie rod and knuckle arm anywhere in the rack travel.
 /// Near the toggle (0 or 180 deg) the linkage ratio goes to infinity.
@@ -122,6 +122,82 @@ fn cross(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
     a.x * b.y - a.y * b.x
 }
 
+/// Anchors of the wheel angles per metre of rack travel: a wheel angle is evaluated from the
+/// anchor at most one spacing (2 mm) away, over which a wheel turns by less than 0.03 rad
+/// anywhere in the travel, well inside what [`small_atan`] takes ([`SMALL_ANGLE`]).
+pub const WHEEL_ANCHORS_PER_METRE: f64 = 500.0;
+/// The spacing of the wheel-angle anchors, m.
+pub const WHEEL_ANCHOR_SPACING: f64 = 1.0 / WHEEL_ANCHORS_PER_METRE;
+
+/// The triangle kingpin - arm tip - rack joint of one side at one rack position.
+struct Triangle<T> {
+    /// `c = rack joint - kingpin`, m.
+    cx: T,
+    cy: T,
+    /// `1 / |c|`, 1/m.
+    inverse_r: T,
+    /// `cos(mu)` and `sin(mu)` of the angle `mu` at the kingpin between arm and `c`.
+    g: T,
+    sin_mu: T,
+}
+
+/// One arm at an anchor's rack position: its angle from straight ahead (rad) and its unit
+/// vector.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ArmAnchor {
+    angle: f64,
+    x: f64,
+    y: f64,
+}
+
+/// Both arms at one grid point of the rack travel (see [`TieRodLinkage::wheel_anchor`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WheelAnchor {
+    index: i64,
+    left: ArmAnchor,
+    right: ArmAnchor,
+}
+
+/// What [`TieRodLinkage::wheel_angles`] keeps between calls: the last anchor, and the last
+/// rack position (its bits) with its wheel angles. Every anchor is a function of its grid
+/// point alone and the last result one of its rack position, so the cache never changes a
+/// result: two caches always compare equal, and a copy, a restored state or a new instance
+/// gives the same values.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct WheelAngleCache {
+    anchor: Option<WheelAnchor>,
+    last: Option<(u64, f64, f64)>,
+}
+
+impl PartialEq for WheelAngleCache {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+/// The angle of the arm `(x, y)` of `side` from its straight-ahead direction, rad (one
+/// `atan2`).
+#[inline]
+fn angle_from_centre<T: Real>(side: &Side, (x, y): (T, T)) -> T {
+    let a0 = side.arm_direction_at_centre;
+    (y * a0.x - x * a0.y).atan2(x * a0.x + y * a0.y)
+}
+
+/// The angle of the arm `(x, y)` of `side` from straight ahead: the anchor's angle plus the
+/// rotation from the anchor's arm, the argument of `arm conj(anchor)`, a small angle taken by
+/// series. Farther than [`SMALL_ANGLE`] (or not finite), [`angle_from_centre`].
+#[inline]
+fn angle_near<T: Real>(side: &Side, anchor: &ArmAnchor, (x, y): (T, T)) -> T {
+    let re = x * anchor.x + y * anchor.y;
+    let im = y * anchor.x - x * anchor.y;
+    let t = im / re;
+    if re.re() > 0.0 && t.re().abs() <= SMALL_ANGLE {
+        small_atan(t) + anchor.angle
+    } else {
+        angle_from_centre(side, (x, y))
+    }
+}
+
 impl TieRodLinkage {
     /// Builds the linkage from kingpin distance `n`, rack length between inner joints `p`,
     /// rack offset behind the kingpin line `d`, arm length `q` and tie-rod length `j` (m),
@@ -227,16 +303,10 @@ impl TieRodLinkage {
         })
     }
 
-    /// The unit vector along the knuckle arm of `side` at rack position `s`: the unit
-    /// vector from kingpin toward the rack joint turned by `branch * mu` (law of cosines).
+    /// The unit vector along the knuckle arm of `side` at rack position `s`.
     fn arm_direction(&self, side: &Side, rack_position: f64) -> Vector2<f64> {
-        let c = side.rack_joint_at_centre + RACK_DIRECTION * rack_position - side.kingpin;
-        let r = c.norm_squared().sqrt();
-        let inverse_r = 1.0 / r;
-        let g = self.cosine_offset * inverse_r + r * self.half_inverse_arm;
-        let sin_mu = (1.0 - g * g).sqrt();
-        let u = c * inverse_r;
-        Vector2::new(u.x * g - side.branch * u.y * sin_mu, u.y * g + side.branch * u.x * sin_mu)
+        let (x, y) = Self::arm(side, &self.triangle(side, rack_position));
+        Vector2::new(x, y)
     }
 
     /// The rack positions (m) between which both triangles close, around straight ahead:
@@ -272,31 +342,35 @@ impl TieRodLinkage {
         rack_position > low && rack_position < high
     }
 
-    /// One wheel at rack position `s`; the angle itself (one `atan2`) only `WITH_ANGLE`.
+    /// The triangle of `side` at rack position `s`.
     #[inline]
-    fn wheel<T: Real, const WITH_ANGLE: bool>(&self, side: &Side, rack_position: T) -> WheelKinematics<T> {
+    fn triangle<T: Real>(&self, side: &Side, rack_position: T) -> Triangle<T> {
         // c = rack joint - kingpin; the rack moves the joint along RACK_DIRECTION = -y.
         let (cx, cy) = (T::from(side.rack_joint_at_centre.x - side.kingpin.x), T::from(side.rack_joint_at_centre.y) - rack_position - side.kingpin.y);
-        let r2 = cx * cx + cy * cy;
-        let r = r2.sqrt();
+        let r = (cx * cx + cy * cy).sqrt();
         let inverse_r = T::from(1.0) / r;
-        let inverse_r2 = inverse_r * inverse_r;
         // Law of cosines at the kingpin: cos(mu) = g = (q^2 + r^2 - j^2) / (2 q r).
-        let a = self.cosine_offset;
-        let g = inverse_r * a + r * self.half_inverse_arm;
+        let g = inverse_r * self.cosine_offset + r * self.half_inverse_arm;
         let sin_mu = (T::from(1.0) - g * g).sqrt();
-        let angle = if WITH_ANGLE {
-            // Arm direction: the unit vector toward the rack joint turned by branch * mu.
-            let (ux, uy) = (cx * inverse_r, cy * inverse_r);
-            let (arm_x, arm_y) = (ux * g - uy * side.branch * sin_mu, uy * g + ux * side.branch * sin_mu);
-            let a0 = side.arm_direction_at_centre;
-            (arm_y * a0.x - arm_x * a0.y).atan2(arm_x * a0.x + arm_y * a0.y)
-        } else {
-            T::from(f64::NAN)
-        };
-        // delta(s) = theta_c(s) + branch * mu(s) + const, differentiated in closed form, with
-        // c x m = -c_x and c . m = -c_y.
-        let (c_cross_m, c_dot_m) = (-(side.rack_joint_at_centre.x - side.kingpin.x), -cy);
+        Triangle { cx, cy, inverse_r, g, sin_mu }
+    }
+
+    /// The unit vector along the arm of `side` in its triangle `t`: the unit vector toward
+    /// the rack joint turned by `branch * mu`.
+    #[inline]
+    fn arm<T: Real>(side: &Side, t: &Triangle<T>) -> (T, T) {
+        let (ux, uy) = (t.cx * t.inverse_r, t.cy * t.inverse_r);
+        (ux * t.g - uy * side.branch * t.sin_mu, uy * t.g + ux * side.branch * t.sin_mu)
+    }
+
+    /// `delta'(s)` and `delta''(s)` of `side` in its triangle `t`, in closed form:
+    /// `delta(s) = theta_c(s) + branch * mu(s) + const`, with `c x m = -c_x` and `c . m = -c_y`.
+    #[inline]
+    fn slopes<T: Real>(&self, side: &Side, t: &Triangle<T>) -> (T, T) {
+        let (inverse_r, g) = (t.inverse_r, t.g);
+        let inverse_r2 = inverse_r * inverse_r;
+        let a = self.cosine_offset;
+        let (c_cross_m, c_dot_m) = (-(side.rack_joint_at_centre.x - side.kingpin.x), -t.cy);
         let theta_c_1 = inverse_r2 * c_cross_m;
         let theta_c_2 = c_dot_m * (-2.0 * c_cross_m) * inverse_r2 * inverse_r2;
         let r_1 = c_dot_m * inverse_r;
@@ -305,21 +379,73 @@ impl TieRodLinkage {
         let g_rr = inverse_r2 * (2.0 * a) * inverse_r;
         let g_1 = g_r * r_1;
         let g_2 = g_rr * r_1 * r_1 + g_r * r_2;
-        let inverse_sin = T::from(1.0) / sin_mu;
+        let inverse_sin = T::from(1.0) / t.sin_mu;
         let mu_1 = -g_1 * inverse_sin;
         let mu_2 = -(g_2 + g * g_1 * g_1 * inverse_sin * inverse_sin) * inverse_sin;
-        WheelKinematics {
-            angle,
-            rate: theta_c_1 + mu_1 * side.branch,
-            curvature: theta_c_2 + mu_2 * side.branch,
+        (theta_c_1 + mu_1 * side.branch, theta_c_2 + mu_2 * side.branch)
+    }
+
+    /// One wheel at rack position `s`; its angle only with an `anchor` (else NaN).
+    #[inline]
+    fn wheel<T: Real>(&self, side: &Side, rack_position: T, anchor: Option<&ArmAnchor>) -> WheelKinematics<T> {
+        let t = self.triangle(side, rack_position);
+        let angle = match anchor {
+            Some(anchor) => angle_near(side, anchor, Self::arm(side, &t)),
+            None => T::from(f64::NAN),
+        };
+        let (rate, curvature) = self.slopes(side, &t);
+        WheelKinematics { angle, rate, curvature }
+    }
+
+    /// The arm of `side` at rack position `s` with its exact angle (one `atan2`).
+    fn arm_anchor(&self, side: &Side, rack_position: f64) -> ArmAnchor {
+        let (x, y) = Self::arm(side, &self.triangle(side, rack_position));
+        ArmAnchor { angle: angle_from_centre(side, (x, y)), x, y }
+    }
+
+    /// The grid point of the wheel-angle anchors for rack position `s`: `s` in units of
+    /// [`WHEEL_ANCHOR_SPACING`], truncated toward zero, so `s` lies within one spacing of it.
+    #[inline]
+    fn anchor_index(rack_position: f64) -> i64 {
+        (rack_position * WHEEL_ANCHORS_PER_METRE) as i64
+    }
+
+    /// The anchors of both wheels at the grid point of rack position `s`: a function of that
+    /// grid point alone, so the wheel angles never depend on which anchor was used before.
+    pub fn wheel_anchor(&self, rack_position: f64) -> WheelAnchor {
+        let index = Self::anchor_index(rack_position);
+        let at = index as f64 / WHEEL_ANCHORS_PER_METRE;
+        WheelAnchor { index, left: self.arm_anchor(&self.left, at), right: self.arm_anchor(&self.right, at) }
+    }
+
+    /// Both wheel angles (left, right) at rack position `s` (m), rad: the values
+    /// [`Self::kinematics`] gives, bit for bit, without the derivatives and with the anchor
+    /// (and the last result) kept in `cache`, so a wheel angle costs no `atan2` while the rack
+    /// stays near its grid point.
+    pub fn wheel_angles(&self, cache: &mut WheelAngleCache, rack_position: f64) -> (f64, f64) {
+        if let Some((bits, left, right)) = cache.last {
+            if bits == rack_position.to_bits() {
+                return (left, right);
+            }
         }
+        let anchor = match cache.anchor {
+            Some(anchor) if anchor.index == Self::anchor_index(rack_position) => anchor,
+            _ => self.wheel_anchor(rack_position),
+        };
+        let angle = |side: &Side, anchor: &ArmAnchor| angle_near(side, anchor, Self::arm(side, &self.triangle(side, rack_position)));
+        let (left, right) = (angle(&self.left, &anchor.left), angle(&self.right, &anchor.right));
+        *cache = WheelAngleCache { anchor: Some(anchor), last: Some((rack_position.to_bits(), left, right)) };
+        (left, right)
     }
 
     /// Both wheel angles and their derivatives at rack position `s` (m, positive = left).
+    /// Each angle is its anchor's (at the grid point of `s`) plus the small rotation from
+    /// there by series ([`small_atan`]), exact to rounding.
     pub fn kinematics<T: Real>(&self, rack_position: T) -> LinkageKinematics<T> {
+        let anchor = self.wheel_anchor(rack_position.re());
         LinkageKinematics {
-            left: self.wheel::<T, true>(&self.left, rack_position),
-            right: self.wheel::<T, true>(&self.right, rack_position),
+            left: self.wheel(&self.left, rack_position, Some(&anchor.left)),
+            right: self.wheel(&self.right, rack_position, Some(&anchor.right)),
         }
     }
 
@@ -328,8 +454,8 @@ impl TieRodLinkage {
     #[inline]
     pub fn rates<T: Real>(&self, rack_position: T) -> LinkageKinematics<T> {
         LinkageKinematics {
-            left: self.wheel::<T, false>(&self.left, rack_position),
-            right: self.wheel::<T, false>(&self.right, rack_position),
+            left: self.wheel(&self.left, rack_position, None),
+            right: self.wheel(&self.right, rack_position, None),
         }
     }
 }
@@ -434,6 +560,23 @@ mod tests {
                 let curvature = (hi.rate - lo.rate) / (2.0 * h);
                 assert!((rate - mid.rate).abs() < 1e-7 * mid.rate.abs().max(1.0), "rate at {s}");
                 assert!((curvature - mid.curvature).abs() < 1e-5 * mid.curvature.abs().max(1.0), "curvature at {s}");
+            }
+        }
+    }
+
+    #[test]
+    fn anchored_wheel_angles_are_the_direct_ones_to_rounding_and_cached_ones_bit_for_bit() {
+        let l = default_linkage();
+        let mut cache = WheelAngleCache::default();
+        // Forward, backward and jumping across the grid: the cache never changes a bit.
+        let positions: Vec<f64> = (-800..=800).map(|k| k as f64 * 1e-4).chain((0..400).map(|k| ((k * 37) % 161 - 80) as f64 * 1e-3 + 1e-7)).collect();
+        for s in positions {
+            let kin = l.kinematics(s);
+            let (left, right) = l.wheel_angles(&mut cache, s);
+            assert_eq!((left.to_bits(), right.to_bits()), (kin.left.angle.to_bits(), kin.right.angle.to_bits()), "s = {s}");
+            for (side, angle) in [(&l.left, left), (&l.right, right)] {
+                let direct = angle_from_centre(side, TieRodLinkage::arm(side, &l.triangle(side, s)));
+                assert!((angle - direct).abs() <= 1e-15 * direct.abs().max(1.0), "s = {s}: {angle} vs {direct}");
             }
         }
     }

@@ -13,7 +13,7 @@ pub mod outputs;
 pub mod params;
 pub mod scalar;
 
-pub use continuous::{Anchors, ContinuousState, Direction, Steer, CONTINUOUS_STATES, STATE_NAMES};
+pub use continuous::{Anchors, ContinuousState, Direction, Steer, CONTINUOUS_STATES, RACK_POSITION, STATE_NAMES};
 pub use dynamics::{Drive, Loads, State, StepError, SteeringSystem};
 pub use outputs::{OutputId, Outputs};
 pub use params::{ParameterError, ParameterId, Parameters};

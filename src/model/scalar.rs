@@ -176,6 +176,25 @@ impl Real for Dual64 {
     }
 }
 
+/// The largest `|x|` [`small_atan`] takes: there its series is exact to rounding.
+pub const SMALL_ANGLE: f64 = 0.05;
+
+/// `atan(x)` for `|x| <= SMALL_ANGLE` by its Taylor series to `x^13`: the first term left out,
+/// `x^15 / 15`, is below 3e-21 there, far under the rounding of any angle it is added to. The
+/// coefficients are reciprocals (a product, not a division, per term), summed from the
+/// highest (Horner); no trigonometric call, and the same in `f64` and in dual numbers.
+#[inline]
+pub fn small_atan<T: Real>(x: T) -> T {
+    const A: [f64; 6] = [1.0 / 3.0, 1.0 / 5.0, 1.0 / 7.0, 1.0 / 9.0, 1.0 / 11.0, 1.0 / 13.0];
+    let x2 = x * x;
+    // 1 - x2 (A0 - x2 (A1 - ... (A4 - x2 A5))), each `c - t` written `-t + c` (exactly equal).
+    let mut sum = -(x2 * A[5]) + A[4];
+    for c in [A[3], A[2], A[1], A[0], 1.0] {
+        sum = -(x2 * sum) + c;
+    }
+    x * sum
+}
+
 /// A dual number with value `re` and derivative `eps`.
 #[inline]
 pub fn dual(re: f64, eps: f64) -> Dual64 {
