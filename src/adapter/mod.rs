@@ -224,11 +224,12 @@ pub fn set_all<T: Copy>(
     kind: Kind,
     set: impl Fn(&mut Simulation, &values::Variable, T) -> Result<(), Refusal>,
 ) -> Result<Status, String> {
-    let inputs_only = vrs.iter().all(|&vr| values::variable(vr, kind).is_ok_and(|v| matches!(v.role, Role::Input(_))));
-    let outcome = if inputs_only && vrs.len() == 1 {
-        // One input is refused before anything is written: nothing to undo.
-        set_each(&mut instance.sim, vrs, &value_at, kind, &set)
-    } else if inputs_only {
+    let input = |vr: u32| values::variable(vr, kind).ok().filter(|v| matches!(v.role, Role::Input(_)));
+    let outcome = if let (1, Some(v)) = (vrs.len(), vrs.first().and_then(|&vr| input(vr))) {
+        // One input (what a master sends every step) is refused before anything is written:
+        // nothing to undo, and its variable is looked up once.
+        set(&mut instance.sim, v, value_at(0))
+    } else if vrs.iter().all(|&vr| input(vr).is_some()) {
         let saved = instance.sim.input_snapshot();
         let outcome = set_each(&mut instance.sim, vrs, &value_at, kind, &set);
         if outcome.is_err() {

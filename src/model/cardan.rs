@@ -12,7 +12,7 @@
 //! its series ([`DoubleCardan::anchor`], [`DoubleCardan::near`]) are the simulation's `f64`
 //! shortcut.
 
-use super::scalar::{small_atan, Real, SMALL_ANGLE};
+use super::scalar::{small_rotation, Real};
 
 /// Kinematics of the output of a double Cardan joint at one input angle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -42,6 +42,28 @@ pub struct DoubleCardan {
     /// the offsets removed from the outputs.
     first_correction_at_centre: f64,
     total_correction_at_centre: f64,
+    /// The output direction and the total correction on a grid of steering-wheel angles over
+    /// half a turn from straight ahead (both repeat every 180 deg), for
+    /// [`DoubleCardan::anchor`]; the first point is straight ahead itself, so there the
+    /// anchor's output angle is exactly zero.
+    grid: [GridPoint; GRID_POINTS],
+}
+
+/// Grid points of [`DoubleCardan::anchor`] over half a turn of the steering wheel: 11.25 deg
+/// apart, over which the correction changes by under 0.02 rad with the default bends (by
+/// `|i_u - 1|` per radian), inside what [`small_rotation`] takes. A power of two, so the
+/// grid index of any angle is a mask.
+const GRID_POINTS: usize = 16;
+/// Grid points per radian of steering-wheel angle.
+const GRID_PER_RADIAN: f64 = GRID_POINTS as f64 / std::f64::consts::PI;
+
+/// The output direction `re + i im` (unnormalised) and its argument, the total correction
+/// `theta3 - theta - delta` (rad), at one grid angle.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct GridPoint {
+    re: f64,
+    im: f64,
+    correction: f64,
 }
 
 /// How far from its anchor [`DoubleCardan::near`] evaluates by series, rad.
@@ -98,11 +120,30 @@ impl DoubleCardan {
             initial_angle,
             first_correction_at_centre: 0.0,
             total_correction_at_centre: 0.0,
+            grid: [GridPoint::default(); GRID_POINTS],
         };
         let (s, c) = initial_angle.sin_cos();
         joints.first_correction_at_centre = joint_correction(s, c, joints.cos_bend_1);
         joints.total_correction_at_centre = joints.output_shaft(s, c).total_correction;
+        joints.grid = std::array::from_fn(|k| {
+            let (s, c) = (k as f64 / GRID_PER_RADIAN + initial_angle).sin_cos();
+            let terms = joints.output_terms(s, c);
+            GridPoint { re: terms.re, im: terms.im, correction: terms.im.atan2(terms.re) }
+        });
         joints
+    }
+
+    /// The total correction at steering-wheel angle `theta_sw` with output terms `terms`: the
+    /// grid point's (at `theta_sw` truncated to the grid, modulo half a turn) plus the small
+    /// rotation from there by series, exact to rounding and with no `atan2`; farther, the
+    /// `atan2`.
+    #[inline]
+    fn correction_at(&self, steering_wheel_angle: f64, terms: &OutputTerms<f64>) -> f64 {
+        let point = &self.grid[(steering_wheel_angle * GRID_PER_RADIAN) as i64 as usize & (GRID_POINTS - 1)];
+        match small_rotation(terms.re, terms.im, point.re, point.im) {
+            Some(change) => point.correction + change,
+            None => terms.im.atan2(terms.re),
+        }
     }
 
     /// The output shaft at the input-yoke angle whose sine and cosine are `s`, `c`, with
@@ -140,12 +181,12 @@ impl DoubleCardan {
     }
 
     /// The full kinematics at `theta_sw`, kept to evaluate angles near it cheaply with
-    /// [`Self::near`].
+    /// [`Self::near`]: one `sin_cos`, the correction from its grid point (no `atan2`).
     #[inline]
     pub fn anchor(&self, steering_wheel_angle: f64) -> CardanAnchor {
         let (sin, cos) = (steering_wheel_angle + self.initial_angle).sin_cos();
         let terms = self.output_terms(sin, cos);
-        let correction = terms.im.atan2(terms.re);
+        let correction = self.correction_at(steering_wheel_angle, &terms);
         CardanAnchor { angle: steering_wheel_angle, sin, cos, re: terms.re, im: terms.im, correction, ratio: terms.ratio }
     }
 
@@ -178,13 +219,7 @@ impl DoubleCardan {
         let s = anchor.sin * cos_d + anchor.cos * sin_d;
         let c = anchor.cos * cos_d - anchor.sin * sin_d;
         let terms = self.output_terms(s, c);
-        // arg(z / z_anchor) = arg(z conj(z_anchor))
-        let re = terms.re * anchor.re + terms.im * anchor.im;
-        let im = terms.im * anchor.re - terms.re * anchor.im;
-        let x = im / re;
-        let change = if re > 0.0 && x.abs() <= SMALL_ANGLE {
-            small_atan(x)
-        } else {
+        let Some(change) = small_rotation(terms.re, terms.im, anchor.re, anchor.im) else {
             return self.drive_kinematics(steering_wheel_angle);
         };
         CardanKinematics {

@@ -12,7 +12,7 @@
 
 use nalgebra::Vector2;
 
-use super::scalar::{small_atan, Real, SMALL_ANGLE};
+use super::scalar::{small_rotation, Real};
 
 /// The smallest angle allowed between tie rod and knuckle arm anywhere in the rack travel.
 /// Near the toggle (0 or 180 deg) the linkage ratio goes to infinity.
@@ -124,7 +124,8 @@ fn cross(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
 
 /// Anchors of the wheel angles per metre of rack travel: a wheel angle is evaluated from the
 /// anchor at most one spacing (2 mm) away, over which a wheel turns by less than 0.03 rad
-/// anywhere in the travel, well inside what [`small_atan`] takes ([`SMALL_ANGLE`]).
+/// anywhere in the travel, well inside what [`small_rotation`] takes
+/// ([`super::scalar::SMALL_ANGLE`]).
 pub const WHEEL_ANCHORS_PER_METRE: f64 = 500.0;
 /// The spacing of the wheel-angle anchors, m.
 pub const WHEEL_ANCHOR_SPACING: f64 = 1.0 / WHEEL_ANCHORS_PER_METRE;
@@ -185,16 +186,12 @@ fn angle_from_centre<T: Real>(side: &Side, (x, y): (T, T)) -> T {
 
 /// The angle of the arm `(x, y)` of `side` from straight ahead: the anchor's angle plus the
 /// rotation from the anchor's arm, the argument of `arm conj(anchor)`, a small angle taken by
-/// series. Farther than [`SMALL_ANGLE`] (or not finite), [`angle_from_centre`].
+/// series. Farther (or not finite), [`angle_from_centre`].
 #[inline]
 fn angle_near<T: Real>(side: &Side, anchor: &ArmAnchor, (x, y): (T, T)) -> T {
-    let re = x * anchor.x + y * anchor.y;
-    let im = y * anchor.x - x * anchor.y;
-    let t = im / re;
-    if re.re() > 0.0 && t.re().abs() <= SMALL_ANGLE {
-        small_atan(t) + anchor.angle
-    } else {
-        angle_from_centre(side, (x, y))
+    match small_rotation(x, y, anchor.x, anchor.y) {
+        Some(change) => change + anchor.angle,
+        None => angle_from_centre(side, (x, y)),
     }
 }
 
@@ -440,7 +437,7 @@ impl TieRodLinkage {
 
     /// Both wheel angles and their derivatives at rack position `s` (m, positive = left).
     /// Each angle is its anchor's (at the grid point of `s`) plus the small rotation from
-    /// there by series ([`small_atan`]), exact to rounding.
+    /// there by series ([`small_rotation`]), exact to rounding.
     pub fn kinematics<T: Real>(&self, rack_position: T) -> LinkageKinematics<T> {
         let anchor = self.wheel_anchor(rack_position.re());
         LinkageKinematics {

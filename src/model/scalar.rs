@@ -195,6 +195,18 @@ pub fn small_atan<T: Real>(x: T) -> T {
     x * sum
 }
 
+/// The angle from the direction `(anchor_re, anchor_im)` to the direction `(re, im)` (neither
+/// need be a unit vector), the argument of `(re + i im) conj(anchor_re + i anchor_im)`, by
+/// [`small_atan`]: None when it is not within [`SMALL_ANGLE`] (or not finite), for the caller's
+/// full evaluation.
+#[inline]
+pub fn small_rotation<T: Real>(re: T, im: T, anchor_re: f64, anchor_im: f64) -> Option<T> {
+    let quotient_re = re * anchor_re + im * anchor_im;
+    let quotient_im = im * anchor_re - re * anchor_im;
+    let x = quotient_im / quotient_re;
+    (quotient_re.re() > 0.0 && x.re().abs() <= SMALL_ANGLE).then(|| small_atan(x))
+}
+
 /// A dual number with value `re` and derivative `eps`.
 #[inline]
 pub fn dual(re: f64, eps: f64) -> Dual64 {
