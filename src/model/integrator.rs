@@ -30,7 +30,12 @@ pub fn rk4_step<const N: usize>(
 #[inline]
 pub fn substeps(interval: f64, max_step: f64) -> usize {
     // A step that is longer than max_step only by rounding stays one step.
-    let n = (interval / max_step - 1e-9).ceil();
+    let steps = interval / max_step - 1e-9;
+    if steps <= 1.0 {
+        // The common case, without the rounding up (a libm call on baseline x86_64).
+        return 1;
+    }
+    let n = steps.ceil();
     if n.is_finite() && n >= 1.0 {
         n as usize
     } else {

@@ -95,6 +95,8 @@ struct Side {
     rack_joint_at_centre: Vector2<f64>,
     /// Which way the arm lies from the kingpin-to-rack-joint line: +1 counter-clockwise.
     branch: f64,
+    /// `c = rack joint - kingpin` at straight ahead, m: the rack moves it along -y.
+    offset: Vector2<f64>,
 }
 
 /// The steering trapezoid with rack, tie rods and knuckle arms.
@@ -231,6 +233,7 @@ impl TieRodLinkage {
                 arm_direction_at_centre: arm,
                 rack_joint_at_centre: rack_joint,
                 branch: cross(&to_joint, &arm).signum(),
+                offset: to_joint,
             }
         };
         let mut linkage = TieRodLinkage {
@@ -343,7 +346,7 @@ impl TieRodLinkage {
     #[inline]
     fn triangle<T: Real>(&self, side: &Side, rack_position: T) -> Triangle<T> {
         // c = rack joint - kingpin; the rack moves the joint along RACK_DIRECTION = -y.
-        let (cx, cy) = (T::from(side.rack_joint_at_centre.x - side.kingpin.x), T::from(side.rack_joint_at_centre.y) - rack_position - side.kingpin.y);
+        let (cx, cy) = (T::from(side.offset.x), -rack_position + side.offset.y);
         let r = (cx * cx + cy * cy).sqrt();
         let inverse_r = T::from(1.0) / r;
         // Law of cosines at the kingpin: cos(mu) = g = (q^2 + r^2 - j^2) / (2 q r).
@@ -367,9 +370,9 @@ impl TieRodLinkage {
         let (inverse_r, g) = (t.inverse_r, t.g);
         let inverse_r2 = inverse_r * inverse_r;
         let a = self.cosine_offset;
-        let (c_cross_m, c_dot_m) = (-(side.rack_joint_at_centre.x - side.kingpin.x), -t.cy);
+        let (c_cross_m, c_dot_m) = (-side.offset.x, -t.cy);
         let theta_c_1 = inverse_r2 * c_cross_m;
-        let theta_c_2 = c_dot_m * (-2.0 * c_cross_m) * inverse_r2 * inverse_r2;
+        let theta_c_2 = c_dot_m * (2.0 * side.offset.x) * inverse_r2 * inverse_r2;
         let r_1 = c_dot_m * inverse_r;
         let r_2 = (T::from(1.0) - r_1 * r_1) * inverse_r;
         let g_r = inverse_r2 * -a + self.half_inverse_arm;
