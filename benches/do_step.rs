@@ -14,6 +14,9 @@ use std::time::Instant;
 
 use fmi_sys::fmi2::*;
 
+#[path = "common/featured.rs"]
+mod featured;
+
 static COUNTING: AtomicBool = AtomicBool::new(false);
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
@@ -193,14 +196,7 @@ fn main() {
         assert_eq!((fmu.enter)(featured), fmi2Status_fmi2OK);
         if has_feel {
             assert_eq!((fmu.set_integer)(featured, &vr("assist.type"), 1, &1), fmi2Status_fmi2OK);
-            for (variable, value) in [
-                ("column.frictionTorque", 0.5),
-                ("rack.frictionForce", 250.0),
-                ("assist.activeDamping", 0.3),
-                ("assist.activeReturn", 2.0),
-                ("gear.pinionRadiusEnd", 0.0065),
-                ("vehicle.speed", 80.0 / 3.6),
-            ] {
+            for (variable, value) in featured::FEATURED_REALS {
                 assert_eq!((fmu.set_real)(featured, &vr(variable), 1, &value), fmi2Status_fmi2OK, "{variable}");
             }
         }

@@ -21,6 +21,9 @@ use std::ffi::CString;
 
 use fmi_sys::fmi2::*;
 
+#[path = "../benches/common/featured.rs"]
+mod featured;
+
 /// Communication step, s.
 const STEP: f64 = 1e-3;
 /// Amplitude of the swept sine, deg.
@@ -91,14 +94,7 @@ fn main() {
         assert_eq!(enter(c), fmi2Status_fmi2OK);
         if mode == "featured" {
             assert_eq!(set_integer(c, &vr("assist.type"), 1, &1), fmi2Status_fmi2OK);
-            for (variable, value) in [
-                ("column.frictionTorque", 0.5),
-                ("rack.frictionForce", 250.0),
-                ("assist.activeDamping", 0.3),
-                ("assist.activeReturn", 2.0),
-                ("gear.pinionRadiusEnd", 0.0065),
-                ("vehicle.speed", 80.0 / 3.6),
-            ] {
+            for (variable, value) in featured::FEATURED_REALS {
                 assert_eq!(set_real(c, &vr(variable), 1, &value), fmi2Status_fmi2OK, "{variable}");
             }
         }
