@@ -14,7 +14,7 @@
 use super::simulation::{Mode, Simulation};
 use super::values::{self, Kind, Refusal, Role};
 use super::{Instance, Status};
-use crate::model::{Direction, Loads, Outputs, Steer, SteeringSystem, CONTINUOUS_STATES, STATE_NAMES};
+use crate::model::{Direction, Loads, Outputs, Steer, SteeringSystem, CONTINUOUS_STATES, RACK_POSITION, STATE_NAMES};
 
 /// The number of continuous states.
 pub const STATES: usize = CONTINUOUS_STATES;
@@ -87,12 +87,11 @@ pub fn set_continuous_states(sim: &mut Simulation, x: &[f64]) -> Result<Status, 
     if let Some(i) = x.iter().position(|v| !v.is_finite()) {
         return Err(Refusal::Value(format!("{} = {} is refused: the states must be finite numbers; nothing was changed", STATE_NAMES[i], x[i])));
     }
-    const RACK: usize = 4;
-    if !system.linkage().holds(x[RACK]) {
+    if !system.linkage().holds(x[RACK_POSITION]) {
         let (low, high) = system.linkage().reach();
         return Err(Refusal::Value(format!(
             "rack.position = {} m is refused: the linkage reaches only from {low:.4} m to {high:.4} m; nothing was changed",
-            x[RACK]
+            x[RACK_POSITION]
         )));
     }
     sim.continuous = x;
@@ -133,7 +132,7 @@ pub fn get_derivatives(sim: &mut Simulation, out: &mut [f64]) -> Result<Status, 
     if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
         return Err(Refusal::Value(format!(
             "der({}) is not finite at t = {} s (rack at {} m, steering wheel at {} rad): the inputs are outside any physical range",
-            STATE_NAMES[i], sim.time, sim.continuous[4], sim.continuous[0]
+            STATE_NAMES[i], sim.time, sim.continuous[RACK_POSITION], sim.continuous[0]
         )));
     }
     out.copy_from_slice(&dx);

@@ -15,7 +15,7 @@ pub mod scalar;
 pub mod states;
 
 pub use continuous::Steer;
-pub use states::{Anchors, ContinuousState, Direction, CONTINUOUS_STATES, STATE_NAMES};
+pub use states::{Anchors, ContinuousState, Direction, CONTINUOUS_STATES, RACK_POSITION, STATE_NAMES};
 pub use dynamics::{Drive, Loads, State, StepError, SteeringSystem};
 pub use outputs::{OutputId, Outputs};
 pub use params::{ParameterError, ParameterId, Parameters};
