@@ -85,9 +85,10 @@ struct Fmu {
     free_state: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> fmi2Status,
     state_size: unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> fmi2Status,
     free: unsafe extern "C" fn(fmi2Component),
-    enter_continuous_time_mode: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
-    get_derivatives: unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status,
-    directional_derivative: unsafe extern "C" fn(
+    // Model Exchange (absent from FMUs built before it, which scripts/bench_against.sh times).
+    enter_continuous_time_mode: Option<unsafe extern "C" fn(fmi2Component) -> fmi2Status>,
+    get_derivatives: Option<unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status>,
+    directional_derivative: Option<unsafe extern "C" fn(
         fmi2Component,
         *const fmi2ValueReference,
         usize,
@@ -95,7 +96,7 @@ struct Fmu {
         usize,
         *const fmi2Real,
         *mut fmi2Real,
-    ) -> fmi2Status,
+    ) -> fmi2Status>,
 }
 
 fn load(path: &std::path::Path) -> Fmu {
@@ -122,9 +123,9 @@ fn load(path: &std::path::Path) -> Fmu {
             free_state: f!(b"fmi2FreeFMUstate"),
             state_size: f!(b"fmi2SerializedFMUstateSize"),
             free: f!(b"fmi2FreeInstance"),
-            enter_continuous_time_mode: f!(b"fmi2EnterContinuousTimeMode"),
-            get_derivatives: f!(b"fmi2GetDerivatives"),
-            directional_derivative: f!(b"fmi2GetDirectionalDerivative"),
+            enter_continuous_time_mode: library.get(b"fmi2EnterContinuousTimeMode").ok().map(|f| *f),
+            get_derivatives: library.get(b"fmi2GetDerivatives").ok().map(|f| *f),
+            directional_derivative: library.get(b"fmi2GetDirectionalDerivative").ok().map(|f| *f),
             _library: library,
         }
     }
@@ -322,6 +323,11 @@ fn model_exchange_costs(fmu: &Fmu, name: &CString, guid: &CString, callbacks: &f
     let knowns: Vec<u32> = STATES.iter().chain(INPUTS.iter()).map(|s| vr(s)).collect();
     let calls = 100_000;
     let (mut plain, mut column, mut jacobian) = (Vec::new(), Vec::new(), Vec::new());
+    let (Some(enter_continuous_time_mode), Some(get_derivatives), Some(directional_derivative)) =
+        (fmu.enter_continuous_time_mode, fmu.get_derivatives, fmu.directional_derivative)
+    else {
+        return;
+    };
     unsafe {
         let c = (fmu.instantiate)(name.as_ptr(), fmi2Type_fmi2ModelExchange, guid.as_ptr(), std::ptr::null(), callbacks, 0, 0);
         assert!(!c.is_null());
@@ -332,25 +338,25 @@ fn model_exchange_costs(fmu: &Fmu, name: &CString, guid: &CString, callbacks: &f
             assert_eq!((fmu.set_real)(c, &vr(variable), 1, &value), fmi2Status_fmi2OK);
         }
         assert_eq!((fmu.exit)(c), fmi2Status_fmi2OK);
-        assert_eq!((fmu.enter_continuous_time_mode)(c), fmi2Status_fmi2OK);
+        assert_eq!(enter_continuous_time_mode(c), fmi2Status_fmi2OK);
         let (mut dx, mut sink) = ([0.0; 7], 0.0);
         for _ in 0..7 {
             let start = Instant::now();
             for _ in 0..calls {
-                (fmu.get_derivatives)(c, dx.as_mut_ptr(), 7);
+                get_derivatives(c, dx.as_mut_ptr(), 7);
                 sink += dx[5];
             }
             plain.push(start.elapsed().as_nanos() as f64 / calls as f64);
             let start = Instant::now();
             for _ in 0..calls {
-                (fmu.directional_derivative)(c, derivatives.as_ptr(), 7, &knowns[4], 1, &1.0, dx.as_mut_ptr());
+                directional_derivative(c, derivatives.as_ptr(), 7, &knowns[4], 1, &1.0, dx.as_mut_ptr());
                 sink += dx[5];
             }
             column.push(start.elapsed().as_nanos() as f64 / calls as f64);
             let start = Instant::now();
             for _ in 0..calls / 10 {
                 for known in &knowns {
-                    (fmu.directional_derivative)(c, derivatives.as_ptr(), 7, known, 1, &1.0, dx.as_mut_ptr());
+                    directional_derivative(c, derivatives.as_ptr(), 7, known, 1, &1.0, dx.as_mut_ptr());
                     sink += dx[5];
                 }
             }
