@@ -31,7 +31,7 @@ def bare_calls(sim: CoSimulation, samples: list[float], start: int, steps: int) 
     """The master's FMU calls alone over ``steps`` steps (the same ctypes functions, arrays and
     record offsets as its loop); returns seconds."""
     (_, _, _, component, set_real, get_real, do_step, set_derivatives, vr_inputs, inputs, vr_driver, first_order,
-     rate, vr_outputs, n_outputs, vr_wheels, wheels, record, row_bytes, outputs_byte) = sim._loop_constants(sim.mode)
+     rate, vr_outputs, n_outputs, vr_wheels, wheels, record, row_bytes, outputs_byte, _, _) = sim._loop_constants(sim.mode)
     one, two, three = c_size_t(1), c_size_t(2), c_size_t(3)
     h = sim.step_size
     step = c_double(h)

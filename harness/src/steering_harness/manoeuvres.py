@@ -260,10 +260,12 @@ def constant_radius(fmu_path, *, radius: float = 100.0, start_lateral_accelerati
                       progress=_progress(progress, "constant radius", total * step_size)) as sim:
         driver = ConstantRadiusDriver(radius, _driver_model(sim, vehicle), step_size=step_size, speed=sim.speed)
         sim.advance(settle_steps, driver)
-        for n in range(ramp_blocks):
-            sim.set_speed(min(speed_start + speed_rate * (n + 0.5) * block * step_size, speed_end))
-            driver.speed = sim.speed
-            sim.advance(block, driver)
+        speeds = [min(speed_start + speed_rate * (n + 0.5) * block * step_size, speed_end) for n in range(ramp_blocks)]
+
+        def tell_driver(speed: float) -> None:
+            driver.speed = speed
+
+        sim.advance_at_speeds(speeds, block, driver, tell_driver)  # set_speed, then advance, block by block
         history = sim.history()
     if sim.progress:
         sim.progress.done()

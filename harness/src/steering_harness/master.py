@@ -21,7 +21,8 @@ kingpin moments there. The value-reference arrays are ctypes arrays prepared onc
 addressed by byte offset), the vehicle columns are collected per chunk and written with one
 numpy assignment. The loop calls the FMU's C functions directly (fmpy's ctypes functions,
 without its per-call Python wrapper) and checks each status itself. Speed is constant within :meth:`advance`;
-:meth:`set_speed` re-discretises the vehicle between calls.
+:meth:`set_speed` re-discretises the vehicle between calls, and :meth:`advance_at_speeds` runs a
+schedule of speeds, a few steps each, in one loop (the constant-radius ramp).
 """
 
 from __future__ import annotations
@@ -30,13 +31,13 @@ import math
 import sys
 import time as wallclock
 from ctypes import byref, c_double, c_int, c_size_t, c_void_p
-from typing import Callable, Mapping, Protocol
+from typing import Callable, Mapping, Protocol, Sequence
 
 import numpy as np
 from fmpy.fmi2 import fmi2Integer, fmi2Real, fmi2True, fmi2ValueReference, fmi2Warning
 
 from .fmu import ANGLE_MODE, TORQUE_MODE, FmuError, SteeringInstance, SteeringModel
-from .vehicle import Vehicle, check_speed, loop_coefficients
+from .vehicle import Vehicle, check_speed, loop_coefficients, schedule_coefficients
 
 RECORDED_VEHICLE = ("vehicle.lateralVelocity", "vehicle.yawRate", "vehicle.lateralAcceleration",
                     "kingpin.momentLeft", "kingpin.momentRight")
@@ -177,6 +178,9 @@ class CoSimulation:
         self._vr_outputs = (fmi2ValueReference * len(self.fmu_columns))(*[vr[n] for n in self.fmu_columns])
         self._vr_wheels = (fmi2ValueReference * 2)(vr["wheel.angleLeft"], vr["wheel.angleRight"])
         self._wheels = (fmi2Real * 2)()
+        speed = vr.get("vehicle.speed")  # an FMU without the input: advance_at_speeds sets nothing
+        self._vr_speed = None if speed is None else (fmi2ValueReference * 1)(speed)
+        self._speed_value = (fmi2Real * 1)()
 
     # -- control -------------------------------------------------------------------------
 
@@ -199,15 +203,47 @@ class CoSimulation:
 
     def advance(self, steps: int, driver: Driver) -> None:
         """Runs ``steps`` communication steps with ``driver`` in the current mode and speed."""
-        if steps < 0 or self.step + steps > self.capacity:
-            raise ValueError(f"steps = {steps}: the record holds {self.capacity} steps and {self.step} are used")
+        self._check_room(steps)
         begin = self.step
         self._buffer[begin:begin + steps, 1] = self.mode
         self._buffer[begin:begin + steps, 2] = self.speed
         while self.step < begin + steps:
-            self._run(min(CHUNK, begin + steps - self.step), driver)
+            self._run([(self.speed, self._coefficients, min(CHUNK, begin + steps - self.step))], driver)
             if self.progress is not None:
                 self.progress(self.time)
+
+    def advance_at_speeds(self, speeds: Sequence[float], block: int, driver: Driver,
+                          on_speed: Callable[[float], None] | None = None) -> None:
+        """Runs ``block`` steps at each speed of ``speeds`` (m/s) in turn, calling ``on_speed(speed)``
+        as each speed begins (to tell the driver).
+
+        The same as ``for s in speeds: set_speed(s); on_speed(s); advance(block, driver)``,
+        value for value, in one loop: a slow speed ramp changes the speed every few steps (the
+        sweep's constant-radius ramp 13 000 times in 26 000 steps), and a call of
+        :meth:`advance` and :meth:`set_speed` per block cost a third of that manoeuvre.
+        """
+        speeds = tuple(check_speed(s) for s in speeds)
+        if not (isinstance(block, int) and block >= 1):
+            raise ValueError(f"block = {block!r} is refused: a whole number of steps, at least 1")
+        self._check_room(len(speeds) * block)
+        if not speeds:
+            return
+        coefficients = schedule_coefficients(self.vehicle, speeds, self.step_size)
+        begin = self.step
+        self._buffer[begin:begin + len(speeds) * block, 1] = self.mode
+        self._buffer[begin:begin + len(speeds) * block, 2] = np.repeat(speeds, block)
+        per_run = max(1, CHUNK // block)
+        for first in range(0, len(speeds), per_run):
+            last = min(first + per_run, len(speeds))
+            self._run([(speeds[n], coefficients[n], block) for n in range(first, last)], driver,
+                      set_speed=True, on_speed=on_speed)
+            if self.progress is not None:
+                self.progress(self.time)
+        self.speed, self._coefficients = speeds[-1], coefficients[-1]
+
+    def _check_room(self, steps: int) -> None:
+        if steps < 0 or self.step + steps > self.capacity:
+            raise ValueError(f"steps = {steps}: the record holds {self.capacity} steps and {self.step} are used")
 
     def _loop_constants(self, mode: int) -> tuple:
         """What the loop needs besides the speed's coefficients, gathered once per mode.
@@ -224,58 +260,71 @@ class CoSimulation:
         return (v.tyre_forces, 1.0 / v.mass, v.trail, c_void_p(slave.component), set_real, get_real, do_step,
                 set_derivatives, self._vr_inputs[mode], self._inputs, self._vr_driver[mode], self._first_order,
                 self._rate, self._vr_outputs, c_size_t(len(self.fmu_columns)), self._vr_wheels, self._wheels,
-                self._record, self._row_bytes, self._outputs_byte)
+                self._record, self._row_bytes, self._outputs_byte, self._vr_speed, self._speed_value)
 
-    def _run(self, steps: int, driver: Driver) -> None:
-        """The hot loop (module docstring); locals only, no allocation but floats."""
-        speed, h = self.speed, self.step_size
+    def _run(self, segments: list[tuple[float, tuple, int]], driver: Driver, *, set_speed: bool = False,
+             on_speed: Callable[[float], None] | None = None) -> None:
+        """The hot loop (module docstring); locals only, no allocation but floats.
+
+        ``segments`` are ``(speed, loop coefficients, steps)`` run one after the other; with
+        ``set_speed`` each one first sets the FMU's ``vehicle.speed`` and calls ``on_speed``.
+        """
+        h = self.step_size
         step = c_double(h)
-        p00, p01, p10, p11, g0v, g0r, g1v, g1r = self._coefficients
         constants = self._constants.get(self.mode)
         if constants is None:
             constants = self._constants[self.mode] = self._loop_constants(self.mode)
         (tyre_forces, inv_mass, trail, component, set_real, get_real, do_step, set_derivatives, vr_inputs, inputs,
          vr_driver, first_order, rate, vr_outputs, n_outputs, vr_wheels, wheels, record, row_bytes,
-         outputs_byte) = constants
+         outputs_byte, vr_speed, speed_value) = constants
         command = driver.command
         vy, r = self.lateral_velocity, self.yaw_rate
         left, right = self.wheel_angles
-        begin = k = self.step
+        begin = start = k = self.step
         vehicle_rows = []
         keep = vehicle_rows.append
         try:
-            for k in range(begin, begin + steps):
-                t = k * h
-                force_left, force_right, force_rear = tyre_forces(vy, r, left, right, speed)
-                ay = (force_left + force_right + force_rear) * inv_mass
-                moment_left = -trail * force_left
-                moment_right = -trail * force_right
-                inputs[0], rate[0] = command(k, t, r, ay)
-                inputs[1] = moment_left
-                inputs[2] = moment_right
-                status = set_real(component, vr_inputs, THREE, inputs)
-                if status > fmi2Warning:
-                    self._refused("fmi2SetReal", status, t)
-                status = set_derivatives(component, vr_driver, ONE, first_order, rate)
-                if status > fmi2Warning:
-                    self._refused("fmi2SetRealInputDerivatives", status, t)
-                status = get_real(component, vr_outputs, n_outputs, byref(record, k * row_bytes + outputs_byte))
-                if status > fmi2Warning:
-                    self._refused("fmi2GetReal", status, t)
-                status = do_step(component, c_double(t), step, fmi2True)
-                if status > fmi2Warning:
-                    self._refused("fmi2DoStep", status, t)
-                status = get_real(component, vr_wheels, TWO, wheels)
-                if status > fmi2Warning:
-                    self._refused("fmi2GetReal", status, t)
-                keep((vy, r, ay, moment_left, moment_right))
-                steer_sum = left + right
-                left = wheels[0]
-                right = wheels[1]
-                new_sum = left + right
-                vy, r = (p00 * vy + p01 * r + g0v * steer_sum + g1v * new_sum,
-                         p10 * vy + p11 * r + g0r * steer_sum + g1r * new_sum)
-            k += 1
+            for speed, (p00, p01, p10, p11, g0v, g0r, g1v, g1r), steps in segments:
+                if set_speed:
+                    if vr_speed is not None:
+                        speed_value[0] = speed
+                        status = set_real(component, vr_speed, ONE, speed_value)
+                        if status > fmi2Warning:
+                            self._refused("fmi2SetReal", status, start * h)
+                    if on_speed is not None:
+                        on_speed(speed)
+                for k in range(start, start + steps):
+                    t = k * h
+                    force_left, force_right, force_rear = tyre_forces(vy, r, left, right, speed)
+                    ay = (force_left + force_right + force_rear) * inv_mass
+                    moment_left = -trail * force_left
+                    moment_right = -trail * force_right
+                    inputs[0], rate[0] = command(k, t, r, ay)
+                    inputs[1] = moment_left
+                    inputs[2] = moment_right
+                    status = set_real(component, vr_inputs, THREE, inputs)
+                    if status > fmi2Warning:
+                        self._refused("fmi2SetReal", status, t)
+                    status = set_derivatives(component, vr_driver, ONE, first_order, rate)
+                    if status > fmi2Warning:
+                        self._refused("fmi2SetRealInputDerivatives", status, t)
+                    status = get_real(component, vr_outputs, n_outputs, byref(record, k * row_bytes + outputs_byte))
+                    if status > fmi2Warning:
+                        self._refused("fmi2GetReal", status, t)
+                    status = do_step(component, c_double(t), step, fmi2True)
+                    if status > fmi2Warning:
+                        self._refused("fmi2DoStep", status, t)
+                    status = get_real(component, vr_wheels, TWO, wheels)
+                    if status > fmi2Warning:
+                        self._refused("fmi2GetReal", status, t)
+                    keep((vy, r, ay, moment_left, moment_right))
+                    steer_sum = left + right
+                    left = wheels[0]
+                    right = wheels[1]
+                    new_sum = left + right
+                    vy, r = (p00 * vy + p01 * r + g0v * steer_sum + g1v * new_sum,
+                             p10 * vy + p11 * r + g0r * steer_sum + g1r * new_sum)
+                start += steps
         finally:
             if vehicle_rows:
                 j = self._vehicle_column

@@ -232,6 +232,14 @@ def loop_coefficients(vehicle: Vehicle, speed: float, step_size: float) -> tuple
     return vehicle.discretise(speed, step_size).loop_coefficients
 
 
+@functools.lru_cache(maxsize=16)
+def schedule_coefficients(vehicle: Vehicle, speeds: tuple[float, ...], step_size: float) -> tuple[tuple[float, ...], ...]:
+    """:func:`loop_coefficients` at each of ``speeds``, the whole schedule remembered per process:
+    one look-up per sweep point for the constant-radius ramp instead of 13 000 (each of which
+    hashes the Vehicle)."""
+    return tuple(loop_coefficients(vehicle, speed, step_size) for speed in speeds)
+
+
 def matrix_exponential(matrix: np.ndarray) -> np.ndarray:
     """exp(matrix) by scaling and squaring of its Taylor series.
 
