@@ -3,7 +3,8 @@
 import numpy as np
 
 from steering_harness import CoSimulation
-from steering_harness.drivers import ConstantRadiusDriver, SteadyStateModel
+from steering_harness.drivers import ConstantRadiusDriver, HandsOff, LateralAccelerationHold, SteadyStateModel
+from steering_harness.fmu import TORQUE_MODE
 
 
 def _ramp_run(fmu_path, scheduled: bool) -> np.ndarray:
@@ -26,3 +27,39 @@ def _ramp_run(fmu_path, scheduled: bool) -> np.ndarray:
 def test_a_speed_schedule_is_set_speed_and_advance_block_by_block(fmu_path):
     plain, scheduled = _ramp_run(fmu_path, False), _ramp_run(fmu_path, True)
     assert plain.tobytes() == scheduled.tobytes()
+
+
+class _SentZero(float):
+    """A rate of 0 the loop cannot tell from a nonzero one: it sends it to the FMU."""
+
+    def __bool__(self) -> bool:
+        return True
+
+
+class _Sending:
+    """``driver`` with every rate sent as an input derivative, zeros included."""
+
+    def __init__(self, driver) -> None:
+        self.driver = driver
+
+    def command(self, step, time, yaw_rate, lateral_acceleration):
+        value, rate = self.driver.command(step, time, yaw_rate, lateral_acceleration)
+        return value, _SentZero(rate)
+
+
+def _release_run(fmu_path, send_zeros: bool) -> np.ndarray:
+    h, speed = 1e-3, 25.0
+    with CoSimulation(fmu_path, speed=speed, duration=1.5, step_size=h) as sim:
+        model = SteadyStateModel(overall_ratio=sim.steering.overall_ratio, wheelbase=2.72, stability_factor=0.002)
+        hold = LateralAccelerationHold(3.0, model, speed=speed, step_size=h, ramp_time=0.3, hold_from=0.7)
+        sim.advance(1000, _Sending(hold) if send_zeros else hold)
+        sim.set_mode(TORQUE_MODE)
+        sim.advance(500, _Sending(HandsOff()) if send_zeros else HandsOff())
+        return sim.history()
+
+
+def test_a_rate_of_zero_not_sent_is_a_rate_of_zero_sent(fmu_path):
+    """The loop skips fmi2SetRealInputDerivatives for a rate of 0 (the FMU holds an input
+    without derivatives): angle mode with a held wheel, then torque mode with the hands off."""
+    skipped, sent = _release_run(fmu_path, False), _release_run(fmu_path, True)
+    assert skipped.tobytes() == sent.tobytes()

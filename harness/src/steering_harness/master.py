@@ -268,6 +268,9 @@ class CoSimulation:
 
         ``segments`` are ``(speed, loop coefficients, steps)`` run one after the other; with
         ``set_speed`` each one first sets the FMU's ``vehicle.speed`` and calls ``on_speed``.
+        A driver rate of 0 sends no fmi2SetRealInputDerivatives: the FMU drops input
+        derivatives after every step and holds an input that has none (docs/model.md section 5), which
+        is what a rate of 0 says; the closed-loop drivers and hands off send 0 every step.
         """
         h = self.step_size
         step = c_double(h)
@@ -299,15 +302,17 @@ class CoSimulation:
                     ay = (force_left + force_right + force_rear) * inv_mass
                     moment_left = -trail * force_left
                     moment_right = -trail * force_right
-                    inputs[0], rate[0] = command(k, t, r, ay)
+                    inputs[0], slope = command(k, t, r, ay)
                     inputs[1] = moment_left
                     inputs[2] = moment_right
                     status = set_real(component, vr_inputs, THREE, inputs)
                     if status > fmi2Warning:
                         self._refused("fmi2SetReal", status, t)
-                    status = set_derivatives(component, vr_driver, ONE, first_order, rate)
-                    if status > fmi2Warning:
-                        self._refused("fmi2SetRealInputDerivatives", status, t)
+                    if slope:  # a NaN goes to the FMU, which refuses it
+                        rate[0] = slope
+                        status = set_derivatives(component, vr_driver, ONE, first_order, rate)
+                        if status > fmi2Warning:
+                            self._refused("fmi2SetRealInputDerivatives", status, t)
                     status = get_real(component, vr_outputs, n_outputs, byref(record, k * row_bytes + outputs_byte))
                     if status > fmi2Warning:
                         self._refused("fmi2GetReal", status, t)
