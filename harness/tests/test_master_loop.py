@@ -3,8 +3,9 @@
 import numpy as np
 
 from steering_harness import CoSimulation
-from steering_harness.drivers import ConstantRadiusDriver, HandsOff, LateralAccelerationHold, SteadyStateModel
+from steering_harness.drivers import ConstantRadiusDriver, HandsOff, LateralAccelerationHold, OpenLoop, SteadyStateModel
 from steering_harness.fmu import TORQUE_MODE
+from steering_harness.vehicle import Vehicle
 
 
 def _ramp_run(fmu_path, scheduled: bool) -> np.ndarray:
@@ -63,3 +64,20 @@ def test_a_rate_of_zero_not_sent_is_a_rate_of_zero_sent(fmu_path):
     without derivatives): angle mode with a held wheel, then torque mode with the hands off."""
     skipped, sent = _release_run(fmu_path, False), _release_run(fmu_path, True)
     assert skipped.tobytes() == sent.tobytes()
+
+
+def test_the_loop_has_the_tyre_model_of_the_vehicle(fmu_path):
+    """The loop writes Vehicle.tyre_forces out; the kingpin moments and the lateral
+    acceleration it records are the method's, bit for bit (a car unlike the default, a sine)."""
+    car = Vehicle(mass=1500.0, cg_to_front_axle=1.1, cg_to_rear_axle=1.6, front_cornering_stiffness=90e3,
+                  rear_cornering_stiffness=140e3, pneumatic_trail=0.03, caster_trail=0.015)
+    h, steps = 1e-3, 1500
+    with CoSimulation(fmu_path, speed=18.0, duration=steps * h, vehicle=car) as sim:
+        sim.advance(steps, OpenLoop(0.3 * np.sin(2 * np.pi * 0.8 * np.arange(steps + 1) * h), h))
+        history = sim.history()
+    left, right, rear = car.tyre_forces(history["vehicle.lateralVelocity"], history["vehicle.yawRate"],
+                                        history["wheel.angleLeft"], history["wheel.angleRight"], history["vehicle.speed"])
+    assert np.abs(history["vehicle.lateralAcceleration"]).max() > 1.0
+    assert history["kingpin.momentLeft"].tobytes() == (-car.trail * left).tobytes()
+    assert history["kingpin.momentRight"].tobytes() == (-car.trail * right).tobytes()
+    assert history["vehicle.lateralAcceleration"].tobytes() == ((left + right + rear) * (1.0 / car.mass)).tobytes()

@@ -257,7 +257,8 @@ class CoSimulation:
         set_real, get_real, do_step, set_derivatives = (
             _bare_function(slave, name) for name in ("fmi2SetReal", "fmi2GetReal", "fmi2DoStep",
                                                      "fmi2SetRealInputDerivatives"))
-        return (v.tyre_forces, 1.0 / v.mass, v.trail, c_void_p(slave.component), set_real, get_real, do_step,
+        tyres = (v.cg_to_front_axle, v.cg_to_rear_axle, 0.5 * v.front_cornering_stiffness, -v.rear_cornering_stiffness)
+        return (tyres, 1.0 / v.mass, -v.trail, c_void_p(slave.component), set_real, get_real, do_step,
                 set_derivatives, self._vr_inputs[mode], self._inputs, self._vr_driver[mode], self._first_order,
                 self._rate, self._vr_outputs, c_size_t(len(self.fmu_columns)), self._vr_wheels, self._wheels,
                 self._record, self._row_bytes, self._outputs_byte, self._vr_speed, self._speed_value)
@@ -277,9 +278,9 @@ class CoSimulation:
         constants = self._constants.get(self.mode)
         if constants is None:
             constants = self._constants[self.mode] = self._loop_constants(self.mode)
-        (tyre_forces, inv_mass, trail, component, set_real, get_real, do_step, set_derivatives, vr_inputs, inputs,
-         vr_driver, first_order, rate, vr_outputs, n_outputs, vr_wheels, wheels, record, row_bytes,
-         outputs_byte, vr_speed, speed_value) = constants
+        ((front_arm, rear_arm, half_front, negative_rear), inv_mass, negative_trail, component, set_real, get_real,
+         do_step, set_derivatives, vr_inputs, inputs, vr_driver, first_order, rate, vr_outputs, n_outputs, vr_wheels,
+         wheels, record, row_bytes, outputs_byte, vr_speed, speed_value) = constants
         command = driver.command
         vy, r = self.lateral_velocity, self.yaw_rate
         left, right = self.wheel_angles
@@ -298,10 +299,14 @@ class CoSimulation:
                         on_speed(speed)
                 for k in range(start, start + steps):
                     t = k * h
-                    force_left, force_right, force_rear = tyre_forces(vy, r, left, right, speed)
-                    ay = (force_left + force_right + force_rear) * inv_mass
-                    moment_left = -trail * force_left
-                    moment_right = -trail * force_right
+                    # Vehicle.tyre_forces written out, operation for operation (a call per step
+                    # cost 5 % of the loop; test_master_loop holds the record to the method)
+                    front_slip = (vy + front_arm * r) / speed
+                    force_left = half_front * (left - front_slip)
+                    force_right = half_front * (right - front_slip)
+                    ay = (force_left + force_right + negative_rear * (vy - rear_arm * r) / speed) * inv_mass
+                    moment_left = negative_trail * force_left
+                    moment_right = negative_trail * force_right
                     inputs[0], slope = command(k, t, r, ay)
                     inputs[1] = moment_left
                     inputs[2] = moment_right

@@ -165,8 +165,9 @@ class Vehicle:
     def tyre_forces(self, lateral_velocity, yaw_rate, wheel_angle_left, wheel_angle_right, speed):
         """The tyre model: lateral forces of the left and right front tyres and of the rear axle, N.
 
-        Floats or numpy arrays alike; the master's loop calls it every step and the history
-        derives its tyre columns from it, so there is one tyre model.
+        Floats or numpy arrays alike; the history derives its tyre columns from it, and the
+        master's loop has it written out, operation for operation (a call per step is too dear
+        there; ``harness/tests/test_master_loop.py`` holds the two equal bit for bit).
         """
         front_slip_of_axle = (lateral_velocity + self.cg_to_front_axle * yaw_rate) / speed
         half = 0.5 * self.front_cornering_stiffness
