@@ -30,7 +30,7 @@ from __future__ import annotations
 import math
 import sys
 import time as wallclock
-from ctypes import byref, c_double, c_int, c_size_t, c_void_p
+from ctypes import PyDLL, byref, c_double, c_int, c_size_t, c_void_p
 from typing import Callable, Mapping, Protocol, Sequence
 
 import numpy as np
@@ -58,12 +58,21 @@ ONE, TWO, THREE = c_size_t(1), c_size_t(2), c_size_t(3)
 """Value-reference counts of the loop's calls, as the C type the FMI functions take."""
 
 
-def _bare_function(slave, name: str):
+def _bare_function(library: PyDLL, name: str):
     """A new ctypes function object for the FMU library's ``name``: returns fmi2Status, no argtypes."""
-    function = slave.dll[name]  # item access makes a new object; fmpy's own keep their argtypes
+    function = library[name]  # item access makes a new object
     function.restype = c_int
     function.argtypes = None
     return function
+
+
+def _holding_the_gil(slave) -> PyDLL:
+    """The FMU's library, loaded already by fmpy, seen through ctypes.PyDLL: its functions are
+    called without releasing the GIL (fmpy's, through CDLL, release it and take it back around
+    every call). The FMU's calls take microseconds and the loop is the only Python thread with
+    work to do, so the release bought nothing and cost 13 % of a call (45 of 330 ns). The
+    FMU's logger callback runs as before: ctypes callbacks take the GIL the caller holds."""
+    return PyDLL(slave.dll._name, handle=slave.dll._handle)  # the same handle: no second dlopen
 
 
 STATUS_NAMES = {0: "OK", 1: "Warning", 2: "Discard", 3: "Error", 4: "Fatal", 5: "Pending"}
@@ -251,12 +260,14 @@ class CoSimulation:
         The FMU's functions are fresh ctypes function objects of its library (not fmpy's, which
         stay as they are) without argtypes: every argument goes in as a ctypes object already
         (handle, sizes and the step as c_void_p, c_size_t, c_double; arrays and byref pointers),
-        which halves the cost of a call against ctypes' per-call argument conversion.
+        which halves the cost of a call against ctypes' per-call argument conversion; and they
+        keep the GIL (:func:`_holding_the_gil`).
         """
         v, slave = self.vehicle, self.instance.slave
+        library = _holding_the_gil(slave)
         set_real, get_real, do_step, set_derivatives = (
-            _bare_function(slave, name) for name in ("fmi2SetReal", "fmi2GetReal", "fmi2DoStep",
-                                                     "fmi2SetRealInputDerivatives"))
+            _bare_function(library, name) for name in ("fmi2SetReal", "fmi2GetReal", "fmi2DoStep",
+                                                       "fmi2SetRealInputDerivatives"))
         tyres = (v.cg_to_front_axle, v.cg_to_rear_axle, 0.5 * v.front_cornering_stiffness, -v.rear_cornering_stiffness)
         return (tyres, 1.0 / v.mass, -v.trail, c_void_p(slave.component), set_real, get_real, do_step,
                 set_derivatives, self._vr_inputs[mode], self._inputs, self._vr_driver[mode], self._first_order,
