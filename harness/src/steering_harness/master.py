@@ -285,7 +285,7 @@ class CoSimulation:
         is what a rate of 0 says; the closed-loop drivers and hands off send 0 every step.
         """
         h = self.step_size
-        step = c_double(h)
+        step, time_point = c_double(h), c_double()  # time_point.value set per step: cheaper than a new c_double
         constants = self._constants.get(self.mode)
         if constants is None:
             constants = self._constants[self.mode] = self._loop_constants(self.mode)
@@ -332,7 +332,8 @@ class CoSimulation:
                     status = get_real(component, vr_outputs, n_outputs, byref(record, k * row_bytes + outputs_byte))
                     if status > fmi2Warning:
                         self._refused("fmi2GetReal", status, t)
-                    status = do_step(component, c_double(t), step, fmi2True)
+                    time_point.value = t
+                    status = do_step(component, time_point, step, fmi2True)
                     if status > fmi2Warning:
                         self._refused("fmi2DoStep", status, t)
                     status = get_real(component, vr_wheels, TWO, wheels)
