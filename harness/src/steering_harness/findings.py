@@ -18,8 +18,10 @@ From a sweep's results (:func:`steering_harness.sweeps.run_sweep` or ``results.j
 
 from __future__ import annotations
 
+import concurrent.futures
 import json
 import math
+import os
 import pathlib
 import sys
 from typing import Mapping, Sequence
@@ -303,6 +305,31 @@ def figure_names(chosen: Sequence[Objective]) -> dict[str, str]:
     return names
 
 
+def _cores() -> int:
+    """Cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def _draw(figures: Sequence[tuple]) -> None:
+    """Draws ``(function, args, keywords)`` figures, on every core this process may use.
+
+    matplotlib draws on one core, and the nine figures of a full sweep took 5 s there, the
+    longest stretch of a sweep with a core idle; a process pool of the cores draws them side
+    by side (each figure is its own file: nothing comes back).
+    """
+    count = min(_cores(), len(figures))
+    if count < 2:
+        for function, args, keywords in figures:
+            function(*args, **keywords)
+        return
+    with concurrent.futures.ProcessPoolExecutor(max_workers=count) as pool:
+        for future in [pool.submit(function, *args, **keywords) for function, args, keywords in figures]:
+            future.result()
+
+
 def write_findings(results: Mapping, out, *, objectives: Sequence[Objective] | None = None, progress: bool = True) -> dict:
     """Analyses ``results`` and writes ``findings.json``, ``findings.md`` and the figures to ``out``."""
     out = pathlib.Path(out)
@@ -316,17 +343,22 @@ def write_findings(results: Mapping, out, *, objectives: Sequence[Objective] | N
     marks = {"original": table.original,
              "recommended": (rec["recommended"]["phase_angle"], rec["recommended"]["initial_angle"]),
              "pareto": [table.designs[k] for k in np.flatnonzero(rec["_pareto_mask"])]}
+    active = [o for o in chosen if o.weight > 0.0]
+    figures = [  # the dearest first, so that the cores finish together
+        (parameter_plots.index_lines, (table, chosen, out / "lines_fixed_phase.png"), {"fixed": "phase", "labels": LABELS}),
+        (parameter_plots.index_lines, (table, chosen, out / "lines_fixed_initial.png"), {"fixed": "initial", "labels": LABELS}),
+        (parameter_plots.pareto_pairs,
+         ({o.index: table.over_designs(o.index) for o in active}, active, rec["_pareto_mask"],
+          table.designs.index(marks["recommended"]), table.designs.index(table.original), out / "pareto.png"),
+         {"labels": LABELS, "units": {o.index: table.unit(o.index) for o in active}}),
+    ]
     for o in chosen:
         bw = findings["best_and_worst"][o.index]
-        parameter_plots.index_map(table, o, out / f"map_{o.index.split('.', 1)[1]}.png", label=_label(o.index),
-                                  marks=marks, best=(bw["best"]["phase_angle"], bw["best"]["initial_angle"]),
-                                  worst=(bw["worst"]["phase_angle"], bw["worst"]["initial_angle"]))
-    parameter_plots.index_lines(table, chosen, out / "lines_fixed_phase.png", fixed="phase", labels=LABELS)
-    parameter_plots.index_lines(table, chosen, out / "lines_fixed_initial.png", fixed="initial", labels=LABELS)
-    active = [o for o in chosen if o.weight > 0.0]
-    parameter_plots.pareto_pairs({o.index: table.over_designs(o.index) for o in active}, active, rec["_pareto_mask"],
-                                 table.designs.index(marks["recommended"]), table.designs.index(table.original),
-                                 out / "pareto.png", labels=LABELS, units={o.index: table.unit(o.index) for o in active})
+        figures.append((parameter_plots.index_map, (table, o, out / f"map_{o.index.split('.', 1)[1]}.png"),
+                        {"label": _label(o.index), "marks": marks,
+                         "best": (bw["best"]["phase_angle"], bw["best"]["initial_angle"]),
+                         "worst": (bw["worst"]["phase_angle"], bw["worst"]["initial_angle"])}))
+    _draw(figures)
     clean = json_ready(findings)
     (out / "findings.json").write_text(json.dumps(clean, indent=1, allow_nan=False) + "\n")
     (out / "findings.md").write_text("\n".join(markdown(clean, figure_names(chosen))) + "\n")
