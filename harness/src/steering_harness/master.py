@@ -231,7 +231,7 @@ class CoSimulation:
         sweep's constant-radius ramp 13 000 times in 26 000 steps), and a call of
         :meth:`advance` and :meth:`set_speed` per block cost a third of that manoeuvre.
         """
-        speeds = tuple(check_speed(s) for s in speeds)
+        speeds = tuple(map(float, speeds))  # checked where the schedule is discretised, once per schedule
         if not (isinstance(block, int) and block >= 1):
             raise ValueError(f"block = {block!r} is refused: a whole number of steps, at least 1")
         self._check_room(len(speeds) * block)
