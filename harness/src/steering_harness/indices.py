@@ -59,21 +59,43 @@ def check_band(frequency_band: tuple[float, float], record_duration: float, samp
 
 def transfer_function_estimate(x, y, sample_rate: float, resolution: float = GRID_RESOLUTION):
     """Whole-record H1 estimate of y over x: (frequency Hz, complex H)."""
-    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    f, (h,) = transfer_function_estimates(x, [y], sample_rate, resolution)
+    return f, h
+
+
+def transfer_function_estimates(x, ys, sample_rate: float, resolution: float = GRID_RESOLUTION):
+    """:func:`transfer_function_estimate` of each of ``ys`` over the same ``x``, the input's
+    spectrum computed once: (frequency Hz, [complex H, ...])."""
+    x = np.asarray(x, dtype=float)
     n = x.size
     per_resolution = int(round(sample_rate / resolution))
     nfft = per_resolution * int(math.ceil(n / per_resolution))
     options = dict(fs=sample_rate, window="boxcar", nperseg=n, noverlap=0, nfft=nfft, detrend=False)
     f, pxx = signal.welch(x, **options)
-    _, pxy = signal.csd(x, y, **options)
-    return f, pxy / pxx
+    return f, [signal.csd(x, np.asarray(y, dtype=float), **options)[1] / pxx for y in ys]
 
 
 def coherence_estimate(x, y, sample_rate: float, frequency_low: float):
     """Welch coherence of y and x with segments for a band from ``frequency_low``: (frequency Hz, gamma^2)."""
+    f, (gamma,) = coherence_estimates(x, [y], sample_rate, frequency_low)
+    return f, gamma
+
+
+def coherence_estimates(x, ys, sample_rate: float, frequency_low: float):
+    """:func:`coherence_estimate` of each of ``ys`` with the same ``x``, the input's spectrum
+    computed once: (frequency Hz, [gamma^2, ...]). The quotient is ``scipy.signal.coherence``'s,
+    value for value."""
     nperseg = int(round(coherence_segment(frequency_low) * sample_rate))
-    return signal.coherence(np.asarray(x, dtype=float), np.asarray(y, dtype=float), fs=sample_rate,
-                            window="hann", nperseg=nperseg, noverlap=nperseg // 2)
+    options = dict(fs=sample_rate, window="hann", nperseg=nperseg, noverlap=nperseg // 2)
+    x = np.asarray(x, dtype=float)
+    f, pxx = signal.welch(x, **options)
+    out = []
+    for y in ys:
+        y = np.asarray(y, dtype=float)
+        _, pyy = signal.welch(y, **options)
+        _, pxy = signal.csd(x, y, **options)
+        out.append(np.abs(pxy) ** 2 / pxx / pyy)
+    return f, out
 
 
 def at_frequency(frequency, values, frequency_wanted: float):

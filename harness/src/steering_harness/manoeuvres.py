@@ -160,8 +160,7 @@ def swept_sine_indices(history: np.ndarray, *, frequency_band: tuple[float, floa
     ix.check_band(frequency_band, t[-1] - t[0], rate)
     x = history["steeringWheel.angle"]
     r, ay = history["vehicle.yawRate"], history["vehicle.lateralAcceleration"]
-    f, h_r = ix.transfer_function_estimate(x, r, rate)
-    _, h_ay = ix.transfer_function_estimate(x, ay, rate)
+    f, (h_r, h_ay) = ix.transfer_function_estimates(x, [r, ay], rate)
     f_band, phase_r = ix.phase(f, h_r, frequency_band)
     _, phase_ay = ix.phase(f, h_ay, frequency_band)
     inside = (f >= frequency_band[0] - 1e-12) & (f <= frequency_band[1] + 1e-12)
@@ -173,8 +172,7 @@ def swept_sine_indices(history: np.ndarray, *, frequency_band: tuple[float, floa
     curve["lateralAccelerationGain"] = np.abs(h_ay[inside])
     curve["lateralAccelerationPhase"] = phase_ay
 
-    fc, coh_r = ix.coherence_estimate(x, r, rate, frequency_band[0])
-    _, coh_ay = ix.coherence_estimate(x, ay, rate, frequency_band[0])
+    fc, (coh_r, coh_ay) = ix.coherence_estimates(x, [r, ay], rate, frequency_band[0])
     in_c = (fc >= frequency_band[0] - 1e-12) & (fc <= frequency_band[1] + 1e-12)
     coherence = np.zeros(np.count_nonzero(in_c), dtype=[("frequency", "f8"), ("yawRate", "f8"), ("lateralAcceleration", "f8")])
     coherence["frequency"], coherence["yawRate"], coherence["lateralAcceleration"] = fc[in_c], coh_r[in_c], coh_ay[in_c]
