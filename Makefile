@@ -20,10 +20,12 @@ fmu: setup
 study: fmu
 	$(HARNESS) $(PYTHON) -m steering_harness study --out study --sweep-step 45
 
-# The full 18 x 18 sweep over phase and initial angle (about 2 minutes on 2 idle cores),
-# cached per point in study/sweep/points: an interrupted run resumes.
+# The full 18 x 18 sweep over phase and initial angle (about 100 s on 2 idle cores),
+# cached per point in study/sweep/points: an interrupted run resumes. Prints its wall time.
 sweep: fmu
-	$(HARNESS) $(PYTHON) -m steering_harness sweep --step 10 --out study/sweep
+	@start=$$(date +%s.%N); \
+	$(HARNESS) $(PYTHON) -m steering_harness sweep --step 10 --out study/sweep && \
+	awk -v s=$$start -v e=$$(date +%s.%N) 'BEGIN { printf "make sweep: %.1f s wall\n", e - s }'
 
 test: fmu test-rust test-python test-win64 memcheck
 
