@@ -68,6 +68,13 @@ pub fn settle(instance: &mut Instance, function: &str, outcome: Result<Status, R
     }
 }
 
+/// Runs a Model Exchange `body` on the instance's simulation and settles its outcome
+/// (see [`settle`]): what every export of both standards does.
+pub fn run(instance: &mut Instance, function: &str, body: impl FnOnce(&mut Simulation) -> Result<Status, Refusal>) -> Result<Status, String> {
+    let outcome = body(&mut instance.sim);
+    settle(instance, function, outcome)
+}
+
 pub fn set_time(sim: &mut Simulation, time: f64) -> Result<Status, Refusal> {
     if !time.is_finite() {
         return Err(Refusal::Value(format!("time = {time} is refused: it must be finite; the time stays {}", sim.time)));

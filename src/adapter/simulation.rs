@@ -400,8 +400,15 @@ impl Simulation {
         if self.interface.is_model_exchange() && self.system.is_some() {
             return Ok(self.continuous[i]);
         }
-        let system = self.system()?;
-        let (mut state, drive, _) = self.reported(&system)?;
+        let built;
+        let system = match self.system.as_ref() {
+            Some(system) => system,
+            None => {
+                built = self.system()?;
+                &built
+            }
+        };
+        let (mut state, drive, _) = self.reported(system)?;
         if let Drive::Angle { angle, speed, .. } = drive {
             state.steering_wheel_angle = angle;
             state.steering_wheel_speed = speed;

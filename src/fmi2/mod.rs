@@ -16,7 +16,7 @@ use crate::adapter::logging::{Category, Logger, Sink};
 use crate::adapter::simulation::{Mode, StepRefusal};
 use crate::adapter::state_machine::{Function, Interface, ModelState};
 use crate::adapter::values::{self, Kind, CAPABILITIES, GUID, MODEL_NAME};
-use crate::adapter::continuous::{self, settle};
+use crate::adapter::continuous;
 use crate::adapter::{self as adapter, answer, c_string, set_all, slice, slice_mut, Instance, Status};
 
 const _: () = assert!(CAPABILITIES.can_get_and_set_fmu_state && CAPABILITIES.can_serialize_fmu_state);
@@ -287,8 +287,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     call(c, Function::GetDirectionalDerivative, "fmi2GetDirectionalDerivative", |instance| {
         let (unknowns, knowns) = (slice(unknowns, n_unknowns, "vUnknown_ref")?, slice(knowns, n_knowns, "vKnown_ref")?);
         let (seeds, out) = (slice(dv_known, n_knowns, "dvKnown")?, slice_mut(dv_unknown, n_unknowns, "dvUnknown")?);
-        let outcome = continuous::directional_derivative(&mut instance.sim, unknowns, knowns, seeds, out);
-        settle(instance, "fmi2GetDirectionalDerivative", outcome)
+        continuous::run(instance, "fmi2GetDirectionalDerivative", |sim| continuous::directional_derivative(sim, unknowns, knowns, seeds, out))
     })
 }
 
@@ -396,8 +395,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, _kind: fmi2Status
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
     call(c, Function::EnterEventMode, "fmi2EnterEventMode", |instance| {
-        let outcome = continuous::enter_event_mode(&mut instance.sim);
-        settle(instance, "fmi2EnterEventMode", outcome)
+        continuous::run(instance, "fmi2EnterEventMode", |sim| continuous::enter_event_mode(sim))
     })
 }
 
@@ -420,8 +418,7 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, event_info: *mu
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
     call(c, Function::EnterContinuousTimeMode, "fmi2EnterContinuousTimeMode", |instance| {
-        let outcome = continuous::enter_continuous_time_mode(&mut instance.sim);
-        settle(instance, "fmi2EnterContinuousTimeMode", outcome)
+        continuous::run(instance, "fmi2EnterContinuousTimeMode", |sim| continuous::enter_continuous_time_mode(sim))
     })
 }
 
@@ -435,32 +432,28 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     call(c, Function::CompletedIntegratorStep, "fmi2CompletedIntegratorStep", |instance| {
         answer(enter_event_mode, 0)?;
         answer(terminate_simulation, 0)?;
-        let outcome = continuous::completed_integrator_step(&mut instance.sim);
-        settle(instance, "fmi2CompletedIntegratorStep", outcome)
+        continuous::run(instance, "fmi2CompletedIntegratorStep", |sim| continuous::completed_integrator_step(sim))
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
     call(c, Function::SetTime, "fmi2SetTime", |instance| {
-        let outcome = continuous::set_time(&mut instance.sim, time);
-        settle(instance, "fmi2SetTime", outcome)
+        continuous::run(instance, "fmi2SetTime", |sim| continuous::set_time(sim, time))
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
     call(c, Function::SetContinuousStates, "fmi2SetContinuousStates", |instance| {
-        let outcome = continuous::set_continuous_states(&mut instance.sim, slice(x, nx, "x")?);
-        settle(instance, "fmi2SetContinuousStates", outcome)
+        continuous::run(instance, "fmi2SetContinuousStates", |sim| continuous::set_continuous_states(sim, slice(x, nx, "x")?))
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
     call(c, Function::GetDerivatives, "fmi2GetDerivatives", |instance| {
-        let outcome = continuous::get_derivatives(&mut instance.sim, slice_mut(derivatives, nx, "derivatives")?);
-        settle(instance, "fmi2GetDerivatives", outcome)
+        continuous::run(instance, "fmi2GetDerivatives", |sim| continuous::get_derivatives(sim, slice_mut(derivatives, nx, "derivatives")?))
     })
 }
 
@@ -475,16 +468,14 @@ pub unsafe extern "C" fn fmi2GetEventIndicators(c: fmi2Component, _event_indicat
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
     call(c, Function::GetContinuousStates, "fmi2GetContinuousStates", |instance| {
-        let outcome = continuous::get_continuous_states(&mut instance.sim, slice_mut(x, nx, "x")?);
-        settle(instance, "fmi2GetContinuousStates", outcome)
+        continuous::run(instance, "fmi2GetContinuousStates", |sim| continuous::get_continuous_states(sim, slice_mut(x, nx, "x")?))
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status {
     call(c, Function::GetNominalsOfContinuousStates, "fmi2GetNominalsOfContinuousStates", |instance| {
-        let outcome = continuous::get_nominals(&mut instance.sim, slice_mut(x_nominal, nx, "x_nominal")?);
-        settle(instance, "fmi2GetNominalsOfContinuousStates", outcome)
+        continuous::run(instance, "fmi2GetNominalsOfContinuousStates", |sim| continuous::get_nominals(sim, slice_mut(x_nominal, nx, "x_nominal")?))
     })
 }
 

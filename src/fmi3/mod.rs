@@ -25,7 +25,7 @@ use crate::adapter::logging::{Category, Logger, Sink};
 use crate::adapter::simulation::{Mode, StepRefusal};
 use crate::adapter::state_machine::{Function, Interface, ModelState};
 use crate::adapter::values::{self, Causality, Kind, CAPABILITIES, INSTANTIATION_TOKEN, MODEL_NAME};
-use crate::adapter::continuous::{self, settle};
+use crate::adapter::continuous;
 use crate::adapter::{self as adapter, answer, c_string, set_all, slice, slice_mut, Instance, Status};
 
 const _: () = assert!(CAPABILITIES.can_get_and_set_fmu_state && CAPABILITIES.can_serialize_fmu_state);
@@ -280,8 +280,7 @@ pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Statu
                 "the instance was created with eventModeUsed = false ({MODEL_NAME} has hasEventMode = false), so the standard forbids Event Mode in Co-Simulation; stay in Step Mode"
             ));
         }
-        let outcome = continuous::enter_event_mode(&mut instance.sim);
-        settle(instance, "fmi3EnterEventMode", outcome)
+        continuous::run(instance, "fmi3EnterEventMode", |sim| continuous::enter_event_mode(sim))
     })
 }
 
@@ -626,8 +625,7 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
         let knowns = slice(knowns, n_knowns, "knowns")?;
         let seed = slice(seed, n_seed, "seed")?;
         let sensitivity = slice_mut(sensitivity, n_sensitivity, "sensitivity")?;
-        let outcome = continuous::directional_derivative(&mut instance.sim, unknowns, knowns, seed, sensitivity);
-        settle(instance, "fmi3GetDirectionalDerivative", outcome)
+        continuous::run(instance, "fmi3GetDirectionalDerivative", |sim| continuous::directional_derivative(sim, unknowns, knowns, seed, sensitivity))
     })
 }
 
@@ -801,8 +799,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
     call(instance, Function::EnterContinuousTimeMode, "fmi3EnterContinuousTimeMode", |instance| {
-        let outcome = continuous::enter_continuous_time_mode(&mut instance.sim);
-        settle(instance, "fmi3EnterContinuousTimeMode", outcome)
+        continuous::run(instance, "fmi3EnterContinuousTimeMode", |sim| continuous::enter_continuous_time_mode(sim))
     })
 }
 
@@ -817,16 +814,14 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     call(instance, Function::CompletedIntegratorStep, "fmi3CompletedIntegratorStep", |instance| {
         let out = [(enter_event_mode, "enterEventMode"), (terminate_simulation, "terminateSimulation")];
         flags(&out, false)?;
-        let outcome = continuous::completed_integrator_step(&mut instance.sim);
-        settle(instance, "fmi3CompletedIntegratorStep", outcome)
+        continuous::run(instance, "fmi3CompletedIntegratorStep", |sim| continuous::completed_integrator_step(sim))
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
     call(instance, Function::SetTime, "fmi3SetTime", |instance| {
-        let outcome = continuous::set_time(&mut instance.sim, time);
-        settle(instance, "fmi3SetTime", outcome)
+        continuous::run(instance, "fmi3SetTime", |sim| continuous::set_time(sim, time))
     })
 }
 
@@ -838,8 +833,7 @@ pub unsafe extern "C" fn fmi3SetContinuousStates(
 ) -> fmi3Status {
     call(instance, Function::SetContinuousStates, "fmi3SetContinuousStates", |instance| {
         let x = slice(continuous_states, n_continuous_states, "continuousStates")?;
-        let outcome = continuous::set_continuous_states(&mut instance.sim, x);
-        settle(instance, "fmi3SetContinuousStates", outcome)
+        continuous::run(instance, "fmi3SetContinuousStates", |sim| continuous::set_continuous_states(sim, x))
     })
 }
 
@@ -851,8 +845,7 @@ pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
 ) -> fmi3Status {
     call(instance, Function::GetDerivatives, "fmi3GetContinuousStateDerivatives", |instance| {
         let out = slice_mut(derivatives, n_continuous_states, "derivatives")?;
-        let outcome = continuous::get_derivatives(&mut instance.sim, out);
-        settle(instance, "fmi3GetContinuousStateDerivatives", outcome)
+        continuous::run(instance, "fmi3GetContinuousStateDerivatives", |sim| continuous::get_derivatives(sim, out))
     })
 }
 
@@ -876,8 +869,7 @@ pub unsafe extern "C" fn fmi3GetContinuousStates(
 ) -> fmi3Status {
     call(instance, Function::GetContinuousStates, "fmi3GetContinuousStates", |instance| {
         let out = slice_mut(continuous_states, n_continuous_states, "continuousStates")?;
-        let outcome = continuous::get_continuous_states(&mut instance.sim, out);
-        settle(instance, "fmi3GetContinuousStates", outcome)
+        continuous::run(instance, "fmi3GetContinuousStates", |sim| continuous::get_continuous_states(sim, out))
     })
 }
 
@@ -889,8 +881,7 @@ pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
 ) -> fmi3Status {
     call(instance, Function::GetNominalsOfContinuousStates, "fmi3GetNominalsOfContinuousStates", |instance| {
         let out = slice_mut(nominals, n_continuous_states, "nominals")?;
-        let outcome = continuous::get_nominals(&mut instance.sim, out);
-        settle(instance, "fmi3GetNominalsOfContinuousStates", outcome)
+        continuous::run(instance, "fmi3GetNominalsOfContinuousStates", |sim| continuous::get_nominals(sim, out))
     })
 }
 
