@@ -237,7 +237,7 @@ pub fn set_all<T: Copy>(
         }
         outcome
     } else {
-        let mut trial = instance.sim;
+        let mut trial = instance.sim.clone();
         let outcome = set_each(&mut trial, vrs, &value_at, kind, &set);
         if outcome.is_ok() {
             instance.sim = trial;
@@ -317,7 +317,7 @@ pub unsafe fn store(slot: *mut *mut c_void, sim: Simulation) -> Result<Status, S
 /// # Safety
 /// As [`saved`].
 pub unsafe fn restore(instance: &mut Instance, state: *mut c_void) -> Result<Status, String> {
-    let mut sim = saved(state)?.sim;
+    let mut sim = saved(state)?.sim.clone();
     if sim.interface != instance.sim.interface {
         return Err(format!("the FMU state was saved by a {:?} instance; this one is {:?}", sim.interface, instance.sim.interface));
     }

@@ -299,7 +299,7 @@ fn simulation_from(found: &HashMap<&str, Value>) -> Result<Simulation, String> {
         other => return Err(format!("record fmi.initialised must be 0 or 1, found {other}")),
     };
     if initialised {
-        sim.system = Some(SteeringSystem::build(&sim.parameters).map_err(|e| format!("the state's parameters are refused: {}", e.message))?);
+        sim.system = Some(SteeringSystem::build(&sim.parameters).map_err(|e| format!("the state's parameters are refused: {}", e.message))?.tabulated());
     }
     Ok(sim)
 }

@@ -2,6 +2,8 @@
 //! the call state, in one plain `Copy` struct with no pointers, so a saved FMU state is a
 //! copy of it. No C types here; `mod.rs` does the pointer work and the logging.
 
+use std::borrow::Cow;
+
 use super::state_machine::{Interface, ModelState};
 use crate::model::linkage::WheelAngleCache;
 use crate::model::{Anchors, ContinuousState, OutputId, RACK_POSITION, ParameterId, Drive, Loads, Outputs, Parameters, State, StepError, SteeringSystem};
@@ -61,7 +63,7 @@ pub enum StepRefusal {
     Discarded(String),
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Simulation {
     /// The standard and kind of instance the host asked for.
     pub interface: Interface,
@@ -175,10 +177,10 @@ impl Simulation {
 
     /// The system in use, or (before initialisation has ended) one built from the current
     /// parameters.
-    pub fn system(&self) -> Result<SteeringSystem, String> {
-        match self.system {
-            Some(system) => Ok(system),
-            None => SteeringSystem::build(&self.parameters).map_err(|e| e.message),
+    pub fn system(&self) -> Result<Cow<'_, SteeringSystem>, String> {
+        match &self.system {
+            Some(system) => Ok(Cow::Borrowed(system)),
+            None => SteeringSystem::build(&self.parameters).map(Cow::Owned).map_err(|e| e.message),
         }
     }
 
@@ -191,7 +193,7 @@ impl Simulation {
     /// initialisation, so the order in which a host sets them does not matter.
     pub fn set_parameters(&mut self, parameters: Parameters, changed: ParameterId) -> Result<(), String> {
         match (&self.system, SteeringSystem::build(&parameters)) {
-            (Some(_), Ok(system)) => self.system = Some(system),
+            (Some(_), Ok(system)) => self.system = Some(system.tabulated()),
             (Some(_), Err(e)) => return Err(e.message),
             (None, Err(e)) if e.culprit == Some(changed) => return Err(e.message),
             (None, _) => {}
@@ -464,7 +466,9 @@ impl Simulation {
     /// Ends initialisation: checks the parameters together and puts the rack at rest in
     /// equilibrium with the steering wheel at its input angle.
     pub fn exit_initialization(&mut self) -> Result<(), String> {
-        let system = SteeringSystem::build(&self.parameters).map_err(|e| format!("the parameters do not describe a steering system: {}", e.message))?;
+        let system = SteeringSystem::build(&self.parameters)
+            .map_err(|e| format!("the parameters do not describe a steering system: {}", e.message))?
+            .tabulated();
         self.state = self.initial_state(&system)?;
         self.start_continuous(&system);
         self.system = Some(system);

@@ -241,7 +241,7 @@ pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueRef
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    call(c, Function::GetFmuState, "fmi2GetFMUstate", |instance| adapter::store(state, instance.sim))
+    call(c, Function::GetFmuState, "fmi2GetFMUstate", |instance| adapter::store(state, instance.sim.clone()))
 }
 
 #[no_mangle]

@@ -559,7 +559,7 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetFMUState(instance: fmi3Instance, fmu_state: *mut fmi3FMUState) -> fmi3Status {
-    call(instance, Function::GetFmuState, "fmi3GetFMUState", |instance| adapter::store(fmu_state, instance.sim))
+    call(instance, Function::GetFmuState, "fmi3GetFMUState", |instance| adapter::store(fmu_state, instance.sim.clone()))
 }
 
 #[no_mangle]

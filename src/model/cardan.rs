@@ -13,6 +13,15 @@
 //! shortcut.
 
 use super::scalar::{small_rotation, Real};
+use super::tabulated::Table;
+
+/// Coarse cells per half turn of a Cardan table, and how many times each may be halved
+/// where it misses its tolerance (to 1/512 of a half turn, 0.35 deg).
+const TABLE_CELLS: usize = 32;
+const TABLE_DEPTH: u32 = 4;
+/// What a Cardan table may differ from the exact kinematics by: the output angle's
+/// correction in rad, the shaft ratio (dimensionless).
+pub const TABLE_TOLERANCE: [f64; 2] = [1e-14, 1e-14];
 
 /// Kinematics of the output of a double Cardan joint at one input angle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -229,6 +238,22 @@ impl DoubleCardan {
         }
     }
 
+    /// The output angle's correction `theta_o - theta_sw` and the shaft ratio at `theta_sw`
+    /// (exactly 0 and the centre ratio at straight ahead).
+    fn correction_and_ratio(&self, steering_wheel_angle: f64) -> [f64; 2] {
+        let (s, c) = (steering_wheel_angle + self.initial_angle).sin_cos();
+        let shaft = self.output_shaft(s, c);
+        [shaft.total_correction - self.total_correction_at_centre, shaft.ratio]
+    }
+
+    /// The correction `theta_o - theta_sw` and the shaft ratio tabulated over half a turn
+    /// (both repeat every 180 deg of the steering wheel), to [`TABLE_TOLERANCE`]; see
+    /// [`CardanTable`]. None for joints bent so far that the table would need more cells
+    /// than it may have.
+    pub fn tabulate(&self) -> Option<CardanTable> {
+        Table::fit_periodic(0.0, std::f64::consts::PI, TABLE_CELLS, TABLE_DEPTH, |a| self.correction_and_ratio(a), TABLE_TOLERANCE).map(CardanTable)
+    }
+
     /// Output-shaft angle `theta_o` and shaft ratio at steering-wheel angle `theta_sw` (rad,
     /// positive = steer left): what the equations of motion need, one `sin_cos` and one
     /// `atan2`. The intermediate angle is left NaN; [`Self::kinematics`] has it.
@@ -255,6 +280,32 @@ impl DoubleCardan {
             output_angle: steering_wheel_angle + (shaft.total_correction - self.total_correction_at_centre),
             ratio: shaft.ratio,
         }
+    }
+}
+
+/// The position-only kinematics of the joints as a table of the steering-wheel angle
+/// ([`DoubleCardan::tabulate`]): no `sin_cos` and no division per evaluation, and within
+/// [`TABLE_TOLERANCE`] of the exact kinematics everywhere, exactly zero at straight ahead.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CardanTable(Table<2>);
+
+impl CardanTable {
+    /// Output angle and shaft ratio at `theta_sw` (the intermediate angle left NaN), or None
+    /// where the table has no cell (a steering-wheel angle that is not finite).
+    #[inline]
+    pub fn at(&self, steering_wheel_angle: f64) -> Option<CardanKinematics> {
+        let [correction, ratio] = self.0.at(steering_wheel_angle)?;
+        Some(CardanKinematics { intermediate_angle: f64::NAN, output_angle: steering_wheel_angle + correction, ratio })
+    }
+
+    /// Cells per half turn.
+    pub fn cells(&self) -> usize {
+        self.0.size().0
+    }
+
+    /// Whether every steering-wheel angle has its cell.
+    pub fn is_complete(&self) -> bool {
+        self.0.size().1 == 0.0
     }
 }
 
@@ -366,6 +417,28 @@ mod tests {
             let numeric = (j.kinematics(t + h).output_angle - j.kinematics(t - h).output_angle) / (2.0 * h);
             assert!((numeric - j.kinematics(t).ratio).abs() < 1e-8, "at {t}");
         }
+    }
+
+    #[test]
+    fn the_table_is_the_exact_kinematics_to_its_tolerance_over_many_turns() {
+        // Default bends, a strongly bent pair, a single joint and a straight shaft.
+        for (bends, phase, plane, initial) in [((20.0, 30.0), 15.0, 5.0, 10.0), ((40.0, 45.0), 60.0, -30.0, 75.0), ((35.0, 0.0), 0.0, 0.0, 0.0), ((0.0, 0.0), 0.0, 0.0, 0.0)] {
+            let j = DoubleCardan::new(deg(bends.0), deg(bends.1), deg(phase), deg(plane), deg(initial));
+            let table = j.tabulate().expect("a table");
+            assert_eq!(table.0.size().1, 0.0, "no cell left out");
+            let (mut angle_error, mut ratio_error) = (0.0f64, 0.0f64);
+            for k in 0..40_000 {
+                let a = -25.0 + 50.0 * (k as f64 + 0.318) / 40_000.0;
+                let (tabled, exact) = (table.at(a).unwrap(), j.drive_kinematics(a));
+                angle_error = angle_error.max((tabled.output_angle - exact.output_angle).abs());
+                ratio_error = ratio_error.max((tabled.ratio - exact.ratio).abs());
+            }
+            assert!(angle_error <= 1e-13 && ratio_error <= 1e-13, "bends {bends:?}: errors {angle_error:e} rad, {ratio_error:e} in {} cells", table.cells());
+            assert_eq!(table.at(0.0).unwrap().output_angle, 0.0);
+        }
+        // Joints bent to 85 deg turn the output 11 times faster than the input at the peak:
+        // the table needs more cells than it may have, and the caller uses the exact form.
+        assert!(DoubleCardan::new(deg(85.0), deg(85.0), 0.0, 0.0, 0.0).tabulate().is_none_or(|t| t.0.size().1 > 0.0));
     }
 
     #[test]

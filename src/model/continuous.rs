@@ -207,7 +207,7 @@ impl SteeringSystem {
         let y = &knowns.y;
         let column = if self.assist.is_some() { y[2] } else { y[0] };
         let kin = self.cardan.drive_kinematics(column);
-        self.balance(y, &kin, (y[7], y[8]), &self.actions(self.wheel_motion(knowns), &knowns.loads)).rates
+        self.balance(y, &kin, &self.rack_terms(y[4]), (y[7], y[8]), &self.actions(self.wheel_motion(knowns), &knowns.loads)).rates
     }
 }
 

@@ -31,10 +31,12 @@
 //! the simulation, in dual numbers their exact directional derivatives (see
 //! [`super::continuous`]).
 
+use std::sync::Arc;
+
 use nalgebra::{SVector, Vector2, Vector4};
 
 use super::assist::{AssistInputs, AssistLaw, AssistLocation, AtSpeed};
-use super::cardan::{CardanAnchor, CardanKinematics, DoubleCardan};
+use super::cardan::{CardanKinematics, CardanTable, DoubleCardan};
 use super::states::{Anchors, Direction};
 use super::friction::Friction;
 use super::gear::RackAndPinion;
@@ -43,6 +45,7 @@ use super::linkage::{LinkageKinematics, TieRodLinkage};
 use super::outputs::Outputs;
 use super::params::{ParameterError, ParameterId, Parameters};
 use super::scalar::{dual, Real};
+use super::tabulated::{Shelf, Table};
 
 /// The longest internal integration step, s. A communication step longer than this is
 /// split into equal substeps; stiff parameter sets shorten it further (see
@@ -234,8 +237,9 @@ impl std::fmt::Display for StepError {
     }
 }
 
-/// A steering system with validated parameters. Build it with [`SteeringSystem::build`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A steering system with validated parameters. Build it with [`SteeringSystem::build`];
+/// [`SteeringSystem::tabulated`] adds the tables that make stepping cheap.
+#[derive(Debug, Clone, PartialEq)]
 pub struct SteeringSystem {
     pub(super) parameters: Parameters,
     pub(super) cardan: DoubleCardan,
@@ -249,6 +253,83 @@ pub struct SteeringSystem {
     inverse_wheel_inertia: f64,
     inverse_column_inertia: f64,
     max_internal_step: f64,
+    tables: Tables,
+}
+
+/// The position-only kinematics tabulated for stepping ([`SteeringSystem::tabulated`]),
+/// each None where it could not be tabulated. Shared between copies of the system and
+/// between systems with the same kinematics ([`Shelf`]).
+#[derive(Clone)]
+struct KinematicTables {
+    /// The Cardan joints' output angle and ratio at a steering-wheel angle.
+    cardan: Arc<Option<CardanTable>>,
+    /// [`RackTerms`] at a rack position, in the order of [`RackTerms::to_array`].
+    rack: Arc<Option<Table<4>>>,
+}
+
+/// The tables, if built: equal whenever the parameters are (they are a function of them).
+#[derive(Clone, Default)]
+struct Tables(Option<KinematicTables>);
+
+/// What the rack table is a function of: the linkage, the rack mass and the kingpin
+/// inertia.
+#[derive(Clone, Copy, PartialEq)]
+struct RackKey(TieRodLinkage, f64, f64);
+
+/// The tables built last, shared by every system with the same kinematics (a sweep over
+/// the joints' angles keeps its rack table; a change of a damping or an assist gain, or a
+/// new instance of the same car, builds none).
+static CARDAN_TABLES: Shelf<DoubleCardan, Option<CardanTable>> = Shelf::new();
+static RACK_TABLES: Shelf<RackKey, Option<Table<4>>> = Shelf::new();
+
+impl PartialEq for Tables {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl std::fmt::Debug for Tables {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.0 {
+            None => f.write_str("exact"),
+            Some(t) => write!(f, "tabulated (cardan: {}, rack: {})", t.cardan.is_some(), t.rack.is_some()),
+        }
+    }
+}
+
+/// The coarse cells of the rack table, m, centred on straight ahead, and how many times each
+/// may be halved where it misses its tolerance (to 31 um; the linkage's rates need it
+/// near the ends of the travel, where the triangles approach the toggle).
+const RACK_TABLE_CELL: f64 = 4.0e-3;
+const RACK_TABLE_DEPTH: u32 = 7;
+/// How far beyond the travel limit the rack table reaches, m: an end stop is entered by
+/// millimetres at most, and beyond the table the terms are computed in full.
+const RACK_TABLE_MARGIN: f64 = 5.0e-3;
+/// What the rack table may differ from the exact terms by, relative to each term's largest
+/// magnitude over the travel, in the order of [`RackTerms::to_array`]. The inertia's slope
+/// `M'/2` comes from the linkage's second derivatives, whose own rounding near the ends
+/// of the travel is some 2e-14 of their scale; it enters the rack equation times
+/// `s_dot^2`.
+const RACK_TABLE_TOLERANCE: [f64; 4] = [2e-14, 2e-14, 2e-14, 5e-14];
+
+/// The position-only terms of the rack equation at one rack position: the linkage's rates
+/// `delta_L'`, `delta_R'` (rad/m), `1 / M(s)` (1/kg) and `M'(s) / 2` (kg/m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct RackTerms<T = f64> {
+    rate_left: T,
+    rate_right: T,
+    inverse_inertia: T,
+    half_inertia_slope: T,
+}
+
+impl RackTerms {
+    fn to_array(self) -> [f64; 4] {
+        [self.rate_left, self.rate_right, self.inverse_inertia, self.half_inertia_slope]
+    }
+
+    fn from_array([rate_left, rate_right, inverse_inertia, half_inertia_slope]: [f64; 4]) -> Self {
+        RackTerms { rate_left, rate_right, inverse_inertia, half_inertia_slope }
+    }
 }
 
 /// Rack-side quantities at one instant.
@@ -462,6 +543,7 @@ impl SteeringSystem {
             inverse_wheel_inertia: 1.0 / p.steering_wheel_inertia,
             inverse_column_inertia: 1.0 / p.column_inertia,
             max_internal_step: MAX_INTERNAL_STEP,
+            tables: Tables::default(),
         };
         let column_body = if assist.is_some() { p.column_inertia } else { p.steering_wheel_inertia };
         system.column_friction = Friction::new(p.column_friction_torque, p.column_friction_stiffness, column_body);
@@ -479,6 +561,73 @@ impl SteeringSystem {
                 culprit,
             })
         }
+    }
+
+    /// The system with its position-only kinematics tabulated ([`super::tabulated`]): the
+    /// Cardan joints' output angle and ratio over half a turn, the rack equation's
+    /// [`RackTerms`] over the travel. Stepping then evaluates polynomials instead of
+    /// `sin_cos`, square roots and divisions, and gives the exact kinematics' results to
+    /// within the tables' tolerances (1e-14 of each term's scale); where a table has no cell
+    /// (joints bent too far to tabulate, the rack beyond the travel) the terms are computed
+    /// in full. Building the tables takes about a tenth of a millisecond, so
+    /// [`Self::build`], which checks parameters, leaves them out.
+    pub fn tabulated(mut self) -> Self {
+        let cardan = CARDAN_TABLES.get_or_build(self.cardan, || self.cardan.tabulate());
+        let p = &self.parameters;
+        let rack = RACK_TABLES.get_or_build(RackKey(self.linkage, p.rack_mass, p.kingpin_inertia), || self.rack_table());
+        self.tables = Tables(Some(KinematicTables { cardan, rack }));
+        self
+    }
+
+    /// [`RackTerms`] over the travel and [`RACK_TABLE_MARGIN`] beyond, each to its
+    /// [`RACK_TABLE_TOLERANCE`] of its largest magnitude over the travel.
+    fn rack_table(&self) -> Option<Table<4>> {
+        let travel = self.parameters.travel_limit;
+        let terms = |s: f64| self.rack_terms(s).to_array();
+        let mut scale = [0.0f64; 4];
+        for k in 0..=20 {
+            let at = terms(travel * (k as f64 / 10.0 - 1.0));
+            for i in 0..4 {
+                scale[i] = scale[i].max(at[i].abs());
+            }
+        }
+        let tolerance = std::array::from_fn(|i| (RACK_TABLE_TOLERANCE[i] * scale[i]).max(f64::MIN_POSITIVE));
+        let reach = travel + RACK_TABLE_MARGIN;
+        Table::fit(0.0, (-reach, reach), RACK_TABLE_CELL, RACK_TABLE_DEPTH, terms, tolerance)
+    }
+
+    /// Whether [`Self::tabulated`] made this system's tables.
+    pub fn is_tabulated(&self) -> bool {
+        self.tables.0.is_some()
+    }
+
+    /// The Cardan joints' output angle and ratio at `theta_sw` for stepping: from the
+    /// table, or in full.
+    #[inline]
+    fn shaft_at(&self, steering_wheel_angle: f64) -> CardanKinematics {
+        self.tables
+            .0
+            .as_ref()
+            .and_then(|t| t.cardan.as_ref().as_ref()?.at(steering_wheel_angle))
+            .unwrap_or_else(|| self.cardan.drive_kinematics(steering_wheel_angle))
+    }
+
+    /// The rack equation's position-only terms at `s` for stepping: from the table, or in
+    /// full.
+    #[inline]
+    fn rack_terms_at(&self, rack_position: f64) -> RackTerms {
+        match self.tables.0.as_ref().and_then(|t| t.rack.as_ref().as_ref()?.at(rack_position)) {
+            Some(terms) => RackTerms::from_array(terms),
+            None => self.rack_terms(rack_position),
+        }
+    }
+
+    /// The rack equation's position-only terms at `s`, exact.
+    #[inline]
+    pub(super) fn rack_terms<T: Real>(&self, rack_position: T) -> RackTerms<T> {
+        let linkage = self.linkage.rates(rack_position);
+        let (m, dm) = self.rack_inertia(&linkage);
+        RackTerms { rate_left: linkage.left.rate, rate_right: linkage.right.rate, inverse_inertia: T::from(1.0) / m, half_inertia_slope: dm * 0.5 }
     }
 
     /// The smallest generalised rack inertia over the travel, kg.
@@ -609,18 +758,19 @@ impl SteeringSystem {
         penetration * (-rack_position.signum() * p.stop_stiffness) - engagement * p.stop_damping * rack_velocity
     }
 
-    /// Rack acceleration from the rack equation, given the output-shaft angle and speed, a
-    /// pinion-equivalent assist torque on the rack and the rack friction force.
+    /// Rack acceleration from the rack equation with its position-only `terms` at `s`,
+    /// given the output-shaft angle and speed, a pinion-equivalent assist torque on the rack
+    /// and the rack friction force. The kingpin moments act through the linkage's rates,
+    /// `F_ext = M_L delta_L' + M_R delta_R'` (virtual work).
     #[inline]
-    fn rack_balance<T: Real>(&self, output_angle: T, output_speed: T, s: T, s_dot: T, moments: (T, T), rack_assist: T, friction: T) -> RackBalance<T> {
-        let linkage = self.linkage.rates(s);
-        let (m, dm) = self.rack_inertia(&linkage);
+    #[allow(clippy::too_many_arguments)]
+    fn rack_balance<T: Real>(&self, terms: &RackTerms<T>, output_angle: T, output_speed: T, s: T, s_dot: T, moments: (T, T), rack_assist: T, friction: T) -> RackBalance<T> {
         let (gear_torque, gear_force) = self.gear.torque_and_rack_force(output_angle, output_speed, s, s_dot, rack_assist);
         let force = gear_force - s_dot * self.parameters.rack_damping - friction
-            + linkage.rack_force(moments.0, moments.1)
+            + (moments.0 * terms.rate_left + moments.1 * terms.rate_right)
             + self.stop_force(s, s_dot)
-            - dm * 0.5 * s_dot * s_dot;
-        RackBalance { acceleration: force / m, gear_torque }
+            - terms.half_inertia_slope * s_dot * s_dot;
+        RackBalance { acceleration: force * terms.inverse_inertia, gear_torque }
     }
 
     /// The assist's speed factors `G(V)`, `s(V)` at vehicle speed `V` (zeros without assist).
@@ -657,7 +807,7 @@ impl SteeringSystem {
     /// `bristles`, column and rack), the Cardan kinematics at its lower-column angle and what
     /// acts on the system.
     #[inline]
-    pub(super) fn balance<T: Real>(&self, y: &SVector<T, 9>, kin: &CardanKinematics<T>, bristles: (T, T), actions: &Actions<T>) -> Balance<T> {
+    pub(super) fn balance<T: Real>(&self, y: &SVector<T, 9>, kin: &CardanKinematics<T>, terms: &RackTerms<T>, bristles: (T, T), actions: &Actions<T>) -> Balance<T> {
         let omega_sw = y[1];
         let omega_c = if self.assist.is_some() { y[3] } else { omega_sw };
         let s_dot = y[5];
@@ -668,8 +818,8 @@ impl SteeringSystem {
         rates[0] = omega_sw;
         rates[4] = s_dot;
         let column = match &self.assist {
-            None => self.rigid_column(y, kin, column_friction, rack_friction, actions),
-            Some(law) => self.torsion_bar_column(law, y, kin, column_friction, rack_friction, actions),
+            None => self.rigid_column(y, kin, terms, column_friction, rack_friction, actions),
+            Some(law) => self.torsion_bar_column(law, y, kin, terms, column_friction, rack_friction, actions),
         };
         rates[1] = match actions.driver {
             Some(_) => column.wheel_acceleration,
@@ -691,10 +841,10 @@ impl SteeringSystem {
 
     /// [`Self::balance`] without assist: the steering wheel and the column are one body.
     #[inline]
-    fn rigid_column<T: Real>(&self, y: &SVector<T, 9>, kin: &CardanKinematics<T>, column_friction: T, rack_friction: T, actions: &Actions<T>) -> ColumnBalance<T> {
+    fn rigid_column<T: Real>(&self, y: &SVector<T, 9>, kin: &CardanKinematics<T>, terms: &RackTerms<T>, column_friction: T, rack_friction: T, actions: &Actions<T>) -> ColumnBalance<T> {
         let zero = T::from(0.0);
         let omega_sw = y[1];
-        let rack = self.rack_balance(kin.output_angle, kin.ratio * omega_sw, y[4], y[5], actions.moments, zero, rack_friction);
+        let rack = self.rack_balance(terms, kin.output_angle, kin.ratio * omega_sw, y[4], y[5], actions.moments, zero, rack_friction);
         let wheel_acceleration = match actions.driver {
             Some(torque) => (torque - omega_sw * self.parameters.steering_wheel_damping - column_friction - kin.ratio * rack.gear_torque) * self.inverse_wheel_inertia,
             None => zero,
@@ -711,6 +861,7 @@ impl SteeringSystem {
         law: &AssistLaw,
         y: &SVector<T, 9>,
         kin: &CardanKinematics<T>,
+        terms: &RackTerms<T>,
         column_friction: T,
         rack_friction: T,
         actions: &Actions<T>,
@@ -730,7 +881,7 @@ impl SteeringSystem {
             None => (demand, T::from(0.0)),
         };
         let split = self.split(assist);
-        let rack = self.rack_balance(kin.output_angle, kin.ratio * omega_c, y[4], y[5], actions.moments, split.rack, rack_friction);
+        let rack = self.rack_balance(terms, kin.output_angle, kin.ratio * omega_c, y[4], y[5], actions.moments, split.rack, rack_friction);
         let wheel_acceleration = match actions.driver {
             Some(torque) => (torque - omega_sw * p.steering_wheel_damping - torsion_bar) * self.inverse_wheel_inertia,
             None => T::from(0.0),
@@ -779,15 +930,14 @@ impl SteeringSystem {
                 // The output shaft follows the prescribed wheel: (angle, speed) at time t,
                 // evaluated in full at each substep's start and by series near it.
                 let path = |t: f64| angle + speed * t + 0.5 * acceleration * t * t;
-                let shaft = |anchor: &CardanAnchor, t: f64| {
-                    let kin = self.cardan.near(anchor, path(t));
+                let shaft = |t: f64| {
+                    let kin = self.shaft_at(path(t));
                     (kin.output_angle, kin.ratio * (speed + acceleration * t))
                 };
                 for k in 0..n {
                     let t0 = k as f64 * h;
-                    let anchor = self.cardan.anchor(path(t0));
                     // RK4 samples the start, the middle twice and the end of the step.
-                    let (start, middle, end) = (shaft(&anchor, t0), shaft(&anchor, t0 + 0.5 * h), shaft(&anchor, t0 + h));
+                    let (start, middle, end) = (shaft(t0), shaft(t0 + 0.5 * h), shaft(t0 + h));
                     y = rk4_step(&y, h, |tau, y| {
                         let (theta_o, omega_o) = if tau == 0.0 {
                             start
@@ -796,7 +946,7 @@ impl SteeringSystem {
                         } else {
                             end
                         };
-                        let rack = self.rack_balance(theta_o, omega_o, y[0], y[1], moments.at(t0 + tau), 0.0, 0.0);
+                        let rack = self.rack_balance(&self.rack_terms_at(y[0]), theta_o, omega_o, y[0], y[1], moments.at(t0 + tau), 0.0, 0.0);
                         Vector2::new(y[1], rack.acceleration)
                     });
                 }
@@ -807,11 +957,10 @@ impl SteeringSystem {
                 let mut y = Vector4::new(state.steering_wheel_angle, state.steering_wheel_speed, state.rack_position, state.rack_velocity);
                 for k in 0..n {
                     let t0 = k as f64 * h;
-                    let anchor = self.cardan.anchor(y[0]);
                     y = rk4_step(&y, h, |tau, y| {
                         let t = t0 + tau;
-                        let kin = self.cardan.near(&anchor, y[0]);
-                        let rack = self.rack_balance(kin.output_angle, kin.ratio * y[1], y[2], y[3], moments.at(t), 0.0, 0.0);
+                        let kin = self.shaft_at(y[0]);
+                        let rack = self.rack_balance(&self.rack_terms_at(y[2]), kin.output_angle, kin.ratio * y[1], y[2], y[3], moments.at(t), 0.0, 0.0);
                         let wheel_acceleration =
                             (torque + rate * t - p.steering_wheel_damping * y[1] - kin.ratio * rack.gear_torque) * self.inverse_wheel_inertia;
                         Vector4::new(y[1], wheel_acceleration, y[3], rack.acceleration)
@@ -842,17 +991,16 @@ impl SteeringSystem {
         let column = if self.assist.is_some() { 2 } else { 0 };
         for k in 0..n {
             let t0 = k as f64 * h;
-            let anchor = self.cardan.anchor(y[column]);
             let bristles = SubstepAnchors::of(self, &y, moments);
             y = rk4_step(&y, h, |tau, y| {
                 let t = t0 + tau;
-                let kin = self.cardan.near(&anchor, y[column]);
+                let kin = self.shaft_at(y[column]);
                 let (driver, path_acceleration) = match drive {
                     Drive::Angle { acceleration, .. } => (None, acceleration),
                     Drive::Torque { torque, rate } => (Some(torque + rate * t), 0.0),
                 };
                 let actions = Actions { driver, path_acceleration, moments: moments.at(t), external: moments.external_assist, speed: bristles.speed };
-                self.balance(y, &kin, bristles.friction.at(self, y[column], y[4]), &actions).rates
+                self.balance(y, &kin, &self.rack_terms_at(y[4]), bristles.friction.at(self, y[column], y[4]), &actions).rates
             });
             // The column of the end of the substep (the steering wheel's without assist).
             let column_end = if self.assist.is_some() { y[2] } else { y[0] };
@@ -1094,7 +1242,7 @@ impl SteeringSystem {
             let gear_torque = self.gear.torque(kin.output_angle, kin.ratio * speed, y[4], y[5]);
             (gear_torque, kin.ratio * gear_torque, zero, zero, zero)
         } else {
-            let b = self.balance(y, kin, (y[7], y[8]), &self.actions(wheel, loads));
+            let b = self.balance(y, kin, &self.rack_terms(y[4]), (y[7], y[8]), &self.actions(wheel, loads));
             (b.gear_torque, b.torsion_bar_torque, b.assist_torque, b.column_friction, b.rack_friction)
         };
         let p = &self.parameters;
@@ -1649,5 +1797,121 @@ mod friction_step_tests {
                 assert!((column - 0.5).abs() < 1e-3 && (rack - 250.0).abs() < 0.5, "h = {h}: {column} N.m, {rack} N");
             }
         }
+    }
+}
+
+/// The tabulated kinematics ([`SteeringSystem::tabulated`]) against the exact ones they
+/// stand for: the rack terms point by point, and whole runs stepped both ways.
+#[cfg(test)]
+mod table_tests {
+    use super::*;
+
+    fn parameters(f: impl FnOnce(&mut Parameters)) -> Parameters {
+        let mut p = Parameters::default();
+        f(&mut p);
+        p
+    }
+
+    /// The manual default, a longer arm on a shorter tie rod with no kingpin inertia (the
+    /// rack mass alone), and every feature on.
+    fn cases() -> Vec<(&'static str, Parameters)> {
+        vec![
+            ("manual default", Parameters::default()),
+            ("other linkage", parameters(|p| {
+                p.arm_length = 0.16;
+                p.tie_rod_length = 0.28;
+                p.kingpin_inertia = 0.0;
+                p.bend_angle_1 = 35f64.to_radians();
+            })),
+            ("featured", parameters(|p| {
+                p.assist_type = 1.0;
+                p.column_friction_torque = 0.5;
+                p.rack_friction_force = 250.0;
+                p.assist_active_damping = 0.3;
+                p.pinion_radius_end = 0.0065;
+                p.variable_ratio_start = 0.02;
+                p.variable_ratio_end = 0.05;
+            })),
+        ]
+    }
+
+    #[test]
+    fn the_rack_table_is_the_exact_terms_to_its_tolerance_over_the_travel() {
+        for (name, p) in cases() {
+            let system = SteeringSystem::build(&p).unwrap().tabulated();
+            let table = system.tables.0.as_ref().unwrap().rack.as_ref().as_ref().expect("a rack table");
+            let travel = p.travel_limit;
+            assert!((0..=1000).all(|k| table.at(travel * (k as f64 / 500.0 - 1.0)).is_some()), "{name}: a cell within the travel left out");
+            let n = 50_000;
+            let exact: Vec<[f64; 4]> = (0..n).map(|k| system.rack_terms(-travel + 2.0 * travel * (k as f64 + 0.291) / n as f64).to_array()).collect();
+            let scale: [f64; 4] = std::array::from_fn(|i| exact.iter().map(|t| t[i].abs()).fold(0.0, f64::max));
+            let mut worst = [0.0f64; 4];
+            for (k, exact) in exact.iter().enumerate() {
+                let tabled = system.rack_terms_at(-travel + 2.0 * travel * (k as f64 + 0.291) / n as f64).to_array();
+                for i in 0..4 {
+                    worst[i] = worst[i].max((tabled[i] - exact[i]).abs() / scale[i].max(f64::MIN_POSITIVE));
+                }
+            }
+            assert!(worst.iter().all(|&e| e <= 1e-13), "{name}: relative errors {worst:?} in {} cells", table.size().0);
+            // Beyond the table the terms are the exact ones.
+            let beyond = travel + RACK_TABLE_MARGIN + 0.001;
+            assert_eq!(system.rack_terms_at(beyond).to_array().map(f64::to_bits), system.rack_terms(beyond).to_array().map(f64::to_bits));
+        }
+    }
+
+    /// Steps `system` over a 20 s swept sine (angle input) or a torque sweep with the
+    /// wheels' kingpin moments fed back, returning the largest wheel angles reached.
+    fn run(system: &SteeringSystem, torque_input: bool) -> Vec<(f64, f64)> {
+        let h = 1e-3;
+        let mut state = system.rest_state(0.0, &Loads::default()).unwrap();
+        (0..20_000)
+            .map(|k| {
+                let t = k as f64 * h;
+                let phase = std::f64::consts::TAU * (0.2 * t + 0.09 * t * t);
+                let rate = std::f64::consts::TAU * (0.2 + 0.18 * t);
+                let drive = if torque_input {
+                    Drive::Torque { torque: 4.0 * phase.sin(), rate: 4.0 * phase.cos() * rate }
+                } else {
+                    Drive::Angle { angle: 1.5 * phase.sin(), speed: 1.5 * phase.cos() * rate, acceleration: 0.0 }
+                };
+                let wheels = system.linkage.kinematics(state.rack_position);
+                let moments = Loads::new(-300.0 * wheels.left.angle, -300.0 * wheels.right.angle);
+                state = system.step(&state, drive, &moments, h).unwrap();
+                let wheels = system.linkage.kinematics(state.rack_position);
+                (wheels.left.angle, wheels.right.angle)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn stepping_on_the_tables_follows_the_exact_kinematics_to_rounding() {
+        for (name, p) in cases() {
+            let exact = SteeringSystem::build(&p).unwrap();
+            let tabled = exact.clone().tabulated();
+            for torque_input in [false, true] {
+                let (a, b) = (run(&exact, torque_input), run(&tabled, torque_input));
+                let worst = a.iter().zip(&b).map(|(a, b)| (a.0 - b.0).abs().max((a.1 - b.1).abs())).fold(0.0, f64::max);
+                let reached = a.iter().map(|a| a.0.abs()).fold(0.0, f64::max);
+                assert!(reached > 0.05, "{name}: the run steers ({reached} rad)");
+                assert!(worst <= 1e-12, "{name}, torque input {torque_input}: wheel angles differ by {worst:e} rad");
+            }
+        }
+    }
+
+    #[test]
+    fn tables_are_shared_while_the_kinematics_stay_and_rebuilt_when_they_change() {
+        // (Cardan table shared, rack table shared) after one parameter change.
+        let shared = |p: Parameters| {
+            let before = SteeringSystem::build(&Parameters::default()).unwrap().tabulated();
+            let after = SteeringSystem::build(&p).unwrap().tabulated();
+            let (b, a) = (before.tables.0.unwrap(), after.tables.0.unwrap());
+            (Arc::ptr_eq(&b.cardan, &a.cardan), Arc::ptr_eq(&b.rack, &a.rack))
+        };
+        assert_eq!(shared(parameters(|p| p.gear_damping *= 2.0)), (true, true));
+        assert_eq!(shared(parameters(|p| p.assist_gain = 3.0)), (true, true));
+        assert_eq!(shared(parameters(|p| p.rack_mass *= 2.0)), (true, false));
+        assert_eq!(shared(parameters(|p| p.kingpin_inertia *= 2.0)), (true, false));
+        assert_eq!(shared(parameters(|p| p.tie_rod_length += 0.001)), (true, false));
+        assert_eq!(shared(parameters(|p| p.phase_angle += 0.1)), (false, true));
     }
 }

@@ -13,6 +13,7 @@ pub mod outputs;
 pub mod params;
 pub mod scalar;
 pub mod states;
+pub mod tabulated;
 
 pub use continuous::Steer;
 pub use states::{Anchors, ContinuousState, Direction, CONTINUOUS_STATES, RACK_POSITION, STATE_NAMES};
