@@ -8,11 +8,10 @@
 //! angles never jump at the branch cuts of `atan`.
 //!
 //! The exact kinematics ([`DoubleCardan::kinematics`], [`DoubleCardan::drive_kinematics`])
-//! are generic over the scalar ([`Real`]) for their directional derivatives; the anchor and
-//! its series ([`DoubleCardan::anchor`], [`DoubleCardan::near`]) are the simulation's `f64`
-//! shortcut.
+//! are generic over the scalar ([`Real`]) for their directional derivatives; the table
+//! ([`DoubleCardan::tabulate`], [`CardanTable`]) is the simulation's `f64` shortcut.
 
-use super::scalar::{small_rotation, Real};
+use super::scalar::Real;
 use super::tabulated::Table;
 
 /// Coarse cells per half turn of a Cardan table, and how many times each may be halved
@@ -51,43 +50,6 @@ pub struct DoubleCardan {
     /// the offsets removed from the outputs.
     first_correction_at_centre: f64,
     total_correction_at_centre: f64,
-    /// The output direction and the total correction on a grid of steering-wheel angles over
-    /// half a turn from straight ahead (both repeat every 180 deg), for
-    /// [`DoubleCardan::anchor`]; the first point is straight ahead itself, so there the
-    /// anchor's output angle is exactly zero.
-    grid: [GridPoint; GRID_POINTS],
-}
-
-/// Grid points of [`DoubleCardan::anchor`] over half a turn of the steering wheel: 11.25 deg
-/// apart, over which the correction changes by under 0.02 rad with the default bends (by
-/// `|i_u - 1|` per radian), inside what [`small_rotation`] takes. A power of two, so the
-/// grid index of any angle is a mask.
-const GRID_POINTS: usize = 16;
-/// Grid points per radian of steering-wheel angle.
-const GRID_PER_RADIAN: f64 = GRID_POINTS as f64 / std::f64::consts::PI;
-
-/// The output direction `re + i im` (unnormalised) and its argument, the total correction
-/// `theta3 - theta - delta` (rad), at one grid angle.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct GridPoint {
-    re: f64,
-    im: f64,
-    correction: f64,
-}
-
-/// How far from its anchor [`DoubleCardan::near`] evaluates by series, rad.
-pub const NEAR_ANGLE: f64 = 0.05;
-
-/// The full kinematics at one steering-wheel angle, kept for evaluations near it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CardanAnchor {
-    angle: f64,
-    sin: f64,
-    cos: f64,
-    re: f64,
-    im: f64,
-    correction: f64,
-    ratio: f64,
 }
 
 /// The output direction relative to `theta + delta`, unnormalised, and the shaft ratio.
@@ -129,30 +91,11 @@ impl DoubleCardan {
             initial_angle,
             first_correction_at_centre: 0.0,
             total_correction_at_centre: 0.0,
-            grid: [GridPoint::default(); GRID_POINTS],
         };
         let (s, c) = initial_angle.sin_cos();
         joints.first_correction_at_centre = joint_correction(s, c, joints.cos_bend_1);
         joints.total_correction_at_centre = joints.output_shaft(s, c).total_correction;
-        joints.grid = std::array::from_fn(|k| {
-            let (s, c) = (k as f64 / GRID_PER_RADIAN + initial_angle).sin_cos();
-            let terms = joints.output_terms(s, c);
-            GridPoint { re: terms.re, im: terms.im, correction: terms.im.atan2(terms.re) }
-        });
         joints
-    }
-
-    /// The total correction at steering-wheel angle `theta_sw` with output terms `terms`: the
-    /// grid point's (at `theta_sw` truncated to the grid, modulo half a turn) plus the small
-    /// rotation from there by series, exact to rounding and with no `atan2`; farther, the
-    /// `atan2`.
-    #[inline]
-    fn correction_at(&self, steering_wheel_angle: f64, terms: &OutputTerms<f64>) -> f64 {
-        let point = &self.grid[(steering_wheel_angle * GRID_PER_RADIAN) as i64 as usize & (GRID_POINTS - 1)];
-        match small_rotation(terms.re, terms.im, point.re, point.im) {
-            Some(change) => point.correction + change,
-            None => terms.im.atan2(terms.re),
-        }
     }
 
     /// The output shaft at the input-yoke angle whose sine and cosine are `s`, `c`, with
@@ -187,55 +130,6 @@ impl DoubleCardan {
         let one = T::from(1.0);
         let ratio = T::from(self.cos_bend_1 * self.cos_bend_2) / ((one - c * self.sin2_bend_1 * c) * (one - sin2_x * self.sin2_bend_2));
         OutputTerms { re: cr * c3 + sr * s3, im: cr * s3 - sr * c3, ratio }
-    }
-
-    /// The full kinematics at `theta_sw`, kept to evaluate angles near it cheaply with
-    /// [`Self::near`]: one `sin_cos`, the correction from its grid point (no `atan2`).
-    #[inline]
-    pub fn anchor(&self, steering_wheel_angle: f64) -> CardanAnchor {
-        let (sin, cos) = (steering_wheel_angle + self.initial_angle).sin_cos();
-        let terms = self.output_terms(sin, cos);
-        let correction = self.correction_at(steering_wheel_angle, &terms);
-        CardanAnchor { angle: steering_wheel_angle, sin, cos, re: terms.re, im: terms.im, correction, ratio: terms.ratio }
-    }
-
-    /// [`Self::drive_kinematics`] at `theta_sw` near an anchor, to rounding: within
-    /// `NEAR_ANGLE` of it, `sin` and `cos` follow from the anchor's by the angle-addition
-    /// formulas with the Taylor series of the small difference, and the change of the
-    /// output correction is the argument of the two directions' quotient, a small angle
-    /// whose `atan` series converges to machine precision in six terms. Farther away, or
-    /// when the correction changes by more than `NEAR_ANGLE`, the full evaluation.
-    #[inline]
-    pub fn near(&self, anchor: &CardanAnchor, steering_wheel_angle: f64) -> CardanKinematics {
-        let d = steering_wheel_angle - anchor.angle;
-        if d == 0.0 {
-            return CardanKinematics {
-                intermediate_angle: f64::NAN,
-                output_angle: steering_wheel_angle + (anchor.correction - self.total_correction_at_centre),
-                ratio: anchor.ratio,
-            };
-        }
-        if !(d.abs() <= NEAR_ANGLE) {
-            return self.drive_kinematics(steering_wheel_angle);
-        }
-        let d2 = d * d;
-        // sin d and cos d to |d|^9 / 9! and |d|^10 / 10!: below 1e-17 for |d| <= 0.05. The
-        // coefficients are reciprocals (a product, not a division, per term).
-        const S: [f64; 4] = [1.0 / 6.0, 1.0 / 20.0, 1.0 / 42.0, 1.0 / 72.0];
-        const C: [f64; 5] = [1.0 / 2.0, 1.0 / 12.0, 1.0 / 30.0, 1.0 / 56.0, 1.0 / 90.0];
-        let sin_d = d * (1.0 - d2 * S[0] * (1.0 - d2 * S[1] * (1.0 - d2 * S[2] * (1.0 - d2 * S[3]))));
-        let cos_d = 1.0 - d2 * C[0] * (1.0 - d2 * C[1] * (1.0 - d2 * C[2] * (1.0 - d2 * C[3] * (1.0 - d2 * C[4]))));
-        let s = anchor.sin * cos_d + anchor.cos * sin_d;
-        let c = anchor.cos * cos_d - anchor.sin * sin_d;
-        let terms = self.output_terms(s, c);
-        let Some(change) = small_rotation(terms.re, terms.im, anchor.re, anchor.im) else {
-            return self.drive_kinematics(steering_wheel_angle);
-        };
-        CardanKinematics {
-            intermediate_angle: f64::NAN,
-            output_angle: steering_wheel_angle + ((anchor.correction + change) - self.total_correction_at_centre),
-            ratio: terms.ratio,
-        }
     }
 
     /// The output angle's correction `theta_o - theta_sw` and the shaft ratio at `theta_sw`
@@ -329,23 +223,6 @@ mod tests {
             unwrap(x, (j.cos_bend_2 * x.tan()).atan())
         };
         theta3(theta_sw + j.initial_angle) - theta3(j.initial_angle)
-    }
-
-    #[test]
-    fn near_an_anchor_the_series_give_the_full_kinematics_to_rounding() {
-        for (b1, b2, phase) in [(20.0, 30.0, 0.0), (35.0, 10.0, 70.0), (45.0, 45.0, 13.0)] {
-            let j = DoubleCardan::new(deg(b1), deg(b2), deg(phase), deg(4.0), deg(60.0));
-            for k in -50..=50 {
-                let anchor_angle = k as f64 * 0.37;
-                let anchor = j.anchor(anchor_angle);
-                for d in [0.0, 1e-7, -3e-4, 2e-3, -0.011, 0.049, -0.05, 0.2] {
-                    let near = j.near(&anchor, anchor_angle + d);
-                    let full = j.drive_kinematics(anchor_angle + d);
-                    assert!((near.output_angle - full.output_angle).abs() < 4e-15 * (1.0 + full.output_angle.abs()), "{b1} {b2} at {anchor_angle} + {d}: {} vs {}", near.output_angle, full.output_angle);
-                    assert!((near.ratio - full.ratio).abs() < 4e-15, "ratio at {anchor_angle} + {d}");
-                }
-            }
-        }
     }
 
     #[test]
