@@ -5,7 +5,6 @@
 use std::borrow::Cow;
 
 use super::state_machine::{Interface, ModelState};
-use crate::model::linkage::WheelAngleCache;
 use crate::model::{Anchors, ContinuousState, OutputId, RACK_POSITION, ParameterId, Drive, Loads, Outputs, Parameters, State, StepError, SteeringSystem};
 
 /// The driver's input mode (variable driver.mode).
@@ -89,13 +88,23 @@ pub struct Simulation {
     /// then the angle input is where the last step left the steering wheel.
     pub angle_input_fresh: bool,
     pub(super) outputs: Option<Outputs>,
-    /// The wheel angles' anchor and last result, so reading the wheel angles after a step
-    /// costs the linkage alone (no result depends on it).
-    pub(super) wheel_angles: WheelAngleCache,
     /// Model Exchange: the continuous states the host integrates, and the friction's
     /// anchors (moved at completed integrator steps and events).
     pub continuous: ContinuousState,
     pub anchors: Anchors,
+    /// The wheel angles last read and the rack position (its bits) they are of, so the
+    /// second of the two reads a master makes per step costs nothing.
+    pub(super) last_wheel_angles: LastWheelAngles,
+}
+
+/// A function of its rack position alone: never makes two simulations differ.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct LastWheelAngles(Option<(u64, (f64, f64))>);
+
+impl PartialEq for LastWheelAngles {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl Simulation {
@@ -123,9 +132,9 @@ impl Default for Simulation {
             last_mode: None,
             angle_input_fresh: true,
             outputs: None,
-            wheel_angles: WheelAngleCache::default(),
             continuous: ContinuousState::default(),
             anchors: Anchors::default(),
+            last_wheel_angles: LastWheelAngles::default(),
         }
     }
 }
@@ -350,7 +359,11 @@ impl Simulation {
         if let Some(system) = &self.system {
             // Model Exchange reports the host's rack position.
             let s = if self.interface.is_model_exchange() { self.continuous[RACK_POSITION] } else { self.state.rack_position };
-            let (left, right) = system.linkage().wheel_angles(&mut self.wheel_angles, s);
+            let (left, right) = match self.last_wheel_angles.0 {
+                Some((bits, angles)) if bits == s.to_bits() => angles,
+                _ => system.wheel_angles(s),
+            };
+            self.last_wheel_angles.0 = Some((s.to_bits(), (left, right)));
             if left.is_finite() && right.is_finite() {
                 return Ok((left, right));
             }
@@ -477,7 +490,6 @@ impl Simulation {
         self.last_mode = None;
         self.angle_input_fresh = true;
         self.outputs = None;
-        self.wheel_angles = WheelAngleCache::default();
         Ok(())
     }
 

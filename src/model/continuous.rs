@@ -134,7 +134,7 @@ impl SteeringSystem {
     /// wheel is the filtered one (`theta_sw`, `omega_sw` of `x`, `alpha_sw` of the filter).
     pub fn continuous_outputs(&self, x: &ContinuousState, anchors: &Anchors, steer: Steer, loads: &Loads) -> Outputs {
         let knowns = self.knowns(x, anchors, steer, loads, &Direction::default(), |v, _| v);
-        self.outputs_of(&knowns.y, self.wheel_motion(&knowns), &knowns.loads, |v| v)
+        self.with_wheel_angles(self.outputs_of(&knowns.y, self.wheel_motion(&knowns), &knowns.loads, |v| v))
     }
 
     /// The anchors after a completed integrator step (or an event) at `x`: the friction

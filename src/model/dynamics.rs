@@ -263,13 +263,22 @@ pub struct SteeringSystem {
 struct KinematicTables {
     /// The Cardan joints' output angle and ratio at a steering-wheel angle.
     cardan: Arc<Option<CardanTable>>,
-    /// [`RackTerms`] at a rack position, in the order of [`RackTerms::to_array`].
-    rack: Arc<Option<Table<4>>>,
+    /// What depends on the rack position.
+    rack: Arc<RackTables>,
+}
+
+/// The tables of the rack position, each None where it could not be tabulated.
+struct RackTables {
+    /// [`RackTerms`], in the order of [`RackTerms::to_array`].
+    terms: Option<Table<4>>,
+    /// The wheel angles (left, right).
+    wheels: Option<Table<2>>,
 }
 
 /// The tables, if built: equal whenever the parameters are (they are a function of them).
+/// One reference count for both, so a copy of the system (a saved FMU state) counts once.
 #[derive(Clone, Default)]
-struct Tables(Option<KinematicTables>);
+struct Tables(Option<Arc<KinematicTables>>);
 
 /// What the rack table is a function of: the linkage, the rack mass and the kingpin
 /// inertia.
@@ -280,7 +289,7 @@ struct RackKey(TieRodLinkage, f64, f64);
 /// the joints' angles keeps its rack table; a change of a damping or an assist gain, or a
 /// new instance of the same car, builds none).
 static CARDAN_TABLES: Shelf<DoubleCardan, Option<CardanTable>> = Shelf::new();
-static RACK_TABLES: Shelf<RackKey, Option<Table<4>>> = Shelf::new();
+static RACK_TABLES: Shelf<RackKey, RackTables> = Shelf::new();
 
 impl PartialEq for Tables {
     fn eq(&self, _: &Self) -> bool {
@@ -292,7 +301,7 @@ impl std::fmt::Debug for Tables {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match &self.0 {
             None => f.write_str("exact"),
-            Some(t) => write!(f, "tabulated (cardan: {}, rack: {})", t.cardan.is_some(), t.rack.is_some()),
+            Some(t) => write!(f, "tabulated (cardan: {}, rack: {}, wheels: {})", t.cardan.is_some(), t.rack.terms.is_some(), t.rack.wheels.is_some()),
         }
     }
 }
@@ -311,6 +320,8 @@ const RACK_TABLE_MARGIN: f64 = 5.0e-3;
 /// of the travel is some 2e-14 of their scale; it enters the rack equation times
 /// `s_dot^2`.
 const RACK_TABLE_TOLERANCE: [f64; 4] = [2e-14, 2e-14, 2e-14, 5e-14];
+/// What the wheel-angle table may differ from the exact angles by, rad.
+const WHEEL_ANGLE_TOLERANCE: f64 = 1e-14;
 
 /// The position-only terms of the rack equation at one rack position: the linkage's rates
 /// `delta_L'`, `delta_R'` (rad/m), `1 / M(s)` (1/kg) and `M'(s) / 2` (kg/m).
@@ -574,14 +585,15 @@ impl SteeringSystem {
     pub fn tabulated(mut self) -> Self {
         let cardan = CARDAN_TABLES.get_or_build(self.cardan, || self.cardan.tabulate());
         let p = &self.parameters;
-        let rack = RACK_TABLES.get_or_build(RackKey(self.linkage, p.rack_mass, p.kingpin_inertia), || self.rack_table());
-        self.tables = Tables(Some(KinematicTables { cardan, rack }));
+        let rack = RACK_TABLES.get_or_build(RackKey(self.linkage, p.rack_mass, p.kingpin_inertia), || self.rack_tables());
+        self.tables = Tables(Some(Arc::new(KinematicTables { cardan, rack })));
         self
     }
 
-    /// [`RackTerms`] over the travel and [`RACK_TABLE_MARGIN`] beyond, each to its
-    /// [`RACK_TABLE_TOLERANCE`] of its largest magnitude over the travel.
-    fn rack_table(&self) -> Option<Table<4>> {
+    /// [`RackTerms`] and the wheel angles over the travel and [`RACK_TABLE_MARGIN`] beyond:
+    /// each term to its [`RACK_TABLE_TOLERANCE`] of its largest magnitude over the travel,
+    /// the wheel angles to [`WHEEL_ANGLE_TOLERANCE`].
+    fn rack_tables(&self) -> RackTables {
         let travel = self.parameters.travel_limit;
         let terms = |s: f64| self.rack_terms(s).to_array();
         let mut scale = [0.0f64; 4];
@@ -593,7 +605,37 @@ impl SteeringSystem {
         }
         let tolerance = std::array::from_fn(|i| (RACK_TABLE_TOLERANCE[i] * scale[i]).max(f64::MIN_POSITIVE));
         let reach = travel + RACK_TABLE_MARGIN;
-        Table::fit(0.0, (-reach, reach), RACK_TABLE_CELL, RACK_TABLE_DEPTH, terms, tolerance)
+        let wheels = |s: f64| {
+            let k = self.linkage.kinematics(s);
+            [k.left.angle, k.right.angle]
+        };
+        RackTables {
+            terms: Table::fit(0.0, (-reach, reach), RACK_TABLE_CELL, RACK_TABLE_DEPTH, terms, tolerance),
+            wheels: Table::fit(0.0, (-reach, reach), RACK_TABLE_CELL, RACK_TABLE_DEPTH, wheels, [WHEEL_ANGLE_TOLERANCE; 2]),
+        }
+    }
+
+    /// Both wheel angles at rack position `s` (left, right), rad, as every output of the
+    /// simulation reports them: from the table, or in full. Exactly zero at straight ahead.
+    #[inline]
+    pub fn wheel_angles(&self, rack_position: f64) -> (f64, f64) {
+        match self.tables.0.as_ref().and_then(|t| t.rack.wheels.as_ref()?.at(rack_position)) {
+            Some([left, right]) => (left, right),
+            None => {
+                let k = self.linkage.kinematics(rack_position);
+                (k.left.angle, k.right.angle)
+            }
+        }
+    }
+
+    /// `outputs` with the wheel angles of [`Self::wheel_angles`], so that an output read
+    /// alone and read with the others is the same to the bit.
+    pub(super) fn with_wheel_angles(&self, mut outputs: Outputs) -> Outputs {
+        let (left, right) = self.wheel_angles(outputs.rack_position);
+        outputs.wheel_angle_left = left;
+        outputs.wheel_angle_right = right;
+        outputs.wheel_angle_mean = (left + right) * 0.5;
+        outputs
     }
 
     /// Whether [`Self::tabulated`] made this system's tables.
@@ -616,7 +658,7 @@ impl SteeringSystem {
     /// full.
     #[inline]
     fn rack_terms_at(&self, rack_position: f64) -> RackTerms {
-        match self.tables.0.as_ref().and_then(|t| t.rack.as_ref().as_ref()?.at(rack_position)) {
+        match self.tables.0.as_ref().and_then(|t| t.rack.terms.as_ref()?.at(rack_position)) {
             Some(terms) => RackTerms::from_array(terms),
             None => self.rack_terms(rack_position),
         }
@@ -1153,7 +1195,7 @@ impl SteeringSystem {
     /// What the model reports for `state` under `drive` and `moments`. In angle input the
     /// steering wheel's angle, speed and acceleration are the drive's.
     pub fn outputs(&self, state: &State, drive: Drive, moments: &Loads) -> Outputs {
-        self.communication_outputs(state, drive, moments, &Direction::default(), |value, _| value, |x| x)
+        self.with_wheel_angles(self.communication_outputs(state, drive, moments, &Direction::default(), |value, _| value, |x| x))
     }
 
     /// The derivatives of [`Self::outputs`] along the input part of `direction` (the
@@ -1836,10 +1878,10 @@ mod table_tests {
     }
 
     #[test]
-    fn the_rack_table_is_the_exact_terms_to_its_tolerance_over_the_travel() {
+    fn the_rack_tables_are_the_exact_terms_and_wheel_angles_to_their_tolerance_over_the_travel() {
         for (name, p) in cases() {
             let system = SteeringSystem::build(&p).unwrap().tabulated();
-            let table = system.tables.0.as_ref().unwrap().rack.as_ref().as_ref().expect("a rack table");
+            let table = system.tables.0.as_ref().unwrap().rack.terms.as_ref().expect("a rack table");
             let travel = p.travel_limit;
             assert!((0..=1000).all(|k| table.at(travel * (k as f64 / 500.0 - 1.0)).is_some()), "{name}: a cell within the travel left out");
             let n = 50_000;
@@ -1853,6 +1895,16 @@ mod table_tests {
                 }
             }
             assert!(worst.iter().all(|&e| e <= 1e-13), "{name}: relative errors {worst:?} in {} cells", table.size().0);
+            // The wheel angles: to rounding of the exact ones, and exactly zero at straight ahead.
+            let worst_angle = (0..n)
+                .map(|k| {
+                    let s = -travel + 2.0 * travel * (k as f64 + 0.291) / n as f64;
+                    let (exact, tabled) = (system.linkage.kinematics(s), system.wheel_angles(s));
+                    (tabled.0 - exact.left.angle).abs().max((tabled.1 - exact.right.angle).abs())
+                })
+                .fold(0.0, f64::max);
+            assert!(worst_angle <= 1e-14, "{name}: wheel angles off by {worst_angle:e} rad");
+            assert_eq!(system.wheel_angles(0.0), (0.0, 0.0));
             // Beyond the table the terms are the exact ones.
             let beyond = travel + RACK_TABLE_MARGIN + 0.001;
             assert_eq!(system.rack_terms_at(beyond).to_array().map(f64::to_bits), system.rack_terms(beyond).to_array().map(f64::to_bits));
@@ -1904,7 +1956,7 @@ mod table_tests {
         let shared = |p: Parameters| {
             let before = SteeringSystem::build(&Parameters::default()).unwrap().tabulated();
             let after = SteeringSystem::build(&p).unwrap().tabulated();
-            let (b, a) = (before.tables.0.unwrap(), after.tables.0.unwrap());
+            let (b, a) = (before.tables.0.as_deref().unwrap().clone(), after.tables.0.as_deref().unwrap().clone());
             (Arc::ptr_eq(&b.cardan, &a.cardan), Arc::ptr_eq(&b.rack, &a.rack))
         };
         assert_eq!(shared(parameters(|p| p.gear_damping *= 2.0)), (true, true));

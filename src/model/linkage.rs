@@ -161,23 +161,6 @@ pub struct WheelAnchor {
     right: ArmAnchor,
 }
 
-/// What [`TieRodLinkage::wheel_angles`] keeps between calls: the last anchor, and the last
-/// rack position (its bits) with its wheel angles. Every anchor is a function of its grid
-/// point alone and the last result one of its rack position, so the cache never changes a
-/// result: two caches always compare equal, and a copy, a restored state or a new instance
-/// gives the same values.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct WheelAngleCache {
-    anchor: Option<WheelAnchor>,
-    last: Option<(u64, f64, f64)>,
-}
-
-impl PartialEq for WheelAngleCache {
-    fn eq(&self, _: &Self) -> bool {
-        true
-    }
-}
-
 /// The angle of the arm `(x, y)` of `side` from its straight-ahead direction, rad (one
 /// `atan2`).
 #[inline]
@@ -418,26 +401,6 @@ impl TieRodLinkage {
         WheelAnchor { index, left: self.arm_anchor(&self.left, at), right: self.arm_anchor(&self.right, at) }
     }
 
-    /// Both wheel angles (left, right) at rack position `s` (m), rad: the values
-    /// [`Self::kinematics`] gives, bit for bit, without the derivatives and with the anchor
-    /// (and the last result) kept in `cache`, so a wheel angle costs no `atan2` while the rack
-    /// stays near its grid point.
-    pub fn wheel_angles(&self, cache: &mut WheelAngleCache, rack_position: f64) -> (f64, f64) {
-        if let Some((bits, left, right)) = cache.last {
-            if bits == rack_position.to_bits() {
-                return (left, right);
-            }
-        }
-        let anchor = match cache.anchor {
-            Some(anchor) if anchor.index == Self::anchor_index(rack_position) => anchor,
-            _ => self.wheel_anchor(rack_position),
-        };
-        let angle = |side: &Side, anchor: &ArmAnchor| angle_near(side, anchor, Self::arm(side, &self.triangle(side, rack_position)));
-        let (left, right) = (angle(&self.left, &anchor.left), angle(&self.right, &anchor.right));
-        *cache = WheelAngleCache { anchor: Some(anchor), last: Some((rack_position.to_bits(), left, right)) };
-        (left, right)
-    }
-
     /// Both wheel angles and their derivatives at rack position `s` (m, positive = left).
     /// Each angle is its anchor's (at the grid point of `s`) plus the small rotation from
     /// there by series ([`small_rotation`]), exact to rounding.
@@ -565,16 +528,12 @@ mod tests {
     }
 
     #[test]
-    fn anchored_wheel_angles_are_the_direct_ones_to_rounding_and_cached_ones_bit_for_bit() {
+    fn anchored_wheel_angles_are_the_direct_ones_to_rounding() {
         let l = default_linkage();
-        let mut cache = WheelAngleCache::default();
-        // Forward, backward and jumping across the grid: the cache never changes a bit.
         let positions: Vec<f64> = (-800..=800).map(|k| k as f64 * 1e-4).chain((0..400).map(|k| ((k * 37) % 161 - 80) as f64 * 1e-3 + 1e-7)).collect();
         for s in positions {
             let kin = l.kinematics(s);
-            let (left, right) = l.wheel_angles(&mut cache, s);
-            assert_eq!((left.to_bits(), right.to_bits()), (kin.left.angle.to_bits(), kin.right.angle.to_bits()), "s = {s}");
-            for (side, angle) in [(&l.left, left), (&l.right, right)] {
+            for (side, angle) in [(&l.left, kin.left.angle), (&l.right, kin.right.angle)] {
                 let direct = angle_from_centre(side, TieRodLinkage::arm(side, &l.triangle(side, s)));
                 assert!((angle - direct).abs() <= 1e-15 * direct.abs().max(1.0), "s = {s}: {angle} vs {direct}");
             }

@@ -27,7 +27,7 @@
 //! term is the function's value there, exactly: a table centred on a point where the
 //! function is zero (straight ahead) gives exactly zero there.
 
-use std::sync::{Arc, Mutex, PoisonError};
+use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
 /// Degree of the polynomial on each cell.
 pub const DEGREE: usize = 7;
@@ -86,22 +86,28 @@ fn split_floor(t: f64) -> (i64, f64) {
     (j, t - j as f64)
 }
 
-/// Chebyshev points of the first kind on [-1/2, 1/2].
-fn nodes() -> [f64; COEFFICIENTS] {
-    std::array::from_fn(|j| 0.5 * (std::f64::consts::PI * (j as f64 + 0.5) / COEFFICIENTS as f64).cos())
+/// The Chebyshev points of the first kind on [-1/2, 1/2] and the transform from the values
+/// there to the interpolant's Chebyshev coefficients in `u = 2 v`: computed once.
+struct Chebyshev {
+    nodes: [f64; COEFFICIENTS],
+    transform: [[f64; COEFFICIENTS]; COEFFICIENTS],
 }
 
-/// The interpolant through `values` at [`nodes`], as Chebyshev coefficients in `u = 2 v`.
-fn chebyshev_coefficients(values: &[f64; COEFFICIENTS]) -> [f64; COEFFICIENTS] {
-    let n = COEFFICIENTS as f64;
-    std::array::from_fn(|m| {
-        let sum: f64 = values
-            .iter()
-            .enumerate()
-            .map(|(j, f)| f * (std::f64::consts::PI * m as f64 * (j as f64 + 0.5) / n).cos())
-            .sum();
-        if m == 0 { sum / n } else { 2.0 * sum / n }
+fn chebyshev() -> &'static Chebyshev {
+    static CHEBYSHEV: OnceLock<Chebyshev> = OnceLock::new();
+    CHEBYSHEV.get_or_init(|| {
+        let n = COEFFICIENTS as f64;
+        let angle = |m: usize, j: usize| std::f64::consts::PI * m as f64 * (j as f64 + 0.5) / n;
+        Chebyshev {
+            nodes: std::array::from_fn(|j| 0.5 * angle(1, j).cos()),
+            transform: std::array::from_fn(|m| std::array::from_fn(|j| angle(m, j).cos() * if m == 0 { 1.0 } else { 2.0 } / n)),
+        }
     })
+}
+
+/// The interpolant through `values` at the Chebyshev points, as Chebyshev coefficients.
+fn chebyshev_coefficients(values: &[f64; COEFFICIENTS]) -> [f64; COEFFICIENTS] {
+    chebyshev().transform.map(|row| row.iter().zip(values).map(|(t, f)| t * f).sum())
 }
 
 /// The Chebyshev series `sum c_m T_m(u)` as a polynomial in `v = u / 2`.
@@ -151,7 +157,7 @@ enum CellFit<const K: usize> {
 /// centre and edges against `tolerance` (per function, absolute), and by its last
 /// coefficient, which says whether the degree resolves the function there.
 fn fit_cell<const K: usize>(centre: f64, width: f64, f: &impl Fn(f64) -> [f64; K], tolerance: &[f64; K]) -> CellFit<K> {
-    let samples: [[f64; K]; COEFFICIENTS] = nodes().map(|v| f(centre + v * width));
+    let samples: [[f64; K]; COEFFICIENTS] = chebyshev().nodes.map(|v| f(centre + v * width));
     let checks = [0.0, -0.5, 0.5].map(|v| (v, f(centre + v * width)));
     let mut cell = [[0.0; COEFFICIENTS]; K];
     let mut miss = 0.0f64;
