@@ -576,12 +576,14 @@ impl SteeringSystem {
 
     /// The system with its position-only kinematics tabulated ([`super::tabulated`]): the
     /// Cardan joints' output angle and ratio over half a turn, the rack equation's
-    /// [`RackTerms`] over the travel. Stepping then evaluates polynomials instead of
-    /// `sin_cos`, square roots and divisions, and gives the exact kinematics' results to
-    /// within the tables' tolerances (1e-14 of each term's scale); where a table has no cell
+    /// [`RackTerms`] and the wheel angles over the travel. Stepping then evaluates
+    /// polynomials instead of `sin_cos`, square roots and divisions, and gives the exact
+    /// kinematics' results to within the tables' tolerances (1e-14 to 5e-14 of each term's
+    /// scale); where a table has no cell
     /// (joints bent too far to tabulate, the rack beyond the travel) the terms are computed
-    /// in full. Building the tables takes about a tenth of a millisecond, so
-    /// [`Self::build`], which checks parameters, leaves them out.
+    /// in full. Building the tables takes about a millisecond, so [`Self::build`], which
+    /// checks parameters, leaves them out, and they are kept on a [`Shelf`] for the next
+    /// system with the same kinematics.
     pub fn tabulated(mut self) -> Self {
         let cardan = CARDAN_TABLES.get_or_build(self.cardan, || self.cardan.tabulate());
         let p = &self.parameters;
