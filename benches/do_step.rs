@@ -305,7 +305,8 @@ fn main() {
     println!("ratio fmi2DoStep / trivial call: {:.1}", step / trivial);
     println!("fmi2GetFMUstate + fmi2SetFMUstate round trip: {state:.0} ns ({:.2} x fmi2DoStep); serialized state: {state_bytes} bytes", state / step);
     println!("heap allocations inside {steps_per_round} fmi2DoStep calls: {allocations} (counter control: fmi2Instantiate made {control})");
-    println!("target: at most 1000 ns per fmi2DoStep: {}", if step <= 1000.0 { "met" } else { "NOT met" });
+    // Issue 11: the angle input, its derivative and the step at 1 ms, manual default.
+    println!("target: at most 300 ns for fmi2SetReal + fmi2SetRealInputDerivatives + fmi2DoStep: {}", if calls <= 300.0 { "met" } else { "NOT met" });
     if lookup("der(steeringWheel.angle)").is_some() {
         model_exchange_costs(&fmu, &name, &guid, &callbacks, &vr);
     }
