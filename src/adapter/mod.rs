@@ -30,6 +30,20 @@ pub enum Status {
     Error = 3,
 }
 
+/// Runs when the host unloads the library (and at process exit): frees the kinematics
+/// tables the core keeps for instances yet to come, so unloading leaves no memory behind
+/// (valgrind sees none lost). An ELF finaliser; on Windows the memory goes with the
+/// process.
+#[cfg(target_os = "linux")]
+#[used]
+#[link_section = ".fini_array"]
+static RELEASE_ON_UNLOAD: extern "C" fn() = release_on_unload;
+
+#[cfg(target_os = "linux")]
+extern "C" fn release_on_unload() {
+    let _ = catch_unwind(crate::model::release_kept_tables);
+}
+
 /// Marks a live instance, so a stale or foreign pointer is refused instead of used.
 const MAGIC: u64 = 0x5354_4545_5249_4e47; // "STEERING"
 

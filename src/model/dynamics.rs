@@ -291,6 +291,13 @@ struct RackKey(TieRodLinkage, f64, f64);
 static CARDAN_TABLES: Shelf<DoubleCardan, Option<CardanTable>> = Shelf::new();
 static RACK_TABLES: Shelf<RackKey, RackTables> = Shelf::new();
 
+/// Drops the tables kept for systems yet to be built (those of live systems stay with
+/// them): for a library about to be unloaded, which would otherwise leave them behind.
+pub fn release_kept_tables() {
+    CARDAN_TABLES.clear();
+    RACK_TABLES.clear();
+}
+
 impl PartialEq for Tables {
     fn eq(&self, _: &Self) -> bool {
         true

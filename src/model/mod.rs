@@ -17,6 +17,6 @@ pub mod tabulated;
 
 pub use continuous::Steer;
 pub use states::{Anchors, ContinuousState, Direction, CONTINUOUS_STATES, RACK_POSITION, STATE_NAMES};
-pub use dynamics::{Drive, Loads, State, StepError, SteeringSystem};
+pub use dynamics::{release_kept_tables, Drive, Loads, State, StepError, SteeringSystem};
 pub use outputs::{OutputId, Outputs};
 pub use params::{ParameterError, ParameterId, Parameters};

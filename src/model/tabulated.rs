@@ -27,7 +27,7 @@
 //! term is the function's value there, exactly: a table centred on a point where the
 //! function is zero (straight ahead) gives exactly zero there.
 
-use std::sync::{Arc, Mutex, OnceLock, PoisonError};
+use std::sync::{Arc, Mutex, OnceLock, PoisonError, TryLockError};
 
 /// Degree of the polynomial on each cell.
 pub const DEGREE: usize = 7;
@@ -305,6 +305,20 @@ impl<Key: PartialEq, Value> Shelf<Key, Value> {
         Shelf { entries: Mutex::new(Vec::new()) }
     }
 
+    /// Drops every value kept (those still in use live on with their users). Never waits:
+    /// while another thread holds the shelf it is left as it is (at process exit that
+    /// thread may never let go).
+    pub fn clear(&self) {
+        let entries = match self.entries.try_lock() {
+            Ok(entries) => Some(entries),
+            Err(TryLockError::Poisoned(poisoned)) => Some(poisoned.into_inner()),
+            Err(TryLockError::WouldBlock) => None,
+        };
+        if let Some(mut entries) = entries {
+            *entries = Vec::new();
+        }
+    }
+
     /// The value kept for `key`, or the one `build` makes (then kept, the oldest dropped).
     pub fn get_or_build(&self, key: Key, build: impl FnOnce() -> Value) -> Arc<Value> {
         // The entries are valid whatever a panicking holder did, so a poisoned lock is used.
@@ -430,5 +444,8 @@ mod tests {
             shelf.get_or_build(k, || k as f64);
         }
         assert_eq!(*shelf.get_or_build(1, || 2.5), 2.5, "the oldest is dropped");
+        shelf.clear();
+        assert_eq!(*shelf.get_or_build(1, || 3.5), 3.5, "cleared");
+        assert_eq!(*a, 1.5, "a value in use lives on");
     }
 }
