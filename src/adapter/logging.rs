@@ -33,6 +33,7 @@ impl Category {
         LOG_CATEGORIES[self as usize].0
     }
 
+    #[inline]
     fn bit(self) -> u8 {
         1 << self as u8
     }
@@ -48,6 +49,7 @@ pub enum Sink {
 }
 
 impl Sink {
+    #[inline]
     fn is_some(&self) -> bool {
         match self {
             Sink::Fmi2 { callback, .. } => callback.is_some(),
@@ -74,8 +76,10 @@ impl Logger {
         self.enabled = if logging_on { ALL_CATEGORIES } else { STATUS_CATEGORIES };
     }
 
+    /// The mask first: a byte test, all that every call pays while the category is off.
+    #[inline]
     pub fn is_enabled(&self, category: Category) -> bool {
-        self.sink.is_some() && self.enabled & category.bit() != 0
+        self.enabled & category.bit() != 0 && self.sink.is_some()
     }
 
     /// fmi2SetDebugLogging: `categories` empty means all of them.

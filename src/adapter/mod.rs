@@ -64,6 +64,7 @@ impl Instance {
 
     /// Logs `message` as an error of `function` and enters the error state (FMI 3.0:
     /// Terminated).
+    #[cold]
     pub fn error(&mut self, function: &str, message: &str) -> Status {
         self.logger.log(Category::StatusError, Status::Error, &format!("{function}: {message}"));
         if self.sim.model_state != ModelState::Fatal {
@@ -73,6 +74,7 @@ impl Instance {
     }
 
     /// Logs `message` as a discard of `function`.
+    #[cold]
     pub fn discard(&self, function: &str, message: &str) -> Status {
         self.logger.log(Category::StatusDiscard, Status::Discard, &format!("{function}: {message}"));
         Status::Discard
@@ -115,6 +117,7 @@ impl Instance {
 ///
 /// # Safety
 /// `c` must be null or a pointer returned by [`Instance::create`] and not yet freed.
+#[inline]
 unsafe fn instance<'a>(c: *mut c_void) -> Option<&'a mut Instance> {
     let instance = (c as *mut Instance).as_mut()?;
     (instance.magic == MAGIC).then_some(instance)
@@ -130,44 +133,79 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 
 /// Runs `body` for the instance `c` if `function` is allowed in its state; turns an `Err`
 /// or a panic into a logged error.
+///
+/// Inlined into every export, which is the hot path of a master's loop: only the checks
+/// stay here (live pointer, state table, logAll), everything that builds a message or
+/// logs is out of line in a cold function.
+#[inline(always)]
 pub fn call(c: *mut c_void, function: Function, name: &str, body: impl FnOnce(&mut Instance) -> Result<Status, String>) -> Status {
     // SAFETY: the standard requires c to come from Instantiate; null and foreign pointers
     // are refused.
     let Some(instance) = (unsafe { instance(c) }) else {
         return Status::Error;
     };
-    let (interface, state) = (instance.sim.interface, instance.sim.model_state);
-    if !function.is_allowed_in(interface, state) {
-        let message = format!("not allowed in state {state:?} (allowed in: {})", function.allowed_states(interface));
-        return instance.error(name, &message);
+    if !function.is_allowed_in(instance.sim.interface, instance.sim.model_state) {
+        return instance.refuse_in_state(function, name);
     }
     if instance.logger.is_enabled(Category::All) {
-        instance.logger.log(Category::All, Status::Ok, &format!("{name} in state {state:?}"));
+        instance.log_call(name);
     }
-    let instance_ptr = instance as *mut Instance;
-    match catch_unwind(AssertUnwindSafe(|| body(instance))) {
-        Ok(Ok(status)) => status,
-        Ok(Err(message)) => {
-            // SAFETY: the body has returned, so no other borrow of the instance is alive.
-            unsafe { &mut *instance_ptr }.error(name, &message)
-        }
-        Err(payload) => {
-            let message = format!("internal error: {}", panic_message(payload.as_ref()));
-            // SAFETY: as above; the panicking borrow has unwound.
-            unsafe { &mut *instance_ptr }.error(name, &message)
-        }
+    // The body's error becomes a status inside the unwind guard, so that only a status
+    // comes out of it (one test on the stepping path, not two nested results). The body's
+    // reborrow has ended by then: the instance is used again without a raw pointer.
+    let outcome = catch_unwind(AssertUnwindSafe(|| match body(&mut *instance) {
+        Ok(status) => status,
+        Err(message) => instance.error(name, &message),
+    }));
+    match outcome {
+        Ok(status) => status,
+        Err(payload) => instance.panicked(name, payload),
     }
+}
+
+impl Instance {
+    /// [`call`]'s refusal of a function the state table does not allow in this state.
+    #[cold]
+    #[inline(never)]
+    fn refuse_in_state(&mut self, function: Function, name: &str) -> Status {
+        let (interface, state) = (self.sim.interface, self.sim.model_state);
+        let message = format!("not allowed in state {state:?} (allowed in: {})", function.allowed_states(interface));
+        self.error(name, &message)
+    }
+
+    /// [`call`]'s logAll line.
+    #[cold]
+    #[inline(never)]
+    fn log_call(&self, name: &str) {
+        self.logger.log(Category::All, Status::Ok, &format!("{name} in state {:?}", self.sim.model_state));
+    }
+
+    /// [`call`]'s error for a panic of the body.
+    #[cold]
+    #[inline(never)]
+    fn panicked(&mut self, name: &str, payload: Box<dyn std::any::Any + Send>) -> Status {
+        let message = format!("internal error: {}", panic_message(payload.as_ref()));
+        self.error(name, &message)
+    }
+}
+
+/// [`slice`]'s and [`slice_mut`]'s refusal of a null array.
+#[cold]
+#[inline(never)]
+fn null_array(what: &str, n: usize) -> String {
+    format!("{what} is a null pointer for {n} elements")
 }
 
 /// A slice from a C array, refusing null when elements are expected.
 ///
 /// # Safety
 /// `p` must point to `n` valid elements when not null.
+#[inline]
 pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
     if n == 0 {
         Ok(&[])
     } else if p.is_null() {
-        Err(format!("{what} is a null pointer for {n} elements"))
+        Err(null_array(what, n))
     } else {
         Ok(std::slice::from_raw_parts(p, n))
     }
@@ -175,11 +213,12 @@ pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T],
 
 /// # Safety
 /// As [`slice`], for writing.
+#[inline]
 pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
     if n == 0 {
         Ok(&mut [])
     } else if p.is_null() {
-        Err(format!("{what} is a null pointer for {n} elements"))
+        Err(null_array(what, n))
     } else {
         Ok(std::slice::from_raw_parts_mut(p, n))
     }
