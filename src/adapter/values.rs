@@ -40,6 +40,7 @@ pub const INSTANTIATION_TOKEN: &str = include_str!(concat!(env!("OUT_DIR"), "/in
 pub const MODEL_NAME: &str = table::MODEL_NAME;
 
 /// The field of `Inputs` behind a Real input; None for the Integer driver.mode.
+#[inline]
 fn input_field(inputs: &mut Inputs, input: InputId) -> Option<&mut f64> {
     match input {
         InputId::Mode => None,
@@ -69,32 +70,74 @@ pub fn set_input_value(inputs: &mut Inputs, input: InputId, value: f64) {
     }
 }
 
-/// Looks up a value reference of the wanted kind.
+/// Looks up a value reference of the wanted kind: an index into the variable table and a
+/// comparison, inlined into the getters and setters; the refusal's message is built out of
+/// line.
+#[inline]
 pub fn variable(vr: u32, kind: Kind) -> Result<&'static Variable, String> {
     match Var::from_value_reference(vr) {
         Some(v) if v.kind == kind => Ok(v),
-        Some(v) => Err(format!("value reference {vr} is {} ({:?}), not of type {kind:?}", v.name, v.kind)),
-        None => Err(format!("unknown value reference {vr} for a {kind:?} variable")),
+        found => Err(not_a_variable_of(vr, kind, found)),
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn not_a_variable_of(vr: u32, kind: Kind, found: Option<&Variable>) -> String {
+    match found {
+        Some(v) => format!("value reference {vr} is {} ({:?}), not of type {kind:?}", v.name, v.kind),
+        None => format!("unknown value reference {vr} for a {kind:?} variable"),
     }
 }
 
 /// May the variable be set in `state`? (Conditions of the standard's state table.)
+#[inline]
 fn settable(v: &Variable, state: ModelState) -> Result<(), String> {
-    let ok = match (state, v.causality) {
-        (_, Causality::Output | Causality::CalculatedParameter | Causality::Local) => false,
-        (ModelState::Instantiated | ModelState::InitializationMode, _) => true,
-        (ModelState::StepComplete, Causality::Input) => true,
-        (ModelState::StepComplete, Causality::Parameter) => v.variability == Variability::Tunable,
-        // Model Exchange: inputs and tunable parameters at events, continuous inputs between.
-        (ModelState::EventMode, Causality::Input) => true,
-        (ModelState::EventMode, Causality::Parameter) => v.variability == Variability::Tunable,
-        (ModelState::ContinuousTimeMode, Causality::Input) => v.variability == Variability::Continuous,
-        _ => false,
-    };
-    if ok {
-        return Ok(());
+    if may_be_set(v, state) {
+        Ok(())
+    } else {
+        Err(not_settable(v, state))
     }
-    Err(match v.causality {
+}
+
+#[inline]
+fn may_be_set(v: &Variable, state: ModelState) -> bool {
+    SETTABLE_STATES[v.var as usize] & state.bit() != 0
+}
+
+/// [`settable_states`] of every variable, by value reference: one load per set.
+static SETTABLE_STATES: [u16; table::VARIABLES.len()] = {
+    let mut masks = [0; table::VARIABLES.len()];
+    let mut i = 0;
+    while i < masks.len() {
+        masks[i] = settable_states(table::VARIABLES[i].causality, table::VARIABLES[i].variability);
+        i += 1;
+    }
+    masks
+};
+
+/// The states in which a variable may be set, as a mask of [`ModelState::bit`]s, as the
+/// call tables of `state_machine.rs`: before the end of initialisation inputs and
+/// parameters, after it inputs and tunable parameters in Step Mode and at events (Model
+/// Exchange), and continuous inputs between events.
+const fn settable_states(causality: Causality, variability: Variability) -> u16 {
+    use ModelState::*;
+    const BEFORE_INITIALISED: u16 = Instantiated.bit() | InitializationMode.bit();
+    const STEP_OR_EVENT: u16 = StepComplete.bit() | EventMode.bit();
+    match (causality, variability) {
+        (Causality::Output | Causality::CalculatedParameter | Causality::Local, _) => 0,
+        (Causality::Input, Variability::Continuous) => BEFORE_INITIALISED | STEP_OR_EVENT | ContinuousTimeMode.bit(),
+        (Causality::Input, _) => BEFORE_INITIALISED | STEP_OR_EVENT,
+        (Causality::Parameter, Variability::Tunable) => BEFORE_INITIALISED | STEP_OR_EVENT,
+        (Causality::Parameter, _) => BEFORE_INITIALISED,
+    }
+}
+
+/// Why [`may_be_set`] said no.
+#[cold]
+#[inline(never)]
+fn not_settable(v: &Variable, state: ModelState) -> String {
+    match v.causality {
         Causality::Output => format!("{} is an output and cannot be set", v.name),
         Causality::Local => format!("{} is computed by the model and cannot be set", v.name),
         Causality::CalculatedParameter => format!("{} is calculated from the linkage geometry and cannot be set", v.name),
@@ -102,14 +145,21 @@ fn settable(v: &Variable, state: ModelState) -> Result<(), String> {
             format!("{} is a fixed parameter and cannot be set after initialisation (state {state:?})", v.name)
         }
         _ => format!("{} cannot be set in state {state:?}", v.name),
-    })
+    }
+}
+
+/// `"{name} has no {what} value"`, the refusal of a getter or setter of the wrong type.
+#[cold]
+#[inline(never)]
+fn no_value(v: &Variable, what: &str) -> String {
+    format!("{} has no {what} value", v.name)
 }
 
 pub fn get_real(sim: &mut Simulation, v: &Variable) -> Result<f64, String> {
     match v.role {
-        Role::Parameter(_) if v.kind == Kind::Integer => Err(format!("{} has no Real value", v.name)),
+        Role::Parameter(_) if v.kind == Kind::Integer => Err(no_value(v, "Real")),
         Role::Parameter(id) => Ok(sim.parameters.get(id)),
-        Role::Input(input) => input_value(&sim.inputs, input).ok_or_else(|| format!("{} has no Real value", v.name)),
+        Role::Input(input) => input_value(&sim.inputs, input).ok_or_else(|| no_value(v, "Real")),
         // In Model Exchange a state reads as the state the host set.
         Role::Output(_) if sim.interface.is_model_exchange() && sim.system.is_some() && state_index(v.var).is_some() => {
             Ok(sim.continuous[state_index(v.var).unwrap_or_default()])
@@ -124,27 +174,39 @@ pub fn get_real(sim: &mut Simulation, v: &Variable) -> Result<f64, String> {
 pub fn set_real(sim: &mut Simulation, v: &Variable, value: f64) -> Result<(), Refusal> {
     settable(v, sim.model_state)?;
     if !value.is_finite() {
-        return Err(Refusal::Value(format!("{} = {value} is refused: it must be a finite number", v.name)));
+        return Err(not_finite(v, value));
     }
     match v.role {
         Role::Input(input) => {
-            let field = input_field(&mut sim.inputs, input).ok_or_else(|| format!("{} has no Real value", v.name))?;
+            let field = input_field(&mut sim.inputs, input).ok_or_else(|| no_value(v, "Real"))?;
             *field = value;
             if input == InputId::SteeringWheelAngle {
                 sim.angle_input_fresh = true;
             }
         }
         Role::Parameter(id) => set_parameter(sim, id, value)?,
-        Role::Output(_) | Role::LinkageBaseAngle | Role::State(_) | Role::Derivative(_) => {
-            return Err(Refusal::Call(format!("{} cannot be set", v.name)))
-        }
+        Role::Output(_) | Role::LinkageBaseAngle | Role::State(_) | Role::Derivative(_) => return Err(cannot_be_set(v)),
     }
     sim.invalidate_outputs();
     Ok(())
 }
 
+#[cold]
+#[inline(never)]
+fn not_finite(v: &Variable, value: f64) -> Refusal {
+    Refusal::Value(format!("{} = {value} is refused: it must be a finite number", v.name))
+}
+
+#[cold]
+#[inline(never)]
+fn cannot_be_set(v: &Variable) -> Refusal {
+    Refusal::Call(format!("{} cannot be set", v.name))
+}
+
 /// Sets one parameter after checking its rule; after initialisation the system is rebuilt
-/// and a set that no longer describes a steering system is refused.
+/// and a set that no longer describes a steering system is refused. Out of line: it builds
+/// the system, and [`set_real`] stays small enough to inline.
+#[inline(never)]
 fn set_parameter(sim: &mut Simulation, id: ParameterId, value: f64) -> Result<(), Refusal> {
     id.rule().check(id.name(), value).map_err(|e| Refusal::Value(e.message))?;
     let mut parameters: Parameters = sim.parameters;
@@ -157,7 +219,7 @@ pub fn get_integer(sim: &Simulation, v: &Variable) -> Result<i32, String> {
     match v.role {
         Role::Input(InputId::Mode) => Ok(sim.inputs.mode as i32),
         Role::Parameter(id) if v.kind == Kind::Integer => Ok(sim.parameters.get(id) as i32),
-        _ => Err(format!("{} has no Integer value", v.name)),
+        _ => Err(no_value(v, "Integer")),
     }
 }
 
@@ -180,17 +242,19 @@ pub fn set_integer(sim: &mut Simulation, v: &Variable, value: i32) -> Result<(),
             sim.invalidate_outputs();
             Ok(())
         }
-        _ => Err(Refusal::Call(format!("{} has no Integer value", v.name))),
+        _ => Err(Refusal::Call(no_value(v, "Integer"))),
     }
 }
 
 /// fmi2SetRealInputDerivatives for one input.
 pub fn set_input_derivative(sim: &mut Simulation, v: &Variable, order: i32, value: f64) -> Result<(), Refusal> {
-    if v.causality != Causality::Input || v.kind != Kind::Real {
-        return Err(Refusal::Call(format!("{} is not a Real input, so it has no input derivatives", v.name)));
+    // By role, which is causality Input exactly for inputs (a test below checks the table):
+    // the set call's own lookup of an input has just asked the same.
+    if !matches!(v.role, Role::Input(_)) || v.kind != Kind::Real {
+        return Err(no_input_derivatives(v));
     }
     if !value.is_finite() {
-        return Err(Refusal::Value(format!("derivative of order {order} of {} = {value} is refused: it must be finite", v.name)));
+        return Err(derivative_not_finite(v, order, value));
     }
     let d = &mut sim.derivatives;
     let slot = match (v.role, order) {
@@ -199,17 +263,33 @@ pub fn set_input_derivative(sim: &mut Simulation, v: &Variable, order: i32, valu
         (Role::Input(InputId::SteeringWheelTorque), 1) => &mut d.torque_rate,
         (Role::Input(InputId::MomentLeft), 1) => &mut d.moment_left_rate,
         (Role::Input(InputId::MomentRight), 1) => &mut d.moment_right_rate,
-        _ => {
-            return Err(Refusal::Call(format!(
-                "derivative of order {order} of {} is not supported (orders 1 and 2 for driver.steeringWheelAngle, \
-                 order 1 for the other Real inputs)",
-                v.name
-            )))
-        }
+        _ => return Err(unsupported_order(v, order)),
     };
     *slot = Some(value);
     sim.invalidate_outputs();
     Ok(())
+}
+
+#[cold]
+#[inline(never)]
+fn no_input_derivatives(v: &Variable) -> Refusal {
+    Refusal::Call(format!("{} is not a Real input, so it has no input derivatives", v.name))
+}
+
+#[cold]
+#[inline(never)]
+fn derivative_not_finite(v: &Variable, order: i32, value: f64) -> Refusal {
+    Refusal::Value(format!("derivative of order {order} of {} = {value} is refused: it must be finite", v.name))
+}
+
+#[cold]
+#[inline(never)]
+fn unsupported_order(v: &Variable, order: i32) -> Refusal {
+    Refusal::Call(format!(
+        "derivative of order {order} of {} is not supported (orders 1 and 2 for driver.steeringWheelAngle, \
+         order 1 for the other Real inputs)",
+        v.name
+    ))
 }
 
 #[cfg(test)]
@@ -293,6 +373,29 @@ mod tests {
     fn the_core_names_its_states_as_the_variable_table_does() {
         for (i, var) in table::STATES.iter().enumerate() {
             assert_eq!(crate::model::STATE_NAMES[i], var.spec().name);
+        }
+    }
+
+    /// The mask of [`settable_states`] against the state table's conditions written out.
+    #[test]
+    fn settable_states_follow_the_state_table() {
+        use Causality::*;
+        use ModelState::*;
+        for causality in [Parameter, CalculatedParameter, Input, Output, Local] {
+            for variability in [Variability::Fixed, Variability::Tunable, Variability::Discrete, Variability::Continuous] {
+                for state in ModelState::ALL {
+                    let expected = match (state, causality) {
+                        (_, Output | CalculatedParameter | Local) => false,
+                        (Instantiated | InitializationMode, _) => true,
+                        (StepComplete | EventMode, Input) => true,
+                        (StepComplete | EventMode, Parameter) => variability == Variability::Tunable,
+                        (ContinuousTimeMode, Input) => variability == Variability::Continuous,
+                        _ => false,
+                    };
+                    let allowed = settable_states(causality, variability) & state.bit() != 0;
+                    assert_eq!(allowed, expected, "{causality:?} {variability:?} in {state:?}");
+                }
+            }
         }
     }
 
