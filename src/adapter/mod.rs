@@ -18,7 +18,7 @@ use std::ptr;
 use logging::{Category, Logger};
 use simulation::Simulation;
 use state_machine::{Function, Interface, ModelState};
-use values::{Kind, Refusal, Role};
+use values::{Refusal, SetValue};
 
 /// The status of a call, the same numbers in FMI 2.0 and 3.0. The FMU never warns and
 /// never fails fatally, so fmi2Warning (1) and fmi2Fatal (4) have no variant.
@@ -246,8 +246,8 @@ pub fn answer<T>(out: *mut T, value: T) -> Result<Status, String> {
     }
 }
 
-/// Applies `set` to every value reference of `vrs` with its value `value_at(i)`, all or
-/// nothing: a refused value leaves every variable as it was. A refused value is a discard
+/// Sets every value reference of `vrs` to its value `value_at(i)` (the value's type says
+/// how, [`SetValue`]), all or nothing: a refused value leaves every variable as it was. A refused value is a discard
 /// (the instance goes on as if the call had not been made); a call the standard does not
 /// allow is an error.
 ///
@@ -255,50 +255,60 @@ pub fn answer<T>(out: *mut T, value: T) -> Result<Status, String> {
 /// few fields inputs touch saved to undo a refusal; any other batch runs on a copy of the
 /// simulation, which is kept only if every value is accepted (a parameter may rebuild the
 /// system and fail).
-pub fn set_all<T: Copy>(
-    instance: &mut Instance,
-    function: &str,
-    vrs: &[u32],
-    value_at: impl Fn(usize) -> T,
-    kind: Kind,
-    set: impl Fn(&mut Simulation, &values::Variable, T) -> Result<(), Refusal>,
-) -> Result<Status, String> {
-    let input = |vr: u32| values::variable(vr, kind).ok().filter(|v| matches!(v.role, Role::Input(_)));
-    let outcome = if let (1, Some(v)) = (vrs.len(), vrs.first().and_then(|&vr| input(vr))) {
+pub fn set_all<T: SetValue>(instance: &mut Instance, function: &str, vrs: &[u32], value_at: impl Fn(usize) -> T) -> Result<Status, String> {
+    let single_input = match vrs {
+        [vr] => values::input_variable(*vr, T::KIND),
+        _ => None,
+    };
+    let outcome = match single_input {
         // One input (what a master sends every step) is refused before anything is written:
-        // nothing to undo, and its variable is looked up once.
-        set(&mut instance.sim, v, value_at(0))
-    } else if vrs.iter().all(|&vr| input(vr).is_some()) {
-        let saved = instance.sim.input_snapshot();
-        let outcome = set_each(&mut instance.sim, vrs, &value_at, kind, &set);
-        if outcome.is_err() {
-            instance.sim.restore_inputs(saved);
-        }
-        outcome
-    } else {
-        let mut trial = instance.sim;
-        let outcome = set_each(&mut trial, vrs, &value_at, kind, &set);
-        if outcome.is_ok() {
-            instance.sim = trial;
-        }
-        outcome
+        // nothing to undo, and its variable is looked up once. Inlined with its setter.
+        Some(v) => value_at(0).set(&mut instance.sim, v),
+        None => set_batch(&mut instance.sim, vrs, &value_at),
     };
     match outcome {
         Ok(()) => Ok(Status::Ok),
-        Err(Refusal::Call(message)) => Err(message),
-        Err(Refusal::Value(message)) => Ok(instance.discard(function, &format!("{message}; nothing was changed"))),
+        Err(refusal) => instance.refused(function, refusal),
     }
 }
 
-fn set_each<T: Copy>(
-    sim: &mut Simulation,
-    vrs: &[u32],
-    value_at: &impl Fn(usize) -> T,
-    kind: Kind,
-    set: &impl Fn(&mut Simulation, &values::Variable, T) -> Result<(), Refusal>,
-) -> Result<(), Refusal> {
+impl Instance {
+    /// [`set_all`]'s answer to a refused value (a discard, logged) or call (an error).
+    #[cold]
+    #[inline(never)]
+    fn refused(&self, function: &str, refusal: Refusal) -> Result<Status, String> {
+        match refusal {
+            Refusal::Call(message) => Err(message),
+            Refusal::Value(message) => Ok(self.discard(function, &format!("{message}; nothing was changed"))),
+        }
+    }
+}
+
+/// [`set_all`] for any batch but one input, out of line: inputs only are applied in place
+/// and undone from a snapshot if one is refused; anything else runs on a copy of the
+/// simulation, kept only if every value is accepted.
+#[inline(never)]
+fn set_batch<T: SetValue>(sim: &mut Simulation, vrs: &[u32], value_at: &impl Fn(usize) -> T) -> Result<(), Refusal> {
+    if vrs.iter().all(|&vr| values::input_variable(vr, T::KIND).is_some()) {
+        let saved = sim.input_snapshot();
+        let outcome = set_each(sim, vrs, value_at);
+        if outcome.is_err() {
+            sim.restore_inputs(saved);
+        }
+        outcome
+    } else {
+        let mut trial = *sim;
+        let outcome = set_each(&mut trial, vrs, value_at);
+        if outcome.is_ok() {
+            *sim = trial;
+        }
+        outcome
+    }
+}
+
+fn set_each<T: SetValue>(sim: &mut Simulation, vrs: &[u32], value_at: &impl Fn(usize) -> T) -> Result<(), Refusal> {
     for (i, &vr) in vrs.iter().enumerate() {
-        set(sim, values::variable(vr, kind)?, value_at(i))?;
+        value_at(i).set(sim, values::variable(vr, T::KIND)?)?;
     }
     Ok(())
 }

@@ -90,6 +90,12 @@ fn not_a_variable_of(vr: u32, kind: Kind, found: Option<&Variable>) -> String {
     }
 }
 
+/// The input of the wanted kind behind a value reference; None for anything else.
+#[inline]
+pub fn input_variable(vr: u32, kind: Kind) -> Option<&'static Variable> {
+    Var::from_value_reference(vr).filter(|v| v.kind == kind && matches!(v.role, Role::Input(_)))
+}
+
 /// May the variable be set in `state`? (Conditions of the standard's state table.)
 #[inline]
 fn settable(v: &Variable, state: ModelState) -> Result<(), String> {
@@ -171,6 +177,9 @@ pub fn get_real(sim: &mut Simulation, v: &Variable) -> Result<f64, String> {
     }
 }
 
+/// Inlined into the setters through [`SetValue`]: setting an input is what a master does
+/// every step.
+#[inline(always)]
 pub fn set_real(sim: &mut Simulation, v: &Variable, value: f64) -> Result<(), Refusal> {
     settable(v, sim.model_state)?;
     if !value.is_finite() {
@@ -246,7 +255,49 @@ pub fn set_integer(sim: &mut Simulation, v: &Variable, value: i32) -> Result<(),
     }
 }
 
-/// fmi2SetRealInputDerivatives for one input.
+/// One value of a set call and how it is applied to its variable: a Real, an Integer, or a
+/// Real input's derivative. `set_all` is generic over it, so each export inlines its setter
+/// (a setter passed in as a function or closure stays a call, a fifth of what setting an
+/// input costs).
+pub trait SetValue: Copy {
+    /// The type of the variables it is for.
+    const KIND: Kind;
+    fn set(self, sim: &mut Simulation, v: &Variable) -> Result<(), Refusal>;
+}
+
+impl SetValue for f64 {
+    const KIND: Kind = Kind::Real;
+    #[inline(always)]
+    fn set(self, sim: &mut Simulation, v: &Variable) -> Result<(), Refusal> {
+        set_real(sim, v, self)
+    }
+}
+
+impl SetValue for i32 {
+    const KIND: Kind = Kind::Integer;
+    #[inline(always)]
+    fn set(self, sim: &mut Simulation, v: &Variable) -> Result<(), Refusal> {
+        set_integer(sim, v, self)
+    }
+}
+
+/// A derivative of a Real input (fmi2SetRealInputDerivatives): its order and value.
+#[derive(Debug, Clone, Copy)]
+pub struct InputDerivative {
+    pub order: i32,
+    pub value: f64,
+}
+
+impl SetValue for InputDerivative {
+    const KIND: Kind = Kind::Real;
+    #[inline(always)]
+    fn set(self, sim: &mut Simulation, v: &Variable) -> Result<(), Refusal> {
+        set_input_derivative(sim, v, self.order, self.value)
+    }
+}
+
+/// fmi2SetRealInputDerivatives for one input; inlined, as [`set_real`].
+#[inline(always)]
 pub fn set_input_derivative(sim: &mut Simulation, v: &Variable, order: i32, value: f64) -> Result<(), Refusal> {
     // By role, which is causality Input exactly for inputs (a test below checks the table):
     // the set call's own lookup of an input has just asked the same.

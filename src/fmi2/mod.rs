@@ -15,7 +15,7 @@ use fmi_sys::fmi2::*;
 use crate::adapter::logging::{Category, Logger, Sink};
 use crate::adapter::simulation::{Mode, StepRefusal};
 use crate::adapter::state_machine::{Function, Interface, ModelState};
-use crate::adapter::values::{self, Kind, CAPABILITIES, GUID, MODEL_NAME};
+use crate::adapter::values::{self, InputDerivative, Kind, CAPABILITIES, GUID, MODEL_NAME};
 use crate::adapter::continuous;
 use crate::adapter::{self as adapter, answer, c_string, set_all, slice, slice_mut, Instance, Status};
 
@@ -213,7 +213,7 @@ pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueRef
 pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
     call(c, Function::SetValues, "fmi2SetReal", |instance| {
         let (vrs, vals) = (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?);
-        set_all(instance, "fmi2SetReal", vrs, |i| vals[i], Kind::Real, values::set_real)
+        set_all(instance, "fmi2SetReal", vrs, |i| vals[i])
     })
 }
 
@@ -221,7 +221,7 @@ pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueRefer
 pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
     call(c, Function::SetValues, "fmi2SetInteger", |instance| {
         let (vrs, vals) = (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?);
-        set_all(instance, "fmi2SetInteger", vrs, |i| vals[i], Kind::Integer, values::set_integer)
+        set_all(instance, "fmi2SetInteger", vrs, |i| vals[i])
     })
 }
 
@@ -305,9 +305,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
 ) -> fmi2Status {
     call(c, Function::SetRealInputDerivatives, "fmi2SetRealInputDerivatives", |instance| {
         let (vrs, orders, vals) = (slice(vr, nvr, "vr")?, slice(order, nvr, "order")?, slice(value, nvr, "value")?);
-        set_all(instance, "fmi2SetRealInputDerivatives", vrs, |i| (orders[i], vals[i]), Kind::Real, |sim, v, (order, value)| {
-            values::set_input_derivative(sim, v, order, value)
-        })
+        set_all(instance, "fmi2SetRealInputDerivatives", vrs, |i| InputDerivative { order: orders[i], value: vals[i] })
     })
 }
 

@@ -354,7 +354,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     call(instance, Function::SetValues, "fmi3SetFloat64", |instance| {
         check_n_values(n_value_references, n_values)?;
         let (vrs, vals) = (slice(value_references, n_value_references, "valueReferences")?, slice(values, n_values, "values")?);
-        set_all(instance, "fmi3SetFloat64", vrs, |i| vals[i], Kind::Real, values::set_real)
+        set_all(instance, "fmi3SetFloat64", vrs, |i| vals[i])
     })
 }
 
@@ -369,7 +369,7 @@ pub unsafe extern "C" fn fmi3SetInt32(
     call(instance, Function::SetValues, "fmi3SetInt32", |instance| {
         check_n_values(n_value_references, n_values)?;
         let (vrs, vals) = (slice(value_references, n_value_references, "valueReferences")?, slice(values, n_values, "values")?);
-        set_all(instance, "fmi3SetInt32", vrs, |i| vals[i], Kind::Integer, values::set_integer)
+        set_all(instance, "fmi3SetInt32", vrs, |i| vals[i])
     })
 }
 
