@@ -142,6 +142,15 @@ fn travel(system: &SteeringSystem) -> String {
     )
 }
 
+/// `a.is_finite() && b.is_finite()` as two products, a sum and a comparison: `x * 0` is a
+/// zero exactly when `x` is finite (NaN for infinities and NaN), and a sum with a NaN is
+/// NaN. (The compiler turns each `is_finite` into integer masks and compares, twice the
+/// instructions.)
+#[inline]
+fn both_finite(a: f64, b: f64) -> bool {
+    a * 0.0 + b * 0.0 == 0.0
+}
+
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= TIME_TOLERANCE * a.abs().max(b.abs()).max(1.0)
 }
@@ -200,6 +209,7 @@ impl Simulation {
         Ok(())
     }
 
+    #[inline]
     pub fn invalidate_outputs(&mut self) {
         self.outputs = None;
     }
@@ -334,6 +344,10 @@ impl Simulation {
     /// What the outputs are computed from at this point in Co-Simulation: the state, the
     /// drive as reported and the loads. Before initialisation has ended the state is the
     /// one initialisation would start from.
+    ///
+    /// Inlined, so that a caller that needs less (a state's value) does not compute or copy
+    /// the rest.
+    #[inline]
     pub(super) fn reported(&self, system: &SteeringSystem) -> Result<(State, Drive, Loads), String> {
         let state = if self.system.is_some() { self.state } else { self.initial_state(system)? };
         Ok((state, self.reported_drive(), self.moments()))
@@ -341,6 +355,7 @@ impl Simulation {
 
     /// The wheel angles (left, right) at this point, rad: after initialisation the
     /// linkage's alone, bit for bit what [`Self::outputs`] reports; before, from the outputs.
+    #[inline]
     pub fn wheel_angles(&mut self) -> Result<(f64, f64), String> {
         if let Some(outputs) = &self.outputs {
             return Ok((outputs.wheel_angle_left, outputs.wheel_angle_right));
@@ -349,7 +364,7 @@ impl Simulation {
             // Model Exchange reports the host's rack position.
             let s = if self.interface.is_model_exchange() { self.continuous[RACK_POSITION] } else { self.state.rack_position };
             let (left, right) = system.linkage().wheel_angles(&mut self.wheel_angles, s);
-            if left.is_finite() && right.is_finite() {
+            if both_finite(left, right) {
                 return Ok((left, right));
             }
         }
@@ -358,7 +373,9 @@ impl Simulation {
     }
 
     /// One output at this point: the wheel angles from the linkage alone, the others from
-    /// every output at once (cached until an input or the state changes).
+    /// every output at once (cached until an input or the state changes). Inlined into the
+    /// getters with [`values::get_real`](super::values::get_real).
+    #[inline(always)]
     pub fn output(&mut self, id: OutputId) -> Result<f64, String> {
         match id {
             OutputId::WheelAngleLeft => Ok(self.wheel_angles()?.0),
@@ -369,11 +386,18 @@ impl Simulation {
         }
     }
 
-    /// The outputs at the current communication point (cached until an input changes).
+    /// The outputs at the current communication point (cached until an input changes):
+    /// the cache's check inlined, the computation out of line.
+    #[inline]
     pub fn outputs(&mut self) -> Result<&Outputs, String> {
         if self.outputs.is_some() {
             return Ok(self.outputs.as_ref().expect("checked"));
         }
+        self.compute_outputs()
+    }
+
+    #[inline(never)]
+    fn compute_outputs(&mut self) -> Result<&Outputs, String> {
         // Before initialisation has ended the system is built for the look; after, it is
         // borrowed, not copied.
         let (outputs, state) = match &self.system {
@@ -395,7 +419,9 @@ impl Simulation {
     }
 
     /// Continuous state `i` at this point: the host's in Model Exchange, the one the
-    /// Co-Simulation state carries otherwise.
+    /// Co-Simulation state carries otherwise. Out of line, as every value computed on
+    /// demand, so that the getters inline only their lookups.
+    #[inline(never)]
     pub fn continuous_state_value(&self, i: usize) -> Result<f64, String> {
         if self.interface.is_model_exchange() && self.system.is_some() {
             return Ok(self.continuous[i]);
@@ -418,7 +444,9 @@ impl Simulation {
 
     /// The time derivatives of the states at this point (variables `der(...)`): in Model
     /// Exchange what the host integrates; in Co-Simulation those of the state reached, with
-    /// the steering wheel's from the drive in angle input.
+    /// the steering wheel's from the drive in angle input. Out of line, as
+    /// [`Self::continuous_state_value`].
+    #[inline(never)]
     pub fn state_derivatives(&mut self) -> Result<ContinuousState, String> {
         if let (true, Some(system)) = (self.interface.is_model_exchange(), self.system.as_ref()) {
             // Borrowed, not copied: this is the call a solver makes most.

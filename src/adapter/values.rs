@@ -161,6 +161,9 @@ fn no_value(v: &Variable, what: &str) -> String {
     format!("{} has no {what} value", v.name)
 }
 
+/// Inlined into the getters (always: left to itself the compiler keeps it a call, with a
+/// frame of its own, some thirty instructions a value).
+#[inline(always)]
 pub fn get_real(sim: &mut Simulation, v: &Variable) -> Result<f64, String> {
     match v.role {
         Role::Parameter(_) if v.kind == Kind::Integer => Err(no_value(v, "Real")),
@@ -171,10 +174,17 @@ pub fn get_real(sim: &mut Simulation, v: &Variable) -> Result<f64, String> {
             Ok(sim.continuous[state_index(v.var).unwrap_or_default()])
         }
         Role::Output(quantity) => sim.output(quantity),
-        Role::LinkageBaseAngle => Ok(sim.system()?.linkage().base_angle()),
+        Role::LinkageBaseAngle => linkage_base_angle(sim),
         Role::State(i) => Ok(sim.continuous_state_value(i)?),
         Role::Derivative(i) => Ok(sim.state_derivatives()?[i]),
     }
+}
+
+/// Out of line, as the other values computed on demand: [`get_real`], inlined into the
+/// getters, keeps to the lookups.
+#[inline(never)]
+fn linkage_base_angle(sim: &Simulation) -> Result<f64, String> {
+    Ok(sim.system()?.linkage().base_angle())
 }
 
 /// Inlined into the setters through [`SetValue`]: setting an input is what a master does
