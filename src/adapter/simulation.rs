@@ -61,6 +61,28 @@ pub enum StepRefusal {
     Discarded(String),
 }
 
+/// A step's refusals of its arguments, built out of line and from values (a message
+/// formatted in place would keep the arguments in memory on the stepping path).
+impl StepRefusal {
+    #[cold]
+    #[inline(never)]
+    fn step_size(step_size: f64) -> Self {
+        StepRefusal::Invalid(format!("communicationStepSize = {step_size} is refused: it must be a finite number above zero"))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn communication_point(communication_point: f64, time: f64) -> Self {
+        StepRefusal::Invalid(format!("currentCommunicationPoint = {communication_point} does not match the instance's time {time}"))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn past_stop_time(end: f64, stop: f64) -> Self {
+        StepRefusal::Invalid(format!("the step would end at {end} s, after stopTime = {stop} s"))
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Simulation {
     /// The standard and kind of instance the host asked for.
@@ -151,8 +173,12 @@ fn both_finite(a: f64, b: f64) -> bool {
     a * 0.0 + b * 0.0 == 0.0
 }
 
+/// `|a - b| <= TIME_TOLERANCE max(|a|, |b|, 1)`. The maxima are plain comparisons, not
+/// `f64::max`: a NaN makes the left side NaN, so `close` is false whichever maximum is taken.
+#[inline]
 fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= TIME_TOLERANCE * a.abs().max(b.abs()).max(1.0)
+    let max = |x: f64, y: f64| if x > y { x } else { y };
+    (a - b).abs() <= TIME_TOLERANCE * max(max(a.abs(), b.abs()), 1.0)
 }
 
 /// What setting inputs (values, derivatives, the mode) may change: saved before a batch of
@@ -505,21 +531,23 @@ impl Simulation {
         Ok(())
     }
 
-    /// fmi2DoStep from `communication_point` over `step_size`.
+    /// fmi2DoStep from `communication_point` over `step_size`; inlined into the exports,
+    /// with every refusal's message built out of line.
+    #[inline(always)]
     pub fn do_step(&mut self, communication_point: f64, step_size: f64) -> Result<(), StepRefusal> {
-        if !(step_size > 0.0) || !step_size.is_finite() {
-            return Err(StepRefusal::Invalid(format!("communicationStepSize = {step_size} is refused: it must be a finite number above zero")));
+        // Above zero and finite (NaN fails both comparisons), in two comparisons.
+        if !(step_size > 0.0 && step_size <= f64::MAX) {
+            return Err(StepRefusal::step_size(step_size));
         }
-        if !communication_point.is_finite() || !close(communication_point, self.time) {
-            return Err(StepRefusal::Invalid(format!(
-                "currentCommunicationPoint = {communication_point} does not match the instance's time {}",
-                self.time
-            )));
+        // Mostly the point is the time exactly (a master adding the step sizes as this FMU
+        // does), and the tolerance is not computed.
+        if !communication_point.is_finite() || (communication_point != self.time && !close(communication_point, self.time)) {
+            return Err(StepRefusal::communication_point(communication_point, self.time));
         }
         let end = communication_point + step_size;
         if let Some(stop) = self.stop_time {
             if end > stop && !close(end, stop) {
-                return Err(StepRefusal::Invalid(format!("the step would end at {end} s, after stopTime = {stop} s")));
+                return Err(StepRefusal::past_stop_time(end, stop));
             }
         }
         // Steer release: when the host set the angle at this point, the steering wheel goes
@@ -531,13 +559,16 @@ impl Simulation {
             }
         }
         let drive = self.drive();
+        // Taken before the step, which then is the drive's last use: it is built where the
+        // core reads it, not copied there.
+        let path_acceleration = match drive {
+            Drive::Angle { acceleration, .. } => Some(acceleration),
+            Drive::Torque { .. } => None,
+        };
         let system = self.system.as_ref().expect("a stepping instance has finished initialisation");
         match system.step(&self.state, drive, &self.moments(), end - self.time) {
             Ok(next) => {
-                self.path_acceleration = match drive {
-                    Drive::Angle { acceleration, .. } => Some(acceleration),
-                    Drive::Torque { .. } => None,
-                };
+                self.path_acceleration = path_acceleration;
                 self.angle_input_fresh = false;
                 self.state = next;
                 self.time = end;
@@ -546,12 +577,22 @@ impl Simulation {
                 self.outputs = None;
                 Ok(())
             }
-            Err(e @ StepError::TooLong { .. }) => Err(StepRefusal::Invalid(format!("communicationStepSize = {step_size} is refused: {e}"))),
-            Err(e) => {
-                self.wants_to_terminate = true;
-                let cause = self.discarded_step_cause(system, drive, end - self.time);
-                Err(StepRefusal::Discarded(format!("step from t = {communication_point} s over {step_size} s discarded: {e}; {cause}")))
-            }
+            Err(e) => Err(self.refused_step(e, communication_point, step_size, end)),
         }
+    }
+
+    /// Why the core refused a step: a step too long for it (an error), or one that would
+    /// leave the state non-finite (a discard; the slave cannot go on). A refused step has
+    /// changed nothing, so the drive is the step's.
+    #[cold]
+    #[inline(never)]
+    fn refused_step(&mut self, e: StepError, communication_point: f64, step_size: f64, end: f64) -> StepRefusal {
+        if let StepError::TooLong { .. } = e {
+            return StepRefusal::Invalid(format!("communicationStepSize = {step_size} is refused: {e}"));
+        }
+        self.wants_to_terminate = true;
+        let system = self.system.as_ref().expect("a stepping instance has finished initialisation");
+        let cause = self.discarded_step_cause(system, self.drive(), end - self.time);
+        StepRefusal::Discarded(format!("step from t = {communication_point} s over {step_size} s discarded: {e}; {cause}"))
     }
 }
