@@ -16,7 +16,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
 use logging::{Category, Logger};
-use simulation::Simulation;
+use simulation::{Mode, Simulation};
 use state_machine::{Function, Interface, ModelState};
 use values::{Refusal, SetValue};
 
@@ -78,6 +78,24 @@ impl Instance {
     pub fn discard(&self, function: &str, message: &str) -> Status {
         self.logger.log(Category::StatusDiscard, Status::Discard, &format!("{function}: {message}"));
         Status::Discard
+    }
+
+    /// Before a step: logs (logEvents) a switch of the input mode since the last step.
+    #[inline]
+    pub fn log_mode_switch(&self) {
+        if self.logger.is_enabled(Category::Events) && self.sim.last_mode.is_some_and(|last| last != self.sim.inputs.mode) {
+            self.log_mode_switch_now();
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn log_mode_switch_now(&self) {
+        let what = match self.sim.inputs.mode {
+            Mode::Angle => "angle input",
+            Mode::Torque => "torque input",
+        };
+        self.logger.event(&format!("switching to {what} at t = {} s", self.sim.time));
     }
 
     /// Initialisation Mode: the parameters and start values may be set.

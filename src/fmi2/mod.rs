@@ -13,7 +13,7 @@ use std::ptr;
 use fmi_sys::fmi2::*;
 
 use crate::adapter::logging::{Category, Logger, Sink};
-use crate::adapter::simulation::{Mode, StepRefusal};
+use crate::adapter::simulation::StepRefusal;
 use crate::adapter::state_machine::{Function, Interface, ModelState};
 use crate::adapter::values::{self, InputDerivative, Kind, CAPABILITIES, GUID, MODEL_NAME};
 use crate::adapter::continuous;
@@ -330,23 +330,25 @@ pub unsafe extern "C" fn fmi2DoStep(
     _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
 ) -> fmi2Status {
     call(c, Function::DoStep, "fmi2DoStep", |instance| {
-        let mode = instance.sim.inputs.mode;
-        if instance.sim.last_mode.is_some_and(|last| last != mode) && instance.logger.is_enabled(Category::Events) {
-            let what = match mode {
-                Mode::Angle => "angle input",
-                Mode::Torque => "torque input",
-            };
-            instance.logger.event(&format!("switching to {what} at t = {} s", instance.sim.time));
-        }
+        instance.log_mode_switch();
         match instance.sim.do_step(current_communication_point, communication_step_size) {
             Ok(()) => Ok(Status::Ok),
-            Err(StepRefusal::Invalid(message)) => Err(message),
-            Err(StepRefusal::Discarded(message)) => {
-                instance.sim.model_state = ModelState::StepFailed;
-                Ok(instance.discard("fmi2DoStep", &message))
-            }
+            Err(refusal) => step_refused(instance, refusal),
         }
     })
+}
+
+/// fmi2DoStep's answer to a refused step: an error, or a discard that leaves the slave in
+/// Step Failed.
+#[cold]
+fn step_refused(instance: &mut Instance, refusal: StepRefusal) -> Result<Status, String> {
+    match refusal {
+        StepRefusal::Invalid(message) => Err(message),
+        StepRefusal::Discarded(message) => {
+            instance.sim.model_state = ModelState::StepFailed;
+            Ok(instance.discard("fmi2DoStep", &message))
+        }
+    }
 }
 
 #[no_mangle]

@@ -22,7 +22,7 @@ use std::ptr;
 use fmi_sys::fmi3::*;
 
 use crate::adapter::logging::{Category, Logger, Sink};
-use crate::adapter::simulation::{Mode, StepRefusal};
+use crate::adapter::simulation::StepRefusal;
 use crate::adapter::state_machine::{Function, Interface, ModelState};
 use crate::adapter::values::{self, Causality, Kind, CAPABILITIES, INSTANTIATION_TOKEN, MODEL_NAME};
 use crate::adapter::continuous;
@@ -958,14 +958,7 @@ pub unsafe extern "C" fn fmi3DoStep(
             (early_return, "earlyReturn"),
         ];
         flags(&out, false)?;
-        let mode = instance.sim.inputs.mode;
-        if instance.sim.last_mode.is_some_and(|last| last != mode) && instance.logger.is_enabled(Category::Events) {
-            let what = match mode {
-                Mode::Angle => "angle input",
-                Mode::Torque => "torque input",
-            };
-            instance.logger.event(&format!("switching to {what} at t = {} s", instance.sim.time));
-        }
+        instance.log_mode_switch();
         let outcome = instance.sim.do_step(current_communication_point, communication_step_size);
         *last_successful_time = instance.sim.time;
         match outcome {
