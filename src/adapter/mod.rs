@@ -16,9 +16,9 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
 use logging::{Category, Logger};
-use simulation::Simulation;
+use simulation::{Mode, Simulation};
 use state_machine::{Function, Interface, ModelState};
-use values::{Kind, Refusal, Role};
+use values::{Refusal, SetValue};
 
 /// The status of a call, the same numbers in FMI 2.0 and 3.0. The FMU never warns and
 /// never fails fatally, so fmi2Warning (1) and fmi2Fatal (4) have no variant.
@@ -78,6 +78,7 @@ impl Instance {
 
     /// Logs `message` as an error of `function` and enters the error state (FMI 3.0:
     /// Terminated).
+    #[cold]
     pub fn error(&mut self, function: &str, message: &str) -> Status {
         self.logger.log(Category::StatusError, Status::Error, &format!("{function}: {message}"));
         if self.sim.model_state != ModelState::Fatal {
@@ -87,9 +88,28 @@ impl Instance {
     }
 
     /// Logs `message` as a discard of `function`.
+    #[cold]
     pub fn discard(&self, function: &str, message: &str) -> Status {
         self.logger.log(Category::StatusDiscard, Status::Discard, &format!("{function}: {message}"));
         Status::Discard
+    }
+
+    /// Before a step: logs (logEvents) a switch of the input mode since the last step.
+    #[inline]
+    pub fn log_mode_switch(&self) {
+        if self.logger.is_enabled(Category::Events) && self.sim.last_mode.is_some_and(|last| last != self.sim.inputs.mode) {
+            self.log_mode_switch_now();
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn log_mode_switch_now(&self) {
+        let what = match self.sim.inputs.mode {
+            Mode::Angle => "angle input",
+            Mode::Torque => "torque input",
+        };
+        self.logger.event(&format!("switching to {what} at t = {} s", self.sim.time));
     }
 
     /// Initialisation Mode: the parameters and start values may be set.
@@ -129,6 +149,7 @@ impl Instance {
 ///
 /// # Safety
 /// `c` must be null or a pointer returned by [`Instance::create`] and not yet freed.
+#[inline]
 unsafe fn instance<'a>(c: *mut c_void) -> Option<&'a mut Instance> {
     let instance = (c as *mut Instance).as_mut()?;
     (instance.magic == MAGIC).then_some(instance)
@@ -144,44 +165,79 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 
 /// Runs `body` for the instance `c` if `function` is allowed in its state; turns an `Err`
 /// or a panic into a logged error.
+///
+/// Inlined into every export, which is the hot path of a master's loop: only the checks
+/// stay here (live pointer, state table, logAll), everything that builds a message or
+/// logs is out of line in a cold function.
+#[inline(always)]
 pub fn call(c: *mut c_void, function: Function, name: &str, body: impl FnOnce(&mut Instance) -> Result<Status, String>) -> Status {
     // SAFETY: the standard requires c to come from Instantiate; null and foreign pointers
     // are refused.
     let Some(instance) = (unsafe { instance(c) }) else {
         return Status::Error;
     };
-    let (interface, state) = (instance.sim.interface, instance.sim.model_state);
-    if !function.is_allowed_in(interface, state) {
-        let message = format!("not allowed in state {state:?} (allowed in: {})", function.allowed_states(interface));
-        return instance.error(name, &message);
+    if !function.is_allowed_in(instance.sim.interface, instance.sim.model_state) {
+        return instance.refuse_in_state(function, name);
     }
     if instance.logger.is_enabled(Category::All) {
-        instance.logger.log(Category::All, Status::Ok, &format!("{name} in state {state:?}"));
+        instance.log_call(name);
     }
-    let instance_ptr = instance as *mut Instance;
-    match catch_unwind(AssertUnwindSafe(|| body(instance))) {
-        Ok(Ok(status)) => status,
-        Ok(Err(message)) => {
-            // SAFETY: the body has returned, so no other borrow of the instance is alive.
-            unsafe { &mut *instance_ptr }.error(name, &message)
-        }
-        Err(payload) => {
-            let message = format!("internal error: {}", panic_message(payload.as_ref()));
-            // SAFETY: as above; the panicking borrow has unwound.
-            unsafe { &mut *instance_ptr }.error(name, &message)
-        }
+    // The body's error becomes a status inside the unwind guard, so that only a status
+    // comes out of it (one test on the stepping path, not two nested results). The body's
+    // reborrow has ended by then: the instance is used again without a raw pointer.
+    let outcome = catch_unwind(AssertUnwindSafe(|| match body(&mut *instance) {
+        Ok(status) => status,
+        Err(message) => instance.error(name, &message),
+    }));
+    match outcome {
+        Ok(status) => status,
+        Err(payload) => instance.panicked(name, payload),
     }
+}
+
+impl Instance {
+    /// [`call`]'s refusal of a function the state table does not allow in this state.
+    #[cold]
+    #[inline(never)]
+    fn refuse_in_state(&mut self, function: Function, name: &str) -> Status {
+        let (interface, state) = (self.sim.interface, self.sim.model_state);
+        let message = format!("not allowed in state {state:?} (allowed in: {})", function.allowed_states(interface));
+        self.error(name, &message)
+    }
+
+    /// [`call`]'s logAll line.
+    #[cold]
+    #[inline(never)]
+    fn log_call(&self, name: &str) {
+        self.logger.log(Category::All, Status::Ok, &format!("{name} in state {:?}", self.sim.model_state));
+    }
+
+    /// [`call`]'s error for a panic of the body.
+    #[cold]
+    #[inline(never)]
+    fn panicked(&mut self, name: &str, payload: Box<dyn std::any::Any + Send>) -> Status {
+        let message = format!("internal error: {}", panic_message(payload.as_ref()));
+        self.error(name, &message)
+    }
+}
+
+/// [`slice`]'s and [`slice_mut`]'s refusal of a null array.
+#[cold]
+#[inline(never)]
+fn null_array(what: &str, n: usize) -> String {
+    format!("{what} is a null pointer for {n} elements")
 }
 
 /// A slice from a C array, refusing null when elements are expected.
 ///
 /// # Safety
 /// `p` must point to `n` valid elements when not null.
+#[inline]
 pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
     if n == 0 {
         Ok(&[])
     } else if p.is_null() {
-        Err(format!("{what} is a null pointer for {n} elements"))
+        Err(null_array(what, n))
     } else {
         Ok(std::slice::from_raw_parts(p, n))
     }
@@ -189,11 +245,12 @@ pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T],
 
 /// # Safety
 /// As [`slice`], for writing.
+#[inline]
 pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
     if n == 0 {
         Ok(&mut [])
     } else if p.is_null() {
-        Err(format!("{what} is a null pointer for {n} elements"))
+        Err(null_array(what, n))
     } else {
         Ok(std::slice::from_raw_parts_mut(p, n))
     }
@@ -221,8 +278,8 @@ pub fn answer<T>(out: *mut T, value: T) -> Result<Status, String> {
     }
 }
 
-/// Applies `set` to every value reference of `vrs` with its value `value_at(i)`, all or
-/// nothing: a refused value leaves every variable as it was. A refused value is a discard
+/// Sets every value reference of `vrs` to its value `value_at(i)` (the value's type says
+/// how, [`SetValue`]), all or nothing: a refused value leaves every variable as it was. A refused value is a discard
 /// (the instance goes on as if the call had not been made); a call the standard does not
 /// allow is an error.
 ///
@@ -230,50 +287,60 @@ pub fn answer<T>(out: *mut T, value: T) -> Result<Status, String> {
 /// few fields inputs touch saved to undo a refusal; any other batch runs on a copy of the
 /// simulation, which is kept only if every value is accepted (a parameter may rebuild the
 /// system and fail).
-pub fn set_all<T: Copy>(
-    instance: &mut Instance,
-    function: &str,
-    vrs: &[u32],
-    value_at: impl Fn(usize) -> T,
-    kind: Kind,
-    set: impl Fn(&mut Simulation, &values::Variable, T) -> Result<(), Refusal>,
-) -> Result<Status, String> {
-    let input = |vr: u32| values::variable(vr, kind).ok().filter(|v| matches!(v.role, Role::Input(_)));
-    let outcome = if let (1, Some(v)) = (vrs.len(), vrs.first().and_then(|&vr| input(vr))) {
+pub fn set_all<T: SetValue>(instance: &mut Instance, function: &str, vrs: &[u32], value_at: impl Fn(usize) -> T) -> Result<Status, String> {
+    let single_input = match vrs {
+        [vr] => values::input_variable(*vr, T::KIND),
+        _ => None,
+    };
+    let outcome = match single_input {
         // One input (what a master sends every step) is refused before anything is written:
-        // nothing to undo, and its variable is looked up once.
-        set(&mut instance.sim, v, value_at(0))
-    } else if vrs.iter().all(|&vr| input(vr).is_some()) {
-        let saved = instance.sim.input_snapshot();
-        let outcome = set_each(&mut instance.sim, vrs, &value_at, kind, &set);
-        if outcome.is_err() {
-            instance.sim.restore_inputs(saved);
-        }
-        outcome
-    } else {
-        let mut trial = instance.sim.clone();
-        let outcome = set_each(&mut trial, vrs, &value_at, kind, &set);
-        if outcome.is_ok() {
-            instance.sim = trial;
-        }
-        outcome
+        // nothing to undo, and its variable is looked up once. Inlined with its setter.
+        Some(v) => value_at(0).set(&mut instance.sim, v),
+        None => set_batch(&mut instance.sim, vrs, &value_at),
     };
     match outcome {
         Ok(()) => Ok(Status::Ok),
-        Err(Refusal::Call(message)) => Err(message),
-        Err(Refusal::Value(message)) => Ok(instance.discard(function, &format!("{message}; nothing was changed"))),
+        Err(refusal) => instance.refused(function, refusal),
     }
 }
 
-fn set_each<T: Copy>(
-    sim: &mut Simulation,
-    vrs: &[u32],
-    value_at: &impl Fn(usize) -> T,
-    kind: Kind,
-    set: &impl Fn(&mut Simulation, &values::Variable, T) -> Result<(), Refusal>,
-) -> Result<(), Refusal> {
+impl Instance {
+    /// [`set_all`]'s answer to a refused value (a discard, logged) or call (an error).
+    #[cold]
+    #[inline(never)]
+    fn refused(&self, function: &str, refusal: Refusal) -> Result<Status, String> {
+        match refusal {
+            Refusal::Call(message) => Err(message),
+            Refusal::Value(message) => Ok(self.discard(function, &format!("{message}; nothing was changed"))),
+        }
+    }
+}
+
+/// [`set_all`] for any batch but one input, out of line: inputs only are applied in place
+/// and undone from a snapshot if one is refused; anything else runs on a copy of the
+/// simulation, kept only if every value is accepted.
+#[inline(never)]
+fn set_batch<T: SetValue>(sim: &mut Simulation, vrs: &[u32], value_at: &impl Fn(usize) -> T) -> Result<(), Refusal> {
+    if vrs.iter().all(|&vr| values::input_variable(vr, T::KIND).is_some()) {
+        let saved = sim.input_snapshot();
+        let outcome = set_each(sim, vrs, value_at);
+        if outcome.is_err() {
+            sim.restore_inputs(saved);
+        }
+        outcome
+    } else {
+        let mut trial = sim.clone();
+        let outcome = set_each(&mut trial, vrs, value_at);
+        if outcome.is_ok() {
+            *sim = trial;
+        }
+        outcome
+    }
+}
+
+fn set_each<T: SetValue>(sim: &mut Simulation, vrs: &[u32], value_at: &impl Fn(usize) -> T) -> Result<(), Refusal> {
     for (i, &vr) in vrs.iter().enumerate() {
-        set(sim, values::variable(vr, kind)?, value_at(i))?;
+        value_at(i).set(sim, values::variable(vr, T::KIND)?)?;
     }
     Ok(())
 }

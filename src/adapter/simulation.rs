@@ -62,6 +62,28 @@ pub enum StepRefusal {
     Discarded(String),
 }
 
+/// A step's refusals of its arguments, built out of line and from values (a message
+/// formatted in place would keep the arguments in memory on the stepping path).
+impl StepRefusal {
+    #[cold]
+    #[inline(never)]
+    fn step_size(step_size: f64) -> Self {
+        StepRefusal::Invalid(format!("communicationStepSize = {step_size} is refused: it must be a finite number above zero"))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn communication_point(communication_point: f64, time: f64) -> Self {
+        StepRefusal::Invalid(format!("currentCommunicationPoint = {communication_point} does not match the instance's time {time}"))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn past_stop_time(end: f64, stop: f64) -> Self {
+        StepRefusal::Invalid(format!("the step would end at {end} s, after stopTime = {stop} s"))
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Simulation {
     /// The standard and kind of instance the host asked for.
@@ -153,8 +175,21 @@ fn travel(system: &SteeringSystem) -> String {
     )
 }
 
+/// `a.is_finite() && b.is_finite()` as two products, a sum and a comparison: `x * 0` is a
+/// zero exactly when `x` is finite (NaN for infinities and NaN), and a sum with a NaN is
+/// NaN. (The compiler turns each `is_finite` into integer masks and compares, twice the
+/// instructions.)
+#[inline]
+fn both_finite(a: f64, b: f64) -> bool {
+    a * 0.0 + b * 0.0 == 0.0
+}
+
+/// `|a - b| <= TIME_TOLERANCE max(|a|, |b|, 1)`. The maxima are plain comparisons, not
+/// `f64::max`: a NaN makes the left side NaN, so `close` is false whichever maximum is taken.
+#[inline]
 fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= TIME_TOLERANCE * a.abs().max(b.abs()).max(1.0)
+    let max = |x: f64, y: f64| if x > y { x } else { y };
+    (a - b).abs() <= TIME_TOLERANCE * max(max(a.abs(), b.abs()), 1.0)
 }
 
 /// What setting inputs (values, derivatives, the mode) may change: saved before a batch of
@@ -211,6 +246,7 @@ impl Simulation {
         Ok(())
     }
 
+    #[inline]
     pub fn invalidate_outputs(&mut self) {
         self.outputs = None;
     }
@@ -345,6 +381,10 @@ impl Simulation {
     /// What the outputs are computed from at this point in Co-Simulation: the state, the
     /// drive as reported and the loads. Before initialisation has ended the state is the
     /// one initialisation would start from.
+    ///
+    /// Inlined, so that a caller that needs less (a state's value) does not compute or copy
+    /// the rest.
+    #[inline]
     pub(super) fn reported(&self, system: &SteeringSystem) -> Result<(State, Drive, Loads), String> {
         let state = if self.system.is_some() { self.state } else { self.initial_state(system)? };
         Ok((state, self.reported_drive(), self.moments()))
@@ -352,6 +392,7 @@ impl Simulation {
 
     /// The wheel angles (left, right) at this point, rad: after initialisation the
     /// linkage's alone, bit for bit what [`Self::outputs`] reports; before, from the outputs.
+    #[inline]
     pub fn wheel_angles(&mut self) -> Result<(f64, f64), String> {
         if let Some(outputs) = &self.outputs {
             return Ok((outputs.wheel_angle_left, outputs.wheel_angle_right));
@@ -364,7 +405,7 @@ impl Simulation {
                 _ => system.wheel_angles(s),
             };
             self.last_wheel_angles.0 = Some((s.to_bits(), (left, right)));
-            if left.is_finite() && right.is_finite() {
+            if both_finite(left, right) {
                 return Ok((left, right));
             }
         }
@@ -373,7 +414,9 @@ impl Simulation {
     }
 
     /// One output at this point: the wheel angles from the linkage alone, the others from
-    /// every output at once (cached until an input or the state changes).
+    /// every output at once (cached until an input or the state changes). Inlined into the
+    /// getters with [`values::get_real`](super::values::get_real).
+    #[inline(always)]
     pub fn output(&mut self, id: OutputId) -> Result<f64, String> {
         match id {
             OutputId::WheelAngleLeft => Ok(self.wheel_angles()?.0),
@@ -384,11 +427,18 @@ impl Simulation {
         }
     }
 
-    /// The outputs at the current communication point (cached until an input changes).
+    /// The outputs at the current communication point (cached until an input changes):
+    /// the cache's check inlined, the computation out of line.
+    #[inline]
     pub fn outputs(&mut self) -> Result<&Outputs, String> {
         if self.outputs.is_some() {
             return Ok(self.outputs.as_ref().expect("checked"));
         }
+        self.compute_outputs()
+    }
+
+    #[inline(never)]
+    fn compute_outputs(&mut self) -> Result<&Outputs, String> {
         // Before initialisation has ended the system is built for the look; after, it is
         // borrowed, not copied.
         let (outputs, state) = match &self.system {
@@ -410,7 +460,9 @@ impl Simulation {
     }
 
     /// Continuous state `i` at this point: the host's in Model Exchange, the one the
-    /// Co-Simulation state carries otherwise.
+    /// Co-Simulation state carries otherwise. Out of line, as every value computed on
+    /// demand, so that the getters inline only their lookups.
+    #[inline(never)]
     pub fn continuous_state_value(&self, i: usize) -> Result<f64, String> {
         if self.interface.is_model_exchange() && self.system.is_some() {
             return Ok(self.continuous[i]);
@@ -433,7 +485,9 @@ impl Simulation {
 
     /// The time derivatives of the states at this point (variables `der(...)`): in Model
     /// Exchange what the host integrates; in Co-Simulation those of the state reached, with
-    /// the steering wheel's from the drive in angle input.
+    /// the steering wheel's from the drive in angle input. Out of line, as
+    /// [`Self::continuous_state_value`].
+    #[inline(never)]
     pub fn state_derivatives(&mut self) -> Result<ContinuousState, String> {
         if let (true, Some(system)) = (self.interface.is_model_exchange(), self.system.as_ref()) {
             // Borrowed, not copied: this is the call a solver makes most.
@@ -493,21 +547,23 @@ impl Simulation {
         Ok(())
     }
 
-    /// fmi2DoStep from `communication_point` over `step_size`.
+    /// fmi2DoStep from `communication_point` over `step_size`; inlined into the exports,
+    /// with every refusal's message built out of line.
+    #[inline(always)]
     pub fn do_step(&mut self, communication_point: f64, step_size: f64) -> Result<(), StepRefusal> {
-        if !(step_size > 0.0) || !step_size.is_finite() {
-            return Err(StepRefusal::Invalid(format!("communicationStepSize = {step_size} is refused: it must be a finite number above zero")));
+        // Above zero and finite (NaN fails both comparisons), in two comparisons.
+        if !(step_size > 0.0 && step_size <= f64::MAX) {
+            return Err(StepRefusal::step_size(step_size));
         }
-        if !communication_point.is_finite() || !close(communication_point, self.time) {
-            return Err(StepRefusal::Invalid(format!(
-                "currentCommunicationPoint = {communication_point} does not match the instance's time {}",
-                self.time
-            )));
+        // Mostly the point is the time exactly (a master adding the step sizes as this FMU
+        // does), and the tolerance is not computed.
+        if !communication_point.is_finite() || (communication_point != self.time && !close(communication_point, self.time)) {
+            return Err(StepRefusal::communication_point(communication_point, self.time));
         }
         let end = communication_point + step_size;
         if let Some(stop) = self.stop_time {
             if end > stop && !close(end, stop) {
-                return Err(StepRefusal::Invalid(format!("the step would end at {end} s, after stopTime = {stop} s")));
+                return Err(StepRefusal::past_stop_time(end, stop));
             }
         }
         // Steer release: when the host set the angle at this point, the steering wheel goes
@@ -519,13 +575,16 @@ impl Simulation {
             }
         }
         let drive = self.drive();
+        // Taken before the step, which then is the drive's last use: it is built where the
+        // core reads it, not copied there.
+        let path_acceleration = match drive {
+            Drive::Angle { acceleration, .. } => Some(acceleration),
+            Drive::Torque { .. } => None,
+        };
         let system = self.system.as_ref().expect("a stepping instance has finished initialisation");
         match system.step(&self.state, drive, &self.moments(), end - self.time) {
             Ok(next) => {
-                self.path_acceleration = match drive {
-                    Drive::Angle { acceleration, .. } => Some(acceleration),
-                    Drive::Torque { .. } => None,
-                };
+                self.path_acceleration = path_acceleration;
                 self.angle_input_fresh = false;
                 self.state = next;
                 self.time = end;
@@ -534,12 +593,22 @@ impl Simulation {
                 self.outputs = None;
                 Ok(())
             }
-            Err(e @ StepError::TooLong { .. }) => Err(StepRefusal::Invalid(format!("communicationStepSize = {step_size} is refused: {e}"))),
-            Err(e) => {
-                self.wants_to_terminate = true;
-                let cause = self.discarded_step_cause(system, drive, end - self.time);
-                Err(StepRefusal::Discarded(format!("step from t = {communication_point} s over {step_size} s discarded: {e}; {cause}")))
-            }
+            Err(e) => Err(self.refused_step(e, communication_point, step_size, end)),
         }
+    }
+
+    /// Why the core refused a step: a step too long for it (an error), or one that would
+    /// leave the state non-finite (a discard; the slave cannot go on). A refused step has
+    /// changed nothing, so the drive is the step's.
+    #[cold]
+    #[inline(never)]
+    fn refused_step(&mut self, e: StepError, communication_point: f64, step_size: f64, end: f64) -> StepRefusal {
+        if let StepError::TooLong { .. } = e {
+            return StepRefusal::Invalid(format!("communicationStepSize = {step_size} is refused: {e}"));
+        }
+        self.wants_to_terminate = true;
+        let system = self.system.as_ref().expect("a stepping instance has finished initialisation");
+        let cause = self.discarded_step_cause(system, self.drive(), end - self.time);
+        StepRefusal::Discarded(format!("step from t = {communication_point} s over {step_size} s discarded: {e}; {cause}"))
     }
 }

@@ -13,9 +13,9 @@ use std::ptr;
 use fmi_sys::fmi2::*;
 
 use crate::adapter::logging::{Category, Logger, Sink};
-use crate::adapter::simulation::{Mode, StepRefusal};
+use crate::adapter::simulation::StepRefusal;
 use crate::adapter::state_machine::{Function, Interface, ModelState};
-use crate::adapter::values::{self, Kind, CAPABILITIES, GUID, MODEL_NAME};
+use crate::adapter::values::{self, InputDerivative, Kind, CAPABILITIES, GUID, MODEL_NAME};
 use crate::adapter::continuous;
 use crate::adapter::{self as adapter, answer, c_string, set_all, slice, slice_mut, Instance, Status};
 
@@ -213,7 +213,7 @@ pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueRef
 pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
     call(c, Function::SetValues, "fmi2SetReal", |instance| {
         let (vrs, vals) = (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?);
-        set_all(instance, "fmi2SetReal", vrs, |i| vals[i], Kind::Real, values::set_real)
+        set_all(instance, "fmi2SetReal", vrs, |i| vals[i])
     })
 }
 
@@ -221,7 +221,7 @@ pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueRefer
 pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
     call(c, Function::SetValues, "fmi2SetInteger", |instance| {
         let (vrs, vals) = (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?);
-        set_all(instance, "fmi2SetInteger", vrs, |i| vals[i], Kind::Integer, values::set_integer)
+        set_all(instance, "fmi2SetInteger", vrs, |i| vals[i])
     })
 }
 
@@ -305,9 +305,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
 ) -> fmi2Status {
     call(c, Function::SetRealInputDerivatives, "fmi2SetRealInputDerivatives", |instance| {
         let (vrs, orders, vals) = (slice(vr, nvr, "vr")?, slice(order, nvr, "order")?, slice(value, nvr, "value")?);
-        set_all(instance, "fmi2SetRealInputDerivatives", vrs, |i| (orders[i], vals[i]), Kind::Real, |sim, v, (order, value)| {
-            values::set_input_derivative(sim, v, order, value)
-        })
+        set_all(instance, "fmi2SetRealInputDerivatives", vrs, |i| InputDerivative { order: orders[i], value: vals[i] })
     })
 }
 
@@ -332,23 +330,25 @@ pub unsafe extern "C" fn fmi2DoStep(
     _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
 ) -> fmi2Status {
     call(c, Function::DoStep, "fmi2DoStep", |instance| {
-        let mode = instance.sim.inputs.mode;
-        if instance.sim.last_mode.is_some_and(|last| last != mode) && instance.logger.is_enabled(Category::Events) {
-            let what = match mode {
-                Mode::Angle => "angle input",
-                Mode::Torque => "torque input",
-            };
-            instance.logger.event(&format!("switching to {what} at t = {} s", instance.sim.time));
-        }
+        instance.log_mode_switch();
         match instance.sim.do_step(current_communication_point, communication_step_size) {
             Ok(()) => Ok(Status::Ok),
-            Err(StepRefusal::Invalid(message)) => Err(message),
-            Err(StepRefusal::Discarded(message)) => {
-                instance.sim.model_state = ModelState::StepFailed;
-                Ok(instance.discard("fmi2DoStep", &message))
-            }
+            Err(refusal) => step_refused(instance, refusal),
         }
     })
+}
+
+/// fmi2DoStep's answer to a refused step: an error, or a discard that leaves the slave in
+/// Step Failed.
+#[cold]
+fn step_refused(instance: &mut Instance, refusal: StepRefusal) -> Result<Status, String> {
+    match refusal {
+        StepRefusal::Invalid(message) => Err(message),
+        StepRefusal::Discarded(message) => {
+            instance.sim.model_state = ModelState::StepFailed;
+            Ok(instance.discard("fmi2DoStep", &message))
+        }
+    }
 }
 
 #[no_mangle]

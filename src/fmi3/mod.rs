@@ -22,7 +22,7 @@ use std::ptr;
 use fmi_sys::fmi3::*;
 
 use crate::adapter::logging::{Category, Logger, Sink};
-use crate::adapter::simulation::{Mode, StepRefusal};
+use crate::adapter::simulation::StepRefusal;
 use crate::adapter::state_machine::{Function, Interface, ModelState};
 use crate::adapter::values::{self, Causality, Kind, CAPABILITIES, INSTANTIATION_TOKEN, MODEL_NAME};
 use crate::adapter::continuous;
@@ -354,7 +354,7 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     call(instance, Function::SetValues, "fmi3SetFloat64", |instance| {
         check_n_values(n_value_references, n_values)?;
         let (vrs, vals) = (slice(value_references, n_value_references, "valueReferences")?, slice(values, n_values, "values")?);
-        set_all(instance, "fmi3SetFloat64", vrs, |i| vals[i], Kind::Real, values::set_real)
+        set_all(instance, "fmi3SetFloat64", vrs, |i| vals[i])
     })
 }
 
@@ -369,7 +369,7 @@ pub unsafe extern "C" fn fmi3SetInt32(
     call(instance, Function::SetValues, "fmi3SetInt32", |instance| {
         check_n_values(n_value_references, n_values)?;
         let (vrs, vals) = (slice(value_references, n_value_references, "valueReferences")?, slice(values, n_values, "values")?);
-        set_all(instance, "fmi3SetInt32", vrs, |i| vals[i], Kind::Integer, values::set_integer)
+        set_all(instance, "fmi3SetInt32", vrs, |i| vals[i])
     })
 }
 
@@ -958,14 +958,7 @@ pub unsafe extern "C" fn fmi3DoStep(
             (early_return, "earlyReturn"),
         ];
         flags(&out, false)?;
-        let mode = instance.sim.inputs.mode;
-        if instance.sim.last_mode.is_some_and(|last| last != mode) && instance.logger.is_enabled(Category::Events) {
-            let what = match mode {
-                Mode::Angle => "angle input",
-                Mode::Torque => "torque input",
-            };
-            instance.logger.event(&format!("switching to {what} at t = {} s", instance.sim.time));
-        }
+        instance.log_mode_switch();
         let outcome = instance.sim.do_step(current_communication_point, communication_step_size);
         *last_successful_time = instance.sim.time;
         match outcome {
