@@ -15,13 +15,18 @@ Trivial: mu, x0 and x1). Three ways of calling:
 
 Rounds alternate the FMUs (and which goes first), the garbage collector is off while
 timing, and each figure is the median over rounds of the mean cost per step; the ratio is
-taken per round between the two adjacent runs, its median, min and max reported. Two
+taken per round between the two adjacent runs, its median, min and max reported, and also
+as the ratio of each FMU's fastest round (the least disturbed by the machine's other load). Two
 more loops through the bare pointers split SteeringSystem's extra cost by call: setReal
 alone (no step, the input held at its present value), setReal + doStep (the input moving)
 and, by difference with the full loop, getReal after a step (SteeringSystem evaluates its
 outputs there, so a getReal repeated without a step would miss that cost).
 
-Usage: .venv/bin/python scripts/bench_fmpy.py [--rounds 7] [--steps 20000] [--no-build]
+With --yardstick FMU another FMU with the variables mu, x0 and x1 stands in for the trivial
+one: the Reference FMU VanDerPol, built from a Reference-FMUs source checkout by
+scripts/build_vanderpol.sh.
+
+Usage: .venv/bin/python scripts/bench_fmpy.py [--rounds 7] [--steps 20000] [--no-build] [--yardstick FMU]
 """
 
 from __future__ import annotations
@@ -220,16 +225,19 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=7, help="rounds per FMU and variant (default 7)")
     parser.add_argument("--steps", type=int, default=20000, help="steps per round (default 20000)")
     parser.add_argument("--no-build", action="store_true", help="use the packed Trivial.fmu as it is")
+    parser.add_argument("--yardstick", type=pathlib.Path, default=None,
+                        help="an FMU with variables mu, x0, x1 to measure against instead (e.g. VanDerPol.fmu)")
     args = parser.parse_args()
     if not STEERING_FMU.exists():
         sys.exit(f"{STEERING_FMU} is missing: build it with `cargo build --release`")
     BENCH_DIR.mkdir(parents=True, exist_ok=True)
-    if not args.no_build:
+    yardstick = args.yardstick or TRIVIAL_FMU
+    if not (args.no_build or args.yardstick):
         build_trivial()
     unzip_root = BENCH_DIR / "unzipped"
     shutil.rmtree(unzip_root, ignore_errors=True)
     benches = {"SteeringSystem": Bench("SteeringSystem", STEERING_FMU, unzip_root),
-               "Trivial": Bench("Trivial", TRIVIAL_FMU, unzip_root)}
+               "Trivial": Bench("Trivial", yardstick, unzip_root)}
     try:
         per_step = run(benches, args.rounds, args.steps, warmup=max(1000, args.steps // 10))
         # The loops really ran: the outputs are finite and the oscillator moved.
@@ -240,13 +248,15 @@ def main() -> None:
     finally:
         for b in benches.values():
             b.close()
+    print(f"yardstick ('Trivial' below): {yardstick}")
     print(f"{args.rounds} rounds of {args.steps} steps per FMU and variant, alternating; "
           f"per step = set 1 input, doStep(1 ms), get 2 outputs; medians over rounds")
     for variant, times in per_step.items():
         s, t = times["SteeringSystem"], times["Trivial"]
         ratios = [a / b for a, b in zip(s, t)]
         print(f"{variant}: SteeringSystem {statistics.median(s):.3f} us, Trivial {statistics.median(t):.3f} us "
-              f"per step: ratio {statistics.median(ratios):.3f} (rounds {min(ratios):.3f} to {max(ratios):.3f})")
+              f"per step: ratio {statistics.median(ratios):.3f} (rounds {min(ratios):.3f} to {max(ratios):.3f}; "
+              f"fastest rounds {min(s):.3f} / {min(t):.3f} us = {min(s) / min(t):.3f})")
     def extra(variant: str) -> float:
         return 1e3 * (statistics.median(per_step[variant]["SteeringSystem"])
                       - statistics.median(per_step[variant]["Trivial"]))
