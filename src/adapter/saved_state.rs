@@ -347,6 +347,20 @@ mod tests {
     }
 
     #[test]
+    fn a_stepping_simulation_steps_on_tables_after_initialisation_a_tuning_and_a_restore() {
+        let sim = stepped();
+        assert!(sim.system.as_ref().unwrap().is_tabulated());
+        assert!(deserialize(&serialize(&sim)).unwrap().system.unwrap().is_tabulated());
+        let mut tuned = sim.clone();
+        let mut p = tuned.parameters;
+        p.gear_damping *= 2.0;
+        tuned.set_parameters(p, crate::model::ParameterId::GearDamping).unwrap();
+        assert!(tuned.system.unwrap().is_tabulated());
+        // Before initialisation ends a look at the system builds no tables.
+        assert!(!Simulation::default().system().unwrap().is_tabulated());
+    }
+
+    #[test]
     fn foreign_blob_is_refused_with_reason() {
         let err = deserialize(b"this is not a state at all").unwrap_err();
         assert!(err.contains("STEERFMU"), "{err}");

@@ -52,13 +52,6 @@ pub struct DoubleCardan {
     total_correction_at_centre: f64,
 }
 
-/// The output direction relative to `theta + delta`, unnormalised, and the shaft ratio.
-struct OutputTerms<T> {
-    re: T,
-    im: T,
-    ratio: T,
-}
-
 /// The output shaft at one input-yoke angle: its correction `theta3 - theta - delta`
 /// (inside +-180 deg: each joint adds less than 90 deg) and the shaft ratio.
 struct OutputShaft<T> {
@@ -114,14 +107,6 @@ impl DoubleCardan {
     /// same values.
     #[inline]
     fn output_shaft<T: Real>(&self, s: T, c: T) -> OutputShaft<T> {
-        let terms = self.output_terms(s, c);
-        OutputShaft { total_correction: terms.im.atan2(terms.re), ratio: terms.ratio }
-    }
-
-    /// The output shaft's direction relative to `theta + delta` as `re + i im` (unnormalised:
-    /// its argument is the total correction) and the shaft ratio, with no trigonometric call.
-    #[inline]
-    fn output_terms<T: Real>(&self, s: T, c: T) -> OutputTerms<T> {
         let (cp, sp) = (c * self.cos_bend_1, s);
         let (cx, sx) = (cp * self.cos_phase - sp * self.sin_phase, sp * self.cos_phase + cp * self.sin_phase);
         let (c3, s3) = (cx, sx * self.cos_bend_2);
@@ -129,7 +114,9 @@ impl DoubleCardan {
         let sin2_x = sx * sx / (cx * cx + sx * sx);
         let one = T::from(1.0);
         let ratio = T::from(self.cos_bend_1 * self.cos_bend_2) / ((one - c * self.sin2_bend_1 * c) * (one - sin2_x * self.sin2_bend_2));
-        OutputTerms { re: cr * c3 + sr * s3, im: cr * s3 - sr * c3, ratio }
+        // The output direction relative to theta + delta (unnormalised): its argument.
+        let (re, im) = (cr * c3 + sr * s3, cr * s3 - sr * c3);
+        OutputShaft { total_correction: im.atan2(re), ratio }
     }
 
     /// The output angle's correction `theta_o - theta_sw` and the shaft ratio at `theta_sw`
@@ -195,11 +182,6 @@ impl CardanTable {
     /// Cells per half turn.
     pub fn cells(&self) -> usize {
         self.0.size().0
-    }
-
-    /// Whether every steering-wheel angle has its cell.
-    pub fn is_complete(&self) -> bool {
-        self.0.size().1 == 0.0
     }
 }
 

@@ -605,13 +605,7 @@ impl SteeringSystem {
     fn rack_tables(&self) -> RackTables {
         let travel = self.parameters.travel_limit;
         let terms = |s: f64| self.rack_terms(s).to_array();
-        let mut scale = [0.0f64; 4];
-        for k in 0..=20 {
-            let at = terms(travel * (k as f64 / 10.0 - 1.0));
-            for i in 0..4 {
-                scale[i] = scale[i].max(at[i].abs());
-            }
-        }
+        let scale = self.across_travel().map(terms).fold([0.0f64; 4], |scale, at| std::array::from_fn(|i| scale[i].max(at[i].abs())));
         let tolerance = std::array::from_fn(|i| (RACK_TABLE_TOLERANCE[i] * scale[i]).max(f64::MIN_POSITIVE));
         let reach = travel + RACK_TABLE_MARGIN;
         let wheels = |s: f64| {
@@ -681,12 +675,16 @@ impl SteeringSystem {
         RackTerms { rate_left: linkage.left.rate, rate_right: linkage.right.rate, inverse_inertia: T::from(1.0) / m, half_inertia_slope: dm * 0.5 }
     }
 
+    /// Rack positions across the travel, end stop to end stop: 21 of them, straight ahead
+    /// among them.
+    fn across_travel(&self) -> impl Iterator<Item = f64> {
+        let travel = self.parameters.travel_limit;
+        (0..=20).map(move |k| travel * (k as f64 / 10.0 - 1.0))
+    }
+
     /// The smallest generalised rack inertia over the travel, kg.
     fn lightest_rack(&self) -> f64 {
-        let travel = self.parameters.travel_limit;
-        (0..=20)
-            .map(|k| self.rack_inertia(&self.linkage.rates(travel * (k as f64 / 10.0 - 1.0))).0)
-            .fold(f64::INFINITY, f64::min)
+        self.across_travel().map(|s| self.rack_inertia(&self.linkage.rates(s)).0).fold(f64::INFINITY, f64::min)
     }
 
     /// The modes of the linearised system that limit the internal step, each as the step
