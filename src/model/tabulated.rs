@@ -1,6 +1,6 @@
-//! Tables of smooth functions of one variable: piecewise polynomials on equal cells, each
-//! the Chebyshev interpolant of the function on its cell, verified against the function
-//! when the table is built.
+//! Tables of smooth functions of one variable: piecewise polynomials on cells of graded
+//! width, each the Chebyshev interpolant of the function on its cell, verified against the
+//! function when the table is built.
 //!
 //! Why: the position-only kinematics (the Cardan joints' correction and ratio at a
 //! steering-wheel angle, the linkage's rates and the rack's inertia at a rack position)
@@ -15,10 +15,11 @@
 //! near the cell. A cell is accepted when its interpolant meets the tolerance at its centre
 //! and its edges, where the first terms it leaves out (`T_8` and `T_9` of the Chebyshev
 //! series) are largest, and its last Chebyshev coefficient, which bounds what the next
-//! degrees would add, is below it too. When a
-//! cell misses, every cell is narrowed by as many halvings as the worst miss needs, up to
-//! [`MAX_CELLS`]; a cell that still misses, or where the function is not finite, is left
-//! out, and the caller evaluates the function itself there. Tables are built from the values
+//! degrees would add, is below it too. A cell that misses is split in halves, and so on
+//! down to a finest width (and at most [`MAX_CELLS`] cells), so the cells are narrow only
+//! where the function needs it (the linkage near the ends of the travel); a cell that still
+//! misses, or where the function is not finite, is left out, and the caller evaluates the
+//! function itself there. Tables are built from the values
 //! of the function alone, so they are refreshed by building them again whenever what the
 //! function depends on changes (the steering system builds its tables from its
 //! parameters).
@@ -160,7 +161,6 @@ fn fit_cell<const K: usize>(centre: f64, width: f64, f: &impl Fn(f64) -> [f64; K
     let samples: [[f64; K]; COEFFICIENTS] = chebyshev().nodes.map(|v| f(centre + v * width));
     let checks = [0.0, -0.5, 0.5].map(|v| (v, f(centre + v * width)));
     let mut cell = [[0.0; COEFFICIENTS]; K];
-    let mut miss = 0.0f64;
     for i in 0..K {
         let c = chebyshev_coefficients(&std::array::from_fn(|j| samples[j][i]));
         let a = monomial_in_v(&c);
@@ -168,13 +168,15 @@ fn fit_cell<const K: usize>(centre: f64, width: f64, f: &impl Fn(f64) -> [f64; K
             return CellFit::Missed;
         }
         let error = checks.iter().map(|(v, exact)| (polynomial(&a, *v) - exact[i]).abs()).fold(c[DEGREE].abs(), f64::max);
-        miss = miss.max(error / tolerance[i]);
+        if !(error <= tolerance[i]) {
+            return CellFit::Missed;
+        }
         cell[i] = a;
         // The value at the centre exactly (it moves the interpolant by less than the
         // tolerance checked there).
         cell[i][0] = checks[0].1[i];
     }
-    if miss <= 1.0 { CellFit::Met(cell) } else { CellFit::Missed }
+    CellFit::Met(cell)
 }
 
 /// The most cells a table may have (a table of four functions then takes about 270 kB).
