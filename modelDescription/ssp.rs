@@ -68,6 +68,7 @@ const NAMESPACES: &[(&str, &str)] = &[
     ("xmlns:ssc", "http://ssp-standard.org/SSP1/SystemStructureCommon"),
     ("xmlns:ssv", "http://ssp-standard.org/SSP1/SystemStructureParameterValues"),
     ("xmlns:osp", "http://opensimulationplatform.com/SSP/OSPAnnotations"),
+    ("xmlns:oms", "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"),
 ];
 const GENERATION_TOOL: (&str, &str) = ("generationTool", "steering-fmu build.rs");
 
@@ -190,7 +191,10 @@ fn component(
     list: &[Connector],
     binding: impl FnOnce(&mut Xml) -> io::Result<()>,
 ) -> io::Result<()> {
-    w.create_element("ssd:Component").with_attributes([("name", name), ("source", source)]).write_inner_content(|w| {
+    // The type is SSP's default, written out: OMSimulator's Python importer skips a
+    // component without it.
+    let attributes = [("type", "application/x-fmu-sharedlibrary"), ("name", name), ("source", source)];
+    w.create_element("ssd:Component").with_attributes(attributes).write_inner_content(|w| {
         connectors(w, list)?;
         w.create_element("ssd:ParameterBindings").write_inner_content(binding)?;
         Ok(())
@@ -222,7 +226,7 @@ fn system(w: &mut Xml, preset: &Preset) -> io::Result<()> {
         |w| {
             w.create_element("ssd:Elements").write_inner_content(|w| elements(w, preset))?;
             w.create_element("ssd:Connections").write_inner_content(connections)?;
-            Ok(())
+            oms_annotation(w)
         },
     )?;
     Ok(())
@@ -253,6 +257,27 @@ fn connections(w: &mut Xml) -> io::Result<()> {
             .with_attributes([("startElement", *from), ("startConnector", name), ("endElement", to), ("endConnector", name)])
             .write_empty()?;
     }
+    Ok(())
+}
+
+/// OMSimulator's master on the system (its C++ importer refuses a system without one): the
+/// same fixed step as the Open Simulation Platform's annotation.
+fn oms_annotation(w: &mut Xml) -> io::Result<()> {
+    w.create_element("ssd:Annotations").write_inner_content(|w| {
+        w.create_element("ssc:Annotation").with_attribute(("type", "org.openmodelica")).write_inner_content(|w| {
+            w.create_element("oms:Annotations").write_inner_content(|w| {
+                w.create_element("oms:SimulationInformation").write_inner_content(|w| {
+                    w.create_element("oms:FixedStepMaster")
+                        .with_attributes([("description", "oms-ma"), ("stepSize", number(STEP_SIZE).as_str())])
+                        .write_empty()
+                        .map(drop)
+                })?;
+                Ok(())
+            })?;
+            Ok(())
+        })?;
+        Ok(())
+    })?;
     Ok(())
 }
 
