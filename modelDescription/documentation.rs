@@ -202,8 +202,8 @@ const CAPTIONS: &[(&str, &str)] = &[
     (
         "assist",
         "The assist torque each preset's law asks for (T_a*, before the lag tau_a and the motor's limits) over the \
-         torque the controller reads, at 0, 20, 60 and 100 km/h: the model's own assist law with the preset's parameters. \
-         The law is odd in the torque; the torsion bar meets its stop where the dashed line stands.",
+         torque the controller reads, at 0, 20, 60 and 100 km/h: the model's own lookup of the boost map the preset ships \
+         (resources/boost/, its assist.boostTable) with the preset's limit. The boost is odd in the torque; the torsion bar meets its stop where the dashed line stands.",
     ),
 ];
 

@@ -5,8 +5,9 @@
 //! - the shaft ratio against `i_u = c1 c2 / ((1 - s1^2 cos^2 theta)(1 - s2^2 sin^2 x))`;
 //! - the wheel angles by closing each tie rod at its length `j` with the arms turned by the
 //!   plotted angles, and Ackermann's reference by `cot(delta_o) = cot(delta_i) + n / L`;
-//! - each preset's assist curves against the law `G_0 / (1 + V / V_ref) max(0, T - T_0)`,
-//!   limited to `T_max`, with the preset's values.
+//! - each preset's assist curves against its boost map, read here from the archive's
+//!   resources/ and interpolated bilinearly by hand, limited to `T_max` (and against the law
+//!   `G_0 / (1 + V / V_ref) max(0, T - T_0)` for a preset without a map).
 //!
 //! Each chart's curves sit in a group that gives its axes' data range and pixels
 //! (`data-x-axis="min max left right"`, `data-y-axis="min max bottom top"`); a curve's
@@ -305,26 +306,75 @@ fn preset_parameters(preset: &presets::Preset) -> Parameters {
     p
 }
 
+/// A boost map as the test reads it from the archive: (speeds, torques, cells by torque row).
+struct Map {
+    speeds: Vec<f64>,
+    torques: Vec<f64>,
+    cells: Vec<Vec<f64>>,
+}
+
+fn read_map(file: &str) -> Map {
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(common::fmu_path()).unwrap()).unwrap();
+    let mut text = String::new();
+    zip.by_name(&format!("resources/{file}")).unwrap_or_else(|_| panic!("resources/{file} in the archive")).read_to_string(&mut text).unwrap();
+    let mut rows = text.lines().map(str::trim).filter(|l| !l.is_empty() && !l.starts_with('#')).map(|l| l.split(',').map(str::trim).collect::<Vec<_>>());
+    let speeds = rows.next().unwrap()[1..].iter().map(|c| c.parse().unwrap()).collect();
+    let (mut torques, mut cells) = (Vec::new(), Vec::new());
+    for row in rows {
+        torques.push(row[0].parse().unwrap());
+        cells.push(row[1..].iter().map(|c| c.parse().unwrap()).collect());
+    }
+    Map { speeds, torques, cells }
+}
+
+/// Index of the segment of `points` that holds `x`, and the fraction along it, held at the ends.
+fn along(points: &[f64], x: f64) -> (usize, f64) {
+    if x <= points[0] {
+        return (0, 0.0);
+    }
+    let last = points.len() - 1;
+    if x >= points[last] {
+        return (last - 1, 1.0);
+    }
+    let i = points.iter().rposition(|&p| p <= x).unwrap().min(last - 1);
+    (i, (x - points[i]) / (points[i + 1] - points[i]))
+}
+
+impl Map {
+    fn at(&self, torque: f64, speed: f64) -> f64 {
+        let (i, u) = along(&self.torques, torque);
+        let (j, w) = along(&self.speeds, speed);
+        let c = &self.cells;
+        (1.0 - u) * ((1.0 - w) * c[i][j] + w * c[i][j + 1]) + u * ((1.0 - w) * c[i + 1][j] + w * c[i + 1][j + 1])
+    }
+}
+
 #[test]
-fn each_presets_assist_curve_is_its_law() {
+fn each_presets_assist_curve_is_its_boost() {
     let (_, figures) = figures();
     let charts = &figures["assist"].charts;
     let with_assist: Vec<&presets::Preset> = presets::PRESETS.iter().filter(|p| preset_parameters(p).assist_type != 0.0).collect();
     assert_eq!(charts.len(), with_assist.len(), "a chart per preset with assist");
     for preset in with_assist {
         let p = preset_parameters(preset);
+        let map = preset.map.map(read_map);
         let chart = charts.iter().find(|c| c.title.starts_with(&format!("{}:", preset.name))).unwrap_or_else(|| panic!("no chart for {}", preset.name));
         for kmh in [0.0, 20.0, 60.0, 100.0] {
             let c = curve(chart, &format!("V = {kmh} km/h"));
             let gain = p.assist_gain / (1.0 + kmh / 3.6 / p.assist_reference_speed);
             let mut largest: f64 = 0.0;
             for &(torque, assist) in &c.points {
-                let law = (gain * (torque - p.assist_deadband).max(0.0)).min(p.assist_max_torque);
-                largest = largest.max((assist - law).abs());
+                let boost = match &map {
+                    Some(map) => map.at(torque, kmh / 3.6),
+                    None => gain * (torque - p.assist_deadband).max(0.0),
+                };
+                largest = largest.max((assist - boost.min(p.assist_max_torque)).abs());
             }
             let reach = c.points.last().unwrap().0;
             assert!(reach >= p.torsion_bar_stiffness * p.torsion_bar_max_twist, "{}: up to the torsion bar's stop", preset.name);
-            assert!(largest < 0.01, "{} at {kmh} km/h: off the law by {largest} N.m", preset.name);
+            // About 1e-4 of the axis, which spans the curves' highest value.
+            let high = c.points.iter().map(|p| p.1).fold(0.0, f64::max);
+            assert!(largest < 2e-3 * high.max(1.0), "{} at {kmh} km/h: off its boost by {largest} N.m", preset.name);
         }
     }
 }

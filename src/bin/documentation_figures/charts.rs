@@ -3,7 +3,10 @@
 //! is what that system's own parts compute (the Cardan joints' ratio, the wheel angles the
 //! outputs report, the assist law's demand). Nothing of the physics is written again here.
 
+use std::sync::Arc;
+
 use steering_fmu::model::assist::AssistInputs;
+use steering_fmu::model::boost_map::BoostMap;
 use steering_fmu::model::{ParameterId, Parameters, SteeringSystem};
 use steering_fmu::vehicle;
 
@@ -21,6 +24,14 @@ pub const ASSIST_SPEEDS_KMH: [f64; 4] = [0.0, 20.0, 60.0, 100.0];
 
 fn build(parameters: &Parameters, what: &str) -> SteeringSystem {
     SteeringSystem::build(parameters).unwrap_or_else(|e| panic!("while drawing the documentation's figures: {what}: {}", e.message))
+}
+
+/// The boost map `file` (relative to the .fmu's resources folder, as a preset names it),
+/// read from the crate's resources/ as the packaging copies it.
+fn boost_map(file: &str) -> BoostMap {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("resources").join(file);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("while drawing the documentation's figures: {}: {e}", path.display()));
+    BoostMap::parse(&text).unwrap_or_else(|e| panic!("while drawing the documentation's figures: {}: {}", path.display(), e.message))
 }
 
 /// The parameters a preset sets, over the defaults.
@@ -173,12 +184,16 @@ fn location(assist_type: f64) -> &'static str {
 }
 
 /// The assist torque each preset's law asks for over the torque its controller reads, at
-/// the speeds of [`ASSIST_SPEEDS_KMH`], a panel per preset with assist.
+/// the speeds of [`ASSIST_SPEEDS_KMH`], a panel per preset with assist: its boost map where
+/// it names one (every shipped EPS preset does), else the formula.
 pub fn assist(presets: &[Preset]) -> String {
     let mut panels = Vec::new();
     for preset in presets {
         let p = preset_parameters(preset);
-        let system = build(&p, preset.name);
+        let system = match preset.map {
+            Some(file) => SteeringSystem::build_with_map(&p, Some(Arc::new(boost_map(file)))).unwrap_or_else(|e| panic!("while drawing the documentation's figures: {}: {}", preset.name, e.message)),
+            None => build(&p, preset.name),
+        };
         let Some(law) = system.assist() else { continue };
         // The torque sensor reads the twist; the bar meets its stop at maxTwist.
         let reach = p.torsion_bar_stiffness * p.torsion_bar_max_twist;
@@ -206,7 +221,7 @@ pub fn assist(presets: &[Preset]) -> String {
     }
     Figure {
         title: "Assist torque of each preset over the torque its controller reads".into(),
-        subtitle: "The law's demand T_a* at four vehicle speeds V, with theta_c = omega_c = 0 (no active damping or return) and T_ext = 0".into(),
+        subtitle: "The demand T_a* of each preset's boost map (resources/boost/) at four vehicle speeds V, with theta_c = omega_c = 0 (no active damping or return) and T_ext = 0".into(),
         columns: panels.len().max(1),
         panels,
     }
