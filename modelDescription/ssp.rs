@@ -202,11 +202,11 @@ fn component(
     Ok(())
 }
 
-/// The SSD of the system with `preset` bound to the steering.
-pub fn system_structure(preset: &Preset) -> io::Result<String> {
+/// The SSD of the system with `preset` bound to the steering, named `name`.
+pub fn system_structure(preset: &Preset, name: &str) -> io::Result<String> {
     document(|w| {
         let mut attributes = NAMESPACES.to_vec();
-        attributes.extend([("version", "1.0"), ("name", "SteeringCar"), GENERATION_TOOL]);
+        attributes.extend([("version", "1.0"), ("name", name), GENERATION_TOOL]);
         w.create_element("ssd:SystemStructureDescription").with_attributes(attributes).write_inner_content(|w| {
             system(w, preset)?;
             default_experiment(w)
@@ -307,9 +307,11 @@ fn default_experiment(w: &mut Xml) -> io::Result<()> {
 /// SSD, one SSD and one SSV per preset.
 pub fn documents() -> io::Result<Vec<(String, String)>> {
     let default = PRESETS.iter().find(|p| p.name == DEFAULT_PRESET).expect("the manual preset exists");
-    let mut files = vec![(DEFAULT_SSD.to_string(), system_structure(default)?)];
+    // Each variant its own name (OMSimulator's Python package refuses an SSP whose variants
+    // share one); the System inside each keeps the one name hosts address variables by.
+    let mut files = vec![(DEFAULT_SSD.to_string(), system_structure(default, "SteeringCar")?)];
     for preset in PRESETS {
-        files.push((format!("{}.ssd", preset.name), system_structure(preset)?));
+        files.push((format!("{}.ssd", preset.name), system_structure(preset, &format!("SteeringCar-{}", preset.name))?));
         files.push((parameter_set_path(preset.name), preset_parameter_set(preset)?));
     }
     Ok(files)

@@ -544,6 +544,8 @@ def measure_omsimulator(library: str, python_path: str | None, logged: Path, fol
                None if status.startswith("ok / ok / ok") else False)
         if not status.startswith("ok"):
             print("  " + " | ".join(m for m in oms.messages if m.startswith("error"))[:600])
+        else:
+            oms_step_steer(oms)
 
     if python_path:
         sys.path.insert(0, python_path)
@@ -570,6 +572,42 @@ def measure_omsimulator(library: str, python_path: str | None, logged: Path, fol
                        f"result file {(folder / 'SteeringCar.csv').stat().st_size} bytes")
             except Exception as error:  # noqa: BLE001
                 report(f"OMSimulator Python API: {SSP.name}", f"{type(error).__name__}: {error}", False)
+
+
+def oms_step_steer(oms: OMS) -> None:
+    """SteeringCar.ssp's manual system (its default SSD) in OMSimulator: the harness's step steer
+    (straight for 0.5 s, the angle ramped in 0.1 s, held to 8.6 s), the angle set before each step,
+    values only; the steady lateral acceleration, yaw rate and steering-wheel torque (means over
+    the harness's window) against the harness's own loop of the same FMUs."""
+    sys.path.insert(0, str(ROOT / "harness" / "src"))
+    from steering_harness.manoeuvres import STEADY_WINDOW, step_steer
+
+    _, indices = step_steer(FMU)
+    angle, before, ramp, stop = indices.steering_wheel_angle, 0.5, 0.1, 8.6
+    with zipfile.ZipFile(SSP) as archive:
+        system = archive.read("SystemStructure.ssd").decode().split("<ssd:System", 1)[1].split('name="', 1)[1].split('"', 1)[0]
+    cref = ctypes.c_char_p()
+    assert OMS.STATUS[oms.lib.oms_importFile(str(SSP).encode(), ctypes.byref(cref))] == "ok", oms.messages
+    name = cref.value.decode()
+    steering, car = f"{name}.{system}.steering.", f"{name}.{system}.car."
+    oms("oms_setResultFile", name, "", 0)
+    oms("oms_setStopTime", name, stop)
+    statuses = {oms("oms_instantiate", name), oms("oms_initialize", name)}
+    columns = ("vehicle.lateralAcceleration", "vehicle.yawRate", "steeringWheel.torque")
+    rows = []
+    for k in range(1, round(stop / H) + 1):
+        t = k * H
+        oms("oms_setReal", steering + "driver.steeringWheelAngle", angle * min(max((t - before) / ramp, 0.0), 1.0))
+        statuses.add(oms("oms_stepUntil", name, t))
+        if t >= stop - STEADY_WINDOW + 1e-9:
+            rows.append([oms.get_real(car + columns[0]), oms.get_real(car + columns[1]), oms.get_real(steering + columns[2])])
+    oms.delete(name)
+    steady = np.mean(np.array(rows), axis=0)
+    expected = (indices.lateral_acceleration, indices.yaw_rate, indices.steering_wheel_torque)
+    relative = [abs(g / e - 1.0) for g, e in zip(steady, expected)]
+    report(f"OMSimulator: {SSP.name} step steer (values only) against the harness's loop, steady "
+           + ", ".join(columns), f"{', '.join(f'{g:.9g}' for g in steady)}; relative {', '.join(f'{r:.1e}' for r in relative)}"
+           f" (calls: {' / '.join(sorted(statuses))})", statuses == {"ok"} and max(relative) < 1e-6)
 
 
 def main() -> int:

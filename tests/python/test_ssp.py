@@ -91,7 +91,14 @@ def test_the_archive_holds_the_builds_fmus_an_ssd_per_preset_and_an_ssv_per_pres
     assert fmus == {"resources/SteeringSystem.fmu", "resources/SingleTrackCar.fmu"}
     assert set(ssp_files) == ({"SystemStructure.ssd"} | {f"{p}.ssd" for p in presets}
                               | {f"resources/presets/{p}.ssv" for p in presets})
-    assert ssp_files["SystemStructure.ssd"] == ssp_files["manual.ssd"]  # the manual system
+    ssds = _ssds(ssp_files)
+    # The manual system twice: the default and its variant, alike but for the variant's name.
+    assert ssds["manual.ssd"].get("name") == "SteeringCar-manual" and ssds["SystemStructure.ssd"].get("name") == "SteeringCar"
+    assert ssp_files["SystemStructure.ssd"].replace(b'name="SteeringCar" ', b'name="SteeringCar-manual" ', 1) == ssp_files["manual.ssd"]
+    # Every variant its own name (OMSimulator's Python package refuses an SSP whose variants
+    # share one), and the same System inside, which hosts address variables by.
+    assert len({ssd.get("name") for ssd in ssds.values()}) == len(ssds)
+    assert {ssd.find("ssd:System", NS).get("name") for ssd in ssds.values()} == {"SteeringCar"}
 
 
 def test_each_ssd_connects_by_name_leaves_the_driver_to_the_host_and_binds_its_preset(ssp_files, model_description,
