@@ -18,7 +18,8 @@
 //! directions; the assist law makes it odd in the torque. It is generic over the scalar, so
 //! dual numbers carry its exact derivatives (at a breakpoint, the one of the segment the
 //! value's direction leads into). Nothing here reads files or knows FMI: the adapter reads
-//! the file and hands its text to [`BoostMap::parse`].
+//! the file and hands its text to [`BoostMap::parse`]. The reading of a table over speed
+//! (`Grid`) and the lookup's segments are shared with steer-by-wire's ratio map.
 
 use super::scalar::Real;
 
@@ -55,7 +56,7 @@ impl std::fmt::Display for MapError {
 
 impl std::error::Error for MapError {}
 
-fn refused<T>(row: Option<usize>, column: Option<usize>, message: String) -> Result<T, MapError> {
+pub(crate) fn refused<T>(row: Option<usize>, column: Option<usize>, message: String) -> Result<T, MapError> {
     Err(MapError { row, column, message })
 }
 
@@ -117,10 +118,33 @@ fn breakpoints(values: &[(f64, usize, usize)], what: &str, unit: &str, from_zero
     Ok(())
 }
 
-impl BoostMap {
-    /// The map a CSV text describes (see the module's documentation), or why it is none,
+/// What the rows and the cells of a table over speed hold, for its messages: the
+/// quantity of the first column with its unit, the quantity of the cells, and how a
+/// complete row reads ("a torque and an assist").
+pub(crate) struct Layout {
+    pub row: &'static str,
+    pub row_unit: &'static str,
+    pub cell: &'static str,
+    pub complete_row: &'static str,
+}
+
+/// A table over vehicle speed as the text gives it, its breakpoints checked (speeds from 0
+/// up or above, the first column from 0, both increasing, at least two of each) and every
+/// cell a finite number; what the cells must obey is the caller's to check.
+pub(crate) struct Grid {
+    pub speeds: Vec<f64>,
+    /// The first column's breakpoints.
+    pub rows: Vec<f64>,
+    /// Row by row: `cells[i * speeds.len() + j]` at `rows[i]`, `speeds[j]`.
+    pub cells: Vec<f64>,
+    /// The text's row of each breakpoint of the first column, for the messages.
+    pub text_rows: Vec<usize>,
+}
+
+impl Grid {
+    /// The grid a CSV text describes (see the module's documentation), or why it is none,
     /// naming the row and the column.
-    pub fn parse(text: &str) -> Result<BoostMap, MapError> {
+    pub fn parse(text: &str, layout: &Layout) -> Result<Grid, MapError> {
         let mut lines = text.lines().enumerate().filter_map(|(i, line)| {
             let line = line.trim();
             (!line.is_empty() && !line.starts_with('#')).then(|| Line { row: i + 1, cells: line.split(',').map(str::trim).collect() })
@@ -134,26 +158,45 @@ impl BoostMap {
             .map(|(k, cell)| Ok((number(cell, header.row, k + 2, "vehicle speed")?, header.row, k + 2)))
             .collect::<Result<Vec<_>, MapError>>()?;
         breakpoints(&speeds, "vehicle speed", "m/s", false, Some(header.row))?;
-        let mut torques = Vec::new();
-        let mut cells = Vec::new();
         let mut rows = Vec::new();
+        let mut cells = Vec::new();
+        let mut text_rows = Vec::new();
         for line in lines {
             if line.cells.len() != header.cells.len() {
                 return refused(
                     Some(line.row),
                     None,
-                    format!("it has {} cells, the first row (row {}) {}: every row has a torque and an assist at each speed", line.cells.len(), header.row, header.cells.len()),
+                    format!(
+                        "it has {} cells, the first row (row {}) {}: every row has {} at each speed",
+                        line.cells.len(),
+                        header.row,
+                        header.cells.len(),
+                        layout.complete_row
+                    ),
                 );
             }
-            torques.push((number(line.cells[0], line.row, 1, "torque")?, line.row, 1));
+            rows.push((number(line.cells[0], line.row, 1, layout.row)?, line.row, 1));
             for (k, cell) in line.cells[1..].iter().enumerate() {
-                cells.push(number(cell, line.row, k + 2, "assist torque")?);
+                cells.push(number(cell, line.row, k + 2, layout.cell)?);
             }
-            rows.push(line.row);
+            text_rows.push(line.row);
         }
-        breakpoints(&torques, "torque", "N.m", true, None)?;
-        let map = BoostMap { speeds: speeds.iter().map(|s| s.0).collect(), torques: torques.iter().map(|t| t.0).collect(), cells };
-        map.check_cells(&rows)?;
+        breakpoints(&rows, layout.row, layout.row_unit, true, None)?;
+        Ok(Grid { speeds: speeds.iter().map(|s| s.0).collect(), rows: rows.iter().map(|t| t.0).collect(), cells, text_rows })
+    }
+}
+
+/// The boost map's layout: torsion-bar torques down the first column, assist torques in the
+/// cells.
+const BOOST_LAYOUT: Layout = Layout { row: "torque", row_unit: "N.m", cell: "assist torque", complete_row: "a torque and an assist" };
+
+impl BoostMap {
+    /// The map a CSV text describes (see the module's documentation), or why it is none,
+    /// naming the row and the column.
+    pub fn parse(text: &str) -> Result<BoostMap, MapError> {
+        let grid = Grid::parse(text, &BOOST_LAYOUT)?;
+        let map = BoostMap { speeds: grid.speeds, torques: grid.rows, cells: grid.cells };
+        map.check_cells(&grid.text_rows)?;
         Ok(map)
     }
 
@@ -254,7 +297,7 @@ impl BoostMap {
 /// after the last, constants: no derivative there). A tie with a breakpoint takes the
 /// segment the value's direction leads into.
 #[inline]
-fn segment<T: Real>(breakpoints: &[f64], x: T) -> (usize, T) {
+pub(crate) fn segment<T: Real>(breakpoints: &[f64], x: T) -> (usize, T) {
     let last = breakpoints.len() - 1;
     if x.no_more_than(T::from(breakpoints[0])) {
         return (0, T::from(0.0));

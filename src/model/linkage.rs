@@ -412,6 +412,70 @@ impl TieRodLinkage {
         }
     }
 
+    /// The rack travel `+-s_max` the linkage was checked over (m): where the rack's end stops
+    /// are.
+    pub fn travel(&self) -> f64 {
+        self.travel
+    }
+
+    /// The mean wheel angles `delta_m` at the ends of the travel, `-s_max` and `+s_max` (rad):
+    /// the range of mean angles the rack can give.
+    pub fn mean_angle_range(&self) -> (f64, f64) {
+        (self.kinematics(-self.travel).mean_angle(), self.kinematics(self.travel).mean_angle())
+    }
+
+    /// The rack position `s` (m) whose mean wheel angle `(delta_L + delta_R) / 2` is
+    /// `mean_angle` (rad): the exact inverse of the forward kinematics, the command clamped to
+    /// the travel's range [`Self::mean_angle_range`] (beyond it, the end of the travel, and no
+    /// derivative). The mean angle rises with `s` through the travel, so the root is the one
+    /// [`Self::solve_mean_angle`] brackets. A dual number's derivative is the implicit
+    /// function theorem's, `ds = d delta_m / delta_m'(s)`, exact, not the derivative of the
+    /// iterations.
+    pub fn rack_position_for_mean_angle<T: Real>(&self, mean_angle: T) -> T {
+        let (low, high) = self.mean_angle_range();
+        if mean_angle.no_more_than(T::from(low)) {
+            return T::from(-self.travel);
+        }
+        if T::from(high).no_more_than(mean_angle) {
+            return T::from(self.travel);
+        }
+        let target = mean_angle.re();
+        let s = self.solve_mean_angle(target);
+        // The value is s; the direction's part is (mean_angle - its value) / delta_m'(s): zero
+        // for f64, so the f64 result is s itself.
+        T::from(s) + (mean_angle - target) * (1.0 / self.rates(s).ratio())
+    }
+
+    /// The root of `delta_m(s) = target` in the travel (target within its range): Newton's
+    /// method on the exact kinematics, kept inside a bracket that shrinks with every
+    /// evaluation, and a bisection wherever Newton's step would leave the bracket. Quadratic
+    /// near the root, so about five evaluations from the on-centre guess.
+    fn solve_mean_angle(&self, target: f64) -> f64 {
+        let (mut low, mut high) = (-self.travel, self.travel);
+        let mut s = (target / self.rates(0.0).ratio()).clamp(low, high);
+        // Each pass halves the bracket at worst: 2 s_max / 2^80 is far below rounding.
+        for _ in 0..80 {
+            let kin = self.kinematics(s);
+            let miss = kin.mean_angle() - target;
+            if miss == 0.0 {
+                return s;
+            }
+            if miss > 0.0 {
+                high = s;
+            } else {
+                low = s;
+            }
+            let newton = s - miss / kin.ratio();
+            let next = if newton > low && newton < high { newton } else { 0.5 * (low + high) };
+            let step = (next - s).abs();
+            s = next;
+            if step <= f64::EPSILON * self.travel || high - low <= f64::EPSILON * self.travel {
+                break;
+            }
+        }
+        s
+    }
+
     /// Like [`Self::kinematics`] but without the wheel angles (left NaN): what the
     /// equations of motion need, one `atan2` per wheel cheaper.
     #[inline]
@@ -558,6 +622,70 @@ mod tests {
         // At 90 mm the left joint is farther from its kingpin than arm and tie rod reach.
         assert!(!l.closes_at(0.09) && !l.closes_at(-0.09));
         assert!(l.kinematics(0.09).left.angle.is_nan());
+    }
+
+    /// The root of `delta_m(s) = target` by plain bisection on the forward kinematics alone,
+    /// to the last bit: the truth the inverse is checked against.
+    fn bisect_mean_angle(l: &TieRodLinkage, target: f64) -> f64 {
+        let (mut low, mut high) = (-l.travel(), l.travel());
+        while high - low > 0.0 {
+            let mid = 0.5 * (low + high);
+            if mid == low || mid == high {
+                break;
+            }
+            if l.kinematics(mid).mean_angle() < target {
+                low = mid;
+            } else {
+                high = mid;
+            }
+        }
+        0.5 * (low + high)
+    }
+
+    #[test]
+    fn the_inverse_returns_the_rack_position_of_a_mean_angle() {
+        let l = default_linkage();
+        assert!((-75..=75).all(|k| l.kinematics(k as f64 * 1e-3).ratio() > 0.0), "the mean angle rises through the travel");
+        for k in -750..=750 {
+            let s = k as f64 * 1e-4 + 3.7e-6 * (k % 7) as f64;
+            let s = s.clamp(-l.travel(), l.travel());
+            let mean = l.kinematics(s).mean_angle();
+            let back = l.rack_position_for_mean_angle(mean);
+            assert!((back - s).abs() < 1e-12, "s = {s}: back {back}");
+            assert!((l.kinematics(back).mean_angle() - mean).abs() < 1e-14, "s = {s}");
+        }
+        assert_eq!(l.rack_position_for_mean_angle(0.0), 0.0, "straight ahead exactly");
+    }
+
+    #[test]
+    fn the_inverse_agrees_with_a_brute_force_bisection() {
+        let l = default_linkage();
+        let (low, high) = l.mean_angle_range();
+        assert!(low < -0.5 && high > 0.5, "full lock near 33 deg: {low} {high}");
+        for k in 0..=400 {
+            let target = low + (high - low) * (k as f64 + 0.31) / 401.0;
+            let (newton, bisection) = (l.rack_position_for_mean_angle(target), bisect_mean_angle(&l, target));
+            assert!((newton - bisection).abs() < 1e-13, "{target}: {newton} vs {bisection}");
+        }
+    }
+
+    #[test]
+    fn the_inverse_is_clamped_to_the_travel_and_its_derivative_is_the_inverse_rate() {
+        use crate::model::scalar::dual;
+        let l = default_linkage();
+        let (low, high) = l.mean_angle_range();
+        assert_eq!(l.rack_position_for_mean_angle(high + 0.1), l.travel());
+        assert_eq!(l.rack_position_for_mean_angle(low - 0.1), -l.travel());
+        assert_eq!(l.rack_position_for_mean_angle(dual(high + 0.1, 1.0)).eps, 0.0, "clamped: no derivative");
+        for target in [-0.5, -0.2, 0.0, 0.05, 0.3, 0.55] {
+            let s = l.rack_position_for_mean_angle(dual(target, 1.0));
+            assert_eq!(s.re, l.rack_position_for_mean_angle(target));
+            // The implicit function theorem against a central difference of the inverse.
+            let h = 1e-6;
+            let difference = (l.rack_position_for_mean_angle(target + h) - l.rack_position_for_mean_angle(target - h)) / (2.0 * h);
+            assert!((s.eps - difference).abs() < 1e-8 * difference, "{target}: {} vs {difference}", s.eps);
+            assert!((s.eps * l.kinematics(s.re).ratio() - 1.0).abs() < 1e-14);
+        }
     }
 
     #[test]

@@ -16,6 +16,7 @@ pub mod outputs;
 pub mod params;
 pub mod scalar;
 pub mod states;
+pub mod steer_by_wire;
 pub mod tabulated;
 
 pub use boost_map::{BoostMap, MapError};

@@ -1,0 +1,82 @@
+//! Steer-by-wire's physics and control core (DESIGN.md section 11): the parts the
+//! steer-by-wire drive train calls, in plain Rust and generic over [`Real`] where they are
+//! evaluated inside the equations.
+//!
+//! - [`ratio_law`]: the road-wheel angle command from the steering-wheel angle and speed.
+//! - [`rack_command`] (here): that command through the linkage's exact inverse to a rack
+//!   position, and the gear `ds / d theta_sw` the law and the linkage make together.
+//!
+//! The command path, from the hand wheel down:
+//!
+//! ```text
+//! theta_sw, V  --ratio law-->  delta_m*  --linkage inverse-->  s*  --rack loop-->  F_rack
+//! ```
+
+pub mod ratio_law;
+
+pub use ratio_law::{ClampedSpeeds, LawError, RatioLaw, RatioLawParameters, RatioMap};
+
+use super::linkage::TieRodLinkage;
+use super::scalar::Real;
+
+/// The command path at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RackCommand<T = f64> {
+    /// The law's mean road-wheel angle command `delta_m*`, rad (before the travel's clamp).
+    pub road_wheel_angle: T,
+    /// The rack position whose mean wheel angle is that command, held to the travel, m.
+    pub rack_position: T,
+    /// `ds* / d theta_sw`, m/rad: the law's slope over the linkage's `d delta_m / ds` at the
+    /// commanded rack position; zero where the travel's clamp holds the rack. By virtual
+    /// work the rack force `F` is felt at the hand wheel as `F ds*/d theta_sw`.
+    pub gear: T,
+}
+
+/// The rack command of `law` and `linkage` at steering-wheel angle `theta_sw` (rad) and
+/// vehicle speed `V` (m/s). Dual numbers carry the exact derivatives through the law and the
+/// inverse (the implicit function theorem's), so `gear`'s own derivative is exact too.
+#[inline]
+pub fn rack_command<T: Real>(law: &RatioLaw, linkage: &TieRodLinkage, steering_wheel_angle: T, speed: T) -> RackCommand<T> {
+    let road_wheel_angle = law.road_wheel_angle(steering_wheel_angle, speed);
+    let rack_position = linkage.rack_position_for_mean_angle(road_wheel_angle);
+    let travel = linkage.travel();
+    let gear = if rack_position.re().abs() >= travel {
+        T::from(0.0)
+    } else {
+        law.slope(steering_wheel_angle, speed) / linkage.rates(rack_position).ratio()
+    };
+    RackCommand { road_wheel_angle, rack_position, gear }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::scalar::dual;
+
+    fn linkage() -> TieRodLinkage {
+        TieRodLinkage::new(1.40, 0.72, 0.14, 0.14, 0.305, 0.075).unwrap()
+    }
+
+    #[test]
+    fn the_gear_is_the_derivative_of_the_commanded_rack_position() {
+        let l = linkage();
+        for n in [0.0, 1.0, 2.0] {
+            let law = RatioLaw::new(&RatioLawParameters { law: n, ..RatioLawParameters::DEFAULT }, None).unwrap();
+            for theta in [-4.0, -1.0, 0.0, 0.3, 2.0, 5.0] {
+                for v in [0.0, 8.0, 30.0] {
+                    let c = rack_command(&law, &l, theta, v);
+                    let h = 1e-6;
+                    let difference = (rack_command(&law, &l, theta + h, v).rack_position - rack_command(&law, &l, theta - h, v).rack_position) / (2.0 * h);
+                    assert!((c.gear - difference).abs() < 1e-8 * difference.abs().max(1e-3), "law {n}, {theta} rad, {v} m/s: {} vs {difference}", c.gear);
+                    let exact = rack_command(&law, &l, dual(theta, 1.0), dual(v, 0.0));
+                    assert!((exact.rack_position.eps - c.gear).abs() < 1e-15, "the dual derivative is the gear");
+                    assert!((l.kinematics(c.rack_position).mean_angle() - c.road_wheel_angle).abs() < 1e-14);
+                }
+            }
+        }
+        // Beyond full lock the rack is held at the travel's end and the gear is zero.
+        let law = RatioLaw::new(&RatioLawParameters::DEFAULT, None).unwrap();
+        let c = rack_command(&law, &l, 12.0, 0.0);
+        assert_eq!((c.rack_position, c.gear), (0.075, 0.0));
+    }
+}
