@@ -1,7 +1,7 @@
 """The harness package's import structure (issue 11): no import cycle between its modules and
 no import inside a function, so the stack reads top-down
 
-    cli -> study -> parameter studies (ratio_study, sweeps, findings, pareto, coupling_step)
+    cli -> study -> parameter studies (sweeps, findings, design_spaces, ratio_study, pareto, coupling_step)
         -> manoeuvres -> master -> fmu, vehicle, drivers, units
 
     engines (the FMU and SSPs in Ecos and libcosim) stands beside master and imports
@@ -21,6 +21,7 @@ LAYERS = [
     {"study"},
     {"sweeps"},
     {"findings", "worker", "feel"},
+    {"design_spaces"},
     {"ratio_study", "coupling_step", "pareto"},
     {"parameter_plots"},
     {"plots"},

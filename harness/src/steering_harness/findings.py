@@ -1,19 +1,25 @@
 """The findings of a sweep, checked in numbers: period, opposite trends, best and worst, Pareto, recommendation.
 
-From a sweep's results (:func:`steering_harness.sweeps.run_sweep` or ``results.json``):
+From a sweep's results (:func:`steering_harness.sweeps.run_sweep` or ``results.json``) over its
+design space (:mod:`steering_harness.design_spaces`, named in the results):
 
-1. Period: every index at the designs shifted by 180 deg in the phase angle, the initial
-   angle or both, against the design itself; the largest relative difference per index.
+1. Period (a periodic space): every index at the designs shifted by a period (the joints:
+   180 deg in the phase angle, the initial angle or both) against the design itself; the
+   largest relative difference per index.
 2. Opposite trends: the correlation coefficient (Pearson, over the grid) of the yaw-rate
    gain map with the release magnitude-ratio map, and of every pair of the study's indices.
-3. Which angle moves which index: the range over the phase angle of the index averaged
-   over the initial angle, and the other way round (main effects, in % of the mean).
+3. Which parameter moves which index: the range over each axis of the index averaged over
+   the others (main effects, in % of the mean) and what is left (interaction); for the
+   joints also how much each index swings over the initial angle at each phase angle.
 4. Best and worst design of each index, in the direction of :mod:`steering_harness.pareto`.
 5. The Pareto set of the designs over the weighted indices and the recommended design under
-   the weights, with each index's improvement over the original design, and how the
-   recommendation moves if one weight is doubled.
+   the weights, with each index's improvement over the reference design (the joints'
+   original, another space's baseline), and how the recommendation moves if one weight is
+   doubled; for the joints also what the recommended design does to the shaft ratio.
 
-:func:`write_findings` writes ``findings.json``, ``findings.md`` and the figures.
+Nothing here assumes angles but the joints' own findings (the swing over the initial angle and
+the shaft ratio's closed form, :func:`joint_findings`). :func:`write_findings` writes
+``findings.json``, ``findings.md`` and the figures.
 """
 
 from __future__ import annotations
@@ -29,10 +35,11 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from . import parameter_plots, pareto
+from .design_spaces import JOINTS, DesignSpace, space_of
 from .output import format_number, json_ready
 from .pareto import Objective
 from .ratio_study import closed_form_half_turn, fluctuation, half_period_slope
-from .units import round_degrees, to_display
+from .units import to_display
 
 STUDY_INDICES = tuple(o.index for o in pareto.DEFAULT_OBJECTIVES)
 """The indices mapped and reported: the study's handling indices."""
@@ -50,51 +57,61 @@ LABELS = {
 YAW_GAIN, MAGNITUDE_RATIO = "swept_sine.yaw_rate_gain", "steer_release.yaw_rate_magnitude_ratio"
 
 
-def _key(phase: float, initial: float) -> tuple[float, float]:
-    return round_degrees(phase), round_degrees(initial)
-
-
 class SweepTable:
-    """Look-ups into a sweep's results: by design, as a grid map, over the designs of one period."""
+    """Look-ups into a sweep's results over its space: by design, as a grid map, over the distinct designs.
 
-    def __init__(self, results: Mapping) -> None:
+    Designs are keys of the space (tuples in axis order, key units: the joints' (phase,
+    initial) in deg); ``space`` defaults to the one the results name.
+    """
+
+    def __init__(self, results: Mapping, space: DesignSpace | None = None) -> None:
         self.results = results
-        d = results["description"]
-        self.phases = [float(a) for a in d["phase_angles_deg"]]
-        self.initials = [float(a) for a in d["initial_angles_deg"]]
-        self.original = _key(d["original_design_deg"]["phase_angle"], d["original_design_deg"]["initial_angle"])
+        self.space = space_of(results) if space is None else space
+        self.layout = self.space.read_grid(results["description"])
+        self.values = [list(v) for v in self.layout.values]
+        """Each axis's grid values, in axis order."""
+        self.reference = self.layout.reference
+        """The reference design: the joints' original, another space's baseline."""
         self.units = results["indices"]
-        self.by_design = {_key(r["phase_angle"], r["initial_angle"]): r for r in results["points"]}
-        self.designs = sorted(k for k in self.by_design if 0.0 <= k[0] < 180.0 and 0.0 <= k[1] < 180.0)
-        """Every distinct design of one period that the sweep ran (grid, lines, periodicity designs)."""
+        self.by_design = {self.space.from_dict(r): r for r in results["points"]}
+        self.designs = sorted(k for k in self.by_design if self.space.in_domain(k))
+        """Every distinct design that the sweep ran (grid, reference, lines, periodicity designs;
+        not the designs shifted by a period)."""
 
-    def value(self, phase: float, initial: float, index: str) -> float:
-        return float(self.by_design[_key(phase, initial)]["indices"][index])
+    def value(self, design, index: str) -> float:
+        return float(self.by_design[self.space.key(design)]["indices"][index])
 
     def grid(self, index: str) -> np.ndarray:
-        """(phase angles x initial angles) map of ``index`` on the grid."""
-        return np.array([[self.value(p, i, index) for i in self.initials] for p in self.phases])
+        """Map of ``index`` on the grid: an array with an axis per space axis (the joints: phase
+        angles x initial angles), NaN where the grid has no design (a constraint keeps it out)."""
+        shape = tuple(len(v) for v in self.values)
+        z = np.full(shape, math.nan)
+        for position in np.ndindex(*shape):
+            row = self.by_design.get(self.space.key([v[k] for v, k in zip(self.values, position)]))
+            if row is not None:
+                z[position] = float(row["indices"][index])
+        return z
 
     def over_designs(self, index: str) -> np.ndarray:
-        return np.array([self.value(p, i, index) for p, i in self.designs])
+        return np.array([self.value(d, index) for d in self.designs])
 
     def unit(self, index: str) -> str:
         return self.units.get(index, {}).get("unit", "")
 
 
 def periodicity(table: SweepTable) -> dict:
-    """Largest difference of every index between a design and its 180 deg shifts."""
-    d = table.results["description"]
+    """Largest difference of every index between a design and its shifts by a period (the joints: 180 deg)."""
+    key = table.space.key
     worst: dict[str, dict] = {}
     pairs = []
-    for base in d["periodicity_points_deg"]:
-        for shift in d["periodicity_shifts_deg"]:
-            shifted = (base[0] + shift[0], base[1] + shift[1])
-            if _key(*shifted) not in table.by_design or _key(*base) not in table.by_design:
+    for base in table.layout.periodicity_points:
+        for shift in table.layout.periodicity_shifts:
+            shifted = tuple(a + b for a, b in zip(base, shift))
+            if key(shifted) not in table.by_design or key(base) not in table.by_design:
                 continue
             pairs.append({"design": list(base), "shifted": list(shifted)})
-            a = table.by_design[_key(*base)]["indices"]
-            b = table.by_design[_key(*shifted)]["indices"]
+            a = table.by_design[key(base)]["indices"]
+            b = table.by_design[key(shifted)]["indices"]
             for index, x in a.items():
                 y = b.get(index, math.nan)
                 if not (math.isfinite(x) and math.isfinite(y)):
@@ -126,21 +143,37 @@ def correlations(table: SweepTable, indices: Sequence[str] = STUDY_INDICES) -> d
             "matrix": matrix}
 
 
+def _span(x) -> float:
+    """Largest minus smallest value, NaN (a design the constraints keep out) left aside."""
+    return float(np.nanmax(x) - np.nanmin(x))
+
+
 def main_effects(table: SweepTable, indices: Sequence[str] = STUDY_INDICES) -> dict:
-    """Range over each angle of the index averaged over the other, % of the grid mean; which angle dominates."""
+    """Range over each axis of the index averaged over the others, % of the grid mean; what is left
+    when every main effect is taken off (interaction); which axis dominates (its label)."""
+    axes = table.space.axes
     out = {}
     for index in indices:
         z = table.grid(index)
         mean = float(np.nanmean(z))
-        by_phase, by_initial = np.nanmean(z, axis=1), np.nanmean(z, axis=0)
-        interaction = z - by_phase[:, None] - by_initial[None, :] + mean
+        effects = []
+        interaction = z
+        for k in range(len(axes)):
+            by_axis = np.nanmean(z, axis=tuple(j for j in range(len(axes)) if j != k))
+            effects.append(by_axis)
+            interaction = interaction - by_axis.reshape([-1 if j == k else 1 for j in range(len(axes))])
+        interaction = interaction + (len(axes) - 1) * mean
         scale = 100.0 / abs(mean) if mean else math.nan
-        phase_range = float(np.ptp(by_phase)) * scale
-        initial_range = float(np.ptp(by_initial)) * scale
-        out[index] = {"phase_angle_range_percent": phase_range, "initial_angle_range_percent": initial_range,
-                      "interaction_range_percent": float(np.ptp(interaction)) * scale,
+        ranges = [_span(e) * scale for e in effects]
+        entry = {f"{a.key}_range_percent": r for a, r in zip(axes, ranges)}
+        dominant = 0
+        for k, r in enumerate(ranges):
+            if r > ranges[dominant]:
+                dominant = k
+        entry.update({"interaction_range_percent": _span(interaction) * scale,
                       "total_range_percent": float(np.nanmax(z) - np.nanmin(z)) * scale,
-                      "dominant": "phase angle" if phase_range >= initial_range else "initial angle"}
+                      "dominant": axes[dominant].label})
+        out[index] = entry
     return out
 
 
@@ -148,18 +181,19 @@ def swing(table: SweepTable, chosen: Sequence[Objective]) -> dict:
     """How much each index swings over the initial angle at each phase angle (% of the grid mean), and
     where its best initial angle sits at each phase angle: the study's "phase sets how much, initial
     angle where", in the indices."""
+    phases, initials = table.values
     out = {}
     for o in chosen:
         z = table.grid(o.index)
         mean = float(np.nanmean(z))
-        by_phase = 100.0 * np.ptp(z, axis=1) / abs(mean) if mean else np.full(len(table.phases), math.nan)
-        best = [table.initials[int(np.nanargmin(o.cost(row)))] for row in z]
-        entry = {"swing_over_initial_percent": dict(zip((f"{p:g}" for p in table.phases), map(float, by_phase))),
-                 "smallest": {"phase_angle": table.phases[int(np.nanargmin(by_phase))], "percent": float(np.nanmin(by_phase))},
-                 "largest": {"phase_angle": table.phases[int(np.nanargmax(by_phase))], "percent": float(np.nanmax(by_phase))},
-                 "best_initial_angle_by_phase": dict(zip((f"{p:g}" for p in table.phases), best))}
-        if len(table.phases) >= 2:
-            entry["best_initial_angle_slope_deg_per_deg"] = half_period_slope(table.phases, best)
+        by_phase = 100.0 * np.ptp(z, axis=1) / abs(mean) if mean else np.full(len(phases), math.nan)
+        best = [initials[int(np.nanargmin(o.cost(row)))] for row in z]
+        entry = {"swing_over_initial_percent": dict(zip((f"{p:g}" for p in phases), map(float, by_phase))),
+                 "smallest": {"phase_angle": phases[int(np.nanargmin(by_phase))], "percent": float(np.nanmin(by_phase))},
+                 "largest": {"phase_angle": phases[int(np.nanargmax(by_phase))], "percent": float(np.nanmax(by_phase))},
+                 "best_initial_angle_by_phase": dict(zip((f"{p:g}" for p in phases), best))}
+        if len(phases) >= 2:
+            entry["best_initial_angle_slope_deg_per_deg"] = half_period_slope(phases, best)
         out[o.index] = entry
     return out
 
@@ -169,7 +203,7 @@ def line_correlations(table: SweepTable, a: str = YAW_GAIN, b: str = MAGNITUDE_R
     za, zb = table.grid(a), table.grid(b)
     values = [float(np.corrcoef(x, y)[0, 1]) if len(x) > 2 and np.std(x) > 0 and np.std(y) > 0 else math.nan
               for x, y in zip(za, zb)]
-    return {"by_phase": dict(zip((f"{p:g}" for p in table.phases), values)),
+    return {"by_phase": dict(zip((f"{p:g}" for p in table.values[0]), values)),
             "min": float(np.nanmin(values)) if np.any(np.isfinite(values)) else math.nan,
             "max": float(np.nanmax(values)) if np.any(np.isfinite(values)) else math.nan}
 
@@ -196,13 +230,11 @@ def best_and_worst(table: SweepTable, chosen: Sequence[Objective]) -> dict:
             continue
         best = int(np.nanargmin(np.where(ok, cost, np.nan)))
         worst = int(np.nanargmax(np.where(ok, cost, np.nan)))
-        original = table.value(*table.original, o.index)
+        original = table.value(table.reference, o.index)
         out[o.index] = {
             "direction": o.wording, "reason": o.reason, "weight": o.weight, "unit": table.unit(o.index),
-            "best": {"phase_angle": table.designs[best][0], "initial_angle": table.designs[best][1],
-                     "value": float(values[best])},
-            "worst": {"phase_angle": table.designs[worst][0], "initial_angle": table.designs[worst][1],
-                      "value": float(values[worst])},
+            "best": {**table.space.as_dict(table.designs[best]), "value": float(values[best])},
+            "worst": {**table.space.as_dict(table.designs[worst]), "value": float(values[worst])},
             "original": original,
             "best_improvement_percent": o.improvement_percent(float(values[best]), original),
             "worst_improvement_percent": o.improvement_percent(float(values[worst]), original),
@@ -215,11 +247,11 @@ def best_and_worst(table: SweepTable, chosen: Sequence[Objective]) -> dict:
 def recommendation(table: SweepTable, chosen: Sequence[Objective]) -> dict:
     """Pareto set and weighted recommendation over the swept designs; one-weight-doubled sensitivity."""
     values = {o.index: table.over_designs(o.index) for o in chosen}
-    reference = table.designs.index(table.original)
+    design = table.space.as_dict
+    reference = table.designs.index(table.reference)
     result = pareto.recommend(values, chosen, reference=reference)
     best = result["recommended"]
-    pareto_designs = [{"phase_angle": table.designs[k][0], "initial_angle": table.designs[k][1],
-                       "score": float(result["scores"][k]),
+    pareto_designs = [{**design(table.designs[k]), "score": float(result["scores"][k]),
                        "values": {o.index: float(values[o.index][k]) for o in result["objectives"]}}
                       for k in np.flatnonzero(result["pareto"])]
     pareto_designs.sort(key=lambda d: d["score"])
@@ -228,7 +260,7 @@ def recommendation(table: SweepTable, chosen: Sequence[Objective]) -> dict:
         doubled = [Objective(x.index, x.direction, x.weight * (2.0 if x.index == o.index else 1.0), x.target, x.reason)
                    for x in chosen]
         k = pareto.recommend(values, doubled, reference=reference)["recommended"]
-        sensitivity[o.index] = {"phase_angle": table.designs[k][0], "initial_angle": table.designs[k][1]}
+        sensitivity[o.index] = design(table.designs[k])
     conflicts = []
     for k, a in enumerate(result["objectives"]):
         for b in result["objectives"][k + 1:]:
@@ -244,11 +276,9 @@ def recommendation(table: SweepTable, chosen: Sequence[Objective]) -> dict:
         "designs_considered": len(table.designs),
         "pareto_count": int(result["pareto"].sum()),
         "pareto_designs": pareto_designs,
-        "recommended": {"phase_angle": table.designs[best][0], "initial_angle": table.designs[best][1],
-                        "score": float(result["scores"][best]),
+        "recommended": {**design(table.designs[best]), "score": float(result["scores"][best]),
                         "values": {o.index: float(values[o.index][best]) for o in chosen}},
-        "original": {"phase_angle": table.original[0], "initial_angle": table.original[1],
-                     "score": float(result["scores"][reference]),
+        "original": {**design(table.reference), "score": float(result["scores"][reference]),
                      "values": {o.index: float(values[o.index][reference]) for o in chosen}},
         "improvement_percent": result["improvement_percent"],
         "original_in_pareto_set": bool(result["pareto"][reference]),
@@ -257,27 +287,38 @@ def recommendation(table: SweepTable, chosen: Sequence[Objective]) -> dict:
     }
 
 
-def analyse(results: Mapping, chosen: Sequence[Objective] | None = None) -> dict:
-    """Every finding of the module docstring, as a JSON-ready dict (plus two arrays under ``_`` keys)."""
-    table = SweepTable(results)
+def is_joints(space: DesignSpace) -> bool:
+    """The joints' space, whose own findings (the swing over the initial angle, the shaft ratio) apply."""
+    return space.name == JOINTS.name
+
+
+def analyse(results: Mapping, chosen: Sequence[Objective] | None = None, space: DesignSpace | None = None) -> dict:
+    """Every finding of the module docstring, as a JSON-ready dict (plus two arrays under ``_`` keys).
+
+    ``space`` defaults to the one the results name; the period is checked for a periodic
+    space, the joints' own findings only for the joints."""
+    table = SweepTable(results, space)
     known = list(results["indices"])
     chosen = list(chosen) if chosen is not None else pareto.objectives(known=known)
     rec = recommendation(table, chosen)
     correlation = correlations(table)
-    correlation["yaw_rate_gain_vs_magnitude_ratio_along_fixed_phase"] = line_correlations(table)
-    rec["ratio"] = {
-        "original": design_ratio(results, *table.original),
-        "recommended": design_ratio(results, rec["recommended"]["phase_angle"], rec["recommended"]["initial_angle"]),
-    }
-    return {
-        "sweep": {"description": results["description"], "run": results["run"]},
-        "periodicity": periodicity(table),
-        "correlation": correlation,
-        "swing": swing(table, [o for o in chosen if o.index in STUDY_INDICES] or chosen),
-        "main_effects": main_effects(table),
-        "best_and_worst": best_and_worst(table, chosen),
-        "recommendation": rec,
-    }
+    joints = is_joints(table.space)
+    if joints:
+        correlation["yaw_rate_gain_vs_magnitude_ratio_along_fixed_phase"] = line_correlations(table)
+        rec["ratio"] = {
+            "original": design_ratio(results, *table.reference),
+            "recommended": design_ratio(results, *table.space.from_dict(rec["recommended"])),
+        }
+    findings = {"sweep": {"description": results["description"], "run": results["run"]}}
+    if table.space.periodic_axes:
+        findings["periodicity"] = periodicity(table)
+    findings["correlation"] = correlation
+    if joints:
+        findings["swing"] = swing(table, [o for o in chosen if o.index in STUDY_INDICES] or chosen)
+    findings["main_effects"] = main_effects(table)
+    findings["best_and_worst"] = best_and_worst(table, chosen)
+    findings["recommendation"] = rec
+    return findings
 
 
 # --- writing ----------------------------------------------------------------------------------------
@@ -291,17 +332,38 @@ def _displayed(unit: str):
     return lambda value: None if value is None else to_display(value, unit)[0]
 
 
-def _design(d: Mapping) -> str:
-    return f"({d['phase_angle']:g}, {d['initial_angle']:g})"
+def _design(d: Mapping, space: DesignSpace = JOINTS) -> str:
+    """``(0, 60)``: a design written as :meth:`DesignSpace.as_dict` (findings), values in axis order."""
+    return space.short(space.from_dict(d))
 
 
-def figure_names(chosen: Sequence[Objective]) -> dict[str, str]:
+def line_figures(space: DesignSpace) -> list[tuple[str, int, str]]:
+    """``(file name, axis drawn along, caption)`` of the figures of the indices along one axis.
+
+    Two axes: along each axis at a few fixed values of the other, the reference's bold
+    (``lines_fixed_phase.png`` is over the initial angle). More axes: along each axis with
+    the others at the reference design and at the recommended design (``lines_<tag>.png``):
+    every parameter's own effect where the reader starts from and where the sweep ends up, in
+    one figure per parameter instead of a map for every pair of parameters.
+    """
+    axes, role = space.axes, space.reference_role
+    if len(axes) == 2:
+        return [(f"lines_fixed_{axes[f].tag}.png", 1 - f, f"The indices over the {axes[1 - f].label} at fixed "
+                 f"{axes[f].label}s (the {role} design marked).") for f in (0, 1)]
+    return [(f"lines_{a.tag}.png", k, f"The indices over the {a.label}, the other parameters at the {role} design "
+             f"and at the recommended design.") for k, a in enumerate(axes)]
+
+
+def figure_names(chosen: Sequence[Objective], space: DesignSpace = JOINTS) -> dict[str, str]:
     """File name -> caption of the figures :func:`write_findings` draws."""
-    names = {f"map_{o.index.split('.', 1)[1]}.png": f"Map of the {_label(o.index)} over the phase and initial angles "
+    caption, _ = space.map_words
+    others = ", the other parameters at the recommended design" if len(space.axes) > 2 else ""
+    names = {f"map_{o.index.split('.', 1)[1]}.png": f"Map of the {_label(o.index)} over {caption}{others} "
              f"({o.wording})." for o in chosen}
-    names["lines_fixed_phase.png"] = "The indices over the initial angle at fixed phase angles (the original design marked)."
-    names["lines_fixed_initial.png"] = "The indices over the phase angle at fixed initial angles (the original design marked)."
-    names["pareto.png"] = "Pairs of the weighted indices over every design: the Pareto set, the original and the recommended design."
+    for name, _, text in line_figures(space):
+        names[name] = text
+    names["pareto.png"] = (f"Pairs of the weighted indices over every design: the Pareto set, the {space.reference_role} "
+                           "and the recommended design.")
     return names
 
 
@@ -330,38 +392,42 @@ def _draw(figures: Sequence[tuple]) -> None:
             future.result()
 
 
-def write_findings(results: Mapping, out, *, objectives: Sequence[Objective] | None = None, progress: bool = True) -> dict:
-    """Analyses ``results`` and writes ``findings.json``, ``findings.md`` and the figures to ``out``."""
+def write_findings(results: Mapping, out, *, objectives: Sequence[Objective] | None = None, progress: bool = True,
+                   space: DesignSpace | None = None) -> dict:
+    """Analyses ``results`` (over ``space``, default the one they name) and writes ``findings.json``,
+    ``findings.md`` and the figures to ``out``."""
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    table = SweepTable(results)
+    table = SweepTable(results, space)
+    space = table.space
     chosen = list(objectives) if objectives is not None else pareto.objectives(known=list(results["indices"]))
-    findings = analyse(results, chosen)
+    findings = analyse(results, chosen, space)
     rec = findings["recommendation"]
     if progress:
         sys.stderr.write("sweep: writing findings and figures\n")
-    marks = {"original": table.original,
-             "recommended": (rec["recommended"]["phase_angle"], rec["recommended"]["initial_angle"]),
+    marks = {"original": table.reference,
+             "recommended": space.from_dict(rec["recommended"]),
              "pareto": [table.designs[k] for k in np.flatnonzero(rec["_pareto_mask"])]}
     active = [o for o in chosen if o.weight > 0.0]
     figures = [  # the dearest first, so that the cores finish together
-        (parameter_plots.index_lines, (table, chosen, out / "lines_fixed_phase.png"), {"fixed": "phase", "labels": LABELS}),
-        (parameter_plots.index_lines, (table, chosen, out / "lines_fixed_initial.png"), {"fixed": "initial", "labels": LABELS}),
+        (parameter_plots.index_lines, (table, chosen, out / name), {"along": along, "labels": LABELS,
+                                                                    "recommended": marks["recommended"]})
+        for name, along, _ in line_figures(space)]
+    figures.append(
         (parameter_plots.pareto_pairs,
          ({o.index: table.over_designs(o.index) for o in active}, active, rec["_pareto_mask"],
-          table.designs.index(marks["recommended"]), table.designs.index(table.original), out / "pareto.png"),
-         {"labels": LABELS, "units": {o.index: table.unit(o.index) for o in active}}),
-    ]
+          table.designs.index(marks["recommended"]), table.designs.index(table.reference), out / "pareto.png"),
+         {"labels": LABELS, "units": {o.index: table.unit(o.index) for o in active},
+          "reference_label": f"{space.reference_role} design"}))
     for o in chosen:
         bw = findings["best_and_worst"][o.index]
         figures.append((parameter_plots.index_map, (table, o, out / f"map_{o.index.split('.', 1)[1]}.png"),
                         {"label": _label(o.index), "marks": marks,
-                         "best": (bw["best"]["phase_angle"], bw["best"]["initial_angle"]),
-                         "worst": (bw["worst"]["phase_angle"], bw["worst"]["initial_angle"])}))
+                         "best": space.from_dict(bw["best"]), "worst": space.from_dict(bw["worst"])}))
     _draw(figures)
     clean = json_ready(findings)
     (out / "findings.json").write_text(json.dumps(clean, indent=1, allow_nan=False) + "\n")
-    (out / "findings.md").write_text("\n".join(markdown(clean, figure_names(chosen))) + "\n")
+    (out / "findings.md").write_text("\n".join(markdown(clean, figure_names(chosen, space), space)) + "\n")
     return clean
 
 
@@ -401,20 +467,52 @@ def _markdown_period(findings: Mapping) -> list[str]:
     return lines
 
 
-def _markdown_correlation(findings: Mapping) -> list[str]:
+def _markdown_header(findings: Mapping, space: DesignSpace) -> list[str]:
+    """The header of a space other than the joints': what was swept, at which fixed values, and the run."""
+    d, run = findings["sweep"]["description"], findings["sweep"]["run"]
+    role = space.reference_role
+    reference = space.from_dict(d[f"{role}_design"])
+    axes = "; ".join(f"{a['label']} {', '.join(f'{v:g}' for v in a['values'])}" + ("" if a["unit"] == "1" else f" {a['unit']}")
+                     for a in d["axes"])
+    grid = d["grid_designs"]
+    size = " x ".join(str(len(a["values"])) for a in d["axes"])
+    constraints = (f"; the designs must meet {' and '.join(f'`{c}`' for c in d['constraints'])}"
+                   if d["constraints"] else "")
+    preset = f" (the preset `{d['preset']}`)" if d["preset"] else ""
+    fixed = (" Fixed at every point: " + ", ".join(f"`{k}` = {v:g}" for k, v in d["fixed_parameters"].items()) + "."
+             if d["fixed_parameters"] else "")
+    return [
+        f"# {space.title}: the sweep's findings",
+        "",
+        f"Space `{space.name}`: {space.description}. Grid: {size} values ({axes}){constraints}"
+        + (f", {grid} grid designs do" if d["constraints"] and grid else "")
+        + f"; {run['points']} designs run in all (the grid, the {role} design {space.with_unit(reference)}{preset}"
+        + (" and the lines through it" if space.lines else "") + f").{fixed} Every point starts from the FMU's "
+        f"start values{' and the preset' if d['preset'] else ''}. Manoeuvre settings `{d['settings_name']}`. "
+        f"Run {run['generated']}: {run['computed']} points computed, {run['cached']} from the cache, "
+        f"{run['wall_time_s']:.1f} s wall on {run['executor']['kind']} ({run['executor']['workers']} workers); "
+        f"{format_number(run['mean_point_wall_time_s'], 3)} s per point, "
+        f"{format_number(run['manoeuvres_per_second_per_worker'], 3)} manoeuvres per second per worker. "
+        f"Designs are written {space.notation}.",
+        "",
+        "## The study's indices over the space",
+    ]
+
+
+def _markdown_correlation(findings: Mapping, space: DesignSpace = JOINTS) -> list[str]:
     """Yaw-rate gain against the magnitude ratio, and every pair of indices."""
     cor = findings["correlation"]
     lines: list[str] = []
     r = cor["yaw_rate_gain_vs_magnitude_ratio"]
-    along = cor["yaw_rate_gain_vs_magnitude_ratio_along_fixed_phase"]
+    along = cor.get("yaw_rate_gain_vs_magnitude_ratio_along_fixed_phase")
     lines += [
         "",
         f"**The yaw-rate gain and the release magnitude ratio run opposite.** Correlation coefficient of their maps "
         f"over the grid: r = {format_number(r, 3)}"
         + (" (they do run opposite" if r is not None and r < 0 else " (they do not run opposite here")
-        + f"; along every line of fixed phase angle r lies between {format_number(along['min'], 3)} and {format_number(along['max'], 3)}: "
-        "over the initial angle the two curves have the same shape at every phase angle, their extremes offset, not "
-        "mirror images). All pairs:",
+        + (f"; along every line of fixed phase angle r lies between {format_number(along['min'], 3)} and {format_number(along['max'], 3)}: "
+           "over the initial angle the two curves have the same shape at every phase angle, their extremes offset, not "
+           "mirror images). All pairs:" if along is not None else "). All pairs:"),
         "",
         "| r | " + " | ".join(_label(i) for i in STUDY_INDICES) + " |",
         "|---" * (len(STUDY_INDICES) + 1) + "|",
@@ -462,32 +560,54 @@ def _markdown_swing(findings: Mapping) -> list[str]:
     return lines
 
 
-def _markdown_best_and_worst(findings: Mapping) -> list[str]:
+def _markdown_main_effects(findings: Mapping, space: DesignSpace) -> list[str]:
+    """Which parameter moves which index: the main effects over every axis and the interaction."""
+    eff = findings["main_effects"]
+    lines = [
+        "",
+        "**Which parameter moves which index.** The range of each index over one parameter, averaged over the others "
+        "(main effects), what is left when every main effect is taken off (interaction), and the range over the whole "
+        "grid, each in % of the grid mean:",
+        "",
+        "| index | " + " | ".join(a.label for a in space.axes) + " | interaction | whole grid | moved most by |",
+        "|---" * (len(space.axes) + 4) + "|",
+    ]
+    for index in STUDY_INDICES:
+        e = eff[index]
+        lines.append(f"| {_label(index)} | " + " | ".join(format_number(e[f"{a.key}_range_percent"], 3) for a in space.axes)
+                     + f" | {format_number(e['interaction_range_percent'], 3)} | {format_number(e['total_range_percent'], 3)} | "
+                     f"{e['dominant']} |")
+    return lines
+
+
+def _markdown_best_and_worst(findings: Mapping, space: DesignSpace = JOINTS) -> list[str]:
     """Best and worst design of each index, and why the directions."""
     bw = findings["best_and_worst"]
+    role = space.reference_role
     lines: list[str] = []
     lines += [
         "",
-        "**Best and worst design of each index** (over every design swept; improvement over the original design in %, "
+        f"**Best and worst design of each index** (over every design swept; improvement over the {role} design in %, "
         "positive = better):",
         "",
-        "| index | better | unit | original | best design | best value | improvement | worst design | worst value | change |",
+        f"| index | better | unit | {role} | best design | best value | improvement | worst design | worst value | change |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for index, e in bw.items():
         shown = _displayed(e["unit"])
         lines.append(f"| {_label(index)} | {e['direction']} | {to_display(0.0, e['unit'])[1]} | {format_number(shown(e['original']), 5)} | "
-                     f"{_design(e['best'])} | {format_number(shown(e['best']['value']), 5)} | {format_number(e['best_improvement_percent'], 3)} % | "
-                     f"{_design(e['worst'])} | {format_number(shown(e['worst']['value']), 5)} | {format_number(e['worst_improvement_percent'], 3)} % |")
+                     f"{_design(e['best'], space)} | {format_number(shown(e['best']['value']), 5)} | {format_number(e['best_improvement_percent'], 3)} % | "
+                     f"{_design(e['worst'], space)} | {format_number(shown(e['worst']['value']), 5)} | {format_number(e['worst_improvement_percent'], 3)} % |")
     lines += ["", "Why these directions (change them with `--direction INDEX=higher|lower|target:VALUE`):", ""]
     for index, e in bw.items():
         lines.append(f"- {_label(index)}, {e['direction']}: {e['reason']}.")
     return lines
 
 
-def _markdown_recommendation(findings: Mapping) -> list[str]:
+def _markdown_recommendation(findings: Mapping, space: DesignSpace = JOINTS) -> list[str]:
     """The weighted indices: cost correlations, Pareto set, recommended design (values in display units)."""
     rec = findings["recommendation"]
+    role = space.reference_role
     units = {index: e["unit"] for index, e in findings["best_and_worst"].items()}
     lines: list[str] = []
     weights = rec["weights"]
@@ -504,16 +624,16 @@ def _markdown_recommendation(findings: Mapping) -> list[str]:
         *[f"| {_label(c['a'])} / {_label(c['b'])} | {format_number(c['cost_correlation'], 2)} |" for c in rec["cost_correlations"]],
         "",
         f"**Pareto set.** Of {rec['designs_considered']} designs, {rec['pareto_count']} are not beaten by another in "
-        f"one weighted index without losing in another ({', '.join(_label(i) for i in active)}). The original design "
+        f"one weighted index without losing in another ({', '.join(_label(i) for i in active)}). The {role} design "
         f"is {'in' if rec['original_in_pareto_set'] else 'not in'} the set.",
         "",
-        f"**Recommended design: phase angle {rec['recommended']['phase_angle']:g} deg, initial angle "
-        f"{rec['recommended']['initial_angle']:g} deg** (score {format_number(rec['recommended']['score'], 3)}; the original "
+        f"**Recommended design: {space.long_text(space.from_dict(rec['recommended']))}** "
+        f"(score {format_number(rec['recommended']['score'], 3)}; the {role} "
         f"scores {format_number(rec['original']['score'], 3)}; 0 would be best in every weighted index at once). Score: the "
         "weighted mean of each index's cost scaled to [0, 1] over the designs swept (0 = best, 1 = worst design of the "
         "sweep in that index). Weights (`--weight INDEX=VALUE`; 0 leaves an index out):",
         "",
-        "| index | better | weight | unit | original | recommended | improvement |",
+        f"| index | better | weight | unit | {role} | recommended | improvement |",
         "|---|---|---|---|---|---|---|",
     ]
     for index, w in weights.items():
@@ -523,31 +643,37 @@ def _markdown_recommendation(findings: Mapping) -> list[str]:
                      f"{format_number(shown(rec['original']['values'][index]), 5)} | "
                      f"{format_number(shown(rec['recommended']['values'][index]), 5)} | "
                      f"{format_number(rec['improvement_percent'][index], 3)} % |")
-    ro, rr = rec["ratio"]["original"], rec["ratio"]["recommended"]
-    lines += ["", f"What the recommended design does to the shaft ratio (closed form of DESIGN.md 2.1): it fluctuates by "
-              f"{rr['amplitude_percent']:.1f} % over a half-turn (original {ro['amplitude_percent']:.1f} %), its most "
-              f"direct point sits at {rr['most_direct_at_deg']:.0f} deg of steering-wheel angle (original "
-              f"{ro['most_direct_at_deg']:.0f} deg), on centre i_u = {rr['shaft_ratio_on_centre']:.4f} (original "
-              f"{ro['shaft_ratio_on_centre']:.4f})."]
+    if "ratio" in rec:
+        ro, rr = rec["ratio"]["original"], rec["ratio"]["recommended"]
+        lines += ["", f"What the recommended design does to the shaft ratio (closed form of DESIGN.md 2.1): it fluctuates by "
+                  f"{rr['amplitude_percent']:.1f} % over a half-turn (original {ro['amplitude_percent']:.1f} %), its most "
+                  f"direct point sits at {rr['most_direct_at_deg']:.0f} deg of steering-wheel angle (original "
+                  f"{ro['most_direct_at_deg']:.0f} deg), on centre i_u = {rr['shaft_ratio_on_centre']:.4f} (original "
+                  f"{ro['shaft_ratio_on_centre']:.4f})."]
     lines += ["", "If one weight is doubled, the recommendation becomes:", ""]
     for index, design in rec["if_one_weight_doubled"].items():
-        lines.append(f"- {_label(index)} x 2: {_design(design)}")
+        lines.append(f"- {_label(index)} x 2: {_design(design, space)}")
     shown = rec["pareto_designs"][:15]
     lines += ["", f"The Pareto designs by score ({len(shown)} of {rec['pareto_count']} shown; all in findings.json):", "",
               "| design | score | " + " | ".join(f"{_label(i)} ({to_display(0.0, units.get(i, ''))[1]})" for i in active) + " |",
               "|---" * (len(active) + 2) + "|"]
     for p in shown:
-        lines.append(f"| {_design(p)} | {format_number(p['score'], 3)} | "
+        lines.append(f"| {_design(p, space)} | {format_number(p['score'], 3)} | "
                      + " | ".join(format_number(_displayed(units.get(i, ""))(p["values"][i]), 5) for i in active) + " |")
     lines += ["", "`python -m steering_harness recommend --sweep DIR --weight INDEX=VALUE ...` recomputes the "
               "recommendation from this sweep's results under other weights, without running anything.", ""]
     return lines
 
 
-def markdown(findings: Mapping, figures: Mapping[str, str] | None = None) -> list[str]:
-    """findings.md as lines."""
-    lines = (_markdown_period(findings) + _markdown_correlation(findings) + _markdown_swing(findings)
-             + _markdown_best_and_worst(findings) + _markdown_recommendation(findings))
+def markdown(findings: Mapping, figures: Mapping[str, str] | None = None, space: DesignSpace | None = None) -> list[str]:
+    """findings.md as lines (``space`` defaults to the one the findings' sweep names)."""
+    space = space_of(findings["sweep"]) if space is None else space
+    if is_joints(space):
+        lines = _markdown_period(findings) + _markdown_correlation(findings, space) + _markdown_swing(findings)
+    else:
+        lines = _markdown_header(findings, space) + _markdown_correlation(findings, space)
+        lines += _markdown_main_effects(findings, space)
+    lines += _markdown_best_and_worst(findings, space) + _markdown_recommendation(findings, space)
     if figures:
         lines += ["## Figures", ""]
         for name, caption in figures.items():

@@ -1,14 +1,19 @@
 """Figures of the parameter studies: ratio curves, index maps and lines, the Pareto set (matplotlib, Agg).
 
 As in :mod:`steering_harness.plots`: the title names what is shown and with which
-parameters, every axis has its unit, every line or marker its legend entry. Angles are in
-degrees. Maps and lines show one whole period (0 to 180 deg); the value at 180 deg is the
-one at 0 deg (the period is checked in the findings), drawn so the map closes.
+parameters, every axis has its unit, every line or marker its legend entry. The sweep's
+figures draw a design space's axes in their key units (the joints' angles in degrees; see
+:mod:`steering_harness.design_spaces`). Over a periodic axis maps and lines show one whole
+period (the joints: 0 to 180 deg); the value at the period is the one at 0 (the period is
+checked in the findings), drawn so the map closes. With more than two axes a map is a slice
+through the recommended design and the lines run through the reference and the recommended
+design.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Sequence
 
 import numpy as np
 
@@ -113,101 +118,170 @@ def ratio_fluctuation(over_phase, over_initial, closed_phase, closed_initial, lo
 
 # --- the sweep ----------------------------------------------------------------------------------------
 
-def _closed(angles, z, axis):
-    """Angles and values with the period closed: the 0 deg value repeated at 180 deg (if 0 is on the grid)."""
+def _closed(angles, z, axis, period=180.0):
+    """Values and map with the period closed: the value at 0 repeated at the period (if 0 is on the grid)."""
     angles = list(angles)
     if angles and angles[0] == 0.0:
-        angles = angles + [180.0]
+        angles = angles + [period]
         z = np.concatenate([z, np.take(z, [0], axis=axis)], axis=axis)
     return np.array(angles), z
 
 
+def _periodic_axis(ax, which: str, axis) -> None:
+    """One whole period on ``which`` (x or y) of ``ax``, ticks at sixths (the joints: every 30 deg)."""
+    limits, ticks = (ax.set_xlim, ax.set_xticks) if which == "x" else (ax.set_ylim, ax.set_yticks)
+    limits(0, axis.period)
+    ticks(np.arange(0, axis.period + 1, axis.period / 6.0))
+
+
+def _slice_at(table, design, keep: Sequence[int]) -> tuple[tuple, str]:
+    """The grid position of ``design`` on every axis but ``keep`` (its own value, else the grid's
+    nearest), and a sentence saying where that is ("" for a space of two axes)."""
+    space = table.space
+    index, words = [], []
+    for k, axis in enumerate(space.axes):
+        if k in keep:
+            index.append(slice(None))
+            continue
+        values = table.values[k]
+        position = int(np.argmin([abs(v - design[k]) for v in values]))
+        index.append(position)
+        words.append(axis.long_text(values[position]))
+    return tuple(index), ", ".join(words)
+
+
+def _in_slice(space, design, reference, keep: Sequence[int]) -> bool:
+    return all(design[k] == reference[k] for k in range(len(space.axes)) if k not in keep)
+
+
 def index_map(table, objective, path, *, label: str, marks: dict, best, worst) -> None:
-    """Filled contours of one index over initial angle (x) and phase angle (y), designs marked."""
+    """Filled contours of one index over the space's two map axes (the joints: initial angle x, phase
+    angle y), designs marked; with more axes, the others at the recommended design."""
+    space = table.space
     index = objective.index
-    z = table.grid(index)
-    phases, z = _closed(table.phases, z, axis=0)
-    initials, z = _closed(table.initials, z, axis=1)
+    xi, yi = space.map_pair
+    x_axis, y_axis = space.axes[xi], space.axes[yi]
+    recommended = marks["recommended"]
+    position, elsewhere = _slice_at(table, recommended, (xi, yi))
+    z = table.grid(index)[position]
+    if yi > xi:
+        z = z.T
+    here = tuple(table.values[k][p] if isinstance(p, int) else recommended[k] for k, p in enumerate(position))
+    xs, ys = table.values[xi], table.values[yi]
+    present = np.array([[space.key(tuple(x if k == xi else y if k == yi else here[k] for k in range(len(space.axes))))
+                         in table.by_design for x in xs] for y in ys])
+    if y_axis.period is not None:
+        ys_drawn, z = _closed(ys, z, axis=0, period=y_axis.period)
+    else:
+        ys_drawn = np.array(ys)
+    if x_axis.period is not None:
+        xs_drawn, z = _closed(xs, z, axis=1, period=x_axis.period)
+    else:
+        xs_drawn = np.array(xs)
     fig, ax = plt.subplots(figsize=(8.5, 7))
-    if len(phases) >= 2 and len(initials) >= 2:
-        filled = ax.contourf(initials, phases, z, levels=14, cmap="viridis")
-        ax.contour(initials, phases, z, levels=filled.levels, colors="k", linewidths=0.4, alpha=0.5)
+    if len(ys_drawn) >= 2 and len(xs_drawn) >= 2:
+        filled = ax.contourf(xs_drawn, ys_drawn, z, levels=14, cmap="viridis")
+        ax.contour(xs_drawn, ys_drawn, z, levels=filled.levels, colors="k", linewidths=0.4, alpha=0.5)
         bar = fig.colorbar(filled, ax=ax)
         bar.set_label(f"{label} [{table.unit(index)}]")
-    grid_i, grid_p = np.meshgrid(table.initials, table.phases)
-    ax.plot(grid_i.ravel(), grid_p.ravel(), ".", color="0.8", ms=3, label="grid points")
-    pareto = marks.get("pareto") or []
+    grid_x, grid_y = np.meshgrid(xs, ys)
+    ax.plot(grid_x[present], grid_y[present], ".", color="0.8", ms=3, label="grid points")
+    keep = (xi, yi)
+    off = "" if len(space.axes) == 2 else " (off this slice)"
+    pareto = [d for d in (marks.get("pareto") or []) if _in_slice(space, d, here, keep)]
     if pareto:
-        ax.scatter([d[1] for d in pareto], [d[0] for d in pareto], marker="o", s=40, facecolor="none",
+        ax.scatter([d[xi] for d in pareto], [d[yi] for d in pareto], marker="o", s=40, facecolor="none",
                    edgecolor="#ff3cff", linewidth=1.2, label="Pareto set (weighted indices)", zorder=5)
-    ax.scatter([best[1]], [best[0]], marker="^", s=120, color="C2", edgecolor="k", zorder=6,
-               label=f"best of this index ({best[0]:g}, {best[1]:g})")
-    ax.scatter([worst[1]], [worst[0]], marker="v", s=120, color="C3", edgecolor="k", zorder=6,
-               label=f"worst ({worst[0]:g}, {worst[1]:g})")
-    o, r = marks["original"], marks["recommended"]
-    ax.scatter([o[1]], [o[0]], label=f"original design ({o[0]:g}, {o[1]:g})", **ORIGINAL_STYLE)
-    ax.scatter([r[1]], [r[0]], label=f"recommended ({r[0]:g}, {r[1]:g})", **RECOMMENDED_STYLE)
-    ax.set_xlim(0, 180)
-    ax.set_ylim(0, 180)
-    ax.set_xticks(np.arange(0, 181, 30))
-    ax.set_yticks(np.arange(0, 181, 30))
-    ax.set_xlabel("initial angle $\\theta_0$ [deg]")
-    ax.set_ylabel("phase angle $\\alpha$ [deg]")
+    for design, what, style in ((best, "best of this index", dict(marker="^", color="C2")),
+                                (worst, "worst", dict(marker="v", color="C3"))):
+        ax.scatter([design[xi]], [design[yi]], s=120, edgecolor="k", zorder=6, **style,
+                   label=f"{what} {space.short(design)}" + ("" if _in_slice(space, design, here, keep) else off))
+    o, r = marks["original"], recommended
+    ax.scatter([o[xi]], [o[yi]], label=f"{space.reference_role} design {space.short(o)}"
+               + ("" if _in_slice(space, o, here, keep) else off), **ORIGINAL_STYLE)
+    ax.scatter([r[xi]], [r[yi]], label=f"recommended {space.short(r)}", **RECOMMENDED_STYLE)
+    if x_axis.period is not None:
+        _periodic_axis(ax, "x", x_axis)
+    if y_axis.period is not None:
+        _periodic_axis(ax, "y", y_axis)
+    ax.set_xlabel(x_axis.axis_label)
+    ax.set_ylabel(y_axis.axis_label)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2, fontsize=8)
-    ax.set_title(f"{label} ({objective.wording}, weight {objective.weight:g})\nover the phase and initial angles of "
-                 f"the universal gearing (designs as (phase, initial) deg)", fontsize=10)
+    _, title = space.map_words
+    ax.set_title(f"{label} ({objective.wording}, weight {objective.weight:g})\nover {title} "
+                 f"(designs as {space.tag_notation})" + (f"\nat {elsewhere} (the recommended design's)" if elsewhere else ""),
+                 fontsize=10)
     _finish(fig, path)
 
 
-def index_lines(table, chosen, path, *, fixed: str, labels: dict, most: int = 4) -> None:
-    """Each index over one angle at a few fixed values of the other; the original design's line bold."""
-    original = table.original
-    if fixed == "phase":
-        fixed_values, along, pick = table.phases, table.initials, (lambda f, a: (f, a))
-        fixed_original, along_original = original[0], original[1]
-        xlabel, what = "initial angle $\\theta_0$ [deg]", "phase angle"
+def _line(table, template, along: int, extra=None):
+    """The designs of ``template`` with axis ``along`` over its grid values (and ``extra``) that the sweep ran."""
+    space = table.space
+    xs = sorted(set(table.values[along]) | ({extra} if extra is not None else set()))
+    designs = [tuple(x if k == along else template[k] for k in range(len(space.axes))) for x in xs]
+    return [(d[along], d) for d in designs if space.key(d) in table.by_design]
+
+
+def index_lines(table, chosen, path, *, along: int, labels: dict, recommended=None, most: int = 4) -> None:
+    """Each index over axis ``along``. Two axes: at a few fixed values of the other, the reference's
+    line bold. More axes: with the others at the reference design (bold) and at the recommended one."""
+    space = table.space
+    axis = space.axes[along]
+    reference = table.reference
+    role = space.reference_role
+    if len(space.axes) == 2:
+        fixed = 1 - along
+        fixed_axis = space.axes[fixed]
+        fixed_values = table.values[fixed]
+        step = max(1, len(fixed_values) // most)
+        shown = [reference[fixed]] + [v for v in fixed_values[::step] if v != reference[fixed]][: most - 1]
+        families = [(tuple(v if k == fixed else reference[k] for k in range(2)),
+                     f"{fixed_axis.long_text(v)}" + (f" ({role})" if v == reference[fixed] else ""), v == reference[fixed])
+                    for v in shown]
+        title = f"The study's indices at fixed {fixed_axis.label}s ({role} design: {space.text(reference)})"
     else:
-        fixed_values, along, pick = table.initials, table.phases, (lambda f, a: (a, f))
-        fixed_original, along_original = original[1], original[0]
-        xlabel, what = "phase angle $\\alpha$ [deg]", "initial angle"
-    step = max(1, len(fixed_values) // most)
-    shown = [fixed_original] + [v for v in fixed_values[::step] if v != fixed_original][: most - 1]
+        families = [(reference, f"the others at the {role} design", True)]
+        if recommended is not None and recommended != reference:
+            families.append((recommended, "the others at the recommended design", False))
+        title = (f"The study's indices over the {axis.label} ({role} design {space.with_unit(reference)}"
+                 + (f", recommended {space.with_unit(recommended)}" if recommended is not None else "") + ")")
     columns = 2
     rows = int(math.ceil(len(chosen) / columns))
     fig, axes = plt.subplots(rows, columns, figsize=(12, 3.4 * rows), squeeze=False)
-    colours = ["k"] + [f"C{k}" for k in range(len(shown))]
+    colours = ["k"] + [f"C{k}" for k in range(len(families))]
     for ax, objective in zip(axes.ravel(), chosen):
         index = objective.index
-        for value, colour in zip(shown, colours):
-            xs = sorted({a for a in along} | ({along_original} if value == fixed_original else set()))
-            points = [(x, pick(value, x)) for x in xs if (round(pick(value, x)[0], 9), round(pick(value, x)[1], 9))
-                      in table.by_design]
+        for (template, text, bold), colour in zip(families, colours):
+            points = _line(table, template, along, template[along] if bold else None)
             if not points:
                 continue
             x = [p[0] for p in points]
-            y = [table.value(*p[1], index) for p in points]
-            if x[0] == 0.0:
-                x, y = x + [180.0], y + [y[0]]
-            bold = value == fixed_original
-            ax.plot(x, y, "o-" if bold else ".-", color=colour, lw=1.8 if bold else 0.9, ms=4,
-                    label=f"{what} {value:g} deg" + (" (original)" if bold else ""))
-        ax.scatter([along_original], [table.value(*original, index)], label="original design", **{**ORIGINAL_STYLE, "s": 160})
+            y = [table.value(p[1], index) for p in points]
+            if axis.period is not None and x[0] == 0.0:
+                x, y = x + [axis.period], y + [y[0]]
+            ax.plot(x, y, "o-" if bold else ".-", color=colour, lw=1.8 if bold else 0.9, ms=4, label=text)
+        ax.scatter([reference[along]], [table.value(reference, index)], label=f"{role} design",
+                   **{**ORIGINAL_STYLE, "s": 160})
+        if len(space.axes) > 2 and recommended is not None:
+            ax.scatter([recommended[along]], [table.value(recommended, index)], label="recommended",
+                       **{**RECOMMENDED_STYLE, "s": 70})
         ax.set_title(f"{labels.get(index, index)} ({objective.wording})", fontsize=9)
         ax.set_ylabel(f"[{table.unit(index)}]")
-        ax.set_xlabel(xlabel)
-        ax.set_xlim(0, 180)
-        ax.set_xticks(np.arange(0, 181, 30))
+        ax.set_xlabel(axis.axis_label)
+        if axis.period is not None:
+            _periodic_axis(ax, "x", axis)
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7, loc="best")
     for ax in axes.ravel()[len(chosen):]:
         ax.set_visible(False)
-    fig.suptitle(f"The study's indices at fixed {what}s (original design: phase {original[0]:g} deg, initial "
-                 f"{original[1]:g} deg)", fontsize=11)
+    fig.suptitle(title, fontsize=11)
     _finish(fig, path)
 
 
-def pareto_pairs(values: dict, active, mask, recommended: int, original: int, path, *, labels: dict, units: dict) -> None:
-    """Every pair of the weighted indices over the designs: all designs, the Pareto set, original, recommended."""
+def pareto_pairs(values: dict, active, mask, recommended: int, original: int, path, *, labels: dict, units: dict,
+                 reference_label: str = "original design") -> None:
+    """Every pair of the weighted indices over the designs: all designs, the Pareto set, the reference
+    (``original``, named ``reference_label``) and the recommended design."""
     pairs = [(a, b) for k, a in enumerate(active) for b in active[k + 1:]]
     if not pairs:
         pairs = [(active[0], active[0])]
@@ -219,7 +293,7 @@ def pareto_pairs(values: dict, active, mask, recommended: int, original: int, pa
         x, y = values[a.index], values[b.index]
         ax.plot(x[~mask], y[~mask], ".", color="0.6", ms=5, label="dominated designs")
         ax.plot(x[mask], y[mask], "o", color="C3", ms=5, mfc="none", label="Pareto set")
-        ax.scatter([x[original]], [y[original]], label="original design", **{**ORIGINAL_STYLE, "s": 180})
+        ax.scatter([x[original]], [y[original]], label=reference_label, **{**ORIGINAL_STYLE, "s": 180})
         ax.scatter([x[recommended]], [y[recommended]], label="recommended", **RECOMMENDED_STYLE)
         ax.set_xlabel(f"{labels.get(a.index, a.index)} [{units[a.index]}]\n({a.wording})", fontsize=8)
         ax.set_ylabel(f"{labels.get(b.index, b.index)} [{units[b.index]}]\n({b.wording})", fontsize=8)

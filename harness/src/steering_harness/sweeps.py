@@ -1,16 +1,21 @@
-"""Sweeps over the universal gearing's phase and initial angles: every point runs the three manoeuvres.
+"""Sweeps over a design space: every point runs the three manoeuvres.
 
-A sweep is a grid over ``cardan.phaseAngle`` and ``cardan.initialAngle`` across their 180 deg
-period (default step 10 deg: 18 x 18 points at 0, 10, ..., 170 deg), plus
+A sweep runs over a :class:`~steering_harness.design_spaces.DesignSpace` (default
+:data:`~steering_harness.design_spaces.JOINTS`): the grid of its axes less the designs that break
+its constraints, its reference design (the joints' original, another space's baseline) and the
+lines through it, and for a periodic space a few designs shifted by a period. The joints' sweep
+is a grid over ``cardan.phaseAngle`` and ``cardan.initialAngle`` across their 180 deg period
+(default step 10 deg: 18 x 18 points at 0, 10, ..., 170 deg), plus
 
 - the original design (phase 0 deg, initial angle 60 deg) and the two lines through it
   (its phase angle with every grid initial angle, its initial angle with every grid phase
   angle), so that it is marked and compared on any grid;
 - a few designs shifted by 180 deg in either angle or both, to check the period.
 
-The functions take the angles in rad like everything else; a design's key (in the task, the
-cache file's name, ``results.json`` and the findings) is its pair of angles in degrees
-rounded to 1e-9 deg, so 0.1 + 0.2 and 0.3 name the same design and a reader sees degrees.
+The functions take the parameters in SI units like everything else (the angles in rad); a
+design's key (in the task, the cache file's name, ``results.json`` and the findings) is its
+values in the space's key units (the joints' angles in degrees) rounded to 1e-9, so 0.1 + 0.2
+and 0.3 name the same design and a reader sees degrees.
 
 Each point is one call of :func:`~steering_harness.worker.run_point` on one task: a plain dict holding everything
 that decides the result (the FMU's fingerprint, every FMU parameter, the vehicle and every
@@ -62,11 +67,11 @@ try:  # optional: only sweeps on a Dask cluster need it (pip install './harness[
 except ImportError:  # pragma: no cover - depends on the environment
     distributed = None
 
+from .design_spaces import JOINTS, DesignSpace, Grid, SweepPoint, space_of
 from .findings import write_findings
 from .fmu import SteeringModel, default_fmu_path
 from .manoeuvres import ConstantRadiusIndices, SteerReleaseIndices, SweptSineIndices
 from .output import json_ready
-from .ratio_study import ORIGINAL_DESIGN
 from .units import DEG, round_degrees
 from .vehicle import Vehicle
 from .worker import MANOEUVRES, content_hash, fmu_fingerprint, run_point
@@ -92,16 +97,19 @@ SETTINGS = {
 DEFAULT_SETTINGS = "sweep"
 """The settings of ``python -m steering_harness sweep`` unless told otherwise."""
 
-PERIODICITY_POINTS = tuple((p * DEG, i * DEG) for p, i in ((0.0, 60.0), (30.0, 150.0), (110.0, 20.0)))
+PERIODICITY_POINTS = tuple((p * DEG, i * DEG) for p, i in JOINTS.periodicity_points)
 """(phase, initial) designs, rad, whose 180 deg shifts are run to check the period."""
-PERIODICITY_SHIFTS = ((180.0, 0.0), (0.0, 180.0), (180.0, 180.0))
+PERIODICITY_SHIFTS = JOINTS.periodicity_shifts
 """Shifts of the phase and initial angle, deg, applied to each periodicity design."""
 
 PERIOD = 180.0
 """Period of the phase and initial angles, deg (the designs' keys)."""
 
-GRID_STEP = 10.0 * DEG
+GRID_STEP = JOINTS.default_step * DEG
 """Default step of the grid over the phase and initial angles, rad (18 x 18)."""
+
+JOINT_SHORTHANDS = {"phase_angles": "cardan.phaseAngle", "initial_angles": "cardan.initialAngle"}
+"""Keywords of :func:`run_sweep` that give the joints' grid values (rad) without ``grid``."""
 
 CHECK_DESIGNS = tuple((p * DEG, i * DEG) for p, i in ((0.0, 60.0), (90.0, 0.0), (45.0, 135.0), (150.0, 100.0)))
 """(phase, initial) designs, rad, at which ``sweep-check`` compares the settings."""
@@ -141,18 +149,23 @@ def manoeuvre_settings(settings: str | Mapping[str, Mapping] = DEFAULT_SETTINGS)
     return out
 
 
-def make_task(phase_angle: float, initial_angle: float, *, fmu_path, fingerprint: Mapping[str, str],
+def make_task(*design: float, space: DesignSpace = JOINTS, fmu_path, fingerprint: Mapping[str, str],
               parameters: Mapping[str, float], vehicle: Vehicle, settings: Mapping[str, Mapping]) -> dict:
-    """The task of one point: everything that decides its indices (the design's key angles in deg)."""
+    """The task of one point: everything that decides its indices.
+
+    ``design`` is its values in the space's key units (the joints: phase and initial angle in
+    deg), written into the task by axis (``phase_angle_deg``, ...) rounded as keys; the FMU gets
+    them in SI over ``parameters`` (every other FMU parameter of the point).
+    """
+    if len(design) != len(space.axes):
+        raise ValueError(f"a design of the space {space.name} has {len(space.axes)} values, not {len(design)}")
     steering = dict(parameters)
-    steering["cardan.phaseAngle"] = math.radians(phase_angle)
-    steering["cardan.initialAngle"] = math.radians(initial_angle)
+    steering.update(space.steering_values(design))
     return {
         "format": CACHE_FORMAT,
         "fmu_path": str(pathlib.Path(fmu_path).resolve()),
         "fmu": dict(fingerprint),
-        "phase_angle_deg": round_degrees(phase_angle),
-        "initial_angle_deg": round_degrees(initial_angle),
+        **{axis.column: value for axis, value in zip(space.axes, space.key(design))},
         "steering_parameters": {k: steering[k] for k in sorted(steering)},
         "vehicle": asdict(vehicle),
         "manoeuvres": {name: dict(settings[name]) for name in MANOEUVRES},
@@ -168,16 +181,17 @@ def task_key(task: Mapping) -> str:
 # --- the cache ------------------------------------------------------------------------------------
 
 class PointCache:
-    """One JSON file per finished point under ``directory``, named by the task's key."""
+    """One JSON file per finished point of a space's sweep under ``directory``, named by the task's key."""
 
-    def __init__(self, directory) -> None:
+    def __init__(self, directory, space: DesignSpace = JOINTS) -> None:
         self.directory = pathlib.Path(directory)
+        self.space = space
         self.directory.mkdir(parents=True, exist_ok=True)
 
     def path(self, task: Mapping) -> pathlib.Path:
-        """The file of ``task``: its angles for a reader, its key for the cache."""
-        return self.directory / (f"phase{task['phase_angle_deg']:g}_initial{task['initial_angle_deg']:g}_"
-                                 f"{task_key(task)[:24]}.json")
+        """The file of ``task``: its design for a reader (``phase0_initial60_``), its key for the cache."""
+        design = "_".join(f"{axis.tag}{task[axis.column]:g}" for axis in self.space.axes)
+        return self.directory / f"{design}_{task_key(task)[:24]}.json"
 
     def load(self, task: Mapping) -> dict | None:
         """The stored result of ``task``, or None (missing, unreadable, or made for another task)."""
@@ -208,49 +222,8 @@ class PointCache:
 # --- the points -----------------------------------------------------------------------------------
 
 def grid_angles(step: float) -> list[float]:
-    """0, step, 2 step, ... below 180 deg."""
-    if not (isinstance(step, (int, float)) and math.isfinite(step) and 0.0 < step <= 90.0):
-        raise ValueError(f"step = {step!r} deg is refused: it must lie in (0, 90]")
-    count = int(math.ceil(PERIOD / step - 1e-9))
-    return [round_degrees(k * step) for k in range(count)]
-
-
-@dataclass(frozen=True)
-class SweepPoint:
-    """One design of a sweep (angles in deg) and why it is there."""
-
-    phase_angle: float
-    initial_angle: float
-    roles: tuple[str, ...]
-    """Any of grid, original, line (through the original design), periodicity (a base design), shifted."""
-
-
-def sweep_points(phase_angles: Sequence[float], initial_angles: Sequence[float], *, original: tuple[float, float],
-                 periodicity_points: Iterable[tuple[float, float]],
-                 periodicity_shifts: Iterable[tuple[float, float]] = PERIODICITY_SHIFTS) -> list[SweepPoint]:
-    """The grid, the original design and the lines through it, the periodicity designs and their shifts
-    (all in deg: the designs' keys)."""
-    roles: dict[tuple[float, float], list[str]] = {}
-
-    def add(phase, initial, role):
-        key = (round_degrees(phase), round_degrees(initial))
-        roles.setdefault(key, [])
-        if role not in roles[key]:
-            roles[key].append(role)
-
-    for p in phase_angles:
-        for i in initial_angles:
-            add(p, i, "grid")
-    add(*original, "original")
-    for i in initial_angles:
-        add(original[0], i, "line")
-    for p in phase_angles:
-        add(p, original[1], "line")
-    for p, i in periodicity_points:
-        add(p, i, "periodicity")
-        for dp, di in periodicity_shifts:
-            add(p + dp, i + di, "shifted")
-    return [SweepPoint(p, i, tuple(r)) for (p, i), r in roles.items()]
+    """0, step, 2 step, ... below 180 deg (the joints' grid of ``step`` deg)."""
+    return JOINTS.periodic_values(JOINTS.axes[0], step)
 
 
 # --- where it runs ---------------------------------------------------------------------------------
@@ -406,36 +379,41 @@ def index_table() -> dict[str, dict[str, str]]:
     return table
 
 
-def _degrees(angles):
-    """Angles (rad) as the design keys (deg), None passed through."""
-    return None if angles is None else [a / DEG for a in angles]
+def _key_units(space: DesignSpace, values: Mapping[str, Sequence[float]] | None) -> dict[str, list[float]] | None:
+    """Grid values in SI by axis (key, tag or parameter) -> key units by axis key; None stays None."""
+    if values is None:
+        return None
+    out = {}
+    for name, given in values.items():
+        axis = space.axis(name)
+        out[axis.key] = [axis.from_si(v) for v in given]
+    return out
 
 
-def _grid(step: float, phase_angles, initial_angles) -> tuple[list[float], list[float]]:
-    """The phase and initial angles of the grid (deg, the designs' keys), checked."""
-    phases = [round_degrees(a) for a in phase_angles] if phase_angles is not None else grid_angles(step)
-    initials = [round_degrees(a) for a in initial_angles] if initial_angles is not None else grid_angles(step)
-    if not phases or not initials:
-        raise ValueError("phase_angles and initial_angles need at least one angle each")
-    for name, angles in (("phase_angles", phases), ("initial_angles", initials)):
-        if any(not (0.0 <= a < PERIOD) or not math.isfinite(a) for a in angles):
-            raise ValueError(f"{name} = {angles!r} deg is refused: the grid covers one period, 0 <= angle < 180")
-    return phases, initials
+def _make_grid(space: DesignSpace, model: SteeringModel, *, grid, step, reference, periodicity_points,
+               shorthands: Mapping[str, Sequence[float] | None]) -> Grid:
+    """The sweep's :class:`Grid` from the SI arguments of :func:`run_sweep`, checked."""
+    values = dict(grid or {})
+    names = {}
+    for keyword, given in shorthands.items():
+        if given is None:
+            continue
+        if space is not JOINTS:
+            raise ValueError(f"{keyword} is refused: it gives the joints' grid; the space {space.name} takes grid=")
+        values[JOINT_SHORTHANDS[keyword]] = given
+        names[space.axis(JOINT_SHORTHANDS[keyword]).key] = keyword
+    periodic = [space.axes[k] for k in space.periodic_axes]
+    step_key = None if step is None else (periodic[0].from_si(step) if periodic else step)
+    reference_key = (space.reference_design(model) if reference is None
+                     else space.key([a.from_si(v) for a, v in zip(space.axes, reference)]))
+    points = None if periodicity_points is None else [[a.from_si(v) for a, v in zip(space.axes, p)]
+                                                       for p in periodicity_points]
+    return space.make_grid(_key_units(space, values) or None, step=step_key, reference=reference_key,
+                           periodicity_points=points, names=names)
 
 
-def _swept_parameters(model: SteeringModel, steering_parameters) -> dict[str, float]:
-    """Every FMU parameter of the sweep's points, without the two the sweep varies."""
-    overrides = model.check_parameters(steering_parameters)
-    for name in ("cardan.phaseAngle", "cardan.initialAngle"):
-        if name in overrides:
-            raise ValueError(f"steering_parameters: {name} is what the sweep varies; give phase_angles/initial_angles")
-    parameters = dict(model.parameters)
-    parameters.update(overrides)
-    return parameters
-
-
-def _run_pending(fmu_path, tasks: list[dict], points: list[SweepPoint], pending: list[int], results: dict,
-                 cache: PointCache, meter: SweepProgress, workers, scheduler) -> tuple[dict, list[str]]:
+def _run_pending(fmu_path, space: DesignSpace, tasks: list[dict], points: list[SweepPoint], pending: list[int],
+                 results: dict, cache: PointCache, meter: SweepProgress, workers, scheduler) -> tuple[dict, list[str]]:
     """Runs the pending tasks, storing each result in ``results`` and the cache as it arrives.
 
     Returns the executor's description and the failures (a point's failure loses no other).
@@ -450,8 +428,7 @@ def _run_pending(fmu_path, tasks: list[dict], points: list[SweepPoint], pending:
                 try:
                     result = future.result()
                 except Exception as e:  # a point's failure must not lose the others
-                    failures.append(f"phase {points[k].phase_angle:g} deg, initial {points[k].initial_angle:g} deg: "
-                                    f"{type(e).__name__}: {e}")
+                    failures.append(f"{space.text(points[k].design)}: {type(e).__name__}: {e}")
                     continue
                 cache.store(tasks[k], result)
                 results[k] = result
@@ -468,31 +445,40 @@ def _run_pending(fmu_path, tasks: list[dict], points: list[SweepPoint], pending:
     return executor_info, failures
 
 
-def _point_rows(points: list[SweepPoint], tasks: list[dict], results: dict, from_cache: set[int]) -> list[dict]:
-    """One row per design: its roles, key, cost, worker and flat ``manoeuvre.index`` values."""
+def _point_rows(space: DesignSpace, points: list[SweepPoint], tasks: list[dict], results: dict,
+                from_cache: set[int]) -> list[dict]:
+    """One row per design: its values by axis key, roles, key, cost, worker and flat ``manoeuvre.index`` values."""
     rows = []
     for k, (point, task) in enumerate(zip(points, tasks)):
         result = results[k]
         flat = {f"{m}.{i}": (math.nan if v is None else v) for m, values in result["indices"].items() for i, v in values.items()}
-        rows.append({"phase_angle": point.phase_angle, "initial_angle": point.initial_angle, "roles": list(point.roles),
+        rows.append({**space.as_dict(point.design), "roles": list(point.roles),
                      "key": task_key(task), "cached": k in from_cache, "wall_time_s": sum(result["wall_time_s"].values()),
                      "manoeuvre_wall_time_s": result["wall_time_s"], "worker": result.get("worker", ""),
                      "indices": flat})
     return rows
 
 
-def run_sweep(fmu_path=None, *, out="study/sweep", step: float = GRID_STEP, phase_angles: Sequence[float] | None = None,
+def run_sweep(fmu_path=None, *, space: DesignSpace = JOINTS, out="study/sweep", step: float | None = None,
+              grid: Mapping[str, Sequence[float]] | None = None, phase_angles: Sequence[float] | None = None,
               initial_angles: Sequence[float] | None = None, settings: str | Mapping[str, Mapping] = DEFAULT_SETTINGS,
               vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
-              workers: int | None = None, scheduler: str | None = None, original: tuple[float, float] = ORIGINAL_DESIGN,
-              periodicity_points: Iterable[tuple[float, float]] = PERIODICITY_POINTS, cache_dir=None,
+              workers: int | None = None, scheduler: str | None = None, reference: Sequence[float] | None = None,
+              periodicity_points: Iterable[Sequence[float]] | None = None, cache_dir=None,
               progress: bool = True) -> dict:
-    """Runs (or takes from the cache) every point of the sweep; returns the results (module docstring).
+    """Runs (or takes from the cache) every point of the sweep over ``space``; returns the results (module docstring).
 
-    Angles in rad (``step``, ``phase_angles``, ``initial_angles``, ``original`` and
-    ``periodicity_points`` as (phase, initial) pairs); the designs are keyed and reported in
-    degrees rounded to 1e-9 deg (the cache files, ``results.json``, the findings).
-    ``phase_angles`` / ``initial_angles`` default to the grid of ``step``.
+    Values in SI (the joints' angles in rad): ``grid`` maps an axis (parameter, key or tag) to
+    its values, the others take a periodic axis's ``step`` (default the space's: 10 deg for the
+    joints) or the space's defaults; ``phase_angles`` / ``initial_angles`` are the joints'
+    shorthand for their two axes. ``reference`` (default the space's: the joints' original
+    design, else the preset's values) and ``periodicity_points`` (default the space's) are
+    designs in axis order. The designs are keyed and reported in the space's key units
+    rounded to 1e-9 (the cache files, ``results.json``, the findings). Every point gets the
+    FMU's start values, the space's preset and fixed parameters, ``steering_parameters``
+    (none of the swept or fixed ones), then its design; :meth:`DesignSpace.check
+    <steering_harness.design_spaces.DesignSpace.check>` refuses an FMU without the space's
+    variables first.
     ``workers`` sizes the local pool (default all cores); ``scheduler`` sends the points to a
     Dask cluster instead. The cache is ``cache_dir`` (default ``<out>/points``). The result is
     a dict: ``description`` (what was swept), ``points`` (one row per design with its
@@ -501,16 +487,16 @@ def run_sweep(fmu_path=None, *, out="study/sweep", step: float = GRID_STEP, phas
     other point is cached.
     """
     fmu_path = default_fmu_path() if fmu_path is None else pathlib.Path(fmu_path)
-    parameters = _swept_parameters(SteeringModel(fmu_path), steering_parameters)
+    model = SteeringModel(fmu_path)
+    parameters = space.base_parameters(model, steering_parameters)
     chosen = manoeuvre_settings(settings)
-    phases, initials = _grid(step / DEG, _degrees(phase_angles), _degrees(initial_angles))
-    periodicity_points = tuple((p / DEG, i / DEG) for p, i in periodicity_points)
-    original = (original[0] / DEG, original[1] / DEG)
-    points = sweep_points(phases, initials, original=original, periodicity_points=periodicity_points)
+    swept = _make_grid(space, model, grid=grid, step=step, reference=reference, periodicity_points=periodicity_points,
+                       shorthands={"phase_angles": phase_angles, "initial_angles": initial_angles})
+    points = space.points(swept)
     fingerprint = fmu_fingerprint(fmu_path)
-    cache = PointCache(pathlib.Path(out) / "points" if cache_dir is None else cache_dir)
-    tasks = [make_task(p.phase_angle, p.initial_angle, fmu_path=fmu_path, fingerprint=fingerprint,
-                       parameters=parameters, vehicle=vehicle, settings=chosen) for p in points]
+    cache = PointCache(pathlib.Path(out) / "points" if cache_dir is None else cache_dir, space)
+    tasks = [make_task(*p.design, space=space, fmu_path=fmu_path, fingerprint=fingerprint, parameters=parameters,
+                       vehicle=vehicle, settings=chosen) for p in points]
 
     started = wallclock.perf_counter()
     results = {k: stored for k, stored in ((k, cache.load(task)) for k, task in enumerate(tasks)) if stored is not None}
@@ -519,23 +505,20 @@ def run_sweep(fmu_path=None, *, out="study/sweep", step: float = GRID_STEP, phas
     meter = SweepProgress(len(tasks), len(from_cache), enabled=progress)
     executor_info, failures = {"kind": "none (all points from the cache)", "workers": 0}, []
     if pending:
-        executor_info, failures = _run_pending(fmu_path, tasks, points, pending, results, cache, meter, workers, scheduler)
+        executor_info, failures = _run_pending(fmu_path, space, tasks, points, pending, results, cache, meter, workers,
+                                               scheduler)
     meter.done()
     wall = wallclock.perf_counter() - started
     if failures:
         raise SweepError(f"{len(failures)} of {len(tasks)} points failed (the other points are cached in "
                          f"{cache.directory}; running the sweep again retries only these):\n  " + "\n  ".join(failures))
 
-    rows = _point_rows(points, tasks, results, from_cache)
+    rows = _point_rows(space, points, tasks, results, from_cache)
     computed = [r for r in rows if not r["cached"]]
     point_cost = (sum(r["wall_time_s"] for r in computed) / len(computed)) if computed else math.nan
     return {
         "description": {
-            "fmu": str(fmu_path), "fingerprint": fingerprint, "phase_angles_deg": phases, "initial_angles_deg": initials,
-            "step_deg": round_degrees(step / DEG) if phase_angles is None or initial_angles is None else None,
-            "original_design_deg": {"phase_angle": round_degrees(original[0]), "initial_angle": round_degrees(original[1])},
-            "periodicity_points_deg": [[round_degrees(p), round_degrees(i)] for p, i in periodicity_points],
-            "periodicity_shifts_deg": [list(s) for s in PERIODICITY_SHIFTS],
+            "fmu": str(fmu_path), "fingerprint": fingerprint, **space.describe_grid(swept),
             "settings_name": settings if isinstance(settings, str) else "custom",
             "settings": chosen, "steering_parameters": parameters, "vehicle": asdict(vehicle),
         },
@@ -556,16 +539,18 @@ def run_sweep(fmu_path=None, *, out="study/sweep", step: float = GRID_STEP, phas
 # --- results on disk -----------------------------------------------------------------------------------
 
 def write_results(results: Mapping, out) -> None:
-    """``results.json`` (everything, for ``recommend``) and ``results.csv`` (one row per design)."""
+    """``results.json`` (everything, for ``recommend``) and ``results.csv`` (one row per design:
+    its values by axis, e.g. ``phase_angle_deg``, its roles and every index)."""
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    space = space_of(results)
     (out / "results.json").write_text(json.dumps(json_ready(dict(results)), indent=1, allow_nan=False) + "\n")
     names = list(results["indices"])
     with open(out / "results.csv", "w", newline="") as f:
         writer = csv.writer(f)
-        writer.writerow(["phase_angle_deg", "initial_angle_deg", "roles"] + names)
+        writer.writerow([axis.column for axis in space.axes] + ["roles"] + names)
         for row in results["points"]:
-            writer.writerow([f"{row['phase_angle']:g}", f"{row['initial_angle']:g}", " ".join(row["roles"])]
+            writer.writerow([f"{row[axis.key]:g}" for axis in space.axes] + [" ".join(row["roles"])]
                             + [f"{row['indices'].get(n, math.nan):.10g}" for n in names])
 
 
@@ -611,8 +596,8 @@ def compare_settings(fmu_path=None, *, designs: Sequence[tuple[float, float]] = 
     designs = [(round_degrees(p / DEG), round_degrees(i / DEG)) for p, i in designs]
     for name in (reference, candidate):
         chosen = manoeuvre_settings(name)
-        tasks = [make_task(p, i, fmu_path=fmu_path, fingerprint=fingerprint, parameters=model.parameters,
-                           vehicle=Vehicle(), settings=chosen) for p, i in designs]
+        tasks = [make_task(p, i, space=JOINTS, fmu_path=fmu_path, fingerprint=fingerprint,
+                           parameters=model.parameters, vehicle=Vehicle(), settings=chosen) for p, i in designs]
         with open_executor(fmu_path, workers) as (submit, _):
             table[name] = [future.result() for future in [submit(task) for task in tasks]]
         if progress:
