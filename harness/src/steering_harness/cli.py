@@ -6,7 +6,8 @@ vehicle parameters as ``--vehicle FIELD=VALUE`` (fields of :class:`Vehicle`). Er
 arguments print one line naming the argument and exit with status 2.
 
 The parameter studies: ``ratio-study`` (the FMU alone), ``sweep`` (the grid over the phase
-and initial angles, on a local pool or ``--scheduler tcp://host:port``), ``recommend`` (the
+and initial angles, or with ``--space NAME`` over another design space of
+:mod:`steering_harness.design_spaces`, on a local pool or ``--scheduler tcp://host:port``), ``recommend`` (the
 Pareto set and the weighted recommendation from a finished sweep, ``--weight INDEX=VALUE``,
 ``--direction INDEX=higher|lower|target:VALUE``) and ``sweep-check`` (the sweep's lighter
 manoeuvre settings against the study's).
@@ -27,6 +28,7 @@ from . import hardpoints as hp
 from . import plots
 from . import theory as th
 from .boost_maps import write_preset_maps
+from .design_spaces import DEFAULT_SPACE, SPACES, JOINTS, space_named
 from .findings import LABELS, SweepTable, recommendation, write_findings
 from .feel import FEEL_PRESETS, feel_figures, feel_figures_markdown
 from .fmu import FmuError, SteeringModel, default_fmu_path, read_steering_constants
@@ -114,9 +116,17 @@ def _add_parameter_studies(sub, common, pool, weighing) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress line on stderr")
 
     p = sub.add_parser("sweep", parents=[common, pool, weighing],
-                       help="grid over phase and initial angle, three manoeuvres per point: maps, findings, recommendation")
+                       help="grid over phase and initial angle (or --space), three manoeuvres per point: maps, findings, "
+                            "recommendation")
     p.add_argument("--out", default="study/sweep", help="output directory; its points/ is the cache (default: study/sweep)")
-    p.add_argument("--step", type=float, default=10.0, help="grid step over the 180 deg period, deg (default 10: 18 x 18)")
+    p.add_argument("--space", default=DEFAULT_SPACE, choices=list(SPACES),
+                   help=f"the design space swept (default {DEFAULT_SPACE}: phase and initial angle); "
+                        + "; ".join(f"{name}: {space.description}" for name, space in SPACES.items() if name != DEFAULT_SPACE))
+    p.add_argument("--values", action="append", metavar="PARAMETER=V1,V2,...",
+                   help="grid values of one swept parameter in its key unit (the joints' angles in deg, the "
+                        "steer-by-wire speeds in m/s, the rack's travel in mm; repeatable; default the space's grid)")
+    p.add_argument("--step", type=float, default=None,
+                   help="grid step over the 180 deg period of the joints' angles, deg (default 10: 18 x 18)")
     p.add_argument("--phase-angles", type=float, nargs="+", default=None, metavar="DEG", help="phase angles instead of the grid")
     p.add_argument("--initial-angles", type=float, nargs="+", default=None, metavar="DEG",
                    help="initial angles instead of the grid")
@@ -293,22 +303,60 @@ def _recommend(args) -> int:
     chosen = _weighing(args, list(results["indices"]))
     if args.write:
         write_findings(results, args.sweep, objectives=chosen, progress=False)
-    rec = recommendation(SweepTable(results), chosen)
+    table = SweepTable(results)  # the space the results name (none: the joints')
+    space, role = table.space, table.space.reference_role
+    rec = recommendation(table, chosen)
     rec = {k: v for k, v in rec.items() if not k.startswith("_")}
     if args.json:
         print(json.dumps(rec, indent=2, default=float))
         return 0
     r, o = rec["recommended"], rec["original"]
     print(f"sweep {args.sweep}: {rec['designs_considered']} designs, Pareto set {rec['pareto_count']} designs "
-          f"(original design {'in' if rec['original_in_pareto_set'] else 'not in'} it)")
-    print(f"recommended: phase angle {r['phase_angle']:g} deg, initial angle {r['initial_angle']:g} deg "
-          f"(score {r['score']:.4f}; original ({o['phase_angle']:g}, {o['initial_angle']:g}) deg scores {o['score']:.4f})")
-    print(f"{'index':44s} {'better':18s} {'weight':>6s} {'original':>12s} {'recommended':>12s} {'improvement':>12s}  unit")
+          f"({role} design {'in' if rec['original_in_pareto_set'] else 'not in'} it)")
+    print(f"recommended: {space.long_text(space.from_dict(r))} "
+          f"(score {r['score']:.4f}; {role} {space.with_unit(space.from_dict(o))} scores {o['score']:.4f})")
+    print(f"{'index':44s} {'better':18s} {'weight':>6s} {role:>12s} {'recommended':>12s} {'improvement':>12s}  unit")
     for index, weight in rec["weights"].items():
         unit = results["indices"].get(index, {}).get("unit", "")
         (original, shown_unit), (recommended, _) = to_display(o["values"][index], unit), to_display(r["values"][index], unit)
         print(f"{LABELS.get(index, index):44s} {rec['directions'][index]:18s} {weight:6g} {original:12.6g} "
               f"{recommended:12.6g} {rec['improvement_percent'][index]:+11.3f}%  {shown_unit}")
+    return 0
+
+
+def _grid_values(args, space) -> dict[str, list[float]] | None:
+    """``--values PARAMETER=V1,V2,...`` (key units) as :func:`run_sweep`'s grid (SI)."""
+    grid = {}
+    for item in args.values or []:
+        name, sep, text = item.partition("=")
+        if not sep:
+            raise ValueError(f"--values '{item}' is refused: write PARAMETER=V1,V2,...")
+        axis = space.axis(name.strip())
+        try:
+            values = [float(v) for v in text.split(",") if v.strip()]
+        except ValueError:
+            raise ValueError(f"--values '{item}' is refused: {text!r} is not a list of numbers") from None
+        grid[axis.parameter] = [axis.to_si(v) for v in values]
+    return grid or None
+
+
+def _sweep(args, fmu, params, vehicle: Vehicle, progress: bool) -> int:
+    space = space_named(args.space)
+    if space is not JOINTS:
+        for option, value in (("--phase-angles", args.phase_angles), ("--initial-angles", args.initial_angles),
+                              ("--step", args.step)):
+            if value is not None:
+                raise ValueError(f"{option} is refused with --space {space.name}: it sets the joints' grid; "
+                                 "give --values PARAMETER=V1,V2,...")
+    chosen = _weighing(args, list(_sweep_index_names()))
+    step = None if args.step is None else args.step * DEG
+    findings = sweep(fmu, space=space, out=args.out, step=step, grid=_grid_values(args, space),
+                     phase_angles=_radians(args.phase_angles), initial_angles=_radians(args.initial_angles),
+                     settings=args.settings or DEFAULT_SETTINGS, vehicle=vehicle, steering_parameters=params,
+                     workers=args.workers, scheduler=args.scheduler, cache_dir=args.cache, progress=progress,
+                     objectives=chosen)
+    rec = findings["recommendation"]["recommended"]
+    print(f"sweep written to {args.out}/ (findings.md): recommended design {space.long_text(space.from_dict(rec))}")
     return 0
 
 
@@ -364,15 +412,7 @@ def main(argv: list[str] | None = None) -> int:
                         progress=progress)
             return 0
         if args.command == "sweep":
-            chosen = _weighing(args, list(_sweep_index_names()))
-            findings = sweep(fmu, out=args.out, step=args.step * DEG, phase_angles=_radians(args.phase_angles),
-                             initial_angles=_radians(args.initial_angles), settings=args.settings or DEFAULT_SETTINGS,
-                             vehicle=vehicle, steering_parameters=params, workers=args.workers, scheduler=args.scheduler,
-                             cache_dir=args.cache, progress=progress, objectives=chosen)
-            rec = findings["recommendation"]["recommended"]
-            print(f"sweep written to {args.out}/ (findings.md): recommended design phase angle {rec['phase_angle']:g} deg, "
-                  f"initial angle {rec['initial_angle']:g} deg")
-            return 0
+            return _sweep(args, fmu, params, vehicle, progress)
         if args.command == "sweep-check":
             return _sweep_check(args, fmu)
         if args.command == "theory":

@@ -150,6 +150,10 @@ def _slice_at(table, design, keep: Sequence[int]) -> tuple[tuple, str]:
     return tuple(index), ", ".join(words)
 
 
+def _extent(values) -> tuple[float, float]:
+    return min(values), max(values)
+
+
 def _in_slice(space, design, reference, keep: Sequence[int]) -> bool:
     return all(design[k] == reference[k] for k in range(len(space.axes)) if k not in keep)
 
@@ -188,22 +192,34 @@ def index_map(table, objective, path, *, label: str, marks: dict, best, worst) -
     ax.plot(grid_x[present], grid_y[present], ".", color="0.8", ms=3, label="grid points")
     keep = (xi, yi)
     off = "" if len(space.axes) == 2 else " (off this slice)"
-    pareto = [d for d in (marks.get("pareto") or []) if _in_slice(space, d, here, keep)]
+    bounds = [_extent(table.values[k]) if space.axes[k].period is None else (0.0, space.axes[k].period) for k in keep]
+
+    def inside(design) -> bool:
+        return all(low <= design[k] <= high for k, (low, high) in zip(keep, bounds))
+
+    def mark(design, text, **style):
+        """A design marked where it lies on the map, else only named in the legend."""
+        where = ([design[xi]], [design[yi]]) if inside(design) else ([], [])
+        ax.scatter(*where, label=text + ("" if inside(design) else " (outside the map)"), **style)
+
+    pareto = [d for d in (marks.get("pareto") or []) if _in_slice(space, d, here, keep) and inside(d)]
     if pareto:
         ax.scatter([d[xi] for d in pareto], [d[yi] for d in pareto], marker="o", s=40, facecolor="none",
                    edgecolor="#ff3cff", linewidth=1.2, label="Pareto set (weighted indices)", zorder=5)
     for design, what, style in ((best, "best of this index", dict(marker="^", color="C2")),
                                 (worst, "worst", dict(marker="v", color="C3"))):
-        ax.scatter([design[xi]], [design[yi]], s=120, edgecolor="k", zorder=6, **style,
-                   label=f"{what} {space.short(design)}" + ("" if _in_slice(space, design, here, keep) else off))
+        mark(design, f"{what} {space.short(design)}" + ("" if _in_slice(space, design, here, keep) else off),
+             s=120, edgecolor="k", zorder=6, **style)
     o, r = marks["original"], recommended
-    ax.scatter([o[xi]], [o[yi]], label=f"{space.reference_role} design {space.short(o)}"
-               + ("" if _in_slice(space, o, here, keep) else off), **ORIGINAL_STYLE)
-    ax.scatter([r[xi]], [r[yi]], label=f"recommended {space.short(r)}", **RECOMMENDED_STYLE)
-    if x_axis.period is not None:
-        _periodic_axis(ax, "x", x_axis)
-    if y_axis.period is not None:
-        _periodic_axis(ax, "y", y_axis)
+    mark(o, f"{space.reference_role} design {space.short(o)}" + ("" if _in_slice(space, o, here, keep) else off),
+         **ORIGINAL_STYLE)
+    mark(r, f"recommended {space.short(r)}", **RECOMMENDED_STYLE)
+    for which, axis, (low, high) in (("x", x_axis, bounds[0]), ("y", y_axis, bounds[1])):
+        if axis.period is not None:
+            _periodic_axis(ax, which, axis)
+        else:
+            pad = 0.06 * (high - low) if high > low else 0.5
+            (ax.set_xlim if which == "x" else ax.set_ylim)(low - pad, high + pad)
     ax.set_xlabel(x_axis.axis_label)
     ax.set_ylabel(y_axis.axis_label)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2, fontsize=8)
