@@ -21,6 +21,7 @@ import pytest
 from conftest import TINY
 
 from steering_harness import sweeps, worker
+from steering_harness.design_spaces import RACK_RATIO
 from steering_harness.worker import BYTES_CACHE, content_hash
 
 distributed = pytest.importorskip("distributed", reason="the cluster tests need the distributed package")
@@ -122,6 +123,21 @@ def test_a_sweep_runs_on_a_scheduler_and_two_worker_processes(cluster, fmu_path,
     cached = [cluster.root / w / BYTES_CACHE / digest / "SteeringSystem.fmu" for w in ("worker-a", "worker-b")]
     assert any(p.is_file() for p in cached), "no worker cached the .fmu bytes under its TMPDIR"
     for row in results["points"]:
+        assert 0.2 < row["indices"]["swept_sine.yaw_rate_gain"] < 0.4
+
+
+def test_another_design_space_runs_on_the_cluster_too(cluster, fmu_path, tmp_path):
+    """The variable-ratio rack's space: its preset, fixed parameter and constraint go with the tasks."""
+    results = sweeps.run_sweep(fmu_path, space=RACK_RATIO, out=tmp_path / "sweep", settings=TINY,
+                               grid={"gear.variableRatioStart": [1e-3], "gear.variableRatioEnd": [2e-3]},
+                               scheduler=cluster.address, progress=False)
+    assert results["run"]["executor"]["kind"] == "dask distributed"
+    designs = {(r["ratio_start"], r["ratio_end"]): r for r in results["points"]}
+    assert set(designs) == {(1.0, 2.0), (20.0, 50.0), (1.0, 50.0)}  # the grid, the baseline, its line
+    assert results["run"]["computed"] == 3
+    assert sorted(p.name.split("_")[0] for p in (tmp_path / "sweep" / "points").glob("*.json")) == \
+        ["start1", "start1", "start20"]
+    for row in designs.values():
         assert 0.2 < row["indices"]["swept_sine.yaw_rate_gain"] < 0.4
 
 

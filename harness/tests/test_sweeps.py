@@ -19,6 +19,7 @@ from conftest import TINY
 
 from steering_harness import sweeps
 from steering_harness.cli import main
+from steering_harness.design_spaces import JOINTS, space_of
 from steering_harness.findings import STUDY_INDICES, SweepTable, periodicity
 from steering_harness.sweeps import PointCache, make_task, manoeuvre_settings, run_sweep, task_key
 
@@ -60,6 +61,16 @@ def test_the_sweep_runs_the_grid_the_original_design_and_the_shifts(tiny_sweep):
     for row in results["points"]:
         for index in STUDY_INDICES:
             assert math.isfinite(row["indices"][index]), (index, row["phase_angle"], row["initial_angle"])
+
+
+def test_the_joints_results_keep_their_layout_and_name_no_space(tiny_sweep):
+    """A results.json without a space is the joints' (every sweep before design spaces wrote one)."""
+    _, results, _ = tiny_sweep
+    d = results["description"]
+    assert "space" not in d and space_of(results) is JOINTS
+    assert list(d)[2:8] == ["phase_angles_deg", "initial_angles_deg", "step_deg", "original_design_deg",
+                            "periodicity_points_deg", "periodicity_shifts_deg"]
+    assert list(results["points"][0])[:3] == ["phase_angle", "initial_angle", "roles"]
 
 
 def test_every_index_repeats_every_180_deg(tiny_sweep):
