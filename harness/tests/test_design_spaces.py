@@ -18,7 +18,8 @@ from steering_harness import sweeps
 from steering_harness.cli import main
 from steering_harness.design_spaces import (JOINTS, RACK_RATIO, SBW_SPEED_LAW, SPACES, Axis, DesignSpace, LessThan,
                                             space_named, space_of)
-from steering_harness.findings import SweepTable
+from steering_harness.findings import SweepTable, recommendation, write_findings
+from steering_harness.pareto import objectives
 from steering_harness.sweeps import PointCache, make_task, manoeuvre_settings, run_sweep, task_key
 from steering_harness.units import DEG
 from steering_harness.vehicle import Vehicle
@@ -231,3 +232,49 @@ def test_a_space_is_checked_when_it_is_made():
         DesignSpace("s", "S", "s", axes=(axis, Axis("a.y", "y", "y", "y")), periodicity_points=((0.0, 0.0),))
     assert LessThan("a.x", "a.y").holds({"a.x": 1.0, "a.y": 2.0}) and LessThan("a.x", "a.y").text == "a.x < a.y"
     assert set(SPACES) == {"joints", "rack-ratio", "sbw-speed-law"}
+
+
+THREE = DesignSpace(
+    name="three-axes", title="Three axes", description="a made-up space of three parameters (no FMU)",
+    axes=(Axis("p.a", "a", "a", "a"), Axis("p.b", "b", "b", "b", "m/s"), Axis("p.c", "c", "c", "c", "mm", 1e-3)),
+    constraints=(LessThan("p.a", "p.b"),), reference=(1.5, 3.5, 0.5), map_axes=("a", "b"))
+"""Three axes, a constraint and an off-grid baseline: what the steer-by-wire law's four axes will need."""
+
+
+def _made_up_indices(a, b, c) -> dict:
+    return {"swept_sine.yaw_rate_gain": 0.3 - 0.02 * (a - 2.0) ** 2 + 0.001 * b,
+            "swept_sine.lateral_acceleration_delay": 0.1 + 0.001 * c + 0.0001 * a,
+            "swept_sine.yaw_rate_delay": 0.1 + 0.0001 * b,
+            "constant_radius.steering_wheel_angle_gradient": 0.08 + 0.005 * b,
+            "constant_radius.steering_wheel_angle_at_low": 0.4 - 0.01 * a,
+            "steer_release.yaw_rate_magnitude_ratio": 1.5 + 0.01 * a + 0.02 * c}
+
+
+def test_findings_and_figures_over_more_than_two_axes(tmp_path):
+    """Made-up indices of known shape over three axes, the figures drawn: main effects, best designs and
+    the recommendation come out where the shapes put them; maps are slices, lines one per axis."""
+    grid = THREE.make_grid({"a": [1.0, 2.0, 3.0], "b": [2.0, 3.0, 4.0], "c": [0.0, 1.0]}, reference=THREE.reference)
+    points = THREE.points(grid)
+    assert sum("grid" in p.roles for p in points) == 12  # 18 less (2, 2), (3, 2), (3, 3) at both c
+    results = {"description": {**THREE.describe_grid(grid), "settings_name": "none", "steering_parameters": {}},
+               "indices": sweeps.index_table(),
+               "points": [{**THREE.as_dict(p.design), "roles": list(p.roles), "indices": _made_up_indices(*p.design)}
+                          for p in points],
+               "run": {"generated": "now", "points": len(points), "computed": len(points), "cached": 0,
+                       "wall_time_s": 1.0, "executor": {"kind": "none", "workers": 0}, "mean_point_wall_time_s": 1.0,
+                       "manoeuvres_per_second_per_worker": 3.0}}
+    findings = write_findings(results, tmp_path, space=THREE, progress=False)
+    effects = findings["main_effects"]
+    assert effects["constant_radius.steering_wheel_angle_gradient"]["dominant"] == "b"
+    assert effects["steer_release.yaw_rate_magnitude_ratio"]["c_range_percent"] > 0.0
+    assert effects["swept_sine.yaw_rate_delay"]["c_range_percent"] == pytest.approx(0.0, abs=1e-9)
+    assert findings["best_and_worst"]["swept_sine.yaw_rate_gain"]["best"]["a"] == 2.0
+    only_gradient = objectives({"yaw_rate_gain": 0, "lateral_acceleration_delay": 0,
+                                       "yaw_rate_magnitude_ratio": 0}, known=list(results["indices"]))
+    rec = recommendation(SweepTable(results, THREE), only_gradient)
+    assert rec["recommended"]["b"] == 2.0 and rec["original"] == {**rec["original"], "a": 1.5, "b": 3.5, "c": 0.5}
+    for name in ("lines_a.png", "lines_b.png", "lines_c.png", "map_yaw_rate_gain.png", "pareto.png"):
+        assert (tmp_path / name).stat().st_size > 10_000, name
+    text = (tmp_path / "findings.md").read_text()
+    assert "Grid: 3 x 3 x 2 values" in text and "`p.a < p.b`" in text and "the other parameters at the recommended" in text
+    assert "| index | a | b | c | interaction | whole grid | moved most by |" in text

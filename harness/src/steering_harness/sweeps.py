@@ -538,12 +538,13 @@ def run_sweep(fmu_path=None, *, space: DesignSpace = JOINTS, out="study/sweep", 
 
 # --- results on disk -----------------------------------------------------------------------------------
 
-def write_results(results: Mapping, out) -> None:
+def write_results(results: Mapping, out, space: DesignSpace | None = None) -> None:
     """``results.json`` (everything, for ``recommend``) and ``results.csv`` (one row per design:
-    its values by axis, e.g. ``phase_angle_deg``, its roles and every index)."""
+    its values by axis, e.g. ``phase_angle_deg``, its roles and every index); ``space``
+    defaults to the one the results name."""
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    space = space_of(results)
+    space = space_of(results) if space is None else space
     (out / "results.json").write_text(json.dumps(json_ready(dict(results)), indent=1, allow_nan=False) + "\n")
     names = list(results["indices"])
     with open(out / "results.csv", "w", newline="") as f:
@@ -573,8 +574,9 @@ def sweep(fmu_path=None, *, out="study/sweep", objectives=None, **keywords) -> d
     recommendation; the other keywords go to :func:`run_sweep`. Returns the findings.
     """
     results = run_sweep(fmu_path, out=out, **keywords)
-    write_results(results, out)
-    return write_findings(results, out, objectives=objectives, progress=keywords.get("progress", True))
+    space = keywords.get("space", JOINTS)
+    write_results(results, out, space)
+    return write_findings(results, out, objectives=objectives, progress=keywords.get("progress", True), space=space)
 
 
 # --- lighter settings, checked -----------------------------------------------------------------------
