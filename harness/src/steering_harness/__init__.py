@@ -8,9 +8,11 @@ top down (each imports only from below it; ``tests/test_layering.py`` checks tha
 
 - :mod:`~steering_harness.cli`            ``python -m steering_harness ...``
 - :mod:`~steering_harness.study`          the study directory (figures, tables, README)
-- :mod:`~steering_harness.sweeps`         the grid over phase and initial angle, cache, local pool or Dask cluster
+- :mod:`~steering_harness.sweeps`         the grid over a design space (default phase and initial angle), cache,
+                                          local pool or Dask cluster
 - :mod:`~steering_harness.findings`       the sweep's findings and recommendation
 - :mod:`~steering_harness.worker`         what a sweep's worker runs (the FMU as bytes, opened once per process)
+- :mod:`~steering_harness.design_spaces`  what a sweep varies: parameters, keys, grid, constraints, special designs
 - :mod:`~steering_harness.ratio_study`, :mod:`~steering_harness.coupling_step`, :mod:`~steering_harness.pareto`
                                           the ratio study, the coupling-step study, Pareto set and weights
 - :mod:`~steering_harness.plots`, :mod:`~steering_harness.parameter_plots`   matplotlib (Agg) figures
