@@ -59,7 +59,7 @@ import signal
 import sys
 import threading
 import time as wallclock
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, fields
 from typing import Iterable, Mapping, Sequence
 
 try:  # optional: only sweeps on a Dask cluster need it (pip install './harness[cluster]')
