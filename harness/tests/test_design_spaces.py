@@ -278,3 +278,21 @@ def test_findings_and_figures_over_more_than_two_axes(tmp_path):
     text = (tmp_path / "findings.md").read_text()
     assert "Grid: 3 x 3 x 2 values" in text and "`p.a < p.b`" in text and "the other parameters at the recommended" in text
     assert "| index | a | b | c | interaction | whole grid | moved most by |" in text
+
+
+def test_a_space_of_one_axis_draws_its_lines_and_no_map(tmp_path):
+    one = DesignSpace(name="one-axis", title="One axis", description="a made-up space of one parameter (no FMU)",
+                      axes=(Axis("p.a", "a", "a", "a"),), reference=(1.5,))
+    grid = one.make_grid({"a": [1.0, 2.0, 3.0]}, reference=one.reference)
+    points = one.points(grid)
+    assert [p.design for p in points] == [(1.0,), (2.0,), (3.0,), (1.5,)]
+    results = {"description": {**one.describe_grid(grid), "settings_name": "none", "steering_parameters": {}},
+               "indices": sweeps.index_table(),
+               "points": [{"a": p.design[0], "roles": list(p.roles), "indices": _made_up_indices(p.design[0], 3.0, 0.0)}
+                          for p in points],
+               "run": {"generated": "now", "points": 4, "computed": 4, "cached": 0, "wall_time_s": 1.0,
+                       "executor": {"kind": "none", "workers": 0}, "mean_point_wall_time_s": 1.0,
+                       "manoeuvres_per_second_per_worker": 3.0}}
+    findings = write_findings(results, tmp_path, space=one, progress=False)
+    assert findings["best_and_worst"]["swept_sine.yaw_rate_gain"]["best"]["a"] == 2.0
+    assert (tmp_path / "lines_a.png").stat().st_size > 10_000 and not list(tmp_path.glob("map_*.png"))

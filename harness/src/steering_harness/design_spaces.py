@@ -204,7 +204,8 @@ class DesignSpace:
     default_step: float | None = None
     """Step over the period of the periodic axes (key unit), unless values are given."""
     map_axes: tuple[str, str] | None = None
-    """Keys of the (x, y) axes of the index maps; default the last two axes, x the last."""
+    """Keys of the (x, y) axes of the index maps; default the last two axes, x the last (a space of
+    one axis has no maps)."""
     map_caption: str = ""
     """The maps' captions say "over <map_caption>"; default "the <x label> and the <y label>"."""
     map_title: str = ""
@@ -223,8 +224,10 @@ class DesignSpace:
             raise ValueError(f"space {self.name}: periodicity designs and a step need a periodic axis")
         if self.map_axes is not None and any(k not in keys for k in self.map_axes):
             raise ValueError(f"space {self.name}: map_axes {self.map_axes} are not axes ({', '.join(keys)})")
+        if not self.axes:
+            raise ValueError(f"space {self.name}: a space needs at least one axis")
         if len(self.axes) < 2 and self.map_axes is not None:
-            raise ValueError(f"space {self.name}: a map needs two axes")
+            raise ValueError(f"space {self.name}: a map needs two axes (a space of one axis draws lines only)")
 
     # --- keys and designs ---------------------------------------------------------------------------
 

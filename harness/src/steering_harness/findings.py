@@ -356,10 +356,12 @@ def line_figures(space: DesignSpace) -> list[tuple[str, int, str]]:
 
 def figure_names(chosen: Sequence[Objective], space: DesignSpace = JOINTS) -> dict[str, str]:
     """File name -> caption of the figures :func:`write_findings` draws."""
-    caption, _ = space.map_words
-    others = ", the other parameters at the recommended design" if len(space.axes) > 2 else ""
-    names = {f"map_{o.index.split('.', 1)[1]}.png": f"Map of the {_label(o.index)} over {caption}{others} "
-             f"({o.wording})." for o in chosen}
+    names = {}
+    if len(space.axes) >= 2:
+        caption, _ = space.map_words
+        others = ", the other parameters at the recommended design" if len(space.axes) > 2 else ""
+        names = {f"map_{o.index.split('.', 1)[1]}.png": f"Map of the {_label(o.index)} over {caption}{others} "
+                 f"({o.wording})." for o in chosen}
     for name, _, text in line_figures(space):
         names[name] = text
     names["pareto.png"] = (f"Pairs of the weighted indices over every design: the Pareto set, the {space.reference_role} "
@@ -419,7 +421,7 @@ def write_findings(results: Mapping, out, *, objectives: Sequence[Objective] | N
           table.designs.index(marks["recommended"]), table.designs.index(table.reference), out / "pareto.png"),
          {"labels": LABELS, "units": {o.index: table.unit(o.index) for o in active},
           "reference_label": f"{space.reference_role} design"}))
-    for o in chosen:
+    for o in chosen if len(space.axes) >= 2 else ():  # a space of one axis has its lines only
         bw = findings["best_and_worst"][o.index]
         figures.append((parameter_plots.index_map, (table, o, out / f"map_{o.index.split('.', 1)[1]}.png"),
                         {"label": _label(o.index), "marks": marks,
