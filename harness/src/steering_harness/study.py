@@ -280,7 +280,7 @@ def _parameter_studies(fmu_path, out: pathlib.Path, *, vehicle: Vehicle, steerin
         "",
         "![Fluctuation amplitude and location](ratio/ratio_fluctuation.png)",
         "",
-        f"A coarse sweep, step {step:g} deg ({run['points']} designs, {run['computed']} computed, {run['cached']} from "
+        f"A coarse sweep, step {math.degrees(step):g} deg ({run['points']} designs, {run['computed']} computed, {run['cached']} from "
         f"the cache, {run['wall_time_s']:.1f} s on {run['executor']['kind']}); all its findings in "
         "[coarse_sweep/findings.md](coarse_sweep/findings.md):",
         "",
