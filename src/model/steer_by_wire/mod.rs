@@ -3,6 +3,7 @@
 //! evaluated inside the equations.
 //!
 //! - [`ratio_law`]: the road-wheel angle command from the steering-wheel angle and speed.
+//! - [`rack_loop`]: the road-wheel actuator's rack position loop.
 //! - [`rack_command`] (here): that command through the linkage's exact inverse to a rack
 //!   position, and the gear `ds / d theta_sw` the law and the linkage make together.
 //!
@@ -12,6 +13,7 @@
 //! theta_sw, V  --ratio law-->  delta_m*  --linkage inverse-->  s*  --rack loop-->  F_rack
 //! ```
 
+pub mod rack_loop;
 pub mod ratio_law;
 
 pub use ratio_law::{ClampedSpeeds, LawError, RatioLaw, RatioLawParameters, RatioMap};
