@@ -4,6 +4,7 @@
 //!
 //! - [`ratio_law`]: the road-wheel angle command from the steering-wheel angle and speed.
 //! - [`rack_loop`]: the road-wheel actuator's rack position loop.
+//! - [`feel`]: the hand-wheel motor's feel torque.
 //! - [`rack_command`] (here): that command through the linkage's exact inverse to a rack
 //!   position, and the gear `ds / d theta_sw` the law and the linkage make together.
 //!
@@ -11,11 +12,15 @@
 //!
 //! ```text
 //! theta_sw, V  --ratio law-->  delta_m*  --linkage inverse-->  s*  --rack loop-->  F_rack
+//! F_est, ds*/d theta_sw, theta_fl(V)  --feel-->  T_feel on the hand wheel
 //! ```
 
+pub mod feel;
 pub mod rack_loop;
 pub mod ratio_law;
 
+pub use feel::{FeelInputs, FeelLaw, FeelParameters, FeelTorque};
+pub use rack_loop::{RackLoopDesign, RackLoopInputs, RackLoopOutput, RACK_LOOP_STATES};
 pub use ratio_law::{ClampedSpeeds, LawError, RatioLaw, RatioLawParameters, RatioMap};
 
 use super::linkage::TieRodLinkage;
