@@ -432,6 +432,13 @@ impl TieRodLinkage {
     /// function theorem's, `ds = d delta_m / delta_m'(s)`, exact, not the derivative of the
     /// iterations.
     pub fn rack_position_for_mean_angle<T: Real>(&self, mean_angle: T) -> T {
+        self.rack_position_for_mean_angle_from(mean_angle, None)
+    }
+
+    /// [`Self::rack_position_for_mean_angle`] with Newton's method started from `guess` (m,
+    /// e.g. the last command), else from the on-centre ratio's: the same root, in fewer
+    /// evaluations when the guess is close.
+    pub fn rack_position_for_mean_angle_from<T: Real>(&self, mean_angle: T, guess: Option<f64>) -> T {
         let (low, high) = self.mean_angle_range();
         if mean_angle.no_more_than(T::from(low)) {
             return T::from(-self.travel);
@@ -440,7 +447,7 @@ impl TieRodLinkage {
             return T::from(self.travel);
         }
         let target = mean_angle.re();
-        let s = self.solve_mean_angle(target);
+        let s = self.solve_mean_angle(target, guess);
         // The value is s; the direction's part is (mean_angle - its value) / delta_m'(s): zero
         // for f64, so the f64 result is s itself.
         T::from(s) + (mean_angle - target) * (1.0 / self.rates(s).ratio())
@@ -450,9 +457,10 @@ impl TieRodLinkage {
     /// method on the exact kinematics, kept inside a bracket that shrinks with every
     /// evaluation, and a bisection wherever Newton's step would leave the bracket. Quadratic
     /// near the root, so about five evaluations from the on-centre guess.
-    fn solve_mean_angle(&self, target: f64) -> f64 {
+    fn solve_mean_angle(&self, target: f64, guess: Option<f64>) -> f64 {
         let (mut low, mut high) = (-self.travel, self.travel);
-        let mut s = (target / self.rates(0.0).ratio()).clamp(low, high);
+        let start = guess.filter(|g| g.is_finite()).unwrap_or_else(|| target / self.rates(0.0).ratio());
+        let mut s = start.clamp(low, high);
         // Each pass halves the bracket at worst: 2 s_max / 2^80 is far below rounding.
         for _ in 0..80 {
             let kin = self.kinematics(s);
@@ -655,6 +663,11 @@ mod tests {
             assert!((l.kinematics(back).mean_angle() - mean).abs() < 1e-14, "s = {s}");
         }
         assert_eq!(l.rack_position_for_mean_angle(0.0), 0.0, "straight ahead exactly");
+        // From any guess in the travel (and a useless one), the same root.
+        for (target, guess) in [(0.3, 0.04), (0.3, -0.075), (-0.6, 0.075), (0.1, f64::NAN), (0.55, 1.0)] {
+            let from = l.rack_position_for_mean_angle_from(target, Some(guess));
+            assert!((from - l.rack_position_for_mean_angle(target)).abs() < 1e-15, "{target} from {guess}: {from}");
+        }
     }
 
     #[test]

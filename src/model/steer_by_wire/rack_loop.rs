@@ -200,12 +200,15 @@ impl RackLoopDesign {
         })
     }
 
-    /// The loop's states that hold the rack at rest at `position` (m) against a steady
-    /// `load` (N, `F_load`): the reference there, the integrator carrying `-F_load`. Where
-    /// the loop starts (or takes over from the clutch) without a jump.
-    pub fn holding(&self, position: f64, load: f64) -> [f64; RACK_LOOP_STATES] {
+    /// The loop's states that take over a rack at `position` (m) moving at `velocity` (m/s)
+    /// under a steady `load` (N, `F_load`): the reference where the rack is, the integrator
+    /// carrying `-F_load`. A rack at rest on its command stays there; a moving one is taken
+    /// on from its motion, with no jump in the force beyond the reference's own
+    /// acceleration. Where the loop starts, or takes over when the clutch opens.
+    pub fn start(&self, position: f64, velocity: f64, load: f64) -> [f64; RACK_LOOP_STATES] {
         let mut state = [0.0; RACK_LOOP_STATES];
         state[REFERENCE_POSITION] = position;
+        state[REFERENCE_VELOCITY] = velocity;
         state[ERROR_INTEGRAL] = -load / (self.speed_gain * self.integral_gain);
         state
     }
@@ -412,10 +415,20 @@ mod tests {
             assert!(peak > 1e-6, "{name}: the load did move the rack ({peak} m)");
             eprintln!("{name} load: peak error {:.3} mm, after 3 s {error:e} m", peak * 1e3);
         }
-        // Started from `holding`, a loaded rack does not move at all.
-        let held = design.holding(x0, -3000.0);
+        // Started from `start`, a loaded rack at rest on its command does not move at all.
+        let held = design.start(x0, 0.0, -3000.0);
         let end = simulate(&design, Closed::from([x0, 0.0, held[0], held[1], held[2]]), |_| x0, |_, _| -3000.0, |_| f64::INFINITY, false, (1e-4, 0.5), |_, _, _| {});
         assert!((end[0] - x0).abs() < 1e-15 && end[1].abs() < 1e-12, "{end:?}");
+        // Taking over a moving, loaded rack (the clutch opening mid-turn): from there the
+        // designed second order toward the command, in closed form.
+        let (x1, v1, command) = (0.004, 0.05, 0.006);
+        let taken = design.start(x1, v1, -3000.0);
+        let (w, zeta) = (design.natural_frequency, design.damping_ratio);
+        let mut worst: f64 = 0.0;
+        simulate(&design, Closed::from([x1, v1, taken[0], taken[1], taken[2]]), |_| command, |_, _| -3000.0, |_| f64::INFINITY, false, (1e-4, 0.5), |t, y, _| {
+            worst = worst.max((y[0] - second_order_from(w, zeta, command, (x1, v1), t)).abs());
+        });
+        assert!(worst < 1e-12, "{worst}");
     }
 
     /// The response of the designed second order to a command `target` from position `x0`
