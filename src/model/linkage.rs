@@ -114,6 +114,10 @@ pub struct TieRodLinkage {
     base_angle: f64,
     left: Side,
     right: Side,
+    /// The mean wheel angles at `-travel` and `+travel` (rad), and `d delta_m / ds` at
+    /// straight ahead (rad/m): what the inverse starts from, computed once.
+    mean_angle_range: (f64, f64),
+    on_centre_rate: f64,
 }
 
 /// Direction the rack joints move for positive rack position (steer left): toward -y.
@@ -228,6 +232,8 @@ impl TieRodLinkage {
             base_angle,
             left: build_side(1.0),
             right: build_side(-1.0),
+            mean_angle_range: (f64::NAN, f64::NAN),
+            on_centre_rate: f64::NAN,
         };
         // The reference arm direction is the one the wheel-angle formula itself gives at
         // s = 0, so the wheel angles at straight ahead are exactly zero, not a rounding
@@ -235,6 +241,8 @@ impl TieRodLinkage {
         linkage.left.arm_direction_at_centre = linkage.arm_direction(&linkage.left, 0.0);
         linkage.right.arm_direction_at_centre = linkage.arm_direction(&linkage.right, 0.0);
         linkage.check_travel(travel)?;
+        linkage.mean_angle_range = (linkage.kinematics(-travel).mean_angle(), linkage.kinematics(travel).mean_angle());
+        linkage.on_centre_rate = linkage.rates(0.0).ratio();
         Ok(linkage)
     }
 
@@ -421,7 +429,7 @@ impl TieRodLinkage {
     /// The mean wheel angles `delta_m` at the ends of the travel, `-s_max` and `+s_max` (rad):
     /// the range of mean angles the rack can give.
     pub fn mean_angle_range(&self) -> (f64, f64) {
-        (self.kinematics(-self.travel).mean_angle(), self.kinematics(self.travel).mean_angle())
+        self.mean_angle_range
     }
 
     /// The rack position `s` (m) whose mean wheel angle `(delta_L + delta_R) / 2` is
@@ -459,7 +467,7 @@ impl TieRodLinkage {
     /// near the root, so about five evaluations from the on-centre guess.
     fn solve_mean_angle(&self, target: f64, guess: Option<f64>) -> f64 {
         let (mut low, mut high) = (-self.travel, self.travel);
-        let start = guess.filter(|g| g.is_finite()).unwrap_or_else(|| target / self.rates(0.0).ratio());
+        let start = guess.filter(|g| g.is_finite()).unwrap_or_else(|| target / self.on_centre_rate);
         let mut s = start.clamp(low, high);
         // Each pass halves the bracket at worst: 2 s_max / 2^80 is far below rounding.
         for _ in 0..80 {
@@ -674,7 +682,8 @@ mod tests {
     fn the_inverse_agrees_with_a_brute_force_bisection() {
         let l = default_linkage();
         let (low, high) = l.mean_angle_range();
-        assert!(low < -0.5 && high > 0.5, "full lock near 33 deg: {low} {high}");
+        assert_eq!((low, high), (l.kinematics(-0.075).mean_angle(), l.kinematics(0.075).mean_angle()));
+        assert!((high.to_degrees() - 36.42).abs() < 0.01 && (low + high).abs() < 1e-14, "full lock: {low} {high}");
         for k in 0..=400 {
             let target = low + (high - low) * (k as f64 + 0.31) / 401.0;
             let (newton, bisection) = (l.rack_position_for_mean_angle(target), bisect_mean_angle(&l, target));
