@@ -435,8 +435,10 @@ impl TieRodLinkage {
     /// The rack position `s` (m) whose mean wheel angle `(delta_L + delta_R) / 2` is
     /// `mean_angle` (rad): the exact inverse of the forward kinematics, the command clamped to
     /// the travel's range [`Self::mean_angle_range`] (beyond it, the end of the travel, and no
-    /// derivative). The mean angle rises with `s` through the travel, so the root is the one
-    /// [`Self::solve_mean_angle`] brackets. A dual number's derivative is the implicit
+    /// derivative). The mean angle rises with `s` through the travel, so the root is unique:
+    /// Newton's method on the exact kinematics finds it, kept inside a bracket that shrinks
+    /// with every evaluation and bisecting where a step would leave it. A dual number's
+    /// derivative is the implicit
     /// function theorem's, `ds = d delta_m / delta_m'(s)`, exact, not the derivative of the
     /// iterations.
     pub fn rack_position_for_mean_angle<T: Real>(&self, mean_angle: T) -> T {

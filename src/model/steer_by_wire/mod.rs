@@ -14,6 +14,24 @@
 //! theta_sw, V  --ratio law-->  delta_m*  --linkage inverse-->  s*  --rack loop-->  F_rack
 //! F_est, ds*/d theta_sw, theta_fl(V)  --feel-->  T_feel on the hand wheel
 //! ```
+//!
+//! How a drive train calls them at one evaluation (all generic, so the same lines serve
+//! `f64` and dual numbers):
+//!
+//! ```text
+//! let command = rack_command(&law, &linkage, theta_sw, speed);                  // s*, ds*/dtheta
+//! let out = design.control(&RackLoopInputs { command: command.rack_position, position: s,
+//!                          velocity: s_dot }, &loop_states, |demand| limit_at_rack(demand));
+//! // out.force at the rack (the rack motor's torque out.force r_p / N), out.derivatives the
+//! // loop's three states' rates, out.tracking_error for sbw.trackingError
+//! let full_lock = law.full_lock_steering_wheel_angle(speed, linkage.mean_angle_range().1);
+//! let feel = feel_law.torque(&FeelInputs { gear: command.gear, full_lock_angle: full_lock,
+//!                            rack_force: f_est, .. });                          // on the wheel
+//! ```
+//!
+//! The states these parts need from the caller: the rack loop's [`RACK_LOOP_STATES`] (start
+//! them with [`RackLoopDesign::start`]) and the feel friction's bristle deflection (moved by
+//! [`FeelLaw::friction`]'s `deflect` with the steering wheel, as the other bristles are).
 
 pub mod feel;
 pub mod rack_loop;

@@ -31,7 +31,7 @@
 //! for the host's log, not a refusal.
 //!
 //! Law 3's map (`sbw.ratioTable`, a CSV text like the boost map's, read by the same
-//! [`Grid`]): first row vehicle speeds (m/s), first column steering-wheel angles (rad, from
+//! `Grid`): first row vehicle speeds (m/s), first column steering-wheel angles (rad, from
 //! 0 up), cells the mean road-wheel angle (rad) there:
 //!
 //! ```text
