@@ -114,6 +114,10 @@ pub struct TieRodLinkage {
     base_angle: f64,
     left: Side,
     right: Side,
+    /// The mean wheel angles at `-travel` and `+travel` (rad), and `d delta_m / ds` at
+    /// straight ahead (rad/m): what the inverse starts from, computed once.
+    mean_angle_range: (f64, f64),
+    on_centre_rate: f64,
 }
 
 /// Direction the rack joints move for positive rack position (steer left): toward -y.
@@ -228,6 +232,8 @@ impl TieRodLinkage {
             base_angle,
             left: build_side(1.0),
             right: build_side(-1.0),
+            mean_angle_range: (f64::NAN, f64::NAN),
+            on_centre_rate: f64::NAN,
         };
         // The reference arm direction is the one the wheel-angle formula itself gives at
         // s = 0, so the wheel angles at straight ahead are exactly zero, not a rounding
@@ -235,6 +241,8 @@ impl TieRodLinkage {
         linkage.left.arm_direction_at_centre = linkage.arm_direction(&linkage.left, 0.0);
         linkage.right.arm_direction_at_centre = linkage.arm_direction(&linkage.right, 0.0);
         linkage.check_travel(travel)?;
+        linkage.mean_angle_range = (linkage.kinematics(-travel).mean_angle(), linkage.kinematics(travel).mean_angle());
+        linkage.on_centre_rate = linkage.rates(0.0).ratio();
         Ok(linkage)
     }
 
@@ -421,17 +429,26 @@ impl TieRodLinkage {
     /// The mean wheel angles `delta_m` at the ends of the travel, `-s_max` and `+s_max` (rad):
     /// the range of mean angles the rack can give.
     pub fn mean_angle_range(&self) -> (f64, f64) {
-        (self.kinematics(-self.travel).mean_angle(), self.kinematics(self.travel).mean_angle())
+        self.mean_angle_range
     }
 
     /// The rack position `s` (m) whose mean wheel angle `(delta_L + delta_R) / 2` is
     /// `mean_angle` (rad): the exact inverse of the forward kinematics, the command clamped to
     /// the travel's range [`Self::mean_angle_range`] (beyond it, the end of the travel, and no
-    /// derivative). The mean angle rises with `s` through the travel, so the root is the one
-    /// [`Self::solve_mean_angle`] brackets. A dual number's derivative is the implicit
+    /// derivative). The mean angle rises with `s` through the travel, so the root is unique:
+    /// Newton's method on the exact kinematics finds it, kept inside a bracket that shrinks
+    /// with every evaluation and bisecting where a step would leave it. A dual number's
+    /// derivative is the implicit
     /// function theorem's, `ds = d delta_m / delta_m'(s)`, exact, not the derivative of the
     /// iterations.
     pub fn rack_position_for_mean_angle<T: Real>(&self, mean_angle: T) -> T {
+        self.rack_position_for_mean_angle_from(mean_angle, None)
+    }
+
+    /// [`Self::rack_position_for_mean_angle`] with Newton's method started from `guess` (m,
+    /// e.g. the last command), else from the on-centre ratio's: the same root, in fewer
+    /// evaluations when the guess is close.
+    pub fn rack_position_for_mean_angle_from<T: Real>(&self, mean_angle: T, guess: Option<f64>) -> T {
         let (low, high) = self.mean_angle_range();
         if mean_angle.no_more_than(T::from(low)) {
             return T::from(-self.travel);
@@ -440,7 +457,7 @@ impl TieRodLinkage {
             return T::from(self.travel);
         }
         let target = mean_angle.re();
-        let s = self.solve_mean_angle(target);
+        let s = self.solve_mean_angle(target, guess);
         // The value is s; the direction's part is (mean_angle - its value) / delta_m'(s): zero
         // for f64, so the f64 result is s itself.
         T::from(s) + (mean_angle - target) * (1.0 / self.rates(s).ratio())
@@ -450,9 +467,10 @@ impl TieRodLinkage {
     /// method on the exact kinematics, kept inside a bracket that shrinks with every
     /// evaluation, and a bisection wherever Newton's step would leave the bracket. Quadratic
     /// near the root, so about five evaluations from the on-centre guess.
-    fn solve_mean_angle(&self, target: f64) -> f64 {
+    fn solve_mean_angle(&self, target: f64, guess: Option<f64>) -> f64 {
         let (mut low, mut high) = (-self.travel, self.travel);
-        let mut s = (target / self.rates(0.0).ratio()).clamp(low, high);
+        let start = guess.filter(|g| g.is_finite()).unwrap_or_else(|| target / self.on_centre_rate);
+        let mut s = start.clamp(low, high);
         // Each pass halves the bracket at worst: 2 s_max / 2^80 is far below rounding.
         for _ in 0..80 {
             let kin = self.kinematics(s);
@@ -655,13 +673,19 @@ mod tests {
             assert!((l.kinematics(back).mean_angle() - mean).abs() < 1e-14, "s = {s}");
         }
         assert_eq!(l.rack_position_for_mean_angle(0.0), 0.0, "straight ahead exactly");
+        // From any guess in the travel (and a useless one), the same root.
+        for (target, guess) in [(0.3, 0.04), (0.3, -0.075), (-0.6, 0.075), (0.1, f64::NAN), (0.55, 1.0)] {
+            let from = l.rack_position_for_mean_angle_from(target, Some(guess));
+            assert!((from - l.rack_position_for_mean_angle(target)).abs() < 1e-15, "{target} from {guess}: {from}");
+        }
     }
 
     #[test]
     fn the_inverse_agrees_with_a_brute_force_bisection() {
         let l = default_linkage();
         let (low, high) = l.mean_angle_range();
-        assert!(low < -0.5 && high > 0.5, "full lock near 33 deg: {low} {high}");
+        assert_eq!((low, high), (l.kinematics(-0.075).mean_angle(), l.kinematics(0.075).mean_angle()));
+        assert!((high.to_degrees() - 36.42).abs() < 0.01 && (low + high).abs() < 1e-14, "full lock: {low} {high}");
         for k in 0..=400 {
             let target = low + (high - low) * (k as f64 + 0.31) / 401.0;
             let (newton, bisection) = (l.rack_position_for_mean_angle(target), bisect_mean_angle(&l, target));
