@@ -14,7 +14,7 @@ use std::time::Instant;
 
 use fmi_sys::fmi2::*;
 
-#[path = "common/featured.rs"]
+#[path = "../tests/common/featured.rs"]
 mod featured;
 
 static COUNTING: AtomicBool = AtomicBool::new(false);
@@ -198,12 +198,14 @@ fn main() {
         assert_eq!((fmu.setup)(featured, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
         assert_eq!((fmu.enter)(featured), fmi2Status_fmi2OK);
         if has_feel {
-            assert_eq!((fmu.set_integer)(featured, &vr("assist.type"), 1, &1), fmi2Status_fmi2OK);
+            for (variable, value) in featured::FEATURED_INTEGERS {
+                assert_eq!((fmu.set_integer)(featured, &vr(variable), 1, &value), fmi2Status_fmi2OK, "{variable}");
+            }
             for (variable, value) in featured::FEATURED_REALS {
                 assert_eq!((fmu.set_real)(featured, &vr(variable), 1, &value), fmi2Status_fmi2OK, "{variable}");
             }
             // The boost map, where the FMU has one (an older build under comparison may not).
-            if let Some(table) = lookup("assist.boostTable") {
+            if let Some(table) = lookup(featured::FEATURED_MAP_VARIABLE) {
                 let map = featured::featured_map();
                 assert_eq!((fmu.set_string)(featured, &table, 1, &map.as_ptr()), fmi2Status_fmi2OK);
             }

@@ -21,7 +21,7 @@ use std::ffi::CString;
 
 use fmi_sys::fmi2::*;
 
-#[path = "../benches/common/featured.rs"]
+#[path = "../tests/common/featured.rs"]
 mod featured;
 
 /// Communication step, s.
@@ -95,13 +95,15 @@ fn main() {
         assert_eq!(setup(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
         assert_eq!(enter(c), fmi2Status_fmi2OK);
         if mode == "featured" {
-            assert_eq!(set_integer(c, &vr("assist.type"), 1, &1), fmi2Status_fmi2OK);
+            for (variable, value) in featured::FEATURED_INTEGERS {
+                assert_eq!(set_integer(c, &vr(variable), 1, &value), fmi2Status_fmi2OK, "{variable}");
+            }
             for (variable, value) in featured::FEATURED_REALS {
                 assert_eq!(set_real(c, &vr(variable), 1, &value), fmi2Status_fmi2OK, "{variable}");
             }
-            if xml.contains("name=\"assist.boostTable\"") {
+            if xml.contains(&format!("name=\"{}\"", featured::FEATURED_MAP_VARIABLE)) {
                 let map = featured::featured_map();
-                assert_eq!(set_string(c, &vr("assist.boostTable"), 1, &map.as_ptr()), fmi2Status_fmi2OK);
+                assert_eq!(set_string(c, &vr(featured::FEATURED_MAP_VARIABLE), 1, &map.as_ptr()), fmi2Status_fmi2OK);
             }
         }
         assert_eq!(exit(c), fmi2Status_fmi2OK);

@@ -1,9 +1,11 @@
 //! The steering-feel features through the built .so (DESIGN.md 5), as a host uses them:
 //! - refused values at the set call, naming the variable (fmi2Discard), and the faults of
 //!   several parameters together at the end of initialisation (fmi2Error);
-//! - angle input, torque input and the bumpless release with every feature on;
-//! - saved states that carry the new states (torsion bar, assist lag, friction bristles):
-//!   restored into another instance, a run continues bit for bit.
+//! - angle input, torque input and the bumpless release with every feature on (the
+//!   featured instance of tests/common/featured.rs);
+//! - saved states that carry the new states (torsion bar, assist lag, friction bristles,
+//!   the motor's rotor, the sensor's filter) and the boost map: restored into another
+//!   instance, a run continues bit for bit.
 
 #![cfg(all(target_os = "linux", any(target_arch = "x86_64", target_arch = "aarch64")))]
 
@@ -14,32 +16,16 @@ use std::ptr;
 use common::*;
 use fmi_sys::fmi2::*;
 
-/// A column-EPS car with every feature on: assist above the Cardan joints, friction at
-/// column and rack, a variable-ratio rack.
-const EVERYTHING: &[(&str, f64)] = &[
-    ("column.frictionTorque", 0.5),
-    ("rack.frictionForce", 250.0),
-    ("assist.activeDamping", 0.3),
-    ("assist.activeReturn", 2.0),
-    ("gear.pinionRadiusEnd", 0.0065),
-];
-
 fn set_integer(fmu: &Fmu, i: &Instance, name: &str, value: i32) -> fmi2Status {
     let vr = fmu.vr(name);
     ffi!(fmu, fmi2SetInteger(i.c, &vr, 1, &value))
 }
 
-/// Instantiates, sets assist.type and `values` in initialisation mode, and ends it.
+/// Instantiates the featured instance (tests/common/featured.rs: every feature on, the
+/// column-EPS boost map at 80 km/h) and ends initialisation.
 fn everything_on<'a>(fmu: &'a Fmu, name: &str) -> Instance<'a> {
-    let i = fmu.instance(name);
-    i.assert_ok(i.setup(0.0), "fmi2SetupExperiment");
-    i.assert_ok(i.enter(), "fmi2EnterInitializationMode");
-    i.assert_ok(set_integer(fmu, &i, "assist.type", 1), "assist.type");
-    for &(n, v) in EVERYTHING {
-        i.assert_ok(i.set(n, v), n);
-    }
-    i.assert_ok(i.set("vehicle.speed", 80.0 / 3.6), "vehicle.speed");
-    i.assert_ok(i.exit(), "fmi2ExitInitializationMode");
+    let mut i = fmu.instance(name);
+    i.initialise_as(Variant::Featured, &[]);
     i
 }
 
@@ -81,6 +67,7 @@ fn angle_torque_and_the_release_hold_with_every_feature_on() {
     let mut i = everything_on(&fmu, "modes");
     let mode = fmu.vr("driver.mode");
     let (amplitude, omega) = (deg(60.0), 2.0);
+    let mut peak_bar = 0.0f64;
     for k in 0..2000 {
         let t = k as f64 * H;
         let (angle, rate) = (amplitude * (omega * t).sin(), amplitude * omega * (omega * t).cos());
@@ -92,7 +79,9 @@ fn angle_torque_and_the_release_hold_with_every_feature_on() {
         i.assert_ok(i.set("kingpin.momentRight", -2250.0 * i.get("wheel.angleRight")), "moment");
         assert_eq!(i.get("steeringWheel.angle"), angle, "angle input followed");
         i.step(H);
+        peak_bar = peak_bar.max(i.get("torsionBar.torque").abs());
     }
+    println!("angle input: torsion bar up to {peak_bar:.2} N.m, assist {:.2} N.m at the end", i.get("assist.torque"));
     let torque_before = i.get("steeringWheel.torque");
     let assist = i.get("assist.torque");
     assert!(assist.abs() > 0.5, "the assist works: {assist} N.m");
@@ -126,10 +115,8 @@ fn saved_states_carry_the_torsion_bar_the_assist_and_the_bristles() {
                 let t = i.time;
                 assert_eq!(i.set("driver.steeringWheelAngle", deg(40.0) * (3.0 * t).sin()), OK);
                 i.step(H);
-                ["torsionBar.torque", "assist.torque", "friction.columnTorque", "friction.rackForce", "wheel.angleLeft", "column.angle"]
-                    .iter()
-                    .map(|name| i.get(name).to_bits())
-                    .collect::<Vec<_>>()
+                // Every output: the torsion bar, the assist, the frictions, the motor, the sensor.
+                i.outputs().into_iter().map(f64::to_bits).collect::<Vec<_>>()
             })
             .collect()
     };

@@ -13,6 +13,7 @@
 
 #![allow(dead_code)]
 
+pub mod featured;
 pub mod fmi2;
 pub mod fmi3;
 pub mod jacobian;

@@ -15,6 +15,7 @@
 
 use std::ffi::{c_char, c_void, CStr, CString};
 
+use super::featured;
 use super::table::{Allow, State};
 use super::{Fmu, Log, Message, Status, DISCARD, ERROR, OK};
 
@@ -206,6 +207,18 @@ macro_rules! one_to_one {
     (@ $ffi:ident $method:ident $f:ident) => { fn $method(&self, c: Handle) -> Status { $ffi!(self, $f(c)) } };
 }
 
+/// The instances a test of a whole-FMU property runs: the defaults (the study's manual
+/// steering) and the featured instance, every feature on (common/featured.rs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variant {
+    Defaults,
+    Featured,
+}
+
+impl Variant {
+    pub const ALL: [Variant; 2] = [Variant::Defaults, Variant::Featured];
+}
+
 /// What a step says beside its status (see [`Standard::do_step`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepInfo {
@@ -303,6 +316,36 @@ impl<'a, S: Standard> Instance<'a, S> {
     #[track_caller]
     pub fn initialise(&mut self, values: &[(&str, f64)]) {
         self.assert_ok(self.start(0.0), "into Initialization Mode");
+        for &(name, value) in values {
+            self.assert_ok(self.set(name, value), name);
+        }
+        self.assert_ok(self.exit(), "out of Initialization Mode");
+        self.time = 0.0;
+    }
+
+    /// Sets what makes the featured instance (common/featured.rs: every feature on), in
+    /// Initialization Mode: assist.type, every Real, and the boost map by fmi2SetString /
+    /// fmi3SetString.
+    #[track_caller]
+    pub fn set_featured(&self) {
+        for (name, value) in featured::FEATURED_INTEGERS {
+            self.assert_ok(self.set_int(name, value), name);
+        }
+        for (name, value) in featured::FEATURED_REALS {
+            self.assert_ok(self.set(name, value), name);
+        }
+        let map = featured::featured_map();
+        let vr = self.fmu.vr(featured::FEATURED_MAP_VARIABLE);
+        self.assert_ok(self.fmu.set_string(self.c, &vr, 1, &map.as_ptr(), 1), featured::FEATURED_MAP_VARIABLE);
+    }
+
+    /// Initialisation at t = 0 as `variant`, then `values` (Real, by name): all must succeed.
+    #[track_caller]
+    pub fn initialise_as(&mut self, variant: Variant, values: &[(&str, f64)]) {
+        self.assert_ok(self.start(0.0), "into Initialization Mode");
+        if variant == Variant::Featured {
+            self.set_featured();
+        }
         for &(name, value) in values {
             self.assert_ok(self.set(name, value), name);
         }
