@@ -10,7 +10,7 @@ mod common;
 
 use std::ptr;
 
-use common::{Log, H};
+use common::{Log, Variant, H};
 use common::fmi3::*;
 use fmi_sys::fmi2::*;
 use fmi_sys::fmi3::*;
@@ -38,12 +38,22 @@ fn version_is_3_0() {
 }
 
 /// The same 1000 steps of 1 ms with an angle ramp through fmi2 and fmi3: every output at
-/// every communication point is the same double.
+/// every communication point is the same double; with the defaults and with every feature
+/// on (the featured instance, its boost map set by fmi2SetString and fmi3SetString).
 #[test]
 fn co_simulation_matches_fmi2_bit_for_bit() {
+    for variant in Variant::ALL {
+        co_simulation_matches_fmi2_bit_for_bit_as(variant);
+    }
+}
+
+fn co_simulation_matches_fmi2_bit_for_bit_as(variant: Variant) {
     let fmu = Fmu3::load();
-    let mut two = fmu.fmu2.initialised("fmi2", &[("kingpin.momentLeft", -20.0), ("kingpin.momentRight", -20.0)]);
-    let mut three = fmu.initialised("fmi3", &[("kingpin.momentLeft", -20.0), ("kingpin.momentRight", -20.0)]);
+    let moments = [("kingpin.momentLeft", -20.0), ("kingpin.momentRight", -20.0)];
+    let mut two = fmu.fmu2.instance("fmi2");
+    two.initialise_as(variant, &moments);
+    let mut three = fmu.instance("fmi3");
+    three.initialise_as(variant, &moments);
     assert_eq!(bits(&outputs2(&two)), bits(&three.outputs()), "after initialisation");
     let angle = fmu.vr("driver.steeringWheelAngle");
     for k in 0..1000 {
@@ -56,7 +66,7 @@ fn co_simulation_matches_fmi2_bit_for_bit() {
         three.assert_ok(status, "fmi3DoStep");
         assert_eq!((event, terminate, early), (false, false, false));
         assert_eq!(last.to_bits(), two.time.to_bits(), "lastSuccessfulTime is the end of the step");
-        assert_eq!(bits(&outputs2(&two)), bits(&three.outputs()), "step {k}");
+        assert_eq!(bits(&outputs2(&two)), bits(&three.outputs()), "{variant:?}, step {k}");
     }
     assert!(three.get("wheel.angleLeft") > 0.01, "the ramp steered left");
     assert_eq!(*three.log.intermediate_updates.lock().unwrap(), 0, "the intermediate-update callback is never called");
@@ -65,6 +75,9 @@ fn co_simulation_matches_fmi2_bit_for_bit() {
     assert_eq!(ffi!(fmu.fmu2, fmi2GetInteger(two.c, &mode, 1, &mut m2)), fmi2Status_fmi2OK);
     assert_eq!(ffi3!(fmu, fmi3GetInt32(three.c, &mode, 1, &mut m3, 1)), OK3);
     assert_eq!((m2, m3), (1, 1));
+    if variant == Variant::Featured {
+        assert!(three.get("assist.torque").abs() > 0.5 && three.get("motor.speed") != 0.0, "the assist and its motor work");
+    }
 }
 
 /// A refused value is fmi3Discard, names the variable and changes nothing, alone or in a
@@ -121,11 +134,20 @@ fn wrong_states_are_errors_naming_the_state() {
 
 /// get/serialize/deserialize/set: the continuation from a restored state is the same
 /// double at every step as the continuation from the state itself, in the same instance
-/// and in another.
+/// and in another; with the defaults and with every feature on.
 #[test]
 fn saved_state_round_trip_through_serialization_continues_bit_for_bit() {
+    for variant in Variant::ALL {
+        saved_state_round_trip_as(variant);
+    }
+}
+
+/// The round trip for `variant`; the featured instance's state carries its boost map into
+/// an instance that never had one set.
+fn saved_state_round_trip_as(variant: Variant) {
     let fmu = Fmu3::load();
-    let mut i = fmu.initialised("saved", &[]);
+    let mut i = fmu.instance("saved");
+    i.initialise_as(variant, &[]);
     let angle = fmu.vr("driver.steeringWheelAngle");
     let run = |i: &mut Instance3, from: usize, to: usize| -> Vec<Vec<u64>> {
         (from..to)
@@ -155,11 +177,11 @@ fn saved_state_round_trip_through_serialization_continues_bit_for_bit() {
     i.assert_ok(ffi3!(fmu, fmi3SetFMUState(i.c, restored)), "set the deserialized");
     i.time = 200.0 * H;
     let again = run(&mut i, 200, 500);
-    assert_eq!(original, again, "continuation from the deserialized state");
+    assert_eq!(original, again, "{variant:?}: continuation from the deserialized state");
     let mut other = fmu.instance("other");
     other.assert_ok(ffi3!(fmu, fmi3SetFMUState(other.c, restored)), "set in another instance");
     other.time = 200.0 * H;
-    assert_eq!(run(&mut other, 200, 500), original, "continuation in another instance");
+    assert_eq!(run(&mut other, 200, 500), original, "{variant:?}: continuation in another instance");
     // An FMI 2.0 blob's state is an FMI 2.0 instance's: refused by an FMI 3.0 instance.
     let two = fmu.fmu2.initialised("fmi2", &[]);
     let mut s2: fmi2FMUstate = ptr::null_mut();

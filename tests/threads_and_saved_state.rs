@@ -162,10 +162,19 @@ fn get_and_set_state_rewinds_exactly() {
     assert!(state.is_null());
 }
 
+/// With the defaults and with every feature on (the featured instance: its boost map, set
+/// by fmi2SetString, travels in the blob into an instance that never had it).
 #[test]
 fn a_serialized_state_continues_bit_for_bit_in_another_instance() {
+    for variant in Variant::ALL {
+        a_serialized_state_continues_as(variant);
+    }
+}
+
+fn a_serialized_state_continues_as(variant: Variant) {
     let fmu = Fmu::load();
-    let mut original = fmu.initialised("original", &[("cardan.phaseAngle", deg(40.0)), ("gear.damping", 0.8)]);
+    let mut original = fmu.instance("original");
+    original.initialise_as(variant, &[("cardan.phaseAngle", deg(40.0)), ("gear.damping", 0.8)]);
     steer(&fmu, &mut original, 250);
     let blob = serialized(&fmu, &original);
     let saved_at = original.time;
@@ -178,7 +187,7 @@ fn a_serialized_state_continues_bit_for_bit_in_another_instance() {
     assert_eq!(ffi!(fmu, fmi2FreeFMUstate(restored.c, &mut state)), OK);
     restored.time = saved_at;
     assert_eq!(restored.get("cardan.phaseAngle"), deg(40.0));
-    assert!(steer(&fmu, &mut restored, 250) == expected);
+    assert!(steer(&fmu, &mut restored, 250) == expected, "{variant:?}: the restored instance continues bit for bit");
 }
 
 #[test]
