@@ -6,6 +6,8 @@ import pathlib
 import pytest
 from fmpy import read_model_description
 
+from featured import featured_start_values
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
@@ -70,3 +72,14 @@ def ssp_path(fmu_path) -> str:
 def presets_folder(fmu_path) -> pathlib.Path:
     """target/fmu/presets/: each preset's .ssv beside presets.json."""
     return pathlib.Path(_beside(fmu_path, "presets"))
+
+
+# The instances a test of a whole-FMU property runs, as start values: the defaults (the
+# study's manual steering) and every feature on (tests/common/featured.rs).
+VARIANTS = {"defaults": {}, "featured": featured_start_values()}
+
+
+@pytest.fixture(scope="session", params=list(VARIANTS))
+def variant(request):
+    """(name, start values) of each variant: a test that takes it runs for both."""
+    return request.param, dict(VARIANTS[request.param])

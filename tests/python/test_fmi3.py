@@ -25,21 +25,25 @@ def test_both_model_descriptions_name_the_same_variables_with_the_same_value_ref
 
 
 @pytest.mark.parametrize("fmi_type", ["CoSimulation", "ModelExchange"])
-def test_fmi3_gives_what_fmi2_gives_for_the_same_input_table(fmu_path, fmu3_path, fmi_type):
-    # A steering-wheel angle ramped out and back with a kingpin moment on the left wheel.
+def test_fmi3_gives_what_fmi2_gives_for_the_same_input_table(fmu_path, fmu3_path, fmi_type, variant):
+    # A steering-wheel angle ramped out and back with a kingpin moment on the left wheel,
+    # with the defaults and with every feature on (its boost map set by fmi2SetString and
+    # fmi3SetString).
+    label, start_values = variant
     signal = np.array(
         [(0.0, 0.0, 0.0), (1.0, 0.5, 10.0), (2.0, -0.3, -20.0), (3.0, 0.0, 0.0)],
         dtype=[("time", np.float64), ("driver.steeringWheelAngle", np.float64), ("kingpin.momentLeft", np.float64)],
     )
     runs = [
-        simulate_fmu(path, fmi_type=fmi_type, input=signal, stop_time=3.0, output_interval=1e-3, output=OUTPUTS)
+        simulate_fmu(path, fmi_type=fmi_type, start_values=start_values, input=signal, stop_time=3.0,
+                     output_interval=1e-3, output=OUTPUTS)
         for path in (fmu_path, fmu3_path)
     ]
     two, three = runs
     assert len(two) == len(three) == 3001
     assert max(abs(two["wheel.angleLeft"])) > 0.03, "the wheels must move"
     for name in ["time", *OUTPUTS]:
-        assert np.array_equal(two[name], three[name]), name
+        assert np.array_equal(two[name], three[name]), f"{label}: {name}"
 
 
 def _fmi3_instance(path, kind):

@@ -12,6 +12,8 @@ import math
 import numpy as np
 from fmpy import simulate_fmu
 
+from featured import featured_start_values
+
 WHEELS = ["wheel.angleLeft", "wheel.angleRight", "wheel.angleMean"]
 
 
@@ -30,15 +32,18 @@ def run(fmu_path, fmi_type, start_values, stop_time=1.0, outputs=WHEELS):
     return simulate_fmu(fmu_path, **options)
 
 
-def test_model_exchange_with_cvode_matches_co_simulation_in_torque_input(fmu_path):
+def test_model_exchange_with_cvode_matches_co_simulation_in_torque_input(fmu_path, variant):
     # A steady pull on the steering wheel against aligning moments: the wheels swing out
-    # and settle, 1 s of transient through every mode of the system.
-    start = {
+    # and settle, 1 s of transient through every mode of the system; with the defaults and
+    # with every feature on (the featured instance: the assist with its boost map, motor,
+    # lash, frictions, sensor filter, variable ratio).
+    label, start = variant
+    start.update({
         "driver.mode": 2,
         "driver.steeringWheelTorque": 3.0,
         "kingpin.momentLeft": -20.0,
         "kingpin.momentRight": -20.0,
-    }
+    })
     cs = run(fmu_path, "CoSimulation", start)
     me = run(fmu_path, "ModelExchange", start)
     assert len(cs) == len(me)
@@ -47,8 +52,39 @@ def test_model_exchange_with_cvode_matches_co_simulation_in_torque_input(fmu_pat
     assert moved > 0.01, "the wheels must move for the comparison to mean something"
     for name in WHEELS:
         difference = max(abs(me[name] - cs[name]))
-        print(f"{name}: ME (CVode, rtol 1e-10) vs CS (1 ms): {difference:.2e} rad of {moved:.3f} rad")
+        print(f"{label}: {name}: ME (CVode, rtol 1e-10) vs CS (1 ms): {difference:.2e} rad of {moved:.3f} rad")
         assert difference <= 1e-6
+
+
+def test_model_exchange_matches_co_simulation_into_the_torsion_bar_stop(fmu_path):
+    # Every feature on and a 7 N.m pull against 60 N.m per kingpin: the steering wheel runs
+    # into the torsion bar's stop (torsionBar.maxTwist 0.05 rad, 5.75 N.m of bar torque) and
+    # the bar carries up to 24 N.m. The FMU integrates a stop in contact at up to
+    # |h lambda| = 1 (src/model/dynamics/system.rs, MAX_STEP_TIMES_CONTACT: about 1 % per
+    # step of the contact, so that a stop never touched costs nothing), here 0.54 at 1 ms: the
+    # 1 ms run is off by its contact's integration error, and with the step at a tenth that
+    # error goes, faster than second order (RK4 keeps less than its fourth through the stop's
+    # kinks), and Co-Simulation meets Model Exchange to the tolerance of the test above.
+    label, start = "featured", dict(featured_start_values())
+    start.update({
+        "driver.mode": 2,
+        "driver.steeringWheelTorque": 7.0,
+        "kingpin.momentLeft": -60.0,
+        "kingpin.momentRight": -60.0,
+    })
+    outputs = [*WHEELS, "torsionBar.torque"]
+    me = run(fmu_path, "ModelExchange", start, outputs=outputs)
+    assert max(abs(me["torsionBar.torque"])) > 2 * 115 * 0.05, "the bar must be in its stop"
+    differences = {}
+    for h in (1e-3, 1e-4):
+        cs = simulate_fmu(fmu_path, fmi_type="CoSimulation", start_values=start, stop_time=1.0,
+                          output_interval=h, step_size=h, output=outputs)[:: round(1e-3 / h)]
+        assert len(cs) == len(me)
+        differences[h] = max(max(abs(me[name] - cs[name])) for name in WHEELS)
+        bar = max(abs(me["torsionBar.torque"] - cs["torsionBar.torque"]))
+        print(f"{label}, into the bar's stop: ME vs CS at {h * 1e3:g} ms: {differences[h]:.2e} rad, bar torque {bar:.3g} N.m")
+    assert differences[1e-3] <= 5e-5, "at 1 ms, the contact's integration error"
+    assert differences[1e-4] <= min(1e-6, 1e-2 * differences[1e-3]), "a tenth of the step: the error goes"
 
 
 def test_model_exchange_with_an_assisted_column_matches_co_simulation(fmu_path):
