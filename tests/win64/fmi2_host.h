@@ -55,6 +55,7 @@ typedef struct {
     fmi2Status (*exit_init)(fmi2Component);
     fmi2Status (*set_integer)(fmi2Component, const fmi2ValueReference *, size_t, const int *);
     fmi2Status (*set_real)(fmi2Component, const fmi2ValueReference *, size_t, const double *);
+    fmi2Status (*set_string)(fmi2Component, const fmi2ValueReference *, size_t, const char *const *);
     fmi2Status (*get_real)(fmi2Component, const fmi2ValueReference *, size_t, double *);
     fmi2Status (*set_derivatives)(fmi2Component, const fmi2ValueReference *, size_t, const int *, const double *);
     fmi2Status (*do_step)(fmi2Component, double, double, int);
@@ -78,6 +79,7 @@ static Fmi2 load(const char *path) {
     *(void **)&f.exit_init = symbol(lib, path, "fmi2ExitInitializationMode");
     *(void **)&f.set_integer = symbol(lib, path, "fmi2SetInteger");
     *(void **)&f.set_real = symbol(lib, path, "fmi2SetReal");
+    *(void **)&f.set_string = symbol(lib, path, "fmi2SetString");
     *(void **)&f.get_real = symbol(lib, path, "fmi2GetReal");
     *(void **)&f.set_derivatives = symbol(lib, path, "fmi2SetRealInputDerivatives");
     *(void **)&f.do_step = symbol(lib, path, "fmi2DoStep");
@@ -90,13 +92,51 @@ static void check(fmi2Status status, const char *call) {
     if (status != 0) { fprintf(stderr, "host: %s returned status %d\n", call, status); exit(3); }
 }
 
+/* The fmuResourceLocation the hosts instantiate with (a file: URI; "" for none, the default). */
+static const char *resource_location = "";
+
 /* An instance of `f` for the GUID, set up from 0 to `stop` and in Initialization Mode. */
 static fmi2Component start(const Fmi2 *f, const char *name, const char *guid, double stop) {
-    fmi2Component c = f->instantiate(name, 1 /* fmi2CoSimulation */, guid, "", &callbacks, 0, 0);
+    fmi2Component c = f->instantiate(name, 1 /* fmi2CoSimulation */, guid, resource_location, &callbacks, 0, 0);
     if (!c) { fprintf(stderr, "host: fmi2Instantiate of %s failed\n", name); exit(3); }
     check(f->setup(c, 0, 0.0, 0.0, 1, stop), "fmi2SetupExperiment");
     check(f->enter_init(c), "fmi2EnterInitializationMode");
     return c;
+}
+
+/* Sets the parameters of a file (-p FILE), in Initialization Mode, one a line:
+ *   r VR BITS   a Real, the bits of the double in hex (no decimal conversion: msvcrt's and
+ *               glibc's strtod need not round alike)
+ *   i VR VALUE  an Integer
+ *   s VR TEXT   a String (to the end of the line) */
+static inline void set_parameters(const Fmi2 *f, fmi2Component c, const char *path) {
+    char line[4096], kind, text[4096];
+    unsigned vr;
+    FILE *file = fopen(path, "r");
+    if (!file) { fprintf(stderr, "host: cannot open %s\n", path); exit(1); }
+    while (fgets(line, sizeof line, file)) {
+        fmi2ValueReference ref;
+        line[strcspn(line, "\r\n")] = 0;
+        if (!line[0]) continue;
+        if (sscanf(line, "%c %u %4095[^\n]", &kind, &vr, text) != 3) { fprintf(stderr, "host: bad line in %s: %s\n", path, line); exit(1); }
+        ref = (fmi2ValueReference)vr;
+        if (kind == 'r') {
+            uint64_t bits = strtoull(text, NULL, 16);
+            double value;
+            memcpy(&value, &bits, 8);
+            check(f->set_real(c, &ref, 1, &value), line);
+        } else if (kind == 'i') {
+            int value = atoi(text);
+            check(f->set_integer(c, &ref, 1, &value), line);
+        } else if (kind == 's') {
+            const char *value = text;
+            check(f->set_string(c, &ref, 1, &value), line);
+        } else {
+            fprintf(stderr, "host: bad kind in %s: %s\n", path, line);
+            exit(1);
+        }
+    }
+    fclose(file);
 }
 
 /* The -w FILE / -r FILE option at argv[at], if there: the inputs file, and whether it is read. */

@@ -5,17 +5,30 @@
  *
  *   t  steeringWheelAngle  its rate  wheel.angleLeft  wheel.angleRight   (%.17g)
  *
- * usage: host LIBRARY GUID VR_MODE VR_ANGLE VR_MOMENT_LEFT VR_MOMENT_RIGHT VR_WHEEL_LEFT VR_WHEEL_RIGHT [-w|-r FILE]
+ * usage: host LIBRARY GUID VR_MODE VR_ANGLE VR_MOMENT_LEFT VR_MOMENT_RIGHT VR_WHEEL_LEFT VR_WHEEL_RIGHT
+ *             [-u URI] [-p FILE] [-w|-r FILE]
  * (tests/win64/run.sh reads the GUID and the value references from modelDescription.xml).
  * -w FILE writes the angle and rate of every step as the bits of the doubles; -r FILE uses
- * those instead of computing them. */
+ * those instead of computing them. -u URI is the fmuResourceLocation; -p FILE sets the
+ * parameters it lists before initialisation ends (fmi2_host.h, set_parameters): the
+ * featured instance, every feature on, its boost map relative to URI. */
 #include "fmi2_host.h"
 
 int main(int argc, char **argv) {
     int reading = 0;
-    FILE *inputs = inputs_option(argc, argv, 9, &reading);
-    if (argc != 9 && !inputs) {
-        fprintf(stderr, "usage: %s LIBRARY GUID VR_MODE VR_ANGLE VR_ML VR_MR VR_WL VR_WR [-w|-r FILE]\n", argv[0]);
+    FILE *inputs = NULL;
+    const char *parameters = NULL;
+    int usage = argc < 9 || (argc - 9) % 2;
+    for (int at = 9; at + 1 < argc && !usage; at += 2) {
+        if (!strcmp(argv[at], "-u"))
+            resource_location = argv[at + 1];
+        else if (!strcmp(argv[at], "-p"))
+            parameters = argv[at + 1];
+        else if (!(inputs = inputs_option(at + 2, argv, at, &reading)))
+            usage = 1;
+    }
+    if (usage) {
+        fprintf(stderr, "usage: %s LIBRARY GUID VR_MODE VR_ANGLE VR_ML VR_MR VR_WL VR_WR [-u URI] [-p FILE] [-w|-r FILE]\n", argv[0]);
         return 1;
     }
     Fmi2 f = load(argv[1]);
@@ -28,6 +41,7 @@ int main(int argc, char **argv) {
 
     fmi2Component c = start(&f, "host", argv[2], duration);
     check(f.set_integer(c, &mode, 1, &angle_mode), "fmi2SetInteger");
+    if (parameters) set_parameters(&f, c, parameters);
     check(f.exit_init(c), "fmi2ExitInitializationMode");
     check(f.get_real(c, wheels, 2, wheel), "fmi2GetReal");
     for (int k = 0; k <= steps; k++) {
