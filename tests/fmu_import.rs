@@ -15,7 +15,8 @@
 //!   kingpin moments; at rest `T_d = -i_u r_p F_ext`.
 //! - `switch_to_hands_off_is_bumpless_and_comes_to_rest`: angle-mode sine (values only,
 //!   ramped and held), then release (torque mode, zero torque) at a communication point: no
-//!   jump, then rest.
+//!   jump, then rest; with the defaults and with every feature on (the featured instance of
+//!   tests/common/featured.rs, the steering wheel released from its torsion bar, DESIGN.md 5).
 //! - `two_instances_interleaved_match_solo_runs`: two instances from one import, stepped
 //!   alternately with different inputs, reproduce their solo runs bit for bit.
 //! - `a_values_only_host_never_sees_the_steering_wheel_run_past_its_command`: a step and
@@ -30,6 +31,7 @@ use std::f64::consts::PI;
 
 mod common;
 
+use common::{featured, Variant};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiImport;
@@ -65,11 +67,27 @@ impl Fmu {
 
     /// [`Self::start`] with Integer parameters set too.
     fn start_with(&self, name: &str, mode: i32, integers: &[(&str, i32)], values: &[(&str, f64)]) -> Sim<'_> {
+        self.start_as(name, mode, Variant::Defaults, integers, values)
+    }
+
+    /// [`Self::start_with`] as `variant`: for the featured instance its values
+    /// (tests/common/featured.rs, the boost map by fmi2SetString) first, then the given ones.
+    fn start_as(&self, name: &str, mode: i32, variant: Variant, integers: &[(&str, i32)], values: &[(&str, f64)]) -> Sim<'_> {
         let mut instance = self.import.instantiate_cs(name, false, false).expect("fmi2Instantiate");
         Common::setup_experiment(&mut instance, None, 0.0, None).expect("fmi2SetupExperiment");
         Common::enter_initialization_mode(&mut instance).expect("fmi2EnterInitializationMode");
         let mut sim = Sim { fmu: self, instance, time: 0.0, steps: 0 };
         sim.set_mode(mode);
+        if variant == Variant::Featured {
+            for (n, v) in featured::FEATURED_INTEGERS {
+                Common::set_integer(&mut sim.instance, &[self.vr(n)], &[v]).unwrap_or_else(|e| panic!("set {n} = {v}: {e:?}"));
+            }
+            for (n, v) in featured::FEATURED_REALS {
+                sim.set(n, v);
+            }
+            let map = featured::featured_map();
+            Common::set_string(&mut sim.instance, &[self.vr(featured::FEATURED_MAP_VARIABLE)], &[map]).expect("fmi2SetString of the boost map");
+        }
         for &(n, v) in integers {
             let vr = self.vr(n);
             Common::set_integer(&mut sim.instance, &[vr], &[v]).unwrap_or_else(|e| panic!("set {n} = {v}: {e:?}"));
@@ -314,7 +332,7 @@ fn torque_mode_equilibrium_obeys_virtual_work() {
 }
 
 /// Outputs compared across the switch.
-const SWITCH_OUTPUTS: [&str; 9] = [
+const SWITCH_OUTPUTS: [&str; 10] = [
     "steeringWheel.angle",
     "steeringWheel.speed",
     "wheel.angleLeft",
@@ -324,6 +342,7 @@ const SWITCH_OUTPUTS: [&str; 9] = [
     "ratio.shaft",
     "rack.velocity",
     "ratio.linkage",
+    "torsionBar.torque",
 ];
 
 struct Snapshot {
@@ -336,28 +355,33 @@ struct Snapshot {
     shaft_ratio: f64,
     rack_velocity: f64,
     linkage_ratio: f64,
+    bar_torque: f64,
 }
 
 fn snapshot(sim: &mut Sim) -> Snapshot {
-    let [angle, speed, left, right, mean, gear_torque, shaft_ratio, rack_velocity, linkage_ratio] =
+    let [angle, speed, left, right, mean, gear_torque, shaft_ratio, rack_velocity, linkage_ratio, bar_torque] =
         sim.get_all(&SWITCH_OUTPUTS).try_into().unwrap();
-    Snapshot { angle, speed, left, right, mean, gear_torque, shaft_ratio, rack_velocity, linkage_ratio }
+    Snapshot { angle, speed, left, right, mean, gear_torque, shaft_ratio, rack_velocity, linkage_ratio, bar_torque }
 }
 
-/// The angle ramped over each step (the default) and held (driver.angleInterpolation 0).
+/// The angle ramped over each step (the default) and held (driver.angleInterpolation 0),
+/// with the defaults and with every feature on.
 #[test]
 fn switch_to_hands_off_is_bumpless_and_comes_to_rest() {
-    for interpolation in [1, 0] {
-        release_from_a_values_only_sine(interpolation);
+    for variant in Variant::ALL {
+        for interpolation in [1, 0] {
+            release_from_a_values_only_sine(variant, interpolation);
+        }
     }
 }
 
-fn release_from_a_values_only_sine(interpolation: i32) {
+fn release_from_a_values_only_sine(variant: Variant, interpolation: i32) {
     let fmu = Fmu::load();
     let amplitude = deg(20.0);
     let sine = |t: f64| amplitude * (2.0 * PI * t).sin();
-    let mut sim = fmu.start_with("switch", 1, &[("driver.angleInterpolation", interpolation)], &[("driver.steeringWheelAngle", 0.0)]);
+    let mut sim = fmu.start_as("switch", 1, variant, &[("driver.angleInterpolation", interpolation)], &[("driver.steeringWheelAngle", 0.0)]);
     let (j_sw, c_sw) = (sim.get("steeringWheel.inertia"), sim.get("steeringWheel.damping"));
+    let featured = variant == Variant::Featured;
 
     // 1 s of angle input. At each communication point: set the input, read, step.
     let mut previous = None;
@@ -392,10 +416,14 @@ fn release_from_a_values_only_sine(interpolation: i32) {
 
     // Released from rest, the wheel is driven by J_sw alpha = T_d - c_sw omega - i_u T_g
     // with T_d = 0, evaluated with the shaft ratio and gear torque shown just before the
-    // switch. Over one 1 ms step those change by well under half (the fastest mode of the
-    // system, rack on the gear compliance, is near 200 rad/s, so about 20 % per step),
-    // hence the factor 1.5: the angle moves by at most alpha H^2 / 2, the speed by alpha H.
-    let release_acceleration = (0.0 - c_sw * before.speed - before.shaft_ratio * before.gear_torque) / j_sw;
+    // switch (with assist the steering wheel is its own body on the torsion bar:
+    // J_sw alpha = T_d - c_sw omega - T_tb, the bar's torque shown). Over one 1 ms step those
+    // change by well under half (the fastest mode of the system, rack on the gear
+    // compliance, is near 200 rad/s, so about 20 % per step; the steering wheel on the
+    // boosted bar about 54 rad/s), hence the factor 1.5: the angle moves by at most
+    // alpha H^2 / 2, the speed by alpha H.
+    let reaction = if featured { before.bar_torque } else { before.shaft_ratio * before.gear_torque };
+    let release_acceleration = (0.0 - c_sw * before.speed - reaction) / j_sw;
     assert!(release_acceleration.abs() > 1.0, "the release is a real change of acceleration: {release_acceleration}");
     // Beyond the motion at the speed it had: d_angle = omega H + alpha H^2 / 2.
     let d_angle = after.angle - before.angle - before.speed * H;
@@ -432,10 +460,18 @@ fn release_from_a_values_only_sine(interpolation: i32) {
         sim.step();
     }
     let (speed, rack_velocity) = (sim.get("steeringWheel.speed"), sim.get("rack.velocity"));
+    println!(
+        "{variant:?}, interpolation {interpolation}: at the release the angle is off by {d_angle:.2e} rad (bound {angle_bound:.2e}), \
+         the speed by {d_speed:.2e} rad/s (bound {speed_bound:.2e}); 5 s later {speed:.1e} rad/s, rack {rack_velocity:.1e} m/s"
+    );
     assert!(speed.abs() < 1e-6, "at rest 5 s after release: steeringWheel.speed = {speed}");
     assert!(rack_velocity.abs() < 1e-8, "at rest 5 s after release: rack.velocity = {rack_velocity}");
-    let (s, theta_o, r_p) = (sim.get("rack.position"), sim.get("cardan.outputAngle"), sim.get("gear.pinionRadius"));
-    assert!((s - r_p * theta_o).abs() < 1e-9, "at rest without moments the gear is unstrained");
+    if !featured {
+        // (With every feature on the frictions hold the rest wherever it came, the lash
+        // leaves the gear free within its play, and the ratio varies along the rack.)
+        let (s, theta_o, r_p) = (sim.get("rack.position"), sim.get("cardan.outputAngle"), sim.get("gear.pinionRadius"));
+        assert!((s - r_p * theta_o).abs() < 1e-9, "at rest without moments the gear is unstrained");
+    }
 }
 
 /// Every Real output of a run, as bit patterns, one row per communication point.

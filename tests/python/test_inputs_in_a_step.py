@@ -27,7 +27,7 @@ def unzipped(fmu_path):
 class Host:
     """One Co-Simulation instance and the communication loop of a master."""
 
-    def __init__(self, unzipped, model_description, name, integers=None, reals=None):
+    def __init__(self, unzipped, model_description, name, integers=None, reals=None, strings=None):
         self.vr = {v.name: v.valueReference for v in model_description.modelVariables}
         self.slave = FMU2Slave(guid=model_description.guid, unzipDirectory=unzipped, modelIdentifier="SteeringSystem",
                                instanceName=name)
@@ -38,6 +38,8 @@ class Host:
             self.slave.setInteger([self.vr[n]], [v])
         for n, v in (reals or {}).items():
             self.slave.setReal([self.vr[n]], [v])
+        for n, v in (strings or {}).items():
+            self.slave.setString([self.vr[n]], [v])
         self.slave.exitInitializationMode()
         self.time = 0.0
         self.steps = 0
@@ -132,10 +134,21 @@ def test_a_values_only_step_never_exceeds_its_value_and_a_ramp_never_passes_its_
     assert all(b >= a for a, b in zip(seen, seen[1:])), "a rising ramp never turns back"
 
 
-def test_a_host_that_switches_modes_mid_run_sees_no_jump(host):
+def by_type(start_values):
+    """Start values (name: value) as Host's integers, reals and strings."""
+    kinds = {int: "integers", float: "reals", str: "strings"}
+    split = {kind: {} for kind in kinds.values()}
+    for name, value in start_values.items():
+        split[kinds[type(value)]][name] = value
+    return split
+
+
+def test_a_host_that_switches_modes_mid_run_sees_no_jump(host, variant):
     """Angle, hands off, angle again, values only. Taking the wheel back, the host (a driver)
-    steers on from where the wheel is: the wheel never jumps and never runs past a value."""
-    sim = host("switches")
+    steers on from where the wheel is: the wheel never jumps and never runs past a value.
+    With the defaults and with every feature on."""
+    label, start_values = variant
+    sim = host(f"switches-{label}", **by_type(start_values))
     sine = lambda t: 0.5 * math.sin(2 * math.pi * 0.5 * t)
     angles, grabbed = [], None
     for k in range(3000):
@@ -154,6 +167,8 @@ def test_a_host_that_switches_modes_mid_run_sees_no_jump(host):
         sim.step()
         angles.append(sim.get("steeringWheel.angle"))
     moves = np.abs(np.diff(np.array(angles)))
+    print(f"{label}: largest move per step {moves[:999].max():.3g} rad steering, {moves[999:1500].max():.3g} released, "
+          f"{moves[1500:].max():.3g} taken back")
     # The sine turns the wheel at up to 1.6 rad/s; released, it swings back faster (its
     # gear pulls it toward the rack), but never by a jump.
     assert moves[:999].max() <= 1.6 * H * 1.01
