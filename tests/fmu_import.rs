@@ -10,9 +10,11 @@
 //! Tests:
 //! - `angle_ramp_matches_closed_form_kinematics`: slow ramp of the steering-wheel angle to
 //!   90 deg; at rest the gear is unstrained, the output angle is the exact double-Cardan
-//!   angle, the tie rods keep their length and the wheels show Ackermann steer.
+//!   angle, the tie rods keep their length and the wheels show Ackermann steer; with every
+//!   feature on too (the Cardan angle then of the lower column, behind the torsion bar).
 //! - `torque_mode_equilibrium_obeys_virtual_work`: constant driver torque against constant
-//!   kingpin moments; at rest `T_d = -i_u r_p F_ext`.
+//!   kingpin moments; at rest `T_d = -i_u r_p F_ext`; with every feature on the steering
+//!   wheel's own balance at rest, `T_d = T_tb`.
 //! - `switch_to_hands_off_is_bumpless_and_comes_to_rest`: angle-mode sine (values only,
 //!   ramped and held), then release (torque mode, zero torque) at a communication point: no
 //!   jump, then rest; with the defaults and with every feature on (the featured instance of
@@ -215,16 +217,27 @@ impl Linkage {
 // Tests
 // ---------------------------------------------------------------------------------------
 
+/// With the defaults and with every feature on: the kinematics are exact whatever moves
+/// the chain.
 #[test]
 fn angle_ramp_matches_closed_form_kinematics() {
+    for variant in Variant::ALL {
+        angle_ramp_as(variant);
+    }
+}
+
+fn angle_ramp_as(variant: Variant) {
     let fmu = Fmu::load();
+    let featured = variant == Variant::Featured;
     // DESIGN.md defaults, except a phase and a plane angle so that delta = alpha - psi
     // takes part in the closed form.
     let (beta1, beta2, alpha, psi, theta0) = (deg(20.0), deg(30.0), deg(35.0), deg(10.0), deg(60.0));
     let (r_p, n, p, d, q, j) = (0.00875, 1.40, 0.72, 0.14, 0.14, 0.305);
-    let mut sim = fmu.start(
+    let mut sim = fmu.start_as(
         "ramp",
         1,
+        variant,
+        &[],
         &[
             ("cardan.bendAngle1", beta1),
             ("cardan.bendAngle2", beta2),
@@ -243,32 +256,46 @@ fn angle_ramp_matches_closed_form_kinematics() {
         ],
     );
     let end = deg(90.0);
-    // 0 -> 90 deg over 2 s, then 0.5 s at 90 deg. The input is set at each communication
+    // 0 -> 90 deg over 2 s, then 0.5 s at 90 deg (2 s with every feature on: the assisted
+    // chain settles into its friction more slowly, still at 5e-7 m/s after 0.5 s, below 1e-10
+    // m/s after 1 s). The input is set at each communication
     // point before the step (and before reading, for the direct feedthrough of the angle).
     let ramp = |t: f64| end * (t / 2.0).min(1.0);
-    for _ in 0..2500 {
+    let hold = if featured { 2.0 } else { 0.5 };
+    for _ in 0..(2000 + (hold * 1000.0) as usize) {
         let t = sim.time;
         sim.set("driver.steeringWheelAngle", ramp(t));
         sim.step();
     }
     sim.set("driver.steeringWheelAngle", end);
-    assert!((sim.time - 2.5).abs() < 1e-12);
+    assert!((sim.time - 2.0 - hold).abs() < 1e-12);
 
     let theta_sw = sim.get("steeringWheel.angle");
     assert_eq!(theta_sw, end, "in angle mode the steering wheel shows the prescribed angle");
     assert!(sim.get("steeringWheel.speed").abs() < 1e-12, "constant input: zero speed");
 
-    // Gear unstrained at rest without kingpin moments: s = r_p theta_o.
+    // Gear unstrained at rest without kingpin moments: s = r_p theta_o (with every feature
+    // on the frictions hold the rack where it stopped, within the gear's lash: no such truth).
     let s = sim.get("rack.position");
     let theta_o = sim.get("cardan.outputAngle");
     let r_p_reported = sim.get("gear.pinionRadius");
     assert_eq!(r_p_reported, r_p);
-    assert!((s - r_p_reported * theta_o).abs() < 1e-9, "rack {s} m vs r_p theta_o = {} m", r_p * theta_o);
-    assert!(sim.get("rack.velocity").abs() < 1e-9);
+    if !featured {
+        assert!((s - r_p_reported * theta_o).abs() < 1e-9, "rack {s} m vs r_p theta_o = {} m", r_p * theta_o);
+    }
+    assert!(sim.get("rack.velocity").abs() < 1e-9, "{variant:?}: at rest, rack.velocity = {}", sim.get("rack.velocity"));
 
-    // Exact double-Cardan output angle, computed here.
-    let expected = cardan_output_angle(end, beta1, beta2, alpha, psi, theta0);
-    assert!((theta_o - expected).abs() < 1e-12, "cardan.outputAngle {theta_o} vs closed form {expected}");
+    // Exact double-Cardan output angle, computed here, of the chain's input shaft: the
+    // steering wheel on a rigid column (the defaults), or with assist the lower column that
+    // the torsion bar turns (DESIGN.md 5), a twist behind the wheel.
+    let theta_in = if featured { sim.get("column.angle") } else { theta_sw };
+    if featured {
+        let twist = theta_sw - theta_in;
+        println!("featured, at rest at 90 deg: the lower column {twist:.3e} rad behind the steering wheel");
+        assert!(twist.abs() > 1e-4, "the torsion bar is twisted at rest: {twist} rad");
+    }
+    let expected = cardan_output_angle(theta_in, beta1, beta2, alpha, psi, theta0);
+    assert!((theta_o - expected).abs() < 1e-12, "{variant:?}: cardan.outputAngle {theta_o} vs closed form {expected}");
     // Sanity of the truth itself: near a quarter turn, but not equal to it.
     assert!((expected - end).abs() > 1e-3 && (expected - end).abs() < deg(10.0), "{expected}");
 
@@ -292,13 +319,24 @@ fn angle_ramp_matches_closed_form_kinematics() {
     assert_eq!(sim.get("linkage.tieRodLength"), j);
 }
 
+/// With the defaults, and with every feature on, where the assist, the motor and the
+/// frictions share the load past the torsion bar, so only the steering wheel's own balance
+/// is a closed-form truth at rest.
 #[test]
 fn torque_mode_equilibrium_obeys_virtual_work() {
+    for variant in Variant::ALL {
+        torque_mode_equilibrium_as(variant);
+    }
+}
+
+fn torque_mode_equilibrium_as(variant: Variant) {
     let fmu = Fmu::load();
     let torque = 2.0;
-    let mut sim = fmu.start(
+    let mut sim = fmu.start_as(
         "torque",
         2,
+        variant,
+        &[],
         &[("driver.steeringWheelTorque", torque), ("kingpin.momentLeft", -20.0), ("kingpin.momentRight", -12.0)],
     );
     // The moments outweigh 2 N.m at straight ahead, so the wheel settles somewhat to the
@@ -321,8 +359,18 @@ fn torque_mode_equilibrium_obeys_virtual_work() {
         .try_into()
         .unwrap();
     assert_eq!(t_d, torque, "in torque mode steeringWheel.torque is the applied torque");
-    assert!(speed.abs() < 1e-6, "at rest: steeringWheel.speed = {speed}");
-    assert!(rack_velocity.abs() < 1e-8, "at rest: rack.velocity = {rack_velocity}");
+    assert!(speed.abs() < 1e-6, "{variant:?}, at rest: steeringWheel.speed = {speed}");
+    assert!(rack_velocity.abs() < 1e-8, "{variant:?}, at rest: rack.velocity = {rack_velocity}");
+    if variant == Variant::Featured {
+        // The steering wheel at rest on the torsion bar (DESIGN.md 5):
+        // J_sw omega_sw_dot = T_d - c_sw omega_sw - T_tb = 0, so the bar carries T_d; the
+        // assist carries a share of the rest of the chain's load.
+        let [bar, assist] = sim.get_all(&["torsionBar.torque", "assist.torque"]).try_into().unwrap();
+        println!("featured, at rest: torsionBar.torque {bar} N.m for T_d = {torque} N.m, assist {assist} N.m");
+        assert!(((bar - torque) / torque).abs() < 1e-6, "T_d = {torque} vs T_tb = {bar}");
+        assert!(assist * torque > 0.0 && assist.abs() > 0.1, "the assist helps: {assist} N.m");
+        return;
+    }
     // Virtual work through the lossless chain at rest: T_d dtheta = -F_ext ds with
     // ds = r_p i_u dtheta (the gear spring is in equilibrium, so it transmits).
     let balance = -i_u * r_p * force;
