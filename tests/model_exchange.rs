@@ -7,7 +7,8 @@
 //! - the ModelStructure is true: a known a derivative or an output does not list has a
 //!   zero partial derivative at every one of those points;
 //! - refused states (NaN, a rack outside the linkage's reach) are Discard and change
-//!   nothing; a saved state continues bit for bit.
+//!   nothing; a saved state continues bit for bit, in its instance and in another, with
+//!   friction and with every feature on.
 
 #![cfg(all(target_os = "linux", any(target_arch = "x86_64", target_arch = "aarch64")))]
 
@@ -23,9 +24,18 @@ use fmi_sys::fmi2::*;
 /// An instance of `fmu_type` initialised with `values`; assist.type (NaN in the list)
 /// is set to 1 (column) as an Integer.
 fn started<'a>(fmu: &'a Fmu, fmu_type: fmi2Type, values: &[(&str, f64)], mode: i32) -> Instance<'a> {
+    started_as(fmu, fmu_type, Variant::Defaults, values, mode)
+}
+
+/// [`started`] as `variant`: the featured instance's values (tests/common/featured.rs)
+/// first.
+fn started_as<'a>(fmu: &'a Fmu, fmu_type: fmi2Type, variant: Variant, values: &[(&str, f64)], mode: i32) -> Instance<'a> {
     let mut i = fmu.instance_of("me", fmu_type);
     i.assert_ok(i.setup(0.0), "setup");
     i.assert_ok(i.enter(), "enter");
+    if variant == Variant::Featured {
+        i.set_featured();
+    }
     for &(name, value) in values {
         let status = if value.is_nan() {
             ffi!(fmu, fmi2SetInteger(i.c, &fmu.vr(name), 1, &1))
@@ -162,24 +172,38 @@ fn co_simulation_functions_are_refused_in_model_exchange_and_back() {
     cs.assert_error(status, &["fmi2GetDerivatives", "not allowed"]);
 }
 
+/// Explicit Euler by hand over `steps` of 0.1 ms: enough to move the states and the
+/// friction anchors. Returns the states and two outputs at the end.
+fn euler(i: &Instance, steps: usize) -> ([f64; NX], f64, f64) {
+    for _ in 0..steps {
+        let (x, dx) = (states(i), derivatives(i));
+        let next: Vec<f64> = x.iter().zip(dx).map(|(x, d)| x + 1e-4 * d).collect();
+        i.assert_ok(set_states(i, &next.try_into().unwrap()), "set");
+        let (mut enter, mut terminate) = (1, 1);
+        i.assert_ok(ffi!(i.fmu, fmi2CompletedIntegratorStep(i.c, 1, &mut enter, &mut terminate)), "completed");
+        assert_eq!((enter, terminate), (0, 0));
+    }
+    (states(i), i.get("wheel.angleMean"), i.get("friction.columnTorque"))
+}
+
+/// With friction on, and with every feature on, whose state (the rotor, the sensor's
+/// filter, the gear's bristle, the boost map) must also carry into a new instance.
 #[test]
 fn a_saved_state_continues_bit_for_bit() {
+    a_saved_state_continues_as(Variant::Defaults);
+    a_saved_state_continues_as(Variant::Featured);
+}
+
+fn a_saved_state_continues_as(variant: Variant) {
     let fmu = Fmu::load();
-    let values = [("column.frictionTorque", 0.3), ("rack.frictionForce", 150.0)];
-    let i = model_exchange(&fmu, &values, 2);
-    i.assert_ok(i.set("driver.steeringWheelTorque", 3.0), "torque");
-    // Explicit Euler by hand: enough to move the states and the friction anchors.
-    let run = |steps: usize| {
-        for _ in 0..steps {
-            let (x, dx) = (states(&i), derivatives(&i));
-            let next: Vec<f64> = x.iter().zip(dx).map(|(x, d)| x + 1e-4 * d).collect();
-            i.assert_ok(set_states(&i, &next.try_into().unwrap()), "set");
-            let (mut enter, mut terminate) = (1, 1);
-            i.assert_ok(ffi!(fmu, fmi2CompletedIntegratorStep(i.c, 1, &mut enter, &mut terminate)), "completed");
-            assert_eq!((enter, terminate), (0, 0));
-        }
-        (states(&i), i.get("wheel.angleMean"), i.get("friction.columnTorque"))
+    let friction: &[(&str, f64)] = match variant {
+        Variant::Defaults => &[("column.frictionTorque", 0.3), ("rack.frictionForce", 150.0)],
+        Variant::Featured => &[],
     };
+    let i = started_as(&fmu, fmi2Type_fmi2ModelExchange, variant, friction, 2);
+    i.assert_ok(ffi!(fmu, fmi2EnterContinuousTimeMode(i.c)), "fmi2EnterContinuousTimeMode");
+    i.assert_ok(i.set("driver.steeringWheelTorque", 3.0), "torque");
+    let run = |steps: usize| euler(&i, steps);
     run(100);
     let mut saved: fmi2FMUstate = ptr::null_mut();
     i.assert_ok(ffi!(fmu, fmi2GetFMUstate(i.c, &mut saved)), "get state");
@@ -195,6 +219,15 @@ fn a_saved_state_continues_bit_for_bit() {
     assert_eq!(first.0.map(f64::to_bits), again.0.map(f64::to_bits));
     assert_eq!(first.1.to_bits(), again.1.to_bits());
     assert_eq!(first.2.to_bits(), again.2.to_bits());
+    // Restored into a new Model Exchange instance of the defaults, it continues the same.
+    let other = model_exchange(&fmu, &[], 1);
+    let mut moved: fmi2FMUstate = ptr::null_mut();
+    other.assert_ok(ffi!(fmu, fmi2DeSerializeFMUstate(other.c, blob.as_ptr(), size, &mut moved)), "deserialize");
+    other.assert_ok(ffi!(fmu, fmi2SetFMUstate(other.c, moved)), "set state in another instance");
+    other.assert_ok(ffi!(fmu, fmi2FreeFMUstate(other.c, &mut moved)), "free");
+    let elsewhere = euler(&other, 100);
+    assert_eq!(first.0.map(f64::to_bits), elsewhere.0.map(f64::to_bits), "{variant:?}: in another instance");
+    assert_eq!((first.1.to_bits(), first.2.to_bits()), (elsewhere.1.to_bits(), elsewhere.2.to_bits()));
     for mut s in [saved, restored] {
         i.assert_ok(ffi!(fmu, fmi2FreeFMUstate(i.c, &mut s)), "free");
     }
