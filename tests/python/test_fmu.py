@@ -75,12 +75,18 @@ def _run(slave, vr, angle_of_time, steps, h=1e-3):
     return np.array(wheels)
 
 
-def _slave(unzipped, model_description, name):
+def _slave(unzipped, model_description, name, start_values=None):
+    """An initialised Co-Simulation instance, `start_values` (name: int, float or str) set
+    in Initialization Mode."""
     slave = FMU2Slave(guid=model_description.guid, unzipDirectory=unzipped,
                       modelIdentifier="SteeringSystem", instanceName=name)
     slave.instantiate()
     slave.setupExperiment(startTime=0.0)
     slave.enterInitializationMode()
+    vr = {v.name: v.valueReference for v in model_description.modelVariables}
+    setters = {int: slave.setInteger, float: slave.setReal, str: slave.setString}
+    for variable, value in (start_values or {}).items():
+        setters[type(value)]([vr[variable]], [value])
     slave.exitInitializationMode()
     return slave
 
@@ -190,16 +196,18 @@ shutil.rmtree(d, ignore_errors=True)
 """
 
 
-def test_state_serialized_here_continues_bit_for_bit_in_a_fresh_process(fmu_path, model_description, vr, tmp_path):
+def test_state_serialized_here_continues_bit_for_bit_in_a_fresh_process(fmu_path, model_description, vr, tmp_path, variant):
     """Steer, release, save the state after 300 ms; a new process restores it and must
-    produce exactly the uninterrupted run's next 200 steps."""
+    produce exactly the uninterrupted run's next 200 steps. With the defaults and with every
+    feature on (the new process sets no parameter: the state brings them, the map too)."""
     import json
     import subprocess
     import sys
 
+    label, start_values = variant
     unzipped = extract(fmu_path)
     try:
-        slave = _slave(unzipped, model_description, "original")
+        slave = _slave(unzipped, model_description, "original", start_values)
         h = 1e-3
         for k in range(300):
             slave.setReal([vr["driver.steeringWheelAngle"]], [math.radians(60.0) * math.sin(2 * math.pi * k * h)])
@@ -220,4 +228,4 @@ def test_state_serialized_here_continues_bit_for_bit_in_a_fresh_process(fmu_path
     run = subprocess.run([sys.executable, "-c", _CONTINUE, fmu_path, str(tmp_path / "state.bin"), "300", "200"],
                          capture_output=True, text=True, check=True)
     restored = [[float.fromhex(x) for x in row] for row in json.loads(run.stdout)]
-    assert restored == expected
+    assert restored == expected, label
