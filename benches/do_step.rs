@@ -198,9 +198,8 @@ fn main() {
         assert_eq!((fmu.setup)(featured, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
         assert_eq!((fmu.enter)(featured), fmi2Status_fmi2OK);
         if has_feel {
-            for (variable, value) in featured::FEATURED_INTEGERS {
-                assert_eq!((fmu.set_integer)(featured, &vr(variable), 1, &value), fmi2Status_fmi2OK, "{variable}");
-            }
+            let (_, assist_type, _) = featured::FEATURED_LOCATIONS[0];
+            assert_eq!((fmu.set_integer)(featured, &vr(featured::FEATURED_TYPE_VARIABLE), 1, &assist_type), fmi2Status_fmi2OK);
             for (variable, value) in featured::FEATURED_REALS {
                 assert_eq!((fmu.set_real)(featured, &vr(variable), 1, &value), fmi2Status_fmi2OK, "{variable}");
             }

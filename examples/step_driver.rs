@@ -95,9 +95,8 @@ fn main() {
         assert_eq!(setup(c, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
         assert_eq!(enter(c), fmi2Status_fmi2OK);
         if mode == "featured" {
-            for (variable, value) in featured::FEATURED_INTEGERS {
-                assert_eq!(set_integer(c, &vr(variable), 1, &value), fmi2Status_fmi2OK, "{variable}");
-            }
+            let (_, assist_type, _) = featured::FEATURED_LOCATIONS[0];
+            assert_eq!(set_integer(c, &vr(featured::FEATURED_TYPE_VARIABLE), 1, &assist_type), fmi2Status_fmi2OK);
             for (variable, value) in featured::FEATURED_REALS {
                 assert_eq!(set_real(c, &vr(variable), 1, &value), fmi2Status_fmi2OK, "{variable}");
             }

@@ -75,7 +75,7 @@ fn co_simulation_matches_fmi2_bit_for_bit_as(variant: Variant) {
     assert_eq!(ffi!(fmu.fmu2, fmi2GetInteger(two.c, &mode, 1, &mut m2)), fmi2Status_fmi2OK);
     assert_eq!(ffi3!(fmu, fmi3GetInt32(three.c, &mode, 1, &mut m3, 1)), OK3);
     assert_eq!((m2, m3), (1, 1));
-    if variant == Variant::Featured {
+    if variant.is_featured() {
         assert!(three.get("assist.torque").abs() > 0.5 && three.get("motor.speed") != 0.0, "the assist and its motor work");
     }
 }

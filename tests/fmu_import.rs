@@ -80,14 +80,13 @@ impl Fmu {
         Common::enter_initialization_mode(&mut instance).expect("fmi2EnterInitializationMode");
         let mut sim = Sim { fmu: self, instance, time: 0.0, steps: 0 };
         sim.set_mode(mode);
-        if variant == Variant::Featured {
-            for (n, v) in featured::FEATURED_INTEGERS {
-                Common::set_integer(&mut sim.instance, &[self.vr(n)], &[v]).unwrap_or_else(|e| panic!("set {n} = {v}: {e:?}"));
-            }
+        if let Some(location) = variant.location() {
+            let (_, assist_type, _) = featured::FEATURED_LOCATIONS[location];
+            Common::set_integer(&mut sim.instance, &[self.vr(featured::FEATURED_TYPE_VARIABLE)], &[assist_type]).expect("assist.type");
             for (n, v) in featured::FEATURED_REALS {
                 sim.set(n, v);
             }
-            let map = featured::featured_map();
+            let map = featured::featured_map_at(location);
             Common::set_string(&mut sim.instance, &[self.vr(featured::FEATURED_MAP_VARIABLE)], &[map]).expect("fmi2SetString of the boost map");
         }
         for &(n, v) in integers {
@@ -228,7 +227,7 @@ fn angle_ramp_matches_closed_form_kinematics() {
 
 fn angle_ramp_as(variant: Variant) {
     let fmu = Fmu::load();
-    let featured = variant == Variant::Featured;
+    let featured = variant.is_featured();
     // DESIGN.md defaults, except a phase and a plane angle so that delta = alpha - psi
     // takes part in the closed form.
     let (beta1, beta2, alpha, psi, theta0) = (deg(20.0), deg(30.0), deg(35.0), deg(10.0), deg(60.0));
@@ -291,7 +290,7 @@ fn angle_ramp_as(variant: Variant) {
     let theta_in = if featured { sim.get("column.angle") } else { theta_sw };
     if featured {
         let twist = theta_sw - theta_in;
-        println!("featured, at rest at 90 deg: the lower column {twist:.3e} rad behind the steering wheel");
+        println!("{variant:?}, at rest at 90 deg: the lower column {twist:.3e} rad behind the steering wheel");
         assert!(twist.abs() > 1e-4, "the torsion bar is twisted at rest: {twist} rad");
     }
     let expected = cardan_output_angle(theta_in, beta1, beta2, alpha, psi, theta0);
@@ -361,12 +360,12 @@ fn torque_mode_equilibrium_as(variant: Variant) {
     assert_eq!(t_d, torque, "in torque mode steeringWheel.torque is the applied torque");
     assert!(speed.abs() < 1e-6, "{variant:?}, at rest: steeringWheel.speed = {speed}");
     assert!(rack_velocity.abs() < 1e-8, "{variant:?}, at rest: rack.velocity = {rack_velocity}");
-    if variant == Variant::Featured {
+    if variant.is_featured() {
         // The steering wheel at rest on the torsion bar (DESIGN.md 5):
         // J_sw omega_sw_dot = T_d - c_sw omega_sw - T_tb = 0, so the bar carries T_d; the
         // assist carries a share of the rest of the chain's load.
         let [bar, assist] = sim.get_all(&["torsionBar.torque", "assist.torque"]).try_into().unwrap();
-        println!("featured, at rest: torsionBar.torque {bar} N.m for T_d = {torque} N.m, assist {assist} N.m");
+        println!("{variant:?}, at rest: torsionBar.torque {bar} N.m for T_d = {torque} N.m, assist {assist} N.m");
         assert!(((bar - torque) / torque).abs() < 1e-6, "T_d = {torque} vs T_tb = {bar}");
         assert!(assist * torque > 0.0 && assist.abs() > 0.1, "the assist helps: {assist} N.m");
         return;
@@ -429,7 +428,7 @@ fn release_from_a_values_only_sine(variant: Variant, interpolation: i32) {
     let sine = |t: f64| amplitude * (2.0 * PI * t).sin();
     let mut sim = fmu.start_as("switch", 1, variant, &[("driver.angleInterpolation", interpolation)], &[("driver.steeringWheelAngle", 0.0)]);
     let (j_sw, c_sw) = (sim.get("steeringWheel.inertia"), sim.get("steeringWheel.damping"));
-    let featured = variant == Variant::Featured;
+    let featured = variant.is_featured();
 
     // 1 s of angle input. At each communication point: set the input, read, step.
     let mut previous = None;

@@ -33,8 +33,8 @@ fn started_as<'a>(fmu: &'a Fmu, fmu_type: fmi2Type, variant: Variant, values: &[
     let mut i = fmu.instance_of("me", fmu_type);
     i.assert_ok(i.setup(0.0), "setup");
     i.assert_ok(i.enter(), "enter");
-    if variant == Variant::Featured {
-        i.set_featured();
+    if let Some(location) = variant.location() {
+        i.set_featured(location);
     }
     for &(name, value) in values {
         let status = if value.is_nan() {
@@ -190,15 +190,16 @@ fn euler(i: &Instance, steps: usize) -> ([f64; NX], f64, f64) {
 /// filter, the gear's bristle, the boost map) must also carry into a new instance.
 #[test]
 fn a_saved_state_continues_bit_for_bit() {
-    a_saved_state_continues_as(Variant::Defaults);
-    a_saved_state_continues_as(Variant::Featured);
+    for variant in Variant::ALL {
+        a_saved_state_continues_as(variant);
+    }
 }
 
 fn a_saved_state_continues_as(variant: Variant) {
     let fmu = Fmu::load();
     let friction: &[(&str, f64)] = match variant {
         Variant::Defaults => &[("column.frictionTorque", 0.3), ("rack.frictionForce", 150.0)],
-        Variant::Featured => &[],
+        Variant::Featured | Variant::FeaturedPinion => &[],
     };
     let i = started_as(&fmu, fmi2Type_fmi2ModelExchange, variant, friction, 2);
     i.assert_ok(ffi!(fmu, fmi2EnterContinuousTimeMode(i.c)), "fmi2EnterContinuousTimeMode");

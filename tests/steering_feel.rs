@@ -22,12 +22,16 @@ fn set_integer(fmu: &Fmu, i: &Instance, name: &str, value: i32) -> fmi2Status {
 }
 
 /// Instantiates the featured instance (tests/common/featured.rs: every feature on, the
-/// column-EPS boost map at 80 km/h) and ends initialisation.
-fn everything_on<'a>(fmu: &'a Fmu, name: &str) -> Instance<'a> {
+/// boost map of the assist's location at 80 km/h), column or pinion assist as `variant`
+/// says, and ends initialisation.
+fn everything_on<'a>(fmu: &'a Fmu, name: &str, variant: Variant) -> Instance<'a> {
+    assert!(variant.is_featured());
     let mut i = fmu.instance(name);
-    i.initialise_as(Variant::Featured, &[]);
+    i.initialise_as(variant, &[]);
     i
 }
+
+const FEATURED: [Variant; 2] = [Variant::Featured, Variant::FeaturedPinion];
 
 #[test]
 fn feel_values_that_cannot_work_are_refused_naming_the_variable() {
@@ -54,7 +58,7 @@ fn feel_values_that_cannot_work_are_refused_naming_the_variable() {
     let status = i.exit();
     i.assert_error(status, &["gear.variableRatioEnd = 0.05 m is refused", "gear.variableRatioStart = 0.05 m"]);
     // After initialisation a tunable stiffness is checked at once.
-    let mut i = everything_on(&fmu, "tunable");
+    let mut i = everything_on(&fmu, "tunable", Variant::Featured);
     let status = i.set("rack.frictionStiffness", 1e16);
     i.assert_discard(status, &["rack.frictionStiffness", "too stiff to integrate"]);
     assert_eq!(i.get("rack.frictionStiffness"), 2e6, "nothing changed");
@@ -63,8 +67,14 @@ fn feel_values_that_cannot_work_are_refused_naming_the_variable() {
 
 #[test]
 fn angle_torque_and_the_release_hold_with_every_feature_on() {
+    for variant in FEATURED {
+        angle_torque_and_the_release_as(variant);
+    }
+}
+
+fn angle_torque_and_the_release_as(variant: Variant) {
     let fmu = Fmu::load();
-    let mut i = everything_on(&fmu, "modes");
+    let mut i = everything_on(&fmu, "modes", variant);
     let mode = fmu.vr("driver.mode");
     let (amplitude, omega) = (deg(60.0), 2.0);
     let mut peak_bar = 0.0f64;
@@ -81,7 +91,7 @@ fn angle_torque_and_the_release_hold_with_every_feature_on() {
         i.step(H);
         peak_bar = peak_bar.max(i.get("torsionBar.torque").abs());
     }
-    println!("angle input: torsion bar up to {peak_bar:.2} N.m, assist {:.2} N.m at the end", i.get("assist.torque"));
+    println!("{variant:?}, angle input: torsion bar up to {peak_bar:.2} N.m, assist {:.2} N.m at the end", i.get("assist.torque"));
     let torque_before = i.get("steeringWheel.torque");
     let assist = i.get("assist.torque");
     assert!(assist.abs() > 0.5, "the assist works: {assist} N.m");
@@ -108,6 +118,12 @@ fn angle_torque_and_the_release_hold_with_every_feature_on() {
 
 #[test]
 fn saved_states_carry_the_torsion_bar_the_assist_and_the_bristles() {
+    for variant in FEATURED {
+        saved_states_carry_as(variant);
+    }
+}
+
+fn saved_states_carry_as(variant: Variant) {
     let fmu = Fmu::load();
     let steer = |i: &mut Instance, steps: usize| -> Vec<u64> {
         (0..steps)
@@ -120,7 +136,7 @@ fn saved_states_carry_the_torsion_bar_the_assist_and_the_bristles() {
             })
             .collect()
     };
-    let mut a = everything_on(&fmu, "a");
+    let mut a = everything_on(&fmu, "a", variant);
     steer(&mut a, 700);
     assert!(a.get("friction.rackForce").abs() > 10.0, "the rack friction is working");
     let mut state: fmi2FMUstate = ptr::null_mut();

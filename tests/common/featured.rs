@@ -10,21 +10,32 @@
 //! benches/do_step.rs and examples/step_driver.rs (both by `#[path]`). It depends on
 //! nothing but std, so that each can include it.
 
-/// The boost map the featured instance runs (the column-EPS preset's), relative to the
-/// repository: its absolute path is set, the instances having no resources folder.
-pub const FEATURED_MAP: &str = "resources/boost/column-eps.csv";
+/// Where the featured instance's assist acts, each with its preset's boost map: (name,
+/// `assist.type`, the map relative to the repository). The column is the featured instance
+/// of the benches and the example; the tests run every location.
+pub const FEATURED_LOCATIONS: [(&str, i32, &str); 2] = [
+    ("column", 1, "resources/boost/column-eps.csv"),
+    ("pinion", 2, "resources/boost/pinion-eps.csv"),
+];
 
-/// The absolute path of [`FEATURED_MAP`], NUL-terminated for fmi2SetString.
-pub fn featured_map() -> std::ffi::CString {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(FEATURED_MAP);
-    std::ffi::CString::new(path.to_str().expect("a UTF-8 checkout path")).unwrap()
-}
-
-/// The Integer parameters (variable, value) set before initialisation ends: column assist.
-pub const FEATURED_INTEGERS: [(&str, i32); 1] = [("assist.type", 1)];
+/// The Integer parameter that places the assist (set before initialisation ends).
+pub const FEATURED_TYPE_VARIABLE: &str = "assist.type";
 
 /// The String parameter that names the boost map (fmi2SetString before initialisation ends).
 pub const FEATURED_MAP_VARIABLE: &str = "assist.boostTable";
+
+/// The absolute path of the boost map of [`FEATURED_LOCATIONS`]`[location]`,
+/// NUL-terminated for fmi2SetString (absolute: the benches' instances have no resources
+/// folder).
+pub fn featured_map_at(location: usize) -> std::ffi::CString {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(FEATURED_LOCATIONS[location].2);
+    std::ffi::CString::new(path.to_str().expect("a UTF-8 checkout path")).unwrap()
+}
+
+/// The column's map, the featured instance of the benches.
+pub fn featured_map() -> std::ffi::CString {
+    featured_map_at(0)
+}
 
 /// (variable, value in its SI unit) set before initialisation ends.
 pub const FEATURED_REALS: [(&str, f64); 15] = [

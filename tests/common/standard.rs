@@ -208,15 +208,32 @@ macro_rules! one_to_one {
 }
 
 /// The instances a test of a whole-FMU property runs: the defaults (the study's manual
-/// steering) and the featured instance, every feature on (common/featured.rs).
+/// steering) and the featured instance, every feature on (common/featured.rs), with its
+/// assist on the column and on the pinion.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Variant {
     Defaults,
     Featured,
+    FeaturedPinion,
 }
 
 impl Variant {
-    pub const ALL: [Variant; 2] = [Variant::Defaults, Variant::Featured];
+    pub const ALL: [Variant; 3] = [Variant::Defaults, Variant::Featured, Variant::FeaturedPinion];
+
+    /// The featured instance's location (an index of `featured::FEATURED_LOCATIONS`), or
+    /// None for the defaults.
+    pub fn location(self) -> Option<usize> {
+        match self {
+            Variant::Defaults => None,
+            Variant::Featured => Some(0),
+            Variant::FeaturedPinion => Some(1),
+        }
+    }
+
+    /// Every feature on, wherever the assist acts.
+    pub fn is_featured(self) -> bool {
+        self.location().is_some()
+    }
 }
 
 /// What a step says beside its status (see [`Standard::do_step`]).
@@ -323,18 +340,18 @@ impl<'a, S: Standard> Instance<'a, S> {
         self.time = 0.0;
     }
 
-    /// Sets what makes the featured instance (common/featured.rs: every feature on), in
+    /// Sets what makes the featured instance with its assist at
+    /// `featured::FEATURED_LOCATIONS[location]` (common/featured.rs: every feature on), in
     /// Initialization Mode: assist.type, every Real, and the boost map by fmi2SetString /
     /// fmi3SetString.
     #[track_caller]
-    pub fn set_featured(&self) {
-        for (name, value) in featured::FEATURED_INTEGERS {
-            self.assert_ok(self.set_int(name, value), name);
-        }
+    pub fn set_featured(&self, location: usize) {
+        let (_, assist_type, _) = featured::FEATURED_LOCATIONS[location];
+        self.assert_ok(self.set_int(featured::FEATURED_TYPE_VARIABLE, assist_type), featured::FEATURED_TYPE_VARIABLE);
         for (name, value) in featured::FEATURED_REALS {
             self.assert_ok(self.set(name, value), name);
         }
-        let map = featured::featured_map();
+        let map = featured::featured_map_at(location);
         let vr = self.fmu.vr(featured::FEATURED_MAP_VARIABLE);
         self.assert_ok(self.fmu.set_string(self.c, &vr, 1, &map.as_ptr(), 1), featured::FEATURED_MAP_VARIABLE);
     }
@@ -343,8 +360,8 @@ impl<'a, S: Standard> Instance<'a, S> {
     #[track_caller]
     pub fn initialise_as(&mut self, variant: Variant, values: &[(&str, f64)]) {
         self.assert_ok(self.start(0.0), "into Initialization Mode");
-        if variant == Variant::Featured {
-            self.set_featured();
+        if let Some(location) = variant.location() {
+            self.set_featured(location);
         }
         for &(name, value) in values {
             self.assert_ok(self.set(name, value), name);

@@ -6,7 +6,7 @@ import pathlib
 import pytest
 from fmpy import read_model_description
 
-from featured import featured_start_values
+from featured import featured_start_values, locations
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -75,8 +75,10 @@ def presets_folder(fmu_path) -> pathlib.Path:
 
 
 # The instances a test of a whole-FMU property runs, as start values: the defaults (the
-# study's manual steering) and every feature on (tests/common/featured.rs).
-VARIANTS = {"defaults": {}, "featured": featured_start_values()}
+# study's manual steering) and every feature on (tests/common/featured.rs), the assist on
+# the column ("featured") and on the pinion ("featured-pinion").
+VARIANTS = {"defaults": {}, **{"featured" if location == "column" else f"featured-{location}": featured_start_values(location)
+                               for location in locations()}}
 
 
 @pytest.fixture(scope="session", params=list(VARIANTS))

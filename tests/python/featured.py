@@ -1,6 +1,7 @@
 """The featured instance, every feature on, read from its one definition,
 tests/common/featured.rs (the Rust tests, the benches and tests/win64/run.sh use the same
-file): assist.type, every Real parameter and input, and the boost map, as start values.
+file): assist.type, every Real parameter and input, and the boost map, as start values,
+for each place the assist acts (the column, the pinion).
 
 The map is given relative to the .fmu's resources folder (where the FMU ships it), as a
 host would name it; the Rust file names it relative to the repository.
@@ -26,18 +27,31 @@ def _pairs(text: str, constant: str):
     return [(name, eval(value, {"__builtins__": {}})) for name, value in pairs]
 
 
-def featured_start_values() -> dict:
-    """Start values (name: value) that make the featured instance, in the order set."""
+def locations(text=None):
+    """Where the featured instance's assist acts: {name: (assist.type, map relative to the
+    .fmu's resources)}, the column first."""
+    text = text or SOURCE.read_text()
+    match = re.search(r"pub const FEATURED_LOCATIONS: \[\(&str, i32, &str\); (\d+)\] = \[(.*?)\];", text, re.S)
+    assert match, f"{SOURCE} has no FEATURED_LOCATIONS"
+    found = re.findall(r'\(\s*"(\w+)"\s*,\s*(\d+)\s*,\s*"resources/([^"]+)"\s*\)', match.group(2))
+    assert len(found) == int(match.group(1)), f"FEATURED_LOCATIONS: {len(found)} read, {match.group(1)} declared"
+    return {name: (int(assist_type), path) for name, assist_type, path in found}
+
+
+def featured_start_values(location: str = "column") -> dict:
+    """Start values (name: value) that make the featured instance with its assist at
+    `location` ("column", "pinion"), in the order set."""
     text = SOURCE.read_text()
-    values = {name: int(value) for name, value in _pairs(text, "FEATURED_INTEGERS")}
+    assist_type, path = locations(text)[location]
+    variable = lambda constant: re.search(rf'pub const {constant}: &str = "([^"]+)";', text).group(1)
+    values = {variable("FEATURED_TYPE_VARIABLE"): assist_type}
     values.update(_pairs(text, "FEATURED_REALS"))
-    variable = re.search(r'pub const FEATURED_MAP_VARIABLE: &str = "([^"]+)";', text).group(1)
-    path = re.search(r'pub const FEATURED_MAP: &str = "resources/([^"]+)";', text).group(1)
-    values[variable] = path
+    values[variable("FEATURED_MAP_VARIABLE")] = path
     return values
 
 
 if __name__ == "__main__":
-    # tests/win64/run.sh reads the list this way: one "name value" per line.
-    for name, value in featured_start_values().items():
-        print(name, repr(value) if isinstance(value, float) else value)
+    for location in locations():
+        print(f"{location}:")
+        for name, value in featured_start_values(location).items():
+            print(f"  {name} {value!r}")

@@ -2,8 +2,9 @@
 # The win64 binary under wine against the linux64 binary: the same host (host.c), built
 # natively and with mingw-w64, runs the swept sine through each binary of the one .fmu,
 # and the two outputs must agree to TOLERANCE rad; with the defaults, and again with every
-# feature on (the featured instance of tests/common/featured.rs, its boost map read from
-# the .fmu's resources through each platform's fmuResourceLocation). Then the second FMU beside it,
+# feature on (the featured instance of tests/common/featured.rs, column and pinion assist,
+# its boost map read from the .fmu's resources through each platform's
+# fmuResourceLocation). Then the second FMU beside it,
 # SingleTrackCar.fmu: the same way loop_host.c runs the study's closed loop of both FMUs,
 # each from its own archive (SteeringSystem.dll and SingleTrackCar.dll under wine), and
 # every quantity it prints must agree with linux64's to TOLERANCE of its largest value.
@@ -63,16 +64,20 @@ with zipfile.ZipFile(sys.argv[1]) as z:
     md = ET.fromstring(z.read("modelDescription.xml"))
     z.extractall(f"{work}/fmu", [n for n in z.namelist() if n.startswith("resources/")])
 kinds = {v.get("name"): (v.get("valueReference"), next(iter(v)).tag) for v in md.iter("ScalarVariable")}
-with open(f"{work}/win/featured.txt", "w") as f:
-    for name, value in featured_start_values().items():
-        vr, kind = kinds[name]
-        if kind == "Real":
-            f.write(f"r {vr} {struct.unpack('<Q', struct.pack('<d', value))[0]:016x}\n")
-        elif kind == "Integer":
-            f.write(f"i {vr} {value}\n")
-        else:
-            assert kind == "String" and os.path.isfile(f"{work}/fmu/resources/{value}"), (name, kind, value)
-            f.write(f"s {vr} {value}\n")
+from featured import locations
+with open(f"{work}/locations.txt", "w") as names:
+    names.write(" ".join(locations()) + "\n")
+for location in locations():
+    with open(f"{work}/win/featured-{location}.txt", "w") as f:
+        for name, value in featured_start_values(location).items():
+            vr, kind = kinds[name]
+            if kind == "Real":
+                f.write(f"r {vr} {struct.unpack('<Q', struct.pack('<d', value))[0]:016x}\n")
+            elif kind == "Integer":
+                f.write(f"i {vr} {value}\n")
+            else:
+                assert kind == "String" and os.path.isfile(f"{work}/fmu/resources/{value}"), (name, kind, value)
+                f.write(f"s {vr} {value}\n")
 print(steering("driver.mode", "driver.steeringWheelAngle", "kingpin.momentLeft", "kingpin.momentRight",
                "wheel.angleLeft", "wheel.angleRight"))
 print(steering("driver.steeringWheelAngle", "kingpin.momentLeft", "kingpin.momentRight", "vehicle.speed",
@@ -81,6 +86,7 @@ print(car("wheel.angleLeft", "wheel.angleRight", "kingpin.momentLeft", "kingpin.
           "vehicle.yawRate", "vehicle.lateralAcceleration"))
 PYTHON
 { read -r -a args; read -r -a loop_steering; read -r -a loop_car; } <"$work/arguments.txt"
+read -r -a locations <"$work/locations.txt"
 
 for host in host loop_host; do
   gcc -std=c99 -O2 -Wall -Wextra -o "$work/$host" "tests/win64/$host.c" -ldl -lm
@@ -101,23 +107,28 @@ loop_linux=("$work/SteeringSystem.so" "${loop_steering[@]}" "$work/SingleTrackCa
 loop_win=(SteeringSystem.dll "${loop_steering[@]}" SingleTrackCar.dll "${loop_car[@]}")
 "$work/host" "$work/SteeringSystem.so" "${args[@]}" -w "$work/win/inputs.txt" >"$work/linux64.txt"
 "$work/loop_host" "${loop_linux[@]}" -w "$work/win/loop-inputs.txt" >"$work/loop-linux64.txt"
-# The featured instance: its boost map relative to the resources folder, a file: URI on each
-# platform (under wine the drive Z: is /).
-featured_linux=(-u "file://$work/fmu/resources/" -p "$work/win/featured.txt")
-featured_win=(-u "file:///Z:$work/fmu/resources/" -p featured.txt)
-"$work/host" "$work/SteeringSystem.so" "${args[@]}" "${featured_linux[@]}" -w "$work/win/featured-inputs.txt" >"$work/featured-linux64.txt"
+# The featured instance, its assist at each location: its boost map relative to the
+# resources folder, a file: URI on each platform (under wine the drive Z: is /).
+for at in "${locations[@]}"; do
+  "$work/host" "$work/SteeringSystem.so" "${args[@]}" -u "file://$work/fmu/resources/" -p "$work/win/featured-$at.txt" \
+    -w "$work/win/featured-$at-inputs.txt" >"$work/featured-$at-linux64.txt"
+done
 # A new prefix first (wineboot; its complaints about the missing 32-bit half go to a log).
 timeout 300 wine wineboot --init >"$work/wineboot.log" 2>&1 || { cat "$work/wineboot.log" >&2; exit 1; }
 (cd "$work/win" && timeout 300 wine host.exe SteeringSystem.dll "${args[@]}" </dev/null >"$work/win64.txt")
 (cd "$work/win" && timeout 300 wine host.exe SteeringSystem.dll "${args[@]}" -r inputs.txt </dev/null >"$work/win64-same-inputs.txt")
 (cd "$work/win" && timeout 300 wine loop_host.exe "${loop_win[@]}" </dev/null >"$work/loop-win64.txt")
 (cd "$work/win" && timeout 300 wine loop_host.exe "${loop_win[@]}" -r loop-inputs.txt </dev/null >"$work/loop-win64-same-inputs.txt")
-(cd "$work/win" && timeout 300 wine host.exe SteeringSystem.dll "${args[@]}" "${featured_win[@]}" </dev/null >"$work/featured-win64.txt")
-(cd "$work/win" && timeout 300 wine host.exe SteeringSystem.dll "${args[@]}" "${featured_win[@]}" -r featured-inputs.txt </dev/null >"$work/featured-win64-same-inputs.txt")
+for at in "${locations[@]}"; do
+  featured_win=(-u "file:///Z:$work/fmu/resources/" -p "featured-$at.txt")
+  (cd "$work/win" && timeout 300 wine host.exe SteeringSystem.dll "${args[@]}" "${featured_win[@]}" </dev/null >"$work/featured-$at-win64.txt")
+  (cd "$work/win" && timeout 300 wine host.exe SteeringSystem.dll "${args[@]}" "${featured_win[@]}" -r "featured-$at-inputs.txt" \
+    </dev/null >"$work/featured-$at-win64-same-inputs.txt")
+done
 
-python3 - "$work" "$TOLERANCE" <<'PYTHON'
+python3 - "$work" "$TOLERANCE" "${locations[@]}" <<'PYTHON'
 import math, sys
-work, tolerance = sys.argv[1], float(sys.argv[2])
+work, tolerance, locations = sys.argv[1], float(sys.argv[2]), sys.argv[3:]
 read = lambda name: [[float(x) for x in line.split()] for line in open(f"{work}/{name}") if line.strip()]
 
 def compare(test, prefix, columns, checked, relative):
@@ -144,8 +155,9 @@ def compare(test, prefix, columns, checked, relative):
     return ok
 
 steering = compare("win64 test", "", ["time", "steering-wheel angle", "its rate", "wheel.angleLeft", "wheel.angleRight"], 3, False)
-featured = compare("win64 featured test", "featured-", ["time", "steering-wheel angle", "its rate", "wheel.angleLeft",
-                                                        "wheel.angleRight"], 3, False)
+featured = all([compare(f"win64 featured test, {at} assist", f"featured-{at}-", ["time", "steering-wheel angle", "its rate",
+                                                                                 "wheel.angleLeft", "wheel.angleRight"], 3, False)
+                for at in locations])
 loop = compare("win64 loop test", "loop-", ["time", "wheel.angleLeft", "wheel.angleRight", "vehicle.yawRate",
                                            "vehicle.lateralAcceleration", "kingpin.momentLeft"], 1, True)
 sys.exit(0 if steering and featured and loop else 1)
