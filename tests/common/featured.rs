@@ -38,12 +38,16 @@ pub fn featured_map() -> std::ffi::CString {
 }
 
 /// (variable, value in its SI unit) set before initialisation ends.
-pub const FEATURED_REALS: [(&str, f64); 15] = [
+pub const FEATURED_REALS: [(&str, f64); 17] = [
     ("column.frictionTorque", 0.5),
     ("rack.frictionForce", 250.0),
     ("assist.activeDamping", 0.3),
     ("assist.activeReturn", 2.0),
     ("gear.pinionRadiusEnd", 0.0065),
+    // The ratio blends from 2 mm of rack travel to 12 mm (about 13 deg to 80 deg of steering),
+    // so that the tests' manoeuvres cross it (the defaults, 20 to 50 mm, are beyond them).
+    ("gear.variableRatioStart", 0.002),
+    ("gear.variableRatioEnd", 0.012),
     ("vehicle.speed", 80.0 / 3.6),
     ("motor.gearStiffness", 3000.0),
     ("motor.gearLash", 0.002),
