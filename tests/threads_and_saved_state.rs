@@ -180,14 +180,23 @@ fn a_serialized_state_continues_as(variant: Variant) {
     let saved_at = original.time;
     let expected = steer(&fmu, &mut original, 250);
 
-    let mut restored = fmu.instance("restored");
-    let mut state: fmi2FMUstate = ptr::null_mut();
-    assert_eq!(ffi!(fmu, fmi2DeSerializeFMUstate(restored.c, blob.as_ptr(), blob.len(), &mut state)), OK);
-    assert_eq!(ffi!(fmu, fmi2SetFMUstate(restored.c, state)), OK);
-    assert_eq!(ffi!(fmu, fmi2FreeFMUstate(restored.c, &mut state)), OK);
-    restored.time = saved_at;
-    assert_eq!(restored.get("cardan.phaseAngle"), deg(40.0));
-    assert!(steer(&fmu, &mut restored, 250) == expected, "{variant:?}: the restored instance continues bit for bit");
+    // Into a new instance, and into one running another variant (the featured instance for
+    // the defaults' state, the defaults for a featured one): the state replaces all it was.
+    let other = if variant.is_featured() { Variant::Defaults } else { Variant::Featured };
+    for (name, into) in [("restored", None), ("restored over another variant", Some(other))] {
+        let mut restored = fmu.instance(name);
+        if let Some(other) = into {
+            restored.initialise_as(other, &[]);
+            steer(&fmu, &mut restored, 100);
+        }
+        let mut state: fmi2FMUstate = ptr::null_mut();
+        assert_eq!(ffi!(fmu, fmi2DeSerializeFMUstate(restored.c, blob.as_ptr(), blob.len(), &mut state)), OK);
+        assert_eq!(ffi!(fmu, fmi2SetFMUstate(restored.c, state)), OK);
+        assert_eq!(ffi!(fmu, fmi2FreeFMUstate(restored.c, &mut state)), OK);
+        restored.time = saved_at;
+        assert_eq!(restored.get("cardan.phaseAngle"), deg(40.0));
+        assert!(steer(&fmu, &mut restored, 250) == expected, "{variant:?} {name}: the restored instance continues bit for bit");
+    }
 }
 
 #[test]
