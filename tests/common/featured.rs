@@ -1,9 +1,9 @@
 //! The featured instance, every feature on: the Real parameters and inputs that put every
-//! steering-feel feature on beside `assist.type` = 1 (column assist at 80 km/h with active
-//! damping and return, friction at column and rack, a variable-ratio rack on the compliant
-//! gear) and every part of the assist actuator (a compliant motor gear with lash and load
-//! friction, the torque sensor's filter, the controller's derivative term, the torsion bar's
-//! stop within reach, the gear's lash) and the column-EPS preset's boost map.
+//! steering-feel feature on beside the assist (on the column or on the pinion, with that
+//! preset's boost map, at 80 km/h, with active damping and return; friction at column and
+//! rack, a variable-ratio rack on the compliant gear) and every part of the assist actuator
+//! (a compliant motor gear with lash and load friction, the torque sensor's filter, the
+//! controller's derivative term, the torsion bar's stop within reach, the gear's lash).
 //!
 //! One list for every user: the tests (`common::featured`, and the Python tests and
 //! tests/win64/run.sh read the same list from this file, see tests/python/featured.py),

@@ -15,6 +15,11 @@ SOURCE = pathlib.Path(__file__).resolve().parents[1] / "common" / "featured.rs"
 _NUMBER = re.compile(r"^[0-9.eE+\-*/ ()]+$")
 
 
+def _source() -> str:
+    """featured.rs without its // comments (which may hold parentheses and quotes)."""
+    return re.sub(r"//[^\n]*", "", SOURCE.read_text())
+
+
 def _pairs(text: str, constant: str):
     """The (name, value) pairs of the Rust array constant `constant`."""
     match = re.search(rf"pub const {constant}: \[\(&str, \w+\); (\d+)\] = \[(.*?)\];", text, re.S)
@@ -30,7 +35,7 @@ def _pairs(text: str, constant: str):
 def locations(text=None):
     """Where the featured instance's assist acts: {name: (assist.type, map relative to the
     .fmu's resources)}, the column first."""
-    text = text or SOURCE.read_text()
+    text = text or _source()
     match = re.search(r"pub const FEATURED_LOCATIONS: \[\(&str, i32, &str\); (\d+)\] = \[(.*?)\];", text, re.S)
     assert match, f"{SOURCE} has no FEATURED_LOCATIONS"
     found = re.findall(r'\(\s*"(\w+)"\s*,\s*(\d+)\s*,\s*"resources/([^"]+)"\s*\)', match.group(2))
@@ -41,7 +46,7 @@ def locations(text=None):
 def featured_start_values(location: str = "column") -> dict:
     """Start values (name: value) that make the featured instance with its assist at
     `location` ("column", "pinion"), in the order set."""
-    text = SOURCE.read_text()
+    text = _source()
     assist_type, path = locations(text)[location]
     variable = lambda constant: re.search(rf'pub const {constant}: &str = "([^"]+)";', text).group(1)
     values = {variable("FEATURED_TYPE_VARIABLE"): assist_type}

@@ -57,16 +57,18 @@ steering, car = unpack(sys.argv[1], "SteeringSystem"), unpack(sys.argv[2], "Sing
 
 # The featured instance's parameters for host.c's -p (fmi2_host.h: Reals as the bits of the
 # doubles), from its one definition, and the .fmu's resources for its boost map.
-import os, struct
+import os, struct, urllib.parse
 sys.path.insert(0, os.path.join(os.getcwd(), "tests", "python"))
-from featured import featured_start_values
+from featured import featured_start_values, locations
 with zipfile.ZipFile(sys.argv[1]) as z:
     md = ET.fromstring(z.read("modelDescription.xml"))
     z.extractall(f"{work}/fmu", [n for n in z.namelist() if n.startswith("resources/")])
 kinds = {v.get("name"): (v.get("valueReference"), next(iter(v)).tag) for v in md.iter("ScalarVariable")}
-from featured import locations
-with open(f"{work}/locations.txt", "w") as names:
-    names.write(" ".join(locations()) + "\n")
+# The locations, and the resources folder as each platform's file: URI (under wine the drive
+# Z: is /), percent-encoded.
+resources = urllib.parse.quote(f"{work}/fmu/resources/")
+with open(f"{work}/featured.txt", "w") as names:
+    names.write(f"file://{resources} file:///Z:{resources}\n" + " ".join(locations()) + "\n")
 for location in locations():
     with open(f"{work}/win/featured-{location}.txt", "w") as f:
         for name, value in featured_start_values(location).items():
@@ -86,7 +88,7 @@ print(car("wheel.angleLeft", "wheel.angleRight", "kingpin.momentLeft", "kingpin.
           "vehicle.yawRate", "vehicle.lateralAcceleration"))
 PYTHON
 { read -r -a args; read -r -a loop_steering; read -r -a loop_car; } <"$work/arguments.txt"
-read -r -a locations <"$work/locations.txt"
+{ read -r linux_resources win_resources; read -r -a locations; } <"$work/featured.txt"
 
 for host in host loop_host; do
   gcc -std=c99 -O2 -Wall -Wextra -o "$work/$host" "tests/win64/$host.c" -ldl -lm
@@ -107,10 +109,10 @@ loop_linux=("$work/SteeringSystem.so" "${loop_steering[@]}" "$work/SingleTrackCa
 loop_win=(SteeringSystem.dll "${loop_steering[@]}" SingleTrackCar.dll "${loop_car[@]}")
 "$work/host" "$work/SteeringSystem.so" "${args[@]}" -w "$work/win/inputs.txt" >"$work/linux64.txt"
 "$work/loop_host" "${loop_linux[@]}" -w "$work/win/loop-inputs.txt" >"$work/loop-linux64.txt"
-# The featured instance, its assist at each location: its boost map relative to the
-# resources folder, a file: URI on each platform (under wine the drive Z: is /).
+# The featured instance, its assist at each location, its boost map relative to the
+# resources folder.
 for at in "${locations[@]}"; do
-  "$work/host" "$work/SteeringSystem.so" "${args[@]}" -u "file://$work/fmu/resources/" -p "$work/win/featured-$at.txt" \
+  "$work/host" "$work/SteeringSystem.so" "${args[@]}" -u "$linux_resources" -p "$work/win/featured-$at.txt" \
     -w "$work/win/featured-$at-inputs.txt" >"$work/featured-$at-linux64.txt"
 done
 # A new prefix first (wineboot; its complaints about the missing 32-bit half go to a log).
@@ -120,7 +122,7 @@ timeout 300 wine wineboot --init >"$work/wineboot.log" 2>&1 || { cat "$work/wine
 (cd "$work/win" && timeout 300 wine loop_host.exe "${loop_win[@]}" </dev/null >"$work/loop-win64.txt")
 (cd "$work/win" && timeout 300 wine loop_host.exe "${loop_win[@]}" -r loop-inputs.txt </dev/null >"$work/loop-win64-same-inputs.txt")
 for at in "${locations[@]}"; do
-  featured_win=(-u "file:///Z:$work/fmu/resources/" -p "featured-$at.txt")
+  featured_win=(-u "$win_resources" -p "featured-$at.txt")
   (cd "$work/win" && timeout 300 wine host.exe SteeringSystem.dll "${args[@]}" "${featured_win[@]}" </dev/null >"$work/featured-$at-win64.txt")
   (cd "$work/win" && timeout 300 wine host.exe SteeringSystem.dll "${args[@]}" "${featured_win[@]}" -r "featured-$at-inputs.txt" \
     </dev/null >"$work/featured-$at-win64-same-inputs.txt")
