@@ -8,6 +8,10 @@
 //! its variadic logger, the unpacked [`Fmu`] with the variables) and [`fmi3`] (its functions,
 //! its logger, [`fmi3::Fmu3`]). Both standards' call-state tables are in [`table`].
 //!
+//! [`featured`] is the featured instance, every feature on (also read by the benches, the
+//! example, the Python tests and tests/win64/run.sh); [`Variant`] names the instances a
+//! whole-FMU property is checked for, and `Instance::initialise_as` starts one.
+//!
 //! The FMI 2.0 logger relies on the C calling convention of variadic calls on Linux x86_64
 //! (System V) and aarch64; the tests that use this module build only there.
 
