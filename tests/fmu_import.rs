@@ -10,12 +10,15 @@
 //! Tests:
 //! - `angle_ramp_matches_closed_form_kinematics`: slow ramp of the steering-wheel angle to
 //!   90 deg; at rest the gear is unstrained, the output angle is the exact double-Cardan
-//!   angle, the tie rods keep their length and the wheels show Ackermann steer.
+//!   angle, the tie rods keep their length and the wheels show Ackermann steer; with every
+//!   feature on too (the Cardan angle then of the lower column, behind the torsion bar).
 //! - `torque_mode_equilibrium_obeys_virtual_work`: constant driver torque against constant
-//!   kingpin moments; at rest `T_d = -i_u r_p F_ext`.
+//!   kingpin moments; at rest `T_d = -i_u r_p F_ext`; with every feature on the steering
+//!   wheel's own balance at rest, `T_d = T_tb`.
 //! - `switch_to_hands_off_is_bumpless_and_comes_to_rest`: angle-mode sine (values only,
 //!   ramped and held), then release (torque mode, zero torque) at a communication point: no
-//!   jump, then rest.
+//!   jump, then rest; with the defaults and with every feature on (the featured instance of
+//!   tests/common/featured.rs, the steering wheel released from its torsion bar, DESIGN.md 5).
 //! - `two_instances_interleaved_match_solo_runs`: two instances from one import, stepped
 //!   alternately with different inputs, reproduce their solo runs bit for bit.
 //! - `a_values_only_host_never_sees_the_steering_wheel_run_past_its_command`: a step and
@@ -30,6 +33,7 @@ use std::f64::consts::PI;
 
 mod common;
 
+use common::{featured, Variant};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiImport;
@@ -65,11 +69,26 @@ impl Fmu {
 
     /// [`Self::start`] with Integer parameters set too.
     fn start_with(&self, name: &str, mode: i32, integers: &[(&str, i32)], values: &[(&str, f64)]) -> Sim<'_> {
+        self.start_as(name, mode, Variant::Defaults, integers, values)
+    }
+
+    /// [`Self::start_with`] as `variant`: for the featured instance its values
+    /// (tests/common/featured.rs, the boost map by fmi2SetString) first, then the given ones.
+    fn start_as(&self, name: &str, mode: i32, variant: Variant, integers: &[(&str, i32)], values: &[(&str, f64)]) -> Sim<'_> {
         let mut instance = self.import.instantiate_cs(name, false, false).expect("fmi2Instantiate");
         Common::setup_experiment(&mut instance, None, 0.0, None).expect("fmi2SetupExperiment");
         Common::enter_initialization_mode(&mut instance).expect("fmi2EnterInitializationMode");
         let mut sim = Sim { fmu: self, instance, time: 0.0, steps: 0 };
         sim.set_mode(mode);
+        if let Some(location) = variant.location() {
+            let (_, assist_type, _) = featured::FEATURED_LOCATIONS[location];
+            Common::set_integer(&mut sim.instance, &[self.vr(featured::FEATURED_TYPE_VARIABLE)], &[assist_type]).expect("assist.type");
+            for (n, v) in featured::FEATURED_REALS {
+                sim.set(n, v);
+            }
+            let map = featured::featured_map_at(location);
+            Common::set_string(&mut sim.instance, &[self.vr(featured::FEATURED_MAP_VARIABLE)], &[map]).expect("fmi2SetString of the boost map");
+        }
         for &(n, v) in integers {
             let vr = self.vr(n);
             Common::set_integer(&mut sim.instance, &[vr], &[v]).unwrap_or_else(|e| panic!("set {n} = {v}: {e:?}"));
@@ -197,16 +216,27 @@ impl Linkage {
 // Tests
 // ---------------------------------------------------------------------------------------
 
+/// With the defaults and with every feature on: the kinematics are exact whatever moves
+/// the chain.
 #[test]
 fn angle_ramp_matches_closed_form_kinematics() {
+    for variant in Variant::ALL {
+        angle_ramp_as(variant);
+    }
+}
+
+fn angle_ramp_as(variant: Variant) {
     let fmu = Fmu::load();
+    let featured = variant.is_featured();
     // DESIGN.md defaults, except a phase and a plane angle so that delta = alpha - psi
     // takes part in the closed form.
     let (beta1, beta2, alpha, psi, theta0) = (deg(20.0), deg(30.0), deg(35.0), deg(10.0), deg(60.0));
     let (r_p, n, p, d, q, j) = (0.00875, 1.40, 0.72, 0.14, 0.14, 0.305);
-    let mut sim = fmu.start(
+    let mut sim = fmu.start_as(
         "ramp",
         1,
+        variant,
+        &[],
         &[
             ("cardan.bendAngle1", beta1),
             ("cardan.bendAngle2", beta2),
@@ -225,32 +255,46 @@ fn angle_ramp_matches_closed_form_kinematics() {
         ],
     );
     let end = deg(90.0);
-    // 0 -> 90 deg over 2 s, then 0.5 s at 90 deg. The input is set at each communication
+    // 0 -> 90 deg over 2 s, then 0.5 s at 90 deg (2 s with every feature on: the assisted
+    // chain settles into its friction more slowly, still at 5e-7 m/s after 0.5 s, below 1e-10
+    // m/s after 1 s). The input is set at each communication
     // point before the step (and before reading, for the direct feedthrough of the angle).
     let ramp = |t: f64| end * (t / 2.0).min(1.0);
-    for _ in 0..2500 {
+    let hold = if featured { 2.0 } else { 0.5 };
+    for _ in 0..(2000 + (hold * 1000.0) as usize) {
         let t = sim.time;
         sim.set("driver.steeringWheelAngle", ramp(t));
         sim.step();
     }
     sim.set("driver.steeringWheelAngle", end);
-    assert!((sim.time - 2.5).abs() < 1e-12);
+    assert!((sim.time - 2.0 - hold).abs() < 1e-12);
 
     let theta_sw = sim.get("steeringWheel.angle");
     assert_eq!(theta_sw, end, "in angle mode the steering wheel shows the prescribed angle");
     assert!(sim.get("steeringWheel.speed").abs() < 1e-12, "constant input: zero speed");
 
-    // Gear unstrained at rest without kingpin moments: s = r_p theta_o.
+    // Gear unstrained at rest without kingpin moments: s = r_p theta_o (with every feature
+    // on the frictions hold the rack where it stopped, within the gear's lash: no such truth).
     let s = sim.get("rack.position");
     let theta_o = sim.get("cardan.outputAngle");
     let r_p_reported = sim.get("gear.pinionRadius");
     assert_eq!(r_p_reported, r_p);
-    assert!((s - r_p_reported * theta_o).abs() < 1e-9, "rack {s} m vs r_p theta_o = {} m", r_p * theta_o);
-    assert!(sim.get("rack.velocity").abs() < 1e-9);
+    if !featured {
+        assert!((s - r_p_reported * theta_o).abs() < 1e-9, "rack {s} m vs r_p theta_o = {} m", r_p * theta_o);
+    }
+    assert!(sim.get("rack.velocity").abs() < 1e-9, "{variant:?}: at rest, rack.velocity = {}", sim.get("rack.velocity"));
 
-    // Exact double-Cardan output angle, computed here.
-    let expected = cardan_output_angle(end, beta1, beta2, alpha, psi, theta0);
-    assert!((theta_o - expected).abs() < 1e-12, "cardan.outputAngle {theta_o} vs closed form {expected}");
+    // Exact double-Cardan output angle, computed here, of the chain's input shaft: the
+    // steering wheel on a rigid column (the defaults), or with assist the lower column that
+    // the torsion bar turns (DESIGN.md 5), a twist behind the wheel.
+    let theta_in = if featured { sim.get("column.angle") } else { theta_sw };
+    if featured {
+        let twist = theta_sw - theta_in;
+        println!("{variant:?}, at rest at 90 deg: the lower column {twist:.3e} rad behind the steering wheel");
+        assert!(twist.abs() > 1e-4, "the torsion bar is twisted at rest: {twist} rad");
+    }
+    let expected = cardan_output_angle(theta_in, beta1, beta2, alpha, psi, theta0);
+    assert!((theta_o - expected).abs() < 1e-12, "{variant:?}: cardan.outputAngle {theta_o} vs closed form {expected}");
     // Sanity of the truth itself: near a quarter turn, but not equal to it.
     assert!((expected - end).abs() > 1e-3 && (expected - end).abs() < deg(10.0), "{expected}");
 
@@ -274,13 +318,24 @@ fn angle_ramp_matches_closed_form_kinematics() {
     assert_eq!(sim.get("linkage.tieRodLength"), j);
 }
 
+/// With the defaults, and with every feature on, where the assist, the motor and the
+/// frictions share the load past the torsion bar, so only the steering wheel's own balance
+/// is a closed-form truth at rest.
 #[test]
 fn torque_mode_equilibrium_obeys_virtual_work() {
+    for variant in Variant::ALL {
+        torque_mode_equilibrium_as(variant);
+    }
+}
+
+fn torque_mode_equilibrium_as(variant: Variant) {
     let fmu = Fmu::load();
     let torque = 2.0;
-    let mut sim = fmu.start(
+    let mut sim = fmu.start_as(
         "torque",
         2,
+        variant,
+        &[],
         &[("driver.steeringWheelTorque", torque), ("kingpin.momentLeft", -20.0), ("kingpin.momentRight", -12.0)],
     );
     // The moments outweigh 2 N.m at straight ahead, so the wheel settles somewhat to the
@@ -303,8 +358,18 @@ fn torque_mode_equilibrium_obeys_virtual_work() {
         .try_into()
         .unwrap();
     assert_eq!(t_d, torque, "in torque mode steeringWheel.torque is the applied torque");
-    assert!(speed.abs() < 1e-6, "at rest: steeringWheel.speed = {speed}");
-    assert!(rack_velocity.abs() < 1e-8, "at rest: rack.velocity = {rack_velocity}");
+    assert!(speed.abs() < 1e-6, "{variant:?}, at rest: steeringWheel.speed = {speed}");
+    assert!(rack_velocity.abs() < 1e-8, "{variant:?}, at rest: rack.velocity = {rack_velocity}");
+    if variant.is_featured() {
+        // The steering wheel at rest on the torsion bar (DESIGN.md 5):
+        // J_sw omega_sw_dot = T_d - c_sw omega_sw - T_tb = 0, so the bar carries T_d; the
+        // assist carries a share of the rest of the chain's load.
+        let [bar, assist] = sim.get_all(&["torsionBar.torque", "assist.torque"]).try_into().unwrap();
+        println!("{variant:?}, at rest: torsionBar.torque {bar} N.m for T_d = {torque} N.m, assist {assist} N.m");
+        assert!(((bar - torque) / torque).abs() < 1e-6, "T_d = {torque} vs T_tb = {bar}");
+        assert!(assist * torque > 0.0 && assist.abs() > 0.1, "the assist helps: {assist} N.m");
+        return;
+    }
     // Virtual work through the lossless chain at rest: T_d dtheta = -F_ext ds with
     // ds = r_p i_u dtheta (the gear spring is in equilibrium, so it transmits).
     let balance = -i_u * r_p * force;
@@ -314,7 +379,7 @@ fn torque_mode_equilibrium_obeys_virtual_work() {
 }
 
 /// Outputs compared across the switch.
-const SWITCH_OUTPUTS: [&str; 9] = [
+const SWITCH_OUTPUTS: [&str; 10] = [
     "steeringWheel.angle",
     "steeringWheel.speed",
     "wheel.angleLeft",
@@ -324,6 +389,7 @@ const SWITCH_OUTPUTS: [&str; 9] = [
     "ratio.shaft",
     "rack.velocity",
     "ratio.linkage",
+    "torsionBar.torque",
 ];
 
 struct Snapshot {
@@ -336,28 +402,33 @@ struct Snapshot {
     shaft_ratio: f64,
     rack_velocity: f64,
     linkage_ratio: f64,
+    bar_torque: f64,
 }
 
 fn snapshot(sim: &mut Sim) -> Snapshot {
-    let [angle, speed, left, right, mean, gear_torque, shaft_ratio, rack_velocity, linkage_ratio] =
+    let [angle, speed, left, right, mean, gear_torque, shaft_ratio, rack_velocity, linkage_ratio, bar_torque] =
         sim.get_all(&SWITCH_OUTPUTS).try_into().unwrap();
-    Snapshot { angle, speed, left, right, mean, gear_torque, shaft_ratio, rack_velocity, linkage_ratio }
+    Snapshot { angle, speed, left, right, mean, gear_torque, shaft_ratio, rack_velocity, linkage_ratio, bar_torque }
 }
 
-/// The angle ramped over each step (the default) and held (driver.angleInterpolation 0).
+/// The angle ramped over each step (the default) and held (driver.angleInterpolation 0),
+/// with the defaults and with every feature on.
 #[test]
 fn switch_to_hands_off_is_bumpless_and_comes_to_rest() {
-    for interpolation in [1, 0] {
-        release_from_a_values_only_sine(interpolation);
+    for variant in Variant::ALL {
+        for interpolation in [1, 0] {
+            release_from_a_values_only_sine(variant, interpolation);
+        }
     }
 }
 
-fn release_from_a_values_only_sine(interpolation: i32) {
+fn release_from_a_values_only_sine(variant: Variant, interpolation: i32) {
     let fmu = Fmu::load();
     let amplitude = deg(20.0);
     let sine = |t: f64| amplitude * (2.0 * PI * t).sin();
-    let mut sim = fmu.start_with("switch", 1, &[("driver.angleInterpolation", interpolation)], &[("driver.steeringWheelAngle", 0.0)]);
+    let mut sim = fmu.start_as("switch", 1, variant, &[("driver.angleInterpolation", interpolation)], &[("driver.steeringWheelAngle", 0.0)]);
     let (j_sw, c_sw) = (sim.get("steeringWheel.inertia"), sim.get("steeringWheel.damping"));
+    let featured = variant.is_featured();
 
     // 1 s of angle input. At each communication point: set the input, read, step.
     let mut previous = None;
@@ -392,10 +463,14 @@ fn release_from_a_values_only_sine(interpolation: i32) {
 
     // Released from rest, the wheel is driven by J_sw alpha = T_d - c_sw omega - i_u T_g
     // with T_d = 0, evaluated with the shaft ratio and gear torque shown just before the
-    // switch. Over one 1 ms step those change by well under half (the fastest mode of the
-    // system, rack on the gear compliance, is near 200 rad/s, so about 20 % per step),
-    // hence the factor 1.5: the angle moves by at most alpha H^2 / 2, the speed by alpha H.
-    let release_acceleration = (0.0 - c_sw * before.speed - before.shaft_ratio * before.gear_torque) / j_sw;
+    // switch (with assist the steering wheel is its own body on the torsion bar:
+    // J_sw alpha = T_d - c_sw omega - T_tb, the bar's torque shown). Over one 1 ms step those
+    // change by well under half (the fastest mode of the system, rack on the gear
+    // compliance, is near 200 rad/s, so about 20 % per step; the steering wheel on the
+    // boosted bar about 54 rad/s), hence the factor 1.5: the angle moves by at most
+    // alpha H^2 / 2, the speed by alpha H.
+    let reaction = if featured { before.bar_torque } else { before.shaft_ratio * before.gear_torque };
+    let release_acceleration = (0.0 - c_sw * before.speed - reaction) / j_sw;
     assert!(release_acceleration.abs() > 1.0, "the release is a real change of acceleration: {release_acceleration}");
     // Beyond the motion at the speed it had: d_angle = omega H + alpha H^2 / 2.
     let d_angle = after.angle - before.angle - before.speed * H;
@@ -432,10 +507,18 @@ fn release_from_a_values_only_sine(interpolation: i32) {
         sim.step();
     }
     let (speed, rack_velocity) = (sim.get("steeringWheel.speed"), sim.get("rack.velocity"));
+    println!(
+        "{variant:?}, interpolation {interpolation}: at the release the angle is off by {d_angle:.2e} rad (bound {angle_bound:.2e}), \
+         the speed by {d_speed:.2e} rad/s (bound {speed_bound:.2e}); 5 s later {speed:.1e} rad/s, rack {rack_velocity:.1e} m/s"
+    );
     assert!(speed.abs() < 1e-6, "at rest 5 s after release: steeringWheel.speed = {speed}");
     assert!(rack_velocity.abs() < 1e-8, "at rest 5 s after release: rack.velocity = {rack_velocity}");
-    let (s, theta_o, r_p) = (sim.get("rack.position"), sim.get("cardan.outputAngle"), sim.get("gear.pinionRadius"));
-    assert!((s - r_p * theta_o).abs() < 1e-9, "at rest without moments the gear is unstrained");
+    if !featured {
+        // (With every feature on the frictions hold the rest wherever it came, the lash
+        // leaves the gear free within its play, and the ratio varies along the rack.)
+        let (s, theta_o, r_p) = (sim.get("rack.position"), sim.get("cardan.outputAngle"), sim.get("gear.pinionRadius"));
+        assert!((s - r_p * theta_o).abs() < 1e-9, "at rest without moments the gear is unstrained");
+    }
 }
 
 /// Every Real output of a run, as bit patterns, one row per communication point.

@@ -1,9 +1,11 @@
 //! The steering-feel features through the built .so (DESIGN.md 5), as a host uses them:
 //! - refused values at the set call, naming the variable (fmi2Discard), and the faults of
 //!   several parameters together at the end of initialisation (fmi2Error);
-//! - angle input, torque input and the bumpless release with every feature on;
-//! - saved states that carry the new states (torsion bar, assist lag, friction bristles):
-//!   restored into another instance, a run continues bit for bit.
+//! - angle input, torque input and the bumpless release with every feature on (the
+//!   featured instance of tests/common/featured.rs);
+//! - saved states that carry the new states (torsion bar, assist lag, friction bristles,
+//!   the motor's rotor, the sensor's filter) and the boost map: restored into another
+//!   instance, a run continues bit for bit.
 
 #![cfg(all(target_os = "linux", any(target_arch = "x86_64", target_arch = "aarch64")))]
 
@@ -14,34 +16,22 @@ use std::ptr;
 use common::*;
 use fmi_sys::fmi2::*;
 
-/// A column-EPS car with every feature on: assist above the Cardan joints, friction at
-/// column and rack, a variable-ratio rack.
-const EVERYTHING: &[(&str, f64)] = &[
-    ("column.frictionTorque", 0.5),
-    ("rack.frictionForce", 250.0),
-    ("assist.activeDamping", 0.3),
-    ("assist.activeReturn", 2.0),
-    ("gear.pinionRadiusEnd", 0.0065),
-];
-
 fn set_integer(fmu: &Fmu, i: &Instance, name: &str, value: i32) -> fmi2Status {
     let vr = fmu.vr(name);
     ffi!(fmu, fmi2SetInteger(i.c, &vr, 1, &value))
 }
 
-/// Instantiates, sets assist.type and `values` in initialisation mode, and ends it.
-fn everything_on<'a>(fmu: &'a Fmu, name: &str) -> Instance<'a> {
-    let i = fmu.instance(name);
-    i.assert_ok(i.setup(0.0), "fmi2SetupExperiment");
-    i.assert_ok(i.enter(), "fmi2EnterInitializationMode");
-    i.assert_ok(set_integer(fmu, &i, "assist.type", 1), "assist.type");
-    for &(n, v) in EVERYTHING {
-        i.assert_ok(i.set(n, v), n);
-    }
-    i.assert_ok(i.set("vehicle.speed", 80.0 / 3.6), "vehicle.speed");
-    i.assert_ok(i.exit(), "fmi2ExitInitializationMode");
+/// Instantiates the featured instance (tests/common/featured.rs: every feature on, the
+/// boost map of the assist's location at 80 km/h), column or pinion assist as `variant`
+/// says, and ends initialisation.
+fn everything_on<'a>(fmu: &'a Fmu, name: &str, variant: Variant) -> Instance<'a> {
+    assert!(variant.is_featured());
+    let mut i = fmu.instance(name);
+    i.initialise_as(variant, &[]);
     i
 }
+
+const FEATURED: [Variant; 2] = [Variant::Featured, Variant::FeaturedPinion];
 
 #[test]
 fn feel_values_that_cannot_work_are_refused_naming_the_variable() {
@@ -68,7 +58,7 @@ fn feel_values_that_cannot_work_are_refused_naming_the_variable() {
     let status = i.exit();
     i.assert_error(status, &["gear.variableRatioEnd = 0.05 m is refused", "gear.variableRatioStart = 0.05 m"]);
     // After initialisation a tunable stiffness is checked at once.
-    let mut i = everything_on(&fmu, "tunable");
+    let mut i = everything_on(&fmu, "tunable", Variant::Featured);
     let status = i.set("rack.frictionStiffness", 1e16);
     i.assert_discard(status, &["rack.frictionStiffness", "too stiff to integrate"]);
     assert_eq!(i.get("rack.frictionStiffness"), 2e6, "nothing changed");
@@ -77,10 +67,17 @@ fn feel_values_that_cannot_work_are_refused_naming_the_variable() {
 
 #[test]
 fn angle_torque_and_the_release_hold_with_every_feature_on() {
+    for variant in FEATURED {
+        angle_torque_and_the_release_as(variant);
+    }
+}
+
+fn angle_torque_and_the_release_as(variant: Variant) {
     let fmu = Fmu::load();
-    let mut i = everything_on(&fmu, "modes");
+    let mut i = everything_on(&fmu, "modes", variant);
     let mode = fmu.vr("driver.mode");
     let (amplitude, omega) = (deg(60.0), 2.0);
+    let mut peak_bar = 0.0f64;
     for k in 0..2000 {
         let t = k as f64 * H;
         let (angle, rate) = (amplitude * (omega * t).sin(), amplitude * omega * (omega * t).cos());
@@ -92,7 +89,9 @@ fn angle_torque_and_the_release_hold_with_every_feature_on() {
         i.assert_ok(i.set("kingpin.momentRight", -2250.0 * i.get("wheel.angleRight")), "moment");
         assert_eq!(i.get("steeringWheel.angle"), angle, "angle input followed");
         i.step(H);
+        peak_bar = peak_bar.max(i.get("torsionBar.torque").abs());
     }
+    println!("{variant:?}, angle input: torsion bar up to {peak_bar:.2} N.m, assist {:.2} N.m at the end", i.get("assist.torque"));
     let torque_before = i.get("steeringWheel.torque");
     let assist = i.get("assist.torque");
     assert!(assist.abs() > 0.5, "the assist works: {assist} N.m");
@@ -119,6 +118,12 @@ fn angle_torque_and_the_release_hold_with_every_feature_on() {
 
 #[test]
 fn saved_states_carry_the_torsion_bar_the_assist_and_the_bristles() {
+    for variant in FEATURED {
+        saved_states_carry_as(variant);
+    }
+}
+
+fn saved_states_carry_as(variant: Variant) {
     let fmu = Fmu::load();
     let steer = |i: &mut Instance, steps: usize| -> Vec<u64> {
         (0..steps)
@@ -126,14 +131,12 @@ fn saved_states_carry_the_torsion_bar_the_assist_and_the_bristles() {
                 let t = i.time;
                 assert_eq!(i.set("driver.steeringWheelAngle", deg(40.0) * (3.0 * t).sin()), OK);
                 i.step(H);
-                ["torsionBar.torque", "assist.torque", "friction.columnTorque", "friction.rackForce", "wheel.angleLeft", "column.angle"]
-                    .iter()
-                    .map(|name| i.get(name).to_bits())
-                    .collect::<Vec<_>>()
+                // Every output: the torsion bar, the assist, the frictions, the motor, the sensor.
+                i.outputs().into_iter().map(f64::to_bits).collect::<Vec<_>>()
             })
             .collect()
     };
-    let mut a = everything_on(&fmu, "a");
+    let mut a = everything_on(&fmu, "a", variant);
     steer(&mut a, 700);
     assert!(a.get("friction.rackForce").abs() > 10.0, "the rack friction is working");
     let mut state: fmi2FMUstate = ptr::null_mut();
