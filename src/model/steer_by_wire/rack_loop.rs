@@ -29,9 +29,14 @@
 //!
 //! Load to error: with `F*` into the plant, the error obeys
 //! `m e''' + (c + K_v) e'' + K_v K_p e' + K_v K_i e = -F_load'`, placed on the same pair of
-//! poles as the reference model and a real pole `p = w_n / 4` for the integrator, a factor
-//! of four below, so it removes a steady load's error without reshaping the loop's own
-//! response (its tail decays at `p`):
+//! poles as the reference model and a real pole `p = w_n / 2` for the integrator. Half the
+//! natural frequency keeps the integrator off the loop's own pair (the load's error shows
+//! the pair's damping, then a tail decaying at `p`), and is fast enough for the tyres: their
+//! aligning stiffness is a spring on the rack (about 2.5e5 N/m for the harness car's front
+//! axle) whose static deficit without the integrator, `k / (K_v K_p)`, is some 2 % of a step,
+//! so a slower integrator (a quarter, say) leaves it in the 2 % band for longer than the
+//! loop's own settling time (the test `a_plant_off_the_design_still_answers_near_it`
+//! measures it). The gains:
 //!
 //! ```text
 //! m (s + p)(s^2 + 2 zeta w_n s + w_n^2)  =  m s^3 + (c + K_v) s^2 + K_v K_p s + K_v K_i
@@ -82,8 +87,8 @@
 
 use crate::model::scalar::Real;
 
-/// How far below the natural frequency the integrator's pole sits: `p = w_n / 4`.
-pub const INTEGRATOR_POLE_FRACTION: f64 = 0.25;
+/// Where the integrator's pole sits beside the natural frequency: `p = w_n / 2`.
+pub const INTEGRATOR_POLE_FRACTION: f64 = 0.5;
 
 /// The number of the loop's own states, and their places in its state array.
 pub const RACK_LOOP_STATES: usize = 3;
@@ -252,13 +257,15 @@ mod tests {
     const MASS: f64 = 2880.0;
     const DAMPING: f64 = 22_900.0;
 
-    /// The loop on the plant `m x'' + c x' = F + load(t, x)` with the command `command(t)`,
+    /// The loop on the plant `m x'' + c x' = F + load(t, x)` (`m` the plant's mass, `c` the
+    /// design's damping) with the command `command(t)`,
     /// the force limit `limit(t)` (the windup variant integrates the error even while
     /// saturated, as a loop without anti-windup would), by RK4 at `h` to `t_end`, calling
     /// `record(t, y, output)` after each step.
     #[allow(clippy::too_many_arguments)]
     fn simulate(
         design: &RackLoopDesign,
+        plant_mass: f64,
         y0: Closed,
         command: impl Fn(f64) -> f64,
         load: impl Fn(f64, f64) -> f64,
@@ -271,7 +278,7 @@ mod tests {
             let inputs = RackLoopInputs { command: command(t), position: y[0], velocity: y[1] };
             let out = design.control(&inputs, &[y[2], y[3], y[4]], |_| limit(t));
             let integral_rate = if windup { y[2] - y[0] } else { out.derivatives[2] };
-            let acceleration = (out.force + load(t, y[0]) - design.damping * y[1]) / design.mass;
+            let acceleration = (out.force + load(t, y[0]) - design.damping * y[1]) / plant_mass;
             (Closed::from([y[1], acceleration, out.derivatives[0], out.derivatives[1], integral_rate]), out)
         };
         let mut y = y0;
@@ -312,7 +319,7 @@ mod tests {
             let w = design.natural_frequency;
             let mut simulated = Vec::new();
             let mut worst: f64 = 0.0;
-            simulate(&design, Closed::zeros(), |_| STEP, |_, _| 0.0, |_| f64::INFINITY, false, (H, 0.5), |t, y, _| {
+            simulate(&design, design.mass, Closed::zeros(), |_| STEP, |_, _| 0.0, |_| f64::INFINITY, false, (H, 0.5), |t, y, _| {
                 simulated.push((t, y[0] / STEP));
                 worst = worst.max((y[0] / STEP - second_order_step(w, zeta, t)).abs());
             });
@@ -339,9 +346,54 @@ mod tests {
         }
     }
 
+    /// The step's overshoot, peak time, 2 % settling time, the damping ratio from the
+    /// overshoot and the -3 dB bandwidth (Hz) of the loop `design` on a plant of mass
+    /// `plant_mass` loaded by `load`.
+    fn measured(design: &RackLoopDesign, plant_mass: f64, load: impl Fn(f64, f64) -> f64 + Copy) -> [f64; 5] {
+        let mut simulated = Vec::new();
+        simulate(design, plant_mass, Closed::zeros(), |_| STEP, load, |_| f64::INFINITY, false, (1e-5, 1.0), |t, y, _| simulated.push((t, y[0] / STEP)));
+        let (overshoot, peak, settling) = indices(&simulated);
+        let damping_ratio = -overshoot.ln() / (std::f64::consts::PI.powi(2) + overshoot.ln().powi(2)).sqrt();
+        let target = 0.5f64.sqrt();
+        let (mut low, mut high) = (2.0, 20.0);
+        for _ in 0..16 {
+            let mid = 0.5 * (low + high);
+            if gain_at(design, plant_mass, load, mid) > target {
+                low = mid;
+            } else {
+                high = mid;
+            }
+        }
+        [overshoot, peak, settling, damping_ratio, 0.5 * (low + high)]
+    }
+
+    #[test]
+    fn a_plant_off_the_design_still_answers_near_it() {
+        // What the drive train's rack is beside the design's: the wheels' inertia through the
+        // linkage grows toward full lock (33 kg on centre, some 20 kg more at the travel's
+        // ends: +0.8 % of the mass; 3 % here), and the tyres' aligning stiffness is a spring
+        // on the rack (2.5e5 N/m: the harness car's front axle, 100 kN/rad with 45 mm of trail,
+        // through 7.4 rad/m of linkage squared). The feedback keeps the bandwidth and the
+        // times within 5 %; the damping ratio read from so small an overshoot is the most
+        // sensitive index (the spring drags the rack back while the integrator catches up).
+        let design = RackLoopDesign::new(8.0, 0.8, MASS, DAMPING).unwrap();
+        let spring = |_: f64, x: f64| -2.5e5 * x;
+        let nominal = measured(&design, MASS, |_, _| 0.0);
+        for (name, mass, sprung, damping_tolerance) in [("3 % heavier", 1.03 * MASS, false, 0.02), ("tyre spring", MASS, true, 0.08), ("both", 1.03 * MASS, true, 0.08)] {
+            let m = if sprung { measured(&design, mass, spring) } else { measured(&design, mass, |_, _| 0.0) };
+            eprintln!(
+                "{name}: overshoot {:.5} ({:.5}), peak {:.5} s ({:.5}), settling {:.5} s ({:.5}), damping ratio {:.4} (0.8), bandwidth {:.4} Hz ({:.4})",
+                m[0], nominal[0], m[1], nominal[1], m[2], nominal[2], m[3], m[4], nominal[4]
+            );
+            assert!((m[1] / nominal[1] - 1.0).abs() < 0.05 && (m[2] / nominal[2] - 1.0).abs() < 0.05, "{name}: times");
+            assert!((m[4] / 8.0 - 1.0).abs() < 0.05, "{name}: bandwidth {}", m[4]);
+            assert!((m[3] / 0.8 - 1.0).abs() < damping_tolerance, "{name}: damping ratio {}", m[3]);
+        }
+    }
+
     /// The amplitude ratio from a sine command of `frequency` (Hz) to the position, from the
     /// last whole periods of a run long enough for the start to have died out.
-    fn gain_at(design: &RackLoopDesign, frequency: f64) -> f64 {
+    fn gain_at(design: &RackLoopDesign, plant_mass: f64, load: impl Fn(f64, f64) -> f64, frequency: f64) -> f64 {
         let w = 2.0 * std::f64::consts::PI * frequency;
         let period = 1.0 / frequency;
         let settle = (10.0 / (design.damping_ratio * design.natural_frequency)).max(2.0 * period);
@@ -349,7 +401,7 @@ mod tests {
         let start = (settle / period).ceil() * period;
         let h = period / 2000.0;
         let (mut sine, mut cosine) = (0.0, 0.0);
-        simulate(design, Closed::zeros(), |t| (w * t).sin(), |_, _| 0.0, |_| f64::INFINITY, false, (h, start + periods * period), |t, y, _| {
+        simulate(design, plant_mass, Closed::zeros(), |t| (w * t).sin(), load, |_| f64::INFINITY, false, (h, start + periods * period), |t, y, _| {
             if t > start + 0.5 * h {
                 sine += y[0] * (w * t).sin() * h;
                 cosine += y[0] * (w * t).cos() * h;
@@ -365,10 +417,10 @@ mod tests {
             // Bisection on the sweep for the frequency where the amplitude ratio is 1/sqrt 2.
             let target = 0.5f64.sqrt();
             let (mut low, mut high) = (0.2 * bandwidth, 3.0 * bandwidth);
-            assert!(gain_at(&design, low) > target && gain_at(&design, high) < target);
+            assert!(gain_at(&design, MASS, |_, _| 0.0, low) > target && gain_at(&design, MASS, |_, _| 0.0, high) < target);
             for _ in 0..18 {
                 let mid = 0.5 * (low + high);
-                if gain_at(&design, mid) > target {
+                if gain_at(&design, MASS, |_, _| 0.0, mid) > target {
                     low = mid;
                 } else {
                     high = mid;
@@ -389,7 +441,7 @@ mod tests {
         assert!(((d.damping + d.speed_gain) - m * (2.0 * z * w + p)).abs() < 1e-9 * m * w);
         assert!((d.speed_gain * d.position_gain - m * (w * w + 2.0 * z * w * p)).abs() < 1e-9 * m * w * w);
         assert!((d.speed_gain * d.integral_gain - m * p * w * w).abs() < 1e-9 * m * w * w * p);
-        assert!((p - w / 4.0).abs() < 1e-12);
+        assert!((p - w * INTEGRATOR_POLE_FRACTION).abs() < 1e-12);
         // 8 Hz at zeta 0.8: w_n = 2 pi 8 / sqrt(1 - 1.28 + sqrt(0.0784 + 1)) = 57.72 rad/s.
         assert!((w - 2.0 * std::f64::consts::PI * 8.0 / (-0.28f64 + 1.0784f64.sqrt()).sqrt()).abs() < 1e-12);
         assert!((w - 57.72).abs() < 0.01, "{w}");
@@ -406,7 +458,7 @@ mod tests {
         let start = Closed::from([x0, 0.0, x0, 0.0, 0.0]);
         for (name, load) in [("constant", Box::new(|_: f64, _: f64| -3000.0) as Box<dyn Fn(f64, f64) -> f64>), ("spring", Box::new(|_: f64, x: f64| -2.5e5 * x - 800.0))] {
             let mut peak: f64 = 0.0;
-            let end = simulate(&design, start, |_| x0, &load, |_| f64::INFINITY, false, (1e-4, 3.0), |_, _, out| peak = peak.max(out.tracking_error.abs()));
+            let end = simulate(&design, design.mass, start, |_| x0, &load, |_| f64::INFINITY, false, (1e-4, 3.0), |_, _, out| peak = peak.max(out.tracking_error.abs()));
             let error = x0 - end[0];
             assert!(error.abs() < 1e-12, "{name}: steady error {error} m after 3 s (peak {peak} m)");
             // The integrator carries the load: K_v K_i q = -F_load.
@@ -417,7 +469,7 @@ mod tests {
         }
         // Started from `start`, a loaded rack at rest on its command does not move at all.
         let held = design.start(x0, 0.0, -3000.0);
-        let end = simulate(&design, Closed::from([x0, 0.0, held[0], held[1], held[2]]), |_| x0, |_, _| -3000.0, |_| f64::INFINITY, false, (1e-4, 0.5), |_, _, _| {});
+        let end = simulate(&design, design.mass, Closed::from([x0, 0.0, held[0], held[1], held[2]]), |_| x0, |_, _| -3000.0, |_| f64::INFINITY, false, (1e-4, 0.5), |_, _, _| {});
         assert!((end[0] - x0).abs() < 1e-15 && end[1].abs() < 1e-12, "{end:?}");
         // Taking over a moving, loaded rack (the clutch opening mid-turn): from there the
         // designed second order toward the command, in closed form.
@@ -425,7 +477,7 @@ mod tests {
         let taken = design.start(x1, v1, -3000.0);
         let (w, zeta) = (design.natural_frequency, design.damping_ratio);
         let mut worst: f64 = 0.0;
-        simulate(&design, Closed::from([x1, v1, taken[0], taken[1], taken[2]]), |_| command, |_, _| -3000.0, |_| f64::INFINITY, false, (1e-4, 0.5), |t, y, _| {
+        simulate(&design, design.mass, Closed::from([x1, v1, taken[0], taken[1], taken[2]]), |_| command, |_, _| -3000.0, |_| f64::INFINITY, false, (1e-4, 0.5), |t, y, _| {
             worst = worst.max((y[0] - second_order_from(w, zeta, command, (x1, v1), t)).abs());
         });
         assert!(worst < 1e-12, "{worst}");
@@ -455,7 +507,7 @@ mod tests {
         let mut all_saturated = true;
         let mut at_release = None;
         let (mut overshoot, mut worst): (f64, f64) = (0.0, 0.0);
-        simulate(&design, Closed::zeros(), |_| step, |_, _| 0.0, limit, false, (h, 1.5), |t, y, out| {
+        simulate(&design, design.mass, Closed::zeros(), |_| step, |_, _| 0.0, limit, false, (h, 1.5), |t, y, out| {
             if t < release - 0.5 * h {
                 smallest_error = smallest_error.min(out.tracking_error);
                 integral = integral.max(y[4].abs());
@@ -487,7 +539,7 @@ mod tests {
         // the command without steady error or overshoot.
         let mut most: f64 = 0.0;
         let mut saturated_for = 0.0;
-        let end = simulate(&design, Closed::zeros(), |_| step, |_, _| -1000.0, |_| 3000.0, false, (h, 4.0), |_, y, out| {
+        let end = simulate(&design, design.mass, Closed::zeros(), |_| step, |_, _| -1000.0, |_| 3000.0, false, (h, 4.0), |_, y, out| {
             most = most.max(y[0]);
             if out.saturated {
                 saturated_for += h;
@@ -500,7 +552,7 @@ mod tests {
         // A load beyond the limit: the rack is pushed away, the error grows, the integrator
         // does not follow it.
         let mut q_most: f64 = 0.0;
-        simulate(&design, Closed::zeros(), |_| 0.0, |_, _| -5000.0, |_| 3000.0, false, (h, 1.0), |_, y, out| {
+        simulate(&design, design.mass, Closed::zeros(), |_| 0.0, |_, _| -5000.0, |_| 3000.0, false, (h, 1.0), |_, y, out| {
             assert!(out.saturated || y[0].abs() < 1e-3);
             q_most = q_most.max(y[4].abs());
         });
