@@ -5,7 +5,7 @@
 
 use nalgebra::{Vector2, Vector4};
 
-use crate::model::assist::AtSpeed;
+use crate::model::assist::{AssistLocation, AtSpeed};
 use crate::model::cardan::CardanKinematics;
 use crate::model::integrator::{rk4_step, substeps};
 use crate::model::motor::MotorGear;
@@ -192,7 +192,7 @@ impl SteeringSystem {
         let column = if self.assist.is_some() { slot::COLUMN_ANGLE } else { slot::WHEEL_ANGLE };
         for k in 0..n {
             let t0 = k as f64 * h;
-            let bristles = SubstepAnchors::of(self, &y, &self.shaft_at(y[column]), moments);
+            let bristles = SubstepAnchors::of(self, &y, &self.driven_shaft_joints(y[column]), moments);
             y = rk4_step(&y, h, |tau, y| {
                 let t = t0 + tau;
                 let kin = self.shaft_at(y[column]);
@@ -213,7 +213,7 @@ impl SteeringSystem {
             });
             // The bristles where the substep ends (the column's is the steering wheel's
             // without assist).
-            let kin = self.shaft_at(y[column]);
+            let kin = self.driven_shaft_joints(y[column]);
             let end = bristles.friction.at(self, y[column], y[slot::RACK_POSITION], self.gear_angle(&y, &kin));
             (y[slot::COLUMN_BRISTLE], y[slot::RACK_BRISTLE], y[slot::GEAR_BRISTLE]) = (end.column, end.rack, end.gear);
         }
@@ -224,6 +224,18 @@ impl SteeringSystem {
         }
         self.settle_dependents(&mut y);
         State::from_vector(&y)
+    }
+
+    /// The Cardan joints' kinematics at lower-column angle `theta_c` where the driven shaft
+    /// needs them (pinion assist: the output shaft), zeros elsewhere: what the gear's angle
+    /// and a rigid rotor read of the joints outside the equations, which then cost no
+    /// lookup (two a substep with the assist at the column or the rack).
+    #[inline]
+    fn driven_shaft_joints(&self, column_angle: f64) -> CardanKinematics {
+        match self.assist.as_ref().map(|law| law.location) {
+            Some(AssistLocation::Pinion) => self.shaft_at(column_angle),
+            _ => CardanKinematics { intermediate_angle: 0.0, output_angle: 0.0, ratio: 0.0 },
+        }
     }
 
     /// Sets the entries of the full state that are no states of their own here to what they
@@ -242,7 +254,7 @@ impl SteeringSystem {
             y[slot::SENSOR] = 0.0;
         }
         if self.motor.is_none_or(|m| m.gear == MotorGear::Rigid) {
-            let kin = self.shaft_at(y[slot::COLUMN_ANGLE]);
+            let kin = self.driven_shaft_joints(y[slot::COLUMN_ANGLE]);
             (y[slot::MOTOR_ANGLE], y[slot::MOTOR_SPEED]) = self.rotor_of(y, &kin);
         }
         if self.motor.is_none() {
