@@ -32,6 +32,39 @@ pub struct BoostMap {
     torques: Vec<f64>,
     /// Assist torques, N.m, row by row: `cells[i * speeds.len() + j]` at `torques[i]`, `speeds[j]`.
     cells: Vec<f64>,
+    /// Where to start looking for a torque's segment (derived from `torques`).
+    grid: TorqueGrid,
+}
+
+/// A uniform grid over the torques, about as fine as their closest pair, that puts the
+/// search for a torque's segment next to it: `start[k]` is the segment of the torque `k /
+/// per_unit`, from which the segment of any torque in grid cell `k` is a comparison or two
+/// away (the assist's lookup runs at every evaluation of the equations, a binary search
+/// over the breakpoints took a fifth of it).
+#[derive(Debug, Clone, PartialEq)]
+struct TorqueGrid {
+    per_unit: f64,
+    start: Vec<usize>,
+}
+
+/// The most cells a [`TorqueGrid`] has (a map with a very close pair of torques gets a
+/// coarser grid and walks a little further from its start).
+const MOST_GRID_CELLS: usize = 1024;
+
+impl TorqueGrid {
+    fn of(torques: &[f64]) -> Self {
+        let last = torques.len() - 1;
+        let closest = torques.windows(2).map(|pair| pair[1] - pair[0]).fold(f64::INFINITY, f64::min);
+        let cells = (torques[last] / closest).ceil().clamp(1.0, MOST_GRID_CELLS as f64);
+        let per_unit = cells / torques[last];
+        let start = (0..=cells as usize)
+            .map(|k| {
+                let x = k as f64 / per_unit;
+                torques.partition_point(|&b| b <= x).saturating_sub(1).min(last - 1)
+            })
+            .collect();
+        TorqueGrid { per_unit, start }
+    }
 }
 
 /// Why a text is not a boost map, and where: the row and the column as a spreadsheet shows
@@ -152,7 +185,8 @@ impl BoostMap {
             rows.push(line.row);
         }
         breakpoints(&torques, "torque", "N.m", true, None)?;
-        let map = BoostMap { speeds: speeds.iter().map(|s| s.0).collect(), torques: torques.iter().map(|t| t.0).collect(), cells };
+        let torques: Vec<f64> = torques.iter().map(|t| t.0).collect();
+        let map = BoostMap { speeds: speeds.iter().map(|s| s.0).collect(), grid: TorqueGrid::of(&torques), torques, cells };
         map.check_cells(&rows)?;
         Ok(map)
     }
@@ -216,9 +250,36 @@ impl BoostMap {
     /// `at`: bilinear in the cell, held beyond the table's ends, N.m.
     #[inline]
     pub fn assist<T: Real>(&self, torque: T, at: &SpeedCell<T>) -> T {
-        let (i, u) = segment(&self.torques, torque);
-        let along = |j: usize| (T::from(1.0) - u) * self.cell(i, j) + u * self.cell(i + 1, j);
-        along(at.index) * (T::from(1.0) - at.weight) + along(at.index + 1) * at.weight
+        let (i, u) = self.torque_segment(torque);
+        // The cell's corners, rows i and i + 1 at columns j and j + 1.
+        let (n, j) = (self.speeds.len(), at.index);
+        let (low, high) = (&self.cells[i * n + j..i * n + j + 2], &self.cells[(i + 1) * n + j..(i + 1) * n + j + 2]);
+        let along = |k: usize| (T::from(1.0) - u) * low[k] + u * high[k];
+        along(0) * (T::from(1.0) - at.weight) + along(1) * at.weight
+    }
+
+    /// [`segment`] of `torque` among the torques, from its place on the grid: the same
+    /// segment and fraction, without the binary search.
+    #[inline]
+    fn torque_segment<T: Real>(&self, torque: T) -> (usize, T) {
+        let (t, last) = (&self.torques, self.torques.len() - 1);
+        if torque.no_more_than(T::from(t[0])) {
+            return (0, T::from(0.0));
+        }
+        if T::from(t[last]).no_more_than(torque) {
+            return (last - 1, T::from(1.0));
+        }
+        // Strictly inside: the last breakpoint at or below the torque (as `segment` finds it),
+        // from the grid's guess either way (a NaN stays in the first segment, as there).
+        let x = torque.re();
+        let mut i = self.grid.start[((x * self.grid.per_unit) as u32 as usize).min(self.grid.start.len() - 1)];
+        while i > 0 && t[i] > x {
+            i -= 1;
+        }
+        while i + 1 < last && t[i + 1] <= x {
+            i += 1;
+        }
+        (i, (torque - t[i]) / (t[i + 1] - t[i]))
     }
 
     /// The steepest rise of the assist with the torque anywhere in the map (N.m per N.m):
@@ -325,6 +386,35 @@ T_tb/V, 0, 10, 30
         assert!((inside.eps - 3.0).abs() < 1e-12, "the slope of the first segment: {}", inside.eps);
         let along_speed = map.assist(Dual64::from(2.0), &map.at_speed(dual(20.0)));
         assert!((along_speed.eps - (2.0 - 3.6) / 20.0).abs() < 1e-15, "{}", along_speed.eps);
+    }
+
+    /// The grid finds the segment and fraction `segment` finds, bit for bit: at every
+    /// breakpoint, next to it either way and between, in the featured preset's map and in
+    /// one with a very close pair of torques (a coarse grid), dual numbers too.
+    #[test]
+    fn the_grid_finds_the_segments_the_search_does() {
+        let column_eps = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/resources/boost/column-eps.csv")).unwrap();
+        let close = "v,0,10\n0,0,0\n1e-9,1,1\n0.3,2,2\n7,3,3\n7.000000001,4,4\n1000,5,5\n";
+        for text in [MAP, &column_eps[..], close] {
+            let map = BoostMap::parse(text).unwrap();
+            let mut xs = vec![f64::NAN, -1.0, 0.0, 1e300];
+            for &b in map.torques() {
+                // The neighbours of a breakpoint (all are at or above 0).
+                let (up, down) = (f64::from_bits(b.to_bits() + 1), f64::from_bits(b.to_bits().saturating_sub(1)));
+                xs.extend([b, up, down, b * 1.001, b * 0.999, b + 1e-3]);
+            }
+            for w in map.torques().windows(2) {
+                xs.extend((1..20).map(|k| w[0] + (w[1] - w[0]) * k as f64 / 20.0));
+            }
+            for x in xs {
+                let (i, u) = map.torque_segment(x);
+                let (j, v) = segment(map.torques(), x);
+                assert!(i == j && u.to_bits() == v.to_bits(), "{x:e}: ({i}, {u:e}) vs ({j}, {v:e})");
+                let (i, u) = map.torque_segment(Dual64::new(x, -1.0));
+                let (j, v) = segment(map.torques(), Dual64::new(x, -1.0));
+                assert!(i == j && u.re.to_bits() == v.re.to_bits() && u.eps.to_bits() == v.eps.to_bits(), "{x:e} dual");
+            }
+        }
     }
 
     #[test]
