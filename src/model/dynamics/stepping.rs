@@ -316,4 +316,107 @@ mod tests {
             }
         }
     }
+
+    /// The benches' swept sine (benches/do_step.rs: 25 deg, 0.2 Hz rising by 0.18 Hz/s) in
+    /// angle input at 1 ms for 10 s from rest, with `loads`: the state after every step.
+    fn swept_sine(system: &SteeringSystem, loads: &Loads) -> Vec<State> {
+        let h = 1e-3;
+        let mut state = system.rest_state(0.0, loads).unwrap();
+        (0..10_000)
+            .map(|k| {
+                let t = k as f64 * h;
+                let phase = std::f64::consts::TAU * (0.2 * t + 0.09 * t * t);
+                let amplitude = 25f64.to_radians();
+                let rate = amplitude * phase.cos() * std::f64::consts::TAU * (0.2 + 0.18 * t);
+                state = system.step(&state, Drive::Angle { angle: amplitude * phase.sin(), speed: rate, acceleration: 0.0 }, loads, h).unwrap();
+                state
+            })
+            .collect()
+    }
+
+    /// Every entry of each state, in the order of the full state vector.
+    fn entries(states: &[State]) -> Vec<[f64; slot::FULL]> {
+        states.iter().map(|s| s.to_vector().into()).collect()
+    }
+
+    /// The featured instance of the benches (benches/common/featured.rs: column assist with
+    /// the column-EPS preset's boost map at 80 km/h, frictions, a variable-ratio rack, the
+    /// whole actuator), tabulated as the FMU steps it.
+    fn featured() -> (SteeringSystem, Loads) {
+        let mut p = Parameters::default();
+        p.assist_type = 1.0;
+        for (name, value) in [
+            ("column.frictionTorque", 0.5),
+            ("rack.frictionForce", 250.0),
+            ("assist.activeDamping", 0.3),
+            ("assist.activeReturn", 2.0),
+            ("gear.pinionRadiusEnd", 0.0065),
+            ("vehicle.speed", 80.0 / 3.6),
+            ("motor.gearStiffness", 3000.0),
+            ("motor.gearLash", 0.002),
+            ("motor.gearFriction", 0.2),
+            ("motor.gearEfficiency", 0.9),
+            ("torqueSensor.timeConstant", 0.002),
+            ("assist.torqueDerivativeTime", 0.01),
+            ("torsionBar.damping", 0.05),
+            ("gear.lash", 0.002),
+        ] {
+            match crate::model::ParameterId::ALL.iter().find(|id| id.name() == name) {
+                Some(&id) => *p.field_mut(id) = value,
+                None => assert_eq!(name, "vehicle.speed", "a parameter"),
+            }
+        }
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/resources/boost/column-eps.csv")).unwrap();
+        let map = std::sync::Arc::new(crate::model::BoostMap::parse(&text).unwrap());
+        let system = SteeringSystem::build_with_map(&p, Some(map)).unwrap().tabulated();
+        (system, Loads { vehicle_speed: 80.0 / 3.6, ..Loads::default() })
+    }
+
+    /// What the stepping's cost may not change (issue 16): over the benches' swept sine the
+    /// manual default steps bit for bit as it did (a digest of every entry of every step's
+    /// state), the featured instance within 1e-12 of each entry's largest magnitude over
+    /// the run, at every second, of the states recorded before its cost was cut. With
+    /// STEERING_PRINT_REFERENCE set it prints both, to record them anew after a change of
+    /// the physics.
+    #[test]
+    // Recorded on x86_64 Linux (its libm's sin and cos enter the kinematics).
+    #[cfg_attr(not(all(target_os = "linux", target_arch = "x86_64")), ignore)]
+    fn the_benches_runs_step_as_recorded() {
+        let manual = SteeringSystem::build(&Parameters::default()).unwrap().tabulated();
+        let digest = entries(&swept_sine(&manual, &Loads::default()))
+            .iter()
+            .flatten()
+            .fold(0xcbf2_9ce4_8422_2325u64, |hash, x| (hash ^ x.to_bits()).wrapping_mul(0x0100_0000_01b3));
+        let (system, loads) = featured();
+        assert_eq!(system.max_internal_step(), 1e-3, "one internal step per communication step");
+        let run = entries(&swept_sine(&system, &loads));
+        let seconds: Vec<[f64; slot::FULL]> = run.iter().skip(999).step_by(1000).copied().collect();
+        if std::env::var_os("STEERING_PRINT_REFERENCE").is_some() {
+            println!("const MANUAL_DIGEST: u64 = {digest:#018x};");
+            println!("const FEATURED_SECONDS: [[f64; slot::FULL]; 10] = {seconds:?};");
+        }
+        assert_eq!(digest, MANUAL_DIGEST, "the manual default's states changed");
+        for i in 0..slot::FULL {
+            let scale = run.iter().map(|x| x[i].abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+            for (k, (now, then)) in seconds.iter().zip(&FEATURED_SECONDS).enumerate() {
+                let error = (now[i] - then[i]).abs() / scale;
+                assert!(error <= 1e-12, "featured, entry {i} at {} s: {:e} vs {:e} (relative {error:e})", k + 1, now[i], then[i]);
+            }
+        }
+    }
+
+    /// Recorded at the commit before issue 16's work (and again from main's stepping: the same).
+    const MANUAL_DIGEST: u64 = 0xefbd6b375a476661;
+    const FEATURED_SECONDS: [[f64; slot::FULL]; 10] = [
+        [0.4226253963607681, -0.25655203552485073, 0.41863369722331767, -0.16096545596369463, 0.003751219927776981, -0.0006696666330437119, -0.43678292819374065, 9.238436979748297, -3.545479083751043, 0.48203647471118455, -0.0002499999981417567, 0.00010452558574836757, -0.000988328855692477],
+        [-0.43547402066036534, 0.09098021881415583, -0.4262473323870741, 0.0303509184112987, -0.003573589931155796, 0.00017849660622253966, -0.33183900648222503, -9.408059536660243, 1.0115635082323466, -1.0742687694800017, -5.1763478009086766e-5, -0.00012382748208352343, -0.0007537539414702579],
+        [0.23380129141628514, -1.7074443314140106, 0.25615709337482556, -1.7412291794663393, 0.0025657594755895932, -0.016307513293401823, -4.962166885101939, 5.607819026899267, -38.31778256749945, -2.5785804617502777, -0.00025, -0.00012499069385358904, -0.001],
+        [0.4354785662210644, 0.17288536085535372, 0.43056769350870355, 0.27956165835809477, 0.0038376086968271187, 0.002831868176064112, -0.49821624213344257, 9.508072896377316, 6.225523962096378, 0.5919909097917953, 0.00025, 0.00012499999999999992, 0.001],
+        [0.43634273101780574, 0.020837826582539812, 0.4372422317366782, 0.2221718119362355, 0.0039023566843494127, 0.002352966097351479, -1.100285580487868, 9.658217119399874, 5.029919546535175, -0.0538562777354429, 0.00025, 0.00012499999999999995, 0.001],
+        [0.16063013045316532, -3.2518133889377343, 0.19868605720371194, -3.421618058072483, 0.0020509257160572533, -0.031813198245822016, -9.436901794326515, 4.395436308668662, -75.3209801590754, -4.411605165827638, -0.00025, -0.0001249999583322426, -0.001],
+        [-0.4057087221591627, 1.4391054842044344, -0.43576789942902294, 1.1692387506040522, -0.00374590620950238, 0.004103326465924277, 8.367081919193737, -9.628318683762144, 25.988538620209262, 3.387500730327072, 0.00025, -5.2441212103637735e-5, 0.0009999999909342278],
+        [0.3362179287559631, -2.82979760483516, 0.3829483833131227, -2.540454032589184, 0.0037635898845958114, -0.01963223445156444, -13.390783117945372, 8.452075691028815, -56.13692874656307, -5.298523600571463, -0.00025, -0.00011372271814853542, -0.001],
+        [0.23381343609323688, 4.242762945056771, 0.2141811153954191, 4.637734798480943, 0.0017493313579021292, 0.04293559511144692, 1.9747314946746795, 4.7412271234695975, 104.60281370344933, 2.3389187750240916, 0.00025, 0.00012499999999999998, 0.001],
+        [-5.35296637515191e-7, 5.482187230265659, -0.052336261262150574, 6.160214618403965, -0.0007272292073627312, 0.05552023784787815, 12.59319955066204, -1.1857176097236906, 135.79744047043621, 6.168479659532623, 0.00025, 0.00012499999999901763, 0.001],
+    ];
 }
