@@ -67,6 +67,15 @@ impl Anchors {
     }
 }
 
+impl Anchors {
+    /// The bristle deflections at the anchors themselves ([`Self::at`] where nothing has
+    /// moved since).
+    #[inline]
+    fn bristles(&self) -> Bristles<f64> {
+        Bristles { column: self.column_bristle, rack: self.rack_bristle, gear: self.gear_bristle }
+    }
+}
+
 impl SubstepAnchors {
     /// The anchors of the state `y` (full state vector) with the joints at `kin`.
     fn of(system: &SteeringSystem, y: &Full<f64>, kin: &CardanKinematics, loads: &Loads) -> Self {
@@ -208,7 +217,12 @@ impl SteeringSystem {
                 };
                 let external = moments.external_assist + moments.external_assist_rate * t;
                 let actions = Actions { driver, path_acceleration, moments: moments.at(t), external, speed };
-                let deflected = bristles.friction.at(self, y[column], y[slot::RACK_POSITION], self.gear_angle(y, &kin));
+                // At the substep's start the state is the anchors' own: the deflections are theirs.
+                let deflected = if tau == 0.0 {
+                    bristles.friction.bristles()
+                } else {
+                    bristles.friction.at(self, y[column], y[slot::RACK_POSITION], self.gear_angle(y, &kin))
+                };
                 self.balance(y, &kin, &self.rack_terms_at(y[slot::RACK_POSITION]), &deflected, &actions).rates
             });
             // The bristles where the substep ends (the column's is the steering wheel's
