@@ -132,7 +132,7 @@ impl AssistLaw {
     }
 
     /// [`Self::demand`] with the speed factors known (they hold over a step).
-    #[inline]
+    #[inline(always)]
     pub fn demand_at<T: Real>(&self, at: &AtSpeed<T>, i: &AssistInputs<T>) -> T {
         let t = i.torsion_bar_torque;
         let magnitude = match &self.boost {

@@ -57,7 +57,7 @@ struct SubstepAnchors {
 impl Anchors {
     /// The bristle deflections at column angle `theta_c`, rack position `s` and motor gear
     /// angle `gear_angle`: the exact map of the displacement since the anchor.
-    #[inline]
+    #[inline(always)]
     pub(in crate::model) fn at<T: Real>(&self, system: &SteeringSystem, theta_c: T, s: T, gear_angle: T) -> Bristles<T> {
         Bristles {
             column: system.column_friction.deflect(T::from(self.column_bristle), theta_c - self.column_angle),
