@@ -33,7 +33,7 @@ pub struct BoostMap {
     /// Assist torques, N.m, row by row: `cells[i * speeds.len() + j]` at `torques[i]`, `speeds[j]`.
     cells: Vec<f64>,
     /// Where to start looking for a torque's segment (derived from `torques`).
-    grid: TorqueGrid,
+    torque_grid: TorqueGrid,
 }
 
 /// A uniform grid over the torques, about as fine as their closest pair, that puts the
@@ -186,7 +186,7 @@ impl BoostMap {
         }
         breakpoints(&torques, "torque", "N.m", true, None)?;
         let torques: Vec<f64> = torques.iter().map(|t| t.0).collect();
-        let map = BoostMap { speeds: speeds.iter().map(|s| s.0).collect(), grid: TorqueGrid::of(&torques), torques, cells };
+        let map = BoostMap { speeds: speeds.iter().map(|s| s.0).collect(), torque_grid: TorqueGrid::of(&torques), torques, cells };
         map.check_cells(&rows)?;
         Ok(map)
     }
@@ -272,7 +272,7 @@ impl BoostMap {
         // Strictly inside: the last breakpoint at or below the torque (as `segment` finds it),
         // from the grid's guess either way (a NaN stays in the first segment, as there).
         let x = torque.re();
-        let mut i = self.grid.start[((x * self.grid.per_unit) as u32 as usize).min(self.grid.start.len() - 1)];
+        let mut i = self.torque_grid.start[((x * self.torque_grid.per_unit) as u32 as usize).min(self.torque_grid.start.len() - 1)];
         while i > 0 && t[i] > x {
             i -= 1;
         }
