@@ -11,7 +11,7 @@
 #![allow(dead_code)]
 
 use super::outputs::OutputId;
-use super::params::ParameterId;
+use super::params::{MotorId, MotorParameter, ParameterId};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
@@ -80,6 +80,9 @@ pub const UNITS: &[Unit] = &[
     Unit { name: "Hz", kg: 0, m: 0, s: -1, rad: 0, ampere: 0, display: &[] },
     Unit { name: "A", kg: 0, m: 0, s: 0, rad: 0, ampere: 1, display: &[] },
     Unit { name: "N.m/A", kg: 1, m: 2, s: -2, rad: 0, ampere: -1, display: &[] },
+    Unit { name: "1/s", kg: 0, m: 0, s: -1, rad: 0, ampere: 0, display: &[] },
+    Unit { name: "m.s", kg: 0, m: 1, s: 1, rad: 0, ampere: 0, display: &[] },
+    Unit { name: "rad.s2/m", kg: 0, m: -1, s: 2, rad: 1, ampere: 0, display: &[("deg/g", DEG * 9.80665)] },
 ];
 
 
@@ -93,6 +96,12 @@ pub enum InputId {
     MomentRight,
     VehicleSpeed,
     AssistTorqueExternal,
+    /// Steer-by-wire: the clutch back to the joints (Integer, 0 open, 1 closed).
+    Clutch,
+    /// Steer-by-wire: a host's mean road-wheel angle command (with `sbw.commandSource` 1).
+    RoadWheelAngleExternal,
+    /// Steer-by-wire: a host's feel torque for the hand-wheel motor (with `sbw.feelSource` 1).
+    FeelTorqueExternal,
 }
 
 /// What a variable is bound to: an input, a quantity of the model's outputs, a parameter
@@ -208,6 +217,32 @@ const fn parameter(
     }
 }
 
+/// A motor parameter row (DESIGN.md 9 and 11): the one description of each parameter of a
+/// motor, for either motor (`motor.*`, the assist or hand-wheel motor; `rackMotor.*`, the
+/// rack motor of steer-by-wire); name, start value and range are the physics core's.
+const fn motor_parameter(motor: MotorId, m: MotorParameter) -> Variable {
+    use MotorParameter::*;
+    let (unit, display_unit, description) = match m {
+        Inertia => ("kg.m2", None, "Rotor inertia J_m of the motor (seen at the shaft it drives as N^2 J_m)"),
+        Damping => ("N.m.s/rad", None, "Rotor damping c_m of the motor (seen at the shaft it drives as N^2 c_m)"),
+        Reduction => ("1", None,
+            "Reduction N of the motor's gear: rotor angle per angle of the shaft it drives (at the rack per pinion-equivalent angle s / r_p; greater than 0)"),
+        GearStiffness => ("N.m/rad", None,
+            "Stiffness of the motor's gear at the driven shaft; 0 = a rigid gear (the rotor turns with the shaft), above 0 the rotor is a body of its own"),
+        GearLash => ("rad", Some("deg"), "Free play of the motor's compliant gear at the driven shaft"),
+        GearFriction => ("N.m", None, "Friction T_0 of the motor's gear without load, at the driven shaft (event-free)"),
+        GearEfficiency => ("1", None,
+            "Forward efficiency eta of the motor's gear, in (0, 1]: its friction grows by (1 - eta) |N T_m| with the torque it carries"),
+        PeakTorque => ("N.m", None, "Peak torque of the motor (its current limit; greater than 0)"),
+        CornerSpeed => ("rad/s", None, "Rotor speed up to which the motor's peak torque is available (below the no-load speed)"),
+        NoLoadSpeed => ("rad/s", None,
+            "Rotor speed at which the supply leaves the motor no torque while it drives: its limit falls linearly from the corner speed to 0 here"),
+        TorqueConstant => ("N.m/A", None, "Torque constant k_t of the motor: the current is the torque over k_t (greater than 0)"),
+    };
+    let id = ParameterId::Motor(motor, m);
+    Variable { max: id.rule().max(), ..parameter(id, Variability::Tunable, unit, display_unit, description) }
+}
+
 /// An Integer parameter row (fixed): name, start value and range are the physics core's, as
 /// for [`parameter`].
 const fn integer_parameter(id: ParameterId, description: &'static str) -> Variable {
@@ -293,20 +328,38 @@ const DER_SW_SPEED: &[Var] = &[
     DriverMode, DriverSteeringWheelAngle, DriverSteeringWheelTorque,
 ];
 const DER_COLUMN_ANGLE: &[Var] = &[SteeringWheelSpeed, ColumnSpeed];
+// In steer-by-wire the hand-wheel motor's feel torque reads the rack force the rack motor
+// sees (the rack, its motor and its loop, the road-wheel command and the kingpin moments)
+// and the host's feel torque; the clutch switches between the two drive trains.
 const DER_WITH_ASSIST: &[Var] = &[
     SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity, AssistLaggedTorque,
-    MotorAngle, MotorSpeed, TorqueSensorLaggedTorque,
-    DriverMode, DriverSteeringWheelAngle, DriverSteeringWheelTorque, VehicleSpeed, AssistTorqueExternal,
+    MotorAngle, MotorSpeed, TorqueSensorLaggedTorque, RackMotorAngle, RackMotorSpeed, SbwRackLoopIntegral,
+    DriverMode, DriverSteeringWheelAngle, DriverSteeringWheelTorque, KingpinMomentLeft, KingpinMomentRight,
+    VehicleSpeed, AssistTorqueExternal, SbwClutch, SbwRoadWheelAngleExternal, SbwFeelTorqueExternal,
 ];
 const DER_RACK_VELOCITY: &[Var] = &[
     SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity, AssistLaggedTorque,
-    MotorAngle, MotorSpeed, TorqueSensorLaggedTorque,
+    MotorAngle, MotorSpeed, TorqueSensorLaggedTorque, RackMotorAngle, RackMotorSpeed, SbwRackLoopIntegral,
     DriverMode, DriverSteeringWheelAngle, DriverSteeringWheelTorque, KingpinMomentLeft, KingpinMomentRight,
-    VehicleSpeed, AssistTorqueExternal,
+    VehicleSpeed, AssistTorqueExternal, SbwClutch, SbwRoadWheelAngleExternal,
+];
+// The rack motor's rotor turns with the rack (a rigid gear) or on its own; the rack loop's
+// integral follows the tracking error (the command and the rack).
+const DER_RACK_MOTOR_ANGLE: &[Var] = &[RackVelocity, RackMotorSpeed];
+const DER_RACK_LOOP: &[Var] = &[
+    SteeringWheelAngle, SteeringWheelSpeed, RackPosition, RackVelocity, RackMotorAngle, RackMotorSpeed, SbwRackLoopIntegral,
+    DriverMode, DriverSteeringWheelAngle, VehicleSpeed, SbwClutch, SbwRoadWheelAngleExternal,
+];
+/// The road-wheel command follows the steering-wheel angle input at once (angle mode), the
+/// speed (the law's schedule) and the host's command; the rack loop's outputs the rack too.
+const COMMAND_INPUTS: &[Var] = &[DriverMode, DriverSteeringWheelAngle, VehicleSpeed, SbwClutch, SbwRoadWheelAngleExternal];
+const FEEL_INPUTS: &[Var] = &[
+    DriverMode, DriverSteeringWheelAngle, DriverSteeringWheelTorque, KingpinMomentLeft, KingpinMomentRight, VehicleSpeed,
+    AssistTorqueExternal, SbwClutch, SbwRoadWheelAngleExternal, SbwFeelTorqueExternal,
 ];
 // The rotor turns with the shaft it drives (a rigid gear: the column, the output shaft or
 // the rack) or on its own (a compliant gear); the sensor's filter follows the bar's twist.
-const DER_MOTOR_ANGLE: &[Var] = &[ColumnAngle, ColumnSpeed, RackVelocity, MotorSpeed];
+const DER_MOTOR_ANGLE: &[Var] = &[ColumnAngle, ColumnSpeed, RackVelocity, MotorSpeed, SbwClutch];
 const DER_SENSOR: &[Var] = &[SteeringWheelAngle, ColumnAngle, TorqueSensorLaggedTorque, DriverMode, DriverSteeringWheelAngle];
 
 variables! {
@@ -513,28 +566,17 @@ variables! {
     DriverAngleInterpolation => integer_parameter(ParameterId::AngleInterpolation,
         "Co-Simulation, angle input, a step without input derivatives: 1 = the steering wheel ramps from where it is to the value set, over the step (the rate a host that sends values only cannot send, one step late; never past the value), 0 = the value set is held over the step"),
     // The assist actuator: motor and gear, torque sensor, stops and lash (DESIGN.md 9).
-    MotorInertia => parameter(ParameterId::MotorInertia, Tunable, "kg.m2", None,
-        "Rotor inertia J_m of the assist motor (seen at the shaft it drives as N^2 J_m)"),
-    MotorDamping => parameter(ParameterId::MotorDamping, Tunable, "N.m.s/rad", None,
-        "Rotor damping c_m of the assist motor (seen at the shaft it drives as N^2 c_m)"),
-    MotorReduction => parameter(ParameterId::MotorReduction, Tunable, "1", None,
-        "Reduction N of the motor's gear: rotor angle per angle of the shaft it drives (for rack assist per pinion-equivalent angle s / r_p; greater than 0)"),
-    MotorGearStiffness => parameter(ParameterId::MotorGearStiffness, Tunable, "N.m/rad", None,
-        "Stiffness of the motor's gear at the driven shaft; 0 = a rigid gear (the rotor turns with the shaft), above 0 the rotor is a body of its own"),
-    MotorGearLash => parameter(ParameterId::MotorGearLash, Tunable, "rad", Some("deg"),
-        "Free play of the motor's compliant gear at the driven shaft"),
-    MotorGearFriction => parameter(ParameterId::MotorGearFriction, Tunable, "N.m", None,
-        "Friction T_0 of the motor's gear without load, at the driven shaft (event-free)"),
-    MotorGearEfficiency => Variable { max: Some(1.0), ..parameter(ParameterId::MotorGearEfficiency, Tunable, "1", None,
-        "Forward efficiency eta of the motor's gear, in (0, 1]: its friction grows by (1 - eta) |N T_m| with the torque it carries") },
-    MotorPeakTorque => parameter(ParameterId::MotorPeakTorque, Tunable, "N.m", None,
-        "Peak torque of the assist motor (its current limit; greater than 0)"),
-    MotorCornerSpeed => parameter(ParameterId::MotorCornerSpeed, Tunable, "rad/s", None,
-        "Rotor speed up to which the motor's peak torque is available (below motor.noLoadSpeed)"),
-    MotorNoLoadSpeed => parameter(ParameterId::MotorNoLoadSpeed, Tunable, "rad/s", None,
-        "Rotor speed at which the supply leaves the motor no torque while it drives: its limit falls linearly from motor.cornerSpeed to 0 here"),
-    MotorTorqueConstant => parameter(ParameterId::MotorTorqueConstant, Tunable, "N.m/A", None,
-        "Torque constant k_t of the assist motor: motor.current = motor.torque / k_t (greater than 0)"),
+    MotorInertia => motor_parameter(MotorId::Hand, MotorParameter::Inertia),
+    MotorDamping => motor_parameter(MotorId::Hand, MotorParameter::Damping),
+    MotorReduction => motor_parameter(MotorId::Hand, MotorParameter::Reduction),
+    MotorGearStiffness => motor_parameter(MotorId::Hand, MotorParameter::GearStiffness),
+    MotorGearLash => motor_parameter(MotorId::Hand, MotorParameter::GearLash),
+    MotorGearFriction => motor_parameter(MotorId::Hand, MotorParameter::GearFriction),
+    MotorGearEfficiency => motor_parameter(MotorId::Hand, MotorParameter::GearEfficiency),
+    MotorPeakTorque => motor_parameter(MotorId::Hand, MotorParameter::PeakTorque),
+    MotorCornerSpeed => motor_parameter(MotorId::Hand, MotorParameter::CornerSpeed),
+    MotorNoLoadSpeed => motor_parameter(MotorId::Hand, MotorParameter::NoLoadSpeed),
+    MotorTorqueConstant => motor_parameter(MotorId::Hand, MotorParameter::TorqueConstant),
     TorqueSensorTimeConstant => parameter(ParameterId::SensorTimeConstant, Tunable, "s", None,
         "Time constant of the torque sensor's first-order filter (0: none)"),
     AssistTorqueDerivativeTime => parameter(ParameterId::AssistTorqueDerivativeTime, Tunable, "s", None,
@@ -594,6 +636,110 @@ variables! {
         description: "Boost map: a CSV file, absolute or relative to the .fmu's resources folder (e.g. boost/column-eps.csv), read when set and checked when initialisation ends: first row the vehicle speeds (m/s), first column the torques the controller reads (N.m, from 0 up: the torque sensor's, with its derivative term), cells the assist torque (N.m) where the assist acts; bilinear, odd in torque, held beyond its ends. It replaces assist.gain, assist.deadband and the gain's reference speed (assist.referenceSpeed still schedules active damping and return); empty = the law",
         depends_on: &[],
     },
+    // Steer-by-wire (DESIGN.md 11): the architecture, the ratio law, the rack loop, the feel,
+    // the clutch and the rack motor. Appended: value references are positions.
+    SteeringArchitecture => integer_parameter(ParameterId::Architecture,
+        "Architecture: 0 mechanical (shaft and Cardan joints from the steering wheel to the rack), 1 steer-by-wire (the column cut: the ratio law drives the rack motor, the hand-wheel motor motor.* gives the feel, sbw.clutch joins the column to the joints)"),
+    SbwRatioLaw => integer_parameter(ParameterId::RatioLaw,
+        "Steer-by-wire ratio law: 0 constant (sbw.ratio), 1 speed-dependent (sbw.ratioLow to sbw.ratioHigh between sbw.speedLow and sbw.speedHigh), 2 constant yaw-rate gain (sbw.yawRateGain), 3 a map"),
+    SbwRatio => parameter(ParameterId::Ratio, Tunable, "1", None, "Steer-by-wire, law 0: steering-wheel angle over mean road-wheel angle (greater than 0)"),
+    SbwRatioLow => parameter(ParameterId::RatioLow, Tunable, "1", None, "Steer-by-wire, law 1: the ratio up to sbw.speedLow"),
+    SbwRatioHigh => parameter(ParameterId::RatioHigh, Tunable, "1", None, "Steer-by-wire, law 1: the ratio from sbw.speedHigh"),
+    SbwSpeedLow => parameter(ParameterId::SpeedLow, Tunable, "m/s", Some("km/h"), "Steer-by-wire, law 1: the speed up to which sbw.ratioLow holds (below sbw.speedHigh)"),
+    SbwSpeedHigh => parameter(ParameterId::SpeedHigh, Tunable, "m/s", Some("km/h"), "Steer-by-wire, law 1: the speed from which sbw.ratioHigh holds; a C1 blend between"),
+    SbwYawRateGain => parameter(ParameterId::YawRateGain, Tunable, "1/s", None,
+        "Steer-by-wire, law 2: the steady yaw-rate gain K_r to steering-wheel angle; i(V) = V / (K_r (L + K_us V^2)) within [sbw.ratioMin, sbw.ratioMax]"),
+    SbwWheelbase => parameter(ParameterId::Wheelbase, Tunable, "m", None, "Steer-by-wire, law 2: the wheelbase L of the single track"),
+    SbwUndersteerGradient => parameter(ParameterId::UndersteerGradient, Tunable, "rad.s2/m", None,
+        "Steer-by-wire, law 2: the understeer gradient K_us (delta = L / R + K_us a_y)"),
+    SbwRatioMin => parameter(ParameterId::RatioMin, Tunable, "1", None, "Steer-by-wire, law 2: the smallest ratio"),
+    SbwRatioMax => parameter(ParameterId::RatioMax, Tunable, "1", None, "Steer-by-wire, law 2: the largest ratio"),
+    SbwCommandSource => Variable { variability: Tunable, ..integer_parameter(ParameterId::CommandSource,
+        "Steer-by-wire: 0 the ratio law makes the road-wheel command, 1 the input sbw.roadWheelAngleExternal does (lane keeping, automated driving)") },
+    SbwRackBandwidth => parameter(ParameterId::RackBandwidth, Tunable, "Hz", None,
+        "Steer-by-wire: bandwidth (natural frequency) of the rack position loop, placed on the rack's effective mass with the rack motor's rotor"),
+    SbwRackDampingRatio => parameter(ParameterId::RackDampingRatio, Tunable, "1", None, "Steer-by-wire: damping ratio of the rack position loop"),
+    SbwFeelGain => parameter(ParameterId::FeelGain, Tunable, "1", None,
+        "Steer-by-wire: the feel's gain on the rack force the rack motor sees (times ds/d(theta_sw)) at standstill, scheduled with speed as assist.gain"),
+    SbwFeelDamping => parameter(ParameterId::FeelDamping, Tunable, "N.m.s/rad", None, "Steer-by-wire: the feel's damping of the steering wheel's speed"),
+    SbwFeelFriction => parameter(ParameterId::FeelFriction, Tunable, "N.m", None, "Steer-by-wire: the feel's friction level (event-free)"),
+    SbwFeelStiffness => parameter(ParameterId::FeelStiffness, Tunable, "N.m/rad", None, "Steer-by-wire: the feel's centring stiffness"),
+    SbwEndStopStiffness => parameter(ParameterId::EndStopStiffness, Tunable, "N.m/rad", None,
+        "Steer-by-wire: stiffness of the virtual end stop beyond the steering-wheel angle at which the ratio law reaches full rack travel"),
+    SbwFeelSource => Variable { variability: Tunable, ..integer_parameter(ParameterId::FeelSource,
+        "Steer-by-wire: 0 the feel law drives the hand-wheel motor, 1 the input sbw.feelTorqueExternal does") },
+    RackMotorInertia => motor_parameter(MotorId::Rack, MotorParameter::Inertia),
+    RackMotorDamping => motor_parameter(MotorId::Rack, MotorParameter::Damping),
+    RackMotorReduction => motor_parameter(MotorId::Rack, MotorParameter::Reduction),
+    RackMotorGearStiffness => motor_parameter(MotorId::Rack, MotorParameter::GearStiffness),
+    RackMotorGearLash => motor_parameter(MotorId::Rack, MotorParameter::GearLash),
+    RackMotorGearFriction => motor_parameter(MotorId::Rack, MotorParameter::GearFriction),
+    RackMotorGearEfficiency => motor_parameter(MotorId::Rack, MotorParameter::GearEfficiency),
+    RackMotorPeakTorque => motor_parameter(MotorId::Rack, MotorParameter::PeakTorque),
+    RackMotorCornerSpeed => motor_parameter(MotorId::Rack, MotorParameter::CornerSpeed),
+    RackMotorNoLoadSpeed => motor_parameter(MotorId::Rack, MotorParameter::NoLoadSpeed),
+    RackMotorTorqueConstant => motor_parameter(MotorId::Rack, MotorParameter::TorqueConstant),
+    SbwClutch => Variable {
+        var: UNSET,
+        role: Role::Input(InputId::Clutch),
+        name: "sbw.clutch",
+        kind: Kind::Integer,
+        causality: Causality::Input,
+        variability: Variability::Discrete,
+        unit: "",
+        display_unit: None,
+        start: Some(0.0),
+        min: Some(0.0),
+        max: Some(1.0),
+        description: "Steer-by-wire clutch: 0 open (steer-by-wire), 1 closed: the lower column joins the Cardan joints bumplessly (the joints take the offset the ratio law built up) and the hand-wheel motor assists as column EPS",
+        depends_on: &[],
+    },
+    SbwRoadWheelAngleExternal => input(InputId::RoadWheelAngleExternal, "sbw.roadWheelAngleExternal", "rad", Some("deg"),
+        "Steer-by-wire: a host's mean road-wheel angle command, used with sbw.commandSource 1"),
+    SbwFeelTorqueExternal => input(InputId::FeelTorqueExternal, "sbw.feelTorqueExternal", "N.m", None,
+        "Steer-by-wire: a host's torque for the hand-wheel motor at the column, used with sbw.feelSource 1 (positive steers left)"),
+    SbwRoadWheelAngleCommand => output(OutputId::RoadWheelAngleCommand, "sbw.roadWheelAngleCommand", "rad", Some("deg"), COMMAND_INPUTS,
+        "Steer-by-wire: the mean road-wheel angle commanded by the ratio law (or the host)"),
+    SbwRackPositionCommand => output(OutputId::RackPositionCommand, "sbw.rackPositionCommand", "m", Some("mm"), COMMAND_INPUTS,
+        "Steer-by-wire: the rack position of the command, through the linkage's exact inverse"),
+    SbwRackForceEstimate => output(OutputId::RackForceEstimate, "sbw.rackForceEstimate", "N", None, FEEL_INPUTS,
+        "Steer-by-wire: the rack force the rack motor sees, its torque through its reduction less its rotor's inertia"),
+    SbwRatioOutput => output(OutputId::ByWireRatio, "sbw.ratioActual", "1", None, COMMAND_INPUTS,
+        "Steer-by-wire: steering-wheel angle over mean road-wheel angle now (0 on centre; DESIGN.md 11 names it sbw.ratio, the name of law 0's parameter)"),
+    SbwTrackingError => output(OutputId::TrackingError, "sbw.trackingError", "m", Some("mm"), COMMAND_INPUTS,
+        "Steer-by-wire: rack position command less the rack position (a command the rack motor cannot follow shows here)"),
+    RackMotorAngle => output(OutputId::RackMotorAngle, "rackMotor.angle", "rad", Some("deg"), STATE_ONLY,
+        "Rotor angle of the rack motor (with a rigid gear the rack's pinion-equivalent angle times rackMotor.reduction; 0 without steer-by-wire)"),
+    RackMotorSpeed => output(OutputId::RackMotorSpeed, "rackMotor.speed", "rad/s", Some("deg/s"), STATE_ONLY, "Rotor speed of the rack motor"),
+    RackMotorTorque => output(OutputId::RackMotorTorque, "rackMotor.torque", "N.m", None, FEEL_INPUTS,
+        "Torque the rack motor delivers, within its peak torque and its supply's speed-dependent limit"),
+    RackMotorCurrent => output(OutputId::RackMotorCurrent, "rackMotor.current", "A", None, FEEL_INPUTS,
+        "Current of the rack motor, rackMotor.torque / rackMotor.torqueConstant"),
+    SbwFeelTorque => output(OutputId::FeelTorque, "sbw.feelTorque", "N.m", None, FEEL_INPUTS,
+        "Steer-by-wire: the torque the hand-wheel motor is asked for at the column (feel law or host), before its lag and envelope"),
+    SbwClutchOffset => output(OutputId::ClutchOffset, "sbw.clutchOffset", "rad", Some("deg"), &[SbwClutch],
+        "Steer-by-wire with the clutch closed: column angle less the Cardan joints' input angle, taken when the clutch closed (0 while open)"),
+    SbwRackLoopIntegral => Variable {
+        var: UNSET,
+        role: Role::State(12),
+        name: "sbw.rackLoopIntegral",
+        kind: Kind::Real,
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        unit: "m.s",
+        display_unit: None,
+        start: None,
+        min: None,
+        max: None,
+        description: "Steer-by-wire: the rack position loop's integral of the tracking error (with anti-windup), its continuous state",
+        depends_on: STATE_ONLY,
+    },
+    DerRackMotorAngle => derivative(10, "der(rackMotor.angle)", "rad/s", Some("deg/s"), DER_RACK_MOTOR_ANGLE,
+        "Derivative of the continuous state rackMotor.angle"),
+    DerRackMotorSpeed => derivative(11, "der(rackMotor.speed)", "rad/s2", Some("deg/s2"), DER_RACK_VELOCITY,
+        "Derivative of the continuous state rackMotor.speed: the rack motor rotor's angular acceleration"),
+    DerSbwRackLoopIntegral => derivative(12, "der(sbw.rackLoopIntegral)", "m", None, DER_RACK_LOOP,
+        "Derivative of the continuous state sbw.rackLoopIntegral"),
 }
 
 /// The start value of `assist.boostTable`: no map, the law of DESIGN.md 5.
@@ -611,15 +757,15 @@ impl Variable {
 
 /// The continuous state vector of Model Exchange, in the order of fmi2GetContinuousStates
 /// (and of ModelStructure's Derivatives): the variable each element is.
-pub const STATES: [Var; 10] = [
+pub const STATES: [Var; 13] = [
     SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity, AssistLaggedTorque,
-    MotorAngle, MotorSpeed, TorqueSensorLaggedTorque,
+    MotorAngle, MotorSpeed, TorqueSensorLaggedTorque, RackMotorAngle, RackMotorSpeed, SbwRackLoopIntegral,
 ];
 
 /// The derivative variable of each state, in the same order.
-pub const DERIVATIVES: [Var; 10] = [
+pub const DERIVATIVES: [Var; 13] = [
     DerSteeringWheelAngle, DerSteeringWheelSpeed, DerColumnAngle, DerColumnSpeed, DerRackPosition, DerRackVelocity, DerAssistTorque,
-    DerMotorAngle, DerMotorSpeed, DerTorqueSensorLaggedTorque,
+    DerMotorAngle, DerMotorSpeed, DerTorqueSensorLaggedTorque, DerRackMotorAngle, DerRackMotorSpeed, DerSbwRackLoopIntegral,
 ];
 
 /// FMI 3.0 declares the independent variable `time` as a variable of its own. It is not a

@@ -6,7 +6,7 @@
 //!   and outside the table's range.
 //! - `every_state_is_listed_before_its_derivative`: in both, as readers that resolve
 //!   `derivative` while they read need.
-//! - `states_and_derivatives`: the 10 continuous states in the decided order, each with
+//! - `states_and_derivatives`: the 13 continuous states in the decided order, each with
 //!   exactly one derivative, every `derivative` attribute pointing at a state, and the
 //!   Model Exchange ModelStructure listing every derivative.
 //! - `dependencies_reference_knowns`: Outputs and Derivatives depend on inputs and states
@@ -36,7 +36,7 @@ use quick_xml::{Reader, XmlVersion};
 const FMI2: &str = include_str!(concat!(env!("OUT_DIR"), "/modelDescription.xml"));
 const FMI3: &str = include_str!(concat!(env!("OUT_DIR"), "/modelDescription-fmi3.xml"));
 
-const STATES: [&str; 10] = [
+const STATES: [&str; 13] = [
     "steeringWheel.angle",
     "steeringWheel.speed",
     "column.angle",
@@ -47,6 +47,9 @@ const STATES: [&str; 10] = [
     "motor.angle",
     "motor.speed",
     "torqueSensor.laggedTorque",
+    "rackMotor.angle",
+    "rackMotor.speed",
+    "sbw.rackLoopIntegral",
 ];
 
 #[derive(Debug, Clone)]
@@ -392,6 +395,9 @@ fn derivative_dependencies_are_the_decided_ones() {
     let inputs = ["driver.mode", "driver.steeringWheelAngle", "driver.steeringWheelTorque"];
     let assist = ["vehicle.speed", "assist.torqueExternal"];
     let moments = ["kingpin.momentLeft", "kingpin.momentRight"];
+    // Steer-by-wire: the clutch, the host's command, the host's feel torque.
+    let road = ["sbw.clutch", "sbw.roadWheelAngleExternal"];
+    let feel = ["sbw.feelTorqueExternal"];
     let all = |extra: &[&[&str]]| -> BTreeSet<String> {
         let mut s = set(&STATES);
         for list in extra {
@@ -407,16 +413,26 @@ fn derivative_dependencies_are_the_decided_ones() {
             s
         }),
         ("der(column.angle)", set(&["steeringWheel.speed", "column.speed"])),
-        ("der(column.speed)", all(&[&inputs, &assist])),
+        // In steer-by-wire the column's motor gives the feel of the rack force the rack motor
+        // sees: the column sees the rack's loads and command too.
+        ("der(column.speed)", all(&[&inputs, &moments, &assist, &road, &feel])),
         ("der(rack.position)", set(&["rack.velocity"])),
-        ("der(rack.velocity)", all(&[&inputs, &moments, &assist])),
-        ("der(assist.laggedTorque)", all(&[&inputs, &assist])),
+        ("der(rack.velocity)", all(&[&inputs, &moments, &assist, &road])),
+        ("der(assist.laggedTorque)", all(&[&inputs, &moments, &assist, &road, &feel])),
         // The rotor turns with the shaft it drives (column, output shaft or rack) or on its
         // own; it is driven by everything the column and the rack see.
-        ("der(motor.angle)", set(&["column.angle", "column.speed", "rack.velocity", "motor.speed"])),
-        ("der(motor.speed)", all(&[&inputs, &moments, &assist])),
+        ("der(motor.angle)", set(&["column.angle", "column.speed", "rack.velocity", "motor.speed", "sbw.clutch"])),
+        ("der(motor.speed)", all(&[&inputs, &moments, &assist, &road])),
         // The sensor's filter follows the bar's twist (the angle input in angle mode).
         ("der(torqueSensor.laggedTorque)", set(&["steeringWheel.angle", "column.angle", "torqueSensor.laggedTorque", "driver.mode", "driver.steeringWheelAngle"])),
+        // Steer-by-wire: the rack motor's rotor with the rack or on its own; the loop's
+        // integral follows the command (the steering wheel, the speed, the host) and the rack.
+        ("der(rackMotor.angle)", set(&["rack.velocity", "rackMotor.speed"])),
+        ("der(rackMotor.speed)", all(&[&inputs, &moments, &assist, &road])),
+        ("der(sbw.rackLoopIntegral)", set(&[
+            "steeringWheel.angle", "steeringWheel.speed", "rack.position", "rack.velocity", "rackMotor.angle", "rackMotor.speed",
+            "sbw.rackLoopIntegral", "driver.mode", "driver.steeringWheelAngle", "vehicle.speed", "sbw.clutch", "sbw.roadWheelAngleExternal",
+        ])),
     ];
     for m in [Model::fmi2(), Model::fmi3()] {
         let got = m.named(&m.md.derivatives);

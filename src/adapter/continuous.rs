@@ -22,7 +22,9 @@ pub const STATES: usize = CONTINUOUS_STATES;
 /// Typical magnitudes of the states, for the solver's error weights: rad, rad/s, rad,
 /// rad/s, m, m/s, N.m, then the rotor (rad and rad/s at the rotor: some twenty times the
 /// column's) and the sensor (N.m).
-const NOMINALS: [f64; STATES] = [1.0, 1.0, 1.0, 1.0, 0.01, 0.1, 1.0, 20.0, 20.0, 1.0];
+/// Then steer-by-wire's rack motor's rotor (rad, rad/s: some 2500 times the rack's metres)
+/// and the rack loop's integral (m.s).
+const NOMINALS: [f64; STATES] = [1.0, 1.0, 1.0, 1.0, 0.01, 0.1, 1.0, 20.0, 20.0, 1.0, 20.0, 20.0, 1e-3];
 
 impl Simulation {
     /// The built system; Model Exchange calls come only after initialisation.
@@ -43,6 +45,9 @@ impl Simulation {
         Loads {
             vehicle_speed: self.inputs.vehicle_speed,
             external_assist: self.inputs.external_assist,
+            clutch: self.inputs.clutch,
+            road_wheel_angle_external: self.inputs.road_wheel_angle_external,
+            feel_torque_external: self.inputs.feel_torque_external,
             ..Loads::new(self.inputs.moment_left, self.inputs.moment_right)
         }
     }
@@ -183,6 +188,8 @@ fn seed(direction: &mut Direction, v: &values::Variable, model_exchange: bool, v
         Role::Input(InputId::MomentRight) => &mut direction.moment_right,
         Role::Input(InputId::VehicleSpeed) => &mut direction.vehicle_speed,
         Role::Input(InputId::AssistTorqueExternal) => &mut direction.external_assist,
+        Role::Input(InputId::RoadWheelAngleExternal) => &mut direction.road_wheel_angle_external,
+        Role::Input(InputId::FeelTorqueExternal) => &mut direction.feel_torque_external,
         _ => {
             let knowns = if model_exchange { "continuous states and Real inputs" } else { "Real inputs" };
             return Err(Refusal::Call(format!("{} is not a known of the directional derivatives here (they are the {knowns})", v.name)));

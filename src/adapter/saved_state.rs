@@ -31,12 +31,32 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use super::simulation::{Mode, Simulation};
-use crate::model::{BoostMap, SteeringSystem, STATE_NAMES};
+use crate::model::{BoostMap, Clutch, SteeringSystem, STATE_NAMES};
 use super::state_machine::{Interface, ModelState};
 use super::values::{self, InputId, Role, GUID, MODEL_NAME};
 
 const MAGIC: &[u8; 8] = b"STEERFMU";
-pub const FORMAT_VERSION: u16 = 6;
+pub const FORMAT_VERSION: u16 = 7;
+
+/// The oldest format version still read: version 6, before steer-by-wire, whose blobs lack
+/// the records [`SINCE_7`] names (they read as an instance of the mechanical architecture
+/// with those at their defaults).
+pub const OLDEST_FORMAT_VERSION: u16 = 6;
+
+/// The records format version 7 added (steer-by-wire's states, inputs, parameters and clutch),
+/// by name or, for the parameters and inputs of the table, by prefix.
+const SINCE_7: &[&str] = &[
+    "continuous.rackMotor.angle", "continuous.rackMotor.speed", "continuous.sbw.rackLoopIntegral",
+    "anchor.rackGearAngle", "anchor.rackGearBristle", "anchor.feelAngle", "anchor.feelBristle",
+    "anchor.clutchClosed", "anchor.clutchOffset", "anchor.clutchRebase",
+    "derivative.roadWheelAngleExternalRate", "derivative.feelTorqueExternalRate",
+    "state.rackMotorAngle", "state.rackMotorSpeed", "state.rackLoopIntegral", "state.rackGearBristle", "state.feelBristle",
+    "state.clutchClosed", "state.clutchOffset", "state.clutchRebase",
+    "steering.architecture",
+];
+
+/// The variable-name prefixes of the records version 7 added.
+const SINCE_7_PREFIXES: &[&str] = &["sbw.", "rackMotor."];
 
 /// Which model a blob is of: the header's model name and GUID, and the version of that
 /// model's records.
@@ -84,11 +104,19 @@ fn records(sim: &Simulation) -> Vec<(String, Value)> {
     push("anchor.rackBristle", Value::Real(a.rack_bristle));
     push("anchor.gearAngle", Value::Real(a.gear_angle));
     push("anchor.gearBristle", Value::Real(a.gear_bristle));
+    push("anchor.rackGearAngle", Value::Real(a.rack_gear_angle));
+    push("anchor.rackGearBristle", Value::Real(a.rack_gear_bristle));
+    push("anchor.feelAngle", Value::Real(a.feel_angle));
+    push("anchor.feelBristle", Value::Real(a.feel_bristle));
+    push("anchor.clutchClosed", Value::Int(a.clutch.closed as i64));
+    push("anchor.clutchOffset", Value::Real(a.clutch.offset));
+    push("anchor.clutchRebase", Value::Real(a.clutch.rebase));
     push("fmi.initialised", Value::Int(sim.system.is_some() as i64));
     for v in values::all_variables() {
         match v.role {
             Role::Parameter(id) => push(v.name, Value::Real(sim.parameters.get(id))),
             Role::Input(InputId::Mode) => push(v.name, Value::Int(sim.inputs.mode as i64)),
+            Role::Input(InputId::Clutch) => push(v.name, Value::Int(sim.inputs.clutch as i64)),
             Role::Input(input) => push(v.name, Value::Real(values::input_value(&sim.inputs, input).expect("a Real input has a field"))),
             Role::BoostTable => push(v.name, Value::Text(sim.boost_table.text.clone())),
             Role::Output(_) | Role::LinkageBaseAngle | Role::State(_) | Role::Derivative(_) => {}
@@ -105,6 +133,8 @@ fn records(sim: &Simulation) -> Vec<(String, Value)> {
     push("derivative.momentRightRate", Value::optional(d.moment_right_rate));
     push("derivative.vehicleSpeedRate", Value::optional(d.vehicle_speed_rate));
     push("derivative.externalAssistRate", Value::optional(d.external_assist_rate));
+    push("derivative.roadWheelAngleExternalRate", Value::optional(d.road_wheel_angle_external_rate));
+    push("derivative.feelTorqueExternalRate", Value::optional(d.feel_torque_external_rate));
     push("state.steeringWheelAngle", Value::Real(sim.state.steering_wheel_angle));
     push("state.steeringWheelSpeed", Value::Real(sim.state.steering_wheel_speed));
     push("state.rackPosition", Value::Real(sim.state.rack_position));
@@ -118,6 +148,14 @@ fn records(sim: &Simulation) -> Vec<(String, Value)> {
     push("state.motorSpeed", Value::Real(sim.state.motor_speed));
     push("state.sensorTorque", Value::Real(sim.state.sensor_torque));
     push("state.gearBristle", Value::Real(sim.state.gear_bristle));
+    push("state.rackMotorAngle", Value::Real(sim.state.rack_motor_angle));
+    push("state.rackMotorSpeed", Value::Real(sim.state.rack_motor_speed));
+    push("state.rackLoopIntegral", Value::Real(sim.state.rack_loop_integral));
+    push("state.rackGearBristle", Value::Real(sim.state.rack_gear_bristle));
+    push("state.feelBristle", Value::Real(sim.state.feel_bristle));
+    push("state.clutchClosed", Value::Int(sim.state.clutch.closed as i64));
+    push("state.clutchOffset", Value::Real(sim.state.clutch.offset));
+    push("state.clutchRebase", Value::Real(sim.state.clutch.rebase));
     push("time.current", Value::Real(sim.time));
     push("time.start", Value::Real(sim.start_time));
     push("time.stop", Value::optional(sim.stop_time));
@@ -196,8 +234,16 @@ impl<'a> Reader<'a> {
 
 /// Reads a blob back into a simulation, or says why it cannot.
 pub fn deserialize(bytes: &[u8]) -> Result<Simulation, String> {
-    let found = read(&STEERING, bytes, &records(&Simulation::default()))?;
-    simulation_from(&found)
+    let defaults = records(&Simulation::default());
+    match read(&STEERING, bytes, &defaults) {
+        Err(e) if e.starts_with(&format!("state format version {OLDEST_FORMAT_VERSION} ")) => {
+            let old = Format { version: OLDEST_FORMAT_VERSION, ..STEERING };
+            let mut found = read(&old, bytes, &defaults)?;
+            found.fill_missing(&defaults, |name| SINCE_7.contains(&name) || SINCE_7_PREFIXES.iter().any(|p| name.starts_with(p)));
+            simulation_from(&found)
+        }
+        other => simulation_from(&other?),
+    }
 }
 
 /// Checks the header (that it is `format`'s model, GUID and version) and the checksum and
@@ -264,7 +310,17 @@ pub fn read<'a>(format: &Format, bytes: &'a [u8], expected: &[(String, Value)]) 
 /// The records of a blob by name, read with the type each must have.
 pub struct Records<'a>(HashMap<&'a str, Value>);
 
-impl Records<'_> {
+impl<'a> Records<'a> {
+    /// Puts in the records of `defaults` that `added` names and the blob lacks (an older
+    /// format's blob, which has none of them), with their default values.
+    fn fill_missing(&mut self, defaults: &'a [(String, Value)], added: impl Fn(&str) -> bool) {
+        for (name, value) in defaults {
+            if added(name) && !self.0.contains_key(name.as_str()) {
+                self.0.insert(name.as_str(), value.clone());
+            }
+        }
+    }
+
     pub fn get(&self, name: &str) -> Result<Value, String> {
         self.0.get(name).cloned().ok_or_else(|| format!("record {name} is missing"))
     }
@@ -339,11 +395,17 @@ fn simulation_from(found: &Records) -> Result<Simulation, String> {
     sim.anchors.rack_bristle = real("anchor.rackBristle")?;
     sim.anchors.gear_angle = real("anchor.gearAngle")?;
     sim.anchors.gear_bristle = real("anchor.gearBristle")?;
+    sim.anchors.rack_gear_angle = real("anchor.rackGearAngle")?;
+    sim.anchors.rack_gear_bristle = real("anchor.rackGearBristle")?;
+    sim.anchors.feel_angle = real("anchor.feelAngle")?;
+    sim.anchors.feel_bristle = real("anchor.feelBristle")?;
+    sim.anchors.clutch = Clutch { closed: flag("anchor.clutchClosed")?, offset: real("anchor.clutchOffset")?, rebase: real("anchor.clutchRebase")? };
     sim.model_state = found.model_state("fmi.modelState")?;
     for v in values::all_variables() {
         match v.role {
             Role::Parameter(id) => *sim.parameters.field_mut(id) = real(v.name)?,
             Role::Input(InputId::Mode) => sim.inputs.mode = mode(int(v.name)?).ok_or("record driver.mode must be 1 or 2")?,
+            Role::Input(InputId::Clutch) => sim.inputs.clutch = flag(v.name)?,
             Role::Input(input) => values::set_input_value(&mut sim.inputs, input, real(v.name)?),
             Role::BoostTable => sim.boost_table.text = text(v.name)?.ok_or("record assist.boostTable must be a text")?,
             Role::Output(_) | Role::LinkageBaseAngle | Role::State(_) | Role::Derivative(_) => {}
@@ -363,6 +425,8 @@ fn simulation_from(found: &Records) -> Result<Simulation, String> {
     sim.derivatives.moment_right_rate = optional("derivative.momentRightRate")?;
     sim.derivatives.vehicle_speed_rate = optional("derivative.vehicleSpeedRate")?;
     sim.derivatives.external_assist_rate = optional("derivative.externalAssistRate")?;
+    sim.derivatives.road_wheel_angle_external_rate = optional("derivative.roadWheelAngleExternalRate")?;
+    sim.derivatives.feel_torque_external_rate = optional("derivative.feelTorqueExternalRate")?;
     sim.state.steering_wheel_angle = real("state.steeringWheelAngle")?;
     sim.state.steering_wheel_speed = real("state.steeringWheelSpeed")?;
     sim.state.rack_position = real("state.rackPosition")?;
@@ -376,6 +440,12 @@ fn simulation_from(found: &Records) -> Result<Simulation, String> {
     sim.state.motor_speed = real("state.motorSpeed")?;
     sim.state.sensor_torque = real("state.sensorTorque")?;
     sim.state.gear_bristle = real("state.gearBristle")?;
+    sim.state.rack_motor_angle = real("state.rackMotorAngle")?;
+    sim.state.rack_motor_speed = real("state.rackMotorSpeed")?;
+    sim.state.rack_loop_integral = real("state.rackLoopIntegral")?;
+    sim.state.rack_gear_bristle = real("state.rackGearBristle")?;
+    sim.state.feel_bristle = real("state.feelBristle")?;
+    sim.state.clutch = Clutch { closed: flag("state.clutchClosed")?, offset: real("state.clutchOffset")?, rebase: real("state.clutchRebase")? };
     sim.time = real("time.current")?;
     sim.start_time = real("time.start")?;
     sim.stop_time = optional("time.stop")?;

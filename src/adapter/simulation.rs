@@ -29,6 +29,11 @@ pub struct Inputs {
     pub vehicle_speed: f64,
     /// A host's own assist torque, N.m.
     pub external_assist: f64,
+    /// Steer-by-wire: the clutch back to the joints closed (sbw.clutch 1).
+    pub clutch: bool,
+    /// Steer-by-wire: a host's road-wheel angle command (rad) and feel torque (N.m).
+    pub road_wheel_angle_external: f64,
+    pub feel_torque_external: f64,
 }
 
 impl Default for Inputs {
@@ -41,6 +46,9 @@ impl Default for Inputs {
             moment_right: 0.0,
             vehicle_speed: 0.0,
             external_assist: 0.0,
+            clutch: false,
+            road_wheel_angle_external: 0.0,
+            feel_torque_external: 0.0,
         }
     }
 }
@@ -56,6 +64,8 @@ pub struct InputDerivatives {
     pub moment_right_rate: Option<f64>,
     pub vehicle_speed_rate: Option<f64>,
     pub external_assist_rate: Option<f64>,
+    pub road_wheel_angle_external_rate: Option<f64>,
+    pub feel_torque_external_rate: Option<f64>,
 }
 
 impl InputDerivatives {
@@ -308,6 +318,15 @@ impl Simulation {
         Ok(())
     }
 
+    /// After the host set sbw.clutch: in Model Exchange, once initialised, the clutch
+    /// changes at once (at the host's event) on the states it integrates; Co-Simulation's
+    /// changes at the next step's start (the outputs show it meanwhile).
+    pub fn clutch_input_changed(&mut self) {
+        if let (true, Some(system)) = (self.interface.is_model_exchange(), self.system.as_ref()) {
+            self.anchors = system.clutch_switched(&self.continuous, &self.anchors, self.inputs.clutch, self.inputs.vehicle_speed);
+        }
+    }
+
     #[inline]
     pub fn invalidate_outputs(&mut self) {
         self.outputs = None;
@@ -324,6 +343,11 @@ impl Simulation {
             external_assist: self.inputs.external_assist,
             vehicle_speed_rate: d.vehicle_speed_rate.unwrap_or(0.0),
             external_assist_rate: d.external_assist_rate.unwrap_or(0.0),
+            clutch: self.inputs.clutch,
+            road_wheel_angle_external: self.inputs.road_wheel_angle_external,
+            feel_torque_external: self.inputs.feel_torque_external,
+            road_wheel_angle_external_rate: d.road_wheel_angle_external_rate.unwrap_or(0.0),
+            feel_torque_external_rate: d.feel_torque_external_rate.unwrap_or(0.0),
         }
     }
 

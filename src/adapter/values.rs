@@ -47,13 +47,15 @@ pub const MODEL_NAME: &str = table::MODEL_NAME;
 #[inline]
 fn input_field(inputs: &mut Inputs, input: InputId) -> Option<&mut f64> {
     match input {
-        InputId::Mode => None,
+        InputId::Mode | InputId::Clutch => None,
         InputId::SteeringWheelAngle => Some(&mut inputs.steering_wheel_angle),
         InputId::SteeringWheelTorque => Some(&mut inputs.steering_wheel_torque),
         InputId::MomentLeft => Some(&mut inputs.moment_left),
         InputId::MomentRight => Some(&mut inputs.moment_right),
         InputId::VehicleSpeed => Some(&mut inputs.vehicle_speed),
         InputId::AssistTorqueExternal => Some(&mut inputs.external_assist),
+        InputId::RoadWheelAngleExternal => Some(&mut inputs.road_wheel_angle_external),
+        InputId::FeelTorqueExternal => Some(&mut inputs.feel_torque_external),
     }
 }
 
@@ -273,6 +275,7 @@ fn set_parameter(sim: &mut Simulation, id: ParameterId, value: f64) -> Result<()
 pub fn get_integer(sim: &Simulation, v: &Variable) -> Result<i32, String> {
     match v.role {
         Role::Input(InputId::Mode) => Ok(sim.inputs.mode as i32),
+        Role::Input(InputId::Clutch) => Ok(sim.inputs.clutch as i32),
         Role::Parameter(id) if v.kind == Kind::Integer => Ok(sim.parameters.get(id) as i32),
         _ => Err(no_value(v, "Integer")),
     }
@@ -289,6 +292,16 @@ pub fn set_integer(sim: &mut Simulation, v: &Variable, value: i32) -> Result<(),
                     return Err(Refusal::Value(format!("driver.mode = {value} is refused: 1 = angle input, 2 = torque input")))
                 }
             };
+            sim.invalidate_outputs();
+            Ok(())
+        }
+        Role::Input(InputId::Clutch) => {
+            sim.inputs.clutch = match value {
+                0 => false,
+                1 => true,
+                _ => return Err(Refusal::Value(format!("sbw.clutch = {value} is refused: 0 = open (steer-by-wire), 1 = closed"))),
+            };
+            sim.clutch_input_changed();
             sim.invalidate_outputs();
             Ok(())
         }
@@ -401,6 +414,8 @@ pub fn set_input_derivative(sim: &mut Simulation, v: &Variable, order: i32, valu
         (Role::Input(InputId::MomentRight), 1) => &mut d.moment_right_rate,
         (Role::Input(InputId::VehicleSpeed), 1) => &mut d.vehicle_speed_rate,
         (Role::Input(InputId::AssistTorqueExternal), 1) => &mut d.external_assist_rate,
+        (Role::Input(InputId::RoadWheelAngleExternal), 1) => &mut d.road_wheel_angle_external_rate,
+        (Role::Input(InputId::FeelTorqueExternal), 1) => &mut d.feel_torque_external_rate,
         // driver.mode is an Integer: refused above.
         _ => return Err(unsupported_order(v, order)),
     };

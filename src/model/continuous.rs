@@ -50,7 +50,7 @@
 use std::f64::consts::TAU;
 
 use super::dynamics::{Bristles, Full, LoadValues, Loads, State, SteeringSystem, WheelMotion};
-use super::states::{slot, Anchors, ContinuousState, Direction, CONTINUOUS_STATES};
+use super::states::{slot, Anchors, Clutch, ContinuousState, Direction, CONTINUOUS_STATES};
 use super::outputs::Outputs;
 use super::scalar::{dual, Real};
 
@@ -77,6 +77,8 @@ struct Knowns<T> {
     y: Full<T>,
     steer: SteerValue<T>,
     loads: LoadValues<T>,
+    /// Steer-by-wire's clutch (discrete, from the anchors).
+    clutch: Clutch,
 }
 
 impl SteeringSystem {
@@ -95,8 +97,13 @@ impl SteeringSystem {
             column_bristle: state.column_bristle,
             rack_position: state.rack_position,
             rack_bristle: state.rack_bristle,
-            gear_angle: self.gear_angle(&y, &self.cardan.drive_kinematics(y[slot::COLUMN_ANGLE])),
+            gear_angle: self.gear_angle(&y, &self.cardan.drive_kinematics(y[slot::COLUMN_ANGLE] - self.joint_offset(&state.clutch))),
             gear_bristle: state.gear_bristle,
+            rack_gear_angle: self.rack_gear_angle(&y),
+            rack_gear_bristle: state.rack_gear_bristle,
+            feel_angle: state.steering_wheel_angle,
+            feel_bristle: state.feel_bristle,
+            clutch: state.clutch,
         }
     }
 
@@ -105,8 +112,8 @@ impl SteeringSystem {
     /// the assist torque is no state (0), as Co-Simulation keeps them.
     pub fn state_at(&self, x: &ContinuousState, anchors: &Anchors) -> State {
         let mut y = self.knowns(x, anchors, Steer::Torque(0.0), &Loads::default(), &Direction::default(), |v, _| v).y;
-        self.settle_dependents(&mut y);
-        State::from_vector(&y)
+        self.settle_dependents(&mut y, &anchors.clutch);
+        State { clutch: anchors.clutch, ..State::from_vector(&y) }
     }
 
     /// `der(x)` at `x` under `steer` and `loads` (their rates are not read: a Model Exchange
@@ -120,7 +127,15 @@ impl SteeringSystem {
     /// wheel is the filtered one (`theta_sw`, `omega_sw` of `x`, `alpha_sw` of the filter).
     pub fn continuous_outputs(&self, x: &ContinuousState, anchors: &Anchors, steer: Steer, loads: &Loads) -> Outputs {
         let knowns = self.knowns(x, anchors, steer, loads, &Direction::default(), |v, _| v);
-        self.with_wheel_angles(self.outputs_of(&knowns.y, self.wheel_motion(&knowns), &knowns.loads, |v| v))
+        self.with_wheel_angles(self.outputs_of(&knowns.y, self.wheel_motion(&knowns), &knowns.loads, &knowns.clutch, |v| v))
+    }
+
+    /// The anchors after the clutch was asked to be `closed` at `x` (Model Exchange, at an
+    /// event): steer-by-wire's clutch takes its offset or re-bases the law
+    /// ([`SteeringSystem::step`] does the same at a step's start).
+    pub fn clutch_switched(&self, x: &ContinuousState, anchors: &Anchors, closed: bool, vehicle_speed: f64) -> Anchors {
+        let state = self.state_at(x, anchors);
+        Anchors { clutch: self.clutch_after(&state.to_vector(), &anchors.clutch, closed, vehicle_speed), ..*anchors }
     }
 
     /// The anchors after a completed integrator step (or an event) at `x`: the friction
@@ -143,7 +158,7 @@ impl SteeringSystem {
     ) -> (ContinuousState, Outputs) {
         let knowns = self.knowns(x, anchors, steer, loads, direction, dual);
         let rates = self.continuous_rates(&knowns);
-        let outputs = self.outputs_of(&knowns.y, self.wheel_motion(&knowns), &knowns.loads, |v| v.eps);
+        let outputs = self.outputs_of(&knowns.y, self.wheel_motion(&knowns), &knowns.loads, &knowns.clutch, |v| v.eps);
         (std::array::from_fn(|i| rates[i].eps), outputs)
     }
 
@@ -163,14 +178,15 @@ impl SteeringSystem {
             y[i] = lift(x[i], direction.state[i]);
         }
         let column = if self.assist.is_some() { y[slot::COLUMN_ANGLE] } else { y[slot::WHEEL_ANGLE] };
-        let gear = self.gear_angle(&y, &self.cardan.drive_kinematics(column));
-        let bristles = anchors.at(self, column, y[slot::RACK_POSITION], gear);
+        let gear = self.gear_angle(&y, &self.cardan.drive_kinematics(column - self.joint_offset(&anchors.clutch)));
+        let bristles = anchors.at(self, &y, column, gear);
         (y[slot::COLUMN_BRISTLE], y[slot::RACK_BRISTLE], y[slot::GEAR_BRISTLE]) = (bristles.column, bristles.rack, bristles.gear);
+        (y[slot::RACK_GEAR_BRISTLE], y[slot::FEEL_BRISTLE]) = (bristles.rack_gear, bristles.feel);
         let steer = match steer {
             Steer::Angle(u) => SteerValue::Angle(lift(u, direction.steering_wheel_angle)),
             Steer::Torque(torque) => SteerValue::Torque(lift(torque, direction.steering_wheel_torque)),
         };
-        Knowns { y, steer, loads: LoadValues::of(loads, direction, lift) }
+        Knowns { y, steer, loads: LoadValues::of(loads, direction, lift), clutch: anchors.clutch }
     }
 
     /// The steering wheel's acceleration through the angle filter toward the input `u`,
@@ -194,9 +210,10 @@ impl SteeringSystem {
     fn continuous_rates<T: Real>(&self, knowns: &Knowns<T>) -> Full<T> {
         let y = &knowns.y;
         let column = if self.assist.is_some() { y[slot::COLUMN_ANGLE] } else { y[slot::WHEEL_ANGLE] };
-        let kin = self.cardan.drive_kinematics(column);
-        let bristles = Bristles { column: y[slot::COLUMN_BRISTLE], rack: y[slot::RACK_BRISTLE], gear: y[slot::GEAR_BRISTLE] };
-        self.balance(y, &kin, &self.rack_terms(y[slot::RACK_POSITION]), &bristles, &self.actions(self.wheel_motion(knowns), &knowns.loads)).rates
+        let kin = self.cardan.drive_kinematics(column - self.joint_offset(&knowns.clutch));
+        let bristles = Bristles::of(y);
+        let actions = self.actions(self.wheel_motion(knowns), &knowns.loads, &knowns.clutch);
+        self.balance(y, &kin, &self.rack_terms(y[slot::RACK_POSITION]), &bristles, &actions).rates
     }
 }
 
@@ -272,8 +289,8 @@ mod tests {
             // lash in its own gear.
             ("pinion EPS, rigid motor, sensor filter, stop, lash", system_with(|p| {
                 eps_car(p, 2.0);
-                p.motor_gear_friction = 0.2;
-                p.motor_gear_efficiency = 0.9;
+                p.motor.gear_friction = 0.2;
+                p.motor.gear_efficiency = 0.9;
                 p.sensor_time_constant = 0.002;
                 p.assist_torque_derivative_time = 0.01;
                 p.torsion_bar_max_twist = 0.02;
@@ -281,10 +298,10 @@ mod tests {
             })),
             ("column EPS, compliant motor gear with lash", system_with(|p| {
                 eps_car(p, 1.0);
-                p.motor_gear_stiffness = 3000.0;
-                p.motor_gear_lash = 0.003;
-                p.motor_gear_friction = 0.2;
-                p.motor_gear_efficiency = 0.85;
+                p.motor.gear_stiffness = 3000.0;
+                p.motor.gear_lash = 0.003;
+                p.motor.gear_friction = 0.2;
+                p.motor.gear_efficiency = 0.85;
             })),
         ]
     }
@@ -324,9 +341,13 @@ mod tests {
         let n = system.motor().map_or(0.0, |m| m.reduction);
         let rotor = n * (column + rng.uniform(-5e-3, 5e-3));
         let rotor_speed = n * (column_speed + rng.uniform(-0.5, 0.5));
+        let rack_velocity = rng.uniform(-0.5, 0.5);
+        // Steer-by-wire's rack motor's rotor near where the rack puts it, and its loop's integral.
+        let scale = system.by_wire().map_or(0.0, |sbw| sbw.rack_motor.reduction / system.gear().pinion_radius);
         let x = [
-            theta, omega, column, column_speed, s, rng.uniform(-0.5, 0.5), rng.uniform(-20.0, 20.0),
+            theta, omega, column, column_speed, s, rack_velocity, rng.uniform(-20.0, 20.0),
             rotor, rotor_speed, rng.uniform(-10.0, 10.0),
+            scale * (s + rng.uniform(-1e-4, 1e-4)), scale * (rack_velocity + rng.uniform(-1e-2, 1e-2)), rng.uniform(-1e-4, 1e-4),
         ];
         let here = rng.uniform(0.0, 1.0) < 0.25;
         let (offset, share) = if here { (0.0, 0.6) } else { (1.0, 1.0) };
@@ -337,6 +358,7 @@ mod tests {
             rack_bristle: share * rng.uniform(-1.25e-4, 1.25e-4),
             gear_angle: if n > 0.0 { rotor / n } else { 0.0 } + offset * rng.uniform(-1e-3, 1e-3),
             gear_bristle: share * rng.uniform(-1e-3, 1e-3),
+            ..Anchors::default()
         };
         let steer = if angle_input { Steer::Angle(theta + rng.uniform(-0.3, 0.3)) } else { Steer::Torque(rng.uniform(-8.0, 8.0)) };
         let mut loads = Loads::new(rng.uniform(-150.0, 150.0), rng.uniform(-150.0, 150.0));
@@ -349,8 +371,8 @@ mod tests {
     /// vehicle speed and the external assist. Each with its difference step and its typical
     /// change (which scales the comparison, see `worst_error_at`).
     const KNOWNS: usize = CONTINUOUS_STATES + 5;
-    const STEPS: [f64; KNOWNS] = [2e-6, 1e-4, 2e-6, 1e-4, 5e-7, 1e-5, 1e-4, 4e-5, 2e-3, 1e-4, 2e-6, 1e-3, 1e-3, 1e-4, 1e-4];
-    const TYPICAL: [f64; KNOWNS] = [1e-2, 1.0, 1e-2, 1.0, 1e-3, 1e-2, 1.0, 0.2, 20.0, 1.0, 0.1, 10.0, 10.0, 1.0, 1.0];
+    const STEPS: [f64; KNOWNS] = [2e-6, 1e-4, 2e-6, 1e-4, 5e-7, 1e-5, 1e-4, 4e-5, 2e-3, 1e-4, 2e-3, 2e-3, 1e-8, 2e-6, 1e-3, 1e-3, 1e-4, 1e-4];
+    const TYPICAL: [f64; KNOWNS] = [1e-2, 1.0, 1e-2, 1.0, 1e-3, 1e-2, 1.0, 0.2, 20.0, 1.0, 2.0, 20.0, 1e-5, 0.1, 10.0, 10.0, 1.0, 1.0];
 
     /// The direction along known `j`, and the point moved along it by `h`.
     fn along(point: &Point, j: usize, h: f64) -> (Direction, Point) {
@@ -592,8 +614,8 @@ mod tests {
                 // rad/s: past the default corner speed, where the motor's envelope has a
                 // kink that costs a 0.1 ms step its fourth order. Here the comparison is of
                 // the smooth equations.
-                p.motor_corner_speed = 1000.0;
-                p.motor_no_load_speed = 2000.0;
+                p.motor.corner_speed = 1000.0;
+                p.motor.no_load_speed = 2000.0;
             })),
         ] {
             let mut state = system.rest_state(0.0, &loads).unwrap();
@@ -624,7 +646,7 @@ mod tests {
             p.rack_damping = 0.0;
             p.torsion_bar_damping = 0.0;
             p.column_damping = 0.0;
-            p.motor_damping = 0.0;
+            p.motor.damping = 0.0;
             // The wind-up below stays clear of the bar's (damped) stop.
             p.torsion_bar_max_twist = 0.3;
         };
@@ -660,8 +682,8 @@ mod tests {
     fn the_continuous_state_and_anchors_give_back_the_state() {
         let mut p = Parameters::default();
         eps_car(&mut p, 2.0);
-        p.motor_gear_stiffness = 3000.0;
-        p.motor_gear_friction = 0.2;
+        p.motor.gear_stiffness = 3000.0;
+        p.motor.gear_friction = 0.2;
         p.sensor_time_constant = 0.002;
         let system = SteeringSystem::build(&p).unwrap();
         let state = State {
@@ -678,18 +700,19 @@ mod tests {
             column_bristle: 1e-4,
             rack_bristle: -5e-5,
             gear_bristle: 2e-4,
+            ..State::default()
         };
         let (x, anchors) = (system.continuous_state(&state), system.anchors(&state));
-        assert_eq!(x, [0.4, -1.0, 0.38, -0.9, 0.01, 0.02, 3.0, 7.9, -19.0, 2.5]);
+        assert_eq!(x, [0.4, -1.0, 0.38, -0.9, 0.01, 0.02, 3.0, 7.9, -19.0, 2.5, 0.0, 0.0, 0.0]);
         assert_eq!(system.state_at(&x, &anchors), state);
         assert_eq!(system.complete_integrator_step(&x, &anchors), anchors);
         // Moved on, the bristles deflect by the displacement since the anchors (elastic here).
-        let moved = system.state_at(&[0.4, -1.0, 0.38 + 2e-5, -0.9, 0.01 - 1e-5, 0.02, 3.0, 7.9 + 22.0 * 1e-4, -19.0, 2.5], &anchors);
+        let moved = system.state_at(&[0.4, -1.0, 0.38 + 2e-5, -0.9, 0.01 - 1e-5, 0.02, 3.0, 7.9 + 22.0 * 1e-4, -19.0, 2.5, 0.0, 0.0, 0.0], &anchors);
         assert!((moved.column_bristle - 1.2e-4).abs() < 1e-15 && (moved.rack_bristle + 6e-5).abs() < 1e-15, "{moved:?}");
         assert!((moved.gear_bristle - 3e-4).abs() < 1e-12, "the gear's bristle with the rotor over N: {moved:?}");
         // Without assist the column is the steering wheel, and there is no rotor or sensor.
         let manual = system_with(|_| {});
-        let rigid = manual.state_at(&[0.4, -1.0, 9.0, 9.0, 0.01, 0.02, 9.0, 9.0, 9.0, 9.0], &Anchors::default());
+        let rigid = manual.state_at(&[0.4, -1.0, 9.0, 9.0, 0.01, 0.02, 9.0, 9.0, 9.0, 9.0, 9.0, 9.0, 9.0], &Anchors::default());
         assert_eq!((rigid.column_angle, rigid.column_speed, rigid.assist_torque), (0.4, -1.0, 0.0));
         assert_eq!((rigid.motor_angle, rigid.motor_speed, rigid.sensor_torque), (0.0, 0.0, 0.0));
     }

@@ -20,7 +20,7 @@ pub mod tabulated;
 
 pub use boost_map::{BoostMap, MapError};
 pub use continuous::Steer;
-pub use states::{Anchors, ContinuousState, Direction, CONTINUOUS_STATES, RACK_POSITION, STATE_NAMES};
+pub use states::{Anchors, Clutch, ContinuousState, Direction, CONTINUOUS_STATES, RACK_POSITION, STATE_NAMES};
 pub use dynamics::{release_kept_tables, Drive, Loads, State, StepError, SteeringSystem};
 pub use outputs::{OutputId, Outputs};
 pub use params::{ParameterError, ParameterId, Parameters};

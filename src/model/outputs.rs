@@ -97,4 +97,29 @@ outputs! {
     sensor_torque: SensorTorque,
     /// The motor gear's friction at the driven shaft, N.m, opposing its turning when positive.
     gear_friction_torque: GearFrictionTorque,
+    /// Steer-by-wire: the mean road-wheel angle the ratio law (or the host) commands, rad.
+    road_wheel_angle_command: RoadWheelAngleCommand,
+    /// Steer-by-wire: the rack position of that command through the linkage's inverse, m.
+    rack_position_command: RackPositionCommand,
+    /// Steer-by-wire: the rack force the rack motor sees, its torque through its reduction
+    /// less its own inertia's share, N.
+    rack_force_estimate: RackForceEstimate,
+    /// Steer-by-wire: steering-wheel angle over mean road-wheel angle (the law's ratio).
+    by_wire_ratio: ByWireRatio,
+    /// Steer-by-wire: commanded less actual rack position, m.
+    tracking_error: TrackingError,
+    /// The rack motor's rotor angle, rad (0 without one).
+    rack_motor_angle: RackMotorAngle,
+    /// The rack motor's rotor speed, rad/s.
+    rack_motor_speed: RackMotorSpeed,
+    /// The torque the rack motor delivers, N.m at the rotor.
+    rack_motor_torque: RackMotorTorque,
+    /// The rack motor's current, A.
+    rack_motor_current: RackMotorCurrent,
+    /// Steer-by-wire: the torque the hand-wheel motor is asked for at the column (the feel
+    /// law's, or the host's), N.m.
+    feel_torque: FeelTorque,
+    /// Steer-by-wire with the clutch closed: the joints' offset, column angle less the
+    /// joints' input angle, rad.
+    clutch_offset: ClutchOffset,
 }

@@ -4,12 +4,14 @@
 //! (continuous.rs).
 
 /// The number of continuous states, fixed whatever the parameters are.
-pub const CONTINUOUS_STATES: usize = 10;
+pub const CONTINUOUS_STATES: usize = 13;
 
 /// The continuous state `x = [theta_sw, omega_sw, theta_c, omega_c, s, s_dot, T_a, theta_m,
-/// omega_m, T_s]` (rad, rad/s, rad, rad/s, m, m/s, N.m, rad, rad/s, N.m): steering wheel,
-/// lower column, rack, the assist's lagged torque, the assist motor's rotor and the torque
-/// sensor's filtered torque.
+/// omega_m, T_s, theta_r, omega_r, e_i]` (rad, rad/s, rad, rad/s, m, m/s, N.m, rad, rad/s,
+/// N.m, rad, rad/s, m.s): steering wheel, lower column, rack, the assist's (in steer-by-wire
+/// the hand-wheel motor's) lagged torque, that motor's rotor, the torque sensor's filtered
+/// torque, then, appended for steer-by-wire, the rack motor's rotor and the rack loop's
+/// integral.
 pub type ContinuousState = [f64; CONTINUOUS_STATES];
 
 /// Where each quantity sits in the state vectors: the continuous states first (in the order
@@ -28,13 +30,21 @@ pub mod slot {
     pub const MOTOR_SPEED: usize = 8;
     /// The torque sensor's filtered torque, N.m.
     pub const SENSOR: usize = 9;
-    /// The presliding deflections of the column friction (rad), the rack friction (m) and
-    /// the motor gear's friction (rad at the driven shaft).
-    pub const COLUMN_BRISTLE: usize = 10;
-    pub const RACK_BRISTLE: usize = 11;
-    pub const GEAR_BRISTLE: usize = 12;
+    /// Steer-by-wire: the rack motor's rotor angle and speed (rad and rad/s at the rotor).
+    pub const RACK_MOTOR_ANGLE: usize = 10;
+    pub const RACK_MOTOR_SPEED: usize = 11;
+    /// Steer-by-wire: the rack position loop's integral of the tracking error, m.s.
+    pub const RACK_LOOP: usize = 12;
+    /// The presliding deflections of the column friction (rad), the rack friction (m), the
+    /// motor gear's friction (rad at the driven shaft), the rack motor gear's (rad at the
+    /// pinion-equivalent angle) and steer-by-wire's feel friction (rad at the steering wheel).
+    pub const COLUMN_BRISTLE: usize = 13;
+    pub const RACK_BRISTLE: usize = 14;
+    pub const GEAR_BRISTLE: usize = 15;
+    pub const RACK_GEAR_BRISTLE: usize = 16;
+    pub const FEEL_BRISTLE: usize = 17;
     /// The length of the full state.
-    pub const FULL: usize = 13;
+    pub const FULL: usize = 18;
 }
 
 /// Where the rack position `s` sits in [`ContinuousState`].
@@ -53,7 +63,25 @@ pub const STATE_NAMES: [&str; CONTINUOUS_STATES] = [
     "motor.angle",
     "motor.speed",
     "torqueSensor.laggedTorque",
+    "rackMotor.angle",
+    "rackMotor.speed",
+    "sbw.rackLoopIntegral",
 ];
+
+/// Steer-by-wire's clutch back to the Cardan joints, and what its last change left: a
+/// discrete state, changed only at communication points and events (DESIGN.md 11).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Clutch {
+    /// True while the lower column drives the joints (the mechanical system with column
+    /// assist); false in steer-by-wire.
+    pub closed: bool,
+    /// The joints' offset taken at closure: the column angle less the joints' input angle
+    /// there, rad. Closed, the joints turn with `theta_c - offset`.
+    pub offset: f64,
+    /// The ratio law's steering-wheel angle re-based at opening, rad: open, the law reads
+    /// `theta_sw - rebase`, so that its command is where the wheels were when it opened.
+    pub rebase: f64,
+}
 
 /// The friction anchors: each bristle's deflection with the column angle (rad) or rack
 /// position (m) where it was taken. Without assist the column angle is the steering wheel's.
@@ -72,6 +100,14 @@ pub struct Anchors {
     pub gear_angle: f64,
     /// The motor gear's bristle deflection at the anchor, rad.
     pub gear_bristle: f64,
+    /// The rack motor gear's angle at the anchor (pinion-equivalent), rad, and its bristle.
+    pub rack_gear_angle: f64,
+    pub rack_gear_bristle: f64,
+    /// The steering-wheel angle at the feel friction's anchor, rad, and its bristle.
+    pub feel_angle: f64,
+    pub feel_bristle: f64,
+    /// The clutch and its offsets: discrete, as the anchors moved only at events.
+    pub clutch: Clutch,
 }
 
 /// The seeds of a directional derivative: a direction in the knowns (the states and the
@@ -92,4 +128,8 @@ pub struct Direction {
     pub vehicle_speed: f64,
     /// Along a host's own assist torque, N.m.
     pub external_assist: f64,
+    /// Along a host's road-wheel angle command, rad (steer-by-wire).
+    pub road_wheel_angle_external: f64,
+    /// Along a host's feel torque, N.m (steer-by-wire).
+    pub feel_torque_external: f64,
 }

@@ -17,8 +17,9 @@
 //! friction acting on the rotor's turning. The gear friction's level follows the torque the
 //! motor delivers, `T_0 + (1 - eta) |N T_m|`.
 
-use crate::model::assist::AssistLocation;
+use crate::model::assist::{AssistLaw, AssistLocation};
 use crate::model::cardan::CardanKinematics;
+use crate::model::friction::Friction;
 use crate::model::motor::{Motor, MotorGear};
 use crate::model::scalar::Real;
 use crate::model::states::slot;
@@ -41,7 +42,33 @@ pub(super) struct Actuation<T> {
     pub(super) rotor_acceleration: Option<T>,
 }
 
+/// A motor where it is mounted: the shaft it drives, the slots of its rotor in the full
+/// state (used with a compliant gear) and its gear's friction with `1 / largest level`. The
+/// assist (or hand-wheel) motor and steer-by-wire's rack motor are two mounts of the one
+/// actuator below.
+pub(super) struct Mount<'a> {
+    pub(super) motor: &'a Motor,
+    pub(super) location: AssistLocation,
+    pub(super) angle: usize,
+    pub(super) speed: usize,
+    pub(super) friction: &'a Friction,
+    pub(super) inverse_level: f64,
+}
+
 impl SteeringSystem {
+    /// The assist motor's mount (the hand-wheel motor's in steer-by-wire): where the law acts.
+    #[inline]
+    pub(super) fn hand_mount<'a>(&'a self, law: &AssistLaw, motor: &'a Motor) -> Mount<'a> {
+        Mount {
+            motor,
+            location: law.location,
+            angle: slot::MOTOR_ANGLE,
+            speed: slot::MOTOR_SPEED,
+            friction: &self.gear_friction,
+            inverse_level: self.inverse_gear_friction_level,
+        }
+    }
+
     /// The driven shaft's angle and speed at state `y` with the joints at `kin`: the column's,
     /// the output shaft's, or the rack's over `r_p`.
     #[inline]
@@ -70,19 +97,20 @@ impl SteeringSystem {
         }
     }
 
-    /// The actuator at state `y` with the joints at `kin`, the controller asking for
+    /// The actuator `mount` at state `y` with the joints at `kin`, the controller asking for
     /// `command` at the driven shaft (its demand after the lag), the gear's bristle deflected
     /// by `gear_bristle`.
     #[inline]
-    pub(super) fn actuate<T: Real>(&self, location: AssistLocation, motor: &Motor, y: &Full<T>, kin: &CardanKinematics<T>, command: T, gear_bristle: T) -> Actuation<T> {
+    pub(super) fn actuate<T: Real>(&self, mount: &Mount, y: &Full<T>, kin: &CardanKinematics<T>, command: T, gear_bristle: T) -> Actuation<T> {
+        let motor = mount.motor;
         let n = motor.reduction;
-        let (shaft_angle, shaft_speed) = self.driven_shaft(location, y, kin);
+        let (shaft_angle, shaft_speed) = self.driven_shaft(mount.location, y, kin);
         let rigid = motor.gear == MotorGear::Rigid;
-        let (rotor_angle, rotor_speed) = if rigid { (shaft_angle * n, shaft_speed * n) } else { (y[slot::MOTOR_ANGLE], y[slot::MOTOR_SPEED]) };
+        let (rotor_angle, rotor_speed) = if rigid { (shaft_angle * n, shaft_speed * n) } else { (y[mount.angle], y[mount.speed]) };
         let motor_torque = motor.deliver(command * (1.0 / n), rotor_speed);
-        let gear_friction = if self.gear_friction.is_on() {
+        let gear_friction = if mount.friction.is_on() {
             let gear_speed = if rigid { shaft_speed } else { rotor_speed * (1.0 / n) };
-            self.gear_friction.force(gear_bristle, gear_speed) * (motor.gear_friction_level(motor_torque) * self.inverse_gear_friction_level)
+            mount.friction.force(gear_bristle, gear_speed) * (motor.gear_friction_level(motor_torque) * mount.inverse_level)
         } else {
             T::from(0.0)
         };
@@ -92,6 +120,33 @@ impl SteeringSystem {
         let mesh = motor.mesh_torque(rotor_angle, rotor_speed, shaft_angle, shaft_speed);
         let rotor_acceleration = (motor_torque - rotor_speed * motor.damping - (mesh + gear_friction) * (1.0 / n)) * (1.0 / motor.inertia);
         Actuation { motor_torque, gear_friction, delivered: mesh, rotor_acceleration: Some(rotor_acceleration) }
+    }
+
+    /// The rack motor gear's angle at the pinion-equivalent scale, where its friction's
+    /// bristle is anchored (steer-by-wire; zero otherwise).
+    #[inline]
+    pub(in crate::model) fn rack_gear_angle<T: Real>(&self, y: &Full<T>) -> T {
+        match &self.by_wire {
+            Some(sbw) => match sbw.rack_motor.gear {
+                MotorGear::Rigid => y[slot::RACK_POSITION] * (1.0 / self.gear.pinion_radius),
+                MotorGear::Compliant(_) => y[slot::RACK_MOTOR_ANGLE] * (1.0 / sbw.rack_motor.reduction),
+            },
+            None => T::from(0.0),
+        }
+    }
+
+    /// The rack motor's rotor angle and speed: the rack's pinion-equivalent ones times its
+    /// reduction with a rigid gear, its own with a compliant one, zeros without it.
+    #[inline]
+    pub(in crate::model) fn rack_rotor_of<T: Real>(&self, y: &Full<T>) -> (T, T) {
+        match &self.by_wire {
+            Some(sbw) if sbw.rack_motor.gear == MotorGear::Rigid => {
+                let scale = sbw.rack_motor.reduction / self.gear.pinion_radius;
+                (y[slot::RACK_POSITION] * scale, y[slot::RACK_VELOCITY] * scale)
+            }
+            Some(_) => (y[slot::RACK_MOTOR_ANGLE], y[slot::RACK_MOTOR_SPEED]),
+            None => (T::from(0.0), T::from(0.0)),
+        }
     }
 
     /// The rotor's angle and speed where it turns with the driven shaft (a rigid gear) at
@@ -234,7 +289,7 @@ mod tests {
             p.rack_damping = 0.0;
             p.torsion_bar_damping = 0.0;
             p.column_damping = 0.0;
-            p.motor_damping = 0.0;
+            p.motor.damping = 0.0;
             p.torsion_bar_max_twist = 1.0;
             // The rack bounces off its end stops without losing energy.
             p.stop_damping = 0.0;
@@ -266,8 +321,8 @@ mod tests {
         let system = system_with(|p| {
             p.assist_type = 1.0;
             p.assist_gain = 0.0;
-            p.motor_gear_friction = 0.3;
-            p.motor_gear_efficiency = 0.8;
+            p.motor.gear_friction = 0.3;
+            p.motor.gear_efficiency = 0.8;
         });
         // The steering wheel turned at a steady 0.5 rad/s while a host's controller asks for
         // 12 N.m at the column.
@@ -329,8 +384,8 @@ mod tests {
         let system = system_with(|p| {
             p.assist_type = 1.0;
             p.assist_gain = 0.0;
-            p.motor_gear_stiffness = 5000.0;
-            p.motor_gear_lash = 0.004;
+            p.motor.gear_stiffness = 5000.0;
+            p.motor.gear_lash = 0.004;
         });
         let loads = Loads { external_assist: 6.0, ..Loads::default() };
         let mut state = system.rest_state(0.0, &loads).unwrap();

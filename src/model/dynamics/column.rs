@@ -26,8 +26,9 @@ use crate::model::assist::{AssistInputs, AssistLaw, AssistLocation, AtSpeed};
 use crate::model::cardan::CardanKinematics;
 use crate::model::motor::Motor;
 use crate::model::scalar::Real;
-use crate::model::states::slot;
+use crate::model::states::{slot, Clutch};
 
+use super::by_wire::ByWireBalance;
 use super::inputs::{LoadValues, WheelMotion};
 use super::rack::{RackBalance, RackTerms};
 use super::state::Full;
@@ -40,6 +41,24 @@ pub(in crate::model) struct Bristles<T> {
     pub(in crate::model) column: T,
     pub(in crate::model) rack: T,
     pub(in crate::model) gear: T,
+    /// The rack motor gear's (rad, pinion-equivalent) and the feel friction's (rad at the
+    /// steering wheel), in steer-by-wire.
+    pub(in crate::model) rack_gear: T,
+    pub(in crate::model) feel: T,
+}
+
+impl<T: Real> Bristles<T> {
+    /// The deflections a full state `y` holds.
+    #[inline]
+    pub(in crate::model) fn of(y: &Full<T>) -> Self {
+        Bristles {
+            column: y[slot::COLUMN_BRISTLE],
+            rack: y[slot::RACK_BRISTLE],
+            gear: y[slot::GEAR_BRISTLE],
+            rack_gear: y[slot::RACK_GEAR_BRISTLE],
+            feel: y[slot::FEEL_BRISTLE],
+        }
+    }
 }
 
 /// Everything the full equations give at one instant.
@@ -55,6 +74,8 @@ pub(in crate::model) struct Balance<T> {
     pub(super) column_friction: T,
     pub(super) rack_friction: T,
     pub(super) gear_friction: T,
+    /// Steer-by-wire's part.
+    pub(super) by_wire: Option<ByWireBalance<T>>,
 }
 
 /// What acts on the system at one instant of the full equations.
@@ -71,25 +92,32 @@ pub(in crate::model) struct Actions<T> {
     pub(super) external: T,
     /// The assist's speed factors at the vehicle speed.
     pub(super) speed: AtSpeed<T>,
+    /// Every load as it is at the instant (steer-by-wire reads the speed and the host's
+    /// command and feel torque).
+    pub(super) loads: LoadValues<T>,
+    /// Steer-by-wire's clutch.
+    pub(super) clutch: Clutch,
 }
 
 /// The rigid-column or torsion-bar part of [`SteeringSystem::balance`]: the steering-wheel
 /// and column accelerations with the torques reported.
-struct ColumnBalance<T> {
-    wheel_acceleration: T,
-    column_speed: T,
-    column_acceleration: T,
-    assist_rate: T,
-    sensor_rate: T,
-    torsion_bar_torque: T,
-    assist_torque: T,
-    motor_torque: T,
-    sensor_torque: T,
-    gear_friction: T,
+pub(super) struct ColumnBalance<T> {
+    pub(super) wheel_acceleration: T,
+    pub(super) column_speed: T,
+    pub(super) column_acceleration: T,
+    pub(super) assist_rate: T,
+    pub(super) sensor_rate: T,
+    pub(super) torsion_bar_torque: T,
+    pub(super) assist_torque: T,
+    pub(super) motor_torque: T,
+    pub(super) sensor_torque: T,
+    pub(super) gear_friction: T,
     /// The rotor's speed, and its acceleration with a compliant gear (None: a rigid gear,
     /// whose rotor's acceleration follows the driven shaft's).
-    rotor_rates: (T, Option<T>),
-    rack: RackBalance<T>,
+    pub(super) rotor_rates: (T, Option<T>),
+    pub(super) rack: RackBalance<T>,
+    /// Steer-by-wire's part (None in the mechanical architecture).
+    pub(super) by_wire: Option<ByWireBalance<T>>,
 }
 
 /// Where a lower-column torque of the assist enters.
@@ -117,12 +145,20 @@ impl SteeringSystem {
 
     /// What acts on the system with the steering wheel moving as `wheel` says under `loads`.
     #[inline]
-    pub(in crate::model) fn actions<T: Real>(&self, wheel: WheelMotion<T>, loads: &LoadValues<T>) -> Actions<T> {
+    pub(in crate::model) fn actions<T: Real>(&self, wheel: WheelMotion<T>, loads: &LoadValues<T>, clutch: &Clutch) -> Actions<T> {
         let (driver, path_acceleration) = match wheel {
             WheelMotion::Prescribed { acceleration } => (None, acceleration),
             WheelMotion::Driven { torque } => (Some(torque), T::from(0.0)),
         };
-        Actions { driver, path_acceleration, moments: (loads.left, loads.right), external: loads.external, speed: self.speed_factors(loads.vehicle_speed) }
+        Actions {
+            driver,
+            path_acceleration,
+            moments: (loads.left, loads.right),
+            external: loads.external,
+            speed: self.speed_factors(loads.vehicle_speed),
+            loads: *loads,
+            clutch: *clutch,
+        }
     }
 
     /// Splits the assist torque by where it acts.
@@ -165,8 +201,9 @@ impl SteeringSystem {
         let mut rates = Full::<T>::from_element(T::from(0.0));
         rates[slot::WHEEL_ANGLE] = omega_sw;
         rates[slot::RACK_POSITION] = s_dot;
-        let column = match (&self.assist, &self.motor) {
-            (Some(law), Some(motor)) => self.torsion_bar_column(law, motor, y, kin, terms, bristles, column_friction, rack_friction, actions),
+        let column = match (&self.assist, &self.motor, &self.by_wire) {
+            (Some(law), Some(motor), None) => self.torsion_bar_column(law, motor, y, kin, terms, bristles, column_friction, rack_friction, actions, None),
+            (Some(law), Some(motor), Some(sbw)) => self.by_wire_column(sbw, law, motor, y, kin, terms, bristles, column_friction, rack_friction, actions),
             _ => self.rigid_column(y, kin, terms, column_friction, rack_friction, actions),
         };
         rates[slot::WHEEL_SPEED] = match actions.driver {
@@ -185,6 +222,14 @@ impl SteeringSystem {
             _ => T::from(0.0),
         };
         rates[slot::SENSOR] = column.sensor_rate;
+        if let (Some(by_wire), Some(sbw)) = (&column.by_wire, &self.by_wire) {
+            rates[slot::RACK_MOTOR_ANGLE] = by_wire.rotor_rates.0;
+            rates[slot::RACK_MOTOR_SPEED] = match by_wire.rotor_rates.1 {
+                Some(acceleration) => acceleration,
+                None => rates[slot::RACK_VELOCITY] * (sbw.rack_motor.reduction / self.gear.pinion_radius),
+            };
+            rates[slot::RACK_LOOP] = by_wire.loop_rate;
+        }
         Balance {
             rates,
             gear_torque: column.rack.gear_torque,
@@ -195,6 +240,7 @@ impl SteeringSystem {
             column_friction,
             rack_friction,
             gear_friction: column.gear_friction,
+            by_wire: column.by_wire,
         }
     }
 
@@ -237,6 +283,7 @@ impl SteeringSystem {
             gear_friction: zero,
             rotor_rates: (zero, Some(zero)),
             rack,
+            by_wire: None,
         }
     }
 
@@ -245,7 +292,7 @@ impl SteeringSystem {
     /// the motor.
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    fn torsion_bar_column<T: Real>(
+    pub(super) fn torsion_bar_column<T: Real>(
         &self,
         law: &AssistLaw,
         motor: &Motor,
@@ -256,6 +303,7 @@ impl SteeringSystem {
         column_friction: T,
         rack_friction: T,
         actions: &Actions<T>,
+        rack_motor: Option<T>,
     ) -> ColumnBalance<T> {
         let p = &self.parameters;
         let zero = T::from(0.0);
@@ -279,9 +327,14 @@ impl SteeringSystem {
             Some(rate) => (y[slot::ASSIST], rate),
             None => (demand, zero),
         };
-        let actuation = self.actuate(law.location, motor, y, kin, command, bristles.gear);
+        let actuation = self.actuate(&self.hand_mount(law, motor), y, kin, command, bristles.gear);
         let split = self.split(actuation.delivered);
-        let rack = self.rack_balance(terms, kin.output_angle, kin.ratio * omega_c, y[slot::RACK_POSITION], y[slot::RACK_VELOCITY], actions.moments, split.rack, rack_friction);
+        // Steer-by-wire clutched: the free-wheeling rack motor's torque on the rack too.
+        let on_rack = match rack_motor {
+            Some(torque) => split.rack + torque,
+            None => split.rack,
+        };
+        let rack = self.rack_balance(terms, kin.output_angle, kin.ratio * omega_c, y[slot::RACK_POSITION], y[slot::RACK_VELOCITY], actions.moments, on_rack, rack_friction);
         let wheel_acceleration = match actions.driver {
             Some(torque) => (torque - omega_sw * p.steering_wheel_damping - bar.torque) * self.inverse_wheel_inertia,
             None => zero,
@@ -316,6 +369,7 @@ impl SteeringSystem {
             gear_friction: actuation.gear_friction,
             rotor_rates,
             rack,
+            by_wire: None,
         }
     }
 }

@@ -17,9 +17,14 @@ impl SteeringSystem {
     /// `J_m omega_m^2/2` and its mesh's spring), the stops' springs, and the energy in the
     /// friction bristles (the gear's at the level of the motor's lagged torque).
     pub fn energy(&self, state: &State) -> f64 {
-        let kin = self.cardan.drive_kinematics(self.column_of(state).0);
+        let y = state.to_vector();
+        let kin = match self.by_wire {
+            None => self.cardan.drive_kinematics(self.column_of(state).0),
+            Some(_) => self.joints_shown(&y, state.column_angle, &state.clutch),
+        };
         let torque = self.motor.map_or(0.0, |m| state.assist_torque / m.reduction);
-        self.energy_at(&state.to_vector(), &kin, &self.linkage.rates(state.rack_position), torque)
+        // The rack motor's gear friction at its no-load level (its torque is no state).
+        self.energy_at(&y, &kin, &self.linkage.rates(state.rack_position), torque, 0.0)
     }
 
     /// The lower column's angle and speed: its own with assist, the steering wheel's without.
@@ -35,7 +40,7 @@ impl SteeringSystem {
     /// [`Self::energy`] of the full state `y` with the joints at `kin`, the linkage at it and
     /// the motor delivering `motor_torque` known.
     #[inline]
-    pub(super) fn energy_at<T: Real>(&self, y: &Full<T>, kin: &CardanKinematics<T>, linkage: &LinkageKinematics<T>, motor_torque: T) -> T {
+    pub(super) fn energy_at<T: Real>(&self, y: &Full<T>, kin: &CardanKinematics<T>, linkage: &LinkageKinematics<T>, motor_torque: T, rack_motor_torque: T) -> T {
         let p = &self.parameters;
         let (m, _) = self.rack_inertia(linkage);
         let (omega_sw, omega_c, s_dot) = (y[slot::WHEEL_SPEED], y[slot::COLUMN_SPEED], y[slot::RACK_VELOCITY]);
@@ -61,7 +66,24 @@ impl SteeringSystem {
             column = column + rotor_speed * rotor_speed * (0.5 * motor.inertia) + motor.mesh_energy(y[slot::MOTOR_ANGLE], shaft_angle);
         }
         let gear = self.gear_friction.energy(y[slot::GEAR_BRISTLE]) * (motor.gear_friction_level(motor_torque) * self.inverse_gear_friction_level);
-        manual + column + column_bristle + rack_bristle + gear
+        let by_wire = match &self.by_wire {
+            None => T::from(0.0),
+            Some(sbw) => {
+                // The rack motor's rotor (a rigid one is in the rack's M), its gear's bristle
+                // and the feel friction's (the feel's own springs are the controller's).
+                let motor = &sbw.rack_motor;
+                let mut e = sbw.rack_gear_friction.energy(y[slot::RACK_GEAR_BRISTLE])
+                    * (motor.gear_friction_level(rack_motor_torque) * sbw.inverse_rack_gear_friction_level)
+                    + sbw.feel.friction.energy(y[slot::FEEL_BRISTLE]);
+                if let MotorGear::Compliant(_) = motor.gear {
+                    let rotor_speed = y[slot::RACK_MOTOR_SPEED];
+                    e = e + rotor_speed * rotor_speed * (0.5 * motor.inertia)
+                        + motor.mesh_energy(y[slot::RACK_MOTOR_ANGLE], y[slot::RACK_POSITION] * (1.0 / self.gear.pinion_radius));
+                }
+                e
+            }
+        };
+        manual + column + column_bristle + rack_bristle + gear + by_wire
     }
 }
 

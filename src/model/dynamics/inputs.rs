@@ -21,6 +21,15 @@ pub struct Loads {
     pub external_assist: f64,
     pub vehicle_speed_rate: f64,
     pub external_assist_rate: f64,
+    /// Steer-by-wire: the clutch back to the joints, closed (discrete: it changes only at a
+    /// step's start).
+    pub clutch: bool,
+    /// Steer-by-wire: a host's mean road-wheel angle command (rad) and feel torque (N.m),
+    /// with their rates.
+    pub road_wheel_angle_external: f64,
+    pub feel_torque_external: f64,
+    pub road_wheel_angle_external_rate: f64,
+    pub feel_torque_external_rate: f64,
 }
 
 impl Loads {
@@ -64,6 +73,8 @@ pub(in crate::model) struct LoadValues<T> {
     pub(super) right: T,
     pub(super) vehicle_speed: T,
     pub(super) external: T,
+    pub(super) road_wheel_angle_external: T,
+    pub(super) feel_torque_external: T,
 }
 
 impl<T: Real> LoadValues<T> {
@@ -75,6 +86,8 @@ impl<T: Real> LoadValues<T> {
             right: lift(loads.right, direction.moment_right),
             vehicle_speed: lift(loads.vehicle_speed, direction.vehicle_speed),
             external: lift(loads.external_assist, direction.external_assist),
+            road_wheel_angle_external: lift(loads.road_wheel_angle_external, direction.road_wheel_angle_external),
+            feel_torque_external: lift(loads.feel_torque_external, direction.feel_torque_external),
         }
     }
 }

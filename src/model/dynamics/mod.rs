@@ -46,6 +46,7 @@
 //! - `report.rs`: what is reported, and its directional derivatives.
 
 mod actuator;
+mod by_wire;
 mod column;
 mod energy;
 mod inputs;

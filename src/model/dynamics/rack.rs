@@ -25,6 +25,26 @@ pub(in crate::model) struct RackTerms<T = f64> {
     half_inertia_slope: T,
 }
 
+impl<T: Real> RackTerms<T> {
+    /// The kingpin moments' force on the rack, `M_L delta_L' + M_R delta_R'`, N.
+    #[inline]
+    pub(super) fn external_force(&self, moments: (T, T)) -> T {
+        moments.0 * self.rate_left + moments.1 * self.rate_right
+    }
+
+    /// The inertia's slope term `M'(s) s_dot^2 / 2`, N.
+    #[inline]
+    pub(super) fn slope_force(&self, rack_velocity: T) -> T {
+        self.half_inertia_slope * rack_velocity * rack_velocity
+    }
+
+    /// `1 / M(s)`, 1/kg.
+    #[inline]
+    pub(super) fn inverse_inertia(&self) -> T {
+        self.inverse_inertia
+    }
+}
+
 impl RackTerms {
     pub(super) fn to_array(self) -> [f64; 4] {
         [self.rate_left, self.rate_right, self.inverse_inertia, self.half_inertia_slope]

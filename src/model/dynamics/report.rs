@@ -5,7 +5,7 @@
 use crate::model::cardan::CardanKinematics;
 use crate::model::outputs::Outputs;
 use crate::model::scalar::{dual, Real};
-use crate::model::states::{slot, Direction};
+use crate::model::states::{slot, Clutch, Direction};
 
 use super::column::Bristles;
 use super::inputs::{Drive, LoadValues, Loads, WheelMotion};
@@ -23,6 +23,9 @@ struct Torques<T> {
     rack_friction: T,
     gear_friction: T,
     steering_wheel_torque: T,
+    /// Steer-by-wire: command (wheel angle, rack position), force estimate, feel torque, the
+    /// rack motor's torque.
+    by_wire: Option<[T; 5]>,
 }
 
 impl SteeringSystem {
@@ -75,25 +78,66 @@ impl SteeringSystem {
         };
         let mut y = state.to_vector().map(fixed);
         (y[slot::WHEEL_ANGLE], y[slot::WHEEL_SPEED]) = (angle, speed);
-        self.outputs_of(&y, wheel, &LoadValues::of(loads, direction, lift), value)
+        // A clutch the host has just changed acts at once.
+        let clutch = match self.by_wire {
+            Some(_) => self.clutch_after(&state.to_vector(), &state.clutch, loads.clutch, loads.vehicle_speed),
+            None => state.clutch,
+        };
+        self.outputs_of(&y, wheel, &LoadValues::of(loads, direction, lift), &clutch, value)
     }
 
     /// What the model reports at the full state `y` (steering wheel where it is shown, the
     /// bristles as they are deflected there) with the wheel moving as `wheel` says; each
     /// quantity read out by `value`.
-    pub(in crate::model) fn outputs_of<T: Real>(&self, y: &Full<T>, wheel: WheelMotion<T>, loads: &LoadValues<T>, value: impl Fn(T) -> f64) -> Outputs {
+    pub(in crate::model) fn outputs_of<T: Real>(&self, y: &Full<T>, wheel: WheelMotion<T>, loads: &LoadValues<T>, clutch: &Clutch, value: impl Fn(T) -> f64) -> Outputs {
         let (angle, speed, s, s_dot) = (y[slot::WHEEL_ANGLE], y[slot::WHEEL_SPEED], y[slot::RACK_POSITION], y[slot::RACK_VELOCITY]);
         let column_angle = if self.assist.is_some() { y[slot::COLUMN_ANGLE] } else { angle };
-        let kin = self.cardan.kinematics(column_angle);
+        let kin = match self.by_wire {
+            None => self.cardan.kinematics(column_angle),
+            Some(_) => self.joints_shown(y, column_angle, clutch),
+        };
         let linkage = self.linkage.kinematics(s);
-        let torques = self.torques_at(y, &kin, wheel, loads);
+        let torques = self.torques_at(y, &kin, wheel, loads, clutch);
         let linkage_ratio = linkage.ratio();
         let local_radius = self.gear.local_radius(s);
-        let Torques { gear_torque, torsion_bar_torque, assist_torque, motor_torque, sensor_torque, column_friction, rack_friction, gear_friction, steering_wheel_torque } =
-            torques;
+        let Torques {
+            gear_torque,
+            torsion_bar_torque,
+            assist_torque,
+            motor_torque,
+            sensor_torque,
+            column_friction,
+            rack_friction,
+            gear_friction,
+            steering_wheel_torque,
+            by_wire,
+        } = torques;
         let (motor_angle, motor_speed) = self.rotor_of(y, &kin);
         let motor_current = self.motor.map_or(T::from(0.0), |m| m.current(motor_torque));
+        let zero = T::from(0.0);
+        let [wheel_angle_command, rack_position_command, force_estimate, feel_torque, rack_motor_torque] = by_wire.unwrap_or([zero; 5]);
+        let (rack_motor_angle, rack_motor_speed) = self.rack_rotor_of(y);
+        let rack_motor_current = self.by_wire().map_or(zero, |sbw| sbw.rack_motor.current(rack_motor_torque));
+        let (tracking_error, by_wire_ratio) = match self.by_wire {
+            Some(_) if !clutch.closed => {
+                let mean = linkage.mean_angle();
+                let ratio = if mean.is_zero() { zero } else { angle / mean };
+                (rack_position_command - s, ratio)
+            }
+            _ => (zero, zero),
+        };
         Outputs {
+            road_wheel_angle_command: value(wheel_angle_command),
+            rack_position_command: value(rack_position_command),
+            rack_force_estimate: value(force_estimate),
+            by_wire_ratio: value(by_wire_ratio),
+            tracking_error: value(tracking_error),
+            rack_motor_angle: value(rack_motor_angle),
+            rack_motor_speed: value(rack_motor_speed),
+            rack_motor_torque: value(rack_motor_torque),
+            rack_motor_current: value(rack_motor_current),
+            feel_torque: value(feel_torque),
+            clutch_offset: if clutch.closed && self.by_wire.is_some() { clutch.offset } else { 0.0 },
             wheel_angle_left: value(linkage.left.angle),
             wheel_angle_right: value(linkage.right.angle),
             wheel_angle_mean: value(linkage.mean_angle()),
@@ -118,7 +162,7 @@ impl SteeringSystem {
             column_angle: value(column_angle),
             column_friction_torque: value(column_friction),
             rack_friction_force: value(rack_friction),
-            energy: value(self.energy_at(y, &kin, &linkage, motor_torque)),
+            energy: value(self.energy_at(y, &kin, &linkage, motor_torque, rack_motor_torque)),
             motor_angle: value(motor_angle),
             motor_speed: value(motor_speed),
             motor_torque: value(motor_torque),
@@ -130,16 +174,17 @@ impl SteeringSystem {
 
     /// The torques and forces [`Self::outputs_of`] reports, from the full equations (the gear
     /// alone for the manual system without friction).
-    fn torques_at<T: Real>(&self, y: &Full<T>, kin: &CardanKinematics<T>, wheel: WheelMotion<T>, loads: &LoadValues<T>) -> Torques<T> {
+    fn torques_at<T: Real>(&self, y: &Full<T>, kin: &CardanKinematics<T>, wheel: WheelMotion<T>, loads: &LoadValues<T>, clutch: &Clutch) -> Torques<T> {
         let zero = T::from(0.0);
         let speed = y[slot::WHEEL_SPEED];
         let (s, s_dot) = (y[slot::RACK_POSITION], y[slot::RACK_VELOCITY]);
+        let mut by_wire = None;
         let (gear_torque, torsion_bar_torque, assist_torque, motor_torque, sensor_torque, column_friction, rack_friction, gear_friction) = if self.is_plain() {
             let gear_torque = self.gear.torque(kin.output_angle, kin.ratio * speed, s, s_dot);
             (gear_torque, kin.ratio * gear_torque, zero, zero, zero, zero, zero, zero)
         } else {
-            let bristles = Bristles { column: y[slot::COLUMN_BRISTLE], rack: y[slot::RACK_BRISTLE], gear: y[slot::GEAR_BRISTLE] };
-            let b = self.balance(y, kin, &self.rack_terms(s), &bristles, &self.actions(wheel, loads));
+            let b = self.balance(y, kin, &self.rack_terms(s), &Bristles::of(y), &self.actions(wheel, loads, clutch));
+            by_wire = b.by_wire.map(|w| [w.wheel_angle_command, w.rack_position_command, w.force_estimate, w.feel_torque, w.rack_motor_torque]);
             (b.gear_torque, b.torsion_bar_torque, b.assist_torque, b.motor_torque, b.sensor_torque, b.column_friction, b.rack_friction, b.gear_friction)
         };
         let p = &self.parameters;
@@ -151,7 +196,18 @@ impl SteeringSystem {
             }
             WheelMotion::Driven { torque } => torque,
         };
-        Torques { gear_torque, torsion_bar_torque, assist_torque, motor_torque, sensor_torque, column_friction, rack_friction, gear_friction, steering_wheel_torque }
+        Torques {
+            gear_torque,
+            torsion_bar_torque,
+            assist_torque,
+            motor_torque,
+            sensor_torque,
+            column_friction,
+            rack_friction,
+            gear_friction,
+            steering_wheel_torque,
+            by_wire,
+        }
     }
 }
 

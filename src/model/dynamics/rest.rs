@@ -164,6 +164,19 @@ impl SteeringSystem {
     /// twist; friction bristles relaxed. Fails when no such rack position exists within the
     /// linkage's range.
     pub fn rest_state(&self, steering_wheel_angle: f64, moments: &Loads) -> Result<State, StepError> {
+        if let (Some(sbw), Some(law), Some(motor)) = (&self.by_wire, &self.assist, &self.motor) {
+            if !moments.clutch {
+                return self.by_wire_rest(sbw, law, motor, steering_wheel_angle, moments);
+            }
+            // Clutched from the start: the mechanical system, its joints without offset.
+            let state = self.mechanical_rest(steering_wheel_angle, moments)?;
+            return Ok(State { clutch: crate::model::states::Clutch { closed: true, ..Default::default() }, ..state });
+        }
+        self.mechanical_rest(steering_wheel_angle, moments)
+    }
+
+    /// [`Self::rest_state`] of the shaft from the steering wheel to the rack.
+    fn mechanical_rest(&self, steering_wheel_angle: f64, moments: &Loads) -> Result<State, StepError> {
         let (Some(law), Some(motor)) = (&self.assist, self.motor) else {
             let output_angle = self.cardan.drive_kinematics(steering_wheel_angle).output_angle;
             let s = self.rack_at_rest(output_angle, 0.0, moments).ok_or(StepError::NonFinite)?;

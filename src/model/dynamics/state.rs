@@ -5,7 +5,7 @@
 
 use nalgebra::SVector;
 
-use crate::model::states::slot;
+use crate::model::states::{slot, Clutch};
 
 /// The full state vector of the equations: the continuous states, then the bristles
 /// ([`slot`]).
@@ -42,6 +42,18 @@ pub struct State {
     pub rack_bristle: f64,
     /// Presliding deflection of the motor gear's friction, rad at the driven shaft.
     pub gear_bristle: f64,
+    /// Steer-by-wire: the rack motor's rotor angle and speed (rad, rad/s at the rotor): with
+    /// a rigid gear the rack's pinion-equivalent angle and speed times its reduction.
+    pub rack_motor_angle: f64,
+    pub rack_motor_speed: f64,
+    /// Steer-by-wire: the rack loop's integral of the tracking error, m.s.
+    pub rack_loop_integral: f64,
+    /// Presliding deflection of the rack motor gear's friction, rad (pinion-equivalent).
+    pub rack_gear_bristle: f64,
+    /// Presliding deflection of steer-by-wire's feel friction, rad at the steering wheel.
+    pub feel_bristle: f64,
+    /// Steer-by-wire's clutch and its offsets (discrete).
+    pub clutch: Clutch,
 }
 
 /// State components smaller than this are set to zero after each step. A system at rest
@@ -69,6 +81,11 @@ impl State {
             &mut self.column_bristle,
             &mut self.rack_bristle,
             &mut self.gear_bristle,
+            &mut self.rack_motor_angle,
+            &mut self.rack_motor_speed,
+            &mut self.rack_loop_integral,
+            &mut self.rack_gear_bristle,
+            &mut self.feel_bristle,
         ] {
             if x.abs() < TINY {
                 *x = 0.0;
@@ -78,7 +95,7 @@ impl State {
 
     /// True when every component is a finite number.
     pub fn is_finite(&self) -> bool {
-        self.to_vector().iter().all(|x| x.is_finite())
+        self.to_vector().iter().all(|x| x.is_finite()) && self.clutch.offset.is_finite() && self.clutch.rebase.is_finite()
     }
 
     /// [`Self::flush_tiny`] of the steering wheel, the column and the rack alone.
@@ -118,12 +135,18 @@ impl State {
             self.motor_angle,
             self.motor_speed,
             self.sensor_torque,
+            self.rack_motor_angle,
+            self.rack_motor_speed,
+            self.rack_loop_integral,
             self.column_bristle,
             self.rack_bristle,
             self.gear_bristle,
+            self.rack_gear_bristle,
+            self.feel_bristle,
         ])
     }
 
+    /// The state of the full vector `y` (the clutch, no part of it, open).
     pub(in crate::model) fn from_vector(y: &Full<f64>) -> Self {
         State {
             steering_wheel_angle: y[slot::WHEEL_ANGLE],
@@ -139,6 +162,12 @@ impl State {
             column_bristle: y[slot::COLUMN_BRISTLE],
             rack_bristle: y[slot::RACK_BRISTLE],
             gear_bristle: y[slot::GEAR_BRISTLE],
+            rack_motor_angle: y[slot::RACK_MOTOR_ANGLE],
+            rack_motor_speed: y[slot::RACK_MOTOR_SPEED],
+            rack_loop_integral: y[slot::RACK_LOOP],
+            rack_gear_bristle: y[slot::RACK_GEAR_BRISTLE],
+            feel_bristle: y[slot::FEEL_BRISTLE],
+            clutch: Clutch::default(),
         }
     }
 }

@@ -10,10 +10,10 @@ use crate::model::cardan::CardanKinematics;
 use crate::model::integrator::{rk4_step, substeps};
 use crate::model::motor::MotorGear;
 use crate::model::scalar::Real;
-use crate::model::states::{slot, Anchors};
+use crate::model::states::{slot, Anchors, Clutch};
 
 use super::column::{Actions, Bristles};
-use super::inputs::{Drive, Loads};
+use super::inputs::{Drive, LoadValues, Loads};
 use super::state::{Full, State};
 use super::system::SteeringSystem;
 
@@ -55,21 +55,38 @@ struct SubstepAnchors {
 }
 
 impl Anchors {
-    /// The bristle deflections at column angle `theta_c`, rack position `s` and motor gear
-    /// angle `gear_angle`: the exact map of the displacement since the anchor.
+    /// The bristle deflections at the full state `y` with the column (the friction's body)
+    /// at `theta_c` and the motor gear at `gear_angle`: the exact map of the displacement
+    /// since the anchor.
     #[inline]
-    pub(in crate::model) fn at<T: Real>(&self, system: &SteeringSystem, theta_c: T, s: T, gear_angle: T) -> Bristles<T> {
-        Bristles {
+    pub(in crate::model) fn at<T: Real>(&self, system: &SteeringSystem, y: &Full<T>, theta_c: T, gear_angle: T) -> Bristles<T> {
+        let s = y[slot::RACK_POSITION];
+        let bristles = Bristles {
             column: system.column_friction.deflect(T::from(self.column_bristle), theta_c - self.column_angle),
             rack: system.rack_friction.deflect(T::from(self.rack_bristle), s - self.rack_position),
             gear: system.gear_friction.deflect(T::from(self.gear_bristle), gear_angle - self.gear_angle),
+            rack_gear: T::from(0.0),
+            feel: T::from(0.0),
+        };
+        match system.by_wire() {
+            None => bristles,
+            Some(sbw) => Bristles {
+                rack_gear: sbw.rack_gear_friction.deflect(T::from(self.rack_gear_bristle), system.rack_gear_angle(y) - self.rack_gear_angle),
+                // The feel's friction acts only while the column is cut; clutched it holds.
+                feel: if self.clutch.closed {
+                    T::from(self.feel_bristle)
+                } else {
+                    sbw.feel.friction.deflect(T::from(self.feel_bristle), y[slot::WHEEL_ANGLE] - self.feel_angle)
+                },
+                ..bristles
+            },
         }
     }
 }
 
 impl SubstepAnchors {
     /// The anchors of the state `y` (full state vector) with the joints at `kin`.
-    fn of(system: &SteeringSystem, y: &Full<f64>, kin: &CardanKinematics, loads: &Loads) -> Self {
+    fn of(system: &SteeringSystem, y: &Full<f64>, kin: &CardanKinematics, loads: &Loads, clutch: &Clutch) -> Self {
         let column_angle = if system.assist.is_some() { y[slot::COLUMN_ANGLE] } else { y[slot::WHEEL_ANGLE] };
         let friction = Anchors {
             column_angle,
@@ -78,6 +95,11 @@ impl SubstepAnchors {
             rack_bristle: y[slot::RACK_BRISTLE],
             gear_angle: system.gear_angle(y, kin),
             gear_bristle: y[slot::GEAR_BRISTLE],
+            rack_gear_angle: system.rack_gear_angle(y),
+            rack_gear_bristle: y[slot::RACK_GEAR_BRISTLE],
+            feel_angle: y[slot::WHEEL_ANGLE],
+            feel_bristle: y[slot::FEEL_BRISTLE],
+            clutch: *clutch,
         };
         SubstepAnchors { friction, speed: system.speed_factors(loads.vehicle_speed) }
     }
@@ -189,13 +211,16 @@ impl SteeringSystem {
             y[slot::WHEEL_ANGLE] = angle;
             y[slot::WHEEL_SPEED] = speed;
         }
+        // Steer-by-wire's clutch changes at the step's start (discrete), and holds over it.
+        let clutch = self.clutch_after(&y, &state.clutch, moments.clutch, moments.vehicle_speed);
+        let offset = self.joint_offset(&clutch);
         let column = if self.assist.is_some() { slot::COLUMN_ANGLE } else { slot::WHEEL_ANGLE };
         for k in 0..n {
             let t0 = k as f64 * h;
-            let bristles = SubstepAnchors::of(self, &y, &self.shaft_at(y[column]), moments);
+            let bristles = SubstepAnchors::of(self, &y, &self.shaft_at(y[column] - offset), moments, &clutch);
             y = rk4_step(&y, h, |tau, y| {
                 let t = t0 + tau;
-                let kin = self.shaft_at(y[column]);
+                let kin = self.shaft_at(y[column] - offset);
                 let (driver, path_acceleration) = match drive {
                     Drive::Angle { acceleration, .. } => (None, acceleration),
                     Drive::Torque { torque, rate } => (Some(torque + rate * t), 0.0),
@@ -207,30 +232,42 @@ impl SteeringSystem {
                     self.speed_factors(moments.vehicle_speed + moments.vehicle_speed_rate * t)
                 };
                 let external = moments.external_assist + moments.external_assist_rate * t;
-                let actions = Actions { driver, path_acceleration, moments: moments.at(t), external, speed };
-                let deflected = bristles.friction.at(self, y[column], y[slot::RACK_POSITION], self.gear_angle(y, &kin));
+                let moments_now = moments.at(t);
+                let loads = LoadValues {
+                    left: moments_now.0,
+                    right: moments_now.1,
+                    vehicle_speed: moments.vehicle_speed + moments.vehicle_speed_rate * t,
+                    external,
+                    road_wheel_angle_external: moments.road_wheel_angle_external + moments.road_wheel_angle_external_rate * t,
+                    feel_torque_external: moments.feel_torque_external + moments.feel_torque_external_rate * t,
+                };
+                let actions = Actions { driver, path_acceleration, moments: moments_now, external, speed, loads, clutch };
+                let deflected = bristles.friction.at(self, y, y[column], self.gear_angle(y, &kin));
                 self.balance(y, &kin, &self.rack_terms_at(y[slot::RACK_POSITION]), &deflected, &actions).rates
             });
             // The bristles where the substep ends (the column's is the steering wheel's
             // without assist).
-            let kin = self.shaft_at(y[column]);
-            let end = bristles.friction.at(self, y[column], y[slot::RACK_POSITION], self.gear_angle(&y, &kin));
+            let kin = self.shaft_at(y[column] - offset);
+            let end = bristles.friction.at(self, &y, y[column], self.gear_angle(&y, &kin));
             (y[slot::COLUMN_BRISTLE], y[slot::RACK_BRISTLE], y[slot::GEAR_BRISTLE]) = (end.column, end.rack, end.gear);
+            if self.by_wire.is_some() {
+                (y[slot::RACK_GEAR_BRISTLE], y[slot::FEEL_BRISTLE]) = (end.rack_gear, end.feel);
+            }
         }
         if let Drive::Angle { angle, speed, acceleration } = drive {
             // The prescribed path exactly, not its integral.
             y[slot::WHEEL_ANGLE] = angle + speed * dt + 0.5 * acceleration * dt * dt;
             y[slot::WHEEL_SPEED] = speed + acceleration * dt;
         }
-        self.settle_dependents(&mut y);
-        State::from_vector(&y)
+        self.settle_dependents(&mut y, &clutch);
+        State { clutch, ..State::from_vector(&y) }
     }
 
     /// Sets the entries of the full state that are no states of their own here to what they
     /// are: without assist the column is the steering wheel; without a lag the assist's
     /// torque, without a sensor filter the sensor's, are no states (kept at rest); the rotor
     /// of a rigid gear turns with its shaft (exactly, not its integral).
-    pub(in crate::model) fn settle_dependents(&self, y: &mut Full<f64>) {
+    pub(in crate::model) fn settle_dependents(&self, y: &mut Full<f64>, clutch: &Clutch) {
         if self.assist.is_none() {
             y[slot::COLUMN_ANGLE] = y[slot::WHEEL_ANGLE];
             y[slot::COLUMN_SPEED] = y[slot::WHEEL_SPEED];
@@ -242,11 +279,23 @@ impl SteeringSystem {
             y[slot::SENSOR] = 0.0;
         }
         if self.motor.is_none_or(|m| m.gear == MotorGear::Rigid) {
-            let kin = self.shaft_at(y[slot::COLUMN_ANGLE]);
+            let kin = self.shaft_at(y[slot::COLUMN_ANGLE] - self.joint_offset(clutch));
             (y[slot::MOTOR_ANGLE], y[slot::MOTOR_SPEED]) = self.rotor_of(y, &kin);
         }
         if self.motor.is_none() {
             y[slot::GEAR_BRISTLE] = 0.0;
+        }
+        match &self.by_wire {
+            Some(sbw) => {
+                if sbw.rack_motor.gear == MotorGear::Rigid {
+                    (y[slot::RACK_MOTOR_ANGLE], y[slot::RACK_MOTOR_SPEED]) = self.rack_rotor_of(y);
+                }
+            }
+            None => {
+                for i in [slot::RACK_MOTOR_ANGLE, slot::RACK_MOTOR_SPEED, slot::RACK_LOOP, slot::RACK_GEAR_BRISTLE, slot::FEEL_BRISTLE] {
+                    y[i] = 0.0;
+                }
+            }
         }
     }
 }

@@ -12,8 +12,9 @@ use crate::model::friction::Friction;
 use crate::model::gear::RackAndPinion;
 use crate::model::linkage::TieRodLinkage;
 use crate::model::motor::{Motor, MotorGear};
-use crate::model::params::{ParameterError, ParameterId, Parameters};
+use crate::model::params::{MotorId, MotorParameter, ParameterError, ParameterId, Parameters};
 
+use super::by_wire::{by_wire_of, ByWire};
 use super::tables::Tables;
 
 /// The longest internal integration step, s. A communication step longer than this is
@@ -93,6 +94,9 @@ pub struct SteeringSystem {
     pub(super) inverse_sensor_time_constant: f64,
     pub(super) max_internal_step: f64,
     pub(super) tables: Tables,
+    /// Steer-by-wire's parts (`steering.architecture` 1): the rack motor, the ratio law, the
+    /// rack loop, the feel. The assist law is then the hand-wheel motor's column law.
+    pub(in crate::model) by_wire: Option<ByWire>,
 }
 
 /// The rack and pinion the parameters describe.
@@ -116,6 +120,9 @@ fn gear_of(p: &Parameters, variable_ratio: bool) -> RackAndPinion {
 /// the gain), else the law.
 fn assist_of(p: &Parameters, map: Option<Arc<BoostMap>>) -> Option<AssistLaw> {
     let location = match p.assist_type as i64 {
+        // Steer-by-wire: the hand-wheel motor sits on the lower column, and its law assists
+        // there while the clutch is closed.
+        _ if p.architecture == 1.0 => AssistLocation::Column,
         1 => AssistLocation::Column,
         2 => AssistLocation::Pinion,
         3 => AssistLocation::Rack,
@@ -133,22 +140,23 @@ fn assist_of(p: &Parameters, map: Option<Arc<BoostMap>>) -> Option<AssistLaw> {
     })
 }
 
-/// The assist's motor the parameters describe.
-fn motor_of(p: &Parameters) -> Motor {
+/// The motor `id` the parameters describe (the assist's or hand-wheel motor, the rack motor).
+pub(super) fn motor_of(p: &Parameters, id: MotorId) -> Motor {
+    let m = p.motor_parameters(id);
     let mut motor = Motor {
-        inertia: p.motor_inertia,
-        damping: p.motor_damping,
-        reduction: p.motor_reduction,
+        inertia: m.inertia,
+        damping: m.damping,
+        reduction: m.reduction,
         gear: MotorGear::Rigid,
-        gear_friction: p.motor_gear_friction,
-        efficiency: p.motor_gear_efficiency,
-        peak_torque: p.motor_peak_torque,
-        corner_speed: p.motor_corner_speed,
-        no_load_speed: p.motor_no_load_speed,
-        torque_constant: p.motor_torque_constant,
+        gear_friction: m.gear_friction,
+        efficiency: m.gear_efficiency,
+        peak_torque: m.peak_torque,
+        corner_speed: m.corner_speed,
+        no_load_speed: m.no_load_speed,
+        torque_constant: m.torque_constant,
     };
-    if p.motor_gear_stiffness > 0.0 {
-        motor.gear = motor.compliant_gear(p.motor_gear_stiffness, p.motor_gear_lash);
+    if m.gear_stiffness > 0.0 {
+        motor.gear = motor.compliant_gear(m.gear_stiffness, m.gear_lash);
     }
     motor
 }
@@ -219,8 +227,18 @@ impl SteeringSystem {
         .map_err(|e| ParameterError { message: e.to_string(), culprit: None })?;
         let cardan = DoubleCardan::new(p.bend_angle_1, p.bend_angle_2, p.phase_angle, p.plane_angle, p.initial_angle);
         let gear = gear_of(p, variable_ratio).with_play(p.gear_lash);
+        if p.architecture == 1.0 && p.assist_type >= 2.0 {
+            return Err(ParameterError {
+                message: format!(
+                    "assist.type = {} is refused with steering.architecture = 1: in steer-by-wire the hand-wheel motor sits on \
+                     the lower column and assists there (0 or 1)",
+                    p.assist_type
+                ),
+                culprit: Some(ParameterId::AssistType),
+            });
+        }
         let assist = assist_of(p, map);
-        let motor = assist.as_ref().map(|_| motor_of(p));
+        let motor = assist.as_ref().map(|_| motor_of(p, MotorId::Hand));
         let on = reflected(assist.as_ref(), motor.as_ref(), p.pinion_radius);
         let column_inertia = p.column_inertia + on.column.0;
         let assisted = assist.is_some();
@@ -252,7 +270,24 @@ impl SteeringSystem {
             inverse_sensor_time_constant: if p.sensor_time_constant > 0.0 { 1.0 / p.sensor_time_constant } else { 0.0 },
             max_internal_step: MAX_INTERNAL_STEP,
             tables: Tables::default(),
+            by_wire: None,
         };
+        if p.architecture == 1.0 {
+            let at_full_travel = |s: f64| system.linkage.kinematics(s).mean_angle().abs();
+            let full_lock = at_full_travel(p.travel_limit).min(at_full_travel(-p.travel_limit));
+            let on_centre = system.rack_inertia(&system.linkage.rates(0.0)).0;
+            let mut sbw = by_wire_of(p, on_centre, system.rack_damping, full_lock).expect("steer-by-wire");
+            // The rigid rack motor's rotor rides on the rack.
+            system.rack_mass += sbw.rotor_mass;
+            system.rack_damping += sbw.rotor_damping;
+            let body = if sbw.rack_motor.gear == MotorGear::Rigid {
+                system.lightest_rack() * p.pinion_radius * p.pinion_radius
+            } else {
+                sbw.rack_motor.reflected_inertia()
+            };
+            sbw.set_rack_gear_friction(body);
+            system.by_wire = Some(sbw);
+        }
         let column_body = if assisted { column_inertia } else { p.steering_wheel_inertia };
         system.column_friction = Friction::new(p.column_friction_torque, p.column_friction_stiffness, column_body);
         system.rack_friction = Friction::new(p.rack_friction_force, p.rack_friction_stiffness, system.lightest_rack());
@@ -342,21 +377,24 @@ impl SteeringSystem {
                     AssistLocation::Rack => lightest_rack * p.pinion_radius * p.pinion_radius,
                 };
                 let (culprit, why) = if rotor > 0.0 {
-                    (Some(ParameterId::MotorGearStiffness), "motor.gearStiffness on the rotor")
+                    (Some(ParameterId::Motor(MotorId::Hand, MotorParameter::GearStiffness)), "motor.gearStiffness on the rotor")
                 } else {
-                    (Some(ParameterId::MotorInertia), "motor.inertia (a rotor of no inertia on a compliant gear)")
+                    (Some(ParameterId::Motor(MotorId::Hand, MotorParameter::Inertia)), "motor.inertia (a rotor of no inertia on a compliant gear)")
                 };
                 let on_mesh = 1.0 / rotor + 1.0 / shaft;
                 oscillations.push(((mesh.stiffness * on_mesh).sqrt(), why, culprit));
-                decays.push((mesh.damping * on_mesh, "motor.gearStiffness (its mesh's damping)", Some(ParameterId::MotorGearStiffness)));
-                decays.push((motor.reflected_damping() / rotor, "motor.damping on the rotor", Some(ParameterId::MotorDamping)));
+                decays.push((mesh.damping * on_mesh, "motor.gearStiffness (its mesh's damping)", Some(ParameterId::Motor(MotorId::Hand, MotorParameter::GearStiffness))));
+                decays.push((motor.reflected_damping() / rotor, "motor.damping on the rotor", Some(ParameterId::Motor(MotorId::Hand, MotorParameter::Damping))));
             }
             let gear_bristle = self.gear_friction.rates(self.gear_body());
-            oscillations.push((gear_bristle.0, "motor.gearFriction (its bristle)", Some(ParameterId::MotorGearFriction)));
-            decays.push((gear_bristle.1, "motor.gearFriction (its bristle damping)", Some(ParameterId::MotorGearFriction)));
+            oscillations.push((gear_bristle.0, "motor.gearFriction (its bristle)", Some(ParameterId::Motor(MotorId::Hand, MotorParameter::GearFriction))));
+            decays.push((gear_bristle.1, "motor.gearFriction (its bristle damping)", Some(ParameterId::Motor(MotorId::Hand, MotorParameter::GearFriction))));
             if assist.time_constant > 0.0 {
                 decays.push((1.0 / assist.time_constant, "assist.timeConstant", Some(ParameterId::AssistTimeConstant)));
             }
+        }
+        if let Some(sbw) = &self.by_wire {
+            self.by_wire_modes(sbw, lightest_rack, &mut oscillations, &mut contacts, &mut decays);
         }
         let limits = oscillations
             .into_iter()
@@ -489,27 +527,27 @@ mod tests {
             let err = SteeringSystem::build(&p).unwrap_err();
             assert!(err.message.contains(name) && err.message.contains(why), "{}", err.message);
         };
-        refused(|p| p.motor_inertia = -1e-4, "motor.inertia", "must not be negative");
-        refused(|p| p.motor_reduction = -22.0, "motor.reduction", "greater than zero");
-        refused(|p| p.motor_reduction = 0.0, "motor.reduction", "greater than zero");
-        refused(|p| p.motor_gear_efficiency = 0.0, "motor.gearEfficiency", "(0, 1]");
-        refused(|p| p.motor_gear_efficiency = 1.2, "motor.gearEfficiency", "(0, 1]");
-        refused(|p| p.motor_gear_lash = -0.001, "motor.gearLash", "must not be negative");
+        refused(|p| p.motor.inertia = -1e-4, "motor.inertia", "must not be negative");
+        refused(|p| p.motor.reduction = -22.0, "motor.reduction", "greater than zero");
+        refused(|p| p.motor.reduction = 0.0, "motor.reduction", "greater than zero");
+        refused(|p| p.motor.gear_efficiency = 0.0, "motor.gearEfficiency", "(0, 1]");
+        refused(|p| p.motor.gear_efficiency = 1.2, "motor.gearEfficiency", "(0, 1]");
+        refused(|p| p.motor.gear_lash = -0.001, "motor.gearLash", "must not be negative");
         refused(|p| p.gear_lash = -0.001, "gear.lash", "must not be negative");
         refused(|p| p.torsion_bar_max_twist = -0.1, "torsionBar.maxTwist", "must not be negative");
-        refused(|p| p.motor_no_load_speed = 150.0, "motor.noLoadSpeed", "above motor.cornerSpeed");
-        refused(|p| p.motor_gear_stiffness = 1e13, "motor.gearStiffness", "too stiff");
+        refused(|p| p.motor.no_load_speed = 150.0, "motor.noLoadSpeed", "above motor.cornerSpeed");
+        refused(|p| p.motor.gear_stiffness = 1e13, "motor.gearStiffness", "too stiff");
         refused(|p| {
-            p.motor_gear_stiffness = 1e3;
-            p.motor_inertia = 0.0;
+            p.motor.gear_stiffness = 1e3;
+            p.motor.inertia = 0.0;
         }, "motor.inertia", "too stiff");
         refused(|p| p.torsion_bar_stop_stiffness = 1e14, "torsionBar.stopStiffness", "too stiff");
         // Which of a pair is at fault is the one a host sets.
         let mut p = Parameters::default();
-        p.motor_corner_speed = 500.0;
-        let err = p.check_order_of(ParameterId::MotorCornerSpeed).unwrap_err();
+        p.motor.corner_speed = 500.0;
+        let err = p.check_order_of(ParameterId::Motor(MotorId::Hand, MotorParameter::CornerSpeed)).unwrap_err();
         assert!(err.message.starts_with("motor.cornerSpeed = 500 is refused: it must lie below motor.noLoadSpeed = 400"), "{}", err.message);
-        let err = p.check_order_of(ParameterId::MotorNoLoadSpeed).unwrap_err();
+        let err = p.check_order_of(ParameterId::Motor(MotorId::Hand, MotorParameter::NoLoadSpeed)).unwrap_err();
         assert!(err.message.starts_with("motor.noLoadSpeed = 400 is refused: it must lie above motor.cornerSpeed = 500"), "{}", err.message);
     }
 

@@ -1,0 +1,744 @@
+//! Steer-by-wire (DESIGN.md 11): the drive train with the column cut, and the clutch back to
+//! the Cardan joints.
+//!
+//! With the clutch open the system is two drive trains that only the controllers join:
+//!
+//! ```text
+//! hand side:  J_sw omega_sw_dot = T_d - c_sw omega_sw - T_tb
+//!             J_c omega_c_dot   = T_tb - c_c omega_c - T_fc + T_hand        (no joints)
+//! road side:  M s_ddot + M' s_dot^2/2 = T_r / r_p - c_r s_dot - F_fr + F_ext + F_stop
+//! ```
+//!
+//! `T_hand` is the hand-wheel motor's torque at the lower column (`motor.*`, the same motor
+//! and actuator code as column EPS), asked for the feel torque; `T_r` the rack motor's at the
+//! pinion-equivalent angle `s / r_p` (`rackMotor.*`), asked for by the rack position loop
+//! toward the command the ratio law makes of the steering-wheel angle. The Cardan chain and
+//! the pinion are carried by the rack: the pinion at `theta_p(s)`, the output shaft with it,
+//! the joints' input at the chain's inverse of that (massless, so no equation of their own).
+//!
+//! The clutch closes bumplessly at any angle and speed: it takes the offset
+//! `theta_c - theta_j(s)` (the column angle less the joints' input angle where the rack
+//! stands) and then the mechanical equations of column EPS run with the joints' input at
+//! `theta_c - offset`, so the gear closes unwound and no wheel angle jumps; the hand-wheel
+//! motor assists by the column law of DESIGN.md 5 and 9, the rack motor free-wheels (its
+//! rotor on the rack, no torque, its gear's friction at no load). Opening re-bases the ratio
+//! law: it reads `theta_sw - rebase`, the rebase chosen so that its command is the mean
+//! road-wheel angle where the rack stands, so the wheels do not jump either.
+
+use crate::model::assist::AssistLaw;
+use crate::model::cardan::CardanKinematics;
+use crate::model::friction::Friction;
+use crate::model::motor::{Motor, MotorGear};
+use crate::model::params::{MotorId, MotorParameter, ParameterId, Parameters};
+use crate::model::scalar::Real;
+use crate::model::states::{slot, Clutch};
+
+use super::actuator::Mount;
+use super::column::{Actions, Bristles, ColumnBalance};
+use super::inputs::LoadValues;
+use super::rack::{RackBalance, RackTerms};
+use super::state::Full;
+use super::system::{motor_of, SteeringSystem};
+
+/// Presliding deflection of the feel friction at the steering wheel, rad: its bristle
+/// stiffness is its level over this.
+const FEEL_PRESLIDING: f64 = 2e-3;
+/// Newton iterations for the inverses (the joints', the linkage's, the law's).
+const INVERSE_ITERATIONS: usize = 60;
+
+/// The steer-by-wire parts of a system with `steering.architecture` 1.
+#[derive(Debug, Clone, PartialEq)]
+pub(in crate::model) struct ByWire {
+    /// The rack motor and its gear (`rackMotor.*`).
+    pub(in crate::model) rack_motor: Motor,
+    /// The rack motor gear's load friction (at its largest level) and `1 / level`.
+    pub(super) rack_gear_friction: Friction,
+    pub(super) inverse_rack_gear_friction_level: f64,
+    /// The rigid rack motor's rotor on the rack, `N^2 J_m / r_p^2` (kg), 0 with a compliant
+    /// gear.
+    pub(super) rotor_mass: f64,
+    /// Its damping on the rack, `N^2 c_m / r_p^2` (N.s/m), 0 with a compliant gear.
+    pub(super) rotor_damping: f64,
+    /// The ratio law.
+    pub(super) law: RatioLaw,
+    /// The rack position loop.
+    pub(super) rack_loop: RackLoop,
+    /// The feel law.
+    pub(super) feel: Feel,
+    /// The host commands the road wheels (`sbw.commandSource` 1), the host gives the feel
+    /// torque (`sbw.feelSource` 1).
+    pub(super) external_command: bool,
+    pub(super) external_feel: bool,
+    /// The mean road-wheel angle at full rack travel, rad: the command is held within it.
+    pub(super) full_lock_wheel_angle: f64,
+}
+
+/// The ratio law: mean road-wheel angle from the steering-wheel angle and the speed.
+///
+/// Interim (until the ratio-law module lands): the constant ratio `sbw.ratio` for every law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct RatioLaw {
+    ratio: f64,
+}
+
+impl RatioLaw {
+    /// The mean road-wheel angle for steering-wheel angle `theta` at speed `v`, rad.
+    #[inline]
+    fn road_wheel_angle<T: Real>(&self, theta: T, _vehicle_speed: T) -> T {
+        theta * (1.0 / self.ratio)
+    }
+
+    /// The steering-wheel angle whose command is `wheel_angle` at speed `v`, rad.
+    fn steering_wheel_angle(&self, wheel_angle: f64, _vehicle_speed: f64) -> f64 {
+        wheel_angle * self.ratio
+    }
+
+    /// `d delta / d theta` at `theta`, `v`.
+    #[inline]
+    fn slope<T: Real>(&self, _theta: T, _vehicle_speed: T) -> T {
+        T::from(1.0 / self.ratio)
+    }
+}
+
+/// The rack position loop on the rack's effective mass.
+///
+/// Interim (until the rack-loop module lands): a position-and-speed loop placed at natural
+/// frequency `w` and damping ratio `zeta`, `F = M_e (w^2 e - 2 zeta w s_dot) + c s_dot`, with
+/// the rack's own damping `c` (the rotor's included) compensated; the integral of the
+/// error is carried as its state but not fed back.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct RackLoop {
+    mass: f64,
+    stiffness: f64,
+    damping: f64,
+    compensated: f64,
+}
+
+impl RackLoop {
+    /// The force asked of the rack motor at tracking error `e` and rack speed `s_dot`, with
+    /// the integral `i`, N; and the integral's rate.
+    #[inline]
+    fn force<T: Real>(&self, error: T, rack_velocity: T, _integral: T) -> (T, T) {
+        (error * (self.mass * self.stiffness) - rack_velocity * (self.mass * self.damping - self.compensated), error)
+    }
+}
+
+/// The feel law: the hand-wheel motor's torque at the column.
+///
+/// Interim (until the feel module lands): `-G(V) F_est ds/dtheta_sw - c omega_sw - T_f - k
+/// theta - T_stop`.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Feel {
+    gain: f64,
+    reference_speed: f64,
+    damping: f64,
+    stiffness: f64,
+    pub(super) friction: Friction,
+    end_stop_stiffness: f64,
+    /// The steering-wheel angle (from the law's, re-based) at which the law reaches full
+    /// rack travel, rad.
+    full_lock: f64,
+}
+
+/// What the road side gives at one instant (clutch open), for the equations and the outputs.
+pub(in crate::model) struct RoadSide<T> {
+    pub(in crate::model) wheel_angle_command: T,
+    pub(in crate::model) rack_position_command: T,
+    /// The rack motor's torque (at its rotor) and what reaches the rack (pinion-equivalent).
+    pub(in crate::model) motor_torque: T,
+    pub(in crate::model) delivered: T,
+    pub(in crate::model) rotor_acceleration: Option<T>,
+    pub(in crate::model) loop_rate: T,
+    pub(in crate::model) rack: RackBalance<T>,
+}
+
+/// What the steer-by-wire balance adds to the column's: the rack motor, the loop, the feel.
+pub(in crate::model) struct ByWireBalance<T> {
+    pub(in crate::model) wheel_angle_command: T,
+    pub(in crate::model) rack_position_command: T,
+    pub(in crate::model) force_estimate: T,
+    pub(in crate::model) feel_torque: T,
+    pub(in crate::model) rack_motor_torque: T,
+    /// The rack motor's rotor speed and (compliant gear) acceleration.
+    pub(in crate::model) rotor_rates: (T, Option<T>),
+    pub(in crate::model) loop_rate: T,
+}
+
+/// The steer-by-wire parts the parameters describe (`steering.architecture` 1), for a rack
+/// of smallest generalised inertia `lightest_rack` (its own mass) and mean wheel angle
+/// `full_lock_wheel_angle` at full travel.
+pub(super) fn by_wire_of(p: &Parameters, rack_mass_on_centre: f64, rack_damping: f64, full_lock_wheel_angle: f64) -> Option<ByWire> {
+    if p.architecture != 1.0 {
+        return None;
+    }
+    let rack_motor = motor_of(p, MotorId::Rack);
+    let r2 = p.pinion_radius * p.pinion_radius;
+    let rotor_mass = if rack_motor.gear == MotorGear::Rigid { rack_motor.reflected_inertia() / r2 } else { 0.0 };
+    let rotor_damping = if rack_motor.gear == MotorGear::Rigid { rack_motor.reflected_damping() / r2 } else { 0.0 };
+    let level = rack_motor.largest_gear_friction();
+    let w = std::f64::consts::TAU * p.rack_bandwidth;
+    let law = RatioLaw { ratio: p.ratio };
+    Some(ByWire {
+        rack_gear_friction: Friction::NONE,
+        inverse_rack_gear_friction_level: if level > 0.0 { 1.0 / level } else { 0.0 },
+        rotor_mass,
+        rotor_damping,
+        law,
+        rack_loop: RackLoop {
+            mass: rack_mass_on_centre + rotor_mass,
+            stiffness: w * w,
+            damping: 2.0 * p.rack_damping_ratio * w,
+            compensated: rack_damping + rotor_damping,
+        },
+        feel: Feel {
+            gain: p.feel_gain,
+            reference_speed: p.assist_reference_speed,
+            damping: p.feel_damping,
+            stiffness: p.feel_stiffness,
+            friction: Friction::new(p.feel_friction, p.feel_friction / FEEL_PRESLIDING, p.steering_wheel_inertia),
+            end_stop_stiffness: p.end_stop_stiffness,
+            full_lock: law.steering_wheel_angle(full_lock_wheel_angle, 0.0),
+        },
+        external_command: p.command_source == 1.0,
+        external_feel: p.feel_source == 1.0,
+        full_lock_wheel_angle,
+        rack_motor,
+    })
+}
+
+impl ByWire {
+    /// The rack motor gear's largest friction level and the inertia it acts on, for its
+    /// bristle (system.rs builds it).
+    pub(super) fn set_rack_gear_friction(&mut self, body: f64) {
+        let level = self.rack_motor.largest_gear_friction();
+        if level > 0.0 {
+            self.rack_gear_friction = Friction::new(level, level / super::system::GEAR_PRESLIDING, body);
+        }
+    }
+}
+
+/// A mode that limits the internal step: its rate (1/s), what sets it, the parameter at fault.
+type Mode = (f64, &'static str, Option<ParameterId>);
+
+impl SteeringSystem {
+    /// Steer-by-wire's modes for the internal step (system.rs's `fastest_mode`): the rack
+    /// loop on the lightest rack, the compliant rack motor's mesh, the gear's and the feel's
+    /// friction bristles, the virtual end stop on the steering wheel.
+    pub(super) fn by_wire_modes(&self, sbw: &ByWire, lightest_rack: f64, oscillations: &mut Vec<Mode>, contacts: &mut Vec<Mode>, decays: &mut Vec<Mode>) {
+        let p = &self.parameters;
+        let (rack_loop, heavier) = (&sbw.rack_loop, sbw.rack_loop.mass / lightest_rack);
+        oscillations.push(((rack_loop.stiffness * heavier).sqrt(), "sbw.rackBandwidth on the rack", Some(ParameterId::RackBandwidth)));
+        decays.push((rack_loop.mass * rack_loop.damping / lightest_rack, "sbw.rackDampingRatio on the rack", Some(ParameterId::RackDampingRatio)));
+        let wheel = p.steering_wheel_inertia;
+        contacts.push(((sbw.feel.end_stop_stiffness / wheel).sqrt(), "sbw.endStopStiffness on the steering wheel", Some(ParameterId::EndStopStiffness)));
+        oscillations.push(((sbw.feel.stiffness / wheel).sqrt(), "sbw.feelStiffness on the steering wheel", Some(ParameterId::FeelStiffness)));
+        decays.push((sbw.feel.damping / wheel, "sbw.feelDamping on the steering wheel", Some(ParameterId::FeelDamping)));
+        let feel = sbw.feel.friction.rates(wheel);
+        oscillations.push((feel.0, "sbw.feelFriction (its bristle)", Some(ParameterId::FeelFriction)));
+        decays.push((feel.1, "sbw.feelFriction (its bristle damping)", Some(ParameterId::FeelFriction)));
+        let motor = &sbw.rack_motor;
+        let body = lightest_rack * p.pinion_radius * p.pinion_radius;
+        let bristle = sbw.rack_gear_friction.rates(if motor.gear == MotorGear::Rigid { body } else { motor.reflected_inertia() });
+        oscillations.push((bristle.0, "rackMotor.gearFriction (its bristle)", Some(ParameterId::Motor(MotorId::Rack, MotorParameter::GearFriction))));
+        decays.push((bristle.1, "rackMotor.gearFriction (its bristle damping)", Some(ParameterId::Motor(MotorId::Rack, MotorParameter::GearFriction))));
+        if let MotorGear::Compliant(mesh) = &motor.gear {
+            let rotor = motor.reflected_inertia();
+            let culprit = if rotor > 0.0 { MotorParameter::GearStiffness } else { MotorParameter::Inertia };
+            let on_mesh = 1.0 / rotor + 1.0 / body;
+            oscillations.push(((mesh.stiffness * on_mesh).sqrt(), "rackMotor.gearStiffness on the rotor", Some(ParameterId::Motor(MotorId::Rack, culprit))));
+            decays.push((mesh.damping * on_mesh, "rackMotor.gearStiffness (its mesh's damping)", Some(ParameterId::Motor(MotorId::Rack, MotorParameter::GearStiffness))));
+            decays.push((motor.reflected_damping() / rotor, "rackMotor.damping on the rotor", Some(ParameterId::Motor(MotorId::Rack, MotorParameter::Damping))));
+        }
+    }
+
+    /// The steer-by-wire parts, if the system has them.
+    #[inline]
+    pub(in crate::model) fn by_wire(&self) -> Option<&ByWire> {
+        self.by_wire.as_ref()
+    }
+
+    /// The joints' offset under `clutch`: the one taken at closure in steer-by-wire with the
+    /// clutch closed, else 0 (the joints turn with the column).
+    #[inline]
+    pub(in crate::model) fn joint_offset(&self, clutch: &Clutch) -> f64 {
+        if self.by_wire.is_some() && clutch.closed {
+            clutch.offset
+        } else {
+            0.0
+        }
+    }
+
+    /// True when the column is cut: steer-by-wire with the clutch open.
+    #[inline]
+    pub(in crate::model) fn is_cut(&self, clutch: &Clutch) -> bool {
+        self.by_wire.is_some() && !clutch.closed
+    }
+
+    /// The rack motor's mount at the rack, for the actuator.
+    #[inline]
+    pub(super) fn rack_mount<'a>(&'a self, sbw: &'a ByWire) -> Mount<'a> {
+        Mount {
+            motor: &sbw.rack_motor,
+            location: crate::model::assist::AssistLocation::Rack,
+            angle: slot::RACK_MOTOR_ANGLE,
+            speed: slot::RACK_MOTOR_SPEED,
+            friction: &sbw.rack_gear_friction,
+            inverse_level: sbw.inverse_rack_gear_friction_level,
+        }
+    }
+
+    /// The joints' input angle that puts the output shaft at `theta_o` (the chain's inverse,
+    /// Newton on the exact kinematics), rad.
+    pub fn joint_input_angle(&self, output_angle: f64) -> f64 {
+        let mut theta = output_angle;
+        for _ in 0..INVERSE_ITERATIONS {
+            let kin = self.cardan.drive_kinematics(theta);
+            let step = (output_angle - kin.output_angle) / kin.ratio;
+            theta += step;
+            if !(step.abs() > 1e-15 * theta.abs().max(1.0)) {
+                break;
+            }
+        }
+        theta
+    }
+
+    /// The joints carried by the rack at `s`: the output shaft at the pinion's angle, the
+    /// input at the chain's inverse of it. Exact in dual numbers (a Newton step in `T` from
+    /// the converged `f64` inverse).
+    #[inline]
+    pub(in crate::model) fn joints_on_rack<T: Real>(&self, rack_position: T) -> (T, CardanKinematics<T>) {
+        let output = self.gear.pinion_angle(rack_position);
+        let theta0 = self.joint_input_angle(output.re());
+        let at = self.cardan.kinematics(T::from(theta0));
+        let theta = T::from(theta0) + (output - at.output_angle) / at.ratio;
+        (theta, self.cardan.kinematics(theta))
+    }
+
+    /// The rack position whose mean wheel angle is `delta` (the linkage's inverse): Newton in
+    /// `f64`, then one step in `T` for the exact derivative, m.
+    #[inline]
+    pub(in crate::model) fn rack_for_wheel_angle<T: Real>(&self, wheel_angle: T) -> T {
+        let target = wheel_angle.re();
+        let mut s = target / self.linkage.kinematics(0.0).ratio();
+        for _ in 0..INVERSE_ITERATIONS {
+            let k = self.linkage.kinematics(s);
+            let step = (target - k.mean_angle()) / k.ratio();
+            s += step;
+            if !(step.abs() > 1e-16) {
+                break;
+            }
+        }
+        let k = self.linkage.kinematics(s);
+        T::from(s) + (wheel_angle - T::from(k.mean_angle())) * (1.0 / k.ratio())
+    }
+
+    /// The road-wheel command under `clutch`: the law's (re-based) or the host's, within full
+    /// lock; and its rack position.
+    #[inline]
+    fn command<T: Real>(&self, sbw: &ByWire, theta_sw: T, loads: &LoadValues<T>, clutch: &Clutch) -> (T, T) {
+        let wanted = if sbw.external_command {
+            loads.road_wheel_angle_external
+        } else {
+            sbw.law.road_wheel_angle(theta_sw - clutch.rebase, loads.vehicle_speed)
+        };
+        let lock = sbw.full_lock_wheel_angle;
+        let wheel_angle = wanted.clamp_to(-lock, lock);
+        (wheel_angle, self.rack_for_wheel_angle(wheel_angle))
+    }
+
+    /// The road side with the column cut: the rack motor driven by the rack loop toward the
+    /// command.
+    #[inline]
+    fn road_side<T: Real>(&self, sbw: &ByWire, y: &Full<T>, terms: &RackTerms<T>, bristles: &Bristles<T>, rack_friction: T, actions: &Actions<T>) -> RoadSide<T> {
+        let (s, s_dot) = (y[slot::RACK_POSITION], y[slot::RACK_VELOCITY]);
+        let (wheel_angle_command, rack_position_command) = self.command(sbw, y[slot::WHEEL_ANGLE], &actions.loads, &actions.clutch);
+        let error = rack_position_command - s;
+        let (force, loop_rate) = sbw.rack_loop.force(error, s_dot, y[slot::RACK_LOOP]);
+        let kin = CardanKinematics { intermediate_angle: T::from(0.0), output_angle: T::from(0.0), ratio: T::from(1.0) };
+        let actuation = self.actuate(&self.rack_mount(sbw), y, &kin, force * self.gear.pinion_radius, bristles.rack_gear);
+        let rack = self.free_rack_balance(terms, s, s_dot, actions.moments, actuation.delivered * (1.0 / self.gear.pinion_radius), rack_friction);
+        RoadSide {
+            wheel_angle_command,
+            rack_position_command,
+            motor_torque: actuation.motor_torque,
+            delivered: actuation.delivered,
+            rotor_acceleration: actuation.rotor_acceleration,
+            loop_rate,
+            rack,
+        }
+    }
+
+    /// The feel torque asked of the hand-wheel motor at the column, N.m.
+    #[inline]
+    fn feel_torque<T: Real>(&self, sbw: &ByWire, y: &Full<T>, force_estimate: T, loads: &LoadValues<T>, clutch: &Clutch, bristles: &Bristles<T>) -> T {
+        if sbw.external_feel {
+            return loads.feel_torque_external;
+        }
+        let feel = &sbw.feel;
+        let (theta_sw, omega_sw) = (y[slot::WHEEL_ANGLE], y[slot::WHEEL_SPEED]);
+        let theta = theta_sw - clutch.rebase;
+        let gain = T::from(feel.gain) / (loads.vehicle_speed * (1.0 / feel.reference_speed) + 1.0);
+        // ds / dtheta_sw: the linkage's inverse ratio at the rack times the law's slope.
+        let linkage = self.linkage.kinematics(y[slot::RACK_POSITION]);
+        let rack_per_angle = sbw.law.slope(theta, loads.vehicle_speed) / linkage.ratio();
+        let over = theta.abs() - feel.full_lock;
+        let stop = if over.no_more_than(T::from(0.0)) { T::from(0.0) } else { over * (feel.end_stop_stiffness * theta.signum()) };
+        -(gain * force_estimate * rack_per_angle) - omega_sw * feel.damping - feel.friction.force(bristles.feel, omega_sw) - theta * feel.stiffness - stop
+    }
+
+    /// The column's balance with the column cut or clutched (see the module's comment).
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn by_wire_column<T: Real>(
+        &self,
+        sbw: &ByWire,
+        law: &AssistLaw,
+        motor: &Motor,
+        y: &Full<T>,
+        kin: &CardanKinematics<T>,
+        terms: &RackTerms<T>,
+        bristles: &Bristles<T>,
+        column_friction: T,
+        rack_friction: T,
+        actions: &Actions<T>,
+    ) -> ColumnBalance<T> {
+        let zero = T::from(0.0);
+        let rack_mount = self.rack_mount(sbw);
+        if actions.clutch.closed {
+            // Column EPS through the joints; the rack motor free-wheels: no torque asked, its
+            // gear's friction (and a compliant gear's mesh) on the rack.
+            let free = self.actuate(&rack_mount, y, kin, zero, bristles.rack_gear);
+            let mut column = self.torsion_bar_column(law, motor, y, kin, terms, bristles, column_friction, rack_friction, actions, Some(free.delivered));
+            let rotor_rates = match free.rotor_acceleration {
+                Some(acceleration) => (y[slot::RACK_MOTOR_SPEED], Some(acceleration)),
+                None => (y[slot::RACK_VELOCITY] * (sbw.rack_motor.reduction / self.gear.pinion_radius), None),
+            };
+            column.by_wire = Some(ByWireBalance {
+                wheel_angle_command: zero,
+                rack_position_command: zero,
+                force_estimate: zero,
+                feel_torque: zero,
+                rack_motor_torque: free.motor_torque,
+                rotor_rates,
+                loop_rate: zero,
+            });
+            return column;
+        }
+        let road = self.road_side(sbw, y, terms, bristles, rack_friction, actions);
+        // The rack force the rack motor sees: what it delivers to the rack, less what
+        // accelerates its own rotor (a rigid gear's; a compliant one's mesh is that already).
+        let force_estimate = road.delivered * (1.0 / self.gear.pinion_radius) - road.rack.acceleration * sbw.rotor_mass;
+        let feel_torque = self.feel_torque(sbw, y, force_estimate, &actions.loads, &actions.clutch, bristles);
+        let p = &self.parameters;
+        let (omega_sw, theta_c, omega_c) = (y[slot::WHEEL_SPEED], y[slot::COLUMN_ANGLE], y[slot::COLUMN_SPEED]);
+        let bar = self.torsion_bar(y[slot::WHEEL_ANGLE] - theta_c, omega_sw - omega_c);
+        let (sensor_torque, sensor_rate) = if self.inverse_sensor_time_constant > 0.0 {
+            (y[slot::SENSOR], (bar.measured - y[slot::SENSOR]) * self.inverse_sensor_time_constant)
+        } else {
+            (bar.measured, zero)
+        };
+        let (command, assist_rate) = match law.lag_rate(y[slot::ASSIST], feel_torque) {
+            Some(rate) => (y[slot::ASSIST], rate),
+            None => (feel_torque, zero),
+        };
+        let hand = self.actuate(&self.hand_mount(law, motor), y, kin, command, bristles.gear);
+        let wheel_acceleration = match actions.driver {
+            Some(torque) => (torque - omega_sw * p.steering_wheel_damping - bar.torque) * self.inverse_wheel_inertia,
+            None => zero,
+        };
+        let column_acceleration = (bar.torque - omega_c * self.column_damping - column_friction + hand.delivered) * self.inverse_column_inertia;
+        let rotor_rates = match hand.rotor_acceleration {
+            Some(acceleration) => (y[slot::MOTOR_SPEED], Some(acceleration)),
+            None => (omega_c * motor.reduction, None),
+        };
+        let rack_rotor = match road.rotor_acceleration {
+            Some(acceleration) => (y[slot::RACK_MOTOR_SPEED], Some(acceleration)),
+            None => (y[slot::RACK_VELOCITY] * (sbw.rack_motor.reduction / self.gear.pinion_radius), None),
+        };
+        ColumnBalance {
+            wheel_acceleration,
+            column_speed: omega_c,
+            column_acceleration,
+            assist_rate,
+            sensor_rate,
+            torsion_bar_torque: bar.torque,
+            assist_torque: hand.motor_torque * motor.reduction,
+            motor_torque: hand.motor_torque,
+            sensor_torque,
+            gear_friction: hand.gear_friction,
+            rotor_rates,
+            rack: road.rack,
+            by_wire: Some(ByWireBalance {
+                wheel_angle_command: road.wheel_angle_command,
+                rack_position_command: road.rack_position_command,
+                force_estimate,
+                feel_torque,
+                rack_motor_torque: road.motor_torque,
+                rotor_rates: rack_rotor,
+                loop_rate: road.loop_rate,
+            }),
+        }
+    }
+
+    /// The rack's acceleration with no gear on it (the column cut): the rack motor's force,
+    /// damping, friction, the kingpin moments through the linkage and the end stops.
+    #[inline]
+    fn free_rack_balance<T: Real>(&self, terms: &RackTerms<T>, s: T, s_dot: T, moments: (T, T), motor_force: T, friction: T) -> RackBalance<T> {
+        let force = motor_force - s_dot * self.rack_damping - friction + terms.external_force(moments) + self.stop_force(s, s_dot)
+            - terms.slope_force(s_dot);
+        RackBalance { acceleration: force * terms.inverse_inertia(), gear_torque: T::from(0.0) }
+    }
+
+    /// The state at rest with the column cut and the steering wheel at `theta_sw`: the rack
+    /// where its loop holds it against the kingpin moments near the command, the hand-wheel
+    /// motor delivering the feel torque of that load, the column where the torsion bar
+    /// carries it.
+    pub(super) fn by_wire_rest(&self, sbw: &ByWire, law: &AssistLaw, motor: &Motor, steering_wheel_angle: f64, loads: &super::inputs::Loads) -> Result<super::state::State, super::stepping::StepError> {
+        use super::state::State;
+        use super::stepping::StepError;
+        let values = LoadValues {
+            left: loads.left,
+            right: loads.right,
+            vehicle_speed: loads.vehicle_speed,
+            external: loads.external_assist,
+            road_wheel_angle_external: loads.road_wheel_angle_external,
+            feel_torque_external: loads.feel_torque_external,
+        };
+        let clutch = Clutch::default();
+        let (_, command) = self.command(sbw, steering_wheel_angle, &values, &clutch);
+        // The rack's static balance: the loop's force at the error, the kingpin moments, the stops.
+        let residual = |s: f64| {
+            sbw.rack_loop.force(command - s, 0.0, 0.0).0 + self.linkage.kinematics(s).rack_force(loads.left, loads.right) + self.stop_force(s, 0.0)
+        };
+        let mut s = command;
+        for _ in 0..INVERSE_ITERATIONS {
+            let h = 1e-7;
+            let slope = (residual(s + h) - residual(s - h)) / (2.0 * h);
+            let step = -residual(s) / slope;
+            if !step.is_finite() {
+                return Err(StepError::NonFinite);
+            }
+            s += step;
+            if step.abs() <= 1e-15 {
+                break;
+            }
+        }
+        if !(s.is_finite() && self.linkage.closes_at(s)) {
+            return Err(StepError::NonFinite);
+        }
+        let mut state = State { steering_wheel_angle, column_angle: steering_wheel_angle, rack_position: s, ..State::default() };
+        let mut y = state.to_vector();
+        // The rack motor holds the load: what the loop asks at this error, less nothing to accelerate.
+        let force_estimate = sbw.rack_loop.force(command - s, 0.0, 0.0).0;
+        let feel_torque = self.feel_torque(sbw, &y, force_estimate, &values, &clutch, &Bristles::of(&y));
+        let delivered = motor.deliver(feel_torque / motor.reduction, 0.0) * motor.reduction;
+        // The column rests where the torsion bar carries what the motor delivers.
+        let theta_c = steering_wheel_angle + delivered / self.parameters.torsion_bar_stiffness;
+        y[slot::COLUMN_ANGLE] = theta_c;
+        state.column_angle = theta_c;
+        state.assist_torque = if law.time_constant > 0.0 { feel_torque } else { 0.0 };
+        state.sensor_torque = if self.inverse_sensor_time_constant > 0.0 { self.torsion_bar(steering_wheel_angle - theta_c, 0.0).measured } else { 0.0 };
+        y[slot::ASSIST] = state.assist_torque;
+        y[slot::SENSOR] = state.sensor_torque;
+        self.settle_dependents(&mut y, &clutch);
+        Ok(State::from_vector(&y))
+    }
+
+    /// The clutch after `closed` is asked of it at state `y` (full, `f64`): closing takes
+    /// the joints' offset, opening re-bases the law; unchanged when it already is so, and
+    /// for the mechanical architecture.
+    pub(in crate::model) fn clutch_after(&self, y: &Full<f64>, clutch: &Clutch, closed: bool, vehicle_speed: f64) -> Clutch {
+        let Some(sbw) = &self.by_wire else { return *clutch };
+        if clutch.closed == closed {
+            return *clutch;
+        }
+        let s = y[slot::RACK_POSITION];
+        if closed {
+            let (joints, _) = self.joints_on_rack(s);
+            Clutch { closed, offset: y[slot::COLUMN_ANGLE] - joints, rebase: clutch.rebase }
+        } else {
+            let (left, right) = self.wheel_angles(s);
+            let wheel_angle = 0.5 * (left + right);
+            let rebase = y[slot::WHEEL_ANGLE] - sbw.law.steering_wheel_angle(wheel_angle, vehicle_speed);
+            Clutch { closed, offset: 0.0, rebase }
+        }
+    }
+
+    /// The joints' input angle and kinematics for the outputs at state `y` under `clutch`:
+    /// carried by the rack with the column cut, the column's less the offset clutched.
+    #[inline]
+    pub(in crate::model) fn joints_shown<T: Real>(&self, y: &Full<T>, column_angle: T, clutch: &Clutch) -> CardanKinematics<T> {
+        if self.is_cut(clutch) {
+            self.joints_on_rack(y[slot::RACK_POSITION]).1
+        } else {
+            self.cardan.kinematics(column_angle - self.joint_offset(clutch))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::dynamics::testing::system_with;
+    use crate::model::states::Clutch;
+    use crate::model::{Drive, Loads, Parameters, State, SteeringSystem};
+
+    /// Steer-by-wire with the defaults.
+    fn by_wire(p: &mut Parameters) {
+        p.architecture = 1.0;
+    }
+
+    fn angle(angle: f64, speed: f64) -> Drive {
+        Drive::Angle { angle, speed, acceleration: 0.0 }
+    }
+
+    /// With the column cut the rack follows the ratio law: held at a steering-wheel angle,
+    /// the mean road-wheel angle settles at that angle over the ratio.
+    #[test]
+    fn the_rack_settles_where_the_ratio_law_puts_the_wheels() {
+        let system = system_with(by_wire);
+        let loads = Loads::default();
+        let mut state = system.rest_state(0.0, &loads).unwrap();
+        let h = 1e-3;
+        for k in 0..3000 {
+            let theta = (0.6 * k as f64 * h).min(0.6);
+            state = system.step(&state, angle(theta, if theta < 0.6 { 0.6 } else { 0.0 }), &loads, h).unwrap();
+        }
+        let out = system.outputs(&state, angle(0.6, 0.0), &loads);
+        let ratio = system.parameters().ratio;
+        assert!((out.wheel_angle_mean - 0.6 / ratio).abs() < 1e-9, "{} vs {}", out.wheel_angle_mean, 0.6 / ratio);
+        assert!((out.by_wire_ratio - ratio).abs() < 1e-6 * ratio, "{}", out.by_wire_ratio);
+        assert!(out.tracking_error.abs() < 1e-9 && (out.road_wheel_angle_command - 0.6 / ratio).abs() < 1e-15);
+        // The joints ride on the rack: their output shaft is the pinion.
+        assert!((out.output_angle - out.pinion_angle).abs() < 1e-12, "{} vs {}", out.output_angle, out.pinion_angle);
+    }
+
+    /// Architecture 0 has no steer-by-wire part, and ignores the clutch input.
+    #[test]
+    fn the_mechanical_architecture_ignores_the_clutch() {
+        let system = system_with(|_| {});
+        assert!(system.by_wire().is_none());
+        let closed = Loads { clutch: true, ..Loads::default() };
+        let state = system.rest_state(0.3, &Loads::default()).unwrap();
+        let a = system.step(&state, angle(0.3, 0.1), &Loads::default(), 1e-3).unwrap();
+        let b = system.step(&state, angle(0.3, 0.1), &closed, 1e-3).unwrap();
+        assert_eq!(a, b);
+    }
+
+    /// The inverses: the joints' input for an output angle, the rack for a wheel angle.
+    #[test]
+    fn the_joints_and_the_linkage_invert_exactly() {
+        let system = system_with(by_wire);
+        for theta in [-7.0, -2.0, -0.3, 0.0, 0.4, 3.3, 8.0] {
+            let output = system.cardan().drive_kinematics(theta).output_angle;
+            assert!((system.joint_input_angle(output) - theta).abs() < 1e-12, "{theta}");
+        }
+        for s in [-0.07, -0.02, 0.0, 0.013, 0.07] {
+            let mean = system.linkage().kinematics(s).mean_angle();
+            assert!((system.rack_for_wheel_angle(mean) - s).abs() < 1e-14, "{s}");
+        }
+    }
+
+    /// The clutch closes mid-turn at speed: no wheel angle jumps, the joints take the offset
+    /// (the gear closes unwound), and the clutched system is the mechanical one with column
+    /// EPS through the joints: undamped without inputs its energy stays (RK4's drift aside),
+    /// and with the frictions on it never rises (DESIGN.md 5's passivity test).
+    #[test]
+    fn the_clutch_closes_mid_turn_without_a_jump_and_the_mechanics_are_passive_after() {
+        for friction in [false, true] {
+            let system = system_with(|p| {
+                by_wire(p);
+                // A quick ratio, far from the joints' 15: the law builds up an offset.
+                p.ratio = 8.0;
+                p.assist_gain = 0.0;
+                p.assist_time_constant = 0.0;
+                p.steering_wheel_damping = 0.0;
+                p.gear_damping = 0.0;
+                p.rack_damping = 0.0;
+                p.torsion_bar_damping = 0.0;
+                p.column_damping = 0.0;
+                p.motor.damping = 0.0;
+                p.rack_motor.damping = 0.0;
+                p.torsion_bar_max_twist = 1.0;
+                p.stop_damping = 0.0;
+                if friction {
+                    p.column_friction_torque = 0.3;
+                    p.rack_friction_force = 100.0;
+                }
+            });
+            let open = Loads::default();
+            let mut state = system.rest_state(0.0, &open).unwrap();
+            let h = 1e-4;
+            // Turning at 2 rad/s through 1 rad.
+            for k in 0..5000 {
+                state = system.step(&state, angle(2.0 * k as f64 * h, 2.0), &open, h).unwrap();
+            }
+            let before = system.outputs(&state, angle(1.0, 2.0), &open);
+            let closed = Loads { clutch: true, ..open };
+            let hands_off = Drive::Torque { torque: 0.0, rate: 0.0 };
+            let next = system.step(&state, hands_off, &closed, h).unwrap();
+            assert!(next.clutch.closed);
+            // The offset puts the joints where the rack has them: the gear is unwound at closure.
+            let joints = system.joint_input_angle(system.gear().pinion_angle(state.rack_position));
+            assert!((next.clutch.offset - (state.column_angle - joints)).abs() < 1e-15);
+            assert!(next.clutch.offset.abs() > 0.1, "the law built up an offset: {}", next.clutch.offset);
+            let after = system.outputs(&next, hands_off, &closed);
+            // One step's motion at the wheels' speed, no more.
+            let step_motion = 2.0 / 8.0 * h;
+            for (b, a) in [(before.wheel_angle_left, after.wheel_angle_left), (before.wheel_angle_right, after.wheel_angle_right)] {
+                assert!((a - b).abs() < 1.5 * step_motion, "a wheel jumped from {b} to {a}");
+            }
+            let mut state = next;
+            let (mut last, start) = (system.energy(&state), system.energy(&state));
+            let mut worst: f64 = 0.0;
+            for _ in 0..20_000 {
+                state = system.step(&state, hands_off, &closed, h).unwrap();
+                let e = system.energy(&state);
+                if friction {
+                    assert!(e <= last + 1e-9 * start, "energy rose from {last} to {e}");
+                }
+                worst = worst.max((e - start).abs() / start);
+                last = e;
+            }
+            if friction {
+                assert!(last < 0.9 * start, "the friction took energy out: {last} of {start}");
+            } else {
+                assert!(worst < 1e-6, "relative energy drift {worst:e}");
+            }
+            assert!(state.clutch.closed && state.clutch.offset == next.clutch.offset);
+        }
+    }
+
+    /// Opening again re-bases the law where the wheels stand: no jump, the command is the
+    /// wheels' angle.
+    #[test]
+    fn the_clutch_opens_without_a_jump() {
+        let system = system_with(by_wire);
+        let closed = Loads { clutch: true, ..Loads::default() };
+        let mut state = system.rest_state(0.0, &closed).unwrap();
+        assert!(state.clutch.closed);
+        let h = 1e-3;
+        for k in 0..1000 {
+            state = system.step(&state, angle(0.8 * k as f64 * h, 0.8), &closed, h).unwrap();
+        }
+        let open = Loads::default();
+        let shown = system.outputs(&state, angle(0.8, 0.0), &open);
+        let before = system.outputs(&state, angle(0.8, 0.0), &closed);
+        assert!((shown.road_wheel_angle_command - before.wheel_angle_mean).abs() < 1e-12, "{} vs {}", shown.road_wheel_angle_command, before.wheel_angle_mean);
+        let next = system.step(&state, angle(0.8, 0.0), &open, h).unwrap();
+        assert!(!next.clutch.closed && next.clutch.rebase != 0.0);
+        let after = system.outputs(&next, angle(0.8, 0.0), &open);
+        assert!((after.wheel_angle_mean - before.wheel_angle_mean).abs() < 1e-4, "{} vs {}", after.wheel_angle_mean, before.wheel_angle_mean);
+    }
+
+    /// A saved clutch travels in the state: a state closed mid-turn stepped on is what the
+    /// one it was copied from steps to.
+    #[test]
+    fn the_clutch_is_part_of_the_state() {
+        let system = system_with(by_wire);
+        let state = State { clutch: Clutch { closed: true, offset: 0.2, rebase: 0.0 }, ..system.rest_state(0.0, &Loads::default()).unwrap() };
+        let loads = Loads { clutch: true, ..Loads::default() };
+        let a = system.step(&state, angle(0.0, 0.0), &loads, 1e-3).unwrap();
+        assert_eq!(a.clutch, state.clutch);
+        let _: &SteeringSystem = &system;
+    }
+}
