@@ -327,7 +327,7 @@ fn states_and_derivatives() {
             assert_eq!((v.causality.as_str(), v.initial.as_deref()), ("output", Some("calculated")), "{s}");
         }
         // Units: the state's per second.
-        let per_second = [("rad", "rad/s"), ("rad/s", "rad/s2"), ("m", "m/s"), ("m/s", "m/s2"), ("N.m", "N.m/s")];
+        let per_second = [("rad", "rad/s"), ("rad/s", "rad/s2"), ("m", "m/s"), ("m/s", "m/s2"), ("N.m", "N.m/s"), ("m.s", "m")];
         for d in &with_attribute {
             let state = m.resolve(d.derivative.unwrap());
             let expected = per_second.iter().find(|(s, _)| Some(*s) == state.unit.as_deref()).map(|(_, d)| *d);

@@ -533,6 +533,58 @@ pub(super) mod tests {
         assert!(back.boost_table.map().unwrap_err().contains("no resourcePath"));
     }
 
+    /// A steer-by-wire instance turned, clutched mid-turn and stepped on: its rack motor,
+    /// loop and clutch travel in the blob, and the restored one steps on bit for bit.
+    #[test]
+    fn steer_by_wire_states_and_the_clutch_travel_bit_for_bit() {
+        let mut sim = Simulation::default();
+        sim.parameters.architecture = 1.0;
+        sim.parameters.ratio = 8.0;
+        sim.model_state = ModelState::InitializationMode;
+        sim.exit_initialization().unwrap();
+        sim.model_state = ModelState::StepComplete;
+        for k in 0..300 {
+            sim.inputs.steering_wheel_angle = 0.004 * k as f64;
+            sim.angle_input_fresh = true;
+            sim.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+        }
+        sim.inputs.clutch = true;
+        for k in 300..400 {
+            sim.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+        }
+        assert!(sim.state.clutch.closed && sim.state.clutch.offset != 0.0, "{:?}", sim.state.clutch);
+        assert!(sim.state.rack_motor_angle != 0.0);
+        let mut back = deserialize(&serialize(&sim)).unwrap();
+        assert_eq!(back, sim);
+        for k in 400..500 {
+            sim.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+            back.do_step(k as f64 * 1e-3, 1e-3).unwrap();
+        }
+        assert_eq!(back.state, sim.state);
+    }
+
+    /// A blob of format version 6 (before steer-by-wire: none of version 7's records) is
+    /// still read, as the mechanical instance it was, and steps on bit for bit.
+    #[test]
+    fn the_format_before_steer_by_wire_is_still_read() {
+        let sim = stepped();
+        let old: Vec<(String, Value)> = records(&sim)
+            .into_iter()
+            .filter(|(name, _)| !(SINCE_7.contains(&name.as_str()) || SINCE_7_PREFIXES.iter().any(|p| name.starts_with(p))))
+            .collect();
+        assert!(old.len() < records(&sim).len());
+        let blob = write(&Format { version: OLDEST_FORMAT_VERSION, ..STEERING }, &old);
+        let mut back = deserialize(&blob).unwrap();
+        let mut sim = sim;
+        assert_eq!(back, sim);
+        back.do_step(back.time, 1e-3).unwrap();
+        sim.do_step(sim.time, 1e-3).unwrap();
+        assert_eq!(back.state, sim.state);
+        // A version older still is refused, naming it.
+        let older = write(&Format { version: OLDEST_FORMAT_VERSION - 1, ..STEERING }, &old);
+        assert!(deserialize(&older).unwrap_err().contains("version 5"));
+    }
+
     #[test]
     fn every_truncation_and_every_flipped_byte_is_refused() {
         refuses_every_damage(&serialize(&stepped()), |bytes| deserialize(bytes).err());

@@ -20,14 +20,19 @@ pub const STATE_NAMES: [&str; super::NX] = [
     "motor.angle",
     "motor.speed",
     "torqueSensor.laggedTorque",
+    "rackMotor.angle",
+    "rackMotor.speed",
+    "sbw.rackLoopIntegral",
 ];
-pub const INPUTS: [&str; 6] = [
+pub const INPUTS: [&str; 8] = [
     "driver.steeringWheelAngle",
     "driver.steeringWheelTorque",
     "kingpin.momentLeft",
     "kingpin.momentRight",
     "vehicle.speed",
     "assist.torqueExternal",
+    "sbw.roadWheelAngleExternal",
+    "sbw.feelTorqueExternal",
 ];
 
 /// The three systems: the study's manual one, column EPS with friction and an assist lag,
@@ -64,6 +69,9 @@ pub fn systems() -> Vec<(&'static str, Vec<(&'static str, f64)>)> {
                 ("gear.lash", 0.002),
             ],
         ),
+        // Steer-by-wire, the column cut and clutched (Integers, NaN in the list, set to 1).
+        ("steer-by-wire", vec![("steering.architecture", f64::NAN), ("sbw.feelFriction", 0.3), ("rackMotor.gearFriction", 0.2)]),
+        ("steer-by-wire, clutched", vec![("steering.architecture", f64::NAN), ("sbw.clutch", f64::NAN), ("column.frictionTorque", 0.3)]),
     ]
 }
 
