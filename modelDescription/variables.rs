@@ -334,20 +334,25 @@ const DER_COLUMN_ANGLE: &[Var] = &[SteeringWheelSpeed, ColumnSpeed];
 const DER_WITH_ASSIST: &[Var] = &[
     SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity, AssistLaggedTorque,
     MotorAngle, MotorSpeed, TorqueSensorLaggedTorque, RackMotorAngle, RackMotorSpeed, SbwRackLoopIntegral,
+    SbwRackReferencePosition, SbwRackReferenceVelocity,
     DriverMode, DriverSteeringWheelAngle, DriverSteeringWheelTorque, KingpinMomentLeft, KingpinMomentRight,
     VehicleSpeed, AssistTorqueExternal, SbwClutch, SbwRoadWheelAngleExternal, SbwFeelTorqueExternal,
 ];
 const DER_RACK_VELOCITY: &[Var] = &[
     SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity, AssistLaggedTorque,
     MotorAngle, MotorSpeed, TorqueSensorLaggedTorque, RackMotorAngle, RackMotorSpeed, SbwRackLoopIntegral,
+    SbwRackReferencePosition, SbwRackReferenceVelocity,
     DriverMode, DriverSteeringWheelAngle, DriverSteeringWheelTorque, KingpinMomentLeft, KingpinMomentRight,
     VehicleSpeed, AssistTorqueExternal, SbwClutch, SbwRoadWheelAngleExternal,
 ];
 // The rack motor's rotor turns with the rack (a rigid gear) or on its own; the rack loop's
 // integral follows the tracking error (the command and the rack).
 const DER_RACK_MOTOR_ANGLE: &[Var] = &[RackVelocity, RackMotorSpeed];
+// The loop's states follow the command (the steering wheel, the speed, the host) and the
+// rack; the reference is governed by the rack motor's limit (its rotor's speed).
 const DER_RACK_LOOP: &[Var] = &[
     SteeringWheelAngle, SteeringWheelSpeed, RackPosition, RackVelocity, RackMotorAngle, RackMotorSpeed, SbwRackLoopIntegral,
+    SbwRackReferencePosition, SbwRackReferenceVelocity,
     DriverMode, DriverSteeringWheelAngle, VehicleSpeed, SbwClutch, SbwRoadWheelAngleExternal,
 ];
 /// The road-wheel command follows the steering-wheel angle input at once (angle mode), the
@@ -660,7 +665,7 @@ variables! {
         "Steer-by-wire: bandwidth (natural frequency) of the rack position loop, placed on the rack's effective mass with the rack motor's rotor"),
     SbwRackDampingRatio => parameter(ParameterId::RackDampingRatio, Tunable, "1", None, "Steer-by-wire: damping ratio of the rack position loop"),
     SbwFeelGain => parameter(ParameterId::FeelGain, Tunable, "1", None,
-        "Steer-by-wire: the feel's gain on the rack force the rack motor sees (times ds/d(theta_sw)) at standstill, scheduled with speed as assist.gain"),
+        "Steer-by-wire: the feel's gain G_f on the rack force the rack motor sees, times the law's gear ds/d(theta_sw); the torque is g(V) = G_f / (1 + B / (1 + |V| / V_f)) of that (1: the manual system's before the boost)"),
     SbwFeelDamping => parameter(ParameterId::FeelDamping, Tunable, "N.m.s/rad", None, "Steer-by-wire: the feel's damping of the steering wheel's speed"),
     SbwFeelFriction => parameter(ParameterId::FeelFriction, Tunable, "N.m", None, "Steer-by-wire: the feel's friction level (event-free)"),
     SbwFeelStiffness => parameter(ParameterId::FeelStiffness, Tunable, "N.m/rad", None, "Steer-by-wire: the feel's centring stiffness"),
@@ -740,6 +745,47 @@ variables! {
         "Derivative of the continuous state rackMotor.speed: the rack motor rotor's angular acceleration"),
     DerSbwRackLoopIntegral => derivative(12, "der(sbw.rackLoopIntegral)", "m", None, DER_RACK_LOOP,
         "Derivative of the continuous state sbw.rackLoopIntegral"),
+    SbwFeelBoost => parameter(ParameterId::FeelBoost, Tunable, "1", None,
+        "Steer-by-wire: the feel's boost B, scheduled as assist.gain is: g(V) = G_f / (1 + B / (1 + |V| / V_f)), light at parking and heavier with speed (0: a constant gain)"),
+    SbwFeelReferenceSpeed => parameter(ParameterId::FeelReferenceSpeed, Tunable, "m/s", Some("km/h"),
+        "Steer-by-wire: the feel's reference speed V_f of the boost's schedule (greater than 0)"),
+    SbwFeelFrictionStiffness => parameter(ParameterId::FeelFrictionStiffness, Tunable, "N.m/rad", None,
+        "Steer-by-wire: presliding (bristle) stiffness of the feel's friction (greater than 0)"),
+    // The rack loop's reference model (DESIGN.md 11): its position and velocity, states.
+    SbwRackReferencePosition => Variable {
+        var: UNSET,
+        role: Role::State(13),
+        name: "sbw.rackReferencePosition",
+        kind: Kind::Real,
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        unit: "m",
+        display_unit: Some("mm"),
+        start: None,
+        min: None,
+        max: None,
+        description: "Steer-by-wire: the rack loop's reference model's position, the designed second order's response to the rack command (governed by the rack motor's limit), a continuous state",
+        depends_on: STATE_ONLY,
+    },
+    SbwRackReferenceVelocity => Variable {
+        var: UNSET,
+        role: Role::State(14),
+        name: "sbw.rackReferenceVelocity",
+        kind: Kind::Real,
+        causality: Causality::Output,
+        variability: Variability::Continuous,
+        unit: "m/s",
+        display_unit: Some("mm/s"),
+        start: None,
+        min: None,
+        max: None,
+        description: "Steer-by-wire: the rack loop's reference model's velocity, a continuous state",
+        depends_on: STATE_ONLY,
+    },
+    DerSbwRackReferencePosition => derivative(13, "der(sbw.rackReferencePosition)", "m/s", Some("mm/s"), &[SbwRackReferenceVelocity],
+        "Derivative of the continuous state sbw.rackReferencePosition"),
+    DerSbwRackReferenceVelocity => derivative(14, "der(sbw.rackReferenceVelocity)", "m/s2", Some("mm/s2"), DER_RACK_LOOP,
+        "Derivative of the continuous state sbw.rackReferenceVelocity: the reference model's acceleration"),
 }
 
 /// The start value of `assist.boostTable`: no map, the law of DESIGN.md 5.
@@ -757,15 +803,17 @@ impl Variable {
 
 /// The continuous state vector of Model Exchange, in the order of fmi2GetContinuousStates
 /// (and of ModelStructure's Derivatives): the variable each element is.
-pub const STATES: [Var; 13] = [
+pub const STATES: [Var; 15] = [
     SteeringWheelAngle, SteeringWheelSpeed, ColumnAngle, ColumnSpeed, RackPosition, RackVelocity, AssistLaggedTorque,
     MotorAngle, MotorSpeed, TorqueSensorLaggedTorque, RackMotorAngle, RackMotorSpeed, SbwRackLoopIntegral,
+    SbwRackReferencePosition, SbwRackReferenceVelocity,
 ];
 
 /// The derivative variable of each state, in the same order.
-pub const DERIVATIVES: [Var; 13] = [
+pub const DERIVATIVES: [Var; 15] = [
     DerSteeringWheelAngle, DerSteeringWheelSpeed, DerColumnAngle, DerColumnSpeed, DerRackPosition, DerRackVelocity, DerAssistTorque,
     DerMotorAngle, DerMotorSpeed, DerTorqueSensorLaggedTorque, DerRackMotorAngle, DerRackMotorSpeed, DerSbwRackLoopIntegral,
+    DerSbwRackReferencePosition, DerSbwRackReferenceVelocity,
 ];
 
 /// FMI 3.0 declares the independent variable `time` as a variable of its own. It is not a

@@ -6,7 +6,7 @@
 //!   and outside the table's range.
 //! - `every_state_is_listed_before_its_derivative`: in both, as readers that resolve
 //!   `derivative` while they read need.
-//! - `states_and_derivatives`: the 13 continuous states in the decided order, each with
+//! - `states_and_derivatives`: the 15 continuous states in the decided order, each with
 //!   exactly one derivative, every `derivative` attribute pointing at a state, and the
 //!   Model Exchange ModelStructure listing every derivative.
 //! - `dependencies_reference_knowns`: Outputs and Derivatives depend on inputs and states
@@ -36,7 +36,7 @@ use quick_xml::{Reader, XmlVersion};
 const FMI2: &str = include_str!(concat!(env!("OUT_DIR"), "/modelDescription.xml"));
 const FMI3: &str = include_str!(concat!(env!("OUT_DIR"), "/modelDescription-fmi3.xml"));
 
-const STATES: [&str; 13] = [
+const STATES: [&str; 15] = [
     "steeringWheel.angle",
     "steeringWheel.speed",
     "column.angle",
@@ -50,6 +50,8 @@ const STATES: [&str; 13] = [
     "rackMotor.angle",
     "rackMotor.speed",
     "sbw.rackLoopIntegral",
+    "sbw.rackReferencePosition",
+    "sbw.rackReferenceVelocity",
 ];
 
 #[derive(Debug, Clone)]
@@ -398,6 +400,11 @@ fn derivative_dependencies_are_the_decided_ones() {
     // Steer-by-wire: the clutch, the host's command, the host's feel torque.
     let road = ["sbw.clutch", "sbw.roadWheelAngleExternal"];
     let feel = ["sbw.feelTorqueExternal"];
+    let rack_loop = [
+        "steeringWheel.angle", "steeringWheel.speed", "rack.position", "rack.velocity", "rackMotor.angle", "rackMotor.speed",
+        "sbw.rackLoopIntegral", "sbw.rackReferencePosition", "sbw.rackReferenceVelocity",
+        "driver.mode", "driver.steeringWheelAngle", "vehicle.speed", "sbw.clutch", "sbw.roadWheelAngleExternal",
+    ];
     let all = |extra: &[&[&str]]| -> BTreeSet<String> {
         let mut s = set(&STATES);
         for list in extra {
@@ -429,10 +436,9 @@ fn derivative_dependencies_are_the_decided_ones() {
         // integral follows the command (the steering wheel, the speed, the host) and the rack.
         ("der(rackMotor.angle)", set(&["rack.velocity", "rackMotor.speed"])),
         ("der(rackMotor.speed)", all(&[&inputs, &moments, &assist, &road])),
-        ("der(sbw.rackLoopIntegral)", set(&[
-            "steeringWheel.angle", "steeringWheel.speed", "rack.position", "rack.velocity", "rackMotor.angle", "rackMotor.speed",
-            "sbw.rackLoopIntegral", "driver.mode", "driver.steeringWheelAngle", "vehicle.speed", "sbw.clutch", "sbw.roadWheelAngleExternal",
-        ])),
+        ("der(sbw.rackLoopIntegral)", set(&rack_loop)),
+        ("der(sbw.rackReferencePosition)", set(&["sbw.rackReferenceVelocity"])),
+        ("der(sbw.rackReferenceVelocity)", set(&rack_loop)),
     ];
     for m in [Model::fmi2(), Model::fmi3()] {
         let got = m.named(&m.md.derivatives);

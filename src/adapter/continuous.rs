@@ -23,8 +23,8 @@ pub const STATES: usize = CONTINUOUS_STATES;
 /// rad/s, m, m/s, N.m, then the rotor (rad and rad/s at the rotor: some twenty times the
 /// column's) and the sensor (N.m).
 /// Then steer-by-wire's rack motor's rotor (rad, rad/s: some 2500 times the rack's metres)
-/// and the rack loop's integral (m.s).
-const NOMINALS: [f64; STATES] = [1.0, 1.0, 1.0, 1.0, 0.01, 0.1, 1.0, 20.0, 20.0, 1.0, 20.0, 20.0, 1e-3];
+/// and the rack loop's integral (m.s) and reference model (m, m/s, as the rack's).
+const NOMINALS: [f64; STATES] = [1.0, 1.0, 1.0, 1.0, 0.01, 0.1, 1.0, 20.0, 20.0, 1.0, 20.0, 20.0, 1e-3, 0.01, 0.1];
 
 impl Simulation {
     /// The built system; Model Exchange calls come only after initialisation.

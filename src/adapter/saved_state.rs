@@ -47,6 +47,8 @@ pub const OLDEST_FORMAT_VERSION: u16 = 6;
 /// by name or, for the parameters and inputs of the table, by prefix.
 const SINCE_7: &[&str] = &[
     "continuous.rackMotor.angle", "continuous.rackMotor.speed", "continuous.sbw.rackLoopIntegral",
+    "continuous.sbw.rackReferencePosition", "continuous.sbw.rackReferenceVelocity",
+    "state.rackReferencePosition", "state.rackReferenceVelocity",
     "anchor.rackGearAngle", "anchor.rackGearBristle", "anchor.feelAngle", "anchor.feelBristle",
     "anchor.clutchClosed", "anchor.clutchOffset", "anchor.clutchRebase",
     "derivative.roadWheelAngleExternalRate", "derivative.feelTorqueExternalRate",
@@ -151,6 +153,8 @@ fn records(sim: &Simulation) -> Vec<(String, Value)> {
     push("state.rackMotorAngle", Value::Real(sim.state.rack_motor_angle));
     push("state.rackMotorSpeed", Value::Real(sim.state.rack_motor_speed));
     push("state.rackLoopIntegral", Value::Real(sim.state.rack_loop_integral));
+    push("state.rackReferencePosition", Value::Real(sim.state.rack_reference_position));
+    push("state.rackReferenceVelocity", Value::Real(sim.state.rack_reference_velocity));
     push("state.rackGearBristle", Value::Real(sim.state.rack_gear_bristle));
     push("state.feelBristle", Value::Real(sim.state.feel_bristle));
     push("state.clutchClosed", Value::Int(sim.state.clutch.closed as i64));
@@ -443,6 +447,8 @@ fn simulation_from(found: &Records) -> Result<Simulation, String> {
     sim.state.rack_motor_angle = real("state.rackMotorAngle")?;
     sim.state.rack_motor_speed = real("state.rackMotorSpeed")?;
     sim.state.rack_loop_integral = real("state.rackLoopIntegral")?;
+    sim.state.rack_reference_position = real("state.rackReferencePosition")?;
+    sim.state.rack_reference_velocity = real("state.rackReferenceVelocity")?;
     sim.state.rack_gear_bristle = real("state.rackGearBristle")?;
     sim.state.feel_bristle = real("state.feelBristle")?;
     sim.state.clutch = Clutch { closed: flag("state.clutchClosed")?, offset: real("state.clutchOffset")?, rebase: real("state.clutchRebase")? };

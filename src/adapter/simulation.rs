@@ -148,6 +148,10 @@ pub struct Simulation {
     /// The wheel angles last read and the rack position (its bits) they are of, so the
     /// second of the two reads a master makes per step costs nothing.
     pub(super) last_wheel_angles: LastWheelAngles,
+    /// Model Exchange: the continuous states changed at this event (steer-by-wire's rack
+    /// loop taking the rack over when the clutch opens), for the event's discrete-state
+    /// update to tell the host.
+    pub states_changed_at_event: bool,
 }
 
 /// A function of its rack position alone: never makes two simulations differ.
@@ -190,6 +194,7 @@ impl Default for Simulation {
             continuous: ContinuousState::default(),
             anchors: Anchors::default(),
             last_wheel_angles: LastWheelAngles::default(),
+            states_changed_at_event: false,
         }
     }
 }
@@ -323,7 +328,9 @@ impl Simulation {
     /// changes at the next step's start (the outputs show it meanwhile).
     pub fn clutch_input_changed(&mut self) {
         if let (true, Some(system)) = (self.interface.is_model_exchange(), self.system.as_ref()) {
-            self.anchors = system.clutch_switched(&self.continuous, &self.anchors, self.inputs.clutch, self.inputs.vehicle_speed);
+            let (x, anchors) = system.clutch_switched(&self.continuous, &self.anchors, self.inputs.clutch, &self.loads_now());
+            self.states_changed_at_event |= x != self.continuous;
+            (self.continuous, self.anchors) = (x, anchors);
         }
     }
 

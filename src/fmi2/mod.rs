@@ -508,13 +508,15 @@ pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, event_info: *mut fmi2EventInfo) -> fmi2Status {
-    model_exchange(c, Function::NewDiscreteStates, "fmi2NewDiscreteStates", |_| {
-        // No discrete states and no time events: the event iteration ends at once.
+    model_exchange(c, Function::NewDiscreteStates, "fmi2NewDiscreteStates", |instance| {
+        // No time events: the event iteration ends at once. The continuous states changed
+        // at this event only when steer-by-wire's clutch opened (the rack loop took over).
+        let changed = std::mem::take(&mut instance.sim.states_changed_at_event);
         let info = fmi2EventInfo {
             newDiscreteStatesNeeded: 0,
             terminateSimulation: 0,
             nominalsOfContinuousStatesChanged: 0,
-            valuesOfContinuousStatesChanged: 0,
+            valuesOfContinuousStatesChanged: changed as fmi2Boolean,
             nextEventTimeDefined: 0,
             nextEventTime: 0.0,
         };

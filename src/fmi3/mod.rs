@@ -831,7 +831,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     next_event_time_defined: *mut fmi3Boolean,
     _next_event_time: *mut fmi3Float64,
 ) -> fmi3Status {
-    call(instance, Function::UpdateDiscreteStates, "fmi3UpdateDiscreteStates", |_| {
+    call(instance, Function::UpdateDiscreteStates, "fmi3UpdateDiscreteStates", |instance| {
         flags(
             &[
                 (discrete_states_need_update, "discreteStatesNeedUpdate"),
@@ -842,6 +842,9 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
             ],
             false,
         )?;
+        // The continuous states changed at this event only when steer-by-wire's clutch
+        // opened (the rack loop took the rack over).
+        *values_of_continuous_states_changed = std::mem::take(&mut instance.sim.states_changed_at_event);
         Ok(Status::Ok)
     })
 }

@@ -130,12 +130,18 @@ impl SteeringSystem {
         self.with_wheel_angles(self.outputs_of(&knowns.y, self.wheel_motion(&knowns), &knowns.loads, &knowns.clutch, |v| v))
     }
 
-    /// The anchors after the clutch was asked to be `closed` at `x` (Model Exchange, at an
-    /// event): steer-by-wire's clutch takes its offset or re-bases the law
-    /// ([`SteeringSystem::step`] does the same at a step's start).
-    pub fn clutch_switched(&self, x: &ContinuousState, anchors: &Anchors, closed: bool, vehicle_speed: f64) -> Anchors {
-        let state = self.state_at(x, anchors);
-        Anchors { clutch: self.clutch_after(&state.to_vector(), &anchors.clutch, closed, vehicle_speed), ..*anchors }
+    /// The states and anchors after the clutch was asked to be `closed` at `x` under `loads`
+    /// (Model Exchange, at an event): steer-by-wire's clutch takes its offset, or re-bases
+    /// the law and lets the rack loop take the rack over (its states change), as
+    /// [`SteeringSystem::step`] does at a step's start.
+    pub fn clutch_switched(&self, x: &ContinuousState, anchors: &Anchors, closed: bool, loads: &Loads) -> (ContinuousState, Anchors) {
+        let mut y = self.state_at(x, anchors).to_vector();
+        let clutch = self.clutch_after(&mut y, &anchors.clutch, closed, loads);
+        let mut next = *x;
+        for (i, x) in next.iter_mut().enumerate() {
+            *x = y[i];
+        }
+        (next, Anchors { clutch, ..*anchors })
     }
 
     /// The anchors after a completed integrator step (or an event) at `x`: the friction
@@ -303,17 +309,34 @@ mod tests {
                 p.motor.gear_friction = 0.2;
                 p.motor.gear_efficiency = 0.85;
             })),
+            // Steer-by-wire with the column cut: the speed-dependent law, the rack loop, the
+            // feel with its friction, the rack motor's gear friction; and with a compliant
+            // rack motor gear.
+            ("steer-by-wire, speed-dependent law", system_with(|p| {
+                p.architecture = 1.0;
+                p.ratio_law = 1.0;
+                p.rack_motor.gear_friction = 0.2;
+                p.rack_motor.gear_efficiency = 0.9;
+            })),
+            ("steer-by-wire, yaw-rate gain law, compliant rack motor gear", system_with(|p| {
+                p.architecture = 1.0;
+                p.ratio_law = 2.0;
+                p.rack_motor.gear_stiffness = 2e4;
+                p.assist_time_constant = 0.005;
+            })),
         ]
     }
 
     /// Every output quantity, in the order of the `outputs!` list.
-    fn quantities(o: &Outputs) -> [f64; 30] {
+    fn quantities(o: &Outputs) -> [f64; 41] {
         [
             o.wheel_angle_left, o.wheel_angle_right, o.wheel_angle_mean, o.steering_wheel_angle, o.steering_wheel_speed,
             o.steering_wheel_torque, o.intermediate_angle, o.output_angle, o.pinion_angle, o.pinion_torque, o.rack_position,
             o.rack_velocity, o.rack_force, o.stop_force, o.shaft_ratio, o.linkage_ratio, o.overall_ratio, o.gear_ratio,
             o.torsion_bar_torque, o.assist_torque, o.column_angle, o.column_friction_torque, o.rack_friction_force, o.energy,
             o.motor_angle, o.motor_speed, o.motor_torque, o.motor_current, o.sensor_torque, o.gear_friction_torque,
+            o.road_wheel_angle_command, o.rack_position_command, o.rack_force_estimate, o.by_wire_ratio, o.tracking_error,
+            o.rack_motor_angle, o.rack_motor_speed, o.rack_motor_torque, o.rack_motor_current, o.feel_torque, o.clutch_offset,
         ]
     }
 
@@ -348,6 +371,7 @@ mod tests {
             theta, omega, column, column_speed, s, rack_velocity, rng.uniform(-20.0, 20.0),
             rotor, rotor_speed, rng.uniform(-10.0, 10.0),
             scale * (s + rng.uniform(-1e-4, 1e-4)), scale * (rack_velocity + rng.uniform(-1e-2, 1e-2)), rng.uniform(-1e-4, 1e-4),
+            s + rng.uniform(-2e-3, 2e-3), rack_velocity + rng.uniform(-0.05, 0.05),
         ];
         let here = rng.uniform(0.0, 1.0) < 0.25;
         let (offset, share) = if here { (0.0, 0.6) } else { (1.0, 1.0) };
@@ -371,8 +395,8 @@ mod tests {
     /// vehicle speed and the external assist. Each with its difference step and its typical
     /// change (which scales the comparison, see `worst_error_at`).
     const KNOWNS: usize = CONTINUOUS_STATES + 5;
-    const STEPS: [f64; KNOWNS] = [2e-6, 1e-4, 2e-6, 1e-4, 5e-7, 1e-5, 1e-4, 4e-5, 2e-3, 1e-4, 2e-3, 2e-3, 1e-8, 2e-6, 1e-3, 1e-3, 1e-4, 1e-4];
-    const TYPICAL: [f64; KNOWNS] = [1e-2, 1.0, 1e-2, 1.0, 1e-3, 1e-2, 1.0, 0.2, 20.0, 1.0, 2.0, 20.0, 1e-5, 0.1, 10.0, 10.0, 1.0, 1.0];
+    const STEPS: [f64; KNOWNS] = [2e-6, 1e-4, 2e-6, 1e-4, 5e-7, 1e-5, 1e-4, 4e-5, 2e-3, 1e-4, 2e-3, 2e-3, 1e-8, 5e-7, 1e-5, 2e-6, 1e-3, 1e-3, 1e-4, 1e-4];
+    const TYPICAL: [f64; KNOWNS] = [1e-2, 1.0, 1e-2, 1.0, 1e-3, 1e-2, 1.0, 0.2, 20.0, 1.0, 2.0, 20.0, 1e-5, 1e-3, 1e-2, 0.1, 10.0, 10.0, 1.0, 1.0];
 
     /// The direction along known `j`, and the point moved along it by `h`.
     fn along(point: &Point, j: usize, h: f64) -> (Direction, Point) {
@@ -703,16 +727,16 @@ mod tests {
             ..State::default()
         };
         let (x, anchors) = (system.continuous_state(&state), system.anchors(&state));
-        assert_eq!(x, [0.4, -1.0, 0.38, -0.9, 0.01, 0.02, 3.0, 7.9, -19.0, 2.5, 0.0, 0.0, 0.0]);
+        assert_eq!(x, [0.4, -1.0, 0.38, -0.9, 0.01, 0.02, 3.0, 7.9, -19.0, 2.5, 0.0, 0.0, 0.0, 0.0, 0.0]);
         assert_eq!(system.state_at(&x, &anchors), state);
         assert_eq!(system.complete_integrator_step(&x, &anchors), anchors);
         // Moved on, the bristles deflect by the displacement since the anchors (elastic here).
-        let moved = system.state_at(&[0.4, -1.0, 0.38 + 2e-5, -0.9, 0.01 - 1e-5, 0.02, 3.0, 7.9 + 22.0 * 1e-4, -19.0, 2.5, 0.0, 0.0, 0.0], &anchors);
+        let moved = system.state_at(&[0.4, -1.0, 0.38 + 2e-5, -0.9, 0.01 - 1e-5, 0.02, 3.0, 7.9 + 22.0 * 1e-4, -19.0, 2.5, 0.0, 0.0, 0.0, 0.0, 0.0], &anchors);
         assert!((moved.column_bristle - 1.2e-4).abs() < 1e-15 && (moved.rack_bristle + 6e-5).abs() < 1e-15, "{moved:?}");
         assert!((moved.gear_bristle - 3e-4).abs() < 1e-12, "the gear's bristle with the rotor over N: {moved:?}");
         // Without assist the column is the steering wheel, and there is no rotor or sensor.
         let manual = system_with(|_| {});
-        let rigid = manual.state_at(&[0.4, -1.0, 9.0, 9.0, 0.01, 0.02, 9.0, 9.0, 9.0, 9.0, 9.0, 9.0, 9.0], &Anchors::default());
+        let rigid = manual.state_at(&[0.4, -1.0, 9.0, 9.0, 0.01, 0.02, 9.0, 9.0, 9.0, 9.0, 9.0, 9.0, 9.0, 9.0, 9.0], &Anchors::default());
         assert_eq!((rigid.column_angle, rigid.column_speed, rigid.assist_torque), (0.4, -1.0, 0.0));
         assert_eq!((rigid.motor_angle, rigid.motor_speed, rigid.sensor_torque), (0.0, 0.0, 0.0));
     }

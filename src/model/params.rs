@@ -315,47 +315,56 @@ parameters! {
         /// angle.
         ratio: Ratio = ("sbw.ratio", 15.0, Positive),
         /// Steer-by-wire, law 1: the ratio up to `sbw.speedLow`.
-        ratio_low: RatioLow = ("sbw.ratioLow", 8.0, Positive),
+        ratio_low: RatioLow = ("sbw.ratioLow", 9.5, Positive),
         /// Steer-by-wire, law 1: the ratio from `sbw.speedHigh`.
         ratio_high: RatioHigh = ("sbw.ratioHigh", 15.0, Positive),
         /// Steer-by-wire, law 1: the speed up to which the low ratio holds, m/s.
-        speed_low: SpeedLow = ("sbw.speedLow", 10.0 / 3.6, NonNegative),
+        speed_low: SpeedLow = ("sbw.speedLow", 5.0, NonNegative),
         /// Steer-by-wire, law 1: the speed from which the high ratio holds, m/s.
-        speed_high: SpeedHigh = ("sbw.speedHigh", 100.0 / 3.6, Positive),
+        speed_high: SpeedHigh = ("sbw.speedHigh", 25.0, Positive),
         /// Steer-by-wire, law 2: the steady yaw-rate gain `K_r` to steering-wheel angle, 1/s.
         yaw_rate_gain: YawRateGain = ("sbw.yawRateGain", 0.33, Positive),
         /// Steer-by-wire, law 2: the wheelbase `L` of the single track, m.
         wheelbase: Wheelbase = ("sbw.wheelbase", 2.72, Positive),
         /// Steer-by-wire, law 2: the understeer gradient `K_us`, rad per m/s2.
-        understeer_gradient: UndersteerGradient = ("sbw.understeerGradient", 3.67e-3, Finite),
+        understeer_gradient: UndersteerGradient = ("sbw.understeerGradient", 3.671e-3, NonNegative),
         /// Steer-by-wire, law 2: the smallest ratio the law may reach.
-        ratio_min: RatioMin = ("sbw.ratioMin", 8.0, Positive),
+        ratio_min: RatioMin = ("sbw.ratioMin", 9.5, Positive),
         /// Steer-by-wire, law 2: the largest ratio the law may reach.
         ratio_max: RatioMax = ("sbw.ratioMax", 20.0, Positive),
         /// Steer-by-wire: 0 the ratio law makes the road-wheel command, 1 the input
         /// `sbw.roadWheelAngleExternal` does. An Integer variable.
         command_source: CommandSource = ("sbw.commandSource", 0.0, Switch),
         /// Steer-by-wire: the rack position loop's bandwidth (its natural frequency), Hz.
-        rack_bandwidth: RackBandwidth = ("sbw.rackBandwidth", 5.0, Positive),
+        rack_bandwidth: RackBandwidth = ("sbw.rackBandwidth", 8.0, Positive),
         /// Steer-by-wire: the rack position loop's damping ratio.
         rack_damping_ratio: RackDampingRatio = ("sbw.rackDampingRatio", 0.8, Positive),
-        /// Steer-by-wire: the feel's gain on the rack force the rack motor sees, at standstill
-        /// (scheduled with speed as the assist's gain, `assist.referenceSpeed`).
-        feel_gain: FeelGain = ("sbw.feelGain", 0.25, NonNegative),
+        /// Steer-by-wire: the feel's gain `G_f` on the rack force the rack motor sees through the
+        /// law's gear, before the boost's schedule: 1 is the manual system's torque.
+        feel_gain: FeelGain = ("sbw.feelGain", 1.0, NonNegative),
         /// Steer-by-wire: the feel's damping of the steering wheel's speed, N.m.s/rad.
-        feel_damping: FeelDamping = ("sbw.feelDamping", 0.05, NonNegative),
+        feel_damping: FeelDamping = ("sbw.feelDamping", 0.1, NonNegative),
         /// Steer-by-wire: the feel's friction level (event-free), N.m.
-        feel_friction: FeelFriction = ("sbw.feelFriction", 0.2, NonNegative),
+        feel_friction: FeelFriction = ("sbw.feelFriction", 0.5, NonNegative),
         /// Steer-by-wire: the feel's centring stiffness, N.m/rad.
-        feel_stiffness: FeelStiffness = ("sbw.feelStiffness", 0.5, NonNegative),
+        feel_stiffness: FeelStiffness = ("sbw.feelStiffness", 1.0, NonNegative),
         /// Steer-by-wire: the virtual end stop's stiffness beyond the steering-wheel angle where
         /// the ratio law reaches full rack travel, N.m/rad.
-        end_stop_stiffness: EndStopStiffness = ("sbw.endStopStiffness", 50.0, NonNegative),
+        end_stop_stiffness: EndStopStiffness = ("sbw.endStopStiffness", 300.0, NonNegative),
         /// Steer-by-wire: 0 the feel law drives the hand-wheel motor, 1 the input
         /// `sbw.feelTorqueExternal` does. An Integer variable.
         feel_source: FeelSource = ("sbw.feelSource", 0.0, Switch),
     }
     motor rack_motor: Rack;
+    {
+        /// Steer-by-wire: the feel's boost `B`, scheduled as section 5's assist gain:
+        /// `g(V) = G_f / (1 + B / (1 + |V| / V_f))`, light at parking, heavier with speed.
+        feel_boost: FeelBoost = ("sbw.feelBoost", 3.0, NonNegative),
+        /// Steer-by-wire: the feel's reference speed `V_f`, m/s.
+        feel_reference_speed: FeelReferenceSpeed = ("sbw.feelReferenceSpeed", 15.0, Positive),
+        /// Steer-by-wire: the presliding (bristle) stiffness of the feel's friction, N.m/rad.
+        feel_friction_stiffness: FeelFrictionStiffness = ("sbw.feelFrictionStiffness", 2000.0, Positive),
+    }
 }
 
 /// Pairs of parameters whose first must stay below its second (lower, upper): a set that
@@ -363,8 +372,6 @@ parameters! {
 pub const ORDERED_PAIRS: &[(ParameterId, ParameterId)] = &[
     (ParameterId::Motor(MotorId::Hand, MotorParameter::CornerSpeed), ParameterId::Motor(MotorId::Hand, MotorParameter::NoLoadSpeed)),
     (ParameterId::Motor(MotorId::Rack, MotorParameter::CornerSpeed), ParameterId::Motor(MotorId::Rack, MotorParameter::NoLoadSpeed)),
-    (ParameterId::SpeedLow, ParameterId::SpeedHigh),
-    (ParameterId::RatioMin, ParameterId::RatioMax),
 ];
 
 impl Default for Parameters {

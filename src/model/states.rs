@@ -4,14 +4,14 @@
 //! (continuous.rs).
 
 /// The number of continuous states, fixed whatever the parameters are.
-pub const CONTINUOUS_STATES: usize = 13;
+pub const CONTINUOUS_STATES: usize = 15;
 
 /// The continuous state `x = [theta_sw, omega_sw, theta_c, omega_c, s, s_dot, T_a, theta_m,
 /// omega_m, T_s, theta_r, omega_r, e_i]` (rad, rad/s, rad, rad/s, m, m/s, N.m, rad, rad/s,
-/// N.m, rad, rad/s, m.s): steering wheel, lower column, rack, the assist's (in steer-by-wire
+/// N.m, rad, rad/s, m.s, m, m/s): steering wheel, lower column, rack, the assist's (in steer-by-wire
 /// the hand-wheel motor's) lagged torque, that motor's rotor, the torque sensor's filtered
 /// torque, then, appended for steer-by-wire, the rack motor's rotor and the rack loop's
-/// integral.
+/// states (the integral of its error, its reference model's position and velocity).
 pub type ContinuousState = [f64; CONTINUOUS_STATES];
 
 /// Where each quantity sits in the state vectors: the continuous states first (in the order
@@ -33,18 +33,21 @@ pub mod slot {
     /// Steer-by-wire: the rack motor's rotor angle and speed (rad and rad/s at the rotor).
     pub const RACK_MOTOR_ANGLE: usize = 10;
     pub const RACK_MOTOR_SPEED: usize = 11;
-    /// Steer-by-wire: the rack position loop's integral of the tracking error, m.s.
+    /// Steer-by-wire: the rack position loop's integral of its error, m.s, and its
+    /// reference model's position (m) and velocity (m/s).
     pub const RACK_LOOP: usize = 12;
+    pub const RACK_REFERENCE_POSITION: usize = 13;
+    pub const RACK_REFERENCE_VELOCITY: usize = 14;
     /// The presliding deflections of the column friction (rad), the rack friction (m), the
     /// motor gear's friction (rad at the driven shaft), the rack motor gear's (rad at the
     /// pinion-equivalent angle) and steer-by-wire's feel friction (rad at the steering wheel).
-    pub const COLUMN_BRISTLE: usize = 13;
-    pub const RACK_BRISTLE: usize = 14;
-    pub const GEAR_BRISTLE: usize = 15;
-    pub const RACK_GEAR_BRISTLE: usize = 16;
-    pub const FEEL_BRISTLE: usize = 17;
+    pub const COLUMN_BRISTLE: usize = 15;
+    pub const RACK_BRISTLE: usize = 16;
+    pub const GEAR_BRISTLE: usize = 17;
+    pub const RACK_GEAR_BRISTLE: usize = 18;
+    pub const FEEL_BRISTLE: usize = 19;
     /// The length of the full state.
-    pub const FULL: usize = 18;
+    pub const FULL: usize = 20;
 }
 
 /// Where the rack position `s` sits in [`ContinuousState`].
@@ -66,6 +69,8 @@ pub const STATE_NAMES: [&str; CONTINUOUS_STATES] = [
     "rackMotor.angle",
     "rackMotor.speed",
     "sbw.rackLoopIntegral",
+    "sbw.rackReferencePosition",
+    "sbw.rackReferenceVelocity",
 ];
 
 /// Steer-by-wire's clutch back to the Cardan joints, and what its last change left: a

@@ -23,6 +23,8 @@ pub const STATE_NAMES: [&str; super::NX] = [
     "rackMotor.angle",
     "rackMotor.speed",
     "sbw.rackLoopIntegral",
+    "sbw.rackReferencePosition",
+    "sbw.rackReferenceVelocity",
 ];
 pub const INPUTS: [&str; 8] = [
     "driver.steeringWheelAngle",

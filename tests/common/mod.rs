@@ -46,7 +46,7 @@ pub const H: f64 = 1e-3;
 /// parameters: the steering wheel, the column, the rack, the assist's lag, the motor's
 /// rotor and the torque sensor's filter, then steer-by-wire's rack motor's rotor and rack
 /// loop (tests/model_description.rs pins their names).
-pub const NX: usize = 13;
+pub const NX: usize = 15;
 
 /// The packaged FMU. build.rs writes it to `<target dir>/fmu/SteeringSystem.fmu` whenever
 /// this test binary is built; the target dir is `CARGO_TARGET_DIR` (relative paths taken

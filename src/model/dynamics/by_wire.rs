@@ -25,25 +25,31 @@
 //! law: it reads `theta_sw - rebase`, the rebase chosen so that its command is the mean
 //! road-wheel angle where the rack stands, so the wheels do not jump either.
 
+use std::sync::Arc;
+
 use crate::model::assist::AssistLaw;
 use crate::model::cardan::CardanKinematics;
 use crate::model::friction::Friction;
 use crate::model::motor::{Motor, MotorGear};
-use crate::model::params::{MotorId, MotorParameter, ParameterId, Parameters};
+use crate::model::params::{MotorId, MotorParameter, ParameterError, ParameterId, Parameters};
 use crate::model::scalar::Real;
 use crate::model::states::{slot, Clutch};
+use crate::model::steer_by_wire::rack_loop::{ERROR_INTEGRAL, REFERENCE_POSITION, REFERENCE_VELOCITY};
+use crate::model::steer_by_wire::{
+    rack_command, FeelInputs, FeelLaw, FeelParameters, RackCommand, RackLoopDesign, RackLoopInputs, RatioLaw, RatioLawParameters, RatioMap,
+    RACK_LOOP_STATES,
+};
 
 use super::actuator::Mount;
 use super::column::{Actions, Bristles, ColumnBalance};
-use super::inputs::LoadValues;
+use super::inputs::{LoadValues, Loads};
+use super::state::State;
+use super::stepping::StepError;
 use super::rack::{RackBalance, RackTerms};
 use super::state::Full;
 use super::system::{motor_of, SteeringSystem};
 
-/// Presliding deflection of the feel friction at the steering wheel, rad: its bristle
-/// stiffness is its level over this.
-const FEEL_PRESLIDING: f64 = 2e-3;
-/// Newton iterations for the inverses (the joints', the linkage's, the law's).
+/// Newton iterations for the joints' inverse.
 const INVERSE_ITERATIONS: usize = 60;
 
 /// The steer-by-wire parts of a system with `steering.architecture` 1.
@@ -55,100 +61,32 @@ pub(in crate::model) struct ByWire {
     pub(super) rack_gear_friction: Friction,
     pub(super) inverse_rack_gear_friction_level: f64,
     /// The rigid rack motor's rotor on the rack, `N^2 J_m / r_p^2` (kg), 0 with a compliant
-    /// gear.
+    /// gear, and its damping there `N^2 c_m / r_p^2` (N.s/m).
     pub(super) rotor_mass: f64,
-    /// Its damping on the rack, `N^2 c_m / r_p^2` (N.s/m), 0 with a compliant gear.
     pub(super) rotor_damping: f64,
-    /// The ratio law.
+    /// The ratio law (steer_by_wire::ratio_law).
     pub(super) law: RatioLaw,
-    /// The rack position loop.
-    pub(super) rack_loop: RackLoop,
+    /// The rack position loop, placed on the rack's effective mass and damping.
+    pub(super) rack_loop: RackLoopDesign,
     /// The feel law.
-    pub(super) feel: Feel,
+    pub(super) feel: FeelLaw,
     /// The host commands the road wheels (`sbw.commandSource` 1), the host gives the feel
     /// torque (`sbw.feelSource` 1).
     pub(super) external_command: bool,
     pub(super) external_feel: bool,
-    /// The mean road-wheel angle at full rack travel, rad: the command is held within it.
+    /// The mean road-wheel angle at full rack travel (the smaller side's), rad: the
+    /// law's full lock and the virtual end stop's.
     pub(super) full_lock_wheel_angle: f64,
-}
-
-/// The ratio law: mean road-wheel angle from the steering-wheel angle and the speed.
-///
-/// Interim (until the ratio-law module lands): the constant ratio `sbw.ratio` for every law.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct RatioLaw {
-    ratio: f64,
-}
-
-impl RatioLaw {
-    /// The mean road-wheel angle for steering-wheel angle `theta` at speed `v`, rad.
-    #[inline]
-    fn road_wheel_angle<T: Real>(&self, theta: T, _vehicle_speed: T) -> T {
-        theta * (1.0 / self.ratio)
-    }
-
-    /// The steering-wheel angle whose command is `wheel_angle` at speed `v`, rad.
-    fn steering_wheel_angle(&self, wheel_angle: f64, _vehicle_speed: f64) -> f64 {
-        wheel_angle * self.ratio
-    }
-
-    /// `d delta / d theta` at `theta`, `v`.
-    #[inline]
-    fn slope<T: Real>(&self, _theta: T, _vehicle_speed: T) -> T {
-        T::from(1.0 / self.ratio)
-    }
-}
-
-/// The rack position loop on the rack's effective mass.
-///
-/// Interim (until the rack-loop module lands): a position-and-speed loop placed at natural
-/// frequency `w` and damping ratio `zeta`, `F = M_e (w^2 e - 2 zeta w s_dot) + c s_dot`, with
-/// the rack's own damping `c` (the rotor's included) compensated; the integral of the
-/// error is carried as its state but not fed back.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct RackLoop {
-    mass: f64,
-    stiffness: f64,
-    damping: f64,
-    compensated: f64,
-}
-
-impl RackLoop {
-    /// The force asked of the rack motor at tracking error `e` and rack speed `s_dot`, with
-    /// the integral `i`, N; and the integral's rate.
-    #[inline]
-    fn force<T: Real>(&self, error: T, rack_velocity: T, _integral: T) -> (T, T) {
-        (error * (self.mass * self.stiffness) - rack_velocity * (self.mass * self.damping - self.compensated), error)
-    }
-}
-
-/// The feel law: the hand-wheel motor's torque at the column.
-///
-/// Interim (until the feel module lands): `-G(V) F_est ds/dtheta_sw - c omega_sw - T_f - k
-/// theta - T_stop`.
-#[derive(Debug, Clone, PartialEq)]
-pub(super) struct Feel {
-    gain: f64,
-    reference_speed: f64,
-    damping: f64,
-    stiffness: f64,
-    pub(super) friction: Friction,
-    end_stop_stiffness: f64,
-    /// The steering-wheel angle (from the law's, re-based) at which the law reaches full
-    /// rack travel, rad.
-    full_lock: f64,
 }
 
 /// What the road side gives at one instant (clutch open), for the equations and the outputs.
 pub(in crate::model) struct RoadSide<T> {
-    pub(in crate::model) wheel_angle_command: T,
-    pub(in crate::model) rack_position_command: T,
+    pub(in crate::model) command: RackCommand<T>,
     /// The rack motor's torque (at its rotor) and what reaches the rack (pinion-equivalent).
     pub(in crate::model) motor_torque: T,
     pub(in crate::model) delivered: T,
     pub(in crate::model) rotor_acceleration: Option<T>,
-    pub(in crate::model) loop_rate: T,
+    pub(in crate::model) loop_rates: [T; RACK_LOOP_STATES],
     pub(in crate::model) rack: RackBalance<T>,
 }
 
@@ -161,44 +99,79 @@ pub(in crate::model) struct ByWireBalance<T> {
     pub(in crate::model) rack_motor_torque: T,
     /// The rack motor's rotor speed and (compliant gear) acceleration.
     pub(in crate::model) rotor_rates: (T, Option<T>),
-    pub(in crate::model) loop_rate: T,
+    /// The rack loop's states' rates (zeros clutched: the loop waits).
+    pub(in crate::model) loop_rates: [T; RACK_LOOP_STATES],
 }
 
-/// The steer-by-wire parts the parameters describe (`steering.architecture` 1), for a rack
-/// of smallest generalised inertia `lightest_rack` (its own mass) and mean wheel angle
-/// `full_lock_wheel_angle` at full travel.
-pub(super) fn by_wire_of(p: &Parameters, rack_mass_on_centre: f64, rack_damping: f64, full_lock_wheel_angle: f64) -> Option<ByWire> {
-    if p.architecture != 1.0 {
-        return None;
-    }
+/// The loop's states in the full state, in the order of [`RACK_LOOP_STATES`].
+pub(in crate::model) const LOOP_SLOTS: [usize; RACK_LOOP_STATES] = {
+    let mut slots = [0; RACK_LOOP_STATES];
+    slots[REFERENCE_POSITION] = slot::RACK_REFERENCE_POSITION;
+    slots[REFERENCE_VELOCITY] = slot::RACK_REFERENCE_VELOCITY;
+    slots[ERROR_INTEGRAL] = slot::RACK_LOOP;
+    slots
+};
+
+/// The parameter a steer-by-wire part names in its refusal.
+fn culprit(variable: &str) -> Option<ParameterId> {
+    ParameterId::ALL.iter().copied().find(|id| id.name() == variable)
+}
+
+/// The steer-by-wire parts the parameters describe (`steering.architecture` 1), the law's map
+/// for law 3: a rack of generalised inertia `rack_mass_on_centre` on centre (its own mass,
+/// the wheels through the linkage), its own damping `rack_damping`, full lock at mean wheel
+/// angle `full_lock_wheel_angle`, a hand wheel of `hand_wheel_inertia` (what turns with the
+/// steering wheel). Refusals name the parameter.
+pub(super) fn by_wire_of(
+    p: &Parameters,
+    map: Option<Arc<RatioMap>>,
+    rack_mass_on_centre: f64,
+    rack_damping: f64,
+    full_lock_wheel_angle: f64,
+    hand_wheel_inertia: f64,
+) -> Result<ByWire, ParameterError> {
+    let refused = |variable: &str, message: String| ParameterError { message, culprit: culprit(variable) };
     let rack_motor = motor_of(p, MotorId::Rack);
     let r2 = p.pinion_radius * p.pinion_radius;
-    let rotor_mass = if rack_motor.gear == MotorGear::Rigid { rack_motor.reflected_inertia() / r2 } else { 0.0 };
-    let rotor_damping = if rack_motor.gear == MotorGear::Rigid { rack_motor.reflected_damping() / r2 } else { 0.0 };
+    let rigid = rack_motor.gear == MotorGear::Rigid;
+    let rotor_mass = if rigid { rack_motor.reflected_inertia() / r2 } else { 0.0 };
+    let rotor_damping = if rigid { rack_motor.reflected_damping() / r2 } else { 0.0 };
     let level = rack_motor.largest_gear_friction();
-    let w = std::f64::consts::TAU * p.rack_bandwidth;
-    let law = RatioLaw { ratio: p.ratio };
-    Some(ByWire {
+    let law_parameters = RatioLawParameters {
+        law: p.ratio_law,
+        ratio: p.ratio,
+        ratio_low: p.ratio_low,
+        ratio_high: p.ratio_high,
+        speed_low: p.speed_low,
+        speed_high: p.speed_high,
+        yaw_rate_gain: p.yaw_rate_gain,
+        wheelbase: p.wheelbase,
+        understeer_gradient: p.understeer_gradient,
+        ratio_min: p.ratio_min,
+        ratio_max: p.ratio_max,
+    };
+    let law = RatioLaw::new(&law_parameters, map).map_err(|e| refused(e.variable, e.message))?;
+    let rack_loop = RackLoopDesign::new(p.rack_bandwidth, p.rack_damping_ratio, rack_mass_on_centre + rotor_mass, rack_damping + rotor_damping)
+        .map_err(|e| refused(e.variable, e.message))?;
+    let feel_parameters = FeelParameters {
+        gain: p.feel_gain,
+        boost: p.feel_boost,
+        reference_speed: p.feel_reference_speed,
+        damping: p.feel_damping,
+        friction: p.feel_friction,
+        friction_stiffness: p.feel_friction_stiffness,
+        stiffness: p.feel_stiffness,
+        end_stop_stiffness: p.end_stop_stiffness,
+    };
+    let feel = FeelLaw::new(&feel_parameters, hand_wheel_inertia).map_err(|e| refused(e.variable, e.message))?;
+    Ok(ByWire {
         rack_gear_friction: Friction::NONE,
         inverse_rack_gear_friction_level: if level > 0.0 { 1.0 / level } else { 0.0 },
         rotor_mass,
         rotor_damping,
         law,
-        rack_loop: RackLoop {
-            mass: rack_mass_on_centre + rotor_mass,
-            stiffness: w * w,
-            damping: 2.0 * p.rack_damping_ratio * w,
-            compensated: rack_damping + rotor_damping,
-        },
-        feel: Feel {
-            gain: p.feel_gain,
-            reference_speed: p.assist_reference_speed,
-            damping: p.feel_damping,
-            stiffness: p.feel_stiffness,
-            friction: Friction::new(p.feel_friction, p.feel_friction / FEEL_PRESLIDING, p.steering_wheel_inertia),
-            end_stop_stiffness: p.end_stop_stiffness,
-            full_lock: law.steering_wheel_angle(full_lock_wheel_angle, 0.0),
-        },
+        rack_loop,
+        feel,
         external_command: p.command_source == 1.0,
         external_feel: p.feel_source == 1.0,
         full_lock_wheel_angle,
@@ -226,16 +199,19 @@ impl SteeringSystem {
     /// friction bristles, the virtual end stop on the steering wheel.
     pub(super) fn by_wire_modes(&self, sbw: &ByWire, lightest_rack: f64, oscillations: &mut Vec<Mode>, contacts: &mut Vec<Mode>, decays: &mut Vec<Mode>) {
         let p = &self.parameters;
-        let (rack_loop, heavier) = (&sbw.rack_loop, sbw.rack_loop.mass / lightest_rack);
-        oscillations.push(((rack_loop.stiffness * heavier).sqrt(), "sbw.rackBandwidth on the rack", Some(ParameterId::RackBandwidth)));
-        decays.push((rack_loop.mass * rack_loop.damping / lightest_rack, "sbw.rackDampingRatio on the rack", Some(ParameterId::RackDampingRatio)));
+        // The loop's speed and position feedback on the lightest rack, and its reference model.
+        let design = &sbw.rack_loop;
+        oscillations.push(((design.speed_gain * design.position_gain / lightest_rack).sqrt(), "sbw.rackBandwidth on the rack", Some(ParameterId::RackBandwidth)));
+        oscillations.push((design.natural_frequency, "sbw.rackBandwidth (the loop's reference model)", Some(ParameterId::RackBandwidth)));
+        decays.push((design.speed_gain / lightest_rack, "sbw.rackDampingRatio on the rack", Some(ParameterId::RackDampingRatio)));
+        // The feel on the steering wheel alone (the lightest body it can move).
         let wheel = p.steering_wheel_inertia;
-        contacts.push(((sbw.feel.end_stop_stiffness / wheel).sqrt(), "sbw.endStopStiffness on the steering wheel", Some(ParameterId::EndStopStiffness)));
-        oscillations.push(((sbw.feel.stiffness / wheel).sqrt(), "sbw.feelStiffness on the steering wheel", Some(ParameterId::FeelStiffness)));
-        decays.push((sbw.feel.damping / wheel, "sbw.feelDamping on the steering wheel", Some(ParameterId::FeelDamping)));
-        let feel = sbw.feel.friction.rates(wheel);
-        oscillations.push((feel.0, "sbw.feelFriction (its bristle)", Some(ParameterId::FeelFriction)));
-        decays.push((feel.1, "sbw.feelFriction (its bristle damping)", Some(ParameterId::FeelFriction)));
+        contacts.push(((p.end_stop_stiffness / wheel).sqrt(), "sbw.endStopStiffness on the steering wheel", Some(ParameterId::EndStopStiffness)));
+        oscillations.push(((p.feel_stiffness / wheel).sqrt(), "sbw.feelStiffness on the steering wheel", Some(ParameterId::FeelStiffness)));
+        decays.push((p.feel_damping / wheel, "sbw.feelDamping on the steering wheel", Some(ParameterId::FeelDamping)));
+        let feel = sbw.feel.friction().rates(wheel);
+        oscillations.push((feel.0, "sbw.feelFrictionStiffness (the feel friction's bristle)", Some(ParameterId::FeelFrictionStiffness)));
+        decays.push((feel.1, "sbw.feelFrictionStiffness (its bristle damping)", Some(ParameterId::FeelFrictionStiffness)));
         let motor = &sbw.rack_motor;
         let body = lightest_rack * p.pinion_radius * p.pinion_radius;
         let bristle = sbw.rack_gear_friction.rates(if motor.gear == MotorGear::Rigid { body } else { motor.reflected_inertia() });
@@ -314,76 +290,88 @@ impl SteeringSystem {
         (theta, self.cardan.kinematics(theta))
     }
 
-    /// The rack position whose mean wheel angle is `delta` (the linkage's inverse): Newton in
-    /// `f64`, then one step in `T` for the exact derivative, m.
+    /// The road-wheel command under `clutch`: the law's at the re-based steering-wheel angle,
+    /// or the host's (with the law's gear for the feel), through the linkage's inverse.
     #[inline]
-    pub(in crate::model) fn rack_for_wheel_angle<T: Real>(&self, wheel_angle: T) -> T {
-        let target = wheel_angle.re();
-        let mut s = target / self.linkage.kinematics(0.0).ratio();
-        for _ in 0..INVERSE_ITERATIONS {
-            let k = self.linkage.kinematics(s);
-            let step = (target - k.mean_angle()) / k.ratio();
-            s += step;
-            if !(step.abs() > 1e-16) {
-                break;
-            }
+    fn command<T: Real>(&self, sbw: &ByWire, theta_sw: T, loads: &LoadValues<T>, clutch: &Clutch) -> RackCommand<T> {
+        let law = rack_command(&sbw.law, &self.linkage, theta_sw - clutch.rebase, loads.vehicle_speed);
+        if sbw.external_command {
+            let wheel = loads.road_wheel_angle_external;
+            RackCommand { road_wheel_angle: wheel, rack_position: self.linkage.rack_position_for_mean_angle(wheel), gear: law.gear }
+        } else {
+            law
         }
-        let k = self.linkage.kinematics(s);
-        T::from(s) + (wheel_angle - T::from(k.mean_angle())) * (1.0 / k.ratio())
     }
 
-    /// The road-wheel command under `clutch`: the law's (re-based) or the host's, within full
-    /// lock; and its rack position.
+    /// The rack loop's states in the full state `y`.
     #[inline]
-    fn command<T: Real>(&self, sbw: &ByWire, theta_sw: T, loads: &LoadValues<T>, clutch: &Clutch) -> (T, T) {
-        let wanted = if sbw.external_command {
-            loads.road_wheel_angle_external
-        } else {
-            sbw.law.road_wheel_angle(theta_sw - clutch.rebase, loads.vehicle_speed)
-        };
-        let lock = sbw.full_lock_wheel_angle;
-        let wheel_angle = wanted.clamp_to(-lock, lock);
-        (wheel_angle, self.rack_for_wheel_angle(wheel_angle))
+    fn loop_state<T: Real>(y: &Full<T>) -> [T; RACK_LOOP_STATES] {
+        LOOP_SLOTS.map(|i| y[i])
     }
 
     /// The road side with the column cut: the rack motor driven by the rack loop toward the
-    /// command.
+    /// command, within its envelope (the loop's limit: the torque the motor can give in the
+    /// demand's direction at its rotor's speed, through its reduction, at the rack).
     #[inline]
     fn road_side<T: Real>(&self, sbw: &ByWire, y: &Full<T>, terms: &RackTerms<T>, bristles: &Bristles<T>, rack_friction: T, actions: &Actions<T>) -> RoadSide<T> {
         let (s, s_dot) = (y[slot::RACK_POSITION], y[slot::RACK_VELOCITY]);
-        let (wheel_angle_command, rack_position_command) = self.command(sbw, y[slot::WHEEL_ANGLE], &actions.loads, &actions.clutch);
-        let error = rack_position_command - s;
-        let (force, loop_rate) = sbw.rack_loop.force(error, s_dot, y[slot::RACK_LOOP]);
+        let command = self.command(sbw, y[slot::WHEEL_ANGLE], &actions.loads, &actions.clutch);
+        let motor = &sbw.rack_motor;
+        let r_p = self.gear.pinion_radius;
+        let rotor_speed = self.rack_rotor_of(y).1;
+        let inputs = RackLoopInputs { command: command.rack_position, position: s, velocity: s_dot };
+        let out = sbw.rack_loop.control(&inputs, &Self::loop_state(y), |demand| motor.torque_limit(demand, rotor_speed) * (motor.reduction / r_p));
         let kin = CardanKinematics { intermediate_angle: T::from(0.0), output_angle: T::from(0.0), ratio: T::from(1.0) };
-        let actuation = self.actuate(&self.rack_mount(sbw), y, &kin, force * self.gear.pinion_radius, bristles.rack_gear);
-        let rack = self.free_rack_balance(terms, s, s_dot, actions.moments, actuation.delivered * (1.0 / self.gear.pinion_radius), rack_friction);
+        let actuation = self.actuate(&self.rack_mount(sbw), y, &kin, out.force * r_p, bristles.rack_gear);
+        let rack = self.free_rack_balance(terms, s, s_dot, actions.moments, actuation.delivered * (1.0 / r_p), rack_friction);
         RoadSide {
-            wheel_angle_command,
-            rack_position_command,
+            command,
             motor_torque: actuation.motor_torque,
             delivered: actuation.delivered,
             rotor_acceleration: actuation.rotor_acceleration,
-            loop_rate,
+            loop_rates: out.derivatives,
             rack,
         }
     }
 
-    /// The feel torque asked of the hand-wheel motor at the column, N.m.
+    /// The feel torque asked of the hand-wheel motor at the column, N.m: the feel law at the
+    /// re-based steering-wheel angle, or the host's.
     #[inline]
-    fn feel_torque<T: Real>(&self, sbw: &ByWire, y: &Full<T>, force_estimate: T, loads: &LoadValues<T>, clutch: &Clutch, bristles: &Bristles<T>) -> T {
+    #[allow(clippy::too_many_arguments)]
+    fn feel_torque<T: Real>(&self, sbw: &ByWire, y: &Full<T>, command: &RackCommand<T>, force_estimate: T, loads: &LoadValues<T>, clutch: &Clutch, bristles: &Bristles<T>) -> T {
         if sbw.external_feel {
             return loads.feel_torque_external;
         }
-        let feel = &sbw.feel;
-        let (theta_sw, omega_sw) = (y[slot::WHEEL_ANGLE], y[slot::WHEEL_SPEED]);
-        let theta = theta_sw - clutch.rebase;
-        let gain = T::from(feel.gain) / (loads.vehicle_speed * (1.0 / feel.reference_speed) + 1.0);
-        // ds / dtheta_sw: the linkage's inverse ratio at the rack times the law's slope.
-        let linkage = self.linkage.kinematics(y[slot::RACK_POSITION]);
-        let rack_per_angle = sbw.law.slope(theta, loads.vehicle_speed) / linkage.ratio();
-        let over = theta.abs() - feel.full_lock;
-        let stop = if over.no_more_than(T::from(0.0)) { T::from(0.0) } else { over * (feel.end_stop_stiffness * theta.signum()) };
-        -(gain * force_estimate * rack_per_angle) - omega_sw * feel.damping - feel.friction.force(bristles.feel, omega_sw) - theta * feel.stiffness - stop
+        let speed = loads.vehicle_speed;
+        sbw.feel
+            .torque(&FeelInputs {
+                steering_wheel_angle: y[slot::WHEEL_ANGLE] - clutch.rebase,
+                steering_wheel_speed: y[slot::WHEEL_SPEED],
+                vehicle_speed: speed,
+                rack_force: force_estimate,
+                gear: command.gear,
+                full_lock_angle: sbw.law.full_lock_steering_wheel_angle(speed, sbw.full_lock_wheel_angle),
+                friction_deflection: bristles.feel,
+            })
+            .total
+    }
+
+    /// The steering-wheel angle at which the law commands `wheel_angle` at speed `V` (Newton
+    /// on the law, odd and rising in the angle), rad.
+    fn law_inverse(law: &RatioLaw, wheel_angle: f64, speed: f64) -> f64 {
+        let mut theta = wheel_angle / law.slope(0.0, speed);
+        for _ in 0..INVERSE_ITERATIONS {
+            let slope = law.slope(theta, speed);
+            if !(slope > 0.0) {
+                break;
+            }
+            let step = (wheel_angle - law.road_wheel_angle(theta, speed)) / slope;
+            theta += step;
+            if !(step.abs() > 1e-15 * theta.abs().max(1.0)) {
+                break;
+            }
+        }
+        theta
     }
 
     /// The column's balance with the column cut or clutched (see the module's comment).
@@ -420,7 +408,7 @@ impl SteeringSystem {
                 feel_torque: zero,
                 rack_motor_torque: free.motor_torque,
                 rotor_rates,
-                loop_rate: zero,
+                loop_rates: [zero; RACK_LOOP_STATES],
             });
             return column;
         }
@@ -428,7 +416,7 @@ impl SteeringSystem {
         // The rack force the rack motor sees: what it delivers to the rack, less what
         // accelerates its own rotor (a rigid gear's; a compliant one's mesh is that already).
         let force_estimate = road.delivered * (1.0 / self.gear.pinion_radius) - road.rack.acceleration * sbw.rotor_mass;
-        let feel_torque = self.feel_torque(sbw, y, force_estimate, &actions.loads, &actions.clutch, bristles);
+        let feel_torque = self.feel_torque(sbw, y, &road.command, force_estimate, &actions.loads, &actions.clutch, bristles);
         let p = &self.parameters;
         let (omega_sw, theta_c, omega_c) = (y[slot::WHEEL_SPEED], y[slot::COLUMN_ANGLE], y[slot::COLUMN_SPEED]);
         let bar = self.torsion_bar(y[slot::WHEEL_ANGLE] - theta_c, omega_sw - omega_c);
@@ -469,13 +457,13 @@ impl SteeringSystem {
             rotor_rates,
             rack: road.rack,
             by_wire: Some(ByWireBalance {
-                wheel_angle_command: road.wheel_angle_command,
-                rack_position_command: road.rack_position_command,
+                wheel_angle_command: road.command.road_wheel_angle,
+                rack_position_command: road.command.rack_position,
                 force_estimate,
                 feel_torque,
                 rack_motor_torque: road.motor_torque,
                 rotor_rates: rack_rotor,
-                loop_rate: road.loop_rate,
+                loop_rates: road.loop_rates,
             }),
         }
     }
@@ -490,12 +478,10 @@ impl SteeringSystem {
     }
 
     /// The state at rest with the column cut and the steering wheel at `theta_sw`: the rack
-    /// where its loop holds it against the kingpin moments near the command, the hand-wheel
-    /// motor delivering the feel torque of that load, the column where the torsion bar
-    /// carries it.
-    pub(super) fn by_wire_rest(&self, sbw: &ByWire, law: &AssistLaw, motor: &Motor, steering_wheel_angle: f64, loads: &super::inputs::Loads) -> Result<super::state::State, super::stepping::StepError> {
-        use super::state::State;
-        use super::stepping::StepError;
+    /// on its command, held there by the rack loop against the kingpin moments (its
+    /// integrator carrying the load), the hand-wheel motor delivering the feel torque of that
+    /// load, the column where the torsion bar carries it.
+    pub(super) fn by_wire_rest(&self, sbw: &ByWire, law: &AssistLaw, motor: &Motor, steering_wheel_angle: f64, loads: &Loads) -> Result<State, StepError> {
         let values = LoadValues {
             left: loads.left,
             right: loads.right,
@@ -505,63 +491,63 @@ impl SteeringSystem {
             feel_torque_external: loads.feel_torque_external,
         };
         let clutch = Clutch::default();
-        let (_, command) = self.command(sbw, steering_wheel_angle, &values, &clutch);
-        // The rack's static balance: the loop's force at the error, the kingpin moments, the stops.
-        let residual = |s: f64| {
-            sbw.rack_loop.force(command - s, 0.0, 0.0).0 + self.linkage.kinematics(s).rack_force(loads.left, loads.right) + self.stop_force(s, 0.0)
-        };
-        let mut s = command;
-        for _ in 0..INVERSE_ITERATIONS {
-            let h = 1e-7;
-            let slope = (residual(s + h) - residual(s - h)) / (2.0 * h);
-            let step = -residual(s) / slope;
-            if !step.is_finite() {
-                return Err(StepError::NonFinite);
-            }
-            s += step;
-            if step.abs() <= 1e-15 {
-                break;
-            }
-        }
+        let command = self.command(sbw, steering_wheel_angle, &values, &clutch);
+        let s = command.rack_position;
         if !(s.is_finite() && self.linkage.closes_at(s)) {
             return Err(StepError::NonFinite);
         }
-        let mut state = State { steering_wheel_angle, column_angle: steering_wheel_angle, rack_position: s, ..State::default() };
-        let mut y = state.to_vector();
-        // The rack motor holds the load: what the loop asks at this error, less nothing to accelerate.
-        let force_estimate = sbw.rack_loop.force(command - s, 0.0, 0.0).0;
-        let feel_torque = self.feel_torque(sbw, &y, force_estimate, &values, &clutch, &Bristles::of(&y));
+        let load = self.linkage.kinematics(s).rack_force(loads.left, loads.right) + self.stop_force(s, 0.0);
+        let mut y = State { steering_wheel_angle, column_angle: steering_wheel_angle, rack_position: s, ..State::default() }.to_vector();
+        for (i, x) in LOOP_SLOTS.into_iter().zip(sbw.rack_loop.start(s, 0.0, load)) {
+            y[i] = x;
+        }
+        // The rack motor holds the load: its force is the loop's at rest, nothing to accelerate.
+        let force_estimate = -load;
+        let feel_torque = self.feel_torque(sbw, &y, &command, force_estimate, &values, &clutch, &Bristles::of(&y));
         let delivered = motor.deliver(feel_torque / motor.reduction, 0.0) * motor.reduction;
         // The column rests where the torsion bar carries what the motor delivers.
         let theta_c = steering_wheel_angle + delivered / self.parameters.torsion_bar_stiffness;
         y[slot::COLUMN_ANGLE] = theta_c;
-        state.column_angle = theta_c;
-        state.assist_torque = if law.time_constant > 0.0 { feel_torque } else { 0.0 };
-        state.sensor_torque = if self.inverse_sensor_time_constant > 0.0 { self.torsion_bar(steering_wheel_angle - theta_c, 0.0).measured } else { 0.0 };
-        y[slot::ASSIST] = state.assist_torque;
-        y[slot::SENSOR] = state.sensor_torque;
+        y[slot::ASSIST] = if law.time_constant > 0.0 { feel_torque } else { 0.0 };
+        y[slot::SENSOR] = if self.inverse_sensor_time_constant > 0.0 { self.torsion_bar(steering_wheel_angle - theta_c, 0.0).measured } else { 0.0 };
+        // Compliant gears wound by what they carry, beyond half their play.
+        let wound = |m: &Motor, shaft: f64, torque: f64| match m.gear {
+            MotorGear::Rigid => shaft * m.reduction,
+            MotorGear::Compliant(mesh) => {
+                let windup = if torque == 0.0 { 0.0 } else { torque / mesh.stiffness + torque.signum() * mesh.gap };
+                (shaft + windup) * m.reduction
+            }
+        };
+        y[slot::MOTOR_ANGLE] = wound(motor, theta_c, delivered);
+        y[slot::RACK_MOTOR_ANGLE] = wound(&sbw.rack_motor, s / self.gear.pinion_radius, -load * self.gear.pinion_radius);
         self.settle_dependents(&mut y, &clutch);
         Ok(State::from_vector(&y))
     }
 
     /// The clutch after `closed` is asked of it at state `y` (full, `f64`): closing takes
-    /// the joints' offset, opening re-bases the law; unchanged when it already is so, and
-    /// for the mechanical architecture.
-    pub(in crate::model) fn clutch_after(&self, y: &Full<f64>, clutch: &Clutch, closed: bool, vehicle_speed: f64) -> Clutch {
+    /// the joints' offset; opening re-bases the law where the wheels stand and lets the rack
+    /// loop take the rack over as it moves, under the load it carries (its states in `y`
+    /// set so: no jump in the command or the loop's force). Unchanged when it already is so,
+    /// and in the mechanical architecture.
+    pub(in crate::model) fn clutch_after(&self, y: &mut Full<f64>, clutch: &Clutch, closed: bool, loads: &Loads) -> Clutch {
         let Some(sbw) = &self.by_wire else { return *clutch };
         if clutch.closed == closed {
             return *clutch;
         }
-        let s = y[slot::RACK_POSITION];
+        let (s, s_dot) = (y[slot::RACK_POSITION], y[slot::RACK_VELOCITY]);
         if closed {
             let (joints, _) = self.joints_on_rack(s);
-            Clutch { closed, offset: y[slot::COLUMN_ANGLE] - joints, rebase: clutch.rebase }
-        } else {
-            let (left, right) = self.wheel_angles(s);
-            let wheel_angle = 0.5 * (left + right);
-            let rebase = y[slot::WHEEL_ANGLE] - sbw.law.steering_wheel_angle(wheel_angle, vehicle_speed);
-            Clutch { closed, offset: 0.0, rebase }
+            return Clutch { closed, offset: y[slot::COLUMN_ANGLE] - joints, rebase: clutch.rebase };
         }
+        let (left, right) = self.wheel_angles(s);
+        let wheel_angle = 0.5 * (left + right);
+        let speed = loads.vehicle_speed;
+        let rebase = if sbw.external_command { clutch.rebase } else { y[slot::WHEEL_ANGLE] - Self::law_inverse(&sbw.law, wheel_angle, speed) };
+        let load = self.linkage.kinematics(s).rack_force(loads.left, loads.right) + self.stop_force(s, s_dot);
+        for (i, x) in LOOP_SLOTS.into_iter().zip(sbw.rack_loop.start(s, s_dot, load)) {
+            y[i] = x;
+        }
+        Clutch { closed, offset: 0.0, rebase }
     }
 
     /// The joints' input angle and kinematics for the outputs at state `y` under `clutch`:
@@ -634,7 +620,7 @@ mod tests {
         }
         for s in [-0.07, -0.02, 0.0, 0.013, 0.07] {
             let mean = system.linkage().kinematics(s).mean_angle();
-            assert!((system.rack_for_wheel_angle(mean) - s).abs() < 1e-14, "{s}");
+            assert!((system.linkage().rack_position_for_mean_angle(mean) - s).abs() < 1e-14, "{s}");
         }
     }
 

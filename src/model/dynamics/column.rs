@@ -228,7 +228,9 @@ impl SteeringSystem {
                 Some(acceleration) => acceleration,
                 None => rates[slot::RACK_VELOCITY] * (sbw.rack_motor.reduction / self.gear.pinion_radius),
             };
-            rates[slot::RACK_LOOP] = by_wire.loop_rate;
+            for (i, rate) in super::by_wire::LOOP_SLOTS.into_iter().zip(by_wire.loop_rates) {
+                rates[i] = rate;
+            }
         }
         Balance {
             rates,

@@ -74,7 +74,7 @@ impl SteeringSystem {
                 let motor = &sbw.rack_motor;
                 let mut e = sbw.rack_gear_friction.energy(y[slot::RACK_GEAR_BRISTLE])
                     * (motor.gear_friction_level(rack_motor_torque) * sbw.inverse_rack_gear_friction_level)
-                    + sbw.feel.friction.energy(y[slot::FEEL_BRISTLE]);
+                    + sbw.feel.friction().energy(y[slot::FEEL_BRISTLE]);
                 if let MotorGear::Compliant(_) = motor.gear {
                     let rotor_speed = y[slot::RACK_MOTOR_SPEED];
                     e = e + rotor_speed * rotor_speed * (0.5 * motor.inertia)

@@ -76,13 +76,14 @@ impl SteeringSystem {
                 WheelMotion::Driven { torque: lift(torque, direction.steering_wheel_torque) },
             ),
         };
-        let mut y = state.to_vector().map(fixed);
-        (y[slot::WHEEL_ANGLE], y[slot::WHEEL_SPEED]) = (angle, speed);
         // A clutch the host has just changed acts at once.
+        let mut at = state.to_vector();
         let clutch = match self.by_wire {
-            Some(_) => self.clutch_after(&state.to_vector(), &state.clutch, loads.clutch, loads.vehicle_speed),
+            Some(_) => self.clutch_after(&mut at, &state.clutch, loads.clutch, loads),
             None => state.clutch,
         };
+        let mut y = at.map(fixed);
+        (y[slot::WHEEL_ANGLE], y[slot::WHEEL_SPEED]) = (angle, speed);
         self.outputs_of(&y, wheel, &LoadValues::of(loads, direction, lift), &clutch, value)
     }
 

@@ -46,8 +46,11 @@ pub struct State {
     /// a rigid gear the rack's pinion-equivalent angle and speed times its reduction.
     pub rack_motor_angle: f64,
     pub rack_motor_speed: f64,
-    /// Steer-by-wire: the rack loop's integral of the tracking error, m.s.
+    /// Steer-by-wire: the rack loop's integral of its error (m.s) and its reference model's
+    /// position (m) and velocity (m/s).
     pub rack_loop_integral: f64,
+    pub rack_reference_position: f64,
+    pub rack_reference_velocity: f64,
     /// Presliding deflection of the rack motor gear's friction, rad (pinion-equivalent).
     pub rack_gear_bristle: f64,
     /// Presliding deflection of steer-by-wire's feel friction, rad at the steering wheel.
@@ -84,6 +87,8 @@ impl State {
             &mut self.rack_motor_angle,
             &mut self.rack_motor_speed,
             &mut self.rack_loop_integral,
+            &mut self.rack_reference_position,
+            &mut self.rack_reference_velocity,
             &mut self.rack_gear_bristle,
             &mut self.feel_bristle,
         ] {
@@ -138,6 +143,8 @@ impl State {
             self.rack_motor_angle,
             self.rack_motor_speed,
             self.rack_loop_integral,
+            self.rack_reference_position,
+            self.rack_reference_velocity,
             self.column_bristle,
             self.rack_bristle,
             self.gear_bristle,
@@ -165,6 +172,8 @@ impl State {
             rack_motor_angle: y[slot::RACK_MOTOR_ANGLE],
             rack_motor_speed: y[slot::RACK_MOTOR_SPEED],
             rack_loop_integral: y[slot::RACK_LOOP],
+            rack_reference_position: y[slot::RACK_REFERENCE_POSITION],
+            rack_reference_velocity: y[slot::RACK_REFERENCE_VELOCITY],
             rack_gear_bristle: y[slot::RACK_GEAR_BRISTLE],
             feel_bristle: y[slot::FEEL_BRISTLE],
             clutch: Clutch::default(),

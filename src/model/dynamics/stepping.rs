@@ -76,7 +76,7 @@ impl Anchors {
                 feel: if self.clutch.closed {
                     T::from(self.feel_bristle)
                 } else {
-                    sbw.feel.friction.deflect(T::from(self.feel_bristle), y[slot::WHEEL_ANGLE] - self.feel_angle)
+                    sbw.feel.friction().deflect(T::from(self.feel_bristle), y[slot::WHEEL_ANGLE] - self.feel_angle)
                 },
                 ..bristles
             },
@@ -212,7 +212,7 @@ impl SteeringSystem {
             y[slot::WHEEL_SPEED] = speed;
         }
         // Steer-by-wire's clutch changes at the step's start (discrete), and holds over it.
-        let clutch = self.clutch_after(&y, &state.clutch, moments.clutch, moments.vehicle_speed);
+        let clutch = self.clutch_after(&mut y, &state.clutch, moments.clutch, moments);
         let offset = self.joint_offset(&clutch);
         let column = if self.assist.is_some() { slot::COLUMN_ANGLE } else { slot::WHEEL_ANGLE };
         for k in 0..n {
@@ -292,7 +292,15 @@ impl SteeringSystem {
                 }
             }
             None => {
-                for i in [slot::RACK_MOTOR_ANGLE, slot::RACK_MOTOR_SPEED, slot::RACK_LOOP, slot::RACK_GEAR_BRISTLE, slot::FEEL_BRISTLE] {
+                for i in [
+                    slot::RACK_MOTOR_ANGLE,
+                    slot::RACK_MOTOR_SPEED,
+                    slot::RACK_LOOP,
+                    slot::RACK_REFERENCE_POSITION,
+                    slot::RACK_REFERENCE_VELOCITY,
+                    slot::RACK_GEAR_BRISTLE,
+                    slot::FEEL_BRISTLE,
+                ] {
                     y[i] = 0.0;
                 }
             }

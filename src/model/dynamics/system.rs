@@ -12,6 +12,7 @@ use crate::model::friction::Friction;
 use crate::model::gear::RackAndPinion;
 use crate::model::linkage::TieRodLinkage;
 use crate::model::motor::{Motor, MotorGear};
+use crate::model::steer_by_wire::RatioMap;
 use crate::model::params::{MotorId, MotorParameter, ParameterError, ParameterId, Parameters};
 
 use super::by_wire::{by_wire_of, ByWire};
@@ -195,6 +196,11 @@ impl SteeringSystem {
 
     /// [`Self::build`] with the boost from `map` (`assist.boostTable`), if one is given.
     pub fn build_with_map(parameters: &Parameters, map: Option<Arc<BoostMap>>) -> Result<SteeringSystem, ParameterError> {
+        Self::build_with_maps(parameters, map, None)
+    }
+
+    /// [`Self::build_with_map`] with steer-by-wire's ratio map (`sbw.ratioTable`, law 3).
+    pub fn build_with_maps(parameters: &Parameters, map: Option<Arc<BoostMap>>, ratio_map: Option<Arc<RatioMap>>) -> Result<SteeringSystem, ParameterError> {
         let p = parameters;
         p.check_each()?;
         if p.rack_offset == 0.0 {
@@ -273,10 +279,11 @@ impl SteeringSystem {
             by_wire: None,
         };
         if p.architecture == 1.0 {
-            let at_full_travel = |s: f64| system.linkage.kinematics(s).mean_angle().abs();
-            let full_lock = at_full_travel(p.travel_limit).min(at_full_travel(-p.travel_limit));
+            let (low, high) = system.linkage.mean_angle_range();
+            let full_lock = high.min(-low);
             let on_centre = system.rack_inertia(&system.linkage.rates(0.0)).0;
-            let mut sbw = by_wire_of(p, on_centre, system.rack_damping, full_lock).expect("steer-by-wire");
+            let hand_wheel = p.steering_wheel_inertia + column_inertia;
+            let mut sbw = by_wire_of(p, ratio_map, on_centre, system.rack_damping, full_lock, hand_wheel)?;
             // The rigid rack motor's rotor rides on the rack.
             system.rack_mass += sbw.rotor_mass;
             system.rack_damping += sbw.rotor_damping;
