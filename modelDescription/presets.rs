@@ -1,5 +1,6 @@
-// Parameter sets a user sets in one call (DESIGN.md 5): the study's manual steering (the
-// defaults), a typical column-EPS car, and pinion- and rack-EPS variants.
+// Parameter sets a user sets in one call (DESIGN.md 5 and 11): the study's manual steering
+// (the defaults), a typical column-EPS car, pinion- and rack-EPS variants, and that car's
+// steer-by-wire with each ratio law.
 //
 // Plain data with no dependencies. build.rs includes it to write resources/presets.json
 // into the .fmu (the manoeuvre harness and any host read it there) and the presets table
@@ -82,6 +83,48 @@ pub const PRESETS: &[Preset] = &[
         eps: true,
         own: &[("assist.type", 3.0), ("gear.stiffness", 1.0e4), ("assist.torqueDerivativeTime", 0.015), ("assist.maxTorque", 100.0)],
         map: Some("boost/rack-eps.csv"),
+    },
+    // Steer-by-wire (DESIGN.md 11): the column-EPS car with its column cut. Clutched, the
+    // hand-wheel motor is that preset's column assist (its map and controller); open, the
+    // ratio law drives the rack motor and the feel law the hand-wheel motor, with the
+    // sbw-laws defaults (docs in src/model/steer_by_wire/).
+    Preset {
+        name: "sbw-constant",
+        description: "Steer-by-wire with a constant ratio, the manual system's on-centre 14.85; clutched, the column-EPS car",
+        eps: true,
+        own: &[("steering.architecture", 1.0), ("assist.type", 1.0), ("sbw.ratioLaw", 0.0), ("sbw.ratio", 14.85)],
+        map: Some("boost/column-eps.csv"),
+    },
+    Preset {
+        name: "sbw-speed",
+        description: "Steer-by-wire with a speed-dependent ratio: 9.5 up to 18 km/h (full lock within one turn each way), the manual 14.85 from 90 km/h; clutched, the column-EPS car",
+        eps: true,
+        own: &[
+            ("steering.architecture", 1.0),
+            ("assist.type", 1.0),
+            ("sbw.ratioLaw", 1.0),
+            ("sbw.ratioLow", 9.5),
+            ("sbw.ratioHigh", 14.85),
+            ("sbw.speedLow", 5.0),
+            ("sbw.speedHigh", 25.0),
+        ],
+        map: Some("boost/column-eps.csv"),
+    },
+    Preset {
+        name: "sbw-yaw-gain",
+        description: "Steer-by-wire with a constant steady yaw-rate gain of 0.33 1/s for the harness car (ratio held within 9.5 to 20); clutched, the column-EPS car",
+        eps: true,
+        own: &[
+            ("steering.architecture", 1.0),
+            ("assist.type", 1.0),
+            ("sbw.ratioLaw", 2.0),
+            ("sbw.yawRateGain", 0.33),
+            ("sbw.wheelbase", 2.72),
+            ("sbw.understeerGradient", 3.671e-3),
+            ("sbw.ratioMin", 9.5),
+            ("sbw.ratioMax", 20.0),
+        ],
+        map: Some("boost/column-eps.csv"),
     },
 ];
 

@@ -101,7 +101,7 @@ impl SteeringSystem {
             gear_bristle: state.gear_bristle,
             rack_gear_angle: self.rack_gear_angle(&y),
             rack_gear_bristle: state.rack_gear_bristle,
-            feel_angle: state.steering_wheel_angle,
+            feel_angle: state.column_angle,
             feel_bristle: state.feel_bristle,
             clutch: state.clutch,
         }

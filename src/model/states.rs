@@ -40,7 +40,7 @@ pub mod slot {
     pub const RACK_REFERENCE_VELOCITY: usize = 14;
     /// The presliding deflections of the column friction (rad), the rack friction (m), the
     /// motor gear's friction (rad at the driven shaft), the rack motor gear's (rad at the
-    /// pinion-equivalent angle) and steer-by-wire's feel friction (rad at the steering wheel).
+    /// pinion-equivalent angle) and steer-by-wire's feel friction (rad at the lower column).
     pub const COLUMN_BRISTLE: usize = 15;
     pub const RACK_BRISTLE: usize = 16;
     pub const GEAR_BRISTLE: usize = 17;
@@ -108,7 +108,8 @@ pub struct Anchors {
     /// The rack motor gear's angle at the anchor (pinion-equivalent), rad, and its bristle.
     pub rack_gear_angle: f64,
     pub rack_gear_bristle: f64,
-    /// The steering-wheel angle at the feel friction's anchor, rad, and its bristle.
+    /// The lower column's angle at the feel friction's anchor (where the hand-wheel motor
+    /// acts), rad, and its bristle.
     pub feel_angle: f64,
     pub feel_bristle: f64,
     /// The clutch and its offsets: discrete, as the anchors moved only at events.

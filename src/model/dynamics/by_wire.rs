@@ -335,7 +335,10 @@ impl SteeringSystem {
     }
 
     /// The feel torque asked of the hand-wheel motor at the column, N.m: the feel law at the
-    /// re-based steering-wheel angle, or the host's.
+    /// re-based angle, or the host's. The law reads the lower column's angle and speed, where
+    /// the motor acts (its rotor's sensor): a friction, a damping or a stop put through the
+    /// motor on the far side of the torsion bar, which is far softer than the friction's
+    /// bristle, would hunt (a limit cycle near centre).
     #[inline]
     #[allow(clippy::too_many_arguments)]
     fn feel_torque<T: Real>(&self, sbw: &ByWire, y: &Full<T>, command: &RackCommand<T>, force_estimate: T, loads: &LoadValues<T>, clutch: &Clutch, bristles: &Bristles<T>) -> T {
@@ -345,8 +348,8 @@ impl SteeringSystem {
         let speed = loads.vehicle_speed;
         sbw.feel
             .torque(&FeelInputs {
-                steering_wheel_angle: y[slot::WHEEL_ANGLE] - clutch.rebase,
-                steering_wheel_speed: y[slot::WHEEL_SPEED],
+                steering_wheel_angle: y[slot::COLUMN_ANGLE] - clutch.rebase,
+                steering_wheel_speed: y[slot::COLUMN_SPEED],
                 vehicle_speed: speed,
                 rack_force: force_estimate,
                 gear: command.gear,

@@ -53,7 +53,7 @@ pub struct State {
     pub rack_reference_velocity: f64,
     /// Presliding deflection of the rack motor gear's friction, rad (pinion-equivalent).
     pub rack_gear_bristle: f64,
-    /// Presliding deflection of steer-by-wire's feel friction, rad at the steering wheel.
+    /// Presliding deflection of steer-by-wire's feel friction, rad at the lower column.
     pub feel_bristle: f64,
     /// Steer-by-wire's clutch and its offsets (discrete).
     pub clutch: Clutch,

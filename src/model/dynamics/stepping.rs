@@ -76,7 +76,7 @@ impl Anchors {
                 feel: if self.clutch.closed {
                     T::from(self.feel_bristle)
                 } else {
-                    sbw.feel.friction().deflect(T::from(self.feel_bristle), y[slot::WHEEL_ANGLE] - self.feel_angle)
+                    sbw.feel.friction().deflect(T::from(self.feel_bristle), y[slot::COLUMN_ANGLE] - self.feel_angle)
                 },
                 ..bristles
             },
@@ -97,7 +97,7 @@ impl SubstepAnchors {
             gear_bristle: y[slot::GEAR_BRISTLE],
             rack_gear_angle: system.rack_gear_angle(y),
             rack_gear_bristle: y[slot::RACK_GEAR_BRISTLE],
-            feel_angle: y[slot::WHEEL_ANGLE],
+            feel_angle: y[slot::COLUMN_ANGLE],
             feel_bristle: y[slot::FEEL_BRISTLE],
             clutch: *clutch,
         };
