@@ -184,6 +184,7 @@ fn main() {
     let mut state_bytes = 0usize;
     let mut trivial_ns = Vec::new();
     let mut featured_ns = Vec::new();
+    let mut by_wire_ns = Vec::new();
     let mut allocations = 0;
     let control;
     unsafe {
@@ -209,6 +210,18 @@ fn main() {
             }
         }
         assert_eq!((fmu.exit)(featured), fmi2Status_fmi2OK);
+        // Steer-by-wire, where the FMU has it: the speed-dependent law at 80 km/h with the
+        // column cut (rack loop, rack motor, feel law, hand-wheel motor), on the same sine.
+        let has_by_wire = lookup("steering.architecture").is_some();
+        let by_wire = (fmu.instantiate)(name.as_ptr(), fmi2Type_fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, 0, 0);
+        assert_eq!((fmu.setup)(by_wire, 0, 0.0, 0.0, 0, 0.0), fmi2Status_fmi2OK);
+        assert_eq!((fmu.enter)(by_wire), fmi2Status_fmi2OK);
+        if has_by_wire {
+            assert_eq!((fmu.set_integer)(by_wire, &vr("steering.architecture"), 1, &1), fmi2Status_fmi2OK);
+            assert_eq!((fmu.set_integer)(by_wire, &vr("sbw.ratioLaw"), 1, &1), fmi2Status_fmi2OK);
+            assert_eq!((fmu.set_real)(by_wire, &vr("vehicle.speed"), 1, &(80.0 / 3.6)), fmi2Status_fmi2OK);
+        }
+        assert_eq!((fmu.exit)(by_wire), fmi2Status_fmi2OK);
         let mut t = 0.0;
         let mut k = 0u64;
         let mut sink = 0.0;
@@ -261,6 +274,27 @@ fn main() {
                 (fmu.get_real)(featured, [left_vr, right_vr].as_ptr(), 2, wheels.as_mut_ptr());
                 sink += wheels[0] - wheels[1];
             }
+            // The steer-by-wire instance over the same inputs, timed the same way.
+            let mut in_by_wire = 0.0;
+            for j in 0..if has_by_wire { steps_per_round as u64 } else { 0 } {
+                let time = j as f64 * h;
+                let phase = std::f64::consts::TAU * (0.2 * time + 0.09 * time * time);
+                let amplitude = 25f64.to_radians();
+                let (angle, rate) = (amplitude * phase.sin(), amplitude * phase.cos() * std::f64::consts::TAU * (0.2 + 0.18 * time));
+                let point = (round as u64 * steps_per_round as u64 + j) as f64 * h;
+                let with_sets = Instant::now();
+                (fmu.set_real)(by_wire, &angle_vr, 1, &angle);
+                (fmu.set_derivatives)(by_wire, &angle_vr, 1, &1, &rate);
+                let status = (fmu.do_step)(by_wire, point, h, 1);
+                in_by_wire += with_sets.elapsed().as_nanos() as f64;
+                assert_eq!(status, fmi2Status_fmi2OK);
+                let mut wheels = [0.0; 2];
+                (fmu.get_real)(by_wire, [left_vr, right_vr].as_ptr(), 2, wheels.as_mut_ptr());
+                sink += wheels[0] - wheels[1];
+            }
+            if has_by_wire {
+                by_wire_ns.push(in_by_wire / steps_per_round as f64);
+            }
             if has_feel {
                 featured_ns.push(in_featured / steps_per_round as f64);
             }
@@ -289,6 +323,7 @@ fn main() {
         }
         (fmu.free)(c);
         (fmu.free)(featured);
+        (fmu.free)(by_wire);
         std::hint::black_box(sink);
         // Control: the counter does see the FMU's allocations (an instance is a Box).
         ALLOCATIONS.store(0, Ordering::Relaxed);
@@ -306,6 +341,13 @@ fn main() {
         println!(
             "the same with every feature on (column assist with its boost map, frictions, variable ratio, the actuator): {featured:.0} ns per step, {:.2} x the manual default",
             featured / calls
+        );
+    }
+    if !by_wire_ns.is_empty() {
+        let by_wire = median(by_wire_ns);
+        println!(
+            "steer-by-wire (speed-dependent law at 80 km/h, the column cut: rack loop, rack motor, feel, hand-wheel motor): {by_wire:.0} ns per step, {:.2} x the manual default",
+            by_wire / calls
         );
     }
     println!("fmi2GetTypesPlatform (trivial call, same timing loop): {trivial:.0} ns per call");

@@ -22,6 +22,10 @@ pub struct Gen {
     pub known_vrs: Vec<u32>,
     pub n_outputs: usize,
     pub mode_vr: u32,
+    /// The other Integer variables a host sets most: steer-by-wire's clutch (an input) and
+    /// architecture (a fixed parameter).
+    pub clutch_vr: u32,
+    pub architecture_vr: u32,
     /// `assist.boostTable`, the one String.
     pub string_vr: u32,
 }

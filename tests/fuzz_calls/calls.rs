@@ -93,7 +93,8 @@ impl<S: Fuzzed> Fuzzer<'_, S> {
                     assert_eq!(status, ERROR, "{function} with nValues {n} for {} value references", vrs.len());
                 }
                 if status == OK {
-                    // driver.mode is 1 or 2, assist.type 0 to 3.
+                    // driver.mode is 1 or 2; assist.type and sbw.ratioLaw 0 to 3; the clutch,
+                    // the architecture and the sources 0 or 1.
                     for (&vr, &m) in vrs.iter().zip(&values) {
                         let range = if vr == g.mode_vr { 1..=2 } else { 0..=3 };
                         assert!(range.contains(&m), "Integer {vr} = {m}: {values:?}");
@@ -116,7 +117,14 @@ impl<S: Fuzzed> Fuzzer<'_, S> {
                 (status, stay)
             }
             Op::SetInteger => {
-                let vrs: Vec<u32> = (0..g.rng.below(3)).map(|_| if g.rng.chance(70) { g.mode_vr } else { g.vr() }).collect();
+                let vrs: Vec<u32> = (0..g.rng.below(3))
+                    .map(|_| match g.rng.below(10) {
+                        0..=5 => g.mode_vr,
+                        6 => g.clutch_vr,
+                        7 => g.architecture_vr,
+                        _ => g.vr(),
+                    })
+                    .collect();
                 let n = g.size(vrs.len(), 5);
                 let values: Vec<i32> = (0..n.max(vrs.len())).map(|_| g.rng.pick(&[1, 2, 2, 0, 3, -1])).collect();
                 let (pv, pval) = (g.ptr(&vrs), g.ptr(&values));

@@ -290,6 +290,8 @@ impl<'a, S: Fuzzed> Fuzzer<'a, S> {
                 known_vrs,
                 n_outputs: variables.outputs.len(),
                 mode_vr: fmu.vr("driver.mode"),
+                clutch_vr: fmu.vr("sbw.clutch"),
+                architecture_vr: fmu.vr("steering.architecture"),
                 string_vr: fmu.vr("assist.boostTable"),
             },
             slots: (0..4).map(|_| None).collect(),

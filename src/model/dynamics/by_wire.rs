@@ -36,7 +36,7 @@ use crate::model::scalar::Real;
 use crate::model::states::{slot, Clutch};
 use crate::model::steer_by_wire::rack_loop::{ERROR_INTEGRAL, REFERENCE_POSITION, REFERENCE_VELOCITY};
 use crate::model::steer_by_wire::{
-    rack_command, FeelInputs, FeelLaw, FeelParameters, RackCommand, RackLoopDesign, RackLoopInputs, RatioLaw, RatioLawParameters, RatioMap,
+    FeelInputs, FeelLaw, FeelParameters, RackCommand, RackLoopDesign, RackLoopInputs, RatioLaw, RatioLawParameters, RatioMap,
     RACK_LOOP_STATES,
 };
 
@@ -291,16 +291,52 @@ impl SteeringSystem {
     }
 
     /// The road-wheel command under `clutch`: the law's at the re-based steering-wheel angle,
-    /// or the host's (with the law's gear for the feel), through the linkage's inverse.
+    /// or the host's (with the law's gear for the feel), through the linkage's exact inverse
+    /// (Newton started from the rack's position `s`, where the command mostly is).
     #[inline]
-    fn command<T: Real>(&self, sbw: &ByWire, theta_sw: T, loads: &LoadValues<T>, clutch: &Clutch) -> RackCommand<T> {
-        let law = rack_command(&sbw.law, &self.linkage, theta_sw - clutch.rebase, loads.vehicle_speed);
-        if sbw.external_command {
-            let wheel = loads.road_wheel_angle_external;
-            RackCommand { road_wheel_angle: wheel, rack_position: self.linkage.rack_position_for_mean_angle(wheel), gear: law.gear }
-        } else {
-            law
+    fn command<T: Real>(&self, sbw: &ByWire, theta_sw: T, loads: &LoadValues<T>, clutch: &Clutch, rack_position: f64) -> RackCommand<T> {
+        let theta = theta_sw - clutch.rebase;
+        let speed = loads.vehicle_speed;
+        let wheel = if sbw.external_command { loads.road_wheel_angle_external } else { sbw.law.road_wheel_angle(theta, speed) };
+        let position = self.linkage.rack_position_for_mean_angle_from(wheel, Some(rack_position));
+        // As steer_by_wire::rack_command, with the warm start: the law's gear over the
+        // linkage's, zero where the travel's clamp holds the rack.
+        let gear = if position.re().abs() >= self.linkage.travel() { T::from(0.0) } else { sbw.law.slope(theta, speed) / self.linkage.rates(position).ratio() };
+        RackCommand { road_wheel_angle: wheel, rack_position: position, gear }
+    }
+
+    /// [`Self::command`] for stepping (`f64`): the linkage's inverse by Newton on the
+    /// tabulated wheel angles and rack terms (the same tables the step and the outputs use,
+    /// to 1e-14), started from the rack's position; exact where there is no table.
+    #[inline]
+    pub(super) fn stepping_command(&self, theta_sw: f64, loads: &LoadValues<f64>, clutch: &Clutch, rack_position: f64) -> RackCommand<f64> {
+        let Some(sbw) = &self.by_wire else { unreachable!("steer-by-wire only") };
+        let tables = self.tables.0.as_ref().map(|t| &t.rack);
+        let (Some(wheels), Some(terms)) = (tables.and_then(|t| t.wheels.as_ref()), tables.and_then(|t| t.terms.as_ref())) else {
+            return self.command(sbw, theta_sw, loads, clutch, rack_position);
+        };
+        let theta = theta_sw - clutch.rebase;
+        let speed = loads.vehicle_speed;
+        let wheel = if sbw.external_command { loads.road_wheel_angle_external } else { sbw.law.road_wheel_angle(theta, speed) };
+        let (low, high) = self.linkage.mean_angle_range();
+        let travel = self.linkage.travel();
+        if wheel <= low || wheel >= high {
+            return RackCommand { road_wheel_angle: wheel, rack_position: if wheel <= low { -travel } else { travel }, gear: 0.0 };
         }
+        let mut s = rack_position.clamp(-travel, travel);
+        let mut rate = 0.0;
+        for _ in 0..INVERSE_ITERATIONS {
+            let (Some([left, right]), Some(t)) = (wheels.at(s), terms.at(s)) else {
+                return self.command(sbw, theta_sw, loads, clutch, rack_position);
+            };
+            rate = 0.5 * (t[0] + t[1]);
+            let step = (wheel - 0.5 * (left + right)) / rate;
+            s = (s + step).clamp(-travel, travel);
+            if !(step.abs() > 1e-15 * travel) {
+                break;
+            }
+        }
+        RackCommand { road_wheel_angle: wheel, rack_position: s, gear: sbw.law.slope(theta, speed) / rate }
     }
 
     /// The rack loop's states in the full state `y`.
@@ -315,7 +351,10 @@ impl SteeringSystem {
     #[inline]
     fn road_side<T: Real>(&self, sbw: &ByWire, y: &Full<T>, terms: &RackTerms<T>, bristles: &Bristles<T>, rack_friction: T, actions: &Actions<T>) -> RoadSide<T> {
         let (s, s_dot) = (y[slot::RACK_POSITION], y[slot::RACK_VELOCITY]);
-        let command = self.command(sbw, y[slot::WHEEL_ANGLE], &actions.loads, &actions.clutch);
+        let command = match &actions.command {
+            Some(command) => *command,
+            None => self.command(sbw, y[slot::WHEEL_ANGLE], &actions.loads, &actions.clutch, s.re()),
+        };
         let motor = &sbw.rack_motor;
         let r_p = self.gear.pinion_radius;
         let rotor_speed = self.rack_rotor_of(y).1;
@@ -494,7 +533,7 @@ impl SteeringSystem {
             feel_torque_external: loads.feel_torque_external,
         };
         let clutch = Clutch::default();
-        let command = self.command(sbw, steering_wheel_angle, &values, &clutch);
+        let command = self.command(sbw, steering_wheel_angle, &values, &clutch, 0.0);
         let s = command.rack_position;
         if !(s.is_finite() && self.linkage.closes_at(s)) {
             return Err(StepError::NonFinite);

@@ -97,6 +97,9 @@ pub(in crate::model) struct Actions<T> {
     pub(super) loads: LoadValues<T>,
     /// Steer-by-wire's clutch.
     pub(super) clutch: Clutch,
+    /// Steer-by-wire: the rack command when the caller has it already (the stepping path
+    /// computes it on its tables); None: the balance computes it exactly.
+    pub(super) command: Option<crate::model::steer_by_wire::RackCommand<T>>,
 }
 
 /// The rigid-column or torsion-bar part of [`SteeringSystem::balance`]: the steering-wheel
@@ -158,6 +161,7 @@ impl SteeringSystem {
             speed: self.speed_factors(loads.vehicle_speed),
             loads: *loads,
             clutch: *clutch,
+            command: None,
         }
     }
 

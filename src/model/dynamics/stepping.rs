@@ -214,6 +214,7 @@ impl SteeringSystem {
         // Steer-by-wire's clutch changes at the step's start (discrete), and holds over it.
         let clutch = self.clutch_after(&mut y, &state.clutch, moments.clutch, moments);
         let offset = self.joint_offset(&clutch);
+        let cut = self.is_cut(&clutch);
         let column = if self.assist.is_some() { slot::COLUMN_ANGLE } else { slot::WHEEL_ANGLE };
         for k in 0..n {
             let t0 = k as f64 * h;
@@ -241,7 +242,9 @@ impl SteeringSystem {
                     road_wheel_angle_external: moments.road_wheel_angle_external + moments.road_wheel_angle_external_rate * t,
                     feel_torque_external: moments.feel_torque_external + moments.feel_torque_external_rate * t,
                 };
-                let actions = Actions { driver, path_acceleration, moments: moments_now, external, speed, loads, clutch };
+                // Steer-by-wire with the column cut: the rack command on the tables.
+                let command = if cut { Some(self.stepping_command(y[slot::WHEEL_ANGLE], &loads, &clutch, y[slot::RACK_POSITION])) } else { None };
+                let actions = Actions { driver, path_acceleration, moments: moments_now, external, speed, loads, clutch, command };
                 let deflected = bristles.friction.at(self, y, y[column], self.gear_angle(y, &kin));
                 self.balance(y, &kin, &self.rack_terms_at(y[slot::RACK_POSITION]), &deflected, &actions).rates
             });
