@@ -10,10 +10,10 @@ use crate::model::cardan::CardanKinematics;
 use crate::model::integrator::{rk4_step, substeps};
 use crate::model::motor::MotorGear;
 use crate::model::scalar::Real;
-use crate::model::states::{slot, Anchors};
+use crate::model::states::{slot, Anchors, Clutch};
 
 use super::column::{Actions, Bristles};
-use super::inputs::{Drive, Loads};
+use super::inputs::{Drive, LoadValues, Loads};
 use super::state::{Full, State};
 use super::system::SteeringSystem;
 
@@ -55,30 +55,48 @@ struct SubstepAnchors {
 }
 
 impl Anchors {
-    /// The bristle deflections at column angle `theta_c`, rack position `s` and motor gear
-    /// angle `gear_angle`: the exact map of the displacement since the anchor.
+    /// The bristle deflections at the full state `y` with the column (the friction's body)
+    /// at `theta_c` and the motor gear at `gear_angle`: the exact map of the displacement
+    /// since the anchor.
     #[inline(always)]
-    pub(in crate::model) fn at<T: Real>(&self, system: &SteeringSystem, theta_c: T, s: T, gear_angle: T) -> Bristles<T> {
-        Bristles {
+    pub(in crate::model) fn at<T: Real>(&self, system: &SteeringSystem, y: &Full<T>, theta_c: T, gear_angle: T) -> Bristles<T> {
+        let s = y[slot::RACK_POSITION];
+        let bristles = Bristles {
             column: system.column_friction.deflect(T::from(self.column_bristle), theta_c - self.column_angle),
             rack: system.rack_friction.deflect(T::from(self.rack_bristle), s - self.rack_position),
             gear: system.gear_friction.deflect(T::from(self.gear_bristle), gear_angle - self.gear_angle),
+            rack_gear: T::from(0.0),
+            feel: T::from(0.0),
+        };
+        match system.by_wire() {
+            None => bristles,
+            Some(sbw) => Bristles {
+                rack_gear: sbw.rack_gear_friction.deflect(T::from(self.rack_gear_bristle), system.rack_gear_angle(y) - self.rack_gear_angle),
+                // The feel's friction acts only while the column is cut; clutched it holds.
+                feel: if self.clutch.closed {
+                    T::from(self.feel_bristle)
+                } else {
+                    sbw.feel.friction().deflect(T::from(self.feel_bristle), y[slot::COLUMN_ANGLE] - self.feel_angle)
+                },
+                ..bristles
+            },
         }
     }
 }
 
 impl Anchors {
     /// The bristle deflections at the anchors themselves ([`Self::at`] where nothing has
-    /// moved since).
+    /// moved since; steer-by-wire's are zero without it, as `at` gives them).
     #[inline]
-    fn bristles(&self) -> Bristles<f64> {
-        Bristles { column: self.column_bristle, rack: self.rack_bristle, gear: self.gear_bristle }
+    fn bristles(&self, system: &SteeringSystem) -> Bristles<f64> {
+        let (rack_gear, feel) = if system.by_wire().is_some() { (self.rack_gear_bristle, self.feel_bristle) } else { (0.0, 0.0) };
+        Bristles { column: self.column_bristle, rack: self.rack_bristle, gear: self.gear_bristle, rack_gear, feel }
     }
 }
 
 impl SubstepAnchors {
     /// The anchors of the state `y` (full state vector) with the joints at `kin`.
-    fn of(system: &SteeringSystem, y: &Full<f64>, kin: &CardanKinematics, loads: &Loads) -> Self {
+    fn of(system: &SteeringSystem, y: &Full<f64>, kin: &CardanKinematics, loads: &Loads, clutch: &Clutch) -> Self {
         let column_angle = if system.assist.is_some() { y[slot::COLUMN_ANGLE] } else { y[slot::WHEEL_ANGLE] };
         let friction = Anchors {
             column_angle,
@@ -87,6 +105,11 @@ impl SubstepAnchors {
             rack_bristle: y[slot::RACK_BRISTLE],
             gear_angle: system.gear_angle(y, kin),
             gear_bristle: y[slot::GEAR_BRISTLE],
+            rack_gear_angle: system.rack_gear_angle(y),
+            rack_gear_bristle: y[slot::RACK_GEAR_BRISTLE],
+            feel_angle: y[slot::COLUMN_ANGLE],
+            feel_bristle: y[slot::FEEL_BRISTLE],
+            clutch: *clutch,
         };
         SubstepAnchors { friction, speed: system.speed_factors(loads.vehicle_speed) }
     }
@@ -198,13 +221,17 @@ impl SteeringSystem {
             y[slot::WHEEL_ANGLE] = angle;
             y[slot::WHEEL_SPEED] = speed;
         }
+        // Steer-by-wire's clutch changes at the step's start (discrete), and holds over it.
+        let clutch = self.clutch_after(&mut y, &state.clutch, moments.clutch, moments);
+        let offset = self.joint_offset(&clutch);
+        let cut = self.is_cut(&clutch);
         let column = if self.assist.is_some() { slot::COLUMN_ANGLE } else { slot::WHEEL_ANGLE };
         for k in 0..n {
             let t0 = k as f64 * h;
-            let bristles = SubstepAnchors::of(self, &y, &self.driven_shaft_joints(y[column]), moments);
+            let bristles = SubstepAnchors::of(self, &y, &self.driven_shaft_joints(y[column] - offset), moments, &clutch);
             y = rk4_step(&y, h, |tau, y| {
                 let t = t0 + tau;
-                let kin = self.shaft_at(y[column]);
+                let kin = self.shaft_at(y[column] - offset);
                 let (driver, path_acceleration) = match drive {
                     Drive::Angle { acceleration, .. } => (None, acceleration),
                     Drive::Torque { torque, rate } => (Some(torque + rate * t), 0.0),
@@ -216,28 +243,42 @@ impl SteeringSystem {
                     self.speed_factors(moments.vehicle_speed + moments.vehicle_speed_rate * t)
                 };
                 let external = moments.external_assist + moments.external_assist_rate * t;
-                let actions = Actions { driver, path_acceleration, moments: moments.at(t), external, speed };
+                let moments_now = moments.at(t);
+                let loads = LoadValues {
+                    left: moments_now.0,
+                    right: moments_now.1,
+                    vehicle_speed: moments.vehicle_speed + moments.vehicle_speed_rate * t,
+                    external,
+                    road_wheel_angle_external: moments.road_wheel_angle_external + moments.road_wheel_angle_external_rate * t,
+                    feel_torque_external: moments.feel_torque_external + moments.feel_torque_external_rate * t,
+                };
+                // Steer-by-wire with the column cut: the rack command on the tables.
+                let command = if cut { Some(self.stepping_command(y[slot::WHEEL_ANGLE], &loads, &clutch, y[slot::RACK_POSITION])) } else { None };
+                let actions = Actions { driver, path_acceleration, moments: moments_now, external, speed, loads, clutch, command };
                 // At the substep's start the state is the anchors' own: the deflections are theirs.
                 let deflected = if tau == 0.0 {
-                    bristles.friction.bristles()
+                    bristles.friction.bristles(self)
                 } else {
-                    bristles.friction.at(self, y[column], y[slot::RACK_POSITION], self.gear_angle(y, &kin))
+                    bristles.friction.at(self, y, y[column], self.gear_angle(y, &kin))
                 };
                 self.balance(y, &kin, &self.rack_terms_at(y[slot::RACK_POSITION]), &deflected, &actions).rates
             });
             // The bristles where the substep ends (the column's is the steering wheel's
             // without assist).
-            let kin = self.driven_shaft_joints(y[column]);
-            let end = bristles.friction.at(self, y[column], y[slot::RACK_POSITION], self.gear_angle(&y, &kin));
+            let kin = self.driven_shaft_joints(y[column] - offset);
+            let end = bristles.friction.at(self, &y, y[column], self.gear_angle(&y, &kin));
             (y[slot::COLUMN_BRISTLE], y[slot::RACK_BRISTLE], y[slot::GEAR_BRISTLE]) = (end.column, end.rack, end.gear);
+            if self.by_wire.is_some() {
+                (y[slot::RACK_GEAR_BRISTLE], y[slot::FEEL_BRISTLE]) = (end.rack_gear, end.feel);
+            }
         }
         if let Drive::Angle { angle, speed, acceleration } = drive {
             // The prescribed path exactly, not its integral.
             y[slot::WHEEL_ANGLE] = angle + speed * dt + 0.5 * acceleration * dt * dt;
             y[slot::WHEEL_SPEED] = speed + acceleration * dt;
         }
-        self.settle_dependents(&mut y);
-        State::from_vector(&y)
+        self.settle_dependents(&mut y, &clutch);
+        State { clutch, ..State::from_vector(&y) }
     }
 
     /// The Cardan joints' kinematics at lower-column angle `theta_c` where the driven shaft
@@ -256,7 +297,7 @@ impl SteeringSystem {
     /// are: without assist the column is the steering wheel; without a lag the assist's
     /// torque, without a sensor filter the sensor's, are no states (kept at rest); the rotor
     /// of a rigid gear turns with its shaft (exactly, not its integral).
-    pub(in crate::model) fn settle_dependents(&self, y: &mut Full<f64>) {
+    pub(in crate::model) fn settle_dependents(&self, y: &mut Full<f64>, clutch: &Clutch) {
         if self.assist.is_none() {
             y[slot::COLUMN_ANGLE] = y[slot::WHEEL_ANGLE];
             y[slot::COLUMN_SPEED] = y[slot::WHEEL_SPEED];
@@ -268,11 +309,31 @@ impl SteeringSystem {
             y[slot::SENSOR] = 0.0;
         }
         if self.motor.is_none_or(|m| m.gear == MotorGear::Rigid) {
-            let kin = self.driven_shaft_joints(y[slot::COLUMN_ANGLE]);
+            let kin = self.driven_shaft_joints(y[slot::COLUMN_ANGLE] - self.joint_offset(clutch));
             (y[slot::MOTOR_ANGLE], y[slot::MOTOR_SPEED]) = self.rotor_of(y, &kin);
         }
         if self.motor.is_none() {
             y[slot::GEAR_BRISTLE] = 0.0;
+        }
+        match &self.by_wire {
+            Some(sbw) => {
+                if sbw.rack_motor.gear == MotorGear::Rigid {
+                    (y[slot::RACK_MOTOR_ANGLE], y[slot::RACK_MOTOR_SPEED]) = self.rack_rotor_of(y);
+                }
+            }
+            None => {
+                for i in [
+                    slot::RACK_MOTOR_ANGLE,
+                    slot::RACK_MOTOR_SPEED,
+                    slot::RACK_LOOP,
+                    slot::RACK_REFERENCE_POSITION,
+                    slot::RACK_REFERENCE_VELOCITY,
+                    slot::RACK_GEAR_BRISTLE,
+                    slot::FEEL_BRISTLE,
+                ] {
+                    y[i] = 0.0;
+                }
+            }
         }
     }
 }
@@ -354,9 +415,13 @@ mod tests {
             .collect()
     }
 
-    /// Every entry of each state, in the order of the full state vector.
-    fn entries(states: &[State]) -> Vec<[f64; slot::FULL]> {
-        states.iter().map(|s| s.to_vector().into()).collect()
+    /// The mechanical system's entries of the full state vector (the states the digest and
+    /// the featured seconds were recorded with, before steer-by-wire's were added).
+    const MECHANICAL: [usize; 13] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, slot::COLUMN_BRISTLE, slot::RACK_BRISTLE, slot::GEAR_BRISTLE];
+
+    /// The mechanical entries of each state, in the order of [`MECHANICAL`].
+    fn entries(states: &[State]) -> Vec<[f64; 13]> {
+        states.iter().map(|s| { let y = s.to_vector(); MECHANICAL.map(|i| y[i]) }).collect()
     }
 
     /// The featured instance of the benches (tests/common/featured.rs: column assist with
@@ -400,13 +465,13 @@ mod tests {
         let (system, loads) = featured();
         assert_eq!(system.max_internal_step(), 1e-3, "one internal step per communication step");
         let run = entries(&swept_sine(&system, &loads));
-        let seconds: Vec<[f64; slot::FULL]> = run.iter().skip(999).step_by(1000).copied().collect();
+        let seconds: Vec<[f64; 13]> = run.iter().skip(999).step_by(1000).copied().collect();
         if std::env::var_os("STEERING_PRINT_REFERENCE").is_some() {
             println!("const MANUAL_DIGEST: u64 = {digest:#018x};");
-            println!("const FEATURED_SECONDS: [[f64; slot::FULL]; 10] = {seconds:?};");
+            println!("const FEATURED_SECONDS: [[f64; 13]; 10] = {seconds:?};");
         }
         assert_eq!(digest, MANUAL_DIGEST, "the manual default's states changed");
-        for i in 0..slot::FULL {
+        for i in 0..MECHANICAL.len() {
             let scale = run.iter().map(|x| x[i].abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
             for (k, (now, then)) in seconds.iter().zip(&FEATURED_SECONDS).enumerate() {
                 let error = (now[i] - then[i]).abs() / scale;
@@ -419,7 +484,7 @@ mod tests {
     /// stepping: the same); the featured seconds recorded again when the featured list put the
     /// torsion bar's stop and the variable ratio within the manoeuvre's reach.
     const MANUAL_DIGEST: u64 = 0xefbd6b375a476661;
-    const FEATURED_SECONDS: [[f64; slot::FULL]; 10] = [
+    const FEATURED_SECONDS: [[f64; 13]; 10] = [
         [0.4226253963607681, -0.25655203552485073, 0.41874294636083864, -0.1602811749191657, 0.003747698662386327, -0.0006687555715531974, -0.4489719415571072, 9.24073073259468, -3.5285061537492317, 0.46962655920005664, -0.00024999999800609355, 0.0001045500227776113, -0.0009880936618805688],
         [-0.43547402066036534, 0.09098021881415583, -0.4263238005964034, 0.030358352068882936, -0.0035716077743513886, 0.00017797024280174302, -0.31587363790241296, -9.409656404309224, 1.0102987904655258, -1.0654800592794003, -5.26441538349074e-5, -0.0001238392064505805, -0.0007552321783050311],
         [0.23380129141628514, -1.7074443314140106, 0.2561218118565918, -1.7383446936884128, 0.0025651444753902845, -0.016258398900724547, -4.953982129106028, 5.607033613504459, -38.25430436776944, -2.573870606229374, -0.00025, -0.00012499046281367623, -0.001],
