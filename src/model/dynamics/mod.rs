@@ -51,6 +51,7 @@ mod column;
 mod energy;
 mod inputs;
 mod kinematics;
+mod motors;
 mod rack;
 mod report;
 mod rest;

@@ -16,6 +16,7 @@ use crate::model::steer_by_wire::RatioMap;
 use crate::model::params::{MotorId, MotorParameter, ParameterError, ParameterId, Parameters};
 
 use super::by_wire::{by_wire_of, ByWire};
+use super::motors::{motor_of, GEAR_PRESLIDING};
 use super::tables::Tables;
 
 /// The longest internal integration step, s. A communication step longer than this is
@@ -44,11 +45,6 @@ const MAX_STEP_TIMES_CONTACT: f64 = 1.0;
 /// per step where the exact solution gives 0.368: a mode that is gone within a few steps
 /// either way.
 const MAX_STEP_TIMES_DECAY: f64 = 1.0;
-
-/// Presliding deflection of the motor gear's friction at the driven shaft, rad: its bristle
-/// stiffness is its largest level over this (a worm mesh's asperities; the column friction's
-/// default, 0.5 N.m over 2000 N.m/rad, presets a quarter of this).
-pub const GEAR_PRESLIDING: f64 = 1e-3;
 
 /// Damping ratio of the torsion bar's stop on the steering wheel, and the twist beyond the
 /// stop over which its damping comes in (rad): a stop as force-continuous as the rack's.
@@ -139,27 +135,6 @@ fn assist_of(p: &Parameters, map: Option<Arc<BoostMap>>) -> Option<AssistLaw> {
         active_damping: p.assist_active_damping,
         active_return: p.assist_active_return,
     })
-}
-
-/// The motor `id` the parameters describe (the assist's or hand-wheel motor, the rack motor).
-pub(super) fn motor_of(p: &Parameters, id: MotorId) -> Motor {
-    let m = p.motor_parameters(id);
-    let mut motor = Motor {
-        inertia: m.inertia,
-        damping: m.damping,
-        reduction: m.reduction,
-        gear: MotorGear::Rigid,
-        gear_friction: m.gear_friction,
-        efficiency: m.gear_efficiency,
-        peak_torque: m.peak_torque,
-        corner_speed: m.corner_speed,
-        no_load_speed: m.no_load_speed,
-        torque_constant: m.torque_constant,
-    };
-    if m.gear_stiffness > 0.0 {
-        motor.gear = motor.compliant_gear(m.gear_stiffness, m.gear_lash);
-    }
-    motor
 }
 
 /// The rigid motor's rotor where the assist acts: `N^2 J_m` and `N^2 c_m` on the column,
