@@ -265,7 +265,7 @@ impl<const K: usize> Table<K> {
     }
 
     /// The `K` functions at `x`, or None outside the table or in a cell left out.
-    #[inline]
+    #[inline(always)]
     pub fn at(&self, x: f64) -> Option<[f64; K]> {
         let t = (x - self.origin) * self.fine_per_unit;
         if !(t.abs() < FARTHEST_CELL) {

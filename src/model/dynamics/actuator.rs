@@ -57,7 +57,7 @@ pub(super) struct Mount<'a> {
 
 impl SteeringSystem {
     /// The assist motor's mount (the hand-wheel motor's in steer-by-wire): where the law acts.
-    #[inline]
+    #[inline(always)]
     pub(super) fn hand_mount<'a>(&'a self, law: &AssistLaw, motor: &'a Motor) -> Mount<'a> {
         Mount {
             motor,
@@ -100,7 +100,7 @@ impl SteeringSystem {
     /// The actuator `mount` at state `y` with the joints at `kin`, the controller asking for
     /// `command` at the driven shaft (its demand after the lag), the gear's bristle deflected
     /// by `gear_bristle`.
-    #[inline]
+    #[inline(always)]
     pub(super) fn actuate<T: Real>(&self, mount: &Mount, y: &Full<T>, kin: &CardanKinematics<T>, command: T, gear_bristle: T) -> Actuation<T> {
         let motor = mount.motor;
         let n = motor.reduction;

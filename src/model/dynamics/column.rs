@@ -194,7 +194,7 @@ impl SteeringSystem {
     /// The full equations with state `y` (its bristle entries aside: the deflections are
     /// `bristles`), the Cardan kinematics at its lower-column angle and what acts on the
     /// system.
-    #[inline]
+    #[inline(always)]
     pub(in crate::model) fn balance<T: Real>(&self, y: &Full<T>, kin: &CardanKinematics<T>, terms: &RackTerms<T>, bristles: &Bristles<T>, actions: &Actions<T>) -> Balance<T> {
         let omega_sw = y[slot::WHEEL_SPEED];
         let omega_c = if self.assist.is_some() { y[slot::COLUMN_SPEED] } else { omega_sw };
@@ -296,7 +296,7 @@ impl SteeringSystem {
     /// [`Self::balance`] with assist: steering wheel and lower column joined by the torsion
     /// bar, the assist from its law on the sensor's torque (lagged, if it has a lag) through
     /// the motor.
-    #[inline]
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(super) fn torsion_bar_column<T: Real>(
         &self,

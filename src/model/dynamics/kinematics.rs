@@ -73,7 +73,7 @@ impl SteeringSystem {
 
     /// The Cardan joints' output angle and ratio at `theta_sw` for stepping: from the
     /// table, or in full.
-    #[inline]
+    #[inline(always)]
     pub(super) fn shaft_at(&self, steering_wheel_angle: f64) -> CardanKinematics {
         self.tables
             .0

@@ -99,6 +99,7 @@ impl State {
     }
 
     /// True when every component is a finite number.
+    #[inline]
     pub fn is_finite(&self) -> bool {
         self.to_vector().iter().all(|x| x.is_finite()) && self.clutch.offset.is_finite() && self.clutch.rebase.is_finite()
     }
@@ -128,6 +129,7 @@ impl State {
             .all(|x| x.is_finite())
     }
 
+    #[inline]
     pub(in crate::model) fn to_vector(self) -> Full<f64> {
         Full::<f64>::from([
             self.steering_wheel_angle,
