@@ -20,6 +20,7 @@ LAYERS = [
     {"cli"},
     {"study"},
     {"sweeps"},
+    {"by_wire"},
     {"findings", "worker", "feel"},
     {"design_spaces"},
     {"ratio_study", "coupling_step", "pareto"},

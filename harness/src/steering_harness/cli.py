@@ -104,6 +104,8 @@ def _add_parameter_studies(sub, common, pool, weighing) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress line on stderr")
     p.add_argument("--sweep-step", type=float, default=None, metavar="DEG",
                    help="also the ratio study (OUT/ratio) and a coarse sweep with this step (OUT/coarse_sweep), e.g. 45")
+    p.add_argument("--no-steer-by-wire", action="store_true",
+                   help="leave out the steer-by-wire part (OUT/by_wire: the sbw presets beside the mechanical ones, the clutch closure)")
 
     p = sub.add_parser("ratio-study", parents=[common],
                        help="the FMU alone: ratio and torque ratio over the steering-wheel angle for several phase/initial angles")
@@ -404,7 +406,8 @@ def main(argv: list[str] | None = None) -> int:
             if args.settings:
                 parallel["sweep_settings"] = args.settings
             study(fmu, out=args.out, vehicle=vehicle, steering_parameters=params, progress=progress,
-                  sweep_step=None if args.sweep_step is None else args.sweep_step * DEG, **parallel)
+                  sweep_step=None if args.sweep_step is None else args.sweep_step * DEG,
+                  steer_by_wire=not args.no_steer_by_wire, **parallel)
             return 0
         if args.command == "ratio-study":
             ratio_study(fmu, out=args.out, curve_angles=_radians(args.angles) if args.angles else CURVE_ANGLES,

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
@@ -150,15 +151,18 @@ class SteadyStateModel:
     """The driver's idea of the car: the rigid single track in steady state.
 
     ``steer_per_curvature(V) = i L (1 + K V^2)`` is the steering-wheel angle (rad) per unit
-    path curvature (1/m) at speed V.
+    path curvature (1/m) at speed V; ``i`` is ``ratio_at(V)`` where the steering has a ratio
+    that changes with speed (a steer-by-wire law), else ``overall_ratio``.
     """
 
     overall_ratio: float
     wheelbase: float
     stability_factor: float
+    ratio_at: Callable[[float], float] | None = None
 
     def steer_per_curvature(self, speed: float) -> float:
-        return self.overall_ratio * self.wheelbase * (1.0 + self.stability_factor * speed * speed)
+        ratio = self.overall_ratio if self.ratio_at is None else self.ratio_at(speed)
+        return ratio * self.wheelbase * (1.0 + self.stability_factor * speed * speed)
 
 
 class ConstantRadiusDriver:

@@ -336,6 +336,22 @@ class SteeringInstance:
         if vr is not None:
             self.slave.setReal([vr], [float(speed)])
 
+    def set_integer_input(self, name: str, value: int) -> None:
+        """Sets an Integer input other than ``driver.mode`` (``sbw.clutch``) at the current
+        communication point; ValueError for a name that is not one, FmuError with the FMU's
+        log when it refuses the value."""
+        variable = self.model.variables.get(name)
+        if variable is None or variable.causality != "input" or variable.type != "Integer" or name == "driver.mode":
+            known = ", ".join(n for n, v in self.model.variables.items()
+                              if v.causality == "input" and v.type == "Integer" and n != "driver.mode") or "none"
+            raise ValueError(f"{name!r} is not an Integer input of the FMU besides driver.mode (known: {known})")
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ValueError(f"{name} = {value!r} is refused: an Integer input takes a whole number")
+        try:
+            self.slave.setInteger([variable.valueReference], [value])
+        except FMICallException as e:
+            raise FmuError(f"the FMU refuses {name} = {value}: {self.last_messages()}") from e
+
     def set_mode(self, mode: int) -> None:
         """Switches driver.mode at the current communication point."""
         if mode not in (ANGLE_MODE, TORQUE_MODE):

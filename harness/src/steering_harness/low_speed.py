@@ -183,7 +183,7 @@ def full_lock_angle(fmu_path, steering_parameters: Mapping[str, float] | None = 
         angle = high - f_high * (high - low) / (f_high - f_low)
         f = miss(angle)
         if abs(f) <= 1e-9 * limit:
-            return side * angle
+            return side * _first_at_limit(miss, low, angle, limit)
         if f < 0.0:
             low, f_low = angle, f
             f_high, kept = (0.5 * f_high if kept == -1 else f_high), -1
@@ -191,6 +191,24 @@ def full_lock_angle(fmu_path, steering_parameters: Mapping[str, float] | None = 
             high, f_high = angle, f
             f_low, kept = (0.5 * f_low if kept == 1 else f_low), 1
     raise ValueError("the full-lock angle did not converge")
+
+
+def _first_at_limit(miss, low: float, angle: float, limit: float) -> float:
+    """The smallest angle in ``(low, angle]`` at the travel limit. A mechanical rack passes the
+    limit into its stop, so the limit is met at one angle and ``angle`` is it; a steer-by-wire
+    rack is held at the travel from the ratio law's full lock on, so every angle beyond meets it
+    too and the lock is that interval's lower end, found by bisection to 1e-9 rad."""
+    at_limit = lambda a: miss(a) >= -1e-9 * limit  # noqa: E731
+    if not at_limit(angle - 1e-6):
+        return angle
+    high = angle
+    while high - low > 1e-9:
+        middle = 0.5 * (low + high)
+        if at_limit(middle):
+            high = middle
+        else:
+            low = middle
+    return high
 
 
 def parking_path(t, *, steer_rate: float, lock_angle: float, edge_time: float = PARKING_EDGE_TIME):

@@ -28,7 +28,7 @@ from .drivers import (ConstantRadiusDriver, HandsOff, LateralAccelerationHold, O
                       SweptSine)
 from .fmu import TORQUE_MODE, SteeringModel, read_steering_constants
 from .master import CoSimulation, Progress
-from .theory import (compliant_angle_input_response, effective_front_cornering_stiffness, stability_factor,
+from .theory import (by_wire_ratio, compliant_angle_input_response, effective_front_cornering_stiffness, stability_factor,
                      steady_state_yaw_rate_gain)
 from .units import DEG, GRAVITY, from_kmh, to_display
 from .vehicle import Vehicle, check_speed
@@ -92,9 +92,14 @@ def _progress(enabled: bool, label: str, duration: float):
 
 
 def _driver_model(sim: CoSimulation, vehicle: Vehicle) -> SteadyStateModel:
-    """The drivers' idea of the car: rigid single track with the FMU's on-centre overall ratio."""
+    """The drivers' idea of the car: rigid single track with the FMU's on-centre overall ratio,
+    or in steer-by-wire the ratio law's at the speed (:func:`~steering_harness.theory.by_wire_ratio`;
+    the mechanical ratio where the law has no closed form)."""
+    parameters = {**sim.model.integer_parameters, **sim.instance.parameters}
+    by_wire = by_wire_ratio(parameters, sim.speed) is not None
     return SteadyStateModel(overall_ratio=sim.steering.overall_ratio, wheelbase=vehicle.wheelbase,
-                            stability_factor=stability_factor(vehicle))
+                            stability_factor=stability_factor(vehicle),
+                            ratio_at=(lambda speed: by_wire_ratio(parameters, speed)) if by_wire else None)
 
 
 # --- 1. swept sine ---------------------------------------------------------------------

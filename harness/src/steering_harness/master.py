@@ -240,6 +240,12 @@ class CoSimulation:
         self._coefficients = (STANDSTILL if speed == 0.0 else
                               loop_coefficients(self.vehicle, self.speed, self.step_size))
 
+    def set_integer_input(self, name: str, value: int) -> None:
+        """Sets an Integer input of the FMU (``sbw.clutch``) at the current communication point:
+        the FMU holds it from there until it is set again. Between :meth:`advance` calls, as
+        :meth:`set_mode` is (the hot loop sends the driver's Real input and the kingpin moments only)."""
+        self.instance.set_integer_input(name, value)
+
     def set_mode(self, mode: int) -> None:
         """Switches driver.mode at the current communication point (1 angle, 2 torque)."""
         self.instance.set_mode(mode)

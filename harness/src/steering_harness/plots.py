@@ -380,3 +380,41 @@ def step_steer(history, indices, path, *, setup: str) -> None:
     _title(axes[0], f"Step steer at {to_kmh(indices.speed):.0f} km/h to {indices.steering_wheel_angle / DEG:.2f} deg "
                     f"(ramp centred on t = 0)", setup)
     _finish(fig, path)
+
+
+def clutch_closure(runs, path, *, setup: str, before: float = 1.0) -> None:
+    """The clutch closing mid-turn in steer-by-wire: yaw rate, steering-wheel torque and angle and
+    the mean wheel angle around the closure, one column per driver; ``runs`` maps ``(preset,
+    driver)`` to ``(history, ClutchClosureIndices)``."""
+    drivers = list(dict.fromkeys(driver for _, driver in runs))
+    presets = list(dict.fromkeys(preset for preset, _ in runs))
+    fig, axes = plt.subplots(4, len(drivers), figsize=(7 * len(drivers), 12), sharex=True, squeeze=False)
+    for column, driver in enumerate(drivers):
+        for n, preset in enumerate(presets):
+            if (preset, driver) not in runs:
+                continue
+            history, ind = runs[(preset, driver)]
+            t = history["time"] - ind.closing_time
+            shown = t >= -before
+            t = t[shown]
+            h = history[shown]
+            axes[0, column].plot(t, np.degrees(h["vehicle.yawRate"] - ind.yaw_rate_before), color=f"C{n}", lw=1.1,
+                                 label=f"{preset}: peak {ind.yaw_rate_peak_change / DEG:+.3f} deg/s "
+                                       f"({100 * ind.yaw_rate_peak_change_relative:+.1f} %), settled {ind.settle_time:.2f} s")
+            axes[1, column].plot(t, h["steeringWheel.torque"], color=f"C{n}", lw=1.1,
+                                 label=f"{preset}: {ind.steering_wheel_torque_before:.2f} N.m before, peak "
+                                       f"{ind.steering_wheel_torque_peak:.2f} N.m")
+            axes[2, column].plot(t, np.degrees(h["steeringWheel.angle"]), color=f"C{n}", lw=1.1, label=preset)
+            axes[3, column].plot(t, np.degrees(h["wheel.angleMean"]), color=f"C{n}", lw=1.1,
+                                 label=f"{preset}: {np.degrees(ind.wheel_angle_step_at_closing):.2g} deg in the closing step")
+        axes[0, column].set_ylabel("yaw rate less its value before [deg/s]")
+        axes[1, column].set_ylabel("steering-wheel torque [N.m]")
+        axes[2, column].set_ylabel("steering-wheel angle [deg]")
+        axes[3, column].set_ylabel("mean wheel angle [deg]")
+        axes[3, column].set_xlabel("time from the clutch's closing [s]")
+        for ax in axes[:, column]:
+            ax.axvline(0.0, color="k", lw=0.6)
+            ax.grid(True, alpha=0.3)
+            ax.legend(loc="best", fontsize=7)
+        _title(axes[0, column], f"Clutch closing mid-turn, the driver: {driver}", setup)
+    _finish(fig, path)

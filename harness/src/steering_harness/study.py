@@ -30,6 +30,7 @@ from typing import Mapping
 
 import numpy as np
 
+from . import by_wire
 from . import feel
 from . import indices as ix
 from . import plots
@@ -179,13 +180,18 @@ def _figures(out: pathlib.Path, setup: str, steering: th.SteeringConstants, vehi
 
 def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_parameters: Mapping[str, float] | None = None,
           progress: bool = True, sweep_step: float | None = None, sweep_settings: str | None = None,
-          workers: int | None = None, scheduler: str | None = None, steering_feel: bool = True) -> dict:
+          workers: int | None = None, scheduler: str | None = None, steering_feel: bool = True,
+          steer_by_wire: bool = True) -> dict:
     """Runs the three manoeuvres and writes the study directory ``out``; returns the indices by manoeuvre.
 
     ``steering_feel`` adds the steering-feel part in ``out``/feel (:mod:`steering_harness.feel`:
     the weave on the manual system and the three EPS presets, the joints' torque ripple with the
     assist motor's rotor in the loop and out of it, the free-control steering mode in theory and
     simulation).
+
+    ``steer_by_wire`` adds the steer-by-wire part in ``out``/by_wire (:mod:`steering_harness.by_wire`:
+    each steer-by-wire preset beside the mechanical ones through the three manoeuvres, the weave,
+    returnability and parking, and the clutch closing mid-turn).
 
     ``sweep_step`` (rad) adds the ratio study and a coarse sweep (module docstring) with
     ``sweep_settings`` (default: the sweep's), on ``workers`` local processes or the Dask
@@ -229,6 +235,12 @@ def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_
                                     setup=setup) if steering_feel else None)
     if feel_summary is not None:
         wall["steering_feel"] = wallclock.perf_counter() - t4
+    t5 = wallclock.perf_counter()
+    by_wire_summary = (by_wire.by_wire_study(model, out / "by_wire", vehicle=vehicle,
+                                             steering_parameters=steering_parameters, setup=setup, progress=progress)
+                       if steer_by_wire else None)
+    if by_wire_summary is not None:
+        wall["steer_by_wire"] = wallclock.perf_counter() - t5
     total = wallclock.perf_counter() - started
     parameters = dict(model.parameters)
     parameters.update(steering_parameters or {})
@@ -244,9 +256,12 @@ def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_
     }
     if feel_summary is not None:
         summary["steering_feel"] = feel_summary
+    if by_wire_summary is not None:
+        summary["steer_by_wire"] = by_wire_summary
     (out / "indices.json").write_text(json.dumps(json_ready(summary), indent=2, allow_nan=False) + "\n")
     _write_readme(out / "README.md", summary, manoeuvres, check, figures, setup,
-                  feel.readme_lines(feel_summary) if feel_summary is not None else [])
+                  (feel.readme_lines(feel_summary) if feel_summary is not None else [])
+                  + (by_wire.readme_lines(by_wire_summary) if by_wire_summary is not None else []))
     if sweep_step is not None:
         _parameter_studies(fmu_path, out, vehicle=vehicle, steering_parameters=steering_parameters, step=sweep_step,
                            settings=sweep_settings, workers=workers, scheduler=scheduler, progress=progress)
@@ -373,7 +388,8 @@ def _write_readme(path: pathlib.Path, summary: dict, manoeuvres: dict, check: li
         f"(guid {summary['guid']}) in {wall['total']:.1f} s wall time "
         f"(swept sine {wall['swept_sine']:.1f} s, constant radius {wall['constant_radius']:.1f} s, "
         f"steer release {wall['steer_release']:.1f} s"
-        + (f", steering feel {wall['steering_feel']:.1f} s" if "steering_feel" in wall else "") + ").",
+        + (f", steering feel {wall['steering_feel']:.1f} s" if "steering_feel" in wall else "")
+        + (f", steer-by-wire {wall['steer_by_wire']:.1f} s" if "steer_by_wire" in wall else "") + ").",
         "",
         "Sign convention ISO 8855: positive angles, yaw rate and lateral acceleration mean left. "
         "Each manoeuvre co-simulates the steering FMU with a 2-DOF single-track car at 1 ms; every index "

@@ -93,6 +93,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Mapping
 
 import numpy as np
 
@@ -289,6 +290,38 @@ def steady_state_steering_wheel_angle(radius: float, lateral_acceleration, vehic
     """theta_sw = i (L / R + K L a_y) on a circle of radius R, rad."""
     k = stability_factor(vehicle, front_cornering_stiffness)
     return overall_ratio * vehicle.wheelbase * (1.0 / radius + k * np.asarray(lateral_acceleration))
+
+
+def understeer_gradient(vehicle: Vehicle) -> float:
+    """K_us = (m / L) (b / C_f - a / C_r) = K L, rad per m/s^2: ``delta = L / R + K_us a_y``
+    (the steer-by-wire law 2's ``sbw.understeerGradient`` for this car)."""
+    return stability_factor(vehicle) * vehicle.wheelbase
+
+
+def by_wire_ratio(parameters: Mapping[str, float], speed: float) -> float | None:
+    """The steer-by-wire ratio law's steady ratio (steering-wheel over mean road-wheel angle) at
+    ``speed`` (m/s), the closed forms of DESIGN.md 11 from a full parameter set (the FMU's start
+    values updated with what is set); None for the mechanical system and for what has no closed
+    form (law 3's map, a host's command).
+
+    ``law 0: i``; ``law 1: i_lo + (i_hi - i_lo) h(u)``, ``h = u^2 (3 - 2u)``,
+    ``u = (|V| - V_lo) / (V_hi - V_lo)`` held to [0, 1]; ``law 2: V / (K_r (L + K_us V^2))``
+    held to [i_min, i_max]."""
+    if int(parameters.get("steering.architecture", 0)) != 1 or int(parameters.get("sbw.commandSource", 0)) != 0:
+        return None
+    law, v = int(parameters.get("sbw.ratioLaw", 0)), abs(float(speed))
+    if law == 0:
+        return float(parameters["sbw.ratio"])
+    if law == 1:
+        low, high = float(parameters["sbw.ratioLow"]), float(parameters["sbw.ratioHigh"])
+        v_low, v_high = float(parameters["sbw.speedLow"]), float(parameters["sbw.speedHigh"])
+        u = min(1.0, max(0.0, (v - v_low) / (v_high - v_low)))
+        return low + (high - low) * u * u * (3.0 - 2.0 * u)
+    if law == 2:
+        gain, wheelbase = float(parameters["sbw.yawRateGain"]), float(parameters["sbw.wheelbase"])
+        ratio = v / (gain * (wheelbase + float(parameters["sbw.understeerGradient"]) * v * v))
+        return min(float(parameters["sbw.ratioMax"]), max(float(parameters["sbw.ratioMin"]), ratio))
+    return None
 
 
 def characteristic_speed(vehicle: Vehicle, front_cornering_stiffness: float | None = None) -> float:
