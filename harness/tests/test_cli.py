@@ -51,6 +51,25 @@ def test_study_writes_figures_tables_and_readme(fmu_path, tmp_path):
     assert ripple[("column-eps", 90)] > 2 * ripple[("pinion-eps", 90)]
     cases = {r["case"] for r in feel["free_control"]}
     assert "manual" in cases and "pinion-eps, no rotor" in cases
+    for name in ("comparison.csv", "comparison.md", "comparison.json", "indices.csv", "clutch_closure.csv",
+                 "clutch_closure.json", "clutch_closure.png"):
+        assert (out / "by_wire" / name).stat().st_size > 0, name
+    assert "## Steer-by-wire beside the mechanical systems" in readme and "by_wire/clutch_closure.png" in readme
+    by_wire = summary["steer_by_wire"]
+    table = by_wire["comparison"]
+    assert list(table) == ["manual", "column-eps", "pinion-eps", "rack-eps", "sbw-constant", "sbw-speed", "sbw-yaw-gain"]
+    lock = {name: table[name]["parking"]["full_lock_angle"]["value"] for name in table}
+    # the quick parking ratio 9.5 against the manual system's: full lock within one turn
+    assert lock["sbw-speed"] < 6.3 < lock["manual"]
+    # the study's manual run and the comparison's manual preset are the same system
+    assert table["manual"]["steer_release"]["yaw_rate_magnitude_ratio"]["value"] == \
+        summary["indices"]["steer_release"]["yaw_rate_magnitude_ratio"]["value"]
+    closures = by_wire["clutch_closure"]
+    assert set(closures) == {f"{p}, {d}" for p in ("sbw-constant", "sbw-speed", "sbw-yaw-gain")
+                             for d in ("hold angle", "hold torque")}
+    with open(out / "by_wire" / "comparison.csv") as f:
+        assert f.readline().strip() == ("manoeuvre,index,unit,manual,column-eps,pinion-eps,rack-eps,sbw-constant,"
+                                        "sbw-speed,sbw-yaw-gain")
 
 
 def test_coupling_step_subcommand_writes_the_plot_and_the_table(fmu_path, tmp_path, capsys):
