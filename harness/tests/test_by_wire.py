@@ -8,6 +8,7 @@ understeer gradient ``(m / L) (b / C_f - a / C_r)``, the yaw-rate gain as the st
 over the steering-wheel angle.
 """
 
+import json
 import math
 
 import numpy as np
@@ -16,6 +17,7 @@ import pytest
 from steering_harness import SteeringModel
 from steering_harness.by_wire import (ClutchClosureIndices, clutch_closure, clutch_closure_indices,
                                       settling_time)
+from steering_harness.cli import main
 from steering_harness.fmu import FmuError, SteeringInstance, read_steering_constants
 from steering_harness.low_speed import full_lock_angle
 from steering_harness.manoeuvres import step_steer
@@ -226,3 +228,14 @@ def test_the_closure_indices_read_a_known_transient():
     # the torque is within 5 % of 1.5 N.m of its end after 0.1 ln 20 s
     assert settling_time(t, torque, start=k, before=2.0, final=3.5, floor=0.0) == pytest.approx(0.1 * math.log(20.0), abs=2 * h)
     assert got.wheel_angle_step_at_closing == pytest.approx(1e-9, rel=1e-6)
+
+
+def test_the_clutch_closure_subcommand_prints_its_indices(fmu_path, capsys, tmp_path):
+    plot = tmp_path / "clutch.png"
+    assert main(["clutch-closure", "--fmu", fmu_path, "--driver", "torque", "--after-closure", "2", "--quiet",
+                 "--json", "--plot", str(plot)]) == 0
+    indices = json.loads(capsys.readouterr().out)
+    assert indices["driver_mode"]["value"] == 2.0 and indices["clutch_offset"]["value"] != 0.0
+    assert plot.stat().st_size > 10_000
+    assert main(["clutch-closure", "--fmu", fmu_path, "--preset", "manual", "--quiet"]) == 2
+    assert "not steer-by-wire" in capsys.readouterr().err

@@ -27,6 +27,7 @@ from . import coupling_step as cs
 from . import hardpoints as hp
 from . import plots
 from . import theory as th
+from .by_wire import clutch_closure
 from .boost_maps import write_preset_maps
 from .design_spaces import DEFAULT_SPACE, SPACES, JOINTS, space_named
 from .findings import LABELS, SweepTable, recommendation, write_findings
@@ -189,6 +190,16 @@ def _add_manoeuvres(sub, common, run) -> None:
     p.add_argument("--duration", type=float, default=8.0, help="held after the step, s (default 8)")
     p.add_argument("--plot", default=None, metavar="PNG", help="also draw the time histories to this file")
 
+    p = sub.add_parser("clutch-closure", parents=[run],
+                       help="steer-by-wire, steady turn, then the clutch closes (sbw.clutch = 1): yaw-rate and torque "
+                            "transients (--preset default sbw-speed)")
+    p.add_argument("--speed", type=float, default=100.0, help="km/h (default 100)")
+    p.add_argument("--lateral-acceleration", type=float, default=4.0, help="m/s^2 (default 4)")
+    p.add_argument("--driver", choices=("angle", "torque"), default="angle",
+                   help="after the closure the driver holds the steering-wheel angle (default) or the torque")
+    p.add_argument("--after-closure", type=float, default=6.0, help="s (default 6)")
+    p.add_argument("--plot", default=None, metavar="PNG", help="also draw the transient to this file")
+
     p = sub.add_parser("returnability", parents=[run],
                        help="20 km/h, steering wheel held at 90 deg, then let go: how far and how fast it comes back "
                             "(the car with its low-speed moments)")
@@ -265,7 +276,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--quiet", action="store_true", help="no progress line on stderr")
     run.add_argument("--preset", default=None, metavar="NAME",
                      help="parameter set from the .fmu's resources/presets.json (manual, column-eps, pinion-eps, "
-                          "rack-eps); --param overrides single values")
+                          "rack-eps, sbw-constant, sbw-speed, sbw-yaw-gain); --param overrides single values")
     run.add_argument("--hardpoints", default=None, metavar="JSON",
                      help="column hardpoints (see the phasing subcommand): set cardan.bendAngle1/2, planeAngle and "
                           "the best phaseAngle from them; --param overrides single values")
@@ -455,6 +466,15 @@ def main(argv: list[str] | None = None) -> int:
                                           ramp_time=args.ramp_time, duration=args.duration, **options)
             if args.plot:
                 plots.step_steer(history, indices, args.plot, setup=_setup(args, fmu, params, vehicle))
+        elif args.command == "clutch-closure":
+            driver = f"hold {args.driver}"
+            history, indices = clutch_closure(fmu, speed=from_kmh(args.speed), driver=driver,
+                                              lateral_acceleration=args.lateral_acceleration,
+                                              after_closure=args.after_closure,
+                                              **{**options, "preset": args.preset or "sbw-speed"})
+            if args.plot:
+                plots.clutch_closure({(args.preset or "sbw-speed", driver): (history, indices)}, args.plot,
+                                     setup=_setup(args, fmu, params, vehicle))
         elif args.command == "returnability":
             history, indices = returnability(fmu, speed=from_kmh(args.speed), angle=args.angle * DEG,
                                              steer_rate=args.steer_rate * DEG, hold_time=args.hold,
