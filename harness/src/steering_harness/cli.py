@@ -27,6 +27,7 @@ from . import coupling_step as cs
 from . import hardpoints as hp
 from . import plots
 from . import theory as th
+from .by_wire import clutch_closure
 from .boost_maps import write_preset_maps
 from .design_spaces import DEFAULT_SPACE, SPACES, JOINTS, space_named
 from .findings import LABELS, SweepTable, recommendation, write_findings
@@ -104,6 +105,8 @@ def _add_parameter_studies(sub, common, pool, weighing) -> None:
     p.add_argument("--quiet", action="store_true", help="no progress line on stderr")
     p.add_argument("--sweep-step", type=float, default=None, metavar="DEG",
                    help="also the ratio study (OUT/ratio) and a coarse sweep with this step (OUT/coarse_sweep), e.g. 45")
+    p.add_argument("--no-steer-by-wire", action="store_true",
+                   help="leave out the steer-by-wire part (OUT/by_wire: the sbw presets beside the mechanical ones, the clutch closure)")
 
     p = sub.add_parser("ratio-study", parents=[common],
                        help="the FMU alone: ratio and torque ratio over the steering-wheel angle for several phase/initial angles")
@@ -187,6 +190,16 @@ def _add_manoeuvres(sub, common, run) -> None:
     p.add_argument("--duration", type=float, default=8.0, help="held after the step, s (default 8)")
     p.add_argument("--plot", default=None, metavar="PNG", help="also draw the time histories to this file")
 
+    p = sub.add_parser("clutch-closure", parents=[run],
+                       help="steer-by-wire, steady turn, then the clutch closes (sbw.clutch = 1): yaw-rate and torque "
+                            "transients (--preset default sbw-speed)")
+    p.add_argument("--speed", type=float, default=100.0, help="km/h (default 100)")
+    p.add_argument("--lateral-acceleration", type=float, default=4.0, help="m/s^2 (default 4)")
+    p.add_argument("--driver", choices=("angle", "torque"), default="angle",
+                   help="after the closure the driver holds the steering-wheel angle (default) or the torque")
+    p.add_argument("--after-closure", type=float, default=6.0, help="s (default 6)")
+    p.add_argument("--plot", default=None, metavar="PNG", help="also draw the transient to this file")
+
     p = sub.add_parser("returnability", parents=[run],
                        help="20 km/h, steering wheel held at 90 deg, then let go: how far and how fast it comes back "
                             "(the car with its low-speed moments)")
@@ -263,7 +276,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--quiet", action="store_true", help="no progress line on stderr")
     run.add_argument("--preset", default=None, metavar="NAME",
                      help="parameter set from the .fmu's resources/presets.json (manual, column-eps, pinion-eps, "
-                          "rack-eps); --param overrides single values")
+                          "rack-eps, sbw-constant, sbw-speed, sbw-yaw-gain); --param overrides single values")
     run.add_argument("--hardpoints", default=None, metavar="JSON",
                      help="column hardpoints (see the phasing subcommand): set cardan.bendAngle1/2, planeAngle and "
                           "the best phaseAngle from them; --param overrides single values")
@@ -404,7 +417,8 @@ def main(argv: list[str] | None = None) -> int:
             if args.settings:
                 parallel["sweep_settings"] = args.settings
             study(fmu, out=args.out, vehicle=vehicle, steering_parameters=params, progress=progress,
-                  sweep_step=None if args.sweep_step is None else args.sweep_step * DEG, **parallel)
+                  sweep_step=None if args.sweep_step is None else args.sweep_step * DEG,
+                  steer_by_wire=not args.no_steer_by_wire, **parallel)
             return 0
         if args.command == "ratio-study":
             ratio_study(fmu, out=args.out, curve_angles=_radians(args.angles) if args.angles else CURVE_ANGLES,
@@ -452,6 +466,15 @@ def main(argv: list[str] | None = None) -> int:
                                           ramp_time=args.ramp_time, duration=args.duration, **options)
             if args.plot:
                 plots.step_steer(history, indices, args.plot, setup=_setup(args, fmu, params, vehicle))
+        elif args.command == "clutch-closure":
+            driver = f"hold {args.driver}"
+            history, indices = clutch_closure(fmu, speed=from_kmh(args.speed), driver=driver,
+                                              lateral_acceleration=args.lateral_acceleration,
+                                              after_closure=args.after_closure,
+                                              **{**options, "preset": args.preset or "sbw-speed"})
+            if args.plot:
+                plots.clutch_closure({(args.preset or "sbw-speed", driver): (history, indices)}, args.plot,
+                                     setup=_setup(args, fmu, params, vehicle))
         elif args.command == "returnability":
             history, indices = returnability(fmu, speed=from_kmh(args.speed), angle=args.angle * DEG,
                                              steer_rate=args.steer_rate * DEG, hold_time=args.hold,
