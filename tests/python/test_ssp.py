@@ -59,7 +59,7 @@ def _ssds(ssp_files):
 # -- validity and layout ------------------------------------------------------------------------
 
 
-def test_every_xml_validates_against_fmpys_ssp_schemas(ssp_path, ssp_files, presets_folder):
+def test_every_xml_validates_against_fmpys_ssp_schemas(ssp_path, ssp_files, presets_folder, presets):
     """fmpy's validate_tree with its SSP 1.0 schemas: each .ssd, each .ssv, and each parameter set
     written inline in an .ssd (which the SSD schema admits without checking it)."""
     read_ssd(ssp_path, validate=True)                                    # fmpy's own reader of the archive
@@ -79,7 +79,10 @@ def test_every_xml_validates_against_fmpys_ssp_schemas(ssp_path, ssp_files, pres
     for ssv in presets_folder.glob("*.ssv"):
         validate_tree(etree.parse(str(ssv)).getroot(), "SystemStructureParameterValues.xsd")
         checked["ssv beside presets.json"] += 1
-    assert checked == {"ssd": 5, "inline ssv": 5, "ssv": 4, "ssv beside presets.json": 4}
+    # One .ssd per preset and the default one, each with its set inline; one .ssv per preset.
+    n = len(presets)
+    assert n == 7, sorted(presets)
+    assert checked == {"ssd": n + 1, "inline ssv": n + 1, "ssv": n, "ssv beside presets.json": n}
 
 
 def test_the_archive_holds_the_builds_fmus_an_ssd_per_preset_and_an_ssv_per_preset(ssp_path, fmu_path, car_fmu_path,
