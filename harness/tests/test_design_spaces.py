@@ -1,7 +1,7 @@
 """Design spaces: the joints keep their keys, a second space (the variable-ratio rack on the
-column-eps preset, parameters today's FMU has) runs through the same machinery on the local pool
-and on a Dask cluster with its constraint, preset baseline and fixed parameter, and the
-steer-by-wire space is refused by today's FMU, naming what it lacks.
+column-eps preset) runs through the same machinery on the local pool and on a Dask cluster with
+its constraint, preset baseline and fixed parameter, and a space whose variables the FMU lacks is
+refused, naming them (test_law_sweep.py runs the steer-by-wire law's space).
 
 The points run with TINY settings (2 ms steps, short manoeuvres): what is tested is the
 machinery over a space; the one physical check is that the swept parameters reach the FMU.
@@ -11,6 +11,7 @@ import json
 import math
 from dataclasses import asdict
 
+import numpy as np
 import pytest
 from conftest import TINY
 
@@ -19,6 +20,7 @@ from steering_harness.cli import main
 from steering_harness.design_spaces import (JOINTS, RACK_RATIO, SBW_SPEED_LAW, SPACES, Axis, DesignSpace, LessThan,
                                             space_named, space_of)
 from steering_harness.findings import SweepTable, recommendation, write_findings
+from steering_harness.fmu import SteeringModel
 from steering_harness.pareto import objectives
 from steering_harness.sweeps import PointCache, make_task, manoeuvre_settings, run_sweep, task_key
 from steering_harness.units import DEG
@@ -184,21 +186,24 @@ def test_a_space_refuses_what_breaks_it(fmu_path, tmp_path):
         space_named("sbw")
 
 
-def test_today_s_fmu_refuses_the_steer_by_wire_space_naming_what_it_lacks(fmu_path, tmp_path, capsys):
+def test_an_fmu_without_a_space_s_variables_is_refused_naming_them(fmu_path, tmp_path, capsys):
+    """What an FMU built before steer-by-wire met with sbw-speed-law: every missing variable named, and
+    what the space needs; the built FMU has the law's variables and preset."""
+    later = DesignSpace(name="sbw-later", title="A later law", description="a made-up space (no such variables)",
+                        axes=(Axis("sbw.notYetA", "a", "a", "a"), Axis("sbw.notYetB", "b", "b", "b")),
+                        fixed={"sbw.notYetLaw": 1}, reference=(1.0, 2.0), needs="a later steer-by-wire law")
     with pytest.raises(ValueError) as raised:
-        run_sweep(fmu_path, space=SBW_SPEED_LAW, out=tmp_path, progress=False)
+        run_sweep(fmu_path, space=later, out=tmp_path, progress=False)
     message = str(raised.value)
-    for name in ("sbw.ratioLow", "sbw.ratioHigh", "sbw.speedLow", "sbw.speedHigh", "steering.architecture",
-                 "sbw.ratioLaw"):
-        assert name in message
-    assert "modelDescription.xml" in message and "steer-by-wire" in message
-    assert main(["sweep", "--fmu", fmu_path, "--space", "sbw-speed-law", "--out", str(tmp_path / "cli")]) == 2
-    assert "needs the FMU parameters sbw.ratioLow" in capsys.readouterr().err
-    assert not (tmp_path / "points").exists() and not (tmp_path / "cli").exists()
+    assert message.startswith("space 'sbw-later' needs the FMU parameters sbw.notYetA, sbw.notYetB, sbw.notYetLaw")
+    assert "modelDescription.xml (a later steer-by-wire law)" in message
+    assert not (tmp_path / "points").exists()
+    SBW_SPEED_LAW.check(SteeringModel(fmu_path))  # no refusal: the built FMU has steer-by-wire
+    assert SBW_SPEED_LAW.reference_design(SteeringModel(fmu_path)) == (9.5, 14.85, 5.0, 25.0)  # preset sbw-speed
 
 
-def test_the_steer_by_wire_space_is_defined_for_when_the_fmu_has_it(tmp_path):
-    """Its grid, constraint, keys and tasks, without an FMU (the baseline given: the preset comes later)."""
+def test_the_steer_by_wire_space_s_grid_constraint_keys_and_tasks(tmp_path):
+    """Its grid, constraint, keys and tasks, without an FMU (the baseline given)."""
     space = SBW_SPEED_LAW
     assert space.parameters == ("sbw.ratioLow", "sbw.ratioHigh", "sbw.speedLow", "sbw.speedHigh")
     assert dict(space.fixed) == {"steering.architecture": 1, "sbw.ratioLaw": 1} and space.preset == "sbw-speed"
@@ -269,6 +274,17 @@ def test_findings_and_figures_over_more_than_two_axes(tmp_path):
     assert effects["steer_release.yaw_rate_magnitude_ratio"]["c_range_percent"] > 0.0
     assert effects["swept_sine.yaw_rate_delay"]["c_range_percent"] == pytest.approx(0.0, abs=1e-9)
     assert findings["best_and_worst"]["swept_sine.yaw_rate_gain"]["best"]["a"] == 2.0
+    # which way each axis moves each index, the others held: the shapes' signs
+    by_axis = findings["directions"]["by_axis"]
+    gain = {k: by_axis[k]["indices"]["swept_sine.yaw_rate_gain"] for k in ("a", "b", "c")}
+    assert (gain["a"]["verdict"], gain["b"]["verdict"], gain["c"]["verdict"]) == ("either way", "rises", "does not move")
+    assert gain["b"]["effect"] == "improves" and gain["b"]["change_percent"] == pytest.approx(100 * 0.002 / np.nanmean(
+        SweepTable(results, THREE).grid("swept_sine.yaw_rate_gain")))
+    release = by_axis["c"]["indices"]["steer_release.yaw_rate_magnitude_ratio"]
+    assert release["verdict"] == "rises" and release["effect"] == "worsens" and release["pairs"] == 6
+    assert by_axis["b"]["improves"] == ["swept_sine.yaw_rate_gain"]  # weighted: the gradient worsens as b rises
+    assert by_axis["b"]["worsens"] == ["constant_radius.steering_wheel_angle_gradient"] and by_axis["b"]["trades_off"]
+    assert not by_axis["c"]["trades_off"] and by_axis["c"]["improves"] == []
     only_gradient = objectives({"yaw_rate_gain": 0, "lateral_acceleration_delay": 0,
                                        "yaw_rate_magnitude_ratio": 0}, known=list(results["indices"]))
     rec = recommendation(SweepTable(results, THREE), only_gradient)

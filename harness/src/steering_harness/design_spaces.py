@@ -25,8 +25,8 @@ run over a :class:`DesignSpace`:
 results layout of every sweep before design spaces, which is why a ``results.json`` without a
 ``space`` entry is the joints'); :data:`RACK_RATIO` the variable-ratio rack's blend on the
 column-eps preset (parameters today's FMU has); :data:`SBW_SPEED_LAW` the speed-dependent
-steer-by-wire law (DESIGN.md section 11), which :meth:`DesignSpace.check` refuses, naming the
-missing variables, on an FMU without steer-by-wire. :data:`SPACES` names them all.
+steer-by-wire law (DESIGN.md section 11; :meth:`DesignSpace.check` refuses an FMU built without
+steer-by-wire, naming the missing variables). :data:`SPACES` names them all.
 """
 
 from __future__ import annotations
@@ -568,7 +568,7 @@ SBW_SPEED_LAW = DesignSpace(
     lines=True,
     map_axes=("ratio_low", "ratio_high"),
     map_caption="the law's two ratios",
-    needs="steer-by-wire, issue 17: an FMU built with it runs this space",
+    needs="steer-by-wire, DESIGN.md section 11",
 )
 """The study's question asked of the law (issue 17): 4 x 4 x 4 x 4 values less the 48 designs
 whose blend does not start below where it ends (208 designs), the baseline preset sbw-speed and

@@ -10,7 +10,9 @@ design space (:mod:`steering_harness.design_spaces`, named in the results):
    gain map with the release magnitude-ratio map, and of every pair of the study's indices.
 3. Which parameter moves which index: the range over each axis of the index averaged over
    the others (main effects, in % of the mean) and what is left (interaction); for the
-   joints also how much each index swings over the initial angle at each phase angle.
+   joints also how much each index swings over the initial angle at each phase angle; for
+   another space which way each parameter moves each index with the others held, and whether
+   a parameter by itself trades the weighted indices off (:func:`directions`).
 4. Best and worst design of each index, in the direction of :mod:`steering_harness.pareto`.
 5. The Pareto set of the designs over the weighted indices and the recommended design under
    the weights, with each index's improvement over the reference design (the joints'
@@ -177,6 +179,72 @@ def main_effects(table: SweepTable, indices: Sequence[str] = STUDY_INDICES) -> d
     return out
 
 
+STEADY_SHARE = 0.9
+"""A parameter moves an index one way when at least this share of its neighbour pairs agree."""
+
+
+def directions(table: SweepTable, chosen: Sequence[Objective]) -> dict:
+    """Which way each parameter moves each index, the others held: over every pair of grid designs
+    that differ in that parameter only, by one grid step, both run.
+
+    Per axis and index: the mean change per step summed over the steps (the change from the
+    axis's lowest to its highest value, others held, in % of the grid mean), the share of pairs
+    in which the index rises, a verdict (``rises``, ``falls``: at least :data:`STEADY_SHARE`
+    of the pairs agree; ``does not move``: no pair differs by 1e-6 % of the mean; else ``either
+    way``; ``not swept``: the axis has one value), and what that does under the objective
+    (``improves``, ``worsens``, ``mixed``, ``none``). Per axis the
+    weighted indices it improves and those it worsens: a parameter that improves some and
+    worsens others trades them off by itself, as the joints' phase and initial angle trade the
+    yaw-rate gain against the release magnitude ratio. Unlike main effects this is not biased
+    by a constraint that removes part of the grid (the law's ``speedLow < speedHigh``)."""
+    axes = table.space.axes
+    weighted = {o.index: o for o in chosen}
+    out: dict = {"by_axis": {}, "steady_share": STEADY_SHARE}
+    for k, axis in enumerate(axes):
+        values = table.values[k]
+        per_index = {}
+        for index, o in weighted.items():
+            z = table.grid(index)
+            mean = float(np.nanmean(z))
+            steps, rising, pairs, largest = [], 0, 0, 0.0
+            for j in range(len(values) - 1):
+                a = np.take(z, j, axis=k)
+                b = np.take(z, j + 1, axis=k)
+                ok = np.isfinite(a) & np.isfinite(b)
+                if ok.any():
+                    steps.append(float(np.mean(b[ok] - a[ok])))
+                    rising += int(np.sum(b[ok] > a[ok]))
+                    pairs += int(ok.sum())
+                    largest = max(largest, float(np.max(np.abs(b[ok] - a[ok]))))
+            scale = 100.0 / abs(mean) if mean else math.nan
+            change = sum(steps) * scale if steps else math.nan
+            share = rising / pairs if pairs else math.nan
+            if not pairs:
+                verdict = "not swept"
+            elif largest * scale < 1e-6:
+                verdict = "does not move"
+            elif share >= STEADY_SHARE:
+                verdict = "rises"
+            elif share <= 1.0 - STEADY_SHARE:
+                verdict = "falls"
+            else:
+                verdict = "either way"
+            if verdict in ("rises", "falls") and o.direction != "target":
+                better = (verdict == "rises") == (o.direction == "higher")
+                effect = "improves" if better else "worsens"
+            else:
+                effect = "none" if verdict in ("does not move", "not swept") else "mixed"
+            per_index[index] = {"change_percent": change, "rising_share": share, "pairs": pairs,
+                                "verdict": verdict, "effect": effect}
+        improves = [i for i, e in per_index.items() if e["effect"] == "improves" and weighted[i].weight > 0]
+        worsens = [i for i, e in per_index.items() if e["effect"] == "worsens" and weighted[i].weight > 0]
+        out["by_axis"][axis.key] = {"label": axis.label, "values": list(values), "indices": per_index,
+                                    "improves": improves, "worsens": worsens,
+                                    "trades_off": bool(improves and worsens)}
+    out["trading_axes"] = [a.key for a in axes if out["by_axis"][a.key]["trades_off"]]
+    return out
+
+
 def swing(table: SweepTable, chosen: Sequence[Objective]) -> dict:
     """How much each index swings over the initial angle at each phase angle (% of the grid mean), and
     where its best initial angle sits at each phase angle: the study's "phase sets how much, initial
@@ -316,6 +384,8 @@ def analyse(results: Mapping, chosen: Sequence[Objective] | None = None, space: 
     if joints:
         findings["swing"] = swing(table, [o for o in chosen if o.index in STUDY_INDICES] or chosen)
     findings["main_effects"] = main_effects(table)
+    if not joints:
+        findings["directions"] = directions(table, chosen)
     findings["best_and_worst"] = best_and_worst(table, chosen)
     findings["recommendation"] = rec
     return findings
@@ -507,9 +577,12 @@ def _markdown_correlation(findings: Mapping, space: DesignSpace = JOINTS) -> lis
     lines: list[str] = []
     r = cor["yaw_rate_gain_vs_magnitude_ratio"]
     along = cor.get("yaw_rate_gain_vs_magnitude_ratio_along_fixed_phase")
+    headline = ("**The yaw-rate gain and the release magnitude ratio run opposite.**" if is_joints(space) else
+                "**Do the yaw-rate gain and the release magnitude ratio run opposite here, as over the joints' "
+                "angles?**")
     lines += [
         "",
-        f"**The yaw-rate gain and the release magnitude ratio run opposite.** Correlation coefficient of their maps "
+        f"{headline} Correlation coefficient of their maps "
         f"over the grid: r = {format_number(r, 3)}"
         + (" (they do run opposite" if r is not None and r < 0 else " (they do not run opposite here")
         + (f"; along every line of fixed phase angle r lies between {format_number(along['min'], 3)} and {format_number(along['max'], 3)}: "
@@ -579,6 +652,58 @@ def _markdown_main_effects(findings: Mapping, space: DesignSpace) -> list[str]:
         lines.append(f"| {_label(index)} | " + " | ".join(format_number(e[f"{a.key}_range_percent"], 3) for a in space.axes)
                      + f" | {format_number(e['interaction_range_percent'], 3)} | {format_number(e['total_range_percent'], 3)} | "
                      f"{e['dominant']} |")
+    return lines
+
+
+def _markdown_directions(findings: Mapping, space: DesignSpace) -> list[str]:
+    """Which way each parameter moves each index, and which parameters trade indices off by themselves."""
+    d = findings["directions"]
+    by_axis = d["by_axis"]
+    indices = list(next(iter(by_axis.values()))["indices"]) if by_axis else []
+    lines = [
+        "",
+        "**How each parameter moves each index, the others held.** Over every pair of grid designs one step apart in "
+        "that parameter and equal in the others: the change from its lowest to its highest grid value (the mean change "
+        "per step, summed; % of the grid mean), in how many of the pairs the index rises, and whether that is better "
+        f"(a direction counts when at least {100 * d['steady_share']:.0f} % of the pairs agree):",
+        "",
+        "| index | better | " + " | ".join(a.label for a in space.axes) + " |",
+        "|---|---" + "|---" * len(space.axes) + "|",
+    ]
+    directions_of = findings["recommendation"]["directions"]
+    for index in indices:
+        cells = []
+        for a in space.axes:
+            e = by_axis[a.key]["indices"][index]
+            if e["pairs"] == 0:
+                cells.append("-")
+                continue
+            agree = round(e["rising_share"] * e["pairs"])
+            cells.append(f"{format_number(e['change_percent'], 3)} %: {e['verdict']} ({agree} of {e['pairs']} pairs rise)"
+                         + ("" if e["effect"] in ("none", "mixed") else f", {e['effect']}"))
+        lines.append(f"| {_label(index)} | {directions_of.get(index, '')} | " + " | ".join(cells) + " |")
+    lines += ["", "Raising each parameter, in the weighted indices:", ""]
+    for a in space.axes:
+        e = by_axis[a.key]
+        better = ", ".join(_label(i) for i in e["improves"]) or "none"
+        worse = ", ".join(_label(i) for i in e["worsens"]) or "none"
+        verdict = (" It trades them off by itself." if e["trades_off"] else
+                   " It does not trade them off: every weighted index it moves one way, it moves the same way.")
+        lines.append(f"- {a.label} up ({', '.join(f'{v:g}' for v in e['values'])}"
+                     f"{'' if a.unit == '1' else ' ' + a.unit}): improves {better}; worsens {worse}.{verdict}")
+    trading = [space.axis(k).label for k in d["trading_axes"]]
+    if len(trading) == len(space.axes):
+        verdict = "Every parameter trades indices off by itself: none improves every weighted index at once. "
+    elif trading:
+        verdict = (f"The {' and the '.join(trading)} trade{'s' if len(trading) == 1 else ''} indices off by "
+                   f"{'itself' if len(trading) == 1 else 'themselves'}; the others move every weighted index they move "
+                   "the same way. ")
+    else:
+        verdict = "No parameter trades indices off by itself. "
+    lines += ["", verdict + "The joints' phase and initial angle do trade them off (the study's finding: the yaw-rate "
+              "gain and the release magnitude ratio run opposite over them); the correlations above say whether the "
+              "same pair runs "
+              "opposite over this space."]
     return lines
 
 
@@ -674,7 +799,7 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None, space:
         lines = _markdown_period(findings) + _markdown_correlation(findings, space) + _markdown_swing(findings)
     else:
         lines = _markdown_header(findings, space) + _markdown_correlation(findings, space)
-        lines += _markdown_main_effects(findings, space)
+        lines += _markdown_main_effects(findings, space) + _markdown_directions(findings, space)
     lines += _markdown_best_and_worst(findings, space) + _markdown_recommendation(findings, space)
     if figures:
         lines += ["## Figures", ""]
