@@ -6,7 +6,7 @@ FMU := target/fmu/SteeringSystem.fmu
 # The manoeuvre harness is used from its source tree.
 HARNESS := PYTHONPATH=harness/src
 
-.PHONY: setup fmu study sweep test test-rust test-python test-win64 memcheck bench bench-python bench-fmpy clean
+.PHONY: setup fmu study sweep sweep-law test test-rust test-python test-win64 memcheck bench bench-python bench-fmpy clean
 
 setup:
 	bash scripts/setup.sh
@@ -15,8 +15,9 @@ setup:
 fmu: setup
 	cargo build --release
 
-# The study's three manoeuvres at the default parameters, the steering-ratio study and a
-# coarse 45 deg sweep over phase and initial angle: plots, indices, study/README.md.
+# The study's three manoeuvres at the default parameters, the steering-ratio study, a coarse
+# 45 deg sweep over phase and initial angle and a coarse 2 x 2 x 2 x 2 sweep over the
+# steer-by-wire speed law set beside it: plots, indices, study/README.md.
 study: fmu
 	$(HARNESS) $(PYTHON) -m steering_harness study --out study --sweep-step 45
 
@@ -26,6 +27,18 @@ sweep: fmu
 	@start=$$(date +%s.%N); \
 	$(HARNESS) $(PYTHON) -m steering_harness sweep --step 10 --out study/sweep && \
 	awk -v s=$$start -v e=$$(date +%s.%N) 'BEGIN { printf "make sweep: %.1f s wall\n", e - s }'
+
+# The full sweep over the speed-dependent steer-by-wire law (4 x 4 x 4 x 4 less the 48 designs whose
+# blend does not start below its end: 208, with the baseline sbw-speed and the lines through it 223
+# designs), cached in study/sweep_law/points, then its recommended law beside the full joint sweep's
+# best phasing (make sweep, cached after its first run) and the presets in study/law_comparison.
+# Prints its wall time.
+sweep-law: sweep
+	@start=$$(date +%s.%N); \
+	$(HARNESS) $(PYTHON) -m steering_harness sweep --space sbw-speed-law --out study/sweep_law && \
+	$(HARNESS) $(PYTHON) -m steering_harness law-comparison --law-sweep study/sweep_law --joint-sweep study/sweep \
+		--out study/law_comparison && \
+	awk -v s=$$start -v e=$$(date +%s.%N) 'BEGIN { printf "make sweep-law: %.1f s wall\n", e - s }'
 
 test: fmu test-rust test-python test-win64 memcheck
 

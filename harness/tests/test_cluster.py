@@ -21,7 +21,7 @@ import pytest
 from conftest import TINY
 
 from steering_harness import sweeps, worker
-from steering_harness.design_spaces import RACK_RATIO
+from steering_harness.design_spaces import RACK_RATIO, SBW_SPEED_LAW
 from steering_harness.worker import BYTES_CACHE, content_hash
 
 distributed = pytest.importorskip("distributed", reason="the cluster tests need the distributed package")
@@ -139,6 +139,19 @@ def test_another_design_space_runs_on_the_cluster_too(cluster, fmu_path, tmp_pat
         ["start1", "start1", "start20"]
     for row in designs.values():
         assert 0.2 < row["indices"]["swept_sine.yaw_rate_gain"] < 0.4
+
+
+def test_the_steer_by_wire_law_runs_on_the_cluster_s_worker_processes(cluster, fmu_path, tmp_path):
+    """The law's space: its preset's Integer and String parameters and the fixed architecture reach
+    worker processes that only got the .fmu's bytes, and give the local pool's indices bit for bit."""
+    law = {"ratio_low": [10.0], "ratio_high": [12.0, 14.0], "speed_low": [5.0], "speed_high": [20.0]}
+    keywords = dict(space=SBW_SPEED_LAW, grid=law, reference=(10.0, 12.0, 5.0, 20.0), settings=TINY, progress=False)
+    remote = sweeps.run_sweep(fmu_path, out=tmp_path / "remote", scheduler=cluster.address, **keywords)
+    local = sweeps.run_sweep(fmu_path, out=tmp_path / "local", workers=2, **keywords)
+    assert remote["run"]["executor"]["kind"] == "dask distributed" and remote["run"]["computed"] == 2
+    assert [r["indices"] for r in remote["points"]] == [r["indices"] for r in local["points"]]
+    gains = [r["indices"]["swept_sine.yaw_rate_gain"] for r in remote["points"]]
+    assert gains[0] > gains[1]  # ratio 12 against 14 above the blend's end
 
 
 def test_a_worker_without_the_harness_gives_one_error_naming_the_fix(cluster, fmu_path, tmp_path):

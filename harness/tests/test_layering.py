@@ -1,7 +1,8 @@
 """The harness package's import structure (issue 11): no import cycle between its modules and
 no import inside a function, so the stack reads top-down
 
-    cli -> study -> parameter studies (sweeps, findings, design_spaces, ratio_study, pareto, coupling_step)
+    cli -> study -> parameter studies (law_comparison, sweeps, findings, design_spaces, ratio_study, pareto,
+        coupling_step)
         -> manoeuvres -> master -> fmu, vehicle, drivers, units
 
     engines (the FMU and SSPs in Ecos and libcosim) stands beside master and imports
@@ -19,6 +20,7 @@ LAYERS = [
     {"__main__", "__init__"},
     {"cli"},
     {"study"},
+    {"law_comparison"},
     {"sweeps"},
     {"findings", "worker", "feel"},
     {"design_spaces"},

@@ -9,8 +9,9 @@ The parameter studies: ``ratio-study`` (the FMU alone), ``sweep`` (the grid over
 and initial angles, or with ``--space NAME`` over another design space of
 :mod:`steering_harness.design_spaces`, on a local pool or ``--scheduler tcp://host:port``), ``recommend`` (the
 Pareto set and the weighted recommendation from a finished sweep, ``--weight INDEX=VALUE``,
-``--direction INDEX=higher|lower|target:VALUE``) and ``sweep-check`` (the sweep's lighter
-manoeuvre settings against the study's).
+``--direction INDEX=higher|lower|target:VALUE``), ``law-comparison`` (the law sweep's recommended
+steer-by-wire law beside the joint sweep's best phasing and the presets) and ``sweep-check`` (the
+sweep's lighter manoeuvre settings against the study's).
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ from .design_spaces import DEFAULT_SPACE, SPACES, JOINTS, space_named
 from .findings import LABELS, SweepTable, recommendation, write_findings
 from .feel import FEEL_PRESETS, feel_figures, feel_figures_markdown
 from .fmu import FmuError, SteeringModel, default_fmu_path, read_steering_constants
+from .law_comparison import compare
 from .low_speed import parking, returnability
 from .manoeuvres import constant_radius, released_steering, steer_release, step_steer, swept_sine, weave
 from .output import json_ready
@@ -138,6 +140,16 @@ def _add_parameter_studies(sub, common, pool, weighing) -> None:
     p.add_argument("--sweep", default="study/sweep", metavar="DIR", help="the sweep's output directory (default: study/sweep)")
     p.add_argument("--json", action="store_true", help="print the recommendation as JSON")
     p.add_argument("--write", action="store_true", help="also rewrite DIR/findings.md, findings.json and the figures")
+
+    p = sub.add_parser("law-comparison", parents=[common, pool],
+                       help="the law sweep's recommended law beside the joint sweep's best phasing and the presets: "
+                            "indices and ratio over speed")
+    p.add_argument("--law-sweep", default="study/sweep_law", metavar="DIR",
+                   help="a finished sweep over --space sbw-speed-law (default: study/sweep_law)")
+    p.add_argument("--joint-sweep", default="study/sweep", metavar="DIR",
+                   help="a finished sweep over the joints with the same settings (default: study/sweep)")
+    p.add_argument("--out", default="study/law_comparison", help="output directory (default: study/law_comparison)")
+    p.add_argument("--quiet", action="store_true", help="no progress line on stderr")
 
     p = sub.add_parser("sweep-check", parents=[common],
                        help="the sweep's lighter manoeuvre settings against the study's at a few designs")
@@ -360,6 +372,16 @@ def _sweep(args, fmu, params, vehicle: Vehicle, progress: bool) -> int:
     return 0
 
 
+def _law_comparison(args, fmu, progress: bool) -> int:
+    result = compare(args.law_sweep, args.joint_sweep, args.out, fmu_path=fmu, workers=args.workers,
+                     scheduler=args.scheduler, progress=progress)
+    print(f"law comparison written to {args.out}/ (comparison.md, law_against_joints.png):")
+    for row in result["rows"]:
+        gain = row["indices"]["swept_sine.yaw_rate_gain"]
+        print(f"  {row['name']:20s} yaw-rate gain {gain:.4f} 1/s, yaw-gain-equivalent ratio {row['equivalent_ratio']:.3f}")
+    return 0
+
+
 def _sweep_check(args, fmu) -> int:
     designs = None
     if args.design:
@@ -415,6 +437,8 @@ def main(argv: list[str] | None = None) -> int:
             return _sweep(args, fmu, params, vehicle, progress)
         if args.command == "sweep-check":
             return _sweep_check(args, fmu)
+        if args.command == "law-comparison":
+            return _law_comparison(args, fmu, progress)
         if args.command == "theory":
             _print_theory(fmu, params, vehicle, from_kmh(args.speed))
             return 0

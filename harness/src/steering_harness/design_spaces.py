@@ -212,6 +212,8 @@ class DesignSpace:
     """The maps' titles say "over <map_title>"; default the caption's words."""
     needs: str = ""
     """What an FMU must have to run the space, for the refusal's message (e.g. steer-by-wire)."""
+    note: str = ""
+    """What the indices can and cannot say over this space: the findings print it under their header."""
 
     def __post_init__(self) -> None:
         keys = [a.key for a in self.axes]
@@ -569,11 +571,25 @@ SBW_SPEED_LAW = DesignSpace(
     map_axes=("ratio_low", "ratio_high"),
     map_caption="the law's two ratios",
     needs="steer-by-wire, DESIGN.md section 11",
+    note="The indices are measured at three speeds: the swept sine at 80 km/h (22.2 m/s), the release at "
+         "100 km/h (27.8 m/s), the steering-wheel angle gradient on the 100 m circle between 25 and 71 km/h "
+         "(0.05 g to 0.4 g). A speed-dependent law gives each its own ratio: a blend that ends between 22.2 "
+         "and 27.8 m/s gives the swept sine a quick ratio and the release a slow one, and on the circle the "
+         "gradient takes the law's change of ratio with speed on top of the car's understeer (a ratio that rises "
+         "with speed raises it, one that falls lowers it). The recommendation is what these three manoeuvres "
+         "reward under the weights, not a law for every speed; `law-comparison` draws each law's ratio over "
+         "speed with the manoeuvres' speeds marked.",
 )
 """The study's question asked of the law (issue 17): 4 x 4 x 4 x 4 values less the 48 designs
 whose blend does not start below where it ends (208 designs), the baseline preset sbw-speed and
 the lines through it. The manoeuvres run at 22.2 m/s (swept sine), 27.8 m/s (release) and
 5.4 to 21 m/s (the circle), so the blend speeds are swept across them."""
+
+SBW_SPEED_LAW_COARSE = {"ratio_low": (8.0, 12.0), "ratio_high": (12.0, 16.0), "speed_low": (5.0, 15.0),
+                        "speed_high": (20.0, 30.0)}
+"""The law's coarse grid for ``make study`` (key units, as ``--values``): 2 x 2 x 2 x 2 from the full
+grid's values, each pair spanning it, no design broken by the constraint; with the baseline and
+the lines through it 24 designs."""
 
 SPACES = {space.name: space for space in (JOINTS, RACK_RATIO, SBW_SPEED_LAW)}
 """The design spaces by name (``--space NAME``)."""

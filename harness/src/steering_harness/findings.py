@@ -355,6 +355,22 @@ def recommendation(table: SweepTable, chosen: Sequence[Objective]) -> dict:
     }
 
 
+def grid_edges(table: SweepTable, design) -> dict[str, str]:
+    """The non-periodic axes (of two values or more) on which ``design`` sits at the grid's lowest or
+    highest value: by axis key, ``lowest`` or ``highest``. A recommendation there is bounded by
+    the grid, not by the indices: the optimum may lie beyond it."""
+    edges = {}
+    for k, axis in enumerate(table.space.axes):
+        values = table.values[k]
+        if axis.period is not None or len(values) < 2:
+            continue
+        if design[k] <= min(values):
+            edges[axis.key] = "lowest"
+        elif design[k] >= max(values):
+            edges[axis.key] = "highest"
+    return edges
+
+
 def is_joints(space: DesignSpace) -> bool:
     """The joints' space, whose own findings (the swing over the initial angle, the shaft ratio) apply."""
     return space.name == JOINTS.name
@@ -386,6 +402,7 @@ def analyse(results: Mapping, chosen: Sequence[Objective] | None = None, space: 
     findings["main_effects"] = main_effects(table)
     if not joints:
         findings["directions"] = directions(table, chosen)
+        rec["at_grid_edge"] = grid_edges(table, table.space.from_dict(rec["recommended"]))
     findings["best_and_worst"] = best_and_worst(table, chosen)
     findings["recommendation"] = rec
     return findings
@@ -566,6 +583,7 @@ def _markdown_header(findings: Mapping, space: DesignSpace) -> list[str]:
         f"{format_number(run['mean_point_wall_time_s'], 3)} s per point, "
         f"{format_number(run['manoeuvres_per_second_per_worker'], 3)} manoeuvres per second per worker. "
         f"Designs are written {space.notation}.",
+        *(["", f"**What these indices can say here.** {space.note}"] if space.note else []),
         "",
         "## The study's indices over the space",
     ]
@@ -687,23 +705,39 @@ def _markdown_directions(findings: Mapping, space: DesignSpace) -> list[str]:
         e = by_axis[a.key]
         better = ", ".join(_label(i) for i in e["improves"]) or "none"
         worse = ", ".join(_label(i) for i in e["worsens"]) or "none"
-        verdict = (" It trades them off by itself." if e["trades_off"] else
-                   " It does not trade them off: every weighted index it moves one way, it moves the same way.")
+        if e["trades_off"]:
+            verdict = " It trades them off by itself."
+        elif e["improves"] or e["worsens"]:
+            verdict = " It does not trade them off: every weighted index it moves steadily, it moves the same way."
+        else:
+            verdict = (" It moves no weighted index the same way across the grid: which way depends on the other "
+                       "parameters (the interaction above).")
         lines.append(f"- {a.label} up ({', '.join(f'{v:g}' for v in e['values'])}"
                      f"{'' if a.unit == '1' else ' ' + a.unit}): improves {better}; worsens {worse}.{verdict}")
     trading = [space.axis(k).label for k in d["trading_axes"]]
     if len(trading) == len(space.axes):
-        verdict = "Every parameter trades indices off by itself: none improves every weighted index at once. "
+        verdict = "Every parameter trades indices off by itself: none improves every weighted index at once."
     elif trading:
         verdict = (f"The {' and the '.join(trading)} trade{'s' if len(trading) == 1 else ''} indices off by "
                    f"{'itself' if len(trading) == 1 else 'themselves'}; the others move every weighted index they move "
-                   "the same way. ")
+                   "the same way (or none steadily).")
     else:
-        verdict = "No parameter trades indices off by itself. "
-    lines += ["", verdict + "The joints' phase and initial angle do trade them off (the study's finding: the yaw-rate "
-              "gain and the release magnitude ratio run opposite over them); the correlations above say whether the "
-              "same pair runs "
-              "opposite over this space."]
+        verdict = "No parameter trades indices off by itself."
+    lines += ["", verdict]
+    r = findings["correlation"]["yaw_rate_gain_vs_magnitude_ratio"]
+    pair = next((c for c in findings["recommendation"]["cost_correlations"]
+                 if {c["a"], c["b"]} == {YAW_GAIN, MAGNITUDE_RATIO}), None)
+    if pair is not None and r is not None and math.isfinite(r):
+        together = pair["cost_correlation"] < 0.0
+        lines += ["", f"The study's pair here: the yaw-rate gain and the release magnitude ratio correlate at r = "
+                  f"{format_number(r, 3)} over the grid, so under these directions a more responsive design is "
+                  + ("a less calm one after release (cost correlation "
+                     if together else "also a calmer one after release (cost correlation ")
+                  + f"{format_number(pair['cost_correlation'], 2)}): "
+                  + ("this space trades them off, where over the joints' phase and initial angle they run opposite "
+                     "in value (the study's finding), a more responsive design there also a calmer one."
+                     if together else "this space does not trade them off, as over the joints' phase and initial angle, "
+                     "where they run opposite in value too (the study's finding).")]
     return lines
 
 
@@ -770,6 +804,13 @@ def _markdown_recommendation(findings: Mapping, space: DesignSpace = JOINTS) -> 
                      f"{format_number(shown(rec['original']['values'][index]), 5)} | "
                      f"{format_number(shown(rec['recommended']['values'][index]), 5)} | "
                      f"{format_number(rec['improvement_percent'][index], 3)} % |")
+    edges = rec.get("at_grid_edge")
+    if edges:
+        lines += ["", "It sits at the edge of the grid in " + ", ".join(
+            f"the {space.axis(k).label} (the {where} value swept)" for k, where in edges.items())
+            + ": there the grid bounds the recommendation, not the indices, and a wider grid may move it further."]
+    elif edges is not None:
+        lines += ["", "It lies inside the grid in every parameter: the indices, not the grid's ends, bound it."]
     if "ratio" in rec:
         ro, rr = rec["ratio"]["original"], rec["ratio"]["recommended"]
         lines += ["", f"What the recommended design does to the shaft ratio (closed form of DESIGN.md 2.1): it fluctuates by "

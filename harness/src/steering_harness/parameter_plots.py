@@ -319,3 +319,57 @@ def pareto_pairs(values: dict, active, mask, recommended: int, original: int, pa
         ax.set_visible(False)
     fig.suptitle(f"Pareto set over the weighted indices: {int(mask.sum())} of {mask.size} designs", fontsize=11)
     _finish(fig, path)
+
+
+# --- the ratio law beside the joints ---------------------------------------------------------------
+
+def law_against_joints(comparison: dict, curves: dict, path, *, labels: dict) -> None:
+    """Left: the ratio over speed of every compared design (a law's ratio; the manual system's
+    effective ratio, its on-centre ratio dotted) with each design's yaw-gain-equivalent ratio
+    measured at the swept sine's speed, and the speeds where the manoeuvres measure. Right: the
+    study's indices of every design as improvement over the manual system (% of its value,
+    positive = better)."""
+    rows = comparison["rows"]
+    colours = {row["name"]: f"C{k}" for k, row in enumerate(rows)}
+    fig, (left, right) = plt.subplots(1, 2, figsize=(15, 6.2), gridspec_kw={"width_ratios": [1.0, 1.15]})
+    kmh = 3.6
+    for name, c in curves.items():
+        style = "-" if c["by_wire"] else "--"
+        what = "law ratio" if c["by_wire"] else "effective ratio (gear compliance)"
+        left.plot(np.asarray(c["speed"]) * kmh, c["ratio"], style, color=colours[name], lw=2.0 if name == rows[0]["name"] else 1.3,
+                  label=f"{name}: {what}")
+        if not c["by_wire"]:
+            left.axhline(c["on_centre"], color=colours[name], ls=":", lw=1.0, label=f"{name}: on-centre ratio")
+    at = comparison["manoeuvre_speeds"]
+    left.axvspan(at["circle from"] * kmh, at["circle to"] * kmh, color="0.92", zorder=0,
+                 label="constant radius: the gradient's speeds")
+    left.axvline(at["release"] * kmh, color="0.5", lw=0.8, ls="-.", label="steer release")
+    v_sine = comparison["swept_sine_speed"] * kmh
+    for row in rows:
+        if math.isfinite(row["equivalent_ratio"]):
+            left.plot([v_sine], [row["equivalent_ratio"]], "o", color=colours[row["name"]], mfc="none", ms=8, mew=1.5)
+    left.plot([], [], "o", color="0.3", mfc="none", ms=8, mew=1.5, label=f"yaw-gain-equivalent ratio measured at {v_sine:.0f} km/h")
+    left.axvline(v_sine, color="0.5", lw=0.8, label="swept sine")
+    left.set_xlabel("vehicle speed [km/h]")
+    left.set_ylabel("steering ratio: steering-wheel angle / mean road-wheel angle [-]")
+    left.set_title("Ratio over speed: the laws against the mechanical system", fontsize=10)
+    left.grid(True, alpha=0.3)
+    left.legend(fontsize=7, loc="upper left")
+    indices = list(rows[0]["improvement_percent"])
+    y = np.arange(len(indices))
+    height = 0.8 / len(rows)
+    for k, row in enumerate(rows):
+        values = [row["improvement_percent"][i] for i in indices]
+        right.barh(y + (k - (len(rows) - 1) / 2) * height, values, height=height, color=colours[row["name"]],
+                   label=row["name"])
+    right.set_yticks(y)
+    right.set_yticklabels([f"{labels.get(i, i)}\n({comparison['directions'][i]})" for i in indices], fontsize=8)
+    right.invert_yaxis()
+    right.axvline(0.0, color="black", lw=0.8)
+    right.set_xlabel("improvement over the manual system [%] (positive = better)")
+    right.set_title("The study's indices side by side", fontsize=10)
+    right.grid(True, axis="x", alpha=0.3)
+    right.legend(fontsize=7, loc="best")
+    fig.suptitle(f"The recommended ratio law beside the best joint phasing and the presets (settings "
+                 f"{comparison['settings_name']})", fontsize=11)
+    _finish(fig, path)

@@ -31,11 +31,13 @@ from typing import Mapping
 import numpy as np
 
 from . import feel
+from . import law_comparison
 from . import indices as ix
 from . import plots
 from . import ratio_study as rs
 from . import sweeps
 from . import theory as th
+from .design_spaces import SBW_SPEED_LAW, SBW_SPEED_LAW_COARSE
 from .drivers import SweptSine
 from .fmu import SteeringModel, default_fmu_path, read_steering_constants
 from .manoeuvres import RELEASE_SPEED, SWEPT_SINE_SPEED, constant_radius, steer_release, swept_sine
@@ -258,7 +260,10 @@ def study(fmu_path=None, *, out="study", vehicle: Vehicle = Vehicle(), steering_
 
 def _parameter_studies(fmu_path, out: pathlib.Path, *, vehicle: Vehicle, steering_parameters, step: float,
                        settings: str | None, workers: int | None, scheduler: str | None, progress: bool) -> None:
-    """The ratio study and a coarse sweep beside the study, and a README section that links them."""
+    """The ratio study, a coarse sweep over the joints' angles and one over the speed-dependent
+    steer-by-wire law (:data:`~steering_harness.design_spaces.SBW_SPEED_LAW_COARSE`) with its
+    recommended law beside the joints' best phasing and the presets
+    (:mod:`steering_harness.law_comparison`), beside the study, and README sections that link them."""
     started = wallclock.perf_counter()
     ratio = rs.ratio_study(fmu_path, out=out / "ratio", steering_parameters=steering_parameters, progress=progress)
     findings = sweeps.sweep(fmu_path, out=out / "coarse_sweep", step=step, settings=settings or sweeps.DEFAULT_SETTINGS,
@@ -293,6 +298,47 @@ def _parameter_studies(fmu_path, out: pathlib.Path, *, vehicle: Vehicle, steerin
         "",
         "The full sweep (18 x 18): `python -m steering_harness sweep --step 10 --out study/sweep`; other weights: "
         "`python -m steering_harness recommend --sweep study/sweep --weight yaw_rate_gain=2`.",
+        "",
+    ]
+    # The study's question asked of the steer-by-wire law: a coarse sweep over its four parameters,
+    # then its recommended law beside the joints' best phasing and the presets.
+    law_started = wallclock.perf_counter()
+    space = SBW_SPEED_LAW
+    law_grid = {space.axis(k).parameter: [space.axis(k).to_si(v) for v in values]
+                for k, values in SBW_SPEED_LAW_COARSE.items()}
+    law = sweeps.sweep(fmu_path, space=space, out=out / "law_sweep", grid=law_grid,
+                       settings=settings or sweeps.DEFAULT_SETTINGS, vehicle=vehicle,
+                       steering_parameters=steering_parameters, workers=workers, scheduler=scheduler, progress=progress)
+    law_sweep_wall = wallclock.perf_counter() - law_started
+    comparison = law_comparison.compare(out / "law_sweep", out / "coarse_sweep", out / "law_comparison",
+                                        fmu_path=fmu_path, workers=workers, scheduler=scheduler, progress=progress)
+    law_run, law_rec = law["sweep"]["run"], law["recommendation"]
+    trading = [space.axis(k).label for k in law["directions"]["trading_axes"]]
+    lines += [
+        "## Parameter studies: the speed-dependent steer-by-wire law",
+        "",
+        f"The same question asked of the ratio law (`sbw.ratioLaw` 1 on the preset `sbw-speed`): a coarse sweep over "
+        f"{', '.join(f'{space.axis(k).label} {{{v[0]:g}, {v[1]:g}}}' for k, v in SBW_SPEED_LAW_COARSE.items())} "
+        f"(m/s for the speeds; {law_run['points']} designs with the baseline and the lines through it, "
+        f"{law_run['computed']} computed, {law_run['wall_time_s']:.1f} s on {law_run['executor']['kind']}), then the "
+        f"comparison ({wallclock.perf_counter() - law_started - law_sweep_wall:.1f} s, presets "
+        f"{', '.join(law_comparison.PRESETS)} run at the sweep's settings); {wallclock.perf_counter() - law_started:.1f} s "
+        "in all. Findings in [law_sweep/findings.md](law_sweep/findings.md).",
+        "",
+        f"- Recommended law under the default weights: {space.long_text(space.from_dict(law_rec['recommended']))} "
+        f"(Pareto set: {law_rec['pareto_count']} of {law_rec['designs_considered']} designs; the baseline "
+        f"{'is' if law_rec['original_in_pareto_set'] else 'is not'} in it);",
+        f"- yaw-rate gain against release magnitude ratio over the law's grid: r = "
+        f"{law['correlation']['yaw_rate_gain_vs_magnitude_ratio']:.3f} (over the joints' grid above: "
+        f"{cor['yaw_rate_gain_vs_magnitude_ratio']:.3f});",
+        "- parameters that trade the weighted indices off by themselves: "
+        + (", ".join(trading) if trading else "none") + ".",
+        "",
+        *law_comparison.summary_lines(comparison, "law_comparison"),
+        "",
+        "The full law sweep (4 x 4 x 4 x 4 less the 48 designs whose blend does not start below its end: 208, with the "
+        "baseline and its lines 223 designs): `make sweep-law`, which also sets its recommended law beside the full "
+        "joint sweep's best phasing (`make sweep`).",
         "",
     ]
     with open(out / "README.md", "a") as f:
