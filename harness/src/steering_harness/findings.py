@@ -182,6 +182,9 @@ def main_effects(table: SweepTable, indices: Sequence[str] = STUDY_INDICES) -> d
 STEADY_SHARE = 0.9
 """A parameter moves an index one way when at least this share of its neighbour pairs agree."""
 
+SMALL_PERCENT = 0.1
+"""A parameter that moves an index by less than this (% of the grid mean, every pair) barely moves it."""
+
 
 def directions(table: SweepTable, chosen: Sequence[Objective]) -> dict:
     """Which way each parameter moves each index, the others held: over every pair of grid designs
@@ -190,8 +193,9 @@ def directions(table: SweepTable, chosen: Sequence[Objective]) -> dict:
     Per axis and index: the mean change per step summed over the steps (the change from the
     axis's lowest to its highest value, others held, in % of the grid mean), the share of pairs
     in which the index rises, a verdict (``rises``, ``falls``: at least :data:`STEADY_SHARE`
-    of the pairs agree; ``does not move``: no pair differs by 1e-6 % of the mean; else ``either
-    way``; ``not swept``: the axis has one value), and what that does under the objective
+    of the pairs agree; ``does not move``: no pair differs by 1e-6 % of the mean; ``barely
+    moves``: none by :data:`SMALL_PERCENT`; else ``either way``; ``not swept``: the axis has one
+    value), and what that does under the objective
     (``improves``, ``worsens``, ``mixed``, ``none``). Per axis the
     weighted indices it improves and those it worsens: a parameter that improves some and
     worsens others trades them off by itself, as the joints' phase and initial angle trade the
@@ -223,6 +227,8 @@ def directions(table: SweepTable, chosen: Sequence[Objective]) -> dict:
                 verdict = "not swept"
             elif largest * scale < 1e-6:
                 verdict = "does not move"
+            elif largest * scale < SMALL_PERCENT:
+                verdict = "barely moves"
             elif share >= STEADY_SHARE:
                 verdict = "rises"
             elif share <= 1.0 - STEADY_SHARE:
@@ -233,7 +239,7 @@ def directions(table: SweepTable, chosen: Sequence[Objective]) -> dict:
                 better = (verdict == "rises") == (o.direction == "higher")
                 effect = "improves" if better else "worsens"
             else:
-                effect = "none" if verdict in ("does not move", "not swept") else "mixed"
+                effect = "none" if verdict in ("does not move", "barely moves", "not swept") else "mixed"
             per_index[index] = {"change_percent": change, "rising_share": share, "pairs": pairs,
                                 "verdict": verdict, "effect": effect}
         improves = [i for i, e in per_index.items() if e["effect"] == "improves" and weighted[i].weight > 0]
@@ -683,7 +689,8 @@ def _markdown_directions(findings: Mapping, space: DesignSpace) -> list[str]:
         "**How each parameter moves each index, the others held.** Over every pair of grid designs one step apart in "
         "that parameter and equal in the others: the change from its lowest to its highest grid value (the mean change "
         "per step, summed; % of the grid mean), in how many of the pairs the index rises, and whether that is better "
-        f"(a direction counts when at least {100 * d['steady_share']:.0f} % of the pairs agree):",
+        f"(a direction counts when at least {100 * d['steady_share']:.0f} % of the pairs agree; an index no pair moves by "
+        f"{SMALL_PERCENT:g} % of its mean is barely moved):",
         "",
         "| index | better | " + " | ".join(a.label for a in space.axes) + " |",
         "|---|---" + "|---" * len(space.axes) + "|",
@@ -804,6 +811,13 @@ def _markdown_recommendation(findings: Mapping, space: DesignSpace = JOINTS) -> 
                      f"{format_number(shown(rec['original']['values'][index]), 5)} | "
                      f"{format_number(shown(rec['recommended']['values'][index]), 5)} | "
                      f"{format_number(rec['improvement_percent'][index], 3)} % |")
+    flat = [i for i in active if findings["main_effects"].get(i, {}).get("total_range_percent", math.inf) < SMALL_PERCENT]
+    if flat:
+        lines += ["", "The space barely moves " + ", ".join(
+            f"the {_label(i)} (range {format_number(findings['main_effects'][i]['total_range_percent'], 2)} % of its mean)"
+            for i in flat) + f", below {SMALL_PERCENT:g} %; scaled to [0, 1] it still weighs as much as the others, so "
+            "differences nobody would feel take part in the choice: `recommend --weight "
+            + " --weight ".join(f"{i.split('.', 1)[1]}=0" for i in flat) + f"` leaves {'it' if len(flat) == 1 else 'them'} out."]
     edges = rec.get("at_grid_edge")
     if edges:
         lines += ["", "It sits at the edge of the grid in " + ", ".join(
