@@ -318,7 +318,7 @@ def markdown(comparison: Mapping) -> list[str]:
                      f"{format_number(r['circle from'], 4)} to {format_number(r['circle to'], 4)} | "
                      f"{format_number(row['equivalent_ratio'], 4)} | "
                      + " | ".join(f"{format_number(to_display(row['indices'][i], units[i])[0], 4)} "
-                                  f"({format_number(row['improvement_percent'][i], 2)} %)" for i in STUDY_INDICES) + " |")
+                                  f"({format_number(row['improvement_percent'][i] + 0.0, 2)} %)" for i in STUDY_INDICES) + " |")
     lines += [
         "",
         "In brackets: the improvement over the manual system in % of its value (positive = better). Better is "
@@ -349,7 +349,7 @@ def summary_lines(comparison: Mapping, directory: str) -> list[str]:
         lines.append(f"| {row['name']}{' (' + design + ')' if design else ''} | {format_number(row['ratio_at_sine_speed'], 4)} | "
                      f"{format_number(row['equivalent_ratio'], 4)} | "
                      + " | ".join(f"{format_number(to_display(row['indices'][i], units[i])[0], 4)} "
-                                  f"({format_number(row['improvement_percent'][i], 2)} %)" for i in weighted) + " |")
+                                  f"({format_number(row['improvement_percent'][i] + 0.0, 2)} %)" for i in weighted) + " |")
     lines += ["", f"In brackets: the improvement over the manual system (positive = better). The table with every index: [{directory}/comparison.md]"
               f"({directory}/comparison.md).", "",
               f"![The recommended law beside the best joint phasing and the presets]({directory}/law_against_joints.png)"]

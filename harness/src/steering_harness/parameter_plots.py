@@ -331,7 +331,7 @@ def law_against_joints(comparison: dict, curves: dict, path, *, labels: dict) ->
     positive = better)."""
     rows = comparison["rows"]
     colours = {row["name"]: f"C{k}" for k, row in enumerate(rows)}
-    fig, (left, right) = plt.subplots(1, 2, figsize=(15, 6.2), gridspec_kw={"width_ratios": [1.0, 1.15]})
+    fig, (left, right) = plt.subplots(1, 2, figsize=(15, 7.6), gridspec_kw={"width_ratios": [1.0, 1.15]})
     kmh = 3.6
     for name, c in curves.items():
         style = "-" if c["by_wire"] else "--"
@@ -354,7 +354,7 @@ def law_against_joints(comparison: dict, curves: dict, path, *, labels: dict) ->
     left.set_ylabel("steering ratio: steering-wheel angle / mean road-wheel angle [-]")
     left.set_title("Ratio over speed: the laws against the mechanical system", fontsize=10)
     left.grid(True, alpha=0.3)
-    left.legend(fontsize=7, loc="upper left")
+    left.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.11), ncol=2)
     indices = list(rows[0]["improvement_percent"])
     y = np.arange(len(indices))
     height = 0.8 / len(rows)
