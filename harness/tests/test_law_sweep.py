@@ -9,6 +9,7 @@ the release run at 22.2 and 27.8 m/s, above the blend's end, so there the law's 
 ``sbw.ratioHigh`` exactly; with ``ratioLow == ratioHigh`` it is that ratio at every speed.
 """
 
+import importlib
 import json
 import math
 
@@ -30,6 +31,8 @@ LAW_GRID = {"ratio_low": [10.0, 14.0], "ratio_high": [12.0, 14.0], "speed_low": 
 """Key units (ratios, m/s; here also SI)."""
 REFERENCE = (14.0, 14.0, 5.0, 20.0)
 YAW_GAIN = "swept_sine.yaw_rate_gain"
+STUDY = importlib.import_module("steering_harness.study")
+"""The module (the package's ``study`` is its function)."""
 SWEPT_AND_RELEASE = [i for i in STUDY_INDICES if not i.startswith("constant_radius.")]
 
 
@@ -216,3 +219,24 @@ def test_the_comparison_refuses_sweeps_that_ran_differently(law_sweep, fmu_path,
         lc.compare(other, law_sweep[0], tmp_path / "out", fmu_path=fmu_path, progress=False)
     assert main(["law-comparison", "--fmu", fmu_path, "--law-sweep", str(law_sweep[0]), "--joint-sweep", str(other),
                  "--out", str(tmp_path / "cli")]) == 2
+
+
+def test_the_study_s_parameter_studies_add_the_law_sweep_and_its_comparison(fmu_path, tmp_path, monkeypatch):
+    """make study's part, on one law design (with the baseline and its lines, 5 points) and a 90 deg
+    joint grid, TINY settings: the README section, the coarse law sweep and the comparison are written."""
+    monkeypatch.setattr(STUDY, "SBW_SPEED_LAW_COARSE", {"ratio_low": (10.0,), "ratio_high": (14.0,), "speed_low": (5.0,),
+                                                     "speed_high": (20.0,)})
+    STUDY._parameter_studies(fmu_path, tmp_path, vehicle=Vehicle(), steering_parameters=None, step=90.0 * DEG,
+                             settings=TINY, workers=2, scheduler=None, progress=False)
+    text = (tmp_path / "README.md").read_text()
+    assert "## Parameter studies: phase angle and initial angle" in text
+    assert "## Parameter studies: the speed-dependent steer-by-wire law" in text
+    assert "a coarse sweep over ratio at low speed {10}, ratio at high speed {14}, blend start speed {5}, blend end " \
+           "speed {20} (m/s for the speeds; 5 designs" in text
+    assert "![The recommended law beside the best joint phasing and the presets](law_comparison/law_against_joints.png)" \
+        in text and "| sbw-speed (ratio at low speed 9.5" in text
+    results = sweeps.load_results(tmp_path / "law_sweep")
+    assert results["description"]["space"] == "sbw-speed-law" and len(results["points"]) == 5
+    comparison = json.loads((tmp_path / "law_comparison" / "comparison.json").read_text())
+    assert comparison["joint_sweep"] == str(tmp_path / "coarse_sweep")
+    assert (tmp_path / "law_comparison" / "law_against_joints.png").stat().st_size > 30_000

@@ -318,7 +318,8 @@ def _parameter_studies(fmu_path, out: pathlib.Path, *, vehicle: Vehicle, steerin
         "## Parameter studies: the speed-dependent steer-by-wire law",
         "",
         f"The same question asked of the ratio law (`sbw.ratioLaw` 1 on the preset `sbw-speed`): a coarse sweep over "
-        f"{', '.join(f'{space.axis(k).label} {{{v[0]:g}, {v[1]:g}}}' for k, v in SBW_SPEED_LAW_COARSE.items())} "
+        + ", ".join(f"{space.axis(k).label} {{{', '.join(f'{x:g}' for x in v)}}}" for k, v in SBW_SPEED_LAW_COARSE.items())
+        + " "
         f"(m/s for the speeds; {law_run['points']} designs with the baseline and the lines through it, "
         f"{law_run['computed']} computed, {law_run['wall_time_s']:.1f} s on {law_run['executor']['kind']}), then the "
         f"comparison ({wallclock.perf_counter() - law_started - law_sweep_wall:.1f} s, presets "
@@ -329,8 +330,8 @@ def _parameter_studies(fmu_path, out: pathlib.Path, *, vehicle: Vehicle, steerin
         f"(Pareto set: {law_rec['pareto_count']} of {law_rec['designs_considered']} designs; the baseline "
         f"{'is' if law_rec['original_in_pareto_set'] else 'is not'} in it);",
         f"- yaw-rate gain against release magnitude ratio over the law's grid: r = "
-        f"{law['correlation']['yaw_rate_gain_vs_magnitude_ratio']:.3f} (over the joints' grid above: "
-        f"{cor['yaw_rate_gain_vs_magnitude_ratio']:.3f});",
+        f"{format_number(law['correlation']['yaw_rate_gain_vs_magnitude_ratio'], 3)} (over the joints' grid above: "
+        f"{format_number(cor['yaw_rate_gain_vs_magnitude_ratio'], 3)});",
         "- parameters that trade the weighted indices off by themselves: "
         + (", ".join(trading) if trading else "none") + ".",
         "",
