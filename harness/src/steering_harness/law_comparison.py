@@ -51,7 +51,7 @@ from . import parameter_plots
 from . import theory as th
 from .design_spaces import JOINTS, SBW_SPEED_LAW, space_of
 from .findings import LABELS, STUDY_INDICES
-from .fmu import SteeringModel, default_fmu_path, read_steering_constants
+from .fmu import SteeringModel, read_steering_constants
 from .output import format_number, json_ready
 from .sweeps import CACHE_FORMAT, PointCache, load_results, open_executor, task_key
 from .units import to_display, to_kmh
@@ -193,7 +193,10 @@ def compare(law_dir, joint_dir, out, *, fmu_path=None, presets: Sequence[str] = 
     law_findings = json.loads((pathlib.Path(law_dir) / "findings.json").read_text())
     joint_findings = json.loads((pathlib.Path(joint_dir) / "findings.json").read_text())
     fmu_path = pathlib.Path(law["description"]["fmu"]) if fmu_path is None else pathlib.Path(fmu_path)
-    model = SteeringModel(fmu_path if fmu_path.exists() else default_fmu_path())
+    model = SteeringModel(fmu_path)
+    if fmu_fingerprint(model.path) != law["description"]["fingerprint"]:
+        raise ValueError(f"fmu_path = '{fmu_path}' is not the FMU the sweeps ran (its fingerprint differs): the "
+                         "presets run here must use the sweeps' FMU")
     out = pathlib.Path(out)
     out.mkdir(parents=True, exist_ok=True)
     vehicle = Vehicle(**law["description"]["vehicle"])
