@@ -10,7 +10,9 @@ design space (:mod:`steering_harness.design_spaces`, named in the results):
    gain map with the release magnitude-ratio map, and of every pair of the study's indices.
 3. Which parameter moves which index: the range over each axis of the index averaged over
    the others (main effects, in % of the mean) and what is left (interaction); for the
-   joints also how much each index swings over the initial angle at each phase angle.
+   joints also how much each index swings over the initial angle at each phase angle; for
+   another space which way each parameter moves each index with the others held, and whether
+   a parameter by itself trades the weighted indices off (:func:`directions`).
 4. Best and worst design of each index, in the direction of :mod:`steering_harness.pareto`.
 5. The Pareto set of the designs over the weighted indices and the recommended design under
    the weights, with each index's improvement over the reference design (the joints'
@@ -177,6 +179,78 @@ def main_effects(table: SweepTable, indices: Sequence[str] = STUDY_INDICES) -> d
     return out
 
 
+STEADY_SHARE = 0.9
+"""A parameter moves an index one way when at least this share of its neighbour pairs agree."""
+
+SMALL_PERCENT = 0.1
+"""A parameter that moves an index by less than this (% of the grid mean, every pair) barely moves it."""
+
+
+def directions(table: SweepTable, chosen: Sequence[Objective]) -> dict:
+    """Which way each parameter moves each index, the others held: over every pair of grid designs
+    that differ in that parameter only, by one grid step, both run.
+
+    Per axis and index: the mean change per step summed over the steps (the change from the
+    axis's lowest to its highest value, others held, in % of the grid mean), the share of pairs
+    in which the index rises, a verdict (``rises``, ``falls``: at least :data:`STEADY_SHARE`
+    of the pairs agree; ``does not move``: no pair differs by 1e-6 % of the mean; ``barely
+    moves``: none by :data:`SMALL_PERCENT`; else ``either way``; ``not swept``: the axis has one
+    value), and what that does under the objective
+    (``improves``, ``worsens``, ``mixed``, ``none``). Per axis the
+    weighted indices it improves and those it worsens: a parameter that improves some and
+    worsens others trades them off by itself, as the joints' phase and initial angle trade the
+    yaw-rate gain against the release magnitude ratio. Unlike main effects this is not biased
+    by a constraint that removes part of the grid (the law's ``speedLow < speedHigh``)."""
+    axes = table.space.axes
+    weighted = {o.index: o for o in chosen}
+    out: dict = {"by_axis": {}, "steady_share": STEADY_SHARE}
+    for k, axis in enumerate(axes):
+        values = table.values[k]
+        per_index = {}
+        for index, o in weighted.items():
+            z = table.grid(index)
+            mean = float(np.nanmean(z))
+            steps, rising, pairs, largest = [], 0, 0, 0.0
+            for j in range(len(values) - 1):
+                a = np.take(z, j, axis=k)
+                b = np.take(z, j + 1, axis=k)
+                ok = np.isfinite(a) & np.isfinite(b)
+                if ok.any():
+                    steps.append(float(np.mean(b[ok] - a[ok])))
+                    rising += int(np.sum(b[ok] > a[ok]))
+                    pairs += int(ok.sum())
+                    largest = max(largest, float(np.max(np.abs(b[ok] - a[ok]))))
+            scale = 100.0 / abs(mean) if mean else math.nan
+            change = sum(steps) * scale if steps else math.nan
+            share = rising / pairs if pairs else math.nan
+            if not pairs:
+                verdict = "not swept"
+            elif largest * scale < 1e-6:
+                verdict = "does not move"
+            elif largest * scale < SMALL_PERCENT:
+                verdict = "barely moves"
+            elif share >= STEADY_SHARE:
+                verdict = "rises"
+            elif share <= 1.0 - STEADY_SHARE:
+                verdict = "falls"
+            else:
+                verdict = "either way"
+            if verdict in ("rises", "falls") and o.direction != "target":
+                better = (verdict == "rises") == (o.direction == "higher")
+                effect = "improves" if better else "worsens"
+            else:
+                effect = "none" if verdict in ("does not move", "barely moves", "not swept") else "mixed"
+            per_index[index] = {"change_percent": change, "rising_share": share, "pairs": pairs,
+                                "verdict": verdict, "effect": effect}
+        improves = [i for i, e in per_index.items() if e["effect"] == "improves" and weighted[i].weight > 0]
+        worsens = [i for i, e in per_index.items() if e["effect"] == "worsens" and weighted[i].weight > 0]
+        out["by_axis"][axis.key] = {"label": axis.label, "values": list(values), "indices": per_index,
+                                    "improves": improves, "worsens": worsens,
+                                    "trades_off": bool(improves and worsens)}
+    out["trading_axes"] = [a.key for a in axes if out["by_axis"][a.key]["trades_off"]]
+    return out
+
+
 def swing(table: SweepTable, chosen: Sequence[Objective]) -> dict:
     """How much each index swings over the initial angle at each phase angle (% of the grid mean), and
     where its best initial angle sits at each phase angle: the study's "phase sets how much, initial
@@ -287,6 +361,22 @@ def recommendation(table: SweepTable, chosen: Sequence[Objective]) -> dict:
     }
 
 
+def grid_edges(table: SweepTable, design) -> dict[str, str]:
+    """The non-periodic axes (of two values or more) on which ``design`` sits at the grid's lowest or
+    highest value: by axis key, ``lowest`` or ``highest``. A recommendation there is bounded by
+    the grid, not by the indices: the optimum may lie beyond it."""
+    edges = {}
+    for k, axis in enumerate(table.space.axes):
+        values = table.values[k]
+        if axis.period is not None or len(values) < 2:
+            continue
+        if design[k] <= min(values):
+            edges[axis.key] = "lowest"
+        elif design[k] >= max(values):
+            edges[axis.key] = "highest"
+    return edges
+
+
 def is_joints(space: DesignSpace) -> bool:
     """The joints' space, whose own findings (the swing over the initial angle, the shaft ratio) apply."""
     return space.name == JOINTS.name
@@ -316,6 +406,9 @@ def analyse(results: Mapping, chosen: Sequence[Objective] | None = None, space: 
     if joints:
         findings["swing"] = swing(table, [o for o in chosen if o.index in STUDY_INDICES] or chosen)
     findings["main_effects"] = main_effects(table)
+    if not joints:
+        findings["directions"] = directions(table, chosen)
+        rec["at_grid_edge"] = grid_edges(table, table.space.from_dict(rec["recommended"]))
     findings["best_and_worst"] = best_and_worst(table, chosen)
     findings["recommendation"] = rec
     return findings
@@ -496,6 +589,7 @@ def _markdown_header(findings: Mapping, space: DesignSpace) -> list[str]:
         f"{format_number(run['mean_point_wall_time_s'], 3)} s per point, "
         f"{format_number(run['manoeuvres_per_second_per_worker'], 3)} manoeuvres per second per worker. "
         f"Designs are written {space.notation}.",
+        *(["", f"**What these indices can say here.** {space.note}"] if space.note else []),
         "",
         "## The study's indices over the space",
     ]
@@ -507,9 +601,12 @@ def _markdown_correlation(findings: Mapping, space: DesignSpace = JOINTS) -> lis
     lines: list[str] = []
     r = cor["yaw_rate_gain_vs_magnitude_ratio"]
     along = cor.get("yaw_rate_gain_vs_magnitude_ratio_along_fixed_phase")
+    headline = ("**The yaw-rate gain and the release magnitude ratio run opposite.**" if is_joints(space) else
+                "**Do the yaw-rate gain and the release magnitude ratio run opposite here, as over the joints' "
+                "angles?**")
     lines += [
         "",
-        f"**The yaw-rate gain and the release magnitude ratio run opposite.** Correlation coefficient of their maps "
+        f"{headline} Correlation coefficient of their maps "
         f"over the grid: r = {format_number(r, 3)}"
         + (" (they do run opposite" if r is not None and r < 0 else " (they do not run opposite here")
         + (f"; along every line of fixed phase angle r lies between {format_number(along['min'], 3)} and {format_number(along['max'], 3)}: "
@@ -582,6 +679,75 @@ def _markdown_main_effects(findings: Mapping, space: DesignSpace) -> list[str]:
     return lines
 
 
+def _markdown_directions(findings: Mapping, space: DesignSpace) -> list[str]:
+    """Which way each parameter moves each index, and which parameters trade indices off by themselves."""
+    d = findings["directions"]
+    by_axis = d["by_axis"]
+    indices = list(next(iter(by_axis.values()))["indices"]) if by_axis else []
+    lines = [
+        "",
+        "**How each parameter moves each index, the others held.** Over every pair of grid designs one step apart in "
+        "that parameter and equal in the others: the change from its lowest to its highest grid value (the mean change "
+        "per step, summed; % of the grid mean), in how many of the pairs the index rises, and whether that is better "
+        f"(a direction counts when at least {100 * d['steady_share']:.0f} % of the pairs agree; an index no pair moves by "
+        f"{SMALL_PERCENT:g} % of its mean is barely moved):",
+        "",
+        "| index | better | " + " | ".join(a.label for a in space.axes) + " |",
+        "|---|---" + "|---" * len(space.axes) + "|",
+    ]
+    directions_of = findings["recommendation"]["directions"]
+    for index in indices:
+        cells = []
+        for a in space.axes:
+            e = by_axis[a.key]["indices"][index]
+            if e["pairs"] == 0:
+                cells.append("-")
+                continue
+            agree = round(e["rising_share"] * e["pairs"])
+            cells.append(f"{format_number(e['change_percent'], 3)} %: {e['verdict']} ({agree} of {e['pairs']} pairs rise)"
+                         + ("" if e["effect"] in ("none", "mixed") else f", {e['effect']}"))
+        lines.append(f"| {_label(index)} | {directions_of.get(index, '')} | " + " | ".join(cells) + " |")
+    lines += ["", "Raising each parameter, in the weighted indices:", ""]
+    for a in space.axes:
+        e = by_axis[a.key]
+        better = ", ".join(_label(i) for i in e["improves"]) or "none"
+        worse = ", ".join(_label(i) for i in e["worsens"]) or "none"
+        if e["trades_off"]:
+            verdict = " It trades them off by itself."
+        elif e["improves"] or e["worsens"]:
+            verdict = " It does not trade them off: every weighted index it moves steadily, it moves the same way."
+        else:
+            verdict = (" It moves no weighted index the same way across the grid: which way depends on the other "
+                       "parameters (the interaction above).")
+        lines.append(f"- {a.label} up ({', '.join(f'{v:g}' for v in e['values'])}"
+                     f"{'' if a.unit == '1' else ' ' + a.unit}): improves {better}; worsens {worse}.{verdict}")
+    trading = [space.axis(k).label for k in d["trading_axes"]]
+    if len(trading) == len(space.axes):
+        verdict = "Every parameter trades indices off by itself: none improves every weighted index at once."
+    elif trading:
+        verdict = (f"The {' and the '.join(trading)} trade{'s' if len(trading) == 1 else ''} indices off by "
+                   f"{'itself' if len(trading) == 1 else 'themselves'}; the others move every weighted index they move "
+                   "the same way (or none steadily).")
+    else:
+        verdict = "No parameter trades indices off by itself."
+    lines += ["", verdict]
+    r = findings["correlation"]["yaw_rate_gain_vs_magnitude_ratio"]
+    pair = next((c for c in findings["recommendation"]["cost_correlations"]
+                 if {c["a"], c["b"]} == {YAW_GAIN, MAGNITUDE_RATIO}), None)
+    if pair is not None and r is not None and math.isfinite(r):
+        together = pair["cost_correlation"] < 0.0
+        lines += ["", f"The study's pair here: the yaw-rate gain and the release magnitude ratio correlate at r = "
+                  f"{format_number(r, 3)} over the grid, so under these directions a more responsive design is "
+                  + ("a less calm one after release (cost correlation "
+                     if together else "also a calmer one after release (cost correlation ")
+                  + f"{format_number(pair['cost_correlation'], 2)}): "
+                  + ("this space trades them off, where over the joints' phase and initial angle they run opposite "
+                     "in value (the study's finding), a more responsive design there also a calmer one."
+                     if together else "this space does not trade them off, as over the joints' phase and initial angle, "
+                     "where they run opposite in value too (the study's finding).")]
+    return lines
+
+
 def _markdown_best_and_worst(findings: Mapping, space: DesignSpace = JOINTS) -> list[str]:
     """Best and worst design of each index, and why the directions."""
     bw = findings["best_and_worst"]
@@ -645,6 +811,20 @@ def _markdown_recommendation(findings: Mapping, space: DesignSpace = JOINTS) -> 
                      f"{format_number(shown(rec['original']['values'][index]), 5)} | "
                      f"{format_number(shown(rec['recommended']['values'][index]), 5)} | "
                      f"{format_number(rec['improvement_percent'][index], 3)} % |")
+    flat = [i for i in active if findings["main_effects"].get(i, {}).get("total_range_percent", math.inf) < SMALL_PERCENT]
+    if flat:
+        lines += ["", "The space barely moves " + ", ".join(
+            f"the {_label(i)} (range {format_number(findings['main_effects'][i]['total_range_percent'], 2)} % of its mean)"
+            for i in flat) + f", below {SMALL_PERCENT:g} %; scaled to [0, 1] it still weighs as much as the others, so "
+            "differences nobody would feel take part in the choice: `recommend --weight "
+            + " --weight ".join(f"{i.split('.', 1)[1]}=0" for i in flat) + f"` leaves {'it' if len(flat) == 1 else 'them'} out."]
+    edges = rec.get("at_grid_edge")
+    if edges:
+        lines += ["", "It sits at the edge of the grid in " + ", ".join(
+            f"the {space.axis(k).label} (the {where} value swept)" for k, where in edges.items())
+            + ": there the grid bounds the recommendation, not the indices, and a wider grid may move it further."]
+    elif edges is not None:
+        lines += ["", "It lies inside the grid in every parameter: the indices, not the grid's ends, bound it."]
     if "ratio" in rec:
         ro, rr = rec["ratio"]["original"], rec["ratio"]["recommended"]
         lines += ["", f"What the recommended design does to the shaft ratio (closed form of DESIGN.md 2.1): it fluctuates by "
@@ -674,7 +854,7 @@ def markdown(findings: Mapping, figures: Mapping[str, str] | None = None, space:
         lines = _markdown_period(findings) + _markdown_correlation(findings, space) + _markdown_swing(findings)
     else:
         lines = _markdown_header(findings, space) + _markdown_correlation(findings, space)
-        lines += _markdown_main_effects(findings, space)
+        lines += _markdown_main_effects(findings, space) + _markdown_directions(findings, space)
     lines += _markdown_best_and_worst(findings, space) + _markdown_recommendation(findings, space)
     if figures:
         lines += ["## Figures", ""]
