@@ -116,11 +116,20 @@ def test_the_law_s_findings_say_how_each_parameter_moves_each_index(law_sweep):
     directions = findings["directions"]["by_axis"]
     assert set(directions) == {"ratio_low", "ratio_high", "speed_low", "speed_high"}
     gain_high = directions["ratio_high"]["indices"][YAW_GAIN]
-    assert gain_high["verdict"] == "falls" and gain_high["effect"] == "worsens" and gain_high["rising_share"] == 0.0
+    assert gain_high["verdict"] == "falls" and gain_high["rising_share"] == 0.0
     assert gain_high["pairs"] == 4 and gain_high["change_percent"] < -10.0
+    # Better is nearest the space's target, 0.33 1/s (a law can make the car as quick as it
+    # likes): from 12 to 14 every pair's gain comes down toward it, so raising ratioHigh improves.
+    target = SBW_SPEED_LAW.default_objectives()[0]
+    assert target.index == YAW_GAIN and target.direction == "target" and target.target == 0.33
+    rows = _by_design(results)
+    pairs = [(rows[k]["indices"][YAW_GAIN], rows[(k[0], 14.0, k[2], k[3])]["indices"][YAW_GAIN])
+             for k in rows if k[1] == 12.0 and (k[0], 14.0, k[2], k[3]) in rows]
+    assert len(pairs) == 4 and all(abs(slow - 0.33) < abs(quick - 0.33) for quick, slow in pairs)
+    assert gain_high["effect"] == "improves"
     assert directions["ratio_low"]["indices"][YAW_GAIN]["verdict"] == "does not move"
     assert directions["speed_high"]["indices"][YAW_GAIN]["verdict"] == "not swept"  # one value
-    assert YAW_GAIN in directions["ratio_high"]["worsens"]
+    assert YAW_GAIN in directions["ratio_high"]["improves"]
     text = (out / "findings.md").read_text()
     for absent in ("repeats every 180 deg", "phase angle sets how much", "shaft ratio"):
         assert absent not in text, absent

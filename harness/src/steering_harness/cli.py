@@ -30,7 +30,7 @@ from . import plots
 from . import theory as th
 from .by_wire import clutch_closure
 from .boost_maps import write_preset_maps
-from .design_spaces import DEFAULT_SPACE, SPACES, JOINTS, space_named
+from .design_spaces import DEFAULT_SPACE, SPACES, JOINTS, space_named, space_of
 from .findings import LABELS, SweepTable, recommendation, write_findings
 from .feel import FEEL_PRESETS, feel_figures, feel_figures_markdown
 from .fmu import FmuError, SteeringModel, default_fmu_path, read_steering_constants
@@ -312,7 +312,7 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _weighing(args, known: list[str]):
+def _weighing(args, known: list[str], space):
     weights = _key_values(args.weight, "--weight")
     directions = {}
     for item in args.direction or []:
@@ -320,12 +320,12 @@ def _weighing(args, known: list[str]):
         if not sep:
             raise ValueError(f"--direction '{item}' is refused: write INDEX=higher|lower|target:VALUE")
         directions[name.strip()] = value
-    return objectives(weights, directions, known=known)
+    return objectives(weights, directions, known=known, defaults=space.default_objectives())
 
 
 def _recommend(args) -> int:
     results = load_results(args.sweep)
-    chosen = _weighing(args, list(results["indices"]))
+    chosen = _weighing(args, list(results["indices"]), space_of(results))
     if args.write:
         write_findings(results, args.sweep, objectives=chosen, progress=False)
     table = SweepTable(results)  # the space the results name (none: the joints')
@@ -373,7 +373,7 @@ def _sweep(args, fmu, params, vehicle: Vehicle, progress: bool) -> int:
             if value is not None:
                 raise ValueError(f"{option} is refused with --space {space.name}: it sets the joints' grid; "
                                  "give --values PARAMETER=V1,V2,...")
-    chosen = _weighing(args, list(_sweep_index_names()))
+    chosen = _weighing(args, list(_sweep_index_names()), space)
     step = None if args.step is None else args.step * DEG
     findings = sweep(fmu, space=space, out=args.out, step=step, grid=_grid_values(args, space),
                      phase_angles=_radians(args.phase_angles), initial_angles=_radians(args.initial_angles),

@@ -38,6 +38,7 @@ import re
 from dataclasses import dataclass, field
 from typing import Iterable, Mapping, Sequence
 
+from . import pareto
 from .fmu import SteeringModel
 from .ratio_study import ORIGINAL_DESIGN
 from .units import DEG
@@ -214,6 +215,9 @@ class DesignSpace:
     """What an FMU must have to run the space, for the refusal's message (e.g. steer-by-wire)."""
     note: str = ""
     """What the indices can and cannot say over this space: the findings print it under their header."""
+    objectives: tuple[pareto.Objective, ...] = ()
+    """The space's own default objectives, each replacing the study's of its index
+    (:data:`~steering_harness.pareto.DEFAULT_OBJECTIVES`); empty: the study's."""
 
     def __post_init__(self) -> None:
         keys = [a.key for a in self.axes]
@@ -232,6 +236,14 @@ class DesignSpace:
             raise ValueError(f"space {self.name}: a map needs two axes (a space of one axis draws lines only)")
 
     # --- keys and designs ---------------------------------------------------------------------------
+
+    def default_objectives(self) -> tuple[pareto.Objective, ...]:
+        """The study's default objectives with this space's own in place of theirs."""
+        own = {o.index: o for o in self.objectives}
+        unknown = set(own) - {o.index for o in pareto.DEFAULT_OBJECTIVES}
+        if unknown:
+            raise ValueError(f"space {self.name}: objectives for {', '.join(sorted(unknown))}, which the study does not weigh")
+        return tuple(own.get(o.index, o) for o in pareto.DEFAULT_OBJECTIVES)
 
     @property
     def parameters(self) -> tuple[str, ...]:
@@ -550,6 +562,9 @@ RACK_RATIO = DesignSpace(
 ratio varies, which the constraint keeps out of the grid. Baseline: the preset's blend (its
 start values, 20 and 50 mm: beyond the manoeuvres' rack travel, so in effect a constant ratio)."""
 
+SBW_YAW_RATE_GAIN_TARGET = 0.33
+"""The law sweep's yaw-rate gain target, 1/s: `sbw.yawRateGain`'s default (DESIGN.md 11)."""
+
 SBW_SPEED_LAW = DesignSpace(
     name="sbw-speed-law",
     title="The speed-dependent steer-by-wire ratio law",
@@ -579,6 +594,16 @@ SBW_SPEED_LAW = DesignSpace(
          "with speed raises it, one that falls lowers it). The recommendation is what these three manoeuvres "
          "reward under the weights, not a law for every speed; `law-comparison` draws each law's ratio over "
          "speed with the manoeuvres' speeds marked.",
+    objectives=(
+        pareto.Objective("swept_sine.yaw_rate_gain", "target", 1.0, SBW_YAW_RATE_GAIN_TARGET,
+                         reason="a law can make the car as quick as it likes (the gain goes as one over the "
+                                "ratio), so 'higher is better' only finds the grid's lowest ratio: aim instead at "
+                                "the constant yaw-rate gain of DESIGN.md 11's law 2 (`sbw.yawRateGain`, the "
+                                "sbw-yaw-gain preset), 0.33 1/s"),
+        pareto.Objective("swept_sine.lateral_acceleration_delay", "lower", 0.0,
+                         reason="weight 0 here: the law moves it by about 0.02 % over the grid (the rack position "
+                                "loop's lag sets it), so weighing it would weigh noise"),
+    ),
 )
 """The study's question asked of the law (issue 17): 4 x 4 x 4 x 4 values less the 48 designs
 whose blend does not start below where it ends (208 designs), the baseline preset sbw-speed and

@@ -196,7 +196,8 @@ def directions(table: SweepTable, chosen: Sequence[Objective]) -> dict:
     of the pairs agree; ``does not move``: no pair differs by 1e-6 % of the mean; ``barely
     moves``: none by :data:`SMALL_PERCENT`; else ``either way``; ``not swept``: the axis has one
     value), and what that does under the objective
-    (``improves``, ``worsens``, ``mixed``, ``none``). Per axis the
+    (``improves``, ``worsens``, ``mixed``, ``none``; for a target: whether the pairs come nearer
+    to it, as many of them as a verdict needs). Per axis the
     weighted indices it improves and those it worsens: a parameter that improves some and
     worsens others trades them off by itself, as the joints' phase and initial angle trade the
     yaw-rate gain against the release magnitude ratio. Unlike main effects this is not biased
@@ -210,7 +211,7 @@ def directions(table: SweepTable, chosen: Sequence[Objective]) -> dict:
         for index, o in weighted.items():
             z = table.grid(index)
             mean = float(np.nanmean(z))
-            steps, rising, pairs, largest = [], 0, 0, 0.0
+            steps, rising, pairs, largest, nearer = [], 0, 0, 0.0, 0
             for j in range(len(values) - 1):
                 a = np.take(z, j, axis=k)
                 b = np.take(z, j + 1, axis=k)
@@ -220,6 +221,8 @@ def directions(table: SweepTable, chosen: Sequence[Objective]) -> dict:
                     rising += int(np.sum(b[ok] > a[ok]))
                     pairs += int(ok.sum())
                     largest = max(largest, float(np.max(np.abs(b[ok] - a[ok]))))
+                    if o.direction == "target":
+                        nearer += int(np.sum(np.abs(b[ok] - o.target) < np.abs(a[ok] - o.target)))
             scale = 100.0 / abs(mean) if mean else math.nan
             change = sum(steps) * scale if steps else math.nan
             share = rising / pairs if pairs else math.nan
@@ -238,6 +241,11 @@ def directions(table: SweepTable, chosen: Sequence[Objective]) -> dict:
             if verdict in ("rises", "falls") and o.direction != "target":
                 better = (verdict == "rises") == (o.direction == "higher")
                 effect = "improves" if better else "worsens"
+            elif verdict in ("rises", "falls", "either way") and o.direction == "target":
+                # Toward the target or away from it, pair by pair, as steady as a verdict.
+                toward = nearer / pairs
+                effect = ("improves" if toward >= STEADY_SHARE else "worsens" if toward <= 1.0 - STEADY_SHARE
+                          else "mixed")
             else:
                 effect = "none" if verdict in ("does not move", "barely moves", "not swept") else "mixed"
             per_index[index] = {"change_percent": change, "rising_share": share, "pairs": pairs,
@@ -389,7 +397,7 @@ def analyse(results: Mapping, chosen: Sequence[Objective] | None = None, space: 
     space, the joints' own findings only for the joints."""
     table = SweepTable(results, space)
     known = list(results["indices"])
-    chosen = list(chosen) if chosen is not None else pareto.objectives(known=known)
+    chosen = list(chosen) if chosen is not None else pareto.objectives(known=known, defaults=table.space.default_objectives())
     rec = recommendation(table, chosen)
     correlation = correlations(table)
     joints = is_joints(table.space)
@@ -495,7 +503,8 @@ def write_findings(results: Mapping, out, *, objectives: Sequence[Objective] | N
     out.mkdir(parents=True, exist_ok=True)
     table = SweepTable(results, space)
     space = table.space
-    chosen = list(objectives) if objectives is not None else pareto.objectives(known=list(results["indices"]))
+    chosen = (list(objectives) if objectives is not None
+              else pareto.objectives(known=list(results["indices"]), defaults=space.default_objectives()))
     findings = analyse(results, chosen, space)
     rec = findings["recommendation"]
     if progress:

@@ -96,12 +96,18 @@ def manoeuvre_speeds(settings: Mapping[str, Mapping]) -> dict[str, float]:
             "circle from": low, "circle to": high}
 
 
-def _improvement(change_percent: float, direction: str) -> float:
-    """A change in % as an improvement (positive = better) under ``direction``'s wording."""
+def _improvement(value: float, reference: float, direction: str) -> float:
+    """How much better ``value`` is than ``reference`` in % (positive = better) under
+    ``direction``'s wording (the objectives' own: higher, lower, closest to TARGET; for a target
+    the distance to it shrinking, in % of the target)."""
+    if direction.startswith("closest to "):
+        target = float(direction.removeprefix("closest to "))
+        return 100.0 * (abs(reference - target) - abs(value - target)) / abs(target) if target else math.nan
+    change = 100.0 * (value - reference) / abs(reference) if reference else math.nan
     if direction.startswith("higher"):
-        return change_percent
+        return change
     if direction.startswith("lower"):
-        return -change_percent
+        return -change
     return math.nan
 
 
@@ -254,7 +260,8 @@ def compare(law_dir, joint_dir, out, *, fmu_path=None, presets: Sequence[str] = 
     for row in rows:
         row["change_percent"] = {i: 100.0 * (row["indices"][i] - reference["indices"][i]) / abs(reference["indices"][i])
                                  if reference["indices"][i] else math.nan for i in STUDY_INDICES}
-        row["improvement_percent"] = {i: _improvement(row["change_percent"][i], directions[i]) for i in STUDY_INDICES}
+        row["improvement_percent"] = {i: _improvement(row["indices"][i], reference["indices"][i], directions[i])
+                                      for i in STUDY_INDICES}
     comparison = {
         "generated": datetime.datetime.now().isoformat(timespec="seconds"),
         "law_sweep": str(law_dir), "joint_sweep": str(joint_dir),
