@@ -12,6 +12,8 @@
 //! - `get`: the same, then fmi2GetReal of the two wheel angles,
 //! - `featured`: `step` with every steering-feel feature on (column assist with the
 //!   column-EPS preset's boost map, frictions, a variable-ratio rack, the whole actuator),
+//! - `by-wire`: `step` in steer-by-wire as benches/do_step.rs times it (the speed-dependent
+//!   law at 80 km/h, the column cut: rack loop, rack motor, feel, hand-wheel motor),
 //! - `all`: `step`, then fmi2GetReal of every Real output.
 //!
 //! Instructions per step are the difference of two runs' totals over their difference in
@@ -104,6 +106,11 @@ fn main() {
                 let map = featured::featured_map();
                 assert_eq!(set_string(c, &vr(featured::FEATURED_MAP_VARIABLE), 1, &map.as_ptr()), fmi2Status_fmi2OK);
             }
+        }
+        if mode == "by-wire" {
+            assert_eq!(set_integer(c, &vr("steering.architecture"), 1, &1), fmi2Status_fmi2OK);
+            assert_eq!(set_integer(c, &vr("sbw.ratioLaw"), 1, &1), fmi2Status_fmi2OK);
+            assert_eq!(set_real(c, &vr("vehicle.speed"), 1, &(80.0 / 3.6)), fmi2Status_fmi2OK);
         }
         assert_eq!(exit(c), fmi2Status_fmi2OK);
         let (angle_vr, wheels) = (vr("driver.steeringWheelAngle"), [vr("wheel.angleLeft"), vr("wheel.angleRight")]);

@@ -49,9 +49,6 @@ use super::rack::{RackBalance, RackTerms};
 use super::state::Full;
 use super::system::{motor_of, SteeringSystem};
 
-/// Newton iterations for the joints' inverse.
-const INVERSE_ITERATIONS: usize = 60;
-
 /// The steer-by-wire parts of a system with `steering.architecture` 1.
 #[derive(Debug, Clone, PartialEq)]
 pub(in crate::model) struct ByWire {
@@ -263,82 +260,6 @@ impl SteeringSystem {
         }
     }
 
-    /// The joints' input angle that puts the output shaft at `theta_o` (the chain's inverse,
-    /// Newton on the exact kinematics), rad.
-    pub fn joint_input_angle(&self, output_angle: f64) -> f64 {
-        let mut theta = output_angle;
-        for _ in 0..INVERSE_ITERATIONS {
-            let kin = self.cardan.drive_kinematics(theta);
-            let step = (output_angle - kin.output_angle) / kin.ratio;
-            theta += step;
-            if !(step.abs() > 1e-15 * theta.abs().max(1.0)) {
-                break;
-            }
-        }
-        theta
-    }
-
-    /// The joints carried by the rack at `s`: the output shaft at the pinion's angle, the
-    /// input at the chain's inverse of it. Exact in dual numbers (a Newton step in `T` from
-    /// the converged `f64` inverse).
-    #[inline]
-    pub(in crate::model) fn joints_on_rack<T: Real>(&self, rack_position: T) -> (T, CardanKinematics<T>) {
-        let output = self.gear.pinion_angle(rack_position);
-        let theta0 = self.joint_input_angle(output.re());
-        let at = self.cardan.kinematics(T::from(theta0));
-        let theta = T::from(theta0) + (output - at.output_angle) / at.ratio;
-        (theta, self.cardan.kinematics(theta))
-    }
-
-    /// The road-wheel command under `clutch`: the law's at the re-based steering-wheel angle,
-    /// or the host's (with the law's gear for the feel), through the linkage's exact inverse
-    /// (Newton started from the rack's position `s`, where the command mostly is).
-    #[inline]
-    fn command<T: Real>(&self, sbw: &ByWire, theta_sw: T, loads: &LoadValues<T>, clutch: &Clutch, rack_position: f64) -> RackCommand<T> {
-        let theta = theta_sw - clutch.rebase;
-        let speed = loads.vehicle_speed;
-        let wheel = if sbw.external_command { loads.road_wheel_angle_external } else { sbw.law.road_wheel_angle(theta, speed) };
-        let position = self.linkage.rack_position_for_mean_angle_from(wheel, Some(rack_position));
-        // As steer_by_wire::rack_command, with the warm start: the law's gear over the
-        // linkage's, zero where the travel's clamp holds the rack.
-        let gear = if position.re().abs() >= self.linkage.travel() { T::from(0.0) } else { sbw.law.slope(theta, speed) / self.linkage.rates(position).ratio() };
-        RackCommand { road_wheel_angle: wheel, rack_position: position, gear }
-    }
-
-    /// [`Self::command`] for stepping (`f64`): the linkage's inverse by Newton on the
-    /// tabulated wheel angles and rack terms (the same tables the step and the outputs use,
-    /// to 1e-14), started from the rack's position; exact where there is no table.
-    #[inline]
-    pub(super) fn stepping_command(&self, theta_sw: f64, loads: &LoadValues<f64>, clutch: &Clutch, rack_position: f64) -> RackCommand<f64> {
-        let Some(sbw) = &self.by_wire else { unreachable!("steer-by-wire only") };
-        let tables = self.tables.0.as_ref().map(|t| &t.rack);
-        let (Some(wheels), Some(terms)) = (tables.and_then(|t| t.wheels.as_ref()), tables.and_then(|t| t.terms.as_ref())) else {
-            return self.command(sbw, theta_sw, loads, clutch, rack_position);
-        };
-        let theta = theta_sw - clutch.rebase;
-        let speed = loads.vehicle_speed;
-        let wheel = if sbw.external_command { loads.road_wheel_angle_external } else { sbw.law.road_wheel_angle(theta, speed) };
-        let (low, high) = self.linkage.mean_angle_range();
-        let travel = self.linkage.travel();
-        if wheel <= low || wheel >= high {
-            return RackCommand { road_wheel_angle: wheel, rack_position: if wheel <= low { -travel } else { travel }, gear: 0.0 };
-        }
-        let mut s = rack_position.clamp(-travel, travel);
-        let mut rate = 0.0;
-        for _ in 0..INVERSE_ITERATIONS {
-            let (Some([left, right]), Some(t)) = (wheels.at(s), terms.at(s)) else {
-                return self.command(sbw, theta_sw, loads, clutch, rack_position);
-            };
-            rate = 0.5 * (t[0] + t[1]);
-            let step = (wheel - 0.5 * (left + right)) / rate;
-            s = (s + step).clamp(-travel, travel);
-            if !(step.abs() > 1e-15 * travel) {
-                break;
-            }
-        }
-        RackCommand { road_wheel_angle: wheel, rack_position: s, gear: sbw.law.slope(theta, speed) / rate }
-    }
-
     /// The rack loop's states in the full state `y`.
     #[inline]
     fn loop_state<T: Real>(y: &Full<T>) -> [T; RACK_LOOP_STATES] {
@@ -396,24 +317,6 @@ impl SteeringSystem {
                 friction_deflection: bristles.feel,
             })
             .total
-    }
-
-    /// The steering-wheel angle at which the law commands `wheel_angle` at speed `V` (Newton
-    /// on the law, odd and rising in the angle), rad.
-    fn law_inverse(law: &RatioLaw, wheel_angle: f64, speed: f64) -> f64 {
-        let mut theta = wheel_angle / law.slope(0.0, speed);
-        for _ in 0..INVERSE_ITERATIONS {
-            let slope = law.slope(theta, speed);
-            if !(slope > 0.0) {
-                break;
-            }
-            let step = (wheel_angle - law.road_wheel_angle(theta, speed)) / slope;
-            theta += step;
-            if !(step.abs() > 1e-15 * theta.abs().max(1.0)) {
-                break;
-            }
-        }
-        theta
     }
 
     /// The column's balance with the column cut or clutched (see the module's comment).

@@ -226,12 +226,17 @@ impl SteeringSystem {
         let offset = self.joint_offset(&clutch);
         let cut = self.is_cut(&clutch);
         let column = if self.assist.is_some() { slot::COLUMN_ANGLE } else { slot::WHEEL_ANGLE };
+        // With the column cut nothing reads the joints (the hand-wheel motor turns the lower
+        // column, the rack the pinion): no lookup.
+        let no_joints = CardanKinematics { intermediate_angle: 0.0, output_angle: 0.0, ratio: 0.0 };
+        // Steer-by-wire's command at the stage before, for the next (by_wire_command.rs).
+        let mut last_command = None;
         for k in 0..n {
             let t0 = k as f64 * h;
             let bristles = SubstepAnchors::of(self, &y, &self.driven_shaft_joints(y[column] - offset), moments, &clutch);
             y = rk4_step(&y, h, |tau, y| {
                 let t = t0 + tau;
-                let kin = self.shaft_at(y[column] - offset);
+                let kin = if cut { no_joints } else { self.shaft_at(y[column] - offset) };
                 let (driver, path_acceleration) = match drive {
                     Drive::Angle { acceleration, .. } => (None, acceleration),
                     Drive::Torque { torque, rate } => (Some(torque + rate * t), 0.0),
@@ -253,7 +258,7 @@ impl SteeringSystem {
                     feel_torque_external: moments.feel_torque_external + moments.feel_torque_external_rate * t,
                 };
                 // Steer-by-wire with the column cut: the rack command on the tables.
-                let command = if cut { Some(self.stepping_command(y[slot::WHEEL_ANGLE], &loads, &clutch, y[slot::RACK_POSITION])) } else { None };
+                let command = if cut { Some(self.stepping_command(y[slot::WHEEL_ANGLE], &loads, &clutch, y[slot::RACK_POSITION], &mut last_command)) } else { None };
                 let actions = Actions { driver, path_acceleration, moments: moments_now, external, speed, loads, clutch, command };
                 // At the substep's start the state is the anchors' own: the deflections are theirs.
                 let deflected = if tau == 0.0 {
