@@ -38,8 +38,9 @@ fn version_is_3_0() {
 }
 
 /// The same 1000 steps of 1 ms with an angle ramp through fmi2 and fmi3: every output at
-/// every communication point is the same double; with the defaults and with every feature
-/// on (the featured instance, its boost map set by fmi2SetString and fmi3SetString).
+/// every communication point is the same double; with the defaults, with every feature on
+/// (the featured instance, its boost map set by fmi2SetString and fmi3SetString) and in
+/// steer-by-wire (the column cut, and the clutch closed mid-run).
 #[test]
 fn co_simulation_matches_fmi2_bit_for_bit() {
     for variant in Variant::ALL {
@@ -62,6 +63,7 @@ fn co_simulation_matches_fmi2_bit_for_bit_as(variant: Variant) {
         three.assert_ok(three.set_vr(angle, value), "fmi3SetFloat64");
         two.step(H);
         // The same communication points as the FMI 2.0 host (a running sum of the steps).
+        three.close_the_clutch_when_due();
         let (status, (event, terminate, early, last)) = three.do_step(three.time, H);
         three.assert_ok(status, "fmi3DoStep");
         assert_eq!((event, terminate, early), (false, false, false));
@@ -77,6 +79,11 @@ fn co_simulation_matches_fmi2_bit_for_bit_as(variant: Variant) {
     assert_eq!((m2, m3), (1, 1));
     if variant.is_featured() {
         assert!(three.get("assist.torque").abs() > 0.5 && three.get("motor.speed") != 0.0, "the assist and its motor work");
+    }
+    match variant {
+        Variant::ByWire => assert!(three.get("rackMotor.torque") != 0.0 && three.get("sbw.roadWheelAngleCommand") > 0.01, "the rack loop steers"),
+        Variant::ByWireClutched => assert!(three.get("sbw.clutchOffset") != 0.0 && three.get("assist.torque") != 0.0, "clutched, the column assist works"),
+        _ => {}
     }
 }
 

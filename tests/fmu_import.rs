@@ -72,13 +72,14 @@ impl Fmu {
         self.start_as(name, mode, Variant::Defaults, integers, values)
     }
 
-    /// [`Self::start_with`] as `variant`: for the featured instance its values
-    /// (tests/common/featured.rs, the boost map by fmi2SetString) first, then the given ones.
+    /// [`Self::start_with`] as `variant`: for the featured instance and steer-by-wire its
+    /// values (tests/common/featured.rs, the boost map by fmi2SetString) first, then the
+    /// given ones; the clutched steer-by-wire variant closes its clutch in [`Sim::step`].
     fn start_as(&self, name: &str, mode: i32, variant: Variant, integers: &[(&str, i32)], values: &[(&str, f64)]) -> Sim<'_> {
         let mut instance = self.import.instantiate_cs(name, false, false).expect("fmi2Instantiate");
         Common::setup_experiment(&mut instance, None, 0.0, None).expect("fmi2SetupExperiment");
         Common::enter_initialization_mode(&mut instance).expect("fmi2EnterInitializationMode");
-        let mut sim = Sim { fmu: self, instance, time: 0.0, steps: 0 };
+        let mut sim = Sim { fmu: self, instance, time: 0.0, steps: 0, clutch_at: variant.clutch_time() };
         sim.set_mode(mode);
         if let Some(location) = variant.location() {
             let (_, assist_type, _) = featured::FEATURED_LOCATIONS[location];
@@ -87,6 +88,16 @@ impl Fmu {
                 sim.set(n, v);
             }
             let map = featured::featured_map_at(location);
+            Common::set_string(&mut sim.instance, &[self.vr(featured::FEATURED_MAP_VARIABLE)], &[map]).expect("fmi2SetString of the boost map");
+        }
+        if variant.is_by_wire() {
+            let (integers, reals, map) = featured::by_wire_values();
+            for (n, v) in integers {
+                Common::set_integer(&mut sim.instance, &[self.vr(n)], &[v]).unwrap_or_else(|e| panic!("set {n} = {v}: {e:?}"));
+            }
+            for (n, v) in reals {
+                sim.set(n, v);
+            }
             Common::set_string(&mut sim.instance, &[self.vr(featured::FEATURED_MAP_VARIABLE)], &[map]).expect("fmi2SetString of the boost map");
         }
         for &(n, v) in integers {
@@ -107,6 +118,8 @@ struct Sim<'a> {
     instance: InstanceCS,
     time: f64,
     steps: u64,
+    /// When [`Self::step`] closes `sbw.clutch` (the clutched steer-by-wire variant), until it has.
+    clutch_at: Option<f64>,
 }
 
 impl Sim<'_> {
@@ -137,6 +150,10 @@ impl Sim<'_> {
     /// One communication step of `H`; the communication point is computed as n * H, the
     /// way masters do.
     fn step(&mut self) {
+        if self.clutch_at.is_some_and(|at| self.time >= at - 1e-9) {
+            Common::set_integer(&mut self.instance, &[self.fmu.vr("sbw.clutch")], &[1]).expect("sbw.clutch");
+            self.clutch_at = None;
+        }
         self.instance.do_step(self.time, H, true).unwrap_or_else(|e| panic!("fmi2DoStep at t = {}: {e:?}", self.time));
         self.steps += 1;
         self.time = self.steps as f64 * H;
@@ -152,6 +169,19 @@ impl Drop for Sim<'_> {
 
 fn deg(x: f64) -> f64 {
     x * PI / 180.0
+}
+
+/// The `x` in [`low`, `high`] where the rising `f` reaches `value`, by bisection to the last bit.
+fn invert(f: impl Fn(f64) -> f64, value: f64, mut low: f64, mut high: f64) -> f64 {
+    for _ in 0..200 {
+        let middle = 0.5 * (low + high);
+        if f(middle) < value {
+            low = middle;
+        } else {
+            high = middle;
+        }
+    }
+    0.5 * (low + high)
 }
 
 // ---------------------------------------------------------------------------------------
@@ -216,8 +246,9 @@ impl Linkage {
 // Tests
 // ---------------------------------------------------------------------------------------
 
-/// With the defaults and with every feature on: the kinematics are exact whatever moves
-/// the chain.
+/// With the defaults, with every feature on and in steer-by-wire: the kinematics are exact
+/// whatever moves the chain (with the column cut the rack moves it, and the wheels stand
+/// where the ratio law puts them; clutched mid-run the column moves it through the offset).
 #[test]
 fn angle_ramp_matches_closed_form_kinematics() {
     for variant in Variant::ALL {
@@ -227,7 +258,8 @@ fn angle_ramp_matches_closed_form_kinematics() {
 
 fn angle_ramp_as(variant: Variant) {
     let fmu = Fmu::load();
-    let featured = variant.is_featured();
+    // A torsion bar, frictions, and with steer-by-wire the rack loop: slower to settle.
+    let featured = variant.has_torsion_bar();
     // DESIGN.md defaults, except a phase and a plane angle so that delta = alpha - psi
     // takes part in the closed form.
     let (beta1, beta2, alpha, psi, theta0) = (deg(20.0), deg(30.0), deg(35.0), deg(10.0), deg(60.0));
@@ -275,28 +307,54 @@ fn angle_ramp_as(variant: Variant) {
 
     // Gear unstrained at rest without kingpin moments: s = r_p theta_o (with every feature
     // on the frictions hold the rack where it stopped, within the gear's lash: no such truth).
+    // With the column cut the joints ride on the rack: their output shaft is the pinion.
     let s = sim.get("rack.position");
     let theta_o = sim.get("cardan.outputAngle");
     let r_p_reported = sim.get("gear.pinionRadius");
     assert_eq!(r_p_reported, r_p);
-    if !featured {
+    if !featured || variant == Variant::ByWire {
         assert!((s - r_p_reported * theta_o).abs() < 1e-9, "rack {s} m vs r_p theta_o = {} m", r_p * theta_o);
+    }
+    if variant == Variant::ByWire {
+        // The speed-dependent law at standstill: its low-speed ratio, written out from the
+        // preset (modelDescription/presets.rs), the rack on its command.
+        let low = featured::by_wire_values().1.iter().find(|(n, _)| *n == "sbw.ratioLow").unwrap().1;
+        let mean = sim.get("wheel.angleMean");
+        println!("{variant:?}, at rest at 90 deg: ratio {:.12} (law {low}), tracking error {:.1e} m", end / mean, sim.get("sbw.trackingError"));
+        assert!((end / mean - low).abs() < 1e-9 * low, "steering-wheel angle over mean wheel angle {} vs the law's {low}", end / mean);
     }
     assert!(sim.get("rack.velocity").abs() < 1e-9, "{variant:?}: at rest, rack.velocity = {}", sim.get("rack.velocity"));
 
     // Exact double-Cardan output angle, computed here, of the chain's input shaft: the
     // steering wheel on a rigid column (the defaults), or with assist the lower column that
     // the torsion bar turns (DESIGN.md 5), a twist behind the wheel.
-    let theta_in = if featured { sim.get("column.angle") } else { theta_sw };
+    // Clutched, the joints' input is the lower column's angle less the offset the clutch took;
+    // with the column cut it is the chain's inverse of the pinion, found here by bisection on
+    // the closed form (the closed form then checks the FMU's intermediate shaft).
+    let theta_in = match variant {
+        Variant::ByWire => invert(|theta| cardan_output_angle(theta, beta1, beta2, alpha, psi, theta0), theta_o, -PI, PI),
+        Variant::ByWireClutched => sim.get("column.angle") - sim.get("sbw.clutchOffset"),
+        _ if featured => sim.get("column.angle"),
+        _ => theta_sw,
+    };
+    if variant == Variant::ByWire {
+        let phi = unwrap(theta_in + theta0, ((theta_in + theta0).tan() / beta1.cos()).atan()) - unwrap(theta0, (theta0.tan() / beta1.cos()).atan());
+        let shown = sim.get("cardan.intermediateAngle");
+        println!("{variant:?}: the joints' intermediate shaft {shown:.12} rad, closed form {phi:.12} rad");
+        assert!((shown - phi).abs() < 1e-9, "cardan.intermediateAngle {shown} vs closed form {phi}");
+    }
     if featured {
-        let twist = theta_sw - theta_in;
+        let twist = theta_sw - sim.get("column.angle");
         println!("{variant:?}, at rest at 90 deg: the lower column {twist:.3e} rad behind the steering wheel");
         assert!(twist.abs() > 1e-4, "the torsion bar is twisted at rest: {twist} rad");
     }
     let expected = cardan_output_angle(theta_in, beta1, beta2, alpha, psi, theta0);
     assert!((theta_o - expected).abs() < 1e-12, "{variant:?}: cardan.outputAngle {theta_o} vs closed form {expected}");
-    // Sanity of the truth itself: near a quarter turn, but not equal to it.
-    assert!((expected - end).abs() > 1e-3 && (expected - end).abs() < deg(10.0), "{expected}");
+    // Sanity of the truth itself: near a quarter turn, but not equal to it (with the column cut
+    // the pinion turns with the law's quicker ratio, about 1.6 times as far).
+    if variant != Variant::ByWire {
+        assert!((expected - end).abs() > 1e-3 && (expected - end).abs() < deg(10.0), "{expected}");
+    }
 
     // Ackermann: steering left, the inner (left) wheel steers more than the outer one.
     let (left, right) = (sim.get("wheel.angleLeft"), sim.get("wheel.angleRight"));
@@ -320,7 +378,8 @@ fn angle_ramp_as(variant: Variant) {
 
 /// With the defaults, and with every feature on, where the assist, the motor and the
 /// frictions share the load past the torsion bar, so only the steering wheel's own balance
-/// is a closed-form truth at rest.
+/// is a closed-form truth at rest; in steer-by-wire also the hand-wheel motor's hold on the
+/// lower column and the law's ratio (clutched mid-run: as the featured instance).
 #[test]
 fn torque_mode_equilibrium_obeys_virtual_work() {
     for variant in Variant::ALL {
@@ -360,7 +419,20 @@ fn torque_mode_equilibrium_as(variant: Variant) {
     assert_eq!(t_d, torque, "in torque mode steeringWheel.torque is the applied torque");
     assert!(speed.abs() < 1e-6, "{variant:?}, at rest: steeringWheel.speed = {speed}");
     assert!(rack_velocity.abs() < 1e-8, "{variant:?}, at rest: rack.velocity = {rack_velocity}");
-    if variant.is_featured() {
+    if variant == Variant::ByWire {
+        // The steering wheel at rest on the torsion bar, which carries T_d; the hand-wheel
+        // motor holds the lower column against it (its friction aside), and the rack stands
+        // where the law puts it: at standstill the low-speed ratio.
+        let [bar, hand, friction, mean, angle, error] =
+            sim.get_all(&["torsionBar.torque", "assist.torque", "column.frictionTorque", "wheel.angleMean", "steeringWheel.angle", "sbw.trackingError"]).try_into().unwrap();
+        let low = featured::by_wire_values().1.iter().find(|(n, _)| *n == "sbw.ratioLow").unwrap().1;
+        println!("{variant:?}, at rest: torsionBar.torque {bar} N.m for T_d = {torque} N.m, the hand-wheel motor {hand} N.m, ratio {}", angle / mean);
+        assert!(((bar - torque) / torque).abs() < 1e-6, "T_d = {torque} vs T_tb = {bar}");
+        assert!((hand + bar).abs() <= friction + 1e-6, "the hand-wheel motor {hand} N.m holds the bar's {bar} N.m");
+        assert!(error.abs() < 1e-9 && (angle / mean - low).abs() < 1e-6 * low, "the law's ratio {} vs {low}", angle / mean);
+        return;
+    }
+    if variant.has_torsion_bar() {
         // The steering wheel at rest on the torsion bar (DESIGN.md 5):
         // J_sw omega_sw_dot = T_d - c_sw omega_sw - T_tb = 0, so the bar carries T_d; the
         // assist carries a share of the rest of the chain's load.
@@ -412,7 +484,8 @@ fn snapshot(sim: &mut Sim) -> Snapshot {
 }
 
 /// The angle ramped over each step (the default) and held (driver.angleInterpolation 0),
-/// with the defaults and with every feature on.
+/// with the defaults, with every feature on and in steer-by-wire (the column cut, and
+/// clutched mid-run).
 #[test]
 fn switch_to_hands_off_is_bumpless_and_comes_to_rest() {
     for variant in Variant::ALL {
@@ -428,7 +501,7 @@ fn release_from_a_values_only_sine(variant: Variant, interpolation: i32) {
     let sine = |t: f64| amplitude * (2.0 * PI * t).sin();
     let mut sim = fmu.start_as("switch", 1, variant, &[("driver.angleInterpolation", interpolation)], &[("driver.steeringWheelAngle", 0.0)]);
     let (j_sw, c_sw) = (sim.get("steeringWheel.inertia"), sim.get("steeringWheel.damping"));
-    let featured = variant.is_featured();
+    let featured = variant.has_torsion_bar();
 
     // 1 s of angle input. At each communication point: set the input, read, step.
     let mut previous = None;

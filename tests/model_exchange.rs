@@ -27,15 +27,13 @@ fn started<'a>(fmu: &'a Fmu, fmu_type: fmi2Type, values: &[(&str, f64)], mode: i
     started_as(fmu, fmu_type, Variant::Defaults, values, mode)
 }
 
-/// [`started`] as `variant`: the featured instance's values (tests/common/featured.rs)
-/// first.
+/// [`started`] as `variant`: the featured instance's or steer-by-wire's values
+/// (tests/common/featured.rs) first.
 fn started_as<'a>(fmu: &'a Fmu, fmu_type: fmi2Type, variant: Variant, values: &[(&str, f64)], mode: i32) -> Instance<'a> {
     let mut i = fmu.instance_of("me", fmu_type);
     i.assert_ok(i.setup(0.0), "setup");
     i.assert_ok(i.enter(), "enter");
-    if let Some(location) = variant.location() {
-        i.set_featured(location);
-    }
+    i.set_variant(variant);
     for &(name, value) in values {
         let status = if value.is_nan() {
             ffi!(fmu, fmi2SetInteger(i.c, &fmu.vr(name), 1, &1))
@@ -186,7 +184,27 @@ fn euler(i: &Instance, steps: usize) -> ([f64; NX], f64, f64) {
     (states(i), i.get("wheel.angleMean"), i.get("friction.columnTorque"))
 }
 
-/// With friction on, and with every feature on, whose state (the rotor, the sensor's
+/// Model Exchange: `sbw.clutch` set to 1 in Event Mode, back to Continuous-Time Mode.
+fn close_the_clutch_at_an_event(i: &Instance) {
+    let fmu = i.fmu;
+    i.assert_ok(ffi!(fmu, fmi2EnterEventMode(i.c)), "fmi2EnterEventMode");
+    i.assert_ok(ffi!(fmu, fmi2SetInteger(i.c, &fmu.vr("sbw.clutch"), 1, &1)), "sbw.clutch");
+    let mut info = fmi2EventInfo {
+        newDiscreteStatesNeeded: 1,
+        terminateSimulation: 0,
+        nominalsOfContinuousStatesChanged: 0,
+        valuesOfContinuousStatesChanged: 0,
+        nextEventTimeDefined: 0,
+        nextEventTime: 0.0,
+    };
+    while info.newDiscreteStatesNeeded != 0 {
+        i.assert_ok(ffi!(fmu, fmi2NewDiscreteStates(i.c, &mut info)), "fmi2NewDiscreteStates");
+    }
+    i.assert_ok(ffi!(fmu, fmi2EnterContinuousTimeMode(i.c)), "fmi2EnterContinuousTimeMode");
+}
+
+/// With friction on, with every feature on, and in steer-by-wire (the column cut, and
+/// clutched mid-run at an event), whose state (the rotor, the sensor's
 /// filter, the gear's bristle, the boost map) must also carry into a new instance.
 #[test]
 fn a_saved_state_continues_bit_for_bit() {
@@ -199,13 +217,22 @@ fn a_saved_state_continues_as(variant: Variant) {
     let fmu = Fmu::load();
     let friction: &[(&str, f64)] = match variant {
         Variant::Defaults => &[("column.frictionTorque", 0.3), ("rack.frictionForce", 150.0)],
-        Variant::Featured | Variant::FeaturedPinion => &[],
+        Variant::Featured | Variant::FeaturedPinion | Variant::ByWire | Variant::ByWireClutched => &[],
     };
     let i = started_as(&fmu, fmi2Type_fmi2ModelExchange, variant, friction, 2);
     i.assert_ok(ffi!(fmu, fmi2EnterContinuousTimeMode(i.c)), "fmi2EnterContinuousTimeMode");
     i.assert_ok(i.set("driver.steeringWheelTorque", 3.0), "torque");
     let run = |steps: usize| euler(&i, steps);
-    run(100);
+    if variant.clutch_time().is_some() {
+        // The clutch closes mid-run at an event (a discrete input), so the saved state is a
+        // clutched one with its offset.
+        run(50);
+        close_the_clutch_at_an_event(&i);
+        run(50);
+        assert!(i.get("sbw.clutchOffset") != 0.0, "the clutch took an offset");
+    } else {
+        run(100);
+    }
     let mut saved: fmi2FMUstate = ptr::null_mut();
     i.assert_ok(ffi!(fmu, fmi2GetFMUstate(i.c, &mut saved)), "get state");
     let mut size = 0;

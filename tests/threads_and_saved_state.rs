@@ -162,8 +162,9 @@ fn get_and_set_state_rewinds_exactly() {
     assert!(state.is_null());
 }
 
-/// With the defaults and with every feature on (the featured instance: its boost map, set
-/// by fmi2SetString, travels in the blob into an instance that never had it).
+/// With the defaults, with every feature on (the featured instance: its boost map, set
+/// by fmi2SetString, travels in the blob into an instance that never had it) and in
+/// steer-by-wire (the architecture, the rack loop and the clutch travel too).
 #[test]
 fn a_serialized_state_continues_bit_for_bit_in_another_instance() {
     for variant in Variant::ALL {
@@ -181,7 +182,8 @@ fn a_serialized_state_continues_as(variant: Variant) {
     let expected = steer(&fmu, &mut original, 250);
 
     // Into a new instance, and into one running another variant (the featured instance for
-    // the defaults' state, the defaults for a featured one): the state replaces all it was.
+    // the defaults' state and steer-by-wire's, the defaults for a featured one): the state
+    // replaces all it was, the architecture too.
     let other = if variant.is_featured() { Variant::Defaults } else { Variant::Featured };
     for (name, into) in [("restored", None), ("restored over another variant", Some(other))] {
         let mut restored = fmu.instance(name);

@@ -5,10 +5,14 @@
 //! (a compliant motor gear with lash and load friction, the torque sensor's filter, the
 //! controller's derivative term, the torsion bar's stop within reach, the gear's lash).
 //!
+//! Steer-by-wire is a variant of its own beside it: a preset of modelDescription/presets.rs
+//! by name ([`BY_WIRE_PRESET`]), run with the column cut and with the clutch closed mid-run
+//! at [`BY_WIRE_CLUTCH_TIME`].
+//!
 //! One list for every user: the tests (`common::featured`, and the Python tests and
 //! tests/win64/run.sh read the same list from this file, see tests/python/featured.py),
 //! benches/do_step.rs and examples/step_driver.rs (both by `#[path]`). It depends on
-//! nothing but std, so that each can include it.
+//! nothing but std (and the presets' plain data), so that each can include it.
 
 /// Where the featured instance's assist acts, each with its preset's boost map: (name,
 /// `assist.type`, the map relative to the repository). The column is the featured instance
@@ -59,3 +63,34 @@ pub const FEATURED_REALS: [(&str, f64); 17] = [
     ("torsionBar.maxTwist", 0.05),
     ("gear.lash", 0.002),
 ];
+
+/// The steer-by-wire variant of every whole-FMU property: this preset of
+/// modelDescription/presets.rs (the speed-dependent law on the column-EPS car, its boost
+/// map for the hand-wheel motor once clutched), at the preset's own vehicle speed unless a
+/// test sets one.
+pub const BY_WIRE_PRESET: &str = "sbw-speed";
+
+/// When the clutched steer-by-wire variant closes `sbw.clutch` (s): mid-run, after the rack
+/// loop and the feel have carried the car with the column cut for a while, and before any
+/// property saves a state (the earliest at 0.2 s), so that a restored state carries it.
+pub const BY_WIRE_CLUTCH_TIME: f64 = 0.1;
+
+/// The preset's variables that are Integers (the rest are Reals).
+pub const BY_WIRE_INTEGERS: [&str; 3] = ["steering.architecture", "assist.type", "sbw.ratioLaw"];
+
+#[path = "../../modelDescription/presets.rs"]
+#[allow(dead_code)]
+mod presets;
+
+/// What makes [`BY_WIRE_PRESET`]: its Integer and Real values (SI), and its boost map's
+/// absolute path, NUL-terminated for fmi2SetString.
+pub fn by_wire_values() -> (Vec<(&'static str, i32)>, Vec<(&'static str, f64)>, std::ffi::CString) {
+    let preset = presets::PRESETS.iter().find(|p| p.name == BY_WIRE_PRESET).expect("the steer-by-wire preset");
+    let (integers, reals): (Vec<_>, Vec<_>) = preset.values().into_iter().partition(|(n, _)| BY_WIRE_INTEGERS.contains(n));
+    let map = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("resources").join(preset.map.expect("a boost map"));
+    (
+        integers.into_iter().map(|(n, v)| (n, v as i32)).collect(),
+        reals,
+        std::ffi::CString::new(map.to_str().expect("a UTF-8 checkout path")).unwrap(),
+    )
+}

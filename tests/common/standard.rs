@@ -208,23 +208,26 @@ macro_rules! one_to_one {
 }
 
 /// The instances a test of a whole-FMU property runs: the defaults (the study's manual
-/// steering) and the featured instance, every feature on (common/featured.rs), with its
-/// assist on the column and on the pinion.
+/// steering), the featured instance, every feature on (common/featured.rs), with its
+/// assist on the column and on the pinion, and steer-by-wire (common/featured.rs's preset)
+/// with the column cut throughout and with the clutch closed mid-run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Variant {
     Defaults,
     Featured,
     FeaturedPinion,
+    ByWire,
+    ByWireClutched,
 }
 
 impl Variant {
-    pub const ALL: [Variant; 3] = [Variant::Defaults, Variant::Featured, Variant::FeaturedPinion];
+    pub const ALL: [Variant; 5] = [Variant::Defaults, Variant::Featured, Variant::FeaturedPinion, Variant::ByWire, Variant::ByWireClutched];
 
     /// The featured instance's location (an index of `featured::FEATURED_LOCATIONS`), or
-    /// None for the defaults.
+    /// None for the defaults and steer-by-wire.
     pub fn location(self) -> Option<usize> {
         match self {
-            Variant::Defaults => None,
+            Variant::Defaults | Variant::ByWire | Variant::ByWireClutched => None,
             Variant::Featured => Some(0),
             Variant::FeaturedPinion => Some(1),
         }
@@ -233,6 +236,22 @@ impl Variant {
     /// Every feature on, wherever the assist acts.
     pub fn is_featured(self) -> bool {
         self.location().is_some()
+    }
+
+    /// Steer-by-wire, the column cut or clutched.
+    pub fn is_by_wire(self) -> bool {
+        matches!(self, Variant::ByWire | Variant::ByWireClutched)
+    }
+
+    /// A torsion bar between the steering wheel and the lower column (every variant but the
+    /// defaults' rigid column).
+    pub fn has_torsion_bar(self) -> bool {
+        self != Variant::Defaults
+    }
+
+    /// When the variant closes `sbw.clutch` mid-run (s), if it does.
+    pub fn clutch_time(self) -> Option<f64> {
+        (self == Variant::ByWireClutched).then_some(featured::BY_WIRE_CLUTCH_TIME)
     }
 }
 
@@ -254,6 +273,8 @@ pub struct Instance<'a, S: Standard = Fmu> {
     pub time: f64,
     /// A Model Exchange instance.
     pub me: bool,
+    /// When [`Self::step`] closes `sbw.clutch` (the clutched steer-by-wire variant), until it has.
+    pub clutch_at: Option<f64>,
 }
 
 impl<S: Standard> Drop for Instance<'_, S> {
@@ -270,7 +291,7 @@ impl<'a, S: Standard> Instance<'a, S> {
         let c = fmu.instantiate(&CString::new(name).unwrap(), me, logging_on, &log);
         assert!(!c.is_null(), "{} instantiation failed: {:?}", S::NAME, log.take());
         log.take();
-        Instance { fmu, c, log, time: 0.0, me }
+        Instance { fmu, c, log, time: 0.0, me, clutch_at: None }
     }
 
     /// Messages logged since the last call. FMI 2.0's must all have come as "%s" plus text.
@@ -356,13 +377,39 @@ impl<'a, S: Standard> Instance<'a, S> {
         self.assert_ok(self.fmu.set_string(self.c, &vr, 1, &map.as_ptr(), 1), featured::FEATURED_MAP_VARIABLE);
     }
 
+    /// Sets what makes [`featured::BY_WIRE_PRESET`] in Initialization Mode: its Integers,
+    /// its Reals and its boost map.
+    #[track_caller]
+    pub fn set_by_wire(&self) {
+        let (integers, reals, map) = featured::by_wire_values();
+        for (name, value) in integers {
+            self.assert_ok(self.set_int(name, value), name);
+        }
+        for (name, value) in reals {
+            self.assert_ok(self.set(name, value), name);
+        }
+        let vr = self.fmu.vr(featured::FEATURED_MAP_VARIABLE);
+        self.assert_ok(self.fmu.set_string(self.c, &vr, 1, &map.as_ptr(), 1), featured::FEATURED_MAP_VARIABLE);
+    }
+
+    /// Sets what makes `variant` in Initialization Mode; a clutched steer-by-wire instance
+    /// then closes its clutch in [`Self::step`] at the variant's time.
+    #[track_caller]
+    pub fn set_variant(&mut self, variant: Variant) {
+        if let Some(location) = variant.location() {
+            self.set_featured(location);
+        }
+        if variant.is_by_wire() {
+            self.set_by_wire();
+        }
+        self.clutch_at = variant.clutch_time();
+    }
+
     /// Initialisation at t = 0 as `variant`, then `values` (Real, by name): all must succeed.
     #[track_caller]
     pub fn initialise_as(&mut self, variant: Variant, values: &[(&str, f64)]) {
         self.assert_ok(self.start(0.0), "into Initialization Mode");
-        if let Some(location) = variant.location() {
-            self.set_featured(location);
-        }
+        self.set_variant(variant);
         for &(name, value) in values {
             self.assert_ok(self.set(name, value), name);
         }
@@ -432,9 +479,22 @@ impl<'a, S: Standard> Instance<'a, S> {
     /// A step of `h` that must succeed with nothing to report.
     #[track_caller]
     pub fn step(&mut self, h: f64) {
+        self.close_the_clutch_when_due();
         let (status, info) = self.step_from(self.time, h);
         self.assert_ok(status, "the step");
         assert_eq!((info.event_handling_needed, info.terminate, info.early_return), (false, false, false), "no event, no termination, no early return");
+    }
+
+    /// The clutched steer-by-wire variant: `sbw.clutch` set to 1 at the first communication
+    /// point at or after its time (once; a state restored past it carries the clutch).
+    #[track_caller]
+    pub fn close_the_clutch_when_due(&mut self) {
+        if let Some(at) = self.clutch_at {
+            if self.time >= at - 1e-9 {
+                self.assert_ok(self.set_int("sbw.clutch", 1), "sbw.clutch");
+                self.clutch_at = None;
+            }
+        }
     }
 
     /// A saved state of the instance, which must succeed.
