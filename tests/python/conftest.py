@@ -6,7 +6,7 @@ import pathlib
 import pytest
 from fmpy import read_model_description
 
-from featured import featured_start_values, locations
+from featured import CLUTCHED, by_wire_preset, by_wire_start_values, featured_start_values, locations
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -75,10 +75,13 @@ def presets_folder(fmu_path) -> pathlib.Path:
 
 
 # The instances a test of a whole-FMU property runs, as start values: the defaults (the
-# study's manual steering) and every feature on (tests/common/featured.rs), the assist on
-# the column ("featured") and on the pinion ("featured-pinion").
+# study's manual steering), every feature on (tests/common/featured.rs), the assist on
+# the column ("featured") and on the pinion ("featured-pinion"), and steer-by-wire (the
+# preset featured.rs names) with the column cut ("sbw-speed") and with the clutch closed
+# mid-run (CLUTCHED: each test closes it at featured.clutch_time, see featured.with_clutch).
 VARIANTS = {"defaults": {}, **{"featured" if location == "column" else f"featured-{location}": featured_start_values(location)
-                               for location in locations()}}
+                               for location in locations()},
+            by_wire_preset(): by_wire_start_values(), CLUTCHED: by_wire_start_values()}
 
 
 @pytest.fixture(scope="session", params=list(VARIANTS))

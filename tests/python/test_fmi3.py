@@ -10,6 +10,8 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
+from featured import clutch_time, with_clutch
+
 OUTPUTS = ["wheel.angleLeft", "wheel.angleRight", "steeringWheel.torque", "rack.force", "pinion.torque"]
 
 
@@ -27,20 +29,22 @@ def test_both_model_descriptions_name_the_same_variables_with_the_same_value_ref
 @pytest.mark.parametrize("fmi_type", ["CoSimulation", "ModelExchange"])
 def test_fmi3_gives_what_fmi2_gives_for_the_same_input_table(fmu_path, fmu3_path, fmi_type, variant):
     # A steering-wheel angle ramped out and back with a kingpin moment on the left wheel,
-    # with the defaults and with every feature on (its boost map set by fmi2SetString and
-    # fmi3SetString).
+    # with the defaults, with every feature on (its boost map set by fmi2SetString and
+    # fmi3SetString) and in steer-by-wire (the clutch closed mid-run by the table too).
     label, start_values = variant
-    signal = np.array(
+    signal = with_clutch(label, np.array(
         [(0.0, 0.0, 0.0), (1.0, 0.5, 10.0), (2.0, -0.3, -20.0), (3.0, 0.0, 0.0)],
         dtype=[("time", np.float64), ("driver.steeringWheelAngle", np.float64), ("kingpin.momentLeft", np.float64)],
-    )
+    ))
     runs = [
         simulate_fmu(path, fmi_type=fmi_type, start_values=start_values, input=signal, stop_time=3.0,
                      output_interval=1e-3, output=OUTPUTS)
         for path in (fmu_path, fmu3_path)
     ]
     two, three = runs
-    assert len(two) == len(three) == 3001
+    # Model Exchange records the clutch's event twice (before and after it).
+    events = int(fmi_type == "ModelExchange" and clutch_time(label) is not None)
+    assert len(two) == len(three) == 3001 + events
     assert max(abs(two["wheel.angleLeft"])) > 0.03, "the wheels must move"
     for name in ["time", *OUTPUTS]:
         assert np.array_equal(two[name], three[name]), f"{label}: {name}"

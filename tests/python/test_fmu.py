@@ -9,6 +9,8 @@ from fmpy import extract, simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 from fmpy.validation import validate_fmu
 
+from featured import clutch_time
+
 DESIGN_VARIABLES = {
     "driver.mode", "driver.steeringWheelAngle", "driver.steeringWheelTorque",
     "kingpin.momentLeft", "kingpin.momentRight",
@@ -198,18 +200,22 @@ shutil.rmtree(d, ignore_errors=True)
 
 def test_state_serialized_here_continues_bit_for_bit_in_a_fresh_process(fmu_path, model_description, vr, tmp_path, variant):
     """Steer, release, save the state after 300 ms; a new process restores it and must
-    produce exactly the uninterrupted run's next 200 steps. With the defaults and with every
-    feature on (the new process sets no parameter: the state brings them, the map too)."""
+    produce exactly the uninterrupted run's next 200 steps. With the defaults, with every
+    feature on (the new process sets no parameter: the state brings them, the map too) and
+    in steer-by-wire (the column cut, and clutched mid-run: the clutch travels too)."""
     import json
     import subprocess
     import sys
 
     label, start_values = variant
+    closing = clutch_time(label)
     unzipped = extract(fmu_path)
     try:
         slave = _slave(unzipped, model_description, "original", start_values)
         h = 1e-3
         for k in range(300):
+            if closing is not None and k == round(closing / h):
+                slave.setInteger([vr["sbw.clutch"]], [1])
             slave.setReal([vr["driver.steeringWheelAngle"]], [math.radians(60.0) * math.sin(2 * math.pi * k * h)])
             slave.doStep(k * h, h)
         slave.setInteger([vr["driver.mode"]], [2])

@@ -16,6 +16,8 @@ from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
 
+from featured import clutch_time
+
 H = 1e-3
 
 
@@ -146,13 +148,17 @@ def by_type(start_values):
 def test_a_host_that_switches_modes_mid_run_sees_no_jump(host, variant):
     """Angle, hands off, angle again, values only. Taking the wheel back, the host (a driver)
     steers on from where the wheel is: the wheel never jumps and never runs past a value.
-    With the defaults and with every feature on."""
+    With the defaults, with every feature on and in steer-by-wire (the column cut, and the
+    clutch closed mid-run)."""
     label, start_values = variant
+    closing = clutch_time(label)
     sim = host(f"switches-{label}", **by_type(start_values))
     sine = lambda t: 0.5 * math.sin(2 * math.pi * 0.5 * t)
     angles, grabbed = [], None
     for k in range(3000):
         t = k * H
+        if closing is not None and k == round(closing / H):
+            sim.slave.setInteger([sim.vr["sbw.clutch"]], [1])
         if 1.0 <= t < 1.5:
             sim.mode(2)
             sim.set("driver.steeringWheelTorque", 0.0)

@@ -12,18 +12,19 @@ import math
 import numpy as np
 from fmpy import simulate_fmu
 
-from featured import featured_start_values
+from featured import featured_start_values, with_clutch
 
 WHEELS = ["wheel.angleLeft", "wheel.angleRight", "wheel.angleMean"]
 
 
-def run(fmu_path, fmi_type, start_values, stop_time=1.0, outputs=WHEELS):
+def run(fmu_path, fmi_type, start_values, stop_time=1.0, outputs=WHEELS, signal=None):
     options = dict(
         fmi_type=fmi_type,
         start_values=start_values,
         stop_time=stop_time,
         output_interval=1e-3,
         output=outputs,
+        input=signal,
     )
     if fmi_type == "ModelExchange":
         options.update(solver="CVode", relative_tolerance=1e-10)
@@ -32,20 +33,28 @@ def run(fmu_path, fmi_type, start_values, stop_time=1.0, outputs=WHEELS):
     return simulate_fmu(fmu_path, **options)
 
 
+def _after_events(result):
+    """The result with one row per time: at an event fmpy records the values before and
+    after it at the same time; the last is what the run goes on from."""
+    return result[np.r_[np.diff(result["time"]) > 0, True]]
+
+
 def test_model_exchange_with_cvode_matches_co_simulation_in_torque_input(fmu_path, variant):
     # A steady pull on the steering wheel against aligning moments: the wheels swing out
-    # and settle, 1 s of transient through every mode of the system; with the defaults and
+    # and settle, 1 s of transient through every mode of the system; with the defaults,
     # with every feature on (the featured instance: the assist with its boost map, motor,
-    # lash, frictions, sensor filter, variable ratio).
+    # lash, frictions, sensor filter, variable ratio) and in steer-by-wire (the column cut,
+    # and the clutch closed mid-run: a time event in Model Exchange).
     label, start = variant
+    signal = with_clutch(label, stop_time=1.0)
     start.update({
         "driver.mode": 2,
         "driver.steeringWheelTorque": 3.0,
         "kingpin.momentLeft": -20.0,
         "kingpin.momentRight": -20.0,
     })
-    cs = run(fmu_path, "CoSimulation", start)
-    me = run(fmu_path, "ModelExchange", start)
+    cs = run(fmu_path, "CoSimulation", start, signal=signal)
+    me = _after_events(run(fmu_path, "ModelExchange", start, signal=signal))
     assert len(cs) == len(me)
     np.testing.assert_allclose(me["time"], cs["time"], atol=1e-12)
     moved = max(abs(cs["wheel.angleMean"]))
