@@ -4,7 +4,8 @@
 # and the two outputs must agree to TOLERANCE rad; with the defaults, and again with every
 # feature on (the featured instance of tests/common/featured.rs, column and pinion assist,
 # its boost map read from the .fmu's resources through each platform's
-# fmuResourceLocation). Then the second FMU beside it,
+# fmuResourceLocation), and in steer-by-wire (featured.rs's preset, the column cut, and the
+# clutch closed mid-run). Then the second FMU beside it,
 # SingleTrackCar.fmu: the same way loop_host.c runs the study's closed loop of both FMUs,
 # each from its own archive (SteeringSystem.dll and SingleTrackCar.dll under wine), and
 # every quantity it prints must agree with linux64's to TOLERANCE of its largest value.
@@ -59,19 +60,24 @@ steering, car = unpack(sys.argv[1], "SteeringSystem"), unpack(sys.argv[2], "Sing
 # doubles), from its one definition, and the .fmu's resources for its boost map.
 import os, struct, urllib.parse
 sys.path.insert(0, os.path.join(os.getcwd(), "tests", "python"))
-from featured import featured_start_values, locations
+from featured import CLUTCHED, by_wire_clutch_time, by_wire_preset, by_wire_start_values, featured_start_values, locations
 with zipfile.ZipFile(sys.argv[1]) as z:
     md = ET.fromstring(z.read("modelDescription.xml"))
     z.extractall(f"{work}/fmu", [n for n in z.namelist() if n.startswith("resources/")])
 kinds = {v.get("name"): (v.get("valueReference"), next(iter(v)).tag) for v in md.iter("ScalarVariable")}
-# The locations, and the resources folder as each platform's file: URI (under wine the drive
-# Z: is /), percent-encoded.
+# The variants (the featured instance's locations, steer-by-wire open and clutched), each
+# with its clutch option for host.c ("-" for none), and the resources folder as each
+# platform's file: URI (under wine the drive Z: is /), percent-encoded.
 resources = urllib.parse.quote(f"{work}/fmu/resources/")
+variants = {location: featured_start_values(location) for location in locations()}
+variants[by_wire_preset()] = variants[CLUTCHED] = by_wire_start_values()
+clutch = {CLUTCHED: f"{kinds['sbw.clutch'][0]},{round(by_wire_clutch_time() / 1e-3)}"}
 with open(f"{work}/featured.txt", "w") as names:
-    names.write(f"file://{resources} file:///Z:{resources}\n" + " ".join(locations()) + "\n")
-for location in locations():
+    names.write(f"file://{resources} file:///Z:{resources}\n" + " ".join(variants) + "\n"
+                + " ".join(clutch.get(v, "-") for v in variants) + "\n")
+for location, values in variants.items():
     with open(f"{work}/win/featured-{location}.txt", "w") as f:
-        for name, value in featured_start_values(location).items():
+        for name, value in values.items():
             vr, kind = kinds[name]
             if kind == "Real":
                 f.write(f"r {vr} {struct.unpack('<Q', struct.pack('<d', value))[0]:016x}\n")
@@ -88,7 +94,12 @@ print(car("wheel.angleLeft", "wheel.angleRight", "kingpin.momentLeft", "kingpin.
           "vehicle.yawRate", "vehicle.lateralAcceleration"))
 PYTHON
 { read -r -a args; read -r -a loop_steering; read -r -a loop_car; } <"$work/arguments.txt"
-{ read -r linux_resources win_resources; read -r -a locations; } <"$work/featured.txt"
+{ read -r linux_resources win_resources; read -r -a locations; read -r -a clutches; } <"$work/featured.txt"
+# host.c's clutch option of each variant (none but the clutched steer-by-wire one's).
+declare -A clutch_option
+for i in "${!locations[@]}"; do
+  [ "${clutches[$i]}" = - ] && clutch_option[${locations[$i]}]="" || clutch_option[${locations[$i]}]="-c ${clutches[$i]}"
+done
 
 for host in host loop_host; do
   gcc -std=c99 -O2 -Wall -Wextra -o "$work/$host" "tests/win64/$host.c" -ldl -lm
@@ -109,10 +120,11 @@ loop_linux=("$work/SteeringSystem.so" "${loop_steering[@]}" "$work/SingleTrackCa
 loop_win=(SteeringSystem.dll "${loop_steering[@]}" SingleTrackCar.dll "${loop_car[@]}")
 "$work/host" "$work/SteeringSystem.so" "${args[@]}" -w "$work/win/inputs.txt" >"$work/linux64.txt"
 "$work/loop_host" "${loop_linux[@]}" -w "$work/win/loop-inputs.txt" >"$work/loop-linux64.txt"
-# The featured instance, its assist at each location, its boost map relative to the
-# resources folder.
+# The featured instance, its assist at each location, and steer-by-wire, each boost map
+# relative to the resources folder.
 for at in "${locations[@]}"; do
-  "$work/host" "$work/SteeringSystem.so" "${args[@]}" -u "$linux_resources" -p "$work/win/featured-$at.txt" \
+  # shellcheck disable=SC2086 # the clutch option is two words or none
+  "$work/host" "$work/SteeringSystem.so" "${args[@]}" -u "$linux_resources" -p "$work/win/featured-$at.txt" ${clutch_option[$at]} \
     -w "$work/win/featured-$at-inputs.txt" >"$work/featured-$at-linux64.txt"
 done
 # A new prefix first (wineboot; its complaints about the missing 32-bit half go to a log).
@@ -122,7 +134,8 @@ timeout 300 wine wineboot --init >"$work/wineboot.log" 2>&1 || { cat "$work/wine
 (cd "$work/win" && timeout 300 wine loop_host.exe "${loop_win[@]}" </dev/null >"$work/loop-win64.txt")
 (cd "$work/win" && timeout 300 wine loop_host.exe "${loop_win[@]}" -r loop-inputs.txt </dev/null >"$work/loop-win64-same-inputs.txt")
 for at in "${locations[@]}"; do
-  featured_win=(-u "$win_resources" -p "featured-$at.txt")
+  # shellcheck disable=SC2206 # the clutch option is two words or none
+  featured_win=(-u "$win_resources" -p "featured-$at.txt" ${clutch_option[$at]})
   (cd "$work/win" && timeout 300 wine host.exe SteeringSystem.dll "${args[@]}" "${featured_win[@]}" </dev/null >"$work/featured-$at-win64.txt")
   (cd "$work/win" && timeout 300 wine host.exe SteeringSystem.dll "${args[@]}" "${featured_win[@]}" -r "featured-$at-inputs.txt" \
     </dev/null >"$work/featured-$at-win64-same-inputs.txt")
@@ -157,7 +170,7 @@ def compare(test, prefix, columns, checked, relative):
     return ok
 
 steering = compare("win64 test", "", ["time", "steering-wheel angle", "its rate", "wheel.angleLeft", "wheel.angleRight"], 3, False)
-featured = all([compare(f"win64 featured test, {at} assist", f"featured-{at}-", ["time", "steering-wheel angle", "its rate",
+featured = all([compare(f"win64 featured test, {at}", f"featured-{at}-", ["time", "steering-wheel angle", "its rate",
                                                                                  "wheel.angleLeft", "wheel.angleRight"], 3, False)
                 for at in locations])
 loop = compare("win64 loop test", "loop-", ["time", "wheel.angleLeft", "wheel.angleRight", "vehicle.yawRate",
