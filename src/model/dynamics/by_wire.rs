@@ -148,8 +148,17 @@ pub(super) fn by_wire_of(
         ratio_max: p.ratio_max,
     };
     let law = RatioLaw::new(&law_parameters, map).map_err(|e| refused(e.variable, e.message))?;
-    let rack_loop = RackLoopDesign::new(p.rack_bandwidth, p.rack_damping_ratio, rack_mass_on_centre + rotor_mass, rack_damping + rotor_damping)
-        .map_err(|e| refused(e.variable, e.message))?;
+    // Each value is finite; the rotor through its reduction may not be.
+    let (mass, damping) = (rack_mass_on_centre + rotor_mass, rack_damping + rotor_damping);
+    if !(mass.is_finite() && damping.is_finite()) {
+        let variable = if rotor_mass.is_finite() && rotor_damping.is_finite() { "rack.mass" } else { "rackMotor.reduction" };
+        let message = format!(
+            "{variable} is refused with steering.architecture = 1: the rack with the rack motor's rotor through its reduction \
+             makes an effective mass of {mass} kg and a damping of {damping} N.s/m, which the rack loop cannot be placed on"
+        );
+        return Err(refused(variable, message));
+    }
+    let rack_loop = RackLoopDesign::new(p.rack_bandwidth, p.rack_damping_ratio, mass, damping).map_err(|e| refused(e.variable, e.message))?;
     let feel_parameters = FeelParameters {
         gain: p.feel_gain,
         boost: p.feel_boost,
@@ -659,6 +668,55 @@ mod tests {
         assert!(!next.clutch.closed && next.clutch.rebase != 0.0);
         let after = system.outputs(&next, angle(0.8, 0.0), &open);
         assert!((after.wheel_angle_mean - before.wheel_angle_mean).abs() < 1e-4, "{} vs {}", after.wheel_angle_mean, before.wheel_angle_mean);
+    }
+
+    /// Inertias each finite whose sum is not (the fuzzer's 1e308s) are refused when the
+    /// system is built, naming the variable; the feel law no longer asserts on them.
+    #[test]
+    fn a_hand_wheel_whose_inertia_does_not_add_up_is_refused_naming_the_variable() {
+        let mut p = Parameters::default();
+        by_wire(&mut p);
+        p.assist_type = 1.0;
+        p.steering_wheel_inertia = 1e308;
+        p.column_inertia = 1e308;
+        let e = SteeringSystem::build(&p).unwrap_err();
+        assert_eq!(e.culprit, Some(crate::model::params::ParameterId::SteeringWheelInertia), "{}", e.message);
+        assert!(e.message.starts_with("steeringWheel.inertia is refused") && e.message.contains("inf kg.m2"), "{}", e.message);
+    }
+
+    /// A rack motor whose rotor through its reduction weighs more than a double holds is
+    /// refused naming the reduction (the rack loop asserted on it).
+    #[test]
+    fn a_rack_motor_too_heavy_for_a_double_is_refused_naming_the_variable() {
+        let mut p = Parameters::default();
+        by_wire(&mut p);
+        p.rack_motor.reduction = 1e200;
+        let e = SteeringSystem::build(&p).unwrap_err();
+        assert!(e.message.starts_with("rackMotor.reduction is refused") && e.message.contains("inf kg"), "{}", e.message);
+        assert_eq!(e.culprit.map(|c| c.name()), Some("rackMotor.reduction"));
+    }
+
+    /// At rest on centre (the mean wheel angle exactly 0) every output's directional
+    /// derivative along every state and input is finite: sbw.ratioActual, 0 there, has a
+    /// zero derivative (it divided the angle by a dual zero with a nonzero derivative, NaN).
+    #[test]
+    fn every_output_has_a_finite_derivative_on_centre() {
+        use crate::model::states::{Direction, CONTINUOUS_STATES};
+        use crate::model::Steer;
+        for clutch in [false, true] {
+            let system = system_with(by_wire);
+            let loads = Loads { clutch, ..Loads::default() };
+            let rest = system.rest_state(0.0, &loads).unwrap();
+            let (x, anchors) = (system.continuous_state(&rest), system.anchors(&rest));
+            for j in 0..CONTINUOUS_STATES {
+                let mut direction = Direction::default();
+                direction.state[j] = 1.0;
+                for steer in [Steer::Torque(0.0), Steer::Angle(0.0)] {
+                    let (rates, outputs) = system.continuous_directional_derivative(&x, &anchors, steer, &loads, &direction);
+                    assert!(outputs.is_finite() && rates.iter().all(|r| r.is_finite()), "clutch {clutch}, state {j}: {outputs:?}");
+                }
+            }
+        }
     }
 
     /// A saved clutch travels in the state: a state closed mid-turn stepped on is what the

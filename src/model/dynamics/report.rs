@@ -122,7 +122,9 @@ impl SteeringSystem {
         let (tracking_error, by_wire_ratio) = match self.by_wire {
             Some(_) if !clutch.closed => {
                 let mean = linkage.mean_angle();
-                let ratio = if mean.is_zero() { zero } else { angle / mean };
+                // 0 on centre, and so is its derivative there (a dual zero value with a
+                // nonzero derivative would divide by zero).
+                let ratio = if mean.re() == 0.0 { zero } else { angle / mean };
                 (rack_position_command - s, ratio)
             }
             _ => (zero, zero),

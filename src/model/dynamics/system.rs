@@ -283,6 +283,23 @@ impl SteeringSystem {
             let full_lock = high.min(-low);
             let on_centre = system.rack_inertia(&system.linkage.rates(0.0)).0;
             let hand_wheel = p.steering_wheel_inertia + column_inertia;
+            if !hand_wheel.is_finite() {
+                // Each inertia is finite; their sum (with the rotor through its reduction) may not be.
+                let (culprit, name) = if !on.column.0.is_finite() {
+                    (ParameterId::Motor(MotorId::Hand, MotorParameter::Reduction), "motor.reduction")
+                } else {
+                    (ParameterId::SteeringWheelInertia, "steeringWheel.inertia")
+                };
+                return Err(ParameterError {
+                    message: format!(
+                        "{name} is refused with steering.architecture = 1: steeringWheel.inertia {}, column.inertia {} and the \
+                         hand-wheel motor's rotor through its reduction ({} kg.m2) make a hand wheel of {hand_wheel} kg.m2, \
+                         which the feel cannot act on",
+                        p.steering_wheel_inertia, p.column_inertia, on.column.0
+                    ),
+                    culprit: Some(culprit),
+                });
+            }
             let mut sbw = by_wire_of(p, ratio_map, on_centre, system.rack_damping, full_lock, hand_wheel)?;
             // The rigid rack motor's rotor rides on the rack.
             system.rack_mass += sbw.rotor_mass;

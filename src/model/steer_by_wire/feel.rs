@@ -173,7 +173,9 @@ impl FeelLaw {
         }
         finite("sbw.feelReferenceSpeed", p.reference_speed, true)?;
         finite("sbw.feelFrictionStiffness", p.friction_stiffness, true)?;
-        assert!(hand_wheel_inertia > 0.0 && hand_wheel_inertia.is_finite(), "the hand wheel's inertia is a checked parameter");
+        if !(hand_wheel_inertia > 0.0 && hand_wheel_inertia.is_finite()) {
+            return refuse("steeringWheel.inertia", hand_wheel_inertia, "the hand wheel's inertia (with the column and the motor's rotor) must be finite and above 0");
+        }
         Ok(FeelLaw {
             gain: p.gain,
             boost: p.boost,
