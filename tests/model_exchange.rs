@@ -268,3 +268,57 @@ fn a_saved_state_continues_as(variant: Variant) {
     let keeper = fmu.instance("keeper");
     assert_eq!(ffi!(fmu, fmi2FreeFMUstate(keeper.c, &mut foreign)), OK);
 }
+
+/// The continuous states change at an event only where steer-by-wire's clutch opened at it:
+/// a clutch toggled in Initialization Mode, after a reset from a steer-by-wire run, into a
+/// mechanical instance, is no change at its first event (the fuzzer found the flag kept).
+#[test]
+fn only_a_clutch_opening_at_an_event_changes_the_continuous_states() {
+    let fmu = Fmu::load();
+    let new_discrete_states = |i: &Instance| {
+        let mut info = fmi2EventInfo {
+            newDiscreteStatesNeeded: 1,
+            terminateSimulation: 1,
+            nominalsOfContinuousStatesChanged: 1,
+            valuesOfContinuousStatesChanged: 1,
+            nextEventTimeDefined: 1,
+            nextEventTime: 0.0,
+        };
+        i.assert_ok(ffi!(fmu, fmi2NewDiscreteStates(i.c, &mut info)), "fmi2NewDiscreteStates");
+        info.valuesOfContinuousStatesChanged != 0
+    };
+    let clutch = |i: &Instance, closed: i32| i.assert_ok(ffi!(fmu, fmi2SetInteger(i.c, &fmu.vr("sbw.clutch"), 1, &closed)), "sbw.clutch");
+    let mut i = started_as(&fmu, fmi2Type_fmi2ModelExchange, Variant::ByWire, &[], 2);
+    // Steer-by-wire: closing moves no state; turned clutched, opening re-bases the law and
+    // starts the loop where the rack is.
+    clutch(&i, 1);
+    assert!(!new_discrete_states(&i), "closing changes no continuous state");
+    i.assert_ok(ffi!(fmu, fmi2EnterContinuousTimeMode(i.c)), "fmi2EnterContinuousTimeMode");
+    i.assert_ok(i.set("driver.steeringWheelTorque", 3.0), "torque");
+    euler(&i, 200);
+    i.assert_ok(ffi!(fmu, fmi2EnterEventMode(i.c)), "fmi2EnterEventMode");
+    clutch(&i, 0);
+    assert!(new_discrete_states(&i), "opening starts the rack loop where the rack is");
+    assert!(!new_discrete_states(&i), "reported once");
+    // Reset, the clutch toggled while initialising, then the mechanical system.
+    let status = i.reset();
+    i.assert_ok(status, "fmi2Reset");
+    i.assert_ok(i.setup(0.0), "setup");
+    i.assert_ok(i.enter(), "enter");
+    i.assert_ok(i.set_int("steering.architecture", 1), "steer-by-wire for now");
+    clutch(&i, 1);
+    clutch(&i, 0);
+    i.assert_ok(i.set_int("steering.architecture", 0), "the mechanical system after all");
+    i.assert_ok(i.exit(), "exit");
+    assert!(!new_discrete_states(&i), "a mechanical instance's states never change at an event");
+    // Nor when the host's states hold entries the mechanical system does not use (the rack
+    // motor's): the clutch, ignored there, leaves them as they were set.
+    i.assert_ok(ffi!(fmu, fmi2EnterContinuousTimeMode(i.c)), "fmi2EnterContinuousTimeMode");
+    let mut x = states(&i);
+    x[10] = 0.5;
+    i.assert_ok(set_states(&i, &x), "a rack motor angle of the host's");
+    i.assert_ok(ffi!(fmu, fmi2EnterEventMode(i.c)), "fmi2EnterEventMode");
+    clutch(&i, 1);
+    assert!(!new_discrete_states(&i), "the ignored clutch changes no state");
+    assert_eq!(states(&i).map(f64::to_bits), x.map(f64::to_bits));
+}

@@ -133,10 +133,15 @@ impl SteeringSystem {
     /// The states and anchors after the clutch was asked to be `closed` at `x` under `loads`
     /// (Model Exchange, at an event): steer-by-wire's clutch takes its offset, or re-bases
     /// the law and lets the rack loop take the rack over (its states change), as
-    /// [`SteeringSystem::step`] does at a step's start.
+    /// [`SteeringSystem::step`] does at a step's start. Nothing changes where the clutch
+    /// does not (the mechanical architecture, or the value it already has): the states the
+    /// host set are its own, even entries the system would settle otherwise.
     pub fn clutch_switched(&self, x: &ContinuousState, anchors: &Anchors, closed: bool, loads: &Loads) -> (ContinuousState, Anchors) {
         let mut y = self.state_at(x, anchors).to_vector();
         let clutch = self.clutch_after(&mut y, &anchors.clutch, closed, loads);
+        if clutch == anchors.clutch {
+            return (*x, *anchors);
+        }
         let mut next = *x;
         for (i, x) in next.iter_mut().enumerate() {
             *x = y[i];
