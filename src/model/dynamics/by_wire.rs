@@ -475,7 +475,13 @@ impl SteeringSystem {
         y[slot::MOTOR_ANGLE] = wound(motor, theta_c, delivered);
         y[slot::RACK_MOTOR_ANGLE] = wound(&sbw.rack_motor, s / self.gear.pinion_radius, -load * self.gear.pinion_radius);
         self.settle_dependents(&mut y, &clutch);
-        Ok(State::from_vector(&y))
+        // Loads a double cannot carry through the linkage (moments of 1e308 each way) give
+        // no rest: refused, as the mechanical rest refuses them, not a state with a NaN.
+        let rest = State::from_vector(&y);
+        if !rest.is_finite() {
+            return Err(StepError::NonFinite);
+        }
+        Ok(rest)
     }
 
     /// The clutch after `closed` is asked of it at state `y` (full, `f64`): closing takes
@@ -682,6 +688,18 @@ mod tests {
         let e = SteeringSystem::build(&p).unwrap_err();
         assert_eq!(e.culprit, Some(crate::model::params::ParameterId::SteeringWheelInertia), "{}", e.message);
         assert!(e.message.starts_with("steeringWheel.inertia is refused") && e.message.contains("inf kg.m2"), "{}", e.message);
+    }
+
+    /// Kingpin moments whose rack force overflows (each finite, opposite and huge) give no
+    /// rest state with the column cut: refused, never a state with a NaN in it (the fuzzer
+    /// read one as the loop's integral, through fmi3GetContinuousStates before the end of
+    /// initialisation).
+    #[test]
+    fn a_rest_the_loads_cannot_give_is_refused() {
+        let system = system_with(by_wire);
+        let loads = Loads { left: 1e308, right: -1e308, ..Loads::default() };
+        assert!(system.rest_state(0.0, &loads).is_err());
+        assert!(system.rest_state(0.0, &Loads { left: -30.0, right: -20.0, ..Loads::default() }).unwrap().is_finite());
     }
 
     /// A rack motor whose rotor through its reduction weighs more than a double holds is
