@@ -47,6 +47,16 @@ impl<S: Fuzzed> Fuzzer<'_, S> {
                     (fmu.setup_experiment(c, tolerance, start, stop), Some((shadow, start)))
                 } else {
                     let status = fmu.enter_initialization_mode(c, tolerance, start, stop);
+                    // A third of the instances steer by wire (a fixed parameter, so mostly here;
+                    // an assist.type already set that it cannot take refuses it), for the
+                    // steps, the clutch and the new inputs to meet.
+                    if status == OK && g.rng.chance(33) {
+                        let _ = fmu.set_integer(c, &g.architecture_vr, 1, &1, 1);
+                        // Half of them start clutched (the host sets the clutch later too).
+                        if g.rng.chance(50) {
+                            let _ = fmu.set_integer(c, &g.clutch_vr, 1, &1, 1);
+                        }
+                    }
                     (status, Some((State::InitializationMode, if S::SETUP_EXPERIMENT { time } else { start })))
                 }
             }
@@ -119,14 +129,17 @@ impl<S: Fuzzed> Fuzzer<'_, S> {
             Op::SetInteger => {
                 let vrs: Vec<u32> = (0..g.rng.below(3))
                     .map(|_| match g.rng.below(10) {
-                        0..=5 => g.mode_vr,
-                        6 => g.clutch_vr,
+                        0..=4 => g.mode_vr,
+                        5 | 6 => g.clutch_vr,
                         7 => g.architecture_vr,
                         _ => g.vr(),
                     })
                     .collect();
                 let n = g.size(vrs.len(), 5);
-                let values: Vec<i32> = (0..n.max(vrs.len())).map(|_| g.rng.pick(&[1, 2, 2, 0, 3, -1])).collect();
+                // The clutch mostly 0 or 1, the rest of the values in and out of each range.
+                let values: Vec<i32> = (0..n.max(vrs.len()))
+                    .map(|i| if vrs.get(i) == Some(&g.clutch_vr) { g.rng.pick(&[1, 1, 0, 0, 2]) } else { g.rng.pick(&[1, 2, 2, 0, 3, -1]) })
+                    .collect();
                 let (pv, pval) = (g.ptr(&vrs), g.ptr(&values));
                 let status = fmu.set_integer(c, pv, vrs.len(), pval, n);
                 if allowed && n != vrs.len() {
@@ -356,6 +369,14 @@ impl<S: Fuzzed> Fuzzer<'_, S> {
                         if !pl.is_null() {
                             assert_eq!(last, point + h, "lastSuccessfulTime is the end of the step");
                         }
+                        // Steps taken in steer-by-wire, and clutched, for the coverage.
+                        let (mut architecture, mut clutch) = (0, 0);
+                        if fmu.get_integer(c, &g.architecture_vr, 1, &mut architecture, 1) == OK && architecture == 1 {
+                            self.seen.by_wire_steps[0] += 1;
+                            if fmu.get_integer(c, &g.clutch_vr, 1, &mut clutch, 1) == OK && clutch == 1 {
+                                self.seen.by_wire_steps[1] += 1;
+                            }
+                        }
                         (status, Some((State::StepComplete, point + h)))
                     }
                     DISCARD => {
@@ -376,7 +397,14 @@ impl<S: Fuzzed> Fuzzer<'_, S> {
                 let pointers = [g.out(a), g.out(b), g.out(d), g.out(e), g.out(f)];
                 let status = fmu.update_discrete_states(c, pointers, &mut next_time);
                 if status == OK {
-                    assert_eq!(flags, [false; 5], "nothing to update, no termination, no time event");
+                    let [again, terminate, nominals, values, timed] = flags;
+                    assert_eq!([again, terminate, nominals, timed], [false; 4], "nothing to update, no termination, no time event");
+                    if values {
+                        // Only where steer-by-wire's clutch opened: the rack loop took the rack over.
+                        let mut architecture = 0;
+                        assert_eq!(fmu.get_integer(c, &g.architecture_vr, 1, &mut architecture, 1), OK);
+                        assert_eq!(architecture, 1, "the continuous states changed at an event of a mechanical instance");
+                    }
                 }
                 (status, stay)
             }

@@ -31,8 +31,12 @@
 //! FUZZ_CALLS sets the number of calls (default 1,000,000 a standard), FUZZ_SEED the seed.
 //! Each run prints (`fuzzer: ...` for FMI 2.0, `fuzzer3: ...` for FMI 3.0) how many calls it
 //! made, the statuses, the Model Exchange share, how many distinct call sequences (function
-//! triples on one instance) and (kind, function, state) triples it covered. The same binary
-//! runs under valgrind in scripts/memcheck.sh.
+//! triples on one instance) and (kind, function, state) triples it covered, and how many
+//! steps it completed in steer-by-wire and of those clutched (a third of the instances set
+//! steering.architecture 1 when they enter Initialization Mode, half of those the clutch;
+//! sbw.clutch is then set at random, and the Real inputs include sbw.roadWheelAngleExternal
+//! and sbw.feelTorqueExternal); from 100,000 calls both must be there. The same binary runs
+//! under valgrind in scripts/memcheck.sh.
 
 #![cfg(all(target_os = "linux", any(target_arch = "x86_64", target_arch = "aarch64")))]
 
@@ -232,6 +236,8 @@ struct Coverage {
     /// Intact and altered blobs deserialized where the call is allowed.
     blobs_checked: [u64; 2],
     foreign_states_refused: u64,
+    /// Steps completed in steer-by-wire, and of those clutched.
+    by_wire_steps: [u64; 2],
 }
 
 struct Fuzzer<'a, S: Fuzzed> {
@@ -305,6 +311,7 @@ impl<'a, S: Fuzzed> Fuzzer<'a, S> {
                 triples: Seen::new(triple(true, n, State::Instantiated)),
                 blobs_checked: [0; 2],
                 foreign_states_refused: 0,
+                by_wire_steps: [0; 2],
             },
             functions,
             onward: State::ALL.map(|s| numbers::<S>(onward(s))),
@@ -505,7 +512,7 @@ fn a_million_random_calls<S: Fuzzed>() {
     let me_triples = possible.iter().filter(|t| t.0).filter(covered).count();
     let me_possible = possible.iter().filter(|t| t.0).count();
     println!(
-        "{}: {} calls (seed {seed:#x}) in {:.1} s, {} of them on Model Exchange instances ({:.0} %); OK {}, Discard {}, Error {}; {} distinct call sequences (function triples on one instance); {} of {} (kind, function, state) triples, {me_triples} of them Model Exchange; blobs deserialized intact {}, altered {}; foreign states refused {}",
+        "{}: {} calls (seed {seed:#x}) in {:.1} s, {} of them on Model Exchange instances ({:.0} %); OK {}, Discard {}, Error {}; {} distinct call sequences (function triples on one instance); {} of {} (kind, function, state) triples, {me_triples} of them Model Exchange; blobs deserialized intact {}, altered {}; foreign states refused {}; steps in steer-by-wire {}, clutched {}",
         S::TAG,
         seen.calls,
         started.elapsed().as_secs_f64(),
@@ -520,6 +527,8 @@ fn a_million_random_calls<S: Fuzzed>() {
         seen.blobs_checked[0],
         seen.blobs_checked[1],
         seen.foreign_states_refused,
+        seen.by_wire_steps[0],
+        seen.by_wire_steps[1],
     );
     if std::env::var_os("FUZZ_MISSING").is_some() {
         let missing = possible.iter().filter(|t| !covered(t));
@@ -533,6 +542,7 @@ fn a_million_random_calls<S: Fuzzed>() {
         assert!(seen.triples.count > possible.len() * 3 / 4, "the state machines are covered");
         assert!(me_triples > me_possible * 3 / 4, "the Model Exchange state machine is covered");
         assert!(seen.blobs_checked.iter().all(|&n| n > 0) && seen.foreign_states_refused > 0);
+        assert!(seen.by_wire_steps.iter().all(|&n| n > 0), "steps are taken in steer-by-wire, open and clutched: {:?}", seen.by_wire_steps);
     }
 }
 
