@@ -68,14 +68,17 @@ pub const FEATURED_REALS: [(&str, f64); 17] = [
 /// modelDescription/presets.rs (the speed-dependent law on the column-EPS car, its boost
 /// map for the hand-wheel motor once clutched), at the preset's own vehicle speed unless a
 /// test sets one.
+#[allow(dead_code)] // the tests use it; the benches and the example time their own instance
 pub const BY_WIRE_PRESET: &str = "sbw-speed";
 
 /// When the clutched steer-by-wire variant closes `sbw.clutch` (s): mid-run, after the rack
 /// loop and the feel have carried the car with the column cut for a while, and before any
 /// property saves a state (the earliest at 0.2 s), so that a restored state carries it.
+#[allow(dead_code)] // the tests use it; the benches and the example time their own instance
 pub const BY_WIRE_CLUTCH_TIME: f64 = 0.1;
 
 /// The preset's variables that are Integers (the rest are Reals).
+#[allow(dead_code)] // the tests use it; the benches and the example time their own instance
 pub const BY_WIRE_INTEGERS: [&str; 3] = ["steering.architecture", "assist.type", "sbw.ratioLaw"];
 
 #[path = "../../modelDescription/presets.rs"]
@@ -84,6 +87,7 @@ mod presets;
 
 /// What makes [`BY_WIRE_PRESET`]: its Integer and Real values (SI), and its boost map's
 /// absolute path, NUL-terminated for fmi2SetString.
+#[allow(dead_code)] // the tests use it; the benches and the example time their own instance
 pub fn by_wire_values() -> (Vec<(&'static str, i32)>, Vec<(&'static str, f64)>, std::ffi::CString) {
     let preset = presets::PRESETS.iter().find(|p| p.name == BY_WIRE_PRESET).expect("the steer-by-wire preset");
     let (integers, reals): (Vec<_>, Vec<_>) = preset.values().into_iter().partition(|(n, _)| BY_WIRE_INTEGERS.contains(n));
