@@ -9,7 +9,7 @@ use crate::model::scalar::Real;
 use crate::model::states::Clutch;
 use crate::model::steer_by_wire::{RackCommand, RatioLaw};
 
-use super::by_wire::ByWire;
+use super::by_wire_parts::ByWire;
 use super::inputs::LoadValues;
 use super::system::SteeringSystem;
 

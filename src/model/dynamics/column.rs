@@ -28,7 +28,7 @@ use crate::model::motor::Motor;
 use crate::model::scalar::Real;
 use crate::model::states::{slot, Clutch};
 
-use super::by_wire::ByWireBalance;
+use super::by_wire_parts::ByWireBalance;
 use super::inputs::{LoadValues, WheelMotion};
 use super::rack::{RackBalance, RackTerms};
 use super::state::Full;
@@ -232,7 +232,7 @@ impl SteeringSystem {
                 Some(acceleration) => acceleration,
                 None => rates[slot::RACK_VELOCITY] * (sbw.rack_motor.reduction / self.gear.pinion_radius),
             };
-            for (i, rate) in super::by_wire::LOOP_SLOTS.into_iter().zip(by_wire.loop_rates) {
+            for (i, rate) in super::by_wire_parts::LOOP_SLOTS.into_iter().zip(by_wire.loop_rates) {
                 rates[i] = rate;
             }
         }

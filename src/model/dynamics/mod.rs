@@ -45,13 +45,15 @@
 //! - `energy.rs`: the energy; `rest.rs`: the rest state;
 //! - `report.rs`: what is reported, and its directional derivatives;
 //! - `actuator.rs`: a motor at the shaft it drives (the assist's, and steer-by-wire's two);
-//! - `by_wire.rs`: steer-by-wire's drive train with the column cut, the feel, the clutch;
+//! - `by_wire_parts.rs`: steer-by-wire's parts and their build; `by_wire.rs`: its drive
+//!   train with the column cut, the feel, the clutch;
 //!   `by_wire_command.rs`: its command path (the law through the linkage's inverse to a
 //!   rack position) and the inverses it needs.
 
 mod actuator;
 mod by_wire;
 mod by_wire_command;
+mod by_wire_parts;
 mod column;
 mod energy;
 mod inputs;

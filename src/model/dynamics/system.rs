@@ -15,7 +15,7 @@ use crate::model::motor::{Motor, MotorGear};
 use crate::model::steer_by_wire::RatioMap;
 use crate::model::params::{MotorId, MotorParameter, ParameterError, ParameterId, Parameters};
 
-use super::by_wire::{by_wire_of, ByWire};
+use super::by_wire_parts::{by_wire_of, ByWire};
 use super::tables::Tables;
 
 /// The longest internal integration step, s. A communication step longer than this is
@@ -300,7 +300,7 @@ impl SteeringSystem {
                     culprit: Some(culprit),
                 });
             }
-            let mut sbw = by_wire_of(p, ratio_map, on_centre, system.rack_damping, full_lock, hand_wheel)?;
+            let mut sbw = by_wire_of(p, motor_of(p, MotorId::Rack), ratio_map, on_centre, system.rack_damping, full_lock, hand_wheel)?;
             // The rigid rack motor's rotor rides on the rack.
             system.rack_mass += sbw.rotor_mass;
             system.rack_damping += sbw.rotor_damping;
@@ -309,7 +309,7 @@ impl SteeringSystem {
             } else {
                 sbw.rack_motor.reflected_inertia()
             };
-            sbw.set_rack_gear_friction(body);
+            sbw.set_rack_gear_friction(body, GEAR_PRESLIDING);
             system.by_wire = Some(sbw);
         }
         let column_body = if assisted { column_inertia } else { p.steering_wheel_inertia };
