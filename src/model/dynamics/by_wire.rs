@@ -1,6 +1,29 @@
-//! Steer-by-wire's equations (DESIGN.md 11): its modes for the internal step, the road side
-//! (ratio law, rack loop, rack motor), the feel at the hand wheel, the rest state and the
-//! clutch (the parts they run on: the parent module).
+//! Steer-by-wire (DESIGN.md 11): the drive train with the column cut, and the clutch back to
+//! the Cardan joints.
+//!
+//! With the clutch open the system is two drive trains that only the controllers join:
+//!
+//! ```text
+//! hand side:  J_sw omega_sw_dot = T_d - c_sw omega_sw - T_tb
+//!             J_c omega_c_dot   = T_tb - c_c omega_c - T_fc + T_hand        (no joints)
+//! road side:  M s_ddot + M' s_dot^2/2 = T_r / r_p - c_r s_dot - F_fr + F_ext + F_stop
+//! ```
+//!
+//! `T_hand` is the hand-wheel motor's torque at the lower column (`motor.*`, the same motor
+//! and actuator code as column EPS), asked for the feel torque; `T_r` the rack motor's at the
+//! pinion-equivalent angle `s / r_p` (`rackMotor.*`), asked for by the rack position loop
+//! toward the command the ratio law makes of the steering-wheel angle. The Cardan chain and
+//! the pinion are carried by the rack: the pinion at `theta_p(s)`, the output shaft with it,
+//! the joints' input at the chain's inverse of that (massless, so no equation of their own).
+//!
+//! The clutch closes bumplessly at any angle and speed: it takes the offset
+//! `theta_c - theta_j(s)` (the column angle less the joints' input angle where the rack
+//! stands) and then the mechanical equations of column EPS run with the joints' input at
+//! `theta_c - offset`, so the gear closes unwound and no wheel angle jumps; the hand-wheel
+//! motor assists by the column law of DESIGN.md 5 and 9, the rack motor free-wheels (its
+//! rotor on the rack, no torque, its gear's friction at no load). Opening re-bases the ratio
+//! law: it reads `theta_sw - rebase`, the rebase chosen so that its command is the mean
+//! road-wheel angle where the rack stands, so the wheels do not jump either.
 
 use crate::model::assist::AssistLaw;
 use crate::model::cardan::CardanKinematics;
@@ -8,20 +31,17 @@ use crate::model::motor::{Motor, MotorGear};
 use crate::model::params::{MotorId, MotorParameter, ParameterId};
 use crate::model::scalar::Real;
 use crate::model::states::{slot, Clutch};
-use crate::model::steer_by_wire::{FeelInputs, RackCommand, RackLoopInputs, RatioLaw, RACK_LOOP_STATES};
+use crate::model::steer_by_wire::{FeelInputs, RackCommand, RackLoopInputs, RACK_LOOP_STATES};
 
-use crate::model::dynamics::actuator::Mount;
-use crate::model::dynamics::column::{Actions, Bristles, ColumnBalance};
-use crate::model::dynamics::inputs::{LoadValues, Loads};
-use crate::model::dynamics::rack::{RackBalance, RackTerms};
-use crate::model::dynamics::state::{Full, State};
-use crate::model::dynamics::stepping::StepError;
-use crate::model::dynamics::system::SteeringSystem;
-
-use super::{ByWire, ByWireBalance, LOOP_SLOTS};
-
-/// Newton iterations for the joints' inverse.
-const INVERSE_ITERATIONS: usize = 60;
+use super::actuator::Mount;
+use super::column::{Actions, Bristles, ColumnBalance};
+use super::inputs::{LoadValues, Loads};
+use super::state::State;
+use super::stepping::StepError;
+use super::rack::{RackBalance, RackTerms};
+use super::state::Full;
+use super::by_wire_parts::{ByWire, ByWireBalance, LOOP_SLOTS};
+use super::system::SteeringSystem;
 
 /// What the road side gives at one instant (clutch open), for the equations and the outputs.
 pub(in crate::model) struct RoadSide<T> {
@@ -34,6 +54,7 @@ pub(in crate::model) struct RoadSide<T> {
     pub(in crate::model) rack: RackBalance<T>,
 }
 
+
 /// A mode that limits the internal step: its rate (1/s), what sets it, the parameter at fault.
 type Mode = (f64, &'static str, Option<ParameterId>);
 
@@ -41,7 +62,7 @@ impl SteeringSystem {
     /// Steer-by-wire's modes for the internal step (system.rs's `fastest_mode`): the rack
     /// loop on the lightest rack, the compliant rack motor's mesh, the gear's and the feel's
     /// friction bristles, the virtual end stop on the steering wheel.
-    pub(in crate::model::dynamics) fn by_wire_modes(&self, sbw: &ByWire, lightest_rack: f64, oscillations: &mut Vec<Mode>, contacts: &mut Vec<Mode>, decays: &mut Vec<Mode>) {
+    pub(super) fn by_wire_modes(&self, sbw: &ByWire, lightest_rack: f64, oscillations: &mut Vec<Mode>, contacts: &mut Vec<Mode>, decays: &mut Vec<Mode>) {
         let p = &self.parameters;
         // The loop's speed and position feedback on the lightest rack, and its reference model.
         let design = &sbw.rack_loop;
@@ -96,7 +117,7 @@ impl SteeringSystem {
 
     /// The rack motor's mount at the rack, for the actuator.
     #[inline]
-    pub(in crate::model::dynamics) fn rack_mount<'a>(&'a self, sbw: &'a ByWire) -> Mount<'a> {
+    pub(super) fn rack_mount<'a>(&'a self, sbw: &'a ByWire) -> Mount<'a> {
         Mount {
             motor: &sbw.rack_motor,
             location: crate::model::assist::AssistLocation::Rack,
@@ -105,82 +126,6 @@ impl SteeringSystem {
             friction: &sbw.rack_gear_friction,
             inverse_level: sbw.inverse_rack_gear_friction_level,
         }
-    }
-
-    /// The joints' input angle that puts the output shaft at `theta_o` (the chain's inverse,
-    /// Newton on the exact kinematics), rad.
-    pub fn joint_input_angle(&self, output_angle: f64) -> f64 {
-        let mut theta = output_angle;
-        for _ in 0..INVERSE_ITERATIONS {
-            let kin = self.cardan.drive_kinematics(theta);
-            let step = (output_angle - kin.output_angle) / kin.ratio;
-            theta += step;
-            if !(step.abs() > 1e-15 * theta.abs().max(1.0)) {
-                break;
-            }
-        }
-        theta
-    }
-
-    /// The joints carried by the rack at `s`: the output shaft at the pinion's angle, the
-    /// input at the chain's inverse of it. Exact in dual numbers (a Newton step in `T` from
-    /// the converged `f64` inverse).
-    #[inline]
-    pub(in crate::model) fn joints_on_rack<T: Real>(&self, rack_position: T) -> (T, CardanKinematics<T>) {
-        let output = self.gear.pinion_angle(rack_position);
-        let theta0 = self.joint_input_angle(output.re());
-        let at = self.cardan.kinematics(T::from(theta0));
-        let theta = T::from(theta0) + (output - at.output_angle) / at.ratio;
-        (theta, self.cardan.kinematics(theta))
-    }
-
-    /// The road-wheel command under `clutch`: the law's at the re-based steering-wheel angle,
-    /// or the host's (with the law's gear for the feel), through the linkage's exact inverse
-    /// (Newton started from the rack's position `s`, where the command mostly is).
-    #[inline]
-    fn command<T: Real>(&self, sbw: &ByWire, theta_sw: T, loads: &LoadValues<T>, clutch: &Clutch, rack_position: f64) -> RackCommand<T> {
-        let theta = theta_sw - clutch.rebase;
-        let speed = loads.vehicle_speed;
-        let wheel = if sbw.external_command { loads.road_wheel_angle_external } else { sbw.law.road_wheel_angle(theta, speed) };
-        let position = self.linkage.rack_position_for_mean_angle_from(wheel, Some(rack_position));
-        // As steer_by_wire::rack_command, with the warm start: the law's gear over the
-        // linkage's, zero where the travel's clamp holds the rack.
-        let gear = if position.re().abs() >= self.linkage.travel() { T::from(0.0) } else { sbw.law.slope(theta, speed) / self.linkage.rates(position).ratio() };
-        RackCommand { road_wheel_angle: wheel, rack_position: position, gear }
-    }
-
-    /// [`Self::command`] for stepping (`f64`): the linkage's inverse by Newton on the
-    /// tabulated wheel angles and rack terms (the same tables the step and the outputs use,
-    /// to 1e-14), started from the rack's position; exact where there is no table.
-    #[inline]
-    pub(in crate::model::dynamics) fn stepping_command(&self, theta_sw: f64, loads: &LoadValues<f64>, clutch: &Clutch, rack_position: f64) -> RackCommand<f64> {
-        let Some(sbw) = &self.by_wire else { unreachable!("steer-by-wire only") };
-        let tables = self.tables.0.as_ref().map(|t| &t.rack);
-        let (Some(wheels), Some(terms)) = (tables.and_then(|t| t.wheels.as_ref()), tables.and_then(|t| t.terms.as_ref())) else {
-            return self.command(sbw, theta_sw, loads, clutch, rack_position);
-        };
-        let theta = theta_sw - clutch.rebase;
-        let speed = loads.vehicle_speed;
-        let wheel = if sbw.external_command { loads.road_wheel_angle_external } else { sbw.law.road_wheel_angle(theta, speed) };
-        let (low, high) = self.linkage.mean_angle_range();
-        let travel = self.linkage.travel();
-        if wheel <= low || wheel >= high {
-            return RackCommand { road_wheel_angle: wheel, rack_position: if wheel <= low { -travel } else { travel }, gear: 0.0 };
-        }
-        let mut s = rack_position.clamp(-travel, travel);
-        let mut rate = 0.0;
-        for _ in 0..INVERSE_ITERATIONS {
-            let (Some([left, right]), Some(t)) = (wheels.at(s), terms.at(s)) else {
-                return self.command(sbw, theta_sw, loads, clutch, rack_position);
-            };
-            rate = 0.5 * (t[0] + t[1]);
-            let step = (wheel - 0.5 * (left + right)) / rate;
-            s = (s + step).clamp(-travel, travel);
-            if !(step.abs() > 1e-15 * travel) {
-                break;
-            }
-        }
-        RackCommand { road_wheel_angle: wheel, rack_position: s, gear: sbw.law.slope(theta, speed) / rate }
     }
 
     /// The rack loop's states in the full state `y`.
@@ -242,28 +187,10 @@ impl SteeringSystem {
             .total
     }
 
-    /// The steering-wheel angle at which the law commands `wheel_angle` at speed `V` (Newton
-    /// on the law, odd and rising in the angle), rad.
-    fn law_inverse(law: &RatioLaw, wheel_angle: f64, speed: f64) -> f64 {
-        let mut theta = wheel_angle / law.slope(0.0, speed);
-        for _ in 0..INVERSE_ITERATIONS {
-            let slope = law.slope(theta, speed);
-            if !(slope > 0.0) {
-                break;
-            }
-            let step = (wheel_angle - law.road_wheel_angle(theta, speed)) / slope;
-            theta += step;
-            if !(step.abs() > 1e-15 * theta.abs().max(1.0)) {
-                break;
-            }
-        }
-        theta
-    }
-
     /// The column's balance with the column cut or clutched (see the module's comment).
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    pub(in crate::model::dynamics) fn by_wire_column<T: Real>(
+    pub(super) fn by_wire_column<T: Real>(
         &self,
         sbw: &ByWire,
         law: &AssistLaw,
@@ -367,7 +294,7 @@ impl SteeringSystem {
     /// on its command, held there by the rack loop against the kingpin moments (its
     /// integrator carrying the load), the hand-wheel motor delivering the feel torque of that
     /// load, the column where the torsion bar carries it.
-    pub(in crate::model::dynamics) fn by_wire_rest(&self, sbw: &ByWire, law: &AssistLaw, motor: &Motor, steering_wheel_angle: f64, loads: &Loads) -> Result<State, StepError> {
+    pub(super) fn by_wire_rest(&self, sbw: &ByWire, law: &AssistLaw, motor: &Motor, steering_wheel_angle: f64, loads: &Loads) -> Result<State, StepError> {
         let values = LoadValues {
             left: loads.left,
             right: loads.right,
@@ -407,7 +334,13 @@ impl SteeringSystem {
         y[slot::MOTOR_ANGLE] = wound(motor, theta_c, delivered);
         y[slot::RACK_MOTOR_ANGLE] = wound(&sbw.rack_motor, s / self.gear.pinion_radius, -load * self.gear.pinion_radius);
         self.settle_dependents(&mut y, &clutch);
-        Ok(State::from_vector(&y))
+        // Loads a double cannot carry through the linkage (moments of 1e308 each way) give
+        // no rest: refused, as the mechanical rest refuses them, not a state with a NaN.
+        let rest = State::from_vector(&y);
+        if !rest.is_finite() {
+            return Err(StepError::NonFinite);
+        }
+        Ok(rest)
     }
 
     /// The clutch after `closed` is asked of it at state `y` (full, `f64`): closing takes
@@ -600,6 +533,67 @@ mod tests {
         assert!(!next.clutch.closed && next.clutch.rebase != 0.0);
         let after = system.outputs(&next, angle(0.8, 0.0), &open);
         assert!((after.wheel_angle_mean - before.wheel_angle_mean).abs() < 1e-4, "{} vs {}", after.wheel_angle_mean, before.wheel_angle_mean);
+    }
+
+    /// Inertias each finite whose sum is not (the fuzzer's 1e308s) are refused when the
+    /// system is built, naming the variable; the feel law no longer asserts on them.
+    #[test]
+    fn a_hand_wheel_whose_inertia_does_not_add_up_is_refused_naming_the_variable() {
+        let mut p = Parameters::default();
+        by_wire(&mut p);
+        p.assist_type = 1.0;
+        p.steering_wheel_inertia = 1e308;
+        p.column_inertia = 1e308;
+        let e = SteeringSystem::build(&p).unwrap_err();
+        assert_eq!(e.culprit, Some(crate::model::params::ParameterId::SteeringWheelInertia), "{}", e.message);
+        assert!(e.message.starts_with("steeringWheel.inertia is refused") && e.message.contains("inf kg.m2"), "{}", e.message);
+    }
+
+    /// Kingpin moments whose rack force overflows (each finite, opposite and huge) give no
+    /// rest state with the column cut: refused, never a state with a NaN in it (the fuzzer
+    /// read one as the loop's integral, through fmi3GetContinuousStates before the end of
+    /// initialisation).
+    #[test]
+    fn a_rest_the_loads_cannot_give_is_refused() {
+        let system = system_with(by_wire);
+        let loads = Loads { left: 1e308, right: -1e308, ..Loads::default() };
+        assert!(system.rest_state(0.0, &loads).is_err());
+        assert!(system.rest_state(0.0, &Loads { left: -30.0, right: -20.0, ..Loads::default() }).unwrap().is_finite());
+    }
+
+    /// A rack motor whose rotor through its reduction weighs more than a double holds is
+    /// refused naming the reduction (the rack loop asserted on it).
+    #[test]
+    fn a_rack_motor_too_heavy_for_a_double_is_refused_naming_the_variable() {
+        let mut p = Parameters::default();
+        by_wire(&mut p);
+        p.rack_motor.reduction = 1e200;
+        let e = SteeringSystem::build(&p).unwrap_err();
+        assert!(e.message.starts_with("rackMotor.reduction is refused") && e.message.contains("inf kg"), "{}", e.message);
+        assert_eq!(e.culprit.map(|c| c.name()), Some("rackMotor.reduction"));
+    }
+
+    /// At rest on centre (the mean wheel angle exactly 0) every output's directional
+    /// derivative along every state and input is finite: sbw.ratioActual, 0 there, has a
+    /// zero derivative (it divided the angle by a dual zero with a nonzero derivative, NaN).
+    #[test]
+    fn every_output_has_a_finite_derivative_on_centre() {
+        use crate::model::states::{Direction, CONTINUOUS_STATES};
+        use crate::model::Steer;
+        for clutch in [false, true] {
+            let system = system_with(by_wire);
+            let loads = Loads { clutch, ..Loads::default() };
+            let rest = system.rest_state(0.0, &loads).unwrap();
+            let (x, anchors) = (system.continuous_state(&rest), system.anchors(&rest));
+            for j in 0..CONTINUOUS_STATES {
+                let mut direction = Direction::default();
+                direction.state[j] = 1.0;
+                for steer in [Steer::Torque(0.0), Steer::Angle(0.0)] {
+                    let (rates, outputs) = system.continuous_directional_derivative(&x, &anchors, steer, &loads, &direction);
+                    assert!(outputs.is_finite() && rates.iter().all(|r| r.is_finite()), "clutch {clutch}, state {j}: {outputs:?}");
+                }
+            }
+        }
     }
 
     /// A saved clutch travels in the state: a state closed mid-turn stepped on is what the

@@ -1,42 +1,16 @@
-//! Steer-by-wire (DESIGN.md 11): the drive train with the column cut, and the clutch back to
-//! the Cardan joints.
-//!
-//! With the clutch open the system is two drive trains that only the controllers join:
-//!
-//! ```text
-//! hand side:  J_sw omega_sw_dot = T_d - c_sw omega_sw - T_tb
-//!             J_c omega_c_dot   = T_tb - c_c omega_c - T_fc + T_hand        (no joints)
-//! road side:  M s_ddot + M' s_dot^2/2 = T_r / r_p - c_r s_dot - F_fr + F_ext + F_stop
-//! ```
-//!
-//! `T_hand` is the hand-wheel motor's torque at the lower column (`motor.*`, the same motor
-//! and actuator code as column EPS), asked for the feel torque; `T_r` the rack motor's at the
-//! pinion-equivalent angle `s / r_p` (`rackMotor.*`), asked for by the rack position loop
-//! toward the command the ratio law makes of the steering-wheel angle. The Cardan chain and
-//! the pinion are carried by the rack: the pinion at `theta_p(s)`, the output shaft with it,
-//! the joints' input at the chain's inverse of that (massless, so no equation of their own).
-//!
-//! The clutch closes bumplessly at any angle and speed: it takes the offset
-//! `theta_c - theta_j(s)` (the column angle less the joints' input angle where the rack
-//! stands) and then the mechanical equations of column EPS run with the joints' input at
-//! `theta_c - offset`, so the gear closes unwound and no wheel angle jumps; the hand-wheel
-//! motor assists by the column law of DESIGN.md 5 and 9, the rack motor free-wheels (its
-//! rotor on the rack, no torque, its gear's friction at no load). Opening re-bases the ratio
-//! law: it reads `theta_sw - rebase`, the rebase chosen so that its command is the mean
-//! road-wheel angle where the rack stands, so the wheels do not jump either.
+//! Steer-by-wire's parts as the system holds them (DESIGN.md 11): the rack motor, the ratio
+//! law, the rack loop and the feel built from the parameters, and what the steer-by-wire
+//! balance adds to the column's. Plain data and their build, so that the system, the column
+//! and the drive train (by_wire.rs) all read them without importing each other.
 
 use std::sync::Arc;
 
 use crate::model::friction::Friction;
 use crate::model::motor::{Motor, MotorGear};
-use crate::model::params::{MotorId, ParameterError, ParameterId, Parameters};
+use crate::model::params::{ParameterError, ParameterId, Parameters};
 use crate::model::states::slot;
 use crate::model::steer_by_wire::rack_loop::{ERROR_INTEGRAL, REFERENCE_POSITION, REFERENCE_VELOCITY};
 use crate::model::steer_by_wire::{FeelLaw, FeelParameters, RackLoopDesign, RatioLaw, RatioLawParameters, RatioMap, RACK_LOOP_STATES};
-
-use super::motors::{motor_of, GEAR_PRESLIDING};
-
-mod balance;
 
 /// The steer-by-wire parts of a system with `steering.architecture` 1.
 #[derive(Debug, Clone, PartialEq)]
@@ -99,6 +73,7 @@ fn culprit(variable: &str) -> Option<ParameterId> {
 /// steering wheel). Refusals name the parameter.
 pub(super) fn by_wire_of(
     p: &Parameters,
+    rack_motor: Motor,
     map: Option<Arc<RatioMap>>,
     rack_mass_on_centre: f64,
     rack_damping: f64,
@@ -106,7 +81,6 @@ pub(super) fn by_wire_of(
     hand_wheel_inertia: f64,
 ) -> Result<ByWire, ParameterError> {
     let refused = |variable: &str, message: String| ParameterError { message, culprit: culprit(variable) };
-    let rack_motor = motor_of(p, MotorId::Rack);
     let r2 = p.pinion_radius * p.pinion_radius;
     let rigid = rack_motor.gear == MotorGear::Rigid;
     let rotor_mass = if rigid { rack_motor.reflected_inertia() / r2 } else { 0.0 };
@@ -126,8 +100,17 @@ pub(super) fn by_wire_of(
         ratio_max: p.ratio_max,
     };
     let law = RatioLaw::new(&law_parameters, map).map_err(|e| refused(e.variable, e.message))?;
-    let rack_loop = RackLoopDesign::new(p.rack_bandwidth, p.rack_damping_ratio, rack_mass_on_centre + rotor_mass, rack_damping + rotor_damping)
-        .map_err(|e| refused(e.variable, e.message))?;
+    // Each value is finite; the rotor through its reduction may not be.
+    let (mass, damping) = (rack_mass_on_centre + rotor_mass, rack_damping + rotor_damping);
+    if !(mass.is_finite() && damping.is_finite()) {
+        let variable = if rotor_mass.is_finite() && rotor_damping.is_finite() { "rack.mass" } else { "rackMotor.reduction" };
+        let message = format!(
+            "{variable} is refused with steering.architecture = 1: the rack with the rack motor's rotor through its reduction \
+             makes an effective mass of {mass} kg and a damping of {damping} N.s/m, which the rack loop cannot be placed on"
+        );
+        return Err(refused(variable, message));
+    }
+    let rack_loop = RackLoopDesign::new(p.rack_bandwidth, p.rack_damping_ratio, mass, damping).map_err(|e| refused(e.variable, e.message))?;
     let feel_parameters = FeelParameters {
         gain: p.feel_gain,
         boost: p.feel_boost,
@@ -157,10 +140,10 @@ pub(super) fn by_wire_of(
 impl ByWire {
     /// The rack motor gear's largest friction level and the inertia it acts on, for its
     /// bristle (system.rs builds it).
-    pub(super) fn set_rack_gear_friction(&mut self, body: f64) {
+    pub(super) fn set_rack_gear_friction(&mut self, body: f64, presliding: f64) {
         let level = self.rack_motor.largest_gear_friction();
         if level > 0.0 {
-            self.rack_gear_friction = Friction::new(level, level / GEAR_PRESLIDING, body);
+            self.rack_gear_friction = Friction::new(level, level / presliding, body);
         }
     }
 }
