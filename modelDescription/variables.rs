@@ -786,6 +786,8 @@ variables! {
         "Derivative of the continuous state sbw.rackReferencePosition"),
     DerSbwRackReferenceVelocity => derivative(14, "der(sbw.rackReferenceVelocity)", "m/s2", Some("mm/s2"), DER_RACK_LOOP,
         "Derivative of the continuous state sbw.rackReferenceVelocity: the reference model's acceleration"),
+    SbwFeelActiveReturn => parameter(ParameterId::FeelActiveReturn, Tunable, "N.m/rad", None,
+        "Steer-by-wire: the feel's active return k_r, scheduled as assist.activeReturn is: -min(1, |V| / V_f) k_r theta, off at standstill (V_f: sbw.feelReferenceSpeed)"),
 }
 
 /// The start value of `assist.boostTable`: no map, the law of DESIGN.md 5.

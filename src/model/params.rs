@@ -364,6 +364,9 @@ parameters! {
         feel_reference_speed: FeelReferenceSpeed = ("sbw.feelReferenceSpeed", 15.0, Positive),
         /// Steer-by-wire: the presliding (bristle) stiffness of the feel's friction, N.m/rad.
         feel_friction_stiffness: FeelFrictionStiffness = ("sbw.feelFrictionStiffness", 2000.0, Positive),
+        /// Steer-by-wire: the feel's active return, N.m/rad, scheduled as the assist's:
+        /// `-min(1, |V| / V_f) k_r theta`, off at standstill.
+        feel_active_return: FeelActiveReturn = ("sbw.feelActiveReturn", 0.0, NonNegative),
     }
 }
 

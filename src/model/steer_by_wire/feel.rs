@@ -10,9 +10,17 @@
 //!          - c_f omega                        damping
 //!          - T_fr(z, omega)                   friction (a presliding bristle, state z)
 //!          - k_f theta                        centring
+//!          - s(V) k_r theta                   active return, off at standstill
 //!          + T_stop(theta, omega)             the virtual end stop beyond full lock
 //! g(V) = G_f / (1 + B / (1 + |V| / V_f))
+//! s(V) = min(1, |V| / V_f)
 //! ```
+//!
+//! The active return is section 5's `assist.activeReturn` for the hand wheel: a centring
+//! scheduled with the speed so that it brings a released wheel back at manoeuvring speeds
+//! without loading the driver at parking, where a constant `k_f` would add `k_f theta_fl` at
+//! full lock (6 to 9 N.m with 1 N.m/rad). It shares `V_f` with the boost's schedule, as the
+//! assist's active return shares `assist.referenceSpeed`.
 //!
 //! The rack term is virtual work on a rigid lossless shaft with the law's gear: a rack force
 //! `F` moving the rack by `ds* = (ds*/d theta) d theta` does the work the steering wheel's
@@ -50,6 +58,7 @@
 //! | `sbw.feelFriction` | N.m | 0.5 | the column-EPS preset's column friction: the on-centre feel of a column |
 //! | `sbw.feelFrictionStiffness` | N.m/rad | 2000 | the bristle's, as `column.frictionStiffness` |
 //! | `sbw.feelStiffness` | N.m/rad | 1 | `k_f`: 1.6 N.m at 90 deg, more than the friction, so a released wheel returns at parking speed where the tyres give little centring |
+//! | `sbw.feelActiveReturn` | N.m/rad | 0 | `k_r`: the scheduled return (the presets': 2.5) |
 //! | `sbw.endStopStiffness` | N.m/rad | 300 | `k_s`: 20 N.m 3.8 deg past full lock, within the hand-wheel motor's 110 N.m (5 N.m through 22:1) |
 
 use crate::model::contact::Gap;
@@ -83,6 +92,8 @@ pub struct FeelParameters {
     pub stiffness: f64,
     /// `sbw.endStopStiffness` k_s, N.m/rad (0: no end stop).
     pub end_stop_stiffness: f64,
+    /// `sbw.feelActiveReturn` k_r, N.m/rad, scheduled by `s(V) = min(1, |V| / V_f)`.
+    pub active_return: f64,
 }
 
 impl FeelParameters {
@@ -96,6 +107,7 @@ impl FeelParameters {
         friction_stiffness: 2000.0,
         stiffness: 1.0,
         end_stop_stiffness: 300.0,
+        active_return: 0.0,
     };
 }
 
@@ -113,6 +125,7 @@ pub struct FeelLaw {
     inverse_reference_speed: f64,
     damping: f64,
     stiffness: f64,
+    active_return: f64,
     friction: Friction,
     /// The end stop's contact, on the penetration (its gap is 0: the penetration is taken
     /// beyond the full-lock angle before it is asked).
@@ -145,6 +158,7 @@ pub struct FeelTorque<T = f64> {
     pub damping: T,
     pub friction: T,
     pub centring: T,
+    pub active_return: T,
     pub end_stop: T,
     /// Their sum: what the hand-wheel motor is to put on the steering wheel (before its
     /// envelope).
@@ -165,6 +179,7 @@ impl FeelLaw {
             ("sbw.feelFriction", p.friction),
             ("sbw.feelStiffness", p.stiffness),
             ("sbw.endStopStiffness", p.end_stop_stiffness),
+            ("sbw.feelActiveReturn", p.active_return),
         ] {
             finite(variable, value, false)?;
             if value < 0.0 {
@@ -180,6 +195,7 @@ impl FeelLaw {
             inverse_reference_speed: 1.0 / p.reference_speed,
             damping: p.damping,
             stiffness: p.stiffness,
+            active_return: p.active_return,
             friction: if p.friction > 0.0 { Friction::new(p.friction, p.friction_stiffness, hand_wheel_inertia) } else { Friction::NONE },
             end_stop: Gap {
                 gap: 0.0,
@@ -200,6 +216,12 @@ impl FeelLaw {
     pub fn gain_at<T: Real>(&self, vehicle_speed: T) -> T {
         let boost = T::from(self.boost) / (vehicle_speed.abs() * self.inverse_reference_speed + 1.0);
         T::from(self.gain) / (boost + 1.0)
+    }
+
+    /// The active return's schedule `s(V) = min(1, |V| / V_f)` (section 5's for the assist).
+    #[inline]
+    pub fn schedule<T: Real>(&self, vehicle_speed: T) -> T {
+        (vehicle_speed.abs() * self.inverse_reference_speed).at_most(1.0)
     }
 
     /// The end stop's torque at `theta`, `omega` beyond the full-lock angle `theta_fl` (zero
@@ -230,8 +252,9 @@ impl FeelLaw {
         let damping = -(omega * self.damping);
         let friction = -self.friction.force(i.friction_deflection, omega);
         let centring = -(theta * self.stiffness);
+        let active_return = -(self.schedule(i.vehicle_speed) * theta * self.active_return);
         let end_stop = self.end_stop(theta, omega, i.full_lock_angle);
-        FeelTorque { rack, damping, friction, centring, end_stop, total: rack + damping + friction + centring + end_stop }
+        FeelTorque { rack, damping, friction, centring, active_return, end_stop, total: rack + damping + friction + centring + active_return + end_stop }
     }
 }
 
@@ -450,6 +473,27 @@ mod tests {
             let exact = at(dual(theta, 1.0)).eps;
             assert!((exact - difference).abs() < 1e-6 * difference.abs().max(1.0), "{theta}: {exact} vs {difference}");
         }
+    }
+
+    #[test]
+    fn the_active_return_is_scheduled_with_the_speed() {
+        // The closed form -min(1, |V| / V_f) k_r theta: off at standstill, full from V_f.
+        let p = FeelParameters { active_return: 2.5, friction: 0.0, stiffness: 0.0, damping: 0.0, reference_speed: 2.5, ..FeelParameters::DEFAULT };
+        let f = FeelLaw::new(&p, INERTIA).unwrap();
+        for (v, s) in [(0.0, 0.0), (1.0, 0.4), (-2.0, 0.8), (2.5, 1.0), (30.0, 1.0), (-30.0, 1.0)] {
+            assert_eq!(f.schedule(v), s);
+            for theta in [-1.5, 0.0, 0.3, 6.0] {
+                let t = f.torque(&FeelInputs { steering_wheel_angle: theta, vehicle_speed: v, full_lock_angle: 10.0, ..Default::default() });
+                assert!((t.active_return + s * 2.5 * theta).abs() < 1e-14, "{v} m/s, {theta} rad: {}", t.active_return);
+                assert_eq!(t.total, t.active_return);
+            }
+        }
+        // At standstill it does not load parking; a constant centring of the same stiffness would.
+        let parked = f.torque(&FeelInputs { steering_wheel_angle: 6.0, steering_wheel_speed: 1.57, full_lock_angle: 10.0, ..Default::default() });
+        assert_eq!((parked.active_return, parked.total), (0.0, 0.0));
+        let e = FeelLaw::new(&FeelParameters { active_return: -1.0, ..FeelParameters::DEFAULT }, INERTIA).unwrap_err();
+        assert_eq!(e.variable, "sbw.feelActiveReturn");
+        assert!(e.message.starts_with("sbw.feelActiveReturn"));
     }
 
     #[test]
