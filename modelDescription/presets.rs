@@ -61,6 +61,22 @@ const EPS_CAR: &[(&str, f64)] = &[
     ("rack.frictionStiffness", 2.0e6),
 ];
 
+/// The steer-by-wire presets' feel (docs/steer-by-wire.md section 3a gives the reasoning and
+/// the measurements): the rack force's share g(V) = G_f / (1 + B / (1 + V / V_f)) scheduled
+/// from 0.037 at standstill (parking: the quick ratio's lever on the rack force) to 0.30 at
+/// 100 km/h (3 to 6 N.m at 0.3 g, the weave's 0.5 to 1.5 N.m at 0 g), no constant centring
+/// (it would load parking by k_f theta_fl), a light friction, and the active return (off at
+/// standstill, full from V_f = 9 km/h) that brings a released wheel back within 15 deg at
+/// 20 km/h; 2.5 N.m/rad keeps the hand wheel's return mode overdamped.
+const SBW_FEEL: [(&str, f64); 6] = [
+    ("sbw.feelGain", 0.843),
+    ("sbw.feelBoost", 21.9),
+    ("sbw.feelReferenceSpeed", 2.5),
+    ("sbw.feelStiffness", 0.0),
+    ("sbw.feelFriction", 0.1),
+    ("sbw.feelActiveReturn", 2.5),
+];
+
 pub const PRESETS: &[Preset] = &[
     Preset { name: "manual", description: "The study's manual steering with a rigid column (the defaults)", eps: false, own: &[], map: None },
     Preset {
@@ -92,7 +108,13 @@ pub const PRESETS: &[Preset] = &[
         name: "sbw-constant",
         description: "Steer-by-wire with a constant ratio, the manual system's on-centre 14.85; clutched, the column-EPS car",
         eps: true,
-        own: &[("steering.architecture", 1.0), ("assist.type", 1.0), ("sbw.ratioLaw", 0.0), ("sbw.ratio", 14.85)],
+        own: &[
+            ("steering.architecture", 1.0),
+            ("assist.type", 1.0),
+            ("sbw.ratioLaw", 0.0),
+            ("sbw.ratio", 14.85),
+            SBW_FEEL[0], SBW_FEEL[1], SBW_FEEL[2], SBW_FEEL[3], SBW_FEEL[4], SBW_FEEL[5],
+        ],
         map: Some("boost/column-eps.csv"),
     },
     Preset {
@@ -107,6 +129,7 @@ pub const PRESETS: &[Preset] = &[
             ("sbw.ratioHigh", 14.85),
             ("sbw.speedLow", 5.0),
             ("sbw.speedHigh", 25.0),
+            SBW_FEEL[0], SBW_FEEL[1], SBW_FEEL[2], SBW_FEEL[3], SBW_FEEL[4], SBW_FEEL[5],
         ],
         map: Some("boost/column-eps.csv"),
     },
@@ -123,6 +146,7 @@ pub const PRESETS: &[Preset] = &[
             ("sbw.understeerGradient", 3.671e-3),
             ("sbw.ratioMin", 9.5),
             ("sbw.ratioMax", 20.0),
+            SBW_FEEL[0], SBW_FEEL[1], SBW_FEEL[2], SBW_FEEL[3], SBW_FEEL[4], SBW_FEEL[5],
         ],
         map: Some("boost/column-eps.csv"),
     },

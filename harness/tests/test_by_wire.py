@@ -239,3 +239,44 @@ def test_the_clutch_closure_subcommand_prints_its_indices(fmu_path, capsys, tmp_
     assert plot.stat().st_size > 10_000
     assert main(["clutch-closure", "--fmu", fmu_path, "--preset", "manual", "--quiet"]) == 2
     assert "not steer-by-wire" in capsys.readouterr().err
+
+
+# --- the presets' feel against issue 16's targets (DESIGN.md 9) --------------------------------
+
+@pytest.fixture(scope="module")
+def sbw_feel(model):
+    from steering_harness.feel import feel_figures
+    return feel_figures(model, presets=["sbw-constant", "sbw-speed", "sbw-yaw-gain"])
+
+
+@pytest.mark.parametrize("name", ["sbw-constant", "sbw-speed", "sbw-yaw-gain"])
+def test_each_sbw_preset_feels_like_a_production_car_at_speed_and_returns(sbw_feel, name):
+    """Measured with the harness car (feel.feel_figures, as the EPS presets' figures): torque at
+    0.3 g and 100 km/h 3 to 6 N.m, weave torque at 0 g 0.5 to 1.5 N.m, released at 20 km/h from
+    90 deg back within 15 deg in 3 s. Before the presets' feel was tuned: 2.1 N.m weave torque,
+    and the released wheel stopped at 21 to 30 deg."""
+    f = sbw_feel[name]
+    print(name, {k: round(v, 4) for k, v in f.items()})
+    assert 3.0 <= f["torque_at_0_3g"] <= 6.0, f
+    assert 0.5 <= f["weave_torque_at_0g"] <= 1.5, f
+    assert abs(f["return_angle_at_3s"]) < 15.0 * DEG and f["return_time_to_15deg"] < 3.0, f
+
+
+@pytest.mark.parametrize("name", ["sbw-constant", "sbw-speed", "sbw-yaw-gain"])
+def test_each_sbw_presets_parking_is_within_the_hand_wheels_own_drag_of_the_target(model, sbw_feel, name):
+    """Parking at standstill to full lock at 90 deg/s: the target (under 6 N.m) is NOT met
+    (docs/steer-by-wire.md 3a): with the feel law switched off entirely the steering wheel
+    already takes 7.1 to 7.3 N.m, the hand-wheel motor's own drag (its rotor's damping through
+    22:1, 1.6 N.m.s/rad, and its inertia at the start). What the presets' feel adds on top must
+    stay under 1 N.m (it was 17 to 29 N.m), and the hand-wheel motor stays inside its envelope."""
+    from steering_harness.low_speed import parking
+    from steering_harness.vehicle import LOW_SPEED_CAR
+    f = sbw_feel[name]
+    _, bare = parking(model, vehicle=LOW_SPEED_CAR, preset=name, steering_parameters={
+        "sbw.feelGain": 0.0, "sbw.feelFriction": 0.0, "sbw.feelDamping": 0.0, "sbw.feelStiffness": 0.0})
+    print(name, "parking", f["parking_peak_torque"], "with the feel off", bare.peak_torque)
+    assert 6.0 < bare.peak_torque < 7.5
+    assert f["parking_peak_torque"] < bare.peak_torque + 1.0 and f["parking_peak_torque"] < 8.0, f
+    p = preset(model, name)
+    assert f["motor_peak_torque"] < model.presets[name]["values"].get("motor.peakTorque", 5.0)
+    assert p["sbw.feelStiffness"] == 0.0 and p["sbw.feelActiveReturn"] > 0.0
