@@ -58,7 +58,7 @@
 //! | `sbw.feelFriction` | N.m | 0.5 | the column-EPS preset's column friction: the on-centre feel of a column |
 //! | `sbw.feelFrictionStiffness` | N.m/rad | 2000 | the bristle's, as `column.frictionStiffness` |
 //! | `sbw.feelStiffness` | N.m/rad | 1 | `k_f`: 1.6 N.m at 90 deg, more than the friction, so a released wheel returns at parking speed where the tyres give little centring |
-//! | `sbw.feelActiveReturn` | N.m/rad | 0 | `k_r`: the scheduled return (the presets': 2.5) |
+//! | `sbw.feelActiveReturn` | N.m/rad | 0 | `k_r`: the speed-scheduled return, off by default (the sbw presets set 2.5, and their own gain, boost, reference speed, friction and centring: docs/steer-by-wire.md 3a) |
 //! | `sbw.endStopStiffness` | N.m/rad | 300 | `k_s`: 20 N.m 3.8 deg past full lock, within the hand-wheel motor's 110 N.m (5 N.m through 22:1) |
 
 use crate::model::contact::Gap;
