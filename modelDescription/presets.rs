@@ -68,6 +68,12 @@ const EPS_CAR: &[(&str, f64)] = &[
 /// (it would load parking by k_f theta_fl), a light friction, and the active return (off at
 /// standstill, full from V_f = 9 km/h) that brings a released wheel back within 15 deg at
 /// 20 km/h; 2.5 N.m/rad keeps the hand wheel's return mode overdamped.
+/// The steer-by-wire presets' hand-wheel motor: the column-EPS motor at half its reduction
+/// (11:1) with twice its peak torque (10 N.m), so that clutched it assists as much as column
+/// EPS does (110 N.m at the column) while by wire the rotor the driver turns weighs a quarter
+/// (`N^2 J_m`, `N^2 c_m`): at 22:1 its damping and inertia alone cost 7.1 N.m at parking.
+const SBW_HAND_MOTOR: [(&str, f64); 2] = [("motor.reduction", 11.0), ("motor.peakTorque", 10.0)];
+
 const SBW_FEEL: [(&str, f64); 6] = [
     ("sbw.feelGain", 0.843),
     ("sbw.feelBoost", 21.9),
@@ -113,7 +119,7 @@ pub const PRESETS: &[Preset] = &[
             ("assist.type", 1.0),
             ("sbw.ratioLaw", 0.0),
             ("sbw.ratio", 14.85),
-            SBW_FEEL[0], SBW_FEEL[1], SBW_FEEL[2], SBW_FEEL[3], SBW_FEEL[4], SBW_FEEL[5],
+            SBW_FEEL[0], SBW_FEEL[1], SBW_FEEL[2], SBW_FEEL[3], SBW_FEEL[4], SBW_FEEL[5], SBW_HAND_MOTOR[0], SBW_HAND_MOTOR[1],
         ],
         map: Some("boost/column-eps.csv"),
     },
@@ -129,7 +135,7 @@ pub const PRESETS: &[Preset] = &[
             ("sbw.ratioHigh", 14.85),
             ("sbw.speedLow", 5.0),
             ("sbw.speedHigh", 25.0),
-            SBW_FEEL[0], SBW_FEEL[1], SBW_FEEL[2], SBW_FEEL[3], SBW_FEEL[4], SBW_FEEL[5],
+            SBW_FEEL[0], SBW_FEEL[1], SBW_FEEL[2], SBW_FEEL[3], SBW_FEEL[4], SBW_FEEL[5], SBW_HAND_MOTOR[0], SBW_HAND_MOTOR[1],
         ],
         map: Some("boost/column-eps.csv"),
     },
@@ -146,7 +152,7 @@ pub const PRESETS: &[Preset] = &[
             ("sbw.understeerGradient", 3.671e-3),
             ("sbw.ratioMin", 9.5),
             ("sbw.ratioMax", 20.0),
-            SBW_FEEL[0], SBW_FEEL[1], SBW_FEEL[2], SBW_FEEL[3], SBW_FEEL[4], SBW_FEEL[5],
+            SBW_FEEL[0], SBW_FEEL[1], SBW_FEEL[2], SBW_FEEL[3], SBW_FEEL[4], SBW_FEEL[5], SBW_HAND_MOTOR[0], SBW_HAND_MOTOR[1],
         ],
         map: Some("boost/column-eps.csv"),
     },

@@ -263,20 +263,23 @@ def test_each_sbw_preset_feels_like_a_production_car_at_speed_and_returns(sbw_fe
 
 
 @pytest.mark.parametrize("name", ["sbw-constant", "sbw-speed", "sbw-yaw-gain"])
-def test_each_sbw_presets_parking_is_within_the_hand_wheels_own_drag_of_the_target(model, sbw_feel, name):
-    """Parking at standstill to full lock at 90 deg/s: the target (under 6 N.m) is NOT met
-    (docs/steer-by-wire.md 3a): with the feel law switched off entirely the steering wheel
-    already takes 7.1 to 7.3 N.m, the hand-wheel motor's own drag (its rotor's damping through
-    22:1, 1.6 N.m.s/rad, and its inertia at the start). What the presets' feel adds on top must
-    stay under 1 N.m (it was 17 to 29 N.m), and the hand-wheel motor stays inside its envelope."""
+def test_each_sbw_presets_parking_is_under_the_target_with_the_motor_in_its_envelope(model, sbw_feel, name):
+    """Parking at standstill to full lock at 90 deg/s under 6 N.m, the hand-wheel motor inside its
+    envelope (docs/steer-by-wire.md 3a). With the column-EPS motor's 22:1 the hand-wheel motor's
+    own rotor (its damping and inertia through N^2) cost 7.1 N.m with the feel law off; the
+    presets' 11:1 motor costs a quarter of that, which the bare run shows: with the feel off the
+    driver turns only the hand wheel, the column and that rotor."""
     from steering_harness.low_speed import parking
     from steering_harness.vehicle import LOW_SPEED_CAR
     f = sbw_feel[name]
     _, bare = parking(model, vehicle=LOW_SPEED_CAR, preset=name, steering_parameters={
         "sbw.feelGain": 0.0, "sbw.feelFriction": 0.0, "sbw.feelDamping": 0.0, "sbw.feelStiffness": 0.0})
     print(name, "parking", f["parking_peak_torque"], "with the feel off", bare.peak_torque)
-    assert 6.0 < bare.peak_torque < 7.5
-    assert f["parking_peak_torque"] < bare.peak_torque + 1.0 and f["parking_peak_torque"] < 8.0, f
+    assert f["parking_peak_torque"] < 6.0, f
+    assert bare.peak_torque < 0.3 * 7.1 + 0.5      # a quarter of the 22:1 motor's drag, and the wheel's own
+    assert f["parking_peak_torque"] > bare.peak_torque   # the feel does add the rack's share
     p = preset(model, name)
-    assert f["motor_peak_torque"] < model.presets[name]["values"].get("motor.peakTorque", 5.0)
+    assert p["motor.reduction"] == 11.0
+    assert f["motor_peak_torque"] < p["motor.peakTorque"]
+    assert f["motor_peak_speed"] < p.get("motor.cornerSpeed", model.parameters["motor.cornerSpeed"]), f
     assert p["sbw.feelStiffness"] == 0.0 and p["sbw.feelActiveReturn"] > 0.0

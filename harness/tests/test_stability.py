@@ -100,12 +100,15 @@ def test_the_rigid_theory_is_the_fmus_steering_mode_with_a_stiff_bar(model, loca
 @pytest.mark.parametrize("preset", ["sbw-constant", "sbw-speed", "sbw-yaw-gain"])
 def test_the_sbw_presets_are_stable_and_near_the_rule(model, preset):
     """About rest at 0, 20 and 100 km/h no real eigenvalue is positive and every oscillatory mode
-    decays; the least damped, the steering wheel's 8.3 Hz mode on the torsion bar against the
-    hand-wheel motor's column, at 4.9 to 5.0 1/s: just short of DESIGN.md 9's 5 1/s (4.7 before
-    the feel was tuned). The feel law does not reach that mode (docs/steer-by-wire.md 3a)."""
+    decays; the least damped, the steering wheel's mode on the torsion bar against the
+    hand-wheel motor's column, at 4.5 1/s: short of DESIGN.md 9's 5 1/s (4.9 to 5.0 with the
+    22:1 hand-wheel motor, whose heavier rotor held the column still; 4.7 before the feel was
+    tuned). Neither the feel law's damping (0.1 to 0.6 N.m.s/rad: +0.02 1/s) reaches that mode;
+    the bar's damping does (0.1 N.m.s/rad: 5.04 1/s), which is not the bar's own
+    (docs/steer-by-wire.md 3a)."""
     rule = stability.check_rule(model, model.parameter_set(preset))
     print(preset, "least decay at rest", rule.least_decay)
-    assert min(rule.least_decay) > 4.8 and max(rule.largest_real) <= 1e-6, rule
+    assert min(rule.least_decay) > 4.4 and max(rule.largest_real) <= 1e-6, rule
 
 
 @pytest.mark.parametrize("preset", ["column-eps", "pinion-eps", "rack-eps"])
