@@ -239,3 +239,47 @@ def test_the_clutch_closure_subcommand_prints_its_indices(fmu_path, capsys, tmp_
     assert plot.stat().st_size > 10_000
     assert main(["clutch-closure", "--fmu", fmu_path, "--preset", "manual", "--quiet"]) == 2
     assert "not steer-by-wire" in capsys.readouterr().err
+
+
+# --- the presets' feel against issue 16's targets (DESIGN.md 9) --------------------------------
+
+@pytest.fixture(scope="module")
+def sbw_feel(model):
+    from steering_harness.feel import feel_figures
+    return feel_figures(model, presets=["sbw-constant", "sbw-speed", "sbw-yaw-gain"])
+
+
+@pytest.mark.parametrize("name", ["sbw-constant", "sbw-speed", "sbw-yaw-gain"])
+def test_each_sbw_preset_feels_like_a_production_car_at_speed_and_returns(sbw_feel, name):
+    """Measured with the harness car (feel.feel_figures, as the EPS presets' figures): torque at
+    0.3 g and 100 km/h 3 to 6 N.m, weave torque at 0 g 0.5 to 1.5 N.m, released at 20 km/h from
+    90 deg back within 15 deg in 3 s. Before the presets' feel was tuned: 2.1 N.m weave torque,
+    and the released wheel stopped at 21 to 30 deg."""
+    f = sbw_feel[name]
+    print(name, {k: round(v, 4) for k, v in f.items()})
+    assert 3.0 <= f["torque_at_0_3g"] <= 6.0, f
+    assert 0.5 <= f["weave_torque_at_0g"] <= 1.5, f
+    assert abs(f["return_angle_at_3s"]) < 15.0 * DEG and f["return_time_to_15deg"] < 3.0, f
+
+
+@pytest.mark.parametrize("name", ["sbw-constant", "sbw-speed", "sbw-yaw-gain"])
+def test_each_sbw_presets_parking_is_under_the_target_with_the_motor_in_its_envelope(model, sbw_feel, name):
+    """Parking at standstill to full lock at 90 deg/s under 6 N.m, the hand-wheel motor inside its
+    envelope (docs/steer-by-wire.md 3a). With the column-EPS motor's 22:1 the hand-wheel motor's
+    own rotor (its damping and inertia through N^2) cost 7.1 N.m with the feel law off; the
+    presets' 11:1 motor costs a quarter of that, which the bare run shows: with the feel off the
+    driver turns only the hand wheel, the column and that rotor."""
+    from steering_harness.low_speed import parking
+    from steering_harness.vehicle import LOW_SPEED_CAR
+    f = sbw_feel[name]
+    _, bare = parking(model, vehicle=LOW_SPEED_CAR, preset=name, steering_parameters={
+        "sbw.feelGain": 0.0, "sbw.feelFriction": 0.0, "sbw.feelDamping": 0.0, "sbw.feelStiffness": 0.0})
+    print(name, "parking", f["parking_peak_torque"], "with the feel off", bare.peak_torque)
+    assert f["parking_peak_torque"] < 6.0, f
+    assert bare.peak_torque < 0.3 * 7.1 + 0.5      # a quarter of the 22:1 motor's drag, and the wheel's own
+    assert f["parking_peak_torque"] > bare.peak_torque   # the feel does add the rack's share
+    p = preset(model, name)
+    assert p["motor.reduction"] == 11.0
+    assert f["motor_peak_torque"] < p["motor.peakTorque"]
+    assert f["motor_peak_speed"] < p.get("motor.cornerSpeed", model.parameters["motor.cornerSpeed"]), f
+    assert p["sbw.feelStiffness"] == 0.0 and p["sbw.feelActiveReturn"] > 0.0
