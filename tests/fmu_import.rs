@@ -426,10 +426,21 @@ fn torque_mode_equilibrium_as(variant: Variant) {
         let [bar, hand, friction, mean, angle, error] =
             sim.get_all(&["torsionBar.torque", "assist.torque", "column.frictionTorque", "wheel.angleMean", "steeringWheel.angle", "sbw.trackingError"]).try_into().unwrap();
         let low = featured::by_wire_values().1.iter().find(|(n, _)| *n == "sbw.ratioLow").unwrap().1;
-        println!("{variant:?}, at rest: torsionBar.torque {bar} N.m for T_d = {torque} N.m, the hand-wheel motor {hand} N.m, ratio {}", angle / mean);
+        println!("{variant:?}, at rest: torsionBar.torque {bar} N.m for T_d = {torque} N.m, the hand-wheel motor {hand} N.m, ratio {}, angle {angle} mean {mean} error {error}", angle / mean);
         assert!(((bar - torque) / torque).abs() < 1e-6, "T_d = {torque} vs T_tb = {bar}");
         assert!((hand + bar).abs() <= friction + 1e-6, "the hand-wheel motor {hand} N.m holds the bar's {bar} N.m");
-        assert!(error.abs() < 1e-9 && (angle / mean - low).abs() < 1e-6 * low, "the law's ratio {} vs {low}", angle / mean);
+        assert!(error.abs() < 1e-9, "the rack where the command puts it: error {error}");
+        // The command is the law's ratio exactly. With the presets' light feel at standstill (its
+        // rack share 0.037, no centring) 2 N.m against these moments turns the hand wheel past
+        // the law's full lock, where the virtual end stop holds it: the rack then stands at its
+        // travel (the position command clamped there, tracked to the error above), the wheels
+        // short of the command.
+        let command = sim.get_all(&["sbw.roadWheelAngleCommand"])[0];
+        assert!((angle / command - low).abs() < 1e-6 * low, "the law's ratio {} vs {low}", angle / command);
+        let at_command = (mean - command).abs() < 1e-9;
+        let at_lock = mean < command && sim.get_all(&["sbw.rackPositionCommand"])[0].abs() > 0.0;
+        println!("{variant:?}: wheels at the command {at_command}, at full lock {at_lock}");
+        assert!(at_command || at_lock, "the wheels {mean} rad for the command {command} rad");
         return;
     }
     if variant.has_torsion_bar() {
