@@ -206,7 +206,13 @@ impl RatioLaw {
             }
             3 => match map {
                 Some(map) => Ok(RatioLaw::Map(map)),
-                None => refuse("sbw.ratioLaw", p.law, "law 3 reads its map from sbw.ratioTable, which names no table"),
+                // The fault is the missing map, not the law: before initialisation ends the
+                // host may still be about to set sbw.ratioTable (the order of sets does not
+                // matter), so the refusal names the table as its variable.
+                None => Err(LawError {
+                    variable: "sbw.ratioTable",
+                    message: format!("sbw.ratioLaw = {} is refused: law 3 reads its map from sbw.ratioTable, which names no table", p.law),
+                }),
             },
             _ => refuse("sbw.ratioLaw", p.law, "the law is 0 (constant), 1 (speed-dependent), 2 (constant yaw-rate gain) or 3 (a map)"),
         }
@@ -384,6 +390,20 @@ impl RatioMap {
         let map = RatioMap { speeds: grid.speeds, angles: grid.rows, cells: grid.cells };
         map.check_cells(&grid.text_rows)?;
         Ok(map)
+    }
+
+    /// The map as a CSV text that [`Self::parse`] reads back into the same map, bit for bit
+    /// (every number in its shortest form that reads back exactly).
+    pub fn to_csv(&self) -> String {
+        let row = |first: String, values: &[f64]| {
+            std::iter::once(first).chain(values.iter().map(|x| format!("{x:?}"))).collect::<Vec<_>>().join(",") + "\n"
+        };
+        let mut text = row("theta/V".into(), &self.speeds);
+        let n = self.speeds.len();
+        for (i, angle) in self.angles.iter().enumerate() {
+            text += &row(format!("{angle:?}"), &self.cells[i * n..(i + 1) * n]);
+        }
+        text
     }
 
     /// Checks the cells: 0 at angle 0 (the map is odd: anything else jumps there), rising
@@ -602,7 +622,7 @@ mod tests {
     #[test]
     fn refusals_name_the_variable() {
         let p = RatioLawParameters::DEFAULT;
-        let cases: [(RatioLawParameters, &str, &str); 13] = [
+        let cases: [(RatioLawParameters, &str, &str); 12] = [
             (RatioLawParameters { ratio: 0.0, ..p }, "sbw.ratio", "greater than zero"),
             (RatioLawParameters { ratio: -2.0, ..p }, "sbw.ratio", "greater than zero"),
             (RatioLawParameters { law: 1.0, ratio_low: 0.0, ..p }, "sbw.ratioLow", "greater than zero"),
@@ -615,13 +635,16 @@ mod tests {
             (RatioLawParameters { law: 2.0, yaw_rate_gain: 0.0, ..p }, "sbw.yawRateGain", "greater than zero"),
             (RatioLawParameters { law: 2.0, understeer_gradient: -1e-3, ..p }, "sbw.understeerGradient", "oversteering"),
             (RatioLawParameters { law: 4.0, ..p }, "sbw.ratioLaw", "0 (constant)"),
-            (RatioLawParameters { law: 3.0, ..p }, "sbw.ratioLaw", "sbw.ratioTable"),
         ];
         for (parameters, variable, needle) in cases {
             let e = RatioLaw::new(&parameters, None).unwrap_err();
             assert_eq!(e.variable, variable, "{e}");
             assert!(e.message.starts_with(variable) && e.message.contains(needle), "{e}");
         }
+        // Law 3 without a map: the table is at fault (it may yet be set), the law is named.
+        let e = RatioLaw::new(&RatioLawParameters { law: 3.0, ..p }, None).unwrap_err();
+        assert_eq!(e.variable, "sbw.ratioTable", "{e}");
+        assert!(e.message.starts_with("sbw.ratioLaw = 3 is refused") && e.message.contains("sbw.ratioTable, which names no table"), "{e}");
         // A law ignores what the others use.
         assert!(RatioLaw::new(&RatioLawParameters { ratio_low: -1.0, ratio_min: -1.0, ..p }, None).is_ok());
     }
