@@ -117,9 +117,18 @@ pub enum Role {
     State(usize),
     /// Derivative of element `i` of the continuous state vector: `der(STATES[i])`.
     Derivative(usize),
-    /// `assist.boostTable`: the CSV file of the boost map (DESIGN.md 9); the adapter reads
-    /// it and hands the core the map.
-    BoostTable,
+    /// A String parameter naming a map's CSV file (`assist.boostTable`, DESIGN.md 9;
+    /// `sbw.ratioTable`, DESIGN.md 11); the adapter reads it and hands the core the map.
+    Table(TableId),
+}
+
+/// The maps a String parameter names by their files: one path for both in the adapter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TableId {
+    /// `assist.boostTable`: the boost map over torsion-bar torque and speed.
+    Boost,
+    /// `sbw.ratioTable`: steer-by-wire law 3's map over steering-wheel angle and speed.
+    Ratio,
 }
 
 pub struct Variable {
@@ -628,7 +637,7 @@ variables! {
     // The boost map (DESIGN.md 9): a String parameter; the adapter reads its file.
     AssistBoostTable => Variable {
         var: UNSET,
-        role: Role::BoostTable,
+        role: Role::Table(TableId::Boost),
         name: "assist.boostTable",
         kind: Kind::String,
         causality: Causality::Parameter,
@@ -786,16 +795,35 @@ variables! {
         "Derivative of the continuous state sbw.rackReferencePosition"),
     DerSbwRackReferenceVelocity => derivative(14, "der(sbw.rackReferenceVelocity)", "m/s2", Some("mm/s2"), DER_RACK_LOOP,
         "Derivative of the continuous state sbw.rackReferenceVelocity: the reference model's acceleration"),
+    // Steer-by-wire law 3's map (DESIGN.md 11): a String parameter like assist.boostTable.
+    SbwRatioTable => Variable {
+        var: UNSET,
+        role: Role::Table(TableId::Ratio),
+        name: "sbw.ratioTable",
+        kind: Kind::String,
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        unit: "",
+        display_unit: None,
+        start: None,
+        min: None,
+        max: None,
+        description: "Steer-by-wire, law 3 (sbw.ratioLaw 3): the ratio map, a CSV file, absolute or relative to the .fmu's resources folder (e.g. ratio/variable-rack.csv), read when set and checked when initialisation ends: first row the vehicle speeds (m/s), first column the steering-wheel angles (rad, from 0 up), cells the mean road-wheel angle command (rad), 0 at angle 0 and rising strictly with the angle; bilinear, odd in the angle, held beyond its ends; empty = no map (law 3 is then refused)",
+        depends_on: &[],
+    },
 }
 
 /// The start value of `assist.boostTable`: no map, the law of DESIGN.md 5.
 pub const BOOST_TABLE_START: &str = "";
+/// The start value of `sbw.ratioTable`: no map (laws 0 to 2 need none).
+pub const RATIO_TABLE_START: &str = "";
 
 impl Variable {
     /// The start value of a String variable; None for the others.
     pub const fn start_string(&self) -> Option<&'static str> {
         match self.role {
-            Role::BoostTable => Some(BOOST_TABLE_START),
+            Role::Table(TableId::Boost) => Some(BOOST_TABLE_START),
+            Role::Table(TableId::Ratio) => Some(RATIO_TABLE_START),
             _ => None,
         }
     }

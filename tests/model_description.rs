@@ -18,8 +18,9 @@
 //!   name the same unknowns and knowns.
 //! - `capability_flags`: the ModelExchange and CoSimulation elements under each standard's
 //!   attribute names.
-//! - `the_boost_table_is_a_fixed_string_parameter`: `assist.boostTable` in both, a String
-//!   with start "" (FMI 2.0 an attribute, FMI 3.0 a Start element), and on the docs page.
+//! - `the_boost_table_is_a_fixed_string_parameter`: `assist.boostTable` and `sbw.ratioTable`
+//!   in both, the only Strings, with start "" (FMI 2.0 an attribute, FMI 3.0 a Start
+//!   element), and the boost map on the docs page.
 //! - `archives`: the two .fmu files carry these descriptions, the documentation, the
 //!   presets, the presets' boost maps and the same binaries under each standard's folder
 //!   names.
@@ -477,11 +478,13 @@ fn both_structures_are_the_same() {
 #[test]
 fn the_boost_table_is_a_fixed_string_parameter() {
     for m in [Model::fmi2(), Model::fmi3()] {
-        let v = m.by_name("assist.boostTable");
-        let got = (v.kind.as_str(), v.causality.as_str(), v.variability.as_str(), v.initial.as_deref(), v.start_text.as_deref());
-        assert_eq!(got, ("String", "parameter", "fixed", Some("exact"), Some("")), "FMI {}", m.md.version);
+        for name in ["assist.boostTable", "sbw.ratioTable"] {
+            let v = m.by_name(name);
+            let got = (v.kind.as_str(), v.causality.as_str(), v.variability.as_str(), v.initial.as_deref(), v.start_text.as_deref());
+            assert_eq!(got, ("String", "parameter", "fixed", Some("exact"), Some("")), "FMI {}: {name}", m.md.version);
+        }
         let strings: Vec<_> = m.md.variables.iter().filter(|v| v.kind == "String").map(|v| v.name.as_str()).collect();
-        assert_eq!(strings, ["assist.boostTable"], "FMI {}: the one String", m.md.version);
+        assert_eq!(strings, ["assist.boostTable", "sbw.ratioTable"], "FMI {}: the two Strings, the table files", m.md.version);
     }
     let page = String::from_utf8(archive("SteeringSystem.fmu")["documentation/index.html"].clone()).unwrap();
     assert!(page.contains("<code>assist.boostTable</code>") && page.contains("<h3>Boost map</h3>"));

@@ -55,7 +55,7 @@ def test_an_unknown_preset_is_refused_with_the_known_ones(model, fmu_path, capsy
 
 
 def test_a_boost_map_is_a_string_parameter_of_the_harness_too(model, fmu_path, capsys):
-    assert model.string_parameters == {"assist.boostTable": ""}
+    assert model.string_parameters == {"assist.boostTable": "", "sbw.ratioTable": ""}
     map_name = model.presets["column-eps"]["values"]["assist.boostTable"]
     values = model.parameter_set("column-eps")
     assert values["assist.boostTable"] == map_name == "boost/column-eps.csv"

@@ -1,14 +1,16 @@
 //! The files an instance reads: the .fmu's resources folder as the host names it at
 //! instantiation (FMI 2.0: `fmuResourceLocation`, a `file:` URI with its path
-//! percent-encoded; FMI 3.0: `resourcePath`, a native path), and the boost map that
-//! `assist.boostTable` names (absolute, or relative to that folder), read when the parameter
-//! is set and handed to the core's parser. A file that cannot be a map is refused when
+//! percent-encoded; FMI 3.0: `resourcePath`, a native path), and the maps that the String
+//! parameters `assist.boostTable` and `sbw.ratioTable` name (absolute, or relative to that
+//! folder), read when the parameter is set and handed to the core's parser: one path
+//! ([`TableFile`]) for both. A file that cannot be a map is refused when
 //! initialisation ends, with the file, the row and the column named.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use crate::model::BoostMap;
+use crate::model::steer_by_wire::RatioMap;
+use crate::model::{BoostMap, MapError};
 
 /// The instance's resources folder, or why there is none to find relative files in.
 #[derive(Debug, Clone, PartialEq)]
@@ -108,46 +110,82 @@ fn native_path(bytes: Vec<u8>) -> Result<PathBuf, String> {
     }
 }
 
-/// `assist.boostTable` as set: its text, and the map its file holds (None for ""), or why
-/// the file cannot be one.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BoostTable {
-    pub text: String,
-    pub map: Result<Option<Arc<BoostMap>>, String>,
+/// A map that a String parameter names by its file (DESIGN.md 9 and 11): the parameter's
+/// name, and the core's parser and writer of the CSV text.
+pub trait TableMap: Sized + Clone + PartialEq + std::fmt::Debug {
+    /// The String parameter that names the file (`assist.boostTable`, `sbw.ratioTable`).
+    const VARIABLE: &'static str;
+    /// The map the CSV text describes, or why it is none, naming the row and the column.
+    fn parse_csv(text: &str) -> Result<Self, MapError>;
+    /// The map as a CSV text that [`Self::parse_csv`] reads back bit for bit.
+    fn to_csv_text(&self) -> String;
 }
 
-impl Default for BoostTable {
-    /// `assist.boostTable`'s start value: "", no map.
-    fn default() -> Self {
-        BoostTable { text: String::new(), map: Ok(None) }
+impl TableMap for BoostMap {
+    const VARIABLE: &'static str = "assist.boostTable";
+    fn parse_csv(text: &str) -> Result<Self, MapError> {
+        BoostMap::parse(text)
+    }
+    fn to_csv_text(&self) -> String {
+        self.to_csv()
     }
 }
 
-impl BoostTable {
+impl TableMap for RatioMap {
+    const VARIABLE: &'static str = "sbw.ratioTable";
+    fn parse_csv(text: &str) -> Result<Self, MapError> {
+        RatioMap::parse(text)
+    }
+    fn to_csv_text(&self) -> String {
+        self.to_csv()
+    }
+}
+
+/// A String parameter that names a table file, as set: its text, and the map its file
+/// holds (None for ""), or why the file cannot be one.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableFile<M> {
+    pub text: String,
+    pub map: Result<Option<Arc<M>>, String>,
+}
+
+/// `assist.boostTable` (DESIGN.md 9).
+pub type BoostTable = TableFile<BoostMap>;
+/// `sbw.ratioTable`, law 3's map (DESIGN.md 11).
+pub type RatioTable = TableFile<RatioMap>;
+
+impl<M> Default for TableFile<M> {
+    /// The start value: "", no map.
+    fn default() -> Self {
+        TableFile { text: String::new(), map: Ok(None) }
+    }
+}
+
+impl<M: TableMap> TableFile<M> {
     /// The table `text` names, read now: "" is none (the law), anything else a file.
-    pub fn load(text: &str, resources: &ResourceFolder) -> BoostTable {
-        let map = if text.is_empty() { Ok(None) } else { read(text, resources).map(|map| Some(Arc::new(map))) };
-        BoostTable { text: text.to_string(), map }
+    pub fn load(text: &str, resources: &ResourceFolder) -> Self {
+        let map = if text.is_empty() { Ok(None) } else { read::<M>(text, resources).map(|map| Some(Arc::new(map))) };
+        TableFile { text: text.to_string(), map }
     }
 
     /// The map to build the system with, or (the file cannot be one) why, naming the file,
     /// the row and the column.
-    pub fn map(&self) -> Result<Option<Arc<BoostMap>>, String> {
+    pub fn map(&self) -> Result<Option<Arc<M>>, String> {
         self.map.clone()
     }
 
     /// The map if the file is one; None also when it is not (for checks that need no map).
-    pub fn loaded(&self) -> Option<Arc<BoostMap>> {
+    pub fn loaded(&self) -> Option<Arc<M>> {
         self.map.clone().ok().flatten()
     }
 }
 
 /// The map in the file `name` names.
-fn read(name: &str, resources: &ResourceFolder) -> Result<BoostMap, String> {
-    let refused = |why: String| format!("assist.boostTable = \"{name}\" is refused: {why}");
+fn read<M: TableMap>(name: &str, resources: &ResourceFolder) -> Result<M, String> {
+    let refused = |why: String| format!("{} = \"{name}\" is refused: {why}", M::VARIABLE);
     let path = resources.resolve(name).map_err(refused)?;
     let text = std::fs::read_to_string(&path).map_err(|e| refused(format!("the file {} cannot be read: {e}", path.display())))?;
-    BoostMap::parse(&text).map_err(|e| refused(format!("the file {}, {e}", path.display())))
+    M::parse_csv(&text).map_err(|e| refused(format!("the file {}, {e}", path.display())))
 }
 
 #[cfg(test)]

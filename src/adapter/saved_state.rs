@@ -17,8 +17,8 @@
 //! ```
 //!
 //! Records are named: parameters and inputs by their variable names, the rest by names of
-//! their own. The boost map travels as its CSV text (`boostTable.map`), so a state restores
-//! in another process bit for bit without the file. A blob is refused whole, leaving the
+//! their own. The maps travel as their CSV texts (`boostTable.map`, `sbw.ratioTable.map`),
+//! so a state restores in another process bit for bit without the file. A blob is refused whole, leaving the
 //! instance as it was, when it is truncated, fails its checksum, names another model or
 //! GUID, misses a record, has one twice or one that is unknown, or carries values that do
 //! not describe a steering system.
@@ -31,9 +31,10 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use super::simulation::{Mode, Simulation};
-use crate::model::{BoostMap, Clutch, SteeringSystem, STATE_NAMES};
+use crate::model::{Clutch, SteeringSystem, STATE_NAMES};
 use super::state_machine::{Interface, ModelState};
-use super::values::{self, InputId, Role, GUID, MODEL_NAME};
+use super::resources::{TableFile, TableMap};
+use super::values::{self, InputId, Role, TableId, GUID, MODEL_NAME};
 
 const MAGIC: &[u8; 8] = b"STEERFMU";
 pub const FORMAT_VERSION: u16 = 7;
@@ -90,6 +91,23 @@ impl Value {
 }
 
 
+/// The records of a table file's map: `{prefix}.map`, its CSV text (absent without a map),
+/// and `{prefix}.refusal`, why the file is none (absent when it is one or there is none).
+fn push_table<M: TableMap>(push: &mut impl FnMut(&str, Value), prefix: &str, table: &TableFile<M>) {
+    push(&format!("{prefix}.map"), Value::optional_text(table.map.as_ref().ok().and_then(|map| map.as_ref().map(|m| m.to_csv_text()))));
+    push(&format!("{prefix}.refusal"), Value::optional_text(table.map.as_ref().err().cloned()));
+}
+
+/// The map of a table file from its records (see [`push_table`]).
+fn read_table<M: TableMap>(text: impl Fn(&str) -> Result<Option<String>, String>, prefix: &str) -> Result<Result<Option<Arc<M>>, String>, String> {
+    Ok(match (text(&format!("{prefix}.map"))?, text(&format!("{prefix}.refusal"))?) {
+        (Some(csv), None) => Ok(Some(Arc::new(M::parse_csv(&csv).map_err(|e| format!("record {prefix}.map is refused: {e}"))?))),
+        (None, Some(refusal)) => Err(refusal),
+        (None, None) => Ok(None),
+        (Some(_), Some(_)) => return Err(format!("records {prefix}.map and {prefix}.refusal exclude each other")),
+    })
+}
+
 /// Every record of a simulation, in a fixed order.
 fn records(sim: &Simulation) -> Vec<(String, Value)> {
     let mut r: Vec<(String, Value)> = Vec::with_capacity(64);
@@ -120,13 +138,13 @@ fn records(sim: &Simulation) -> Vec<(String, Value)> {
             Role::Input(InputId::Mode) => push(v.name, Value::Int(sim.inputs.mode as i64)),
             Role::Input(InputId::Clutch) => push(v.name, Value::Int(sim.inputs.clutch as i64)),
             Role::Input(input) => push(v.name, Value::Real(values::input_value(&sim.inputs, input).expect("a Real input has a field"))),
-            Role::BoostTable => push(v.name, Value::Text(sim.boost_table.text.clone())),
+            Role::Table(TableId::Boost) => push(v.name, Value::Text(sim.boost_table.text.clone())),
+            Role::Table(TableId::Ratio) => push(v.name, Value::Text(sim.ratio_table.text.clone())),
             Role::Output(_) | Role::LinkageBaseAngle | Role::State(_) | Role::Derivative(_) => {}
         }
     }
-    let boost = &sim.boost_table.map;
-    push("boostTable.map", Value::optional_text(boost.as_ref().ok().and_then(|map| map.as_ref().map(|m| m.to_csv()))));
-    push("boostTable.refusal", Value::optional_text(boost.as_ref().err().cloned()));
+    push_table(&mut push, "boostTable", &sim.boost_table);
+    push_table(&mut push, "sbw.ratioTable", &sim.ratio_table);
     let d = &sim.derivatives;
     push("derivative.steeringWheelSpeed", Value::optional(d.steering_wheel_speed));
     push("derivative.steeringWheelAcceleration", Value::optional(d.steering_wheel_acceleration));
@@ -411,16 +429,13 @@ fn simulation_from(found: &Records) -> Result<Simulation, String> {
             Role::Input(InputId::Mode) => sim.inputs.mode = mode(int(v.name)?).ok_or("record driver.mode must be 1 or 2")?,
             Role::Input(InputId::Clutch) => sim.inputs.clutch = flag(v.name)?,
             Role::Input(input) => values::set_input_value(&mut sim.inputs, input, real(v.name)?),
-            Role::BoostTable => sim.boost_table.text = text(v.name)?.ok_or("record assist.boostTable must be a text")?,
+            Role::Table(TableId::Boost) => sim.boost_table.text = text(v.name)?.ok_or("record assist.boostTable must be a text")?,
+            Role::Table(TableId::Ratio) => sim.ratio_table.text = text(v.name)?.ok_or("record sbw.ratioTable must be a text")?,
             Role::Output(_) | Role::LinkageBaseAngle | Role::State(_) | Role::Derivative(_) => {}
         }
     }
-    sim.boost_table.map = match (text("boostTable.map")?, text("boostTable.refusal")?) {
-        (Some(csv), None) => Ok(Some(Arc::new(BoostMap::parse(&csv).map_err(|e| format!("record boostTable.map is refused: {e}"))?))),
-        (None, Some(refusal)) => Err(refusal),
-        (None, None) => Ok(None),
-        (Some(_), Some(_)) => return Err("records boostTable.map and boostTable.refusal exclude each other".into()),
-    };
+    sim.boost_table.map = read_table(&text, "boostTable")?;
+    sim.ratio_table.map = read_table(&text, "sbw.ratioTable")?;
     sim.parameters.check_each().map_err(|e| e.message)?;
     sim.derivatives.steering_wheel_speed = optional("derivative.steeringWheelSpeed")?;
     sim.derivatives.steering_wheel_acceleration = optional("derivative.steeringWheelAcceleration")?;
@@ -466,9 +481,9 @@ fn simulation_from(found: &Records) -> Result<Simulation, String> {
     };
     let initialised = flag("fmi.initialised")?;
     if initialised {
-        let map = sim.boost_table.map()?;
+        let (map, ratio_map) = (sim.boost_table.map()?, sim.ratio_table.map()?);
         sim.system = Some(
-            SteeringSystem::build_with_map(&sim.parameters, map).map_err(|e| format!("the state's parameters are refused: {}", e.message))?.tabulated(),
+            SteeringSystem::build_with_maps(&sim.parameters, map, ratio_map).map_err(|e| format!("the state's parameters are refused: {}", e.message))?.tabulated(),
         );
     }
     Ok(sim)

@@ -5,7 +5,7 @@
 
 use std::borrow::Cow;
 
-use super::resources::BoostTable;
+use super::resources::{BoostTable, RatioTable};
 use super::state_machine::{Interface, ModelState};
 use crate::model::params::ORDERED_PAIRS;
 use crate::model::{Anchors, ContinuousState, OutputId, RACK_POSITION, ParameterId, Drive, Loads, Outputs, Parameters, State, StepError, SteeringSystem};
@@ -116,6 +116,8 @@ pub struct Simulation {
     pub parameters: Parameters,
     /// `assist.boostTable` and the map its file holds, read when it was set.
     pub boost_table: BoostTable,
+    /// `sbw.ratioTable` (steer-by-wire law 3's map) and the map its file holds, read when set.
+    pub ratio_table: RatioTable,
     /// Built from `parameters` (and the boost map) when initialisation ends; None before.
     pub(super) system: Option<SteeringSystem>,
     pub inputs: Inputs,
@@ -178,6 +180,7 @@ impl Default for Simulation {
             model_state: ModelState::Instantiated,
             parameters: Parameters::default(),
             boost_table: BoostTable::default(),
+            ratio_table: RatioTable::default(),
             system: None,
             inputs: Inputs::default(),
             derivatives: InputDerivatives::default(),
@@ -297,7 +300,7 @@ impl Simulation {
     pub fn system(&self) -> Result<Cow<'_, SteeringSystem>, String> {
         match &self.system {
             Some(system) => Ok(Cow::Borrowed(system)),
-            None => SteeringSystem::build_with_map(&self.parameters, self.boost_table.map()?).map(Cow::Owned).map_err(|e| e.message),
+            None => SteeringSystem::build_with_maps(&self.parameters, self.boost_table.map()?, self.ratio_table.map()?).map(Cow::Owned).map_err(|e| e.message),
         }
     }
 
@@ -313,7 +316,7 @@ impl Simulation {
         if self.system.is_some() || ORDERED_PAIRS.iter().any(|&(_, high)| high == changed) {
             parameters.check_order_of(changed).map_err(|e| e.message)?;
         }
-        match (&self.system, SteeringSystem::build_with_map(&parameters, self.boost_table.loaded())) {
+        match (&self.system, SteeringSystem::build_with_maps(&parameters, self.boost_table.loaded(), self.ratio_table.loaded())) {
             (Some(_), Ok(system)) => self.system = Some(system.tabulated()),
             (Some(_), Err(e)) => return Err(e.message),
             (None, Err(e)) if e.culprit == Some(changed) => return Err(e.message),
@@ -671,10 +674,10 @@ impl Simulation {
         Ok(())
     }
 
-    /// Ends initialisation: checks the parameters together (and the boost map's file) and
+    /// Ends initialisation: checks the parameters together (and the maps' files) and
     /// puts the rack at rest in equilibrium with the steering wheel at its input angle.
     pub fn exit_initialization(&mut self) -> Result<(), String> {
-        let system = SteeringSystem::build_with_map(&self.parameters, self.boost_table.map()?)
+        let system = SteeringSystem::build_with_maps(&self.parameters, self.boost_table.map()?, self.ratio_table.map()?)
             .map_err(|e| format!("the parameters do not describe a steering system: {}", e.message))?
             .tabulated();
         self.state = self.initial_state(&system)?;

@@ -11,11 +11,11 @@ use crate::model::{outputs, params};
 mod table;
 
 pub use table::{
-    state_index, Capabilities, Causality, InputId, Kind, Role, Var, Variability, Variable, CAPABILITIES, DEFAULT_STEP_SIZE, DEFAULT_STOP_TIME,
+    state_index, Capabilities, Causality, InputId, Kind, Role, TableId, Var, Variability, Variable, CAPABILITIES, DEFAULT_STEP_SIZE, DEFAULT_STOP_TIME,
     LOG_CATEGORIES, TIME_VALUE_REFERENCE,
 };
 
-use super::resources::{BoostTable, ResourceFolder};
+use super::resources::{BoostTable, RatioTable, ResourceFolder};
 use super::simulation::{Inputs, Mode, Simulation};
 use super::state_machine::ModelState;
 use crate::model::{ParameterId, Parameters};
@@ -187,7 +187,7 @@ pub fn get_real(sim: &mut Simulation, v: &Variable) -> Result<f64, String> {
         Role::LinkageBaseAngle => linkage_base_angle(sim),
         Role::State(i) => Ok(sim.continuous_state_value(i)?),
         Role::Derivative(i) => derivative_value(sim, v, i),
-        Role::BoostTable => Err(no_value(v, "Real")),
+        Role::Table(_) => Err(no_value(v, "Real")),
     }
 }
 
@@ -241,7 +241,7 @@ pub fn set_real(sim: &mut Simulation, v: &Variable, value: f64) -> Result<(), Re
         }
         Role::Parameter(id) => set_parameter(sim, id, value)?,
         Role::Output(_) | Role::LinkageBaseAngle | Role::State(_) | Role::Derivative(_) => return Err(cannot_be_set(v)),
-        Role::BoostTable => return Err(Refusal::Call(no_value(v, "Real"))),
+        Role::Table(_) => return Err(Refusal::Call(no_value(v, "Real"))),
     }
     sim.invalidate_outputs();
     Ok(())
@@ -317,19 +317,22 @@ pub fn set_integer(sim: &mut Simulation, v: &Variable, value: i32) -> Result<(),
 /// The text of a String variable.
 pub fn get_string<'s>(sim: &'s Simulation, v: &Variable) -> Result<&'s str, String> {
     match v.role {
-        Role::BoostTable => Ok(&sim.boost_table.text),
+        Role::Table(TableId::Boost) => Ok(&sim.boost_table.text),
+        Role::Table(TableId::Ratio) => Ok(&sim.ratio_table.text),
         Role::Input(_) | Role::Output(_) | Role::Parameter(_) | Role::LinkageBaseAngle | Role::State(_) | Role::Derivative(_) => {
             Err(no_value(v, "String"))
         }
     }
 }
 
-/// Sets a String variable: `assist.boostTable` reads the file it names now (relative names
-/// in `resources`); a file that cannot be a map is refused when initialisation ends.
+/// Sets a String variable: `assist.boostTable` and `sbw.ratioTable` read the file they name
+/// now (relative names in `resources`); a file that cannot be a map is refused when
+/// initialisation ends.
 pub fn set_string(sim: &mut Simulation, v: &Variable, text: &str, resources: &ResourceFolder) -> Result<(), Refusal> {
     settable(v, sim.model_state)?;
     match v.role {
-        Role::BoostTable => sim.boost_table = BoostTable::load(text, resources),
+        Role::Table(TableId::Boost) => sim.boost_table = BoostTable::load(text, resources),
+        Role::Table(TableId::Ratio) => sim.ratio_table = RatioTable::load(text, resources),
         Role::Input(_) | Role::Output(_) | Role::Parameter(_) | Role::LinkageBaseAngle | Role::State(_) | Role::Derivative(_) => {
             return Err(Refusal::Call(no_value(v, "String")))
         }
@@ -523,8 +526,12 @@ mod tests {
                 Role::LinkageBaseAngle => Causality::CalculatedParameter,
                 Role::State(_) => Causality::Output,
                 Role::Derivative(_) => Causality::Local,
-                Role::BoostTable => {
+                Role::Table(TableId::Boost) => {
                     assert_eq!(v.start_string(), Some(BoostTable::default().text.as_str()), "the start value is the adapter's");
+                    Causality::Parameter
+                }
+                Role::Table(TableId::Ratio) => {
+                    assert_eq!(v.start_string(), Some(RatioTable::default().text.as_str()), "the start value is the adapter's");
                     Causality::Parameter
                 }
             };
