@@ -288,3 +288,175 @@ fn bad_values_are_refused_naming_the_variable<S: Standard>() {
     i.step(H);
 }
 for_each_standard!(bad_values_are_refused_naming_the_variable: bad_values_are_refused_naming_the_variable);
+
+// Law 3, the map `sbw.ratioTable` names (DESIGN.md 11, issue 17), through the C calls.
+
+/// Law 1 of the sbw-speed preset: its ratios and speeds.
+const LAW_1: [(&str, f64); 4] = [("sbw.ratioLow", 9.5), ("sbw.ratioHigh", 14.85), ("sbw.speedLow", 5.0), ("sbw.speedHigh", 25.0)];
+
+/// Law 1's ratio at `v`, written out: the smoothstep of the ratio between the two speeds.
+fn law_1_ratio(v: f64) -> f64 {
+    let u = ((v - 5.0) / (25.0 - 5.0)).clamp(0.0, 1.0);
+    9.5 + (14.85 - 9.5) * u * u * (3.0 - 2.0 * u)
+}
+
+/// A map file in a folder of this test's own, named absolute; `text` is its CSV.
+fn map_file(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("steering-ratio-table-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join(name);
+    std::fs::write(&file, text).unwrap();
+    file
+}
+
+/// A map equal to law 1 at its grid's speeds: linear in the angle (a law of laws 0 to 2 is),
+/// so bilinear interpolation reproduces it exactly at those speeds, up to rounding.
+fn law_1_map() -> std::path::PathBuf {
+    let speeds = [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 40.0];
+    let angles = [0.0, 4.0, 12.0];
+    let mut text = String::from("theta/V");
+    for v in speeds {
+        text += &format!(",{v:?}");
+    }
+    text += "\n";
+    for theta in angles {
+        text += &format!("{theta:?}");
+        for v in speeds {
+            text += &format!(",{:?}", theta / law_1_ratio(v));
+        }
+        text += "\n";
+    }
+    map_file("law-1.csv", &text)
+}
+
+/// Sets `sbw.ratioTable` to `file`, which must succeed.
+#[track_caller]
+fn set_ratio_table<S: Standard>(i: &Instance<'_, S>, file: &str) {
+    let (vr, text) = (i.fmu.fmu().vr("sbw.ratioTable"), std::ffi::CString::new(file).unwrap());
+    i.assert_ok(i.fmu.set_string(i.c, &vr, 1, &text.as_ptr(), 1), "sbw.ratioTable");
+}
+
+/// `sbw.ratioTable`'s text as the instance gives it.
+fn ratio_table_of<S: Standard>(i: &Instance<'_, S>) -> String {
+    let (vr, mut text) = (i.fmu.fmu().vr("sbw.ratioTable"), std::ptr::null());
+    i.assert_ok(i.fmu.get_string(i.c, &vr, 1, &mut text, 1), "get sbw.ratioTable");
+    unsafe { std::ffi::CStr::from_ptr(text) }.to_str().unwrap().to_string()
+}
+
+/// An initialised steer-by-wire instance with law 3 and the map `file`, at `speed`.
+fn by_map<'a, S: Standard>(fmu: &'a S, name: &str, file: &str, speed: f64) -> Instance<'a, S> {
+    let mut i = Instance::new(fmu, name, false, false);
+    i.assert_ok(i.start(0.0), "into Initialization Mode");
+    i.assert_ok(i.set_int("steering.architecture", 1), "steering.architecture");
+    i.assert_ok(i.set_int("sbw.ratioLaw", 3), "sbw.ratioLaw");
+    set_ratio_table(&i, file);
+    i.assert_ok(i.set("vehicle.speed", speed), "vehicle.speed");
+    i.assert_ok(i.exit(), "out of Initialization Mode");
+    i.time = 0.0;
+    i
+}
+
+/// The wheel angles and the commands a run of `steps` steps gives while the driver weaves.
+fn weave<S: Standard>(i: &mut Instance<'_, S>, steps: usize) -> Vec<[f64; 5]> {
+    (0..steps)
+        .map(|k| {
+            let t = k as f64 * H;
+            i.assert_ok(i.set("driver.steeringWheelAngle", 1.5 * (std::f64::consts::TAU * 0.5 * t).sin()), "angle");
+            i.step(H);
+            ["wheel.angleLeft", "wheel.angleRight", "wheel.angleMean", "sbw.roadWheelAngleCommand", "sbw.rackPositionCommand"].map(|n| i.get(n))
+        })
+        .collect()
+}
+
+/// Law 3 with a map equal to law 1 reproduces law 1's wheel angles and commands to 1e-12
+/// over a run, at speeds of the map's grid on both sides of the blend and inside it.
+fn a_map_equal_to_law_1_reproduces_it<S: Standard>() {
+    let fmu = S::load();
+    let file = law_1_map();
+    for speed in [0.0, 10.0, 20.0, 40.0] {
+        let mut law = by_wire(&fmu, "law 1", &[("sbw.ratioLaw", 1)], &[LAW_1[0], LAW_1[1], LAW_1[2], LAW_1[3], ("vehicle.speed", speed)]);
+        let mut map = by_map(&fmu, "law 3", file.to_str().unwrap(), speed);
+        assert_eq!(ratio_table_of(&map), file.to_str().unwrap());
+        let (a, b) = (weave(&mut law, 1500), weave(&mut map, 1500));
+        let mut peak: f64 = 0.0;
+        for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+            for (n, (p, q)) in x.iter().zip(y).enumerate() {
+                assert!((p - q).abs() <= 1e-12, "at {speed} m/s, step {k}, output {n}: law 1 {p}, the map {q}");
+                peak = peak.max(p.abs());
+            }
+        }
+        assert!(peak > 0.05, "the run steers: {peak}");
+    }
+}
+for_each_standard!(a_map_equal_to_law_1_reproduces_it: a_map_equal_to_law_1_reproduces_it);
+
+/// A map that falls with the angle is refused when initialisation ends, naming the file,
+/// the row and the column; a file that is not there is refused naming it.
+fn maps_that_cannot_work_are_refused_naming_the_file<S: Standard>() {
+    let fmu = S::load();
+    let bad = map_file("falls.csv", "theta/V,0,20\n0,0,0\n1,0.1,0.06\n2,0.2,0.05\n");
+    let missing = bad.with_file_name("no-such-map.csv");
+    for (file, needles) in [
+        (&bad, vec![format!("sbw.ratioTable = \"{}\" is refused: the file {}, row 4, column 3", bad.display(), bad.display()), "not monotone in angle".into()]),
+        (&missing, vec![format!("sbw.ratioTable = \"{}\" is refused: the file {} cannot be read", missing.display(), missing.display())]),
+    ] {
+        let i = Instance::new(&fmu, "refused", false, true);
+        i.assert_ok(i.start(0.0), "into Initialization Mode");
+        i.assert_ok(i.set_int("steering.architecture", 1), "steering.architecture");
+        i.assert_ok(i.set_int("sbw.ratioLaw", 3), "sbw.ratioLaw");
+        set_ratio_table(&i, file.to_str().unwrap());
+        let status = i.exit();
+        let needles: Vec<&str> = needles.iter().map(String::as_str).collect();
+        i.assert_error(status, &needles);
+    }
+    // Law 3 without a map names the variable that would give it.
+    let i = Instance::new(&fmu, "no map", false, true);
+    i.assert_ok(i.start(0.0), "into Initialization Mode");
+    i.assert_ok(i.set_int("steering.architecture", 1), "steering.architecture");
+    i.assert_ok(i.set_int("sbw.ratioLaw", 3), "sbw.ratioLaw");
+    let status = i.exit();
+    i.assert_error(status, &["sbw.ratioTable, which names no table"]);
+}
+for_each_standard!(maps_that_cannot_work_are_refused_naming_the_file: maps_that_cannot_work_are_refused_naming_the_file);
+
+/// A law-3 state carries its map: serialized, the file removed, and restored into another
+/// instance (law 0, no map), both step on to the bit and the text is the map's name.
+fn a_law_3_state_carries_its_map<S: Standard>() {
+    let fmu = S::load();
+    let file = map_file(&format!("carried-{}.csv", S::NAME.replace(' ', "")), "theta/V,0,20,40\n0,0,0,0\n1,0.105,0.0667,0.0667\n6,0.63,0.4,0.4\n");
+    let mut a = by_map(&fmu, "a", file.to_str().unwrap(), 12.0);
+    weave(&mut a, 400);
+    let saved = a.save();
+    let bytes = a.serialize(saved);
+    a.free_state(saved);
+    std::fs::remove_file(&file).unwrap();
+    let mut b = by_wire(&fmu, "b", &[], &[]);
+    let mut restored: Saved = std::ptr::null_mut();
+    b.assert_ok(fmu.deserialize(b.c, bytes.as_ptr(), bytes.len(), &mut restored), "deserialize");
+    b.assert_ok(fmu.set_state(b.c, restored), "set the state");
+    b.free_state(restored);
+    b.time = a.time;
+    assert_eq!(ratio_table_of(&b), file.to_str().unwrap());
+    assert_eq!(bits(&a.outputs()), bits(&b.outputs()));
+    for k in 0..400 {
+        let angle = 2.0 * (k as f64 * 0.01).sin();
+        a.assert_ok(a.set("driver.steeringWheelAngle", angle), "angle");
+        b.assert_ok(b.set("driver.steeringWheelAngle", angle), "angle");
+        a.step(H);
+        b.step(H);
+        assert_eq!(bits(&a.outputs()), bits(&b.outputs()), "step {k}");
+    }
+}
+for_each_standard!(a_law_3_state_carries_its_map: a_law_3_state_carries_its_map);
+
+/// FMI 3.0 gives law 3 the same run as FMI 2.0, to the bit.
+#[test]
+fn law_3_is_the_same_in_both_standards() {
+    let (two, three) = (Fmu::load(), common::fmi3::Fmu3::load());
+    let file = map_file("both.csv", "theta/V,0,20,40\n0,0,0,0\n1,0.105,0.0667,0.0667\n6,0.63,0.4,0.4\n");
+    let a = weave(&mut by_map(&two, "fmi2", file.to_str().unwrap(), 15.0), 800);
+    let b = weave(&mut by_map(&three, "fmi3", file.to_str().unwrap(), 15.0), 800);
+    let bits_of = |runs: &[[f64; 5]]| runs.iter().flat_map(|r| r.map(f64::to_bits)).collect::<Vec<_>>();
+    assert_eq!(bits_of(&a), bits_of(&b));
+    assert!(a.iter().any(|r| r[2].abs() > 0.05), "the run steers");
+}

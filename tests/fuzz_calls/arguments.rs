@@ -26,11 +26,22 @@ pub struct Gen {
     /// architecture (a fixed parameter).
     pub clutch_vr: u32,
     pub architecture_vr: u32,
-    /// `assist.boostTable`, the one String.
-    pub string_vr: u32,
+    /// The Strings: `assist.boostTable` and `sbw.ratioTable`, the parameters that name a
+    /// table file.
+    pub string_vrs: Vec<u32>,
 }
 
 impl Gen {
+    /// A String's value reference most of the time, else any.
+    pub fn string_or_any_vr(&mut self) -> u32 {
+        if self.rng.chance(70) {
+            let strings = self.string_vrs.clone();
+            self.rng.pick(&strings)
+        } else {
+            self.vr()
+        }
+    }
+
     pub fn vr(&mut self) -> u32 {
         if self.rng.chance(85) {
             self.rng.below(self.n_variables as usize) as u32

@@ -148,7 +148,7 @@ impl<S: Fuzzed> Fuzzer<'_, S> {
                 (status, stay)
             }
             Op::GetString => {
-                let vrs: Vec<u32> = (0..g.rng.below(3)).map(|_| if g.rng.chance(70) { g.string_vr } else { g.vr() }).collect();
+                let vrs: Vec<u32> = (0..g.rng.below(3)).map(|_| g.string_or_any_vr()).collect();
                 let n = g.size(vrs.len(), 5);
                 let mut texts = vec![ptr::null::<c_char>(); vrs.len().max(n)];
                 let (pv, pval) = (g.ptr(&vrs), g.ptr_mut(&mut texts));
@@ -157,17 +157,18 @@ impl<S: Fuzzed> Fuzzer<'_, S> {
                     assert_eq!(status, ERROR, "{function} with nValues {n} for {} value references", vrs.len());
                 }
                 if status == OK {
-                    assert!(vrs.iter().all(|&vr| vr == g.string_vr), "{function} of {vrs:?}: only assist.boostTable is a String");
+                    assert!(vrs.iter().all(|vr| g.string_vrs.contains(vr)), "{function} of {vrs:?}: only assist.boostTable and sbw.ratioTable are Strings");
                     assert!(texts.iter().take(vrs.len()).all(|t| !t.is_null()), "{function} left a null text");
                 }
                 (status, stay)
             }
             Op::SetString => {
-                let vrs: Vec<u32> = (0..g.rng.below(3)).map(|_| if g.rng.chance(70) { g.string_vr } else { g.vr() }).collect();
+                let vrs: Vec<u32> = (0..g.rng.below(3)).map(|_| g.string_or_any_vr()).collect();
                 let n = g.size(vrs.len(), 5);
-                // No map, a preset's map, files that are not there, and text that is no
-                // file name at all: the last two are refused when initialisation ends.
-                let names = ["", "boost/column-eps.csv", "boost/rack-eps.csv", "x", "/no/such/map.csv", "../presets.json"];
+                // No map, a preset's map, the shipped ratio map, files that are not there, a
+                // map of the other kind, and text that is no file name at all: the last ones
+                // are refused when initialisation ends (when law 3 or assist reads them).
+                let names = ["", "boost/column-eps.csv", "boost/rack-eps.csv", "ratio/variable-rack.csv", "x", "/no/such/map.csv", "../presets.json"];
                 let texts: Vec<CString> = (0..vrs.len().max(n)).map(|_| CString::new(g.rng.pick(&names)).unwrap()).collect();
                 let mut pointers: Vec<*const c_char> = texts.iter().map(|t| t.as_ptr()).collect();
                 if !pointers.is_empty() && g.rng.chance(3) {
@@ -179,8 +180,8 @@ impl<S: Fuzzed> Fuzzer<'_, S> {
                     assert_eq!(status, ERROR, "{function} with nValues {n} for {} value references", vrs.len());
                 }
                 if status == OK && !vrs.is_empty() {
-                    assert!(vrs.iter().all(|&vr| vr == g.string_vr), "{function} of {vrs:?}: only assist.boostTable is a String");
-                    assert!(matches!(shadow, State::Instantiated | State::InitializationMode), "{function}: the boost map is fixed in {shadow:?}");
+                    assert!(vrs.iter().all(|vr| g.string_vrs.contains(vr)), "{function} of {vrs:?}: only assist.boostTable and sbw.ratioTable are Strings");
+                    assert!(matches!(shadow, State::Instantiated | State::InitializationMode), "{function}: the table files are fixed in {shadow:?}");
                 }
                 (status, stay)
             }

@@ -298,7 +298,7 @@ impl<'a, S: Fuzzed> Fuzzer<'a, S> {
                 mode_vr: fmu.vr("driver.mode"),
                 clutch_vr: fmu.vr("sbw.clutch"),
                 architecture_vr: fmu.vr("steering.architecture"),
-                string_vr: fmu.vr("assist.boostTable"),
+                string_vrs: vec![fmu.vr("assist.boostTable"), fmu.vr("sbw.ratioTable")],
             },
             slots: (0..4).map(|_| None).collect(),
             saved: Vec::new(),
