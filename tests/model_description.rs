@@ -22,7 +22,7 @@
 //!   in both, the only Strings, with start "" (FMI 2.0 an attribute, FMI 3.0 a Start
 //!   element), and the boost map on the docs page.
 //! - `archives`: the two .fmu files carry these descriptions, the documentation, the
-//!   presets, the presets' boost maps and the same binaries under each standard's folder
+//!   presets, the presets' boost maps, the example ratio map and the same binaries under each standard's folder
 //!   names.
 //!
 //! The XMLs come from OUT_DIR, where build.rs wrote them for this build.
@@ -565,7 +565,7 @@ fn archives() {
     let three = archive("SteeringSystem-fmi3.fmu");
     assert_eq!(two["modelDescription.xml"], FMI2.as_bytes());
     assert_eq!(three["modelDescription.xml"], FMI3.as_bytes());
-    let maps = ["resources/boost/column-eps.csv", "resources/boost/pinion-eps.csv", "resources/boost/rack-eps.csv"];
+    let maps = ["resources/boost/column-eps.csv", "resources/boost/pinion-eps.csv", "resources/boost/rack-eps.csv", "resources/ratio/variable-rack.csv"];
     for file in ["documentation/index.html", "resources/presets.json"].iter().chain(&maps) {
         assert_eq!(two[*file], three[*file], "{file} is the same in both");
     }
@@ -591,8 +591,8 @@ fn archives() {
         assert_eq!(b2.len(), 2);
         assert_eq!(b3.len(), 2);
     }
-    assert_eq!(two.len(), 8, "{:?}", two.keys().collect::<Vec<_>>());
-    assert_eq!(three.len(), 8, "{:?}", three.keys().collect::<Vec<_>>());
+    assert_eq!(two.len(), 9, "{:?}", two.keys().collect::<Vec<_>>());
+    assert_eq!(three.len(), 9, "{:?}", three.keys().collect::<Vec<_>>());
     // The documentation page names both tokens.
     let page = String::from_utf8(two["documentation/index.html"].clone()).unwrap();
     let (guid, token) = (&Model::fmi2().md.root["guid"], &Model::fmi3().md.root["instantiationToken"]);
