@@ -18,10 +18,11 @@
 //!   name the same unknowns and knowns.
 //! - `capability_flags`: the ModelExchange and CoSimulation elements under each standard's
 //!   attribute names.
-//! - `the_boost_table_is_a_fixed_string_parameter`: `assist.boostTable` in both, a String
-//!   with start "" (FMI 2.0 an attribute, FMI 3.0 a Start element), and on the docs page.
+//! - `the_boost_table_is_a_fixed_string_parameter`: `assist.boostTable` and `sbw.ratioTable`
+//!   in both, the only Strings, with start "" (FMI 2.0 an attribute, FMI 3.0 a Start
+//!   element), and the boost map on the docs page.
 //! - `archives`: the two .fmu files carry these descriptions, the documentation, the
-//!   presets, the presets' boost maps and the same binaries under each standard's folder
+//!   presets, the presets' boost maps, the example ratio map and the same binaries under each standard's folder
 //!   names.
 //!
 //! The XMLs come from OUT_DIR, where build.rs wrote them for this build.
@@ -477,11 +478,13 @@ fn both_structures_are_the_same() {
 #[test]
 fn the_boost_table_is_a_fixed_string_parameter() {
     for m in [Model::fmi2(), Model::fmi3()] {
-        let v = m.by_name("assist.boostTable");
-        let got = (v.kind.as_str(), v.causality.as_str(), v.variability.as_str(), v.initial.as_deref(), v.start_text.as_deref());
-        assert_eq!(got, ("String", "parameter", "fixed", Some("exact"), Some("")), "FMI {}", m.md.version);
+        for name in ["assist.boostTable", "sbw.ratioTable"] {
+            let v = m.by_name(name);
+            let got = (v.kind.as_str(), v.causality.as_str(), v.variability.as_str(), v.initial.as_deref(), v.start_text.as_deref());
+            assert_eq!(got, ("String", "parameter", "fixed", Some("exact"), Some("")), "FMI {}: {name}", m.md.version);
+        }
         let strings: Vec<_> = m.md.variables.iter().filter(|v| v.kind == "String").map(|v| v.name.as_str()).collect();
-        assert_eq!(strings, ["assist.boostTable"], "FMI {}: the one String", m.md.version);
+        assert_eq!(strings, ["assist.boostTable", "sbw.ratioTable"], "FMI {}: the two Strings, the table files", m.md.version);
     }
     let page = String::from_utf8(archive("SteeringSystem.fmu")["documentation/index.html"].clone()).unwrap();
     assert!(page.contains("<code>assist.boostTable</code>") && page.contains("<h3>Boost map</h3>"));
@@ -562,7 +565,7 @@ fn archives() {
     let three = archive("SteeringSystem-fmi3.fmu");
     assert_eq!(two["modelDescription.xml"], FMI2.as_bytes());
     assert_eq!(three["modelDescription.xml"], FMI3.as_bytes());
-    let maps = ["resources/boost/column-eps.csv", "resources/boost/pinion-eps.csv", "resources/boost/rack-eps.csv"];
+    let maps = ["resources/boost/column-eps.csv", "resources/boost/pinion-eps.csv", "resources/boost/rack-eps.csv", "resources/ratio/variable-rack.csv"];
     for file in ["documentation/index.html", "resources/presets.json"].iter().chain(&maps) {
         assert_eq!(two[*file], three[*file], "{file} is the same in both");
     }
@@ -588,8 +591,8 @@ fn archives() {
         assert_eq!(b2.len(), 2);
         assert_eq!(b3.len(), 2);
     }
-    assert_eq!(two.len(), 8, "{:?}", two.keys().collect::<Vec<_>>());
-    assert_eq!(three.len(), 8, "{:?}", three.keys().collect::<Vec<_>>());
+    assert_eq!(two.len(), 9, "{:?}", two.keys().collect::<Vec<_>>());
+    assert_eq!(three.len(), 9, "{:?}", three.keys().collect::<Vec<_>>());
     // The documentation page names both tokens.
     let page = String::from_utf8(two["documentation/index.html"].clone()).unwrap();
     let (guid, token) = (&Model::fmi2().md.root["guid"], &Model::fmi3().md.root["instantiationToken"]);
