@@ -175,6 +175,21 @@ pub(crate) struct Grid {
 }
 
 impl Grid {
+    /// A grid as the CSV text [`Self::parse`] reads back bit for bit: `corner` and the speeds,
+    /// then each row's value and its cells (every number in its shortest form that reads back
+    /// exactly).
+    pub fn to_csv(corner: &str, speeds: &[f64], rows: &[f64], cells: &[f64]) -> String {
+        let line = |first: String, values: &[f64]| {
+            std::iter::once(first).chain(values.iter().map(|x| format!("{x:?}"))).collect::<Vec<_>>().join(",") + "\n"
+        };
+        let n = speeds.len();
+        let mut text = line(corner.into(), speeds);
+        for (i, row) in rows.iter().enumerate() {
+            text += &line(format!("{row:?}"), &cells[i * n..(i + 1) * n]);
+        }
+        text
+    }
+
     /// The grid a CSV text describes (see the module's documentation), or why it is none,
     /// naming the row and the column.
     pub fn parse(text: &str, layout: &Layout) -> Result<Grid, MapError> {
@@ -340,15 +355,7 @@ impl BoostMap {
     /// The map as a CSV text that [`Self::parse`] reads back into the same map, bit for bit
     /// (every number in its shortest form that reads back exactly).
     pub fn to_csv(&self) -> String {
-        let row = |first: String, values: &[f64]| {
-            std::iter::once(first).chain(values.iter().map(|x| format!("{x:?}"))).collect::<Vec<_>>().join(",") + "\n"
-        };
-        let mut text = row("T_tb/V".into(), &self.speeds);
-        let n = self.speeds.len();
-        for (i, torque) in self.torques.iter().enumerate() {
-            text += &row(format!("{torque:?}"), &self.cells[i * n..(i + 1) * n]);
-        }
-        text
+        Grid::to_csv("T_tb/V", &self.speeds, &self.torques, &self.cells)
     }
 }
 

@@ -395,15 +395,7 @@ impl RatioMap {
     /// The map as a CSV text that [`Self::parse`] reads back into the same map, bit for bit
     /// (every number in its shortest form that reads back exactly).
     pub fn to_csv(&self) -> String {
-        let row = |first: String, values: &[f64]| {
-            std::iter::once(first).chain(values.iter().map(|x| format!("{x:?}"))).collect::<Vec<_>>().join(",") + "\n"
-        };
-        let mut text = row("theta/V".into(), &self.speeds);
-        let n = self.speeds.len();
-        for (i, angle) in self.angles.iter().enumerate() {
-            text += &row(format!("{angle:?}"), &self.cells[i * n..(i + 1) * n]);
-        }
-        text
+        Grid::to_csv("theta/V", &self.speeds, &self.angles, &self.cells)
     }
 
     /// Checks the cells: 0 at angle 0 (the map is odd: anything else jumps there), rising
