@@ -161,6 +161,40 @@ fmi2ExitInitializationMode / fmi3ExitInitializationMode with an error naming the
 row and the column. Saved FMU states carry the map itself, so they restore without the
 file.</p>
 
+<h3>Steer-by-wire</h3>
+<p><code>steering.architecture</code> 1 (fixed; 0, the default, is everything above) cuts the
+column below the torsion bar. The driver turns the steering wheel and the lower column against
+the hand-wheel motor (<code>motor.*</code> on the column), which makes the feel; a second motor
+of the same kind at the rack (<code>rackMotor.*</code>) steers the wheels to the mean road-wheel
+angle that a ratio law makes of the steering-wheel angle and the vehicle speed, through the
+linkage's exact inverse to a rack position, held by a rack position loop placed from
+<code>sbw.rackBandwidth</code> (Hz) and <code>sbw.rackDampingRatio</code>. A command the rack motor
+cannot follow shows as <code>sbw.trackingError</code>. <code>sbw.ratioLaw</code>:</p>
+<pre>
+0 constant          delta* = theta / sbw.ratio
+1 speed-dependent   delta* = theta / i(V), i from sbw.ratioLow (up to sbw.speedLow) to
+                    sbw.ratioHigh (from sbw.speedHigh), i_lo + (i_hi - i_lo) u^2 (3 - 2u) between
+2 yaw-rate gain     delta* = theta / i(V), i = V / (K_r (L + K_us V^2)) held to [sbw.ratioMin, sbw.ratioMax]
+                    (K_r sbw.yawRateGain, L sbw.wheelbase, K_us sbw.understeerGradient)
+3 map               delta* = sign(theta) map(|theta|, V) from sbw.ratioTable
+</pre>
+<p>The String parameter <code>sbw.ratioTable</code> (fixed) names law 3's CSV exactly as
+<code>assist.boostTable</code> does (absolute or in the resources folder, read when set, checked when
+initialisation ends, carried in saved states): first row the vehicle speeds in m/s, first column
+the steering-wheel angles in rad from 0, cells the mean road-wheel angle in rad, 0 at angle 0
+and rising strictly with the angle at every speed (a map that is not is refused naming the
+file, the row and the column); bilinear, held beyond its ends. The .fmu ships
+<code>ratio/variable-rack.csv</code>, a variable-ratio rack (12 to 8 at standstill, 15 from
+25 m/s). <code>sbw.commandSource</code> 1 takes the command from the input
+<code>sbw.roadWheelAngleExternal</code> instead. The feel: the rack force the road-wheel motor
+sees, scaled by <code>sbw.feelGain</code> (speed-scheduled), with damping, event-free friction,
+centring, an active return and a virtual end stop where the law reaches full travel
+(<code>sbw.feel*</code>, <code>sbw.endStopStiffness</code>); <code>sbw.feelSource</code> 1 takes
+<code>sbw.feelTorqueExternal</code> instead. The input <code>sbw.clutch</code> 1 joins the lower column
+back to the Cardan joints without a jump (the joints take the offset the law built up) and the
+hand-wheel motor assists as column EPS; 0 cuts it again. The presets sbw-constant, sbw-speed and
+sbw-yaw-gain set it all up.</p>
+
 <h3>Refused calls</h3>
 <p>A NaN, infinite or out-of-range value in fmi2SetReal, fmi2SetInteger or
 fmi2SetRealInputDerivatives returns fmi2Discard and changes nothing: the host goes on. A
