@@ -1,6 +1,6 @@
 //! Steer-by-wire's command path and the inverses it needs (DESIGN.md 11): the road-wheel
 //! command through the linkage's inverse to a rack position (exact in dual numbers for the
-//! equations and the outputs, by Newton on the stepping tables for the step), the ratio
+//! equations and the outputs, from a table of the inverse for the step), the ratio
 //! law's inverse (the re-base when the clutch opens), and the Cardan joints carried by the
 //! rack with the column cut (the chain's inverse).
 
@@ -70,9 +70,10 @@ impl SteeringSystem {
         RackCommand { road_wheel_angle: wheel, rack_position: position, gear }
     }
 
-    /// [`Self::command`] for stepping (`f64`): the linkage's inverse by Newton on the
-    /// tabulated wheel angles and rack terms (the same tables the step and the outputs use,
-    /// to 1e-14); exact where there is no table. `last` is the command of the step's stage
+    /// [`Self::command`] for stepping (`f64`): the linkage's inverse from the command table
+    /// (kinematics.rs: the exact inverse to 1e-15 m, one polynomial); where it has no cell,
+    /// by Newton on the tabulated wheel angles and rack terms (the same tables the step and
+    /// the outputs use, to 1e-14); exact where there is no table. `last` is the command of the step's stage
     /// before (None at a step's start): the same angle, speed and wheel angle give it again
     /// (RK4's two midpoint stages, whenever the angle has no second derivative), and Newton
     /// starts from its rack position moved by the linear step to the new wheel angle, else
@@ -97,6 +98,11 @@ impl SteeringSystem {
         if wheel <= low || wheel >= high {
             *last = None;
             return RackCommand { road_wheel_angle: wheel, rack_position: if wheel <= low { -travel } else { travel }, gear: 0.0 };
+        }
+        if let Some([s, per_angle]) = self.command_at(wheel) {
+            let command = RackCommand { road_wheel_angle: wheel, rack_position: s.clamp(-travel, travel), gear: sbw.law.slope(theta, speed) * per_angle };
+            *last = Some(LastCommand { steering_wheel_angle: theta, vehicle_speed: speed, command, rate: 1.0 / per_angle });
+            return command;
         }
         let start = match last {
             Some(l) => l.command.rack_position + (wheel - l.command.road_wheel_angle) / l.rate,

@@ -11,8 +11,9 @@ use crate::model::tabulated::Table;
 use super::rack::RackTerms;
 use super::system::SteeringSystem;
 use super::tables::{
-    KinematicTables, RackKey, RackTables, Tables, CARDAN_TABLES, RACK_TABLES, RACK_TABLE_CELL, RACK_TABLE_DEPTH, RACK_TABLE_MARGIN,
-    RACK_TABLE_TOLERANCE, WHEEL_ANGLE_TOLERANCE,
+    KinematicTables, RackKey, RackTables, Tables, CARDAN_TABLES, COMMAND_TABLES, COMMAND_TABLE_CELL, COMMAND_TABLE_DEPTH,
+    COMMAND_TABLE_TOLERANCE, RACK_TABLES, RACK_TABLE_CELL, RACK_TABLE_DEPTH, RACK_TABLE_MARGIN, RACK_TABLE_TOLERANCE,
+    WHEEL_ANGLE_TOLERANCE,
 };
 
 impl SteeringSystem {
@@ -30,8 +31,36 @@ impl SteeringSystem {
         let cardan = CARDAN_TABLES.get_or_build(self.cardan, || self.cardan.tabulate());
         let p = &self.parameters;
         let rack = RACK_TABLES.get_or_build(RackKey(self.linkage, self.rack_mass, p.kingpin_inertia), || self.rack_tables());
-        self.tables = Tables(Some(Arc::new(KinematicTables { cardan, rack })));
+        let command = self.by_wire.is_some().then(|| COMMAND_TABLES.get_or_build(self.linkage, || self.command_table()));
+        self.tables = Tables(Some(Arc::new(KinematicTables { cardan, rack, command })));
         self
+    }
+
+    /// Steer-by-wire's command table: over the linkage's range of mean wheel angles, the
+    /// rack position there (its exact inverse, Newton on the tie-rod geometry) and
+    /// `ds / d delta_m`, to [`COMMAND_TABLE_TOLERANCE`]. Cells across the ends of the range,
+    /// where the inverse holds the rack at its travel, miss and are left out (the command is
+    /// solved for there).
+    fn command_table(&self) -> Option<Table<2>> {
+        let linkage = &self.linkage;
+        let (low, high) = linkage.mean_angle_range();
+        let inverse = |mean_angle: f64| {
+            if !(mean_angle > low && mean_angle < high) {
+                return [f64::NAN; 2];
+            }
+            let s: f64 = linkage.rack_position_for_mean_angle(mean_angle);
+            [s, 1.0 / linkage.rates(s).ratio()]
+        };
+        let scale = (0..=100).map(|k| inverse(low + (high - low) * (0.005 + 0.99 * k as f64 / 100.0))[1].abs()).fold(0.0, f64::max);
+        let tolerance = [COMMAND_TABLE_TOLERANCE[0], (COMMAND_TABLE_TOLERANCE[1] * scale).max(f64::MIN_POSITIVE)];
+        Table::fit(0.0, (low, high), COMMAND_TABLE_CELL, COMMAND_TABLE_DEPTH, inverse, tolerance)
+    }
+
+    /// Steer-by-wire's rack position at mean road-wheel angle `mean_angle` and `ds / d
+    /// delta_m` there, from the command table; None where it has no cell (or no table).
+    #[inline]
+    pub(super) fn command_at(&self, mean_angle: f64) -> Option<[f64; 2]> {
+        self.tables.0.as_ref()?.command.as_ref()?.as_ref().as_ref()?.at(mean_angle)
     }
 
     /// [`RackTerms`] and the wheel angles over the travel and [`RACK_TABLE_MARGIN`] beyond:
@@ -127,6 +156,31 @@ mod tests {
                 p.variable_ratio_end = 0.05;
             })),
         ]
+    }
+
+    /// Steer-by-wire's command table against the linkage's own forward kinematics: the rack
+    /// position it gives for a mean wheel angle puts the wheels back at that angle (to the
+    /// forward map's rounding), and its `ds / d delta_m` is the inverse of the linkage's rate
+    /// there, at a thousand angles across the range; only a sliver at the ends of the range
+    /// is left to the solver.
+    #[test]
+    fn the_command_table_inverts_the_linkage() {
+        let system = SteeringSystem::build(&parameters(|p| p.architecture = 1.0)).unwrap().tabulated();
+        let linkage = system.linkage();
+        let (low, high) = linkage.mean_angle_range();
+        let mut covered = 0;
+        for k in 0..=1000 {
+            let angle = low + (high - low) * k as f64 / 1000.0;
+            let Some([s, per_angle]) = system.command_at(angle) else { continue };
+            covered += 1;
+            let forward = linkage.kinematics(s);
+            assert!((forward.mean_angle() - angle).abs() < 2e-14, "{angle} rad: the rack at {s} m gives {}", forward.mean_angle());
+            let rate = linkage.rates(s).ratio();
+            assert!((per_angle * rate - 1.0).abs() < 1e-12, "{angle} rad: ds/d delta {per_angle} against 1 / {rate}");
+        }
+        assert!(covered >= 990, "the table covers {covered} of 1001 angles");
+        // The mechanical system has none.
+        assert!(SteeringSystem::build(&Parameters::default()).unwrap().tabulated().command_at(0.1).is_none());
     }
 
     #[test]

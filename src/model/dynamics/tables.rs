@@ -19,6 +19,10 @@ pub(super) struct KinematicTables {
     pub(super) cardan: Arc<Option<CardanTable>>,
     /// What depends on the rack position.
     pub(super) rack: Arc<RackTables>,
+    /// Steer-by-wire's command path: the rack position at a mean road-wheel angle and
+    /// `ds / d delta_m` there (the inverse of the mean wheel angle over the travel), for
+    /// steer-by-wire only.
+    pub(super) command: Option<Arc<Option<Table<2>>>>,
 }
 
 /// The tables of the rack position, each None where it could not be tabulated.
@@ -44,12 +48,14 @@ pub(super) struct RackKey(pub(super) TieRodLinkage, pub(super) f64, pub(super) f
 /// new instance of the same car, builds none).
 pub(super) static CARDAN_TABLES: Shelf<DoubleCardan, Option<CardanTable>> = Shelf::new();
 pub(super) static RACK_TABLES: Shelf<RackKey, RackTables> = Shelf::new();
+pub(super) static COMMAND_TABLES: Shelf<TieRodLinkage, Option<Table<2>>> = Shelf::new();
 
 /// Drops the tables kept for systems yet to be built (those of live systems stay with
 /// them): for a library about to be unloaded, which would otherwise leave them behind.
 pub fn release_kept_tables() {
     CARDAN_TABLES.clear();
     RACK_TABLES.clear();
+    COMMAND_TABLES.clear();
 }
 
 impl PartialEq for Tables {
@@ -83,3 +89,11 @@ pub(super) const RACK_TABLE_MARGIN: f64 = 5.0e-3;
 pub(super) const RACK_TABLE_TOLERANCE: [f64; 4] = [2e-14, 2e-14, 2e-14, 5e-14];
 /// What the wheel-angle table may differ from the exact angles by, rad.
 pub(super) const WHEEL_ANGLE_TOLERANCE: f64 = 1e-14;
+/// The coarse cells of the command table, rad of mean road-wheel angle (about the rack
+/// table's 4 mm on centre), and how often each may be halved.
+pub(super) const COMMAND_TABLE_CELL: f64 = 0.03;
+pub(super) const COMMAND_TABLE_DEPTH: u32 = 7;
+/// What the command table may differ from the linkage's exact inverse by: the rack position
+/// to 1e-15 m (what the wheel-angle table's 1e-14 rad is worth in rack travel, at the
+/// linkage's 7 to 10 rad/m), `ds / d delta_m` to 2e-14 of its largest magnitude.
+pub(super) const COMMAND_TABLE_TOLERANCE: [f64; 2] = [1e-15, 2e-14];
