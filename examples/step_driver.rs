@@ -34,6 +34,9 @@ const AMPLITUDE_DEG: f64 = 25.0;
 /// 2 pi (f0 t + rate t^2 / 2)).
 const START_FREQUENCY: f64 = 0.2;
 const SWEEP_RATE: f64 = 0.18;
+/// The inputs computed whatever the number of steps (at least scripts/instructions.sh's
+/// longer run).
+const INPUTS: usize = 20_000;
 
 type SetReal = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *const fmi2Real) -> fmi2Status;
 type GetReal = unsafe extern "C" fn(fmi2Component, *const fmi2ValueReference, usize, *mut fmi2Real) -> fmi2Status;
@@ -73,7 +76,9 @@ fn main() {
         .filter(|v| v.contains("causality=\"output\"") && v.contains("<Real"))
         .map(|v| attribute(v, "valueReference").parse().unwrap())
         .collect();
-    let inputs: Vec<(f64, f64)> = (0..steps).map(input).collect();
+    // The inputs of a fixed number of steps whatever `steps` is, so that computing them (a
+    // sine and a cosine each) cancels in the difference of two runs with the set-up.
+    let inputs: Vec<(f64, f64)> = (0..steps.max(INPUTS)).map(input).collect();
     unsafe {
         let library = libloading::Library::new(target.join("fmu-build/release/libsteering_fmu.so")).expect("load the FMU");
         let instantiate: libloading::Symbol<
@@ -121,7 +126,7 @@ fn main() {
         };
         let mut values = vec![0.0; read.len()];
         let mut sink = 0.0;
-        for (k, (angle, rate)) in inputs.iter().enumerate() {
+        for (k, (angle, rate)) in inputs.iter().take(steps).enumerate() {
             set_real(c, &angle_vr, 1, angle);
             set_derivatives(c, &angle_vr, 1, &1, rate);
             assert_eq!(do_step(c, k as f64 * STEP, STEP, 1), fmi2Status_fmi2OK);
