@@ -257,47 +257,35 @@ fn main() {
             }
             step_ns.push(in_step / steps_per_round as f64);
             call_ns.push(in_calls / steps_per_round as f64);
-            // The featured instance over the same inputs, timed the same way.
-            let mut in_featured = 0.0;
-            for j in 0..if has_feel { steps_per_round as u64 } else { 0 } {
-                let time = j as f64 * h;
-                let phase = std::f64::consts::TAU * (0.2 * time + 0.09 * time * time);
-                let amplitude = 25f64.to_radians();
-                let (angle, rate) = (amplitude * phase.sin(), amplitude * phase.cos() * std::f64::consts::TAU * (0.2 + 0.18 * time));
-                let point = (round as u64 * steps_per_round as u64 + j) as f64 * h;
-                let with_sets = Instant::now();
-                (fmu.set_real)(featured, &angle_vr, 1, &angle);
-                (fmu.set_derivatives)(featured, &angle_vr, 1, &1, &rate);
-                let status = (fmu.do_step)(featured, point, h, 1);
-                in_featured += with_sets.elapsed().as_nanos() as f64;
-                assert_eq!(status, fmi2Status_fmi2OK);
-                let mut wheels = [0.0; 2];
-                (fmu.get_real)(featured, [left_vr, right_vr].as_ptr(), 2, wheels.as_mut_ptr());
-                sink += wheels[0] - wheels[1];
-            }
-            // The steer-by-wire instance over the same inputs, timed the same way.
-            let mut in_by_wire = 0.0;
-            for j in 0..if has_by_wire { steps_per_round as u64 } else { 0 } {
-                let time = j as f64 * h;
-                let phase = std::f64::consts::TAU * (0.2 * time + 0.09 * time * time);
-                let amplitude = 25f64.to_radians();
-                let (angle, rate) = (amplitude * phase.sin(), amplitude * phase.cos() * std::f64::consts::TAU * (0.2 + 0.18 * time));
-                let point = (round as u64 * steps_per_round as u64 + j) as f64 * h;
-                let with_sets = Instant::now();
-                (fmu.set_real)(by_wire, &angle_vr, 1, &angle);
-                (fmu.set_derivatives)(by_wire, &angle_vr, 1, &1, &rate);
-                let status = (fmu.do_step)(by_wire, point, h, 1);
-                in_by_wire += with_sets.elapsed().as_nanos() as f64;
-                assert_eq!(status, fmi2Status_fmi2OK);
-                let mut wheels = [0.0; 2];
-                (fmu.get_real)(by_wire, [left_vr, right_vr].as_ptr(), 2, wheels.as_mut_ptr());
-                sink += wheels[0] - wheels[1];
-            }
+            // The featured and the steer-by-wire instances over the same inputs, timed the
+            // same way: ns per step of the set calls and the step.
+            let mut timed = |instance: fmi2Component| -> f64 {
+                let mut elapsed = 0.0;
+                for j in 0..steps_per_round as u64 {
+                    let time = j as f64 * h;
+                    let phase = std::f64::consts::TAU * (0.2 * time + 0.09 * time * time);
+                    let amplitude = 25f64.to_radians();
+                    let (angle, rate) = (amplitude * phase.sin(), amplitude * phase.cos() * std::f64::consts::TAU * (0.2 + 0.18 * time));
+                    let point = (round as u64 * steps_per_round as u64 + j) as f64 * h;
+                    let with_sets = Instant::now();
+                    (fmu.set_real)(instance, &angle_vr, 1, &angle);
+                    (fmu.set_derivatives)(instance, &angle_vr, 1, &1, &rate);
+                    let status = (fmu.do_step)(instance, point, h, 1);
+                    elapsed += with_sets.elapsed().as_nanos() as f64;
+                    assert_eq!(status, fmi2Status_fmi2OK);
+                    let mut wheels = [0.0; 2];
+                    (fmu.get_real)(instance, [left_vr, right_vr].as_ptr(), 2, wheels.as_mut_ptr());
+                    sink += wheels[0] - wheels[1];
+                }
+                elapsed / steps_per_round as f64
+            };
+            let in_featured = if has_feel { timed(featured) } else { 0.0 };
+            let in_by_wire = if has_by_wire { timed(by_wire) } else { 0.0 };
             if has_by_wire {
-                by_wire_ns.push(in_by_wire / steps_per_round as f64);
+                by_wire_ns.push(in_by_wire);
             }
             if has_feel {
-                featured_ns.push(in_featured / steps_per_round as f64);
+                featured_ns.push(in_featured);
             }
             // The trivial call, timed the same way (one Instant pair per call).
             let mut in_trivial = 0.0;
