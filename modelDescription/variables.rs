@@ -813,6 +813,8 @@ variables! {
         description: "Steer-by-wire, law 3 (sbw.ratioLaw 3): the ratio map, a CSV file, absolute or relative to the .fmu's resources folder (e.g. ratio/variable-rack.csv), read when set and checked when initialisation ends: first row the vehicle speeds (m/s), first column the steering-wheel angles (rad, from 0 up), cells the mean road-wheel angle command (rad), 0 at angle 0 and rising strictly with the angle; bilinear, odd in the angle, held beyond its ends; empty = no map (law 3 is then refused)",
         depends_on: &[],
     },
+    SbwFeelTwistDamping => parameter(ParameterId::FeelTwistDamping, Tunable, "N.m.s/rad", None,
+        "Steer-by-wire: the feel's damping of the torsion bar's twist rate c_tw: the hand-wheel motor adds c_tw (omega_sw - omega_c) at the lower column (the torque sensor's rate; zero at rest and when wheel and column turn together), which damps the steering wheel's mode on the bar; part of the feel law (not with sbw.feelSource 1), within the motor's envelope"),
 }
 
 /// The start value of `assist.boostTable`: no map, the law of DESIGN.md 5.

@@ -367,6 +367,10 @@ parameters! {
         /// Steer-by-wire: the feel's active return, N.m/rad, scheduled as the assist's:
         /// `-min(1, |V| / V_f) k_r theta`, off at standstill.
         feel_active_return: FeelActiveReturn = ("sbw.feelActiveReturn", 0.0, NonNegative),
+        /// Steer-by-wire: the feel's damping of the torsion bar's twist rate, N.m.s/rad: the
+        /// hand-wheel motor adds `c_tw (omega_sw - omega_c)` at the lower column (the torque
+        /// sensor's rate), zero at rest and in a common rotation of wheel and column.
+        feel_twist_damping: FeelTwistDamping = ("sbw.feelTwistDamping", 0.0, NonNegative),
     }
 }
 

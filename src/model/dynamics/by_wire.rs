@@ -74,6 +74,9 @@ impl SteeringSystem {
         contacts.push(((p.end_stop_stiffness / wheel).sqrt(), "sbw.endStopStiffness on the steering wheel", Some(ParameterId::EndStopStiffness)));
         oscillations.push(((p.feel_stiffness / wheel).sqrt(), "sbw.feelStiffness on the steering wheel", Some(ParameterId::FeelStiffness)));
         decays.push((p.feel_damping / wheel, "sbw.feelDamping on the steering wheel", Some(ParameterId::FeelDamping)));
+        // The twist damping on the twist rate, the column's alone: the lower column with the
+        // rotor (the lightest body it moves).
+        decays.push((p.feel_twist_damping * self.inverse_column_inertia, "sbw.feelTwistDamping on the lower column", Some(ParameterId::FeelTwistDamping)));
         let feel = sbw.feel.friction().rates(wheel);
         oscillations.push((feel.0, "sbw.feelFrictionStiffness (the feel friction's bristle)", Some(ParameterId::FeelFrictionStiffness)));
         decays.push((feel.1, "sbw.feelFrictionStiffness (its bristle damping)", Some(ParameterId::FeelFrictionStiffness)));
@@ -166,7 +169,8 @@ impl SteeringSystem {
     /// re-based angle, or the host's. The law reads the lower column's angle and speed, where
     /// the motor acts (its rotor's sensor): a friction, a damping or a stop put through the
     /// motor on the far side of the torsion bar, which is far softer than the friction's
-    /// bristle, would hunt (a limit cycle near centre).
+    /// bristle, would hunt (a limit cycle near centre). Its twist damping reads the bar's
+    /// twist rate `omega_sw - omega_c` (the torque sensor's rate), and acts at the column too.
     #[inline]
     #[allow(clippy::too_many_arguments)]
     fn feel_torque<T: Real>(&self, sbw: &ByWire, y: &Full<T>, command: &RackCommand<T>, force_estimate: T, loads: &LoadValues<T>, clutch: &Clutch, bristles: &Bristles<T>) -> T {
@@ -183,6 +187,7 @@ impl SteeringSystem {
                 gear: command.gear,
                 full_lock_angle: sbw.law.full_lock_steering_wheel_angle(speed, sbw.full_lock_wheel_angle),
                 friction_deflection: bristles.feel,
+                twist_rate: y[slot::WHEEL_SPEED] - y[slot::COLUMN_SPEED],
             })
             .total
     }
@@ -415,6 +420,89 @@ mod tests {
         assert!(out.tracking_error.abs() < 1e-9 && (out.road_wheel_angle_command - 0.6 / ratio).abs() < 1e-15);
         // The joints ride on the rack: their output shaft is the pinion.
         assert!((out.output_angle - out.pinion_angle).abs() < 1e-12, "{} vs {}", out.output_angle, out.pinion_angle);
+    }
+
+    /// The feel's twist damping (`sbw.feelTwistDamping` c_tw) with the column cut: a pure
+    /// twist rate, the steering wheel and the column otherwise at rest, puts exactly
+    /// `c_tw (omega_sw - omega_c)` on the column through the hand-wheel motor (the column's
+    /// acceleration rises by that over the column's inertia with the rotor,
+    /// `J_c = column.inertia + N^2 motor.inertia`) and nothing on the steering wheel; a
+    /// common rotation of both, nothing at all. Through the current loop's lag it is the lag's
+    /// rate that takes it (`c_tw (omega_sw - omega_c) / tau`); the exact directional
+    /// derivatives and the outputs carry it; clutched it is gone (the column assist).
+    #[test]
+    fn the_twist_damping_puts_the_twist_rate_on_the_column_alone() {
+        use crate::model::states::{slot, Direction};
+        use crate::model::Steer;
+        let c = 0.4;
+        let with = |c_tw: f64, lag: f64| {
+            system_with(move |p| {
+                by_wire(p);
+                p.assist_type = 1.0;
+                p.assist_time_constant = lag;
+                p.feel_friction = 0.0;
+                p.feel_twist_damping = c_tw;
+            })
+        };
+        let loads = Loads::default();
+        let torque = Steer::Torque(0.0);
+        for lag in [0.0, 0.005] {
+            let (off, on) = (with(0.0, lag), with(c, lag));
+            let p = on.parameters();
+            let column = p.column_inertia + p.motor.reduction * p.motor.reduction * p.motor.inertia;
+            let rest = off.rest_state(0.0, &loads).unwrap();
+            assert_eq!(rest, on.rest_state(0.0, &loads).unwrap(), "at rest the twist rate is 0");
+            let anchors = off.anchors(&rest);
+            let at = |omega_sw: f64, omega_c: f64| {
+                let mut x = off.continuous_state(&rest);
+                (x[slot::WHEEL_SPEED], x[slot::COLUMN_SPEED]) = (omega_sw, omega_c);
+                x
+            };
+            for (omega_sw, omega_c) in [(1.0, 0.0), (-0.6, 0.0), (0.0, 0.5), (0.9, -0.3)] {
+                let x = at(omega_sw, omega_c);
+                let (a, b) = (off.state_derivatives(&x, &anchors, torque, &loads), on.state_derivatives(&x, &anchors, torque, &loads));
+                let twist = c * (omega_sw - omega_c);
+                assert_eq!(a[slot::WHEEL_SPEED].to_bits(), b[slot::WHEEL_SPEED].to_bits(), "nothing on the wheel");
+                if lag == 0.0 {
+                    let on_column = (b[slot::COLUMN_SPEED] - a[slot::COLUMN_SPEED]) * column;
+                    assert!((on_column - twist).abs() < 1e-12 * twist.abs(), "{omega_sw}, {omega_c}: {on_column} vs {twist}");
+                } else {
+                    // The lag holds the motor's torque at the instant; its rate takes the demand.
+                    assert_eq!(a[slot::COLUMN_SPEED].to_bits(), b[slot::COLUMN_SPEED].to_bits());
+                    let rate = (b[slot::ASSIST] - a[slot::ASSIST]) * lag;
+                    assert!((rate - twist).abs() < 1e-12 * twist.abs(), "{omega_sw}, {omega_c}: {rate} vs {twist}");
+                }
+                // The output sbw.feelTorque, what the motor is asked for, has it.
+                let (fa, fb) = (off.continuous_outputs(&x, &anchors, torque, &loads), on.continuous_outputs(&x, &anchors, torque, &loads));
+                assert!((fb.feel_torque - fa.feel_torque - twist).abs() < 1e-12, "{} vs {}", fb.feel_torque, fa.feel_torque);
+                // A common rotation at the column's speed: no twist, nothing changes.
+                let x = at(omega_c, omega_c);
+                let (a, b) = (off.state_derivatives(&x, &anchors, torque, &loads), on.state_derivatives(&x, &anchors, torque, &loads));
+                assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "a common rotation at {omega_c} rad/s");
+            }
+            // The exact directional derivatives: along the steering wheel's speed the column's
+            // acceleration (or the lag's rate) takes c_tw / J_c (c_tw / tau) more, along the
+            // column's speed as much less; the wheel's the same; the feel torque's c_tw.
+            let x = at(0.2, 0.1);
+            for (j, sign) in [(slot::WHEEL_SPEED, 1.0), (slot::COLUMN_SPEED, -1.0)] {
+                let mut direction = Direction::default();
+                direction.state[j] = 1.0;
+                let (ra, oa) = off.continuous_directional_derivative(&x, &anchors, torque, &loads, &direction);
+                let (rb, ob) = on.continuous_directional_derivative(&x, &anchors, torque, &loads, &direction);
+                assert_eq!(ra[slot::WHEEL_SPEED], rb[slot::WHEEL_SPEED]);
+                let (k, expected) = if lag == 0.0 { (slot::COLUMN_SPEED, sign * c / column) } else { (slot::ASSIST, sign * c / lag) };
+                assert!((rb[k] - ra[k] - expected).abs() < 1e-12 * expected.abs(), "state {j}: {} vs {expected}", rb[k] - ra[k]);
+                assert!((ob.feel_torque - oa.feel_torque - sign * c).abs() < 1e-14);
+            }
+            // Clutched, the hand-wheel motor is the column assist: the twist damping is gone.
+            let closed = Loads { clutch: true, ..loads };
+            let rest = off.rest_state(0.0, &closed).unwrap();
+            let (x, anchors) = (off.continuous_state(&rest), off.anchors(&rest));
+            let mut x = x;
+            (x[slot::WHEEL_SPEED], x[slot::COLUMN_SPEED]) = (1.0, 0.0);
+            let (a, b) = (off.state_derivatives(&x, &anchors, torque, &closed), on.state_derivatives(&x, &anchors, torque, &closed));
+            assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "clutched");
+        }
     }
 
     /// Architecture 0 has no steer-by-wire part, and ignores the clutch input.

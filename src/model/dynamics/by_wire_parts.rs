@@ -121,6 +121,7 @@ pub(super) fn by_wire_of(
         stiffness: p.feel_stiffness,
         end_stop_stiffness: p.end_stop_stiffness,
         active_return: p.feel_active_return,
+        twist_damping: p.feel_twist_damping,
     };
     let feel = FeelLaw::new(&feel_parameters, hand_wheel_inertia).map_err(|e| refused(e.variable, e.message))?;
     Ok(ByWire {

@@ -12,6 +12,7 @@
 //!          - k_f theta                        centring
 //!          - s(V) k_r theta                   active return, off at standstill
 //!          + T_stop(theta, omega)             the virtual end stop beyond full lock
+//!          + c_tw (omega_sw - omega_c)        twist damping, on the torsion bar's twist rate
 //! g(V) = G_f / (1 + B / (1 + |V| / V_f))
 //! s(V) = min(1, |V| / V_f)
 //! ```
@@ -21,6 +22,19 @@
 //! without loading the driver at parking, where a constant `k_f` would add `k_f theta_fl` at
 //! full lock (6 to 9 N.m with 1 N.m/rad). It shares `V_f` with the boost's schedule, as the
 //! assist's active return shares `assist.referenceSpeed`.
+//!
+//! The twist damping is the hand-wheel controller's term on its torque sensor: with the
+//! column cut the sensor (the torsion bar, `k_tb (theta_sw - theta_c)`) is the one place the
+//! driver's hand shows, and a term on its rate, put on by the motor at the lower column,
+//! is a damper across the bar that acts on the column only. It is zero at rest and when the
+//! steering wheel and the column turn together (the quasi-static feel is the other terms'),
+//! and it damps the steering wheel's mode on the bar against the column: in that mode the
+//! column moves little, so the wheel feels about `c_tw J_sw / J_c` of damping and the mode
+//! decays about `c_tw / (2 J_c)` faster (docs/steer-by-wire.md 3b). Unlike the other terms it
+//! reads the steering wheel's speed as well as the column's (`omega_sw - omega_c`, the
+//! input [`FeelInputs::twist_rate`]). It is not passive: as a damper on the column alone it can
+//! put energy in through the bar, and far above the wheel's own damping the column's motion
+//! it drives grows out of phase (docs/steer-by-wire.md 3b gives the range that helps).
 //!
 //! The rack term is virtual work on a rigid lossless shaft with the law's gear: a rack force
 //! `F` moving the rack by `ds* = (ds*/d theta) d theta` does the work the steering wheel's
@@ -60,6 +74,7 @@
 //! | `sbw.feelStiffness` | N.m/rad | 1 | `k_f`: 1.6 N.m at 90 deg, more than the friction, so a released wheel returns at parking speed where the tyres give little centring |
 //! | `sbw.feelActiveReturn` | N.m/rad | 0 | `k_r`: the speed-scheduled return, off by default (the sbw presets set 2.5, and their own gain, boost, reference speed, friction and centring: docs/steer-by-wire.md 3a) |
 //! | `sbw.endStopStiffness` | N.m/rad | 300 | `k_s`: 20 N.m 3.8 deg past full lock, within the hand-wheel motor's 110 N.m (5 N.m through 22:1) |
+//! | `sbw.feelTwistDamping` | N.m.s/rad | 0 | `c_tw`: the twist damping, off by default so that every result with the defaults stays (the sbw presets set their own: docs/steer-by-wire.md 3b) |
 
 use crate::model::contact::Gap;
 use crate::model::friction::Friction;
@@ -94,6 +109,8 @@ pub struct FeelParameters {
     pub end_stop_stiffness: f64,
     /// `sbw.feelActiveReturn` k_r, N.m/rad, scheduled by `s(V) = min(1, |V| / V_f)`.
     pub active_return: f64,
+    /// `sbw.feelTwistDamping` c_tw, N.m.s/rad, on the torsion bar's twist rate.
+    pub twist_damping: f64,
 }
 
 impl FeelParameters {
@@ -108,6 +125,7 @@ impl FeelParameters {
         stiffness: 1.0,
         end_stop_stiffness: 300.0,
         active_return: 0.0,
+        twist_damping: 0.0,
     };
 }
 
@@ -126,6 +144,7 @@ pub struct FeelLaw {
     damping: f64,
     stiffness: f64,
     active_return: f64,
+    twist_damping: f64,
     friction: Friction,
     /// The end stop's contact, on the penetration (its gap is 0: the penetration is taken
     /// beyond the full-lock angle before it is asked).
@@ -149,6 +168,9 @@ pub struct FeelInputs<T = f64> {
     pub full_lock_angle: T,
     /// The friction bristle's deflection `z`, rad (the caller's state).
     pub friction_deflection: T,
+    /// The torsion bar's twist rate `omega_sw - omega_c`, rad/s: the steering wheel's speed
+    /// less the column's (the torque sensor's rate over the bar's stiffness).
+    pub twist_rate: T,
 }
 
 /// The feel torque and its parts, each on the steering wheel, N.m (positive = left).
@@ -160,6 +182,8 @@ pub struct FeelTorque<T = f64> {
     pub centring: T,
     pub active_return: T,
     pub end_stop: T,
+    /// `c_tw (omega_sw - omega_c)`: at the column, like every term here.
+    pub twist_damping: T,
     /// Their sum: what the hand-wheel motor is to put on the steering wheel (before its
     /// envelope).
     pub total: T,
@@ -180,6 +204,7 @@ impl FeelLaw {
             ("sbw.feelStiffness", p.stiffness),
             ("sbw.endStopStiffness", p.end_stop_stiffness),
             ("sbw.feelActiveReturn", p.active_return),
+            ("sbw.feelTwistDamping", p.twist_damping),
         ] {
             finite(variable, value, false)?;
             if value < 0.0 {
@@ -198,6 +223,7 @@ impl FeelLaw {
             damping: p.damping,
             stiffness: p.stiffness,
             active_return: p.active_return,
+            twist_damping: p.twist_damping,
             friction: if p.friction > 0.0 { Friction::new(p.friction, p.friction_stiffness, hand_wheel_inertia) } else { Friction::NONE },
             end_stop: Gap {
                 gap: 0.0,
@@ -256,7 +282,15 @@ impl FeelLaw {
         let centring = -(theta * self.stiffness);
         let active_return = -(self.schedule(i.vehicle_speed) * theta * self.active_return);
         let end_stop = self.end_stop(theta, omega, i.full_lock_angle);
-        FeelTorque { rack, damping, friction, centring, active_return, end_stop, total: rack + damping + friction + centring + active_return + end_stop }
+        let sum = rack + damping + friction + centring + active_return + end_stop;
+        // Off (the default), the sum is what it was bit for bit (no -0 + 0, no NaN * 0).
+        let (twist_damping, total) = if self.twist_damping == 0.0 {
+            (T::from(0.0), sum)
+        } else {
+            let twist = i.twist_rate * self.twist_damping;
+            (twist, sum + twist)
+        };
+        FeelTorque { rack, damping, friction, centring, active_return, end_stop, twist_damping, total }
     }
 }
 
@@ -466,6 +500,7 @@ mod tests {
                 gear: c.gear,
                 full_lock_angle: dual(full_lock, 0.0),
                 friction_deflection: dual(0.0, 0.0),
+                twist_rate: dual(0.0, 0.0),
             })
             .total
         };
@@ -499,6 +534,57 @@ mod tests {
     }
 
     #[test]
+    fn the_twist_damping_acts_on_the_twist_rate_alone() {
+        // A pure twist rate (column and wheel otherwise at rest, nothing else in the law):
+        // exactly c_tw (omega_sw - omega_c), at the column, for either sign.
+        let none = FeelParameters { damping: 0.0, friction: 0.0, stiffness: 0.0, end_stop_stiffness: 0.0, ..FeelParameters::DEFAULT };
+        let c = 0.3;
+        let f = FeelLaw::new(&FeelParameters { twist_damping: c, ..none }, INERTIA).unwrap();
+        for (omega_sw, omega_c) in [(1.0, 0.0), (-2.5, 0.0), (0.0, 0.7), (1.25, -0.5)] {
+            let t = f.torque(&FeelInputs { steering_wheel_speed: omega_c, twist_rate: omega_sw - omega_c, full_lock_angle: 10.0, ..Default::default() });
+            assert_eq!(t.twist_damping, c * (omega_sw - omega_c), "{omega_sw}, {omega_c}");
+            assert_eq!(t.total, t.twist_damping, "no other term: {t:?}");
+        }
+        // A common rotation (no twist) leaves it out: the law's torque is the feel damping's
+        // alone, the same as without the twist damping, bit for bit.
+        let without = FeelParameters { friction: 0.0, ..FeelParameters::DEFAULT };
+        let with = FeelLaw::new(&FeelParameters { twist_damping: c, ..without }, INERTIA).unwrap();
+        let without = FeelLaw::new(&without, INERTIA).unwrap();
+        for omega in [-3.0, 0.4, 2.0] {
+            let at = FeelInputs { steering_wheel_angle: 0.2, steering_wheel_speed: omega, twist_rate: 0.0, full_lock_angle: 10.0, ..Default::default() };
+            let (a, b) = (with.torque(&at), without.torque(&at));
+            assert_eq!(a.twist_damping, 0.0);
+            assert_eq!(a.total.to_bits(), b.total.to_bits(), "{omega} rad/s");
+            assert_eq!(a.damping, -0.1 * omega);
+        }
+        // Off (the default) it adds nothing, not even a signed zero or a NaN's: the total is the
+        // sum of the other parts as before.
+        let off = feel();
+        for twist_rate in [-1.0, f64::NAN] {
+            let t = off.torque(&FeelInputs { steering_wheel_angle: -0.0, twist_rate, full_lock_angle: 10.0, ..Default::default() });
+            assert_eq!(t.twist_damping.to_bits(), 0.0f64.to_bits());
+            let sum = t.rack + t.damping + t.friction + t.centring + t.active_return + t.end_stop;
+            assert_eq!(t.total.to_bits(), sum.to_bits());
+        }
+        // Dual numbers carry it: d T / d (omega_sw - omega_c) = c_tw.
+        let zero = dual(0.0, 0.0);
+        let d = f.torque(&FeelInputs {
+            steering_wheel_angle: zero,
+            steering_wheel_speed: zero,
+            vehicle_speed: zero,
+            rack_force: zero,
+            gear: zero,
+            full_lock_angle: dual(10.0, 0.0),
+            friction_deflection: zero,
+            twist_rate: dual(0.5, 1.0),
+        });
+        assert_eq!((d.total.re, d.total.eps), (c * 0.5, c));
+        let e = FeelLaw::new(&FeelParameters { twist_damping: -0.2, ..FeelParameters::DEFAULT }, INERTIA).unwrap_err();
+        assert_eq!(e.variable, "sbw.feelTwistDamping");
+        assert!(e.message.starts_with("sbw.feelTwistDamping"), "{}", e.message);
+    }
+
+    #[test]
     fn refusals_name_the_variable() {
         let p = FeelParameters::DEFAULT;
         for (parameters, variable) in [
@@ -508,6 +594,8 @@ mod tests {
             (FeelParameters { end_stop_stiffness: -5.0, ..p }, "sbw.endStopStiffness"),
             (FeelParameters { reference_speed: 0.0, ..p }, "sbw.feelReferenceSpeed"),
             (FeelParameters { friction_stiffness: 0.0, ..p }, "sbw.feelFrictionStiffness"),
+            (FeelParameters { twist_damping: -0.1, ..p }, "sbw.feelTwistDamping"),
+            (FeelParameters { twist_damping: f64::INFINITY, ..p }, "sbw.feelTwistDamping"),
         ] {
             let e = FeelLaw::new(&parameters, INERTIA).unwrap_err();
             assert_eq!(e.variable, variable, "{e}");
