@@ -31,8 +31,14 @@ LEAST_DECAY = 5.0
 """The least decay rate of an oscillatory mode the rule allows, 1/s."""
 OSCILLATION = 1e-6
 """An eigenvalue is oscillatory when its imaginary part exceeds this (rad/s)."""
-FRICTION_OFF = {"column.frictionTorque": 0.0, "rack.frictionForce": 0.0, "motor.gearFriction": 0.0, "motor.gearEfficiency": 1.0}
-"""The parameters that take friction out (the gear's load friction goes with its efficiency)."""
+FRICTION_OFF = {"column.frictionTorque": 0.0, "rack.frictionForce": 0.0, "motor.gearFriction": 0.0, "motor.gearEfficiency": 1.0,
+                "sbw.feelFriction": 0.0, "rackMotor.gearFriction": 0.0, "rackMotor.gearEfficiency": 1.0}
+"""The parameters that take friction out (the gear's load friction goes with its efficiency),
+steer-by-wire's too: the feel's friction and the rack motor's gear. Left in, a friction at rest
+sticks, and its presliding bristle (2000 N.m/rad for the feel's, far stiffer than the 115 N.m/rad
+torsion bar) holds its shaft in the linearisation: the feel friction holds the hand-wheel
+column, and the steering wheel's mode on the bar is then the wheel's alone (docs/steer-by-wire.md
+3b)."""
 
 
 def _instance(model: SteeringModel, parameters: Mapping[str, float], speed: float,
@@ -68,15 +74,18 @@ def _vector(values) -> Array:
 
 
 def jacobian(fmu, parameters: Mapping[str, float] | None = None, *, speed: float = 0.0,
-             kingpin_moment: float = 0.0, steering_wheel_angle: float = 0.0) -> tuple[list[str], np.ndarray]:
+             kingpin_moment: float = 0.0, steering_wheel_angle: float = 0.0,
+             friction_off: Mapping[str, float] = FRICTION_OFF) -> tuple[list[str], np.ndarray]:
     """The state names and ``d der(x) / d x`` at rest at ``speed`` (m/s), friction off, from
     the FMU's directional derivatives. Hands off with no tyre load by default; with
     ``kingpin_moment`` (N.m on each kingpin, held) the rest where the steering carries it,
     the hand torque equal to the torsion bar's (an equilibrium in torque mode: the hand
     torque, a constant input, does not enter the Jacobian), so the assist acts on its slope
-    at that torque. The rest is at ``steering_wheel_angle`` (rad; the joints' ratio there)."""
+    at that torque. The rest is at ``steering_wheel_angle`` (rad; the joints' ratio there).
+    ``friction_off`` are the values that take friction out (:data:`FRICTION_OFF`; fewer keep
+    a friction in, sticking)."""
     model = SteeringModel.of(fmu)
-    parameters = {**model.check_parameters(parameters), **FRICTION_OFF}
+    parameters = {**model.check_parameters(parameters), **friction_off}
     instance, vr = _instance(model, parameters, speed, kingpin_moment, steering_wheel_angle)
     try:
         states = _state_names(model)
@@ -149,10 +158,12 @@ class Modes:
 
 
 def modes(fmu, parameters: Mapping[str, float] | None = None, *, speed: float = 0.0,
-          kingpin_moment: float = 0.0, steering_wheel_angle: float = 0.0) -> Modes:
+          kingpin_moment: float = 0.0, steering_wheel_angle: float = 0.0,
+          friction_off: Mapping[str, float] = FRICTION_OFF) -> Modes:
     """The eigenvalues of :func:`jacobian` at ``speed`` (m/s), ``kingpin_moment`` (N.m) and
-    ``steering_wheel_angle`` (rad)."""
-    _, j = jacobian(fmu, parameters, speed=speed, kingpin_moment=kingpin_moment, steering_wheel_angle=steering_wheel_angle)
+    ``steering_wheel_angle`` (rad), friction taken out by ``friction_off``."""
+    _, j = jacobian(fmu, parameters, speed=speed, kingpin_moment=kingpin_moment, steering_wheel_angle=steering_wheel_angle,
+                    friction_off=friction_off)
     eigenvalues = sorted(np.linalg.eigvals(j), key=lambda z: -z.real)
     return Modes(speed=speed, eigenvalues=tuple(complex(z) for z in eigenvalues))
 
@@ -172,10 +183,13 @@ class RuleCheck:
 
 
 def check_rule(fmu, parameters: Mapping[str, float] | None = None, *,
-               speeds_kmh: Sequence[float] = RULE_SPEEDS_KMH, kingpin_moment: float = 0.0) -> RuleCheck:
+               speeds_kmh: Sequence[float] = RULE_SPEEDS_KMH, kingpin_moment: float = 0.0,
+               friction_off: Mapping[str, float] = FRICTION_OFF) -> RuleCheck:
     """The rule over ``speeds_kmh`` for the parameter set (about a loaded rest with
-    ``kingpin_moment``, N.m on each kingpin, too)."""
+    ``kingpin_moment``, N.m on each kingpin, too; with ``friction_off`` short of
+    :data:`FRICTION_OFF`, a check with a friction left in, not the rule)."""
     model = SteeringModel.of(fmu)
-    found = [modes(model, parameters, speed=from_kmh(v), kingpin_moment=kingpin_moment) for v in speeds_kmh]
+    found = [modes(model, parameters, speed=from_kmh(v), kingpin_moment=kingpin_moment, friction_off=friction_off)
+             for v in speeds_kmh]
     return RuleCheck(speeds=tuple(speeds_kmh), least_decay=tuple(m.least_decay for m in found),
                      largest_real=tuple(max(m.real) for m in found))
