@@ -61,26 +61,34 @@ const EPS_CAR: &[(&str, f64)] = &[
     ("rack.frictionStiffness", 2.0e6),
 ];
 
-/// The steer-by-wire presets' feel (docs/steer-by-wire.md section 3a gives the reasoning and
-/// the measurements): the rack force's share g(V) = G_f / (1 + B / (1 + V / V_f)) scheduled
-/// from 0.037 at standstill (parking: the quick ratio's lever on the rack force) to 0.30 at
-/// 100 km/h (3 to 6 N.m at 0.3 g, the weave's 0.5 to 1.5 N.m at 0 g), no constant centring
-/// (it would load parking by k_f theta_fl), a light friction, and the active return (off at
-/// standstill, full from V_f = 9 km/h) that brings a released wheel back within 15 deg at
-/// 20 km/h; 2.5 N.m/rad keeps the hand wheel's return mode overdamped.
 /// The steer-by-wire presets' hand-wheel motor: the column-EPS motor at half its reduction
 /// (11:1) with twice its peak torque (10 N.m), so that clutched it assists as much as column
 /// EPS does (110 N.m at the column) while by wire the rotor the driver turns weighs a quarter
 /// (`N^2 J_m`, `N^2 c_m`): at 22:1 its damping and inertia alone cost 7.1 N.m at parking.
 const SBW_HAND_MOTOR: [(&str, f64); 2] = [("motor.reduction", 11.0), ("motor.peakTorque", 10.0)];
 
-const SBW_FEEL: [(&str, f64); 6] = [
+/// The steer-by-wire presets' feel (docs/steer-by-wire.md sections 3a and 3b give the reasoning
+/// and the measurements): the rack force's share g(V) = G_f / (1 + B / (1 + V / V_f)) scheduled
+/// from 0.037 at standstill (parking: the quick ratio's lever on the rack force) to 0.30 at
+/// 100 km/h (3 to 6 N.m at 0.3 g, the weave's 0.5 to 1.5 N.m at 0 g), no constant centring
+/// (it would load parking by k_f theta_fl), a light friction, and the active return (off at
+/// standstill, full from V_f = 9 km/h) that brings a released wheel back within 15 deg at
+/// 20 km/h. The damping of DESIGN.md 9's rule (3b): the feel damping at the EPS presets'
+/// active damping, 0.3 N.m.s/rad, keeps the hand wheel's return mode on the active return
+/// overdamped at every speed (at 0.1 it rang, decaying at 4.1 to 4.5 1/s between 9 and
+/// 20 km/h), and the twist damping, 0.2 N.m.s/rad on the torsion bar's twist rate, lifts the
+/// steering wheel's mode on the bar from 4.9 to 5.4 1/s to 6.1 to 6.6 1/s at 0, 20 and
+/// 100 km/h (about c_tw / (2 J_c) more), well inside the 1.8 N.m.s/rad up to which the hand
+/// wheel stays passive in the two-body sketch.
+const SBW_FEEL: [(&str, f64); 8] = [
     ("sbw.feelGain", 0.843),
     ("sbw.feelBoost", 21.9),
     ("sbw.feelReferenceSpeed", 2.5),
     ("sbw.feelStiffness", 0.0),
     ("sbw.feelFriction", 0.1),
     ("sbw.feelActiveReturn", 2.5),
+    ("sbw.feelDamping", 0.3),
+    ("sbw.feelTwistDamping", 0.2),
 ];
 
 pub const PRESETS: &[Preset] = &[
@@ -119,7 +127,8 @@ pub const PRESETS: &[Preset] = &[
             ("assist.type", 1.0),
             ("sbw.ratioLaw", 0.0),
             ("sbw.ratio", 14.85),
-            SBW_FEEL[0], SBW_FEEL[1], SBW_FEEL[2], SBW_FEEL[3], SBW_FEEL[4], SBW_FEEL[5], SBW_HAND_MOTOR[0], SBW_HAND_MOTOR[1],
+            SBW_FEEL[0], SBW_FEEL[1], SBW_FEEL[2], SBW_FEEL[3], SBW_FEEL[4], SBW_FEEL[5], SBW_FEEL[6], SBW_FEEL[7],
+            SBW_HAND_MOTOR[0], SBW_HAND_MOTOR[1],
         ],
         map: Some("boost/column-eps.csv"),
     },
@@ -135,7 +144,8 @@ pub const PRESETS: &[Preset] = &[
             ("sbw.ratioHigh", 14.85),
             ("sbw.speedLow", 5.0),
             ("sbw.speedHigh", 25.0),
-            SBW_FEEL[0], SBW_FEEL[1], SBW_FEEL[2], SBW_FEEL[3], SBW_FEEL[4], SBW_FEEL[5], SBW_HAND_MOTOR[0], SBW_HAND_MOTOR[1],
+            SBW_FEEL[0], SBW_FEEL[1], SBW_FEEL[2], SBW_FEEL[3], SBW_FEEL[4], SBW_FEEL[5], SBW_FEEL[6], SBW_FEEL[7],
+            SBW_HAND_MOTOR[0], SBW_HAND_MOTOR[1],
         ],
         map: Some("boost/column-eps.csv"),
     },
@@ -152,7 +162,8 @@ pub const PRESETS: &[Preset] = &[
             ("sbw.understeerGradient", 3.671e-3),
             ("sbw.ratioMin", 9.5),
             ("sbw.ratioMax", 20.0),
-            SBW_FEEL[0], SBW_FEEL[1], SBW_FEEL[2], SBW_FEEL[3], SBW_FEEL[4], SBW_FEEL[5], SBW_HAND_MOTOR[0], SBW_HAND_MOTOR[1],
+            SBW_FEEL[0], SBW_FEEL[1], SBW_FEEL[2], SBW_FEEL[3], SBW_FEEL[4], SBW_FEEL[5], SBW_FEEL[6], SBW_FEEL[7],
+            SBW_HAND_MOTOR[0], SBW_HAND_MOTOR[1],
         ],
         map: Some("boost/column-eps.csv"),
     },

@@ -283,8 +283,18 @@ fn bad_values_are_refused_naming_the_variable<S: Standard>() {
     assert_eq!(i.get("rackMotor.noLoadSpeed"), 400.0, "nothing changed");
     let status = i.set_int("assist.type", 3);
     i.assert_discard(status, &["assist.type = 3 is refused with steering.architecture = 1"]);
+    let status = i.set("sbw.feelTwistDamping", -0.2);
+    i.assert_discard(status, &["sbw.feelTwistDamping = -0.2 is refused", "must not be negative"]);
+    assert_eq!(i.get("sbw.feelTwistDamping"), 0.0, "nothing changed");
     i.assert_ok(i.exit(), "out of Initialization Mode");
     i.time = 0.0;
+    i.step(H);
+    // Tunable: refused the same way while stepping, a value at or above 0 taken.
+    let status = i.set("sbw.feelTwistDamping", -1.0);
+    i.assert_discard(status, &["sbw.feelTwistDamping = -1 is refused"]);
+    assert_eq!(i.get("sbw.feelTwistDamping"), 0.0, "nothing changed");
+    i.assert_ok(i.set("sbw.feelTwistDamping", 0.2), "a twist damping");
+    assert_eq!(i.get("sbw.feelTwistDamping"), 0.2);
     i.step(H);
 }
 for_each_standard!(bad_values_are_refused_naming_the_variable: bad_values_are_refused_naming_the_variable);

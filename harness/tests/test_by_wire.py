@@ -273,7 +273,8 @@ def test_each_sbw_presets_parking_is_under_the_target_with_the_motor_in_its_enve
     from steering_harness.vehicle import LOW_SPEED_CAR
     f = sbw_feel[name]
     _, bare = parking(model, vehicle=LOW_SPEED_CAR, preset=name, steering_parameters={
-        "sbw.feelGain": 0.0, "sbw.feelFriction": 0.0, "sbw.feelDamping": 0.0, "sbw.feelStiffness": 0.0})
+        "sbw.feelGain": 0.0, "sbw.feelFriction": 0.0, "sbw.feelDamping": 0.0, "sbw.feelStiffness": 0.0,
+        "sbw.feelTwistDamping": 0.0})
     print(name, "parking", f["parking_peak_torque"], "with the feel off", bare.peak_torque)
     assert f["parking_peak_torque"] < 6.0, f
     assert bare.peak_torque < 0.3 * 7.1 + 0.5      # a quarter of the 22:1 motor's drag, and the wheel's own

@@ -6,6 +6,7 @@ import pytest
 from steering_harness import stability
 from steering_harness import theory as th
 from steering_harness.fmu import SteeringModel, read_steering_constants
+from steering_harness.units import from_kmh
 
 
 @pytest.fixture(scope="module")
@@ -97,18 +98,85 @@ def test_the_rigid_theory_is_the_fmus_steering_mode_with_a_stiff_bar(model, loca
 
 # --- the presets against DESIGN.md 9's rule ------------------------------------------------
 
-@pytest.mark.parametrize("preset", ["sbw-constant", "sbw-speed", "sbw-yaw-gain"])
-def test_the_sbw_presets_are_stable_and_near_the_rule(model, preset):
-    """About rest at 0, 20 and 100 km/h no real eigenvalue is positive and every oscillatory mode
-    decays; the least damped, the steering wheel's mode on the torsion bar against the
-    hand-wheel motor's column, at 4.5 1/s: short of DESIGN.md 9's 5 1/s (4.9 to 5.0 with the
-    22:1 hand-wheel motor, whose heavier rotor held the column still; 4.7 before the feel was
-    tuned). Neither the feel law's damping (0.1 to 0.6 N.m.s/rad: +0.02 1/s) reaches that mode;
-    the bar's damping does (0.1 N.m.s/rad: 5.04 1/s), which is not the bar's own
-    (docs/steer-by-wire.md 3a)."""
-    rule = stability.check_rule(model, model.parameter_set(preset))
+SBW_PRESETS = ["sbw-constant", "sbw-speed", "sbw-yaw-gain"]
+
+
+@pytest.mark.parametrize("preset", SBW_PRESETS)
+def test_the_sbw_presets_keep_the_rule_at_rest(model, preset):
+    """DESIGN.md 9's rule, as the EPS presets keep it: about rest at 0, 20 and 100 km/h, friction
+    off (the feel's too), every oscillatory mode decays at 5 1/s or faster and no real eigenvalue
+    is positive. The least damped, the steering wheel's mode on the torsion bar against the
+    hand-wheel column, decays at 6.1 to 6.6 1/s with the presets' twist damping
+    (sbw.feelTwistDamping 0.2 N.m.s/rad) and their feel damping 0.3; at 4.6 to 5.0 1/s before
+    (and the hand wheel's return mode rang at 4.5 1/s at 20 km/h, sbw-constant), docs/steer-by-wire.md 3b.
+
+    With the feel friction left in, sticking, its 2000 N.m/rad bristle holds the column: the mode
+    is then the steering wheel's alone on the bar, (c_sw + c_tb) / (2 J_sw) = 4.4 1/s in the
+    one-body sketch, which no torque at the column raises; the twist damping, pushing a column
+    held below its own resonance, costs a little there (4.5 to 4.4 1/s) and nothing grows."""
+    parameters = model.parameter_set(preset)
+    rule = stability.check_rule(model, parameters)
     print(preset, "least decay at rest", rule.least_decay)
-    assert min(rule.least_decay) > 4.4 and max(rule.largest_real) <= 1e-6, rule
+    assert rule.holds, rule
+    assert min(rule.least_decay) >= 6.0, rule
+    bare = stability.check_rule(model, {**parameters, "sbw.feelTwistDamping": 0.0, "sbw.feelDamping": 0.1})
+    assert not bare.holds and min(bare.least_decay) < 5.0, bare
+    held_off = {k: v for k, v in stability.FRICTION_OFF.items() if k != "sbw.feelFriction"}
+    held = stability.check_rule(model, parameters, friction_off=held_off)
+    held_bare = stability.check_rule(model, {**parameters, "sbw.feelTwistDamping": 0.0}, friction_off=held_off)
+    print(preset, "with the feel friction sticking", held.least_decay, "without the twist damping", held_bare.least_decay)
+    p = {**model.parameters, **parameters}
+    j, c = p["steeringWheel.inertia"], p["torsionBar.damping"] + p["steeringWheel.damping"]
+    assert all(abs(d - c / (2.0 * j)) < 0.1 * c / (2.0 * j) for d in held_bare.least_decay), (held_bare, c / (2.0 * j))
+    assert all(a < b for a, b in zip(held.least_decay, held_bare.least_decay)) and min(held.least_decay) > 4.0, held
+    assert max(held.largest_real) <= 1e-6, held
+
+
+def _hand_wheel_two_body(p: dict, twist_damping: float) -> complex:
+    """The steering wheel's mode on the torsion bar from the two-body sketch (docs/steer-by-wire.md
+    3b), by numpy from the parameters alone: the steering wheel J_sw (its damping c_sw to ground)
+    on the bar k_tb, c_tb against the lower column J_c = column.inertia + N^2 motor.inertia (its
+    damping column.damping + N^2 motor.damping to ground), which the hand-wheel motor drives
+    through the current loop's lag tau with -c_f omega_c + c_tw (omega_sw - omega_c). States
+    theta_sw, omega_sw, theta_c, omega_c and the motor's torque at the column."""
+    j_sw, n = p["steeringWheel.inertia"], p["motor.reduction"]
+    j_c = p["column.inertia"] + n * n * p["motor.inertia"]
+    k, c_tb, c_sw = p["torsionBar.stiffness"], p["torsionBar.damping"], p["steeringWheel.damping"]
+    c_c, c_f, tau = p["column.damping"] + n * n * p["motor.damping"], p["sbw.feelDamping"], p["assist.timeConstant"]
+    a = np.array([[0.0, 1.0, 0.0, 0.0, 0.0],
+                  [-k / j_sw, -(c_sw + c_tb) / j_sw, k / j_sw, c_tb / j_sw, 0.0],
+                  [0.0, 0.0, 0.0, 1.0, 0.0],
+                  [k / j_c, c_tb / j_c, -k / j_c, -(c_tb + c_c) / j_c, 1.0 / j_c],
+                  [0.0, twist_damping / tau, 0.0, -(c_f + twist_damping) / tau, -1.0 / tau]])
+    (mode,) = [z for z in np.linalg.eigvals(a) if z.imag > 1.0]
+    return complex(mode)
+
+
+@pytest.mark.parametrize("preset", SBW_PRESETS)
+def test_the_two_body_sketch_is_the_fmus_least_damped_mode_and_its_twist_damping(model, preset):
+    """The FMU's least damped mode (its exact Jacobian) is the two-body sketch's steering wheel on
+    the bar against the column within 1 % at standstill and 3 % at 20 and 100 km/h (where the rack
+    force's share through the feel adds a little damping), at the preset's twist damping, without
+    it and at twice it; and the decay the twist damping adds is the sketch's first-order
+    c_tw / (2 J_c) (a damping c_tw J_sw / J_c felt at the wheel) within 10 %."""
+    parameters = model.parameter_set(preset)
+    p = {**model.parameters, **parameters}
+    c_tw = parameters["sbw.feelTwistDamping"]
+    j_c = p["column.inertia"] + p["motor.reduction"] ** 2 * p["motor.inertia"]
+    assert c_tw > 0.0
+    for kmh, within in ((0.0, 0.01), (20.0, 0.03), (100.0, 0.03)):
+        decays = {}
+        for twist_damping in (0.0, c_tw, 2.0 * c_tw):
+            sketch = _hand_wheel_two_body(p, twist_damping)
+            found = stability.modes(model, {**parameters, "sbw.feelTwistDamping": twist_damping}, speed=from_kmh(kmh))
+            least = max(found.oscillatory, key=lambda z: z.real)
+            print(preset, kmh, twist_damping, "FMU", least, "sketch", sketch)
+            assert abs(least - sketch) < within * abs(sketch), (kmh, twist_damping, least, sketch)
+            decays[twist_damping] = (-least.real, -sketch.real)
+        first_order = c_tw / (2.0 * j_c)
+        for k in (0, 1):
+            assert abs(decays[c_tw][k] - decays[0.0][k] - first_order) < 0.1 * first_order, (kmh, decays, first_order)
+            assert abs(decays[2.0 * c_tw][k] - decays[0.0][k] - 2.0 * first_order) < 0.1 * 2.0 * first_order, (kmh, decays)
 
 
 @pytest.mark.parametrize("preset", ["column-eps", "pinion-eps", "rack-eps"])
