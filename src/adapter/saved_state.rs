@@ -561,6 +561,7 @@ pub(super) mod tests {
         let mut sim = Simulation::default();
         sim.parameters.architecture = 1.0;
         sim.parameters.ratio = 8.0;
+        sim.parameters.feel_twist_damping = 0.2;
         sim.model_state = ModelState::InitializationMode;
         sim.exit_initialization().unwrap();
         sim.model_state = ModelState::StepComplete;
