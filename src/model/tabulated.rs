@@ -35,8 +35,9 @@ pub const DEGREE: usize = 7;
 const COEFFICIENTS: usize = DEGREE + 1;
 
 /// The polynomials of `K` functions on one cell, in the local variable `v` in [-1/2, 1/2]:
-/// `cell[i][m]` multiplies `v^m` in function `i`.
-type Cell<const K: usize> = [[f64; COEFFICIENTS]; K];
+/// `cell[m][i]` multiplies `v^m` in function `i` (power by power, so that the `K`
+/// functions are evaluated side by side, two to an SSE2 instruction).
+type Cell<const K: usize> = [[f64; K]; COEFFICIENTS];
 
 /// `K` functions of one variable `x` tabulated in cells of graded width. The cells are
 /// those of a coarse grid of width `w` centred on `origin + k w`, split where a cell
@@ -136,15 +137,23 @@ fn monomial_in_v(c: &[f64; COEFFICIENTS]) -> [f64; COEFFICIENTS] {
     std::array::from_fn(|p| in_u[p] * f64::from(1u32 << p))
 }
 
-/// `sum a_m v^m` by Estrin's scheme: the same products as Horner's but in a shallower
-/// tree, so the evaluation waits on three multiply-adds instead of seven.
-#[inline]
-fn polynomial(a: &[f64; COEFFICIENTS], v: f64) -> f64 {
+/// `sum a_m[i] v^m` for each of the `K` functions by Estrin's scheme: the same products as
+/// Horner's but in a shallower tree, so the evaluation waits on three multiply-adds
+/// instead of seven.
+#[inline(always)]
+fn polynomials<const K: usize>(a: &Cell<K>, v: f64) -> [f64; K] {
     let v2 = v * v;
     let v4 = v2 * v2;
-    let low = (a[0] + a[1] * v) + (a[2] + a[3] * v) * v2;
-    let high = (a[4] + a[5] * v) + (a[6] + a[7] * v) * v2;
-    low + high * v4
+    std::array::from_fn(|i| {
+        let low = (a[0][i] + a[1][i] * v) + (a[2][i] + a[3][i] * v) * v2;
+        let high = (a[4][i] + a[5][i] * v) + (a[6][i] + a[7][i] * v) * v2;
+        low + high * v4
+    })
+}
+
+/// One function's polynomial `sum a_m v^m` ([`polynomials`] of it alone).
+fn polynomial(a: &[f64; COEFFICIENTS], v: f64) -> f64 {
+    polynomials(&a.map(|c| [c]), v)[0]
 }
 
 /// How one cell was fitted: its polynomials, or not (missing its tolerance, or where the
@@ -160,7 +169,7 @@ enum CellFit<const K: usize> {
 fn fit_cell<const K: usize>(centre: f64, width: f64, f: &impl Fn(f64) -> [f64; K], tolerance: &[f64; K]) -> CellFit<K> {
     let samples: [[f64; K]; COEFFICIENTS] = chebyshev().nodes.map(|v| f(centre + v * width));
     let checks = [0.0, -0.5, 0.5].map(|v| (v, f(centre + v * width)));
-    let mut cell = [[0.0; COEFFICIENTS]; K];
+    let mut cell = [[0.0; K]; COEFFICIENTS];
     for i in 0..K {
         let c = chebyshev_coefficients(&std::array::from_fn(|j| samples[j][i]));
         let a = monomial_in_v(&c);
@@ -171,10 +180,12 @@ fn fit_cell<const K: usize>(centre: f64, width: f64, f: &impl Fn(f64) -> [f64; K
         if !(error <= tolerance[i]) {
             return CellFit::Missed;
         }
-        cell[i] = a;
+        for (m, coefficient) in a.into_iter().enumerate() {
+            cell[m][i] = coefficient;
+        }
         // The value at the centre exactly (it moves the interpolant by less than the
         // tolerance checked there).
-        cell[i][0] = checks[0].1[i];
+        cell[0][i] = checks[0].1[i];
     }
     CellFit::Met(cell)
 }
@@ -277,7 +288,7 @@ impl<const K: usize> Table<K> {
         // The place in the cell, v in [-1/2, 1/2]: exactly 0 at the origin.
         let within = (index.wrapping_sub(cell.first) & self.mask) as f64;
         let v = (fraction + (within - cell.half_width)) * cell.inverse_width;
-        Some(std::array::from_fn(|i| polynomial(&cell.polynomials[i], v)))
+        Some(polynomials(&cell.polynomials, v))
     }
 
     /// The number of cells, and the fraction of the fine grid left out.
