@@ -43,6 +43,36 @@ impl Loads {
     pub(super) fn at(&self, t: f64) -> (f64, f64) {
         (self.left + self.left_rate * t, self.right + self.right_rate * t)
     }
+
+    /// Every load `t` seconds after the start of the step.
+    #[inline]
+    pub(super) fn values_at(&self, t: f64) -> LoadValues<f64> {
+        let (left, right) = self.at(t);
+        LoadValues {
+            left,
+            right,
+            vehicle_speed: self.vehicle_speed + self.vehicle_speed_rate * t,
+            external: self.external_assist + self.external_assist_rate * t,
+            road_wheel_angle_external: self.road_wheel_angle_external + self.road_wheel_angle_external_rate * t,
+            feel_torque_external: self.feel_torque_external + self.feel_torque_external_rate * t,
+        }
+    }
+
+    /// True when any load has a rate (else every load holds over the step). A NaN rate
+    /// counts as one.
+    #[inline]
+    pub(super) fn have_rates(&self) -> bool {
+        [
+            self.left_rate,
+            self.right_rate,
+            self.vehicle_speed_rate,
+            self.external_assist_rate,
+            self.road_wheel_angle_external_rate,
+            self.feel_torque_external_rate,
+        ]
+        .iter()
+        .any(|&rate| rate != 0.0)
+    }
 }
 
 /// What the driver does over one communication step.
@@ -54,6 +84,15 @@ pub enum Drive {
     /// Torque input: the driver applies `torque + rate tau` (N.m) to the wheel; zero is
     /// hands off.
     Torque { torque: f64, rate: f64 },
+}
+
+impl Drive {
+    /// True when what the driver applies changes over the step: a torque with a rate (a
+    /// prescribed path's acceleration is one value over the step). A NaN rate counts as one.
+    #[inline]
+    pub(super) fn has_rate(&self) -> bool {
+        matches!(*self, Drive::Torque { rate, .. } if rate != 0.0)
+    }
 }
 
 /// How the steering wheel moves where outputs are taken.

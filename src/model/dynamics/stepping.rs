@@ -13,7 +13,7 @@ use crate::model::scalar::Real;
 use crate::model::states::{slot, Anchors, Clutch};
 
 use super::column::{Actions, Bristles};
-use super::inputs::{Drive, LoadValues, Loads};
+use super::inputs::{Drive, Loads};
 use super::state::{Full, State};
 use super::system::SteeringSystem;
 
@@ -231,42 +231,37 @@ impl SteeringSystem {
         let no_joints = CardanKinematics { intermediate_angle: 0.0, output_angle: 0.0, ratio: 0.0 };
         // Steer-by-wire's command at the stage before, for the next (by_wire_command.rs).
         let mut last_command = None;
+        // Without a rate in the inputs what acts holds over each substep: taken at its start.
+        let held = !drive.has_rate() && !moments.have_rates();
         for k in 0..n {
             let t0 = k as f64 * h;
             let bristles = SubstepAnchors::of(self, &y, &self.driven_shaft_joints(y[column] - offset), moments, &clutch);
+            let at_start = self.actions_at(drive, moments, &bristles.speed, &clutch, t0);
             y = rk4_step(&y, h, |tau, y| {
-                let t = t0 + tau;
                 let kin = if cut { no_joints } else { self.shaft_at(y[column] - offset) };
-                let (driver, path_acceleration) = match drive {
-                    Drive::Angle { acceleration, .. } => (None, acceleration),
-                    Drive::Torque { torque, rate } => (Some(torque + rate * t), 0.0),
-                };
-                // The speed factors hold over the substep unless the speed has a rate.
-                let speed = if moments.vehicle_speed_rate == 0.0 {
-                    bristles.speed
+                let at_stage;
+                let actions = if held {
+                    &at_start
                 } else {
-                    self.speed_factors(moments.vehicle_speed + moments.vehicle_speed_rate * t)
-                };
-                let external = moments.external_assist + moments.external_assist_rate * t;
-                let moments_now = moments.at(t);
-                let loads = LoadValues {
-                    left: moments_now.0,
-                    right: moments_now.1,
-                    vehicle_speed: moments.vehicle_speed + moments.vehicle_speed_rate * t,
-                    external,
-                    road_wheel_angle_external: moments.road_wheel_angle_external + moments.road_wheel_angle_external_rate * t,
-                    feel_torque_external: moments.feel_torque_external + moments.feel_torque_external_rate * t,
+                    at_stage = self.actions_at(drive, moments, &bristles.speed, &clutch, t0 + tau);
+                    &at_stage
                 };
                 // Steer-by-wire with the column cut: the rack command on the tables.
-                let command = if cut { Some(self.stepping_command(y[slot::WHEEL_ANGLE], &loads, &clutch, y[slot::RACK_POSITION], &mut last_command)) } else { None };
-                let actions = Actions { driver, path_acceleration, moments: moments_now, external, speed, loads, clutch, command };
+                let commanded;
+                let actions = if cut {
+                    let command = self.stepping_command(y[slot::WHEEL_ANGLE], &actions.loads, &clutch, y[slot::RACK_POSITION], &mut last_command);
+                    commanded = Actions { command: Some(command), ..*actions };
+                    &commanded
+                } else {
+                    actions
+                };
                 // At the substep's start the state is the anchors' own: the deflections are theirs.
                 let deflected = if tau == 0.0 {
                     bristles.friction.bristles(self)
                 } else {
                     bristles.friction.at(self, y, y[column], self.gear_angle(y, &kin))
                 };
-                self.balance(y, &kin, &self.rack_terms_at(y[slot::RACK_POSITION]), &deflected, &actions).rates
+                self.balance(y, &kin, &self.rack_terms_at(y[slot::RACK_POSITION]), &deflected, actions).rates
             });
             // The bristles where the substep ends (the column's is the steering wheel's
             // without assist).
@@ -284,6 +279,20 @@ impl SteeringSystem {
         }
         self.settle_dependents(&mut y, &clutch);
         State { clutch, ..State::from_vector(&y) }
+    }
+
+    /// What acts `t` seconds into the step under `drive` and `loads` (steer-by-wire's rack
+    /// command aside: None), with the assist's speed factors `speed` of the substep's start
+    /// unless the vehicle speed has a rate.
+    #[inline(always)]
+    fn actions_at(&self, drive: Drive, loads: &Loads, speed: &AtSpeed, clutch: &Clutch, t: f64) -> Actions<f64> {
+        let (driver, path_acceleration) = match drive {
+            Drive::Angle { acceleration, .. } => (None, acceleration),
+            Drive::Torque { torque, rate } => (Some(torque + rate * t), 0.0),
+        };
+        let values = loads.values_at(t);
+        let speed = if loads.vehicle_speed_rate == 0.0 { *speed } else { self.speed_factors(values.vehicle_speed) };
+        Actions { driver, path_acceleration, moments: (values.left, values.right), external: values.external, speed, loads: values, clutch: *clutch, command: None }
     }
 
     /// The Cardan joints' kinematics at lower-column angle `theta_c` where the driven shaft
