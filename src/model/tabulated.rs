@@ -286,7 +286,9 @@ impl<const K: usize> Table<K> {
         let index = (j.wrapping_sub(self.first) as usize) & self.mask;
         let cell = self.cells.get(*self.map.get(index)? as usize)?;
         // The place in the cell, v in [-1/2, 1/2]: exactly 0 at the origin.
-        let within = (index.wrapping_sub(cell.first) & self.mask) as f64;
+        // (Through i64, which converts in one instruction where usize takes five: the same
+        // value, a count of fine cells far below 2^53.)
+        let within = ((index.wrapping_sub(cell.first) & self.mask) as i64) as f64;
         let v = (fraction + (within - cell.half_width)) * cell.inverse_width;
         Some(polynomials(&cell.polynomials, v))
     }
