@@ -44,7 +44,8 @@ impl Gap {
             return T::from(0.0);
         }
         let engagement = (penetration / self.ramp).at_most(1.0);
-        penetration * (-x.signum() * self.stiffness) - engagement * self.damping * v
+        // (A NaN x has a NaN penetration: the force is NaN whatever its sign.)
+        penetration * (-x.sign() * self.stiffness) - engagement * self.damping * v
     }
 
     /// The energy in the contact's spring, `k p^2 / 2`.

@@ -82,7 +82,8 @@ impl Friction {
     }
 
     /// The deflection after the contact moves by `dx` from deflection `z`, exactly for
-    /// motion in one direction.
+    /// motion in one direction. (A NaN `dx`, which only a state that is not finite gives and
+    /// the step refuses, may leave the steady deflection rather than a NaN.)
     #[inline]
     pub fn deflect<T: Real>(&self, z: T, dx: T) -> T {
         if !self.is_on() || dx.is_zero() {
@@ -90,7 +91,7 @@ impl Friction {
         }
         let (steady, breakaway) = (self.steady, self.breakaway);
         // Along the motion: w is the deflection in the direction of dx, travel its length.
-        let direction = dx.signum();
+        let direction = dx.sign();
         let (w, travel) = (z * direction, dx.abs());
         // Elastic up to the breakaway deflection (from wherever behind it w starts).
         let elastic = (T::from(breakaway) - w).at_least(0.0);

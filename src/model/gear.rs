@@ -132,7 +132,8 @@ impl RackAndPinion {
             return (base, T::from(base_ratio));
         }
         let width = end - start;
-        let sign = rack_position.signum();
+        // (A NaN position gives NaN values whatever their sign.)
+        let sign = rack_position.sign();
         if !T::from(end).no_more_than(x) {
             let u = (x - start) / width;
             (base + smoothstep_integral(u) * (sign * step * width), smoothstep(u) * step + base_ratio)

@@ -42,6 +42,11 @@ pub trait Real:
     fn abs(self) -> Self;
     /// `sign(x)` as `f64::signum` has it (+-1, a constant: no derivative).
     fn signum(self) -> f64;
+    /// `sign(x)` as `copysign(1, x)` has it: [`Self::signum`] but for a NaN, which gets the
+    /// sign of its sign bit; for callers whose result is NaN for a NaN `x` whatever the sign,
+    /// or refused elsewhere (the step's check of the state). Two instructions where `signum`
+    /// takes six.
+    fn sign(self) -> f64;
     /// True when `x` is zero (a dual number: value and derivative).
     fn is_zero(self) -> bool;
     /// `x <= y`; dual numbers compare as `x + t eps` does for small `t > 0` (values first,
@@ -77,6 +82,10 @@ impl Real for f64 {
     #[inline(always)]
     fn signum(self) -> f64 {
         f64::signum(self)
+    }
+    #[inline(always)]
+    fn sign(self) -> f64 {
+        1f64.copysign(self)
     }
     #[inline(always)]
     fn is_zero(self) -> bool {
@@ -133,6 +142,10 @@ impl Real for Dual64 {
     fn signum(self) -> f64 {
         // At zero, the sign of the direction: |x| then has its one-sided derivative.
         if self.re == 0.0 && self.eps != 0.0 { self.eps.signum() } else { self.re.signum() }
+    }
+    #[inline]
+    fn sign(self) -> f64 {
+        if self.re == 0.0 && self.eps != 0.0 { Real::sign(self.eps) } else { Real::sign(self.re) }
     }
     #[inline]
     fn is_zero(self) -> bool {
@@ -231,6 +244,8 @@ mod tests {
         assert!((a.eps - (x0 * 1.0 - y0 * -2.0) / (x0 * x0 + y0 * y0)).abs() < 1e-15);
         assert_eq!(Real::abs(dual(-2.0, 3.0)).eps, -3.0);
         assert_eq!(Real::signum(dual(-2.0, 3.0)), -1.0);
+        assert_eq!((Real::sign(dual(-2.0, 3.0)), Real::sign(dual(0.0, -3.0)), Real::sign(dual(0.0, 3.0))), (-1.0, -1.0, 1.0));
+        assert_eq!((Real::sign(-0.0f64), Real::sign(0.0f64), Real::sign(f64::NEG_INFINITY)), (-1.0, 1.0, -1.0));
         // At zero, |x| along a direction grows: its one-sided derivative.
         assert_eq!(Real::abs(dual(0.0, -3.0)), dual(0.0, 3.0));
         assert!(dual(1.0, 2.0).no_more_than(dual(1.0, 2.5)) && !dual(1.0, 2.0).no_more_than(dual(1.0, 1.0)));
