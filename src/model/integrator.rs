@@ -13,17 +13,40 @@ use nalgebra::SVector;
 /// Advances `y` by one step `h` of `dy/dt = f(tau, y)`, where `tau` is the time since the
 /// start of the step. Returns the new state.
 #[inline]
-pub fn rk4_step<const N: usize>(
+pub fn rk4_step<const N: usize>(y: &SVector<f64, N>, h: f64, f: impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>) -> SVector<f64, N> {
+    rk4_step_leading::<N, N>(y, h, f)
+}
+
+/// [`rk4_step`] of the first `M` entries of `y`, the others held as they are (`f` sees them
+/// so): for a state whose later entries have no rate over the step, which then cost nothing
+/// to carry through the stages.
+#[inline]
+pub fn rk4_step_leading<const M: usize, const N: usize>(
     y: &SVector<f64, N>,
     h: f64,
     mut f: impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
 ) -> SVector<f64, N> {
-    let half = 0.5 * h;
+    let (half, sixth) = (0.5 * h, h / 6.0);
+    let moved = 0..M.min(N);
+    // Each stage's state: y with its first M entries moved along the stage before's rates.
+    let mut stage = *y;
     let k1 = f(0.0, y);
-    let k2 = f(half, &(y + k1 * half));
-    let k3 = f(half, &(y + k2 * half));
-    let k4 = f(h, &(y + k3 * h));
-    y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0)
+    for i in moved.clone() {
+        stage[i] = y[i] + k1[i] * half;
+    }
+    let k2 = f(half, &stage);
+    for i in moved.clone() {
+        stage[i] = y[i] + k2[i] * half;
+    }
+    let k3 = f(half, &stage);
+    for i in moved.clone() {
+        stage[i] = y[i] + k3[i] * h;
+    }
+    let k4 = f(h, &stage);
+    for i in moved {
+        stage[i] = y[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * sixth;
+    }
+    stage
 }
 
 /// Number of equal substeps so that none is longer than `max_step`.
@@ -46,7 +69,7 @@ pub fn substeps(interval: f64, max_step: f64) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Vector2;
+    use nalgebra::{Vector2, Vector3};
 
     /// Damped oscillator with a time-dependent force: a closed-form solution to compare with.
     fn integrate_oscillator(h: f64, t_end: f64) -> Vector2<f64> {
@@ -75,6 +98,17 @@ mod tests {
             let order = (pair[0] / pair[1]).log2();
             assert!((order - 4.0).abs() < 0.15, "observed order {order} from errors {errors:?}");
         }
+    }
+
+    /// The leading entries step as the whole state does, bit for bit, when the others have
+    /// no rate; those are held as they are (a negative zero too, which `y + 0 h` would not).
+    #[test]
+    fn the_leading_entries_step_alone_as_in_the_whole_state() {
+        let oscillator = |tau: f64, y: &Vector3<f64>| Vector3::new(y[1], -y[0] + (2.0 * tau).cos(), 0.0);
+        let y = Vector3::new(0.3, -1.2, -0.0);
+        let (whole, leading) = (rk4_step(&y, 0.01, oscillator), rk4_step_leading::<2, 3>(&y, 0.01, oscillator));
+        assert_eq!((whole[0].to_bits(), whole[1].to_bits()), (leading[0].to_bits(), leading[1].to_bits()));
+        assert_eq!((whole[2].to_bits(), leading[2].to_bits()), (0.0f64.to_bits(), (-0.0f64).to_bits()));
     }
 
     #[test]

@@ -7,10 +7,10 @@ use nalgebra::{Vector2, Vector4};
 
 use crate::model::assist::{AssistLocation, AtSpeed};
 use crate::model::cardan::CardanKinematics;
-use crate::model::integrator::{rk4_step, substeps};
+use crate::model::integrator::{rk4_step, rk4_step_leading, substeps};
 use crate::model::motor::MotorGear;
 use crate::model::scalar::Real;
-use crate::model::states::{slot, Anchors, Clutch};
+use crate::model::states::{slot, Anchors, Clutch, CONTINUOUS_STATES};
 
 use super::column::{Actions, Bristles};
 use super::inputs::{Drive, Loads};
@@ -237,7 +237,7 @@ impl SteeringSystem {
             let t0 = k as f64 * h;
             let bristles = SubstepAnchors::of(self, &y, &self.driven_shaft_joints(y[column] - offset), moments, &clutch);
             let at_start = self.actions_at(drive, moments, &bristles.speed, &clutch, t0);
-            y = rk4_step(&y, h, |tau, y| {
+            let mut rates = |tau, y: &Full<f64>| {
                 let kin = if cut { no_joints } else { self.shaft_at(y[column] - offset) };
                 let at_stage;
                 let actions = if held {
@@ -262,7 +262,14 @@ impl SteeringSystem {
                     bristles.friction.at(self, y, y[column], self.gear_angle(y, &kin))
                 };
                 self.balance(y, &kin, &self.rack_terms_at(y[slot::RACK_POSITION]), &deflected, actions).rates
-            });
+            };
+            // The bristles are anchored, not integrated; the mechanical system has no
+            // steer-by-wire states.
+            y = if self.by_wire.is_some() {
+                rk4_step_leading::<CONTINUOUS_STATES, { slot::FULL }>(&y, h, &mut rates)
+            } else {
+                rk4_step_leading::<{ slot::RACK_MOTOR_ANGLE }, { slot::FULL }>(&y, h, &mut rates)
+            };
             // The bristles where the substep ends (the column's is the steering wheel's
             // without assist).
             let kin = self.driven_shaft_joints(y[column] - offset);
