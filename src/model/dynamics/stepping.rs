@@ -236,25 +236,20 @@ impl SteeringSystem {
         for k in 0..n {
             let t0 = k as f64 * h;
             let bristles = SubstepAnchors::of(self, &y, &self.driven_shaft_joints(y[column] - offset), moments, &clutch);
-            let at_start = self.actions_at(drive, moments, &bristles.speed, &clutch, t0);
+            let mut at_start = self.actions_at(drive, moments, &bristles.speed, &clutch, t0);
             let mut rates = |tau, y: &Full<f64>| {
                 let kin = if cut { no_joints } else { self.shaft_at(y[column] - offset) };
-                let at_stage;
+                let mut at_stage;
                 let actions = if held {
-                    &at_start
+                    &mut at_start
                 } else {
                     at_stage = self.actions_at(drive, moments, &bristles.speed, &clutch, t0 + tau);
-                    &at_stage
+                    &mut at_stage
                 };
-                // Steer-by-wire with the column cut: the rack command on the tables.
-                let commanded;
-                let actions = if cut {
-                    let command = self.stepping_command(y[slot::WHEEL_ANGLE], &actions.loads, &clutch, y[slot::RACK_POSITION], &mut last_command);
-                    commanded = Actions { command: Some(command), ..*actions };
-                    &commanded
-                } else {
-                    actions
-                };
+                // Steer-by-wire with the column cut: the stage's rack command on the tables.
+                if cut {
+                    actions.command = Some(self.stepping_command(y[slot::WHEEL_ANGLE], &actions.loads, &clutch, y[slot::RACK_POSITION], &mut last_command));
+                }
                 // At the substep's start the state is the anchors' own: the deflections are theirs.
                 let deflected = if tau == 0.0 {
                     bristles.friction.bristles(self)
