@@ -14,39 +14,41 @@ use nalgebra::SVector;
 /// start of the step. Returns the new state.
 #[inline]
 pub fn rk4_step<const N: usize>(y: &SVector<f64, N>, h: f64, f: impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>) -> SVector<f64, N> {
-    rk4_step_leading::<N, N>(y, h, f)
+    let mut next = *y;
+    rk4_step_leading::<N, N>(&mut next, h, f);
+    next
 }
 
-/// [`rk4_step`] of the first `M` entries of `y`, the others held as they are (`f` sees them
-/// so): for a state whose later entries have no rate over the step, which then cost nothing
-/// to carry through the stages.
+/// [`rk4_step`] of the first `M` entries of `y` in place, the others held as they are (`f`
+/// sees them so): for a state whose later entries have no rate over the step, which then
+/// cost nothing to carry through the stages.
 #[inline]
 pub fn rk4_step_leading<const M: usize, const N: usize>(
-    y: &SVector<f64, N>,
+    y: &mut SVector<f64, N>,
     h: f64,
     mut f: impl FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
-) -> SVector<f64, N> {
+) {
+    const { assert!(M <= N, "the entries stepped are among the state's") };
     let (half, sixth) = (0.5 * h, h / 6.0);
-    let moved = 0..M.min(N);
-    // Each stage's state: y with its first M entries moved along the stage before's rates.
-    let mut stage = *y;
+    let start: [f64; M] = std::array::from_fn(|i| y[i]);
+    // Each stage's state is y with its first M entries moved from the start along the
+    // stage before's rates.
     let k1 = f(0.0, y);
-    for i in moved.clone() {
-        stage[i] = y[i] + k1[i] * half;
+    for i in 0..M {
+        y[i] = start[i] + k1[i] * half;
     }
-    let k2 = f(half, &stage);
-    for i in moved.clone() {
-        stage[i] = y[i] + k2[i] * half;
+    let k2 = f(half, y);
+    for i in 0..M {
+        y[i] = start[i] + k2[i] * half;
     }
-    let k3 = f(half, &stage);
-    for i in moved.clone() {
-        stage[i] = y[i] + k3[i] * h;
+    let k3 = f(half, y);
+    for i in 0..M {
+        y[i] = start[i] + k3[i] * h;
     }
-    let k4 = f(h, &stage);
-    for i in moved {
-        stage[i] = y[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * sixth;
+    let k4 = f(h, y);
+    for i in 0..M {
+        y[i] = start[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * sixth;
     }
-    stage
 }
 
 /// Number of equal substeps so that none is longer than `max_step`.
@@ -106,7 +108,9 @@ mod tests {
     fn the_leading_entries_step_alone_as_in_the_whole_state() {
         let oscillator = |tau: f64, y: &Vector3<f64>| Vector3::new(y[1], -y[0] + (2.0 * tau).cos(), 0.0);
         let y = Vector3::new(0.3, -1.2, -0.0);
-        let (whole, leading) = (rk4_step(&y, 0.01, oscillator), rk4_step_leading::<2, 3>(&y, 0.01, oscillator));
+        let whole = rk4_step(&y, 0.01, oscillator);
+        let mut leading = y;
+        rk4_step_leading::<2, 3>(&mut leading, 0.01, oscillator);
         assert_eq!((whole[0].to_bits(), whole[1].to_bits()), (leading[0].to_bits(), leading[1].to_bits()));
         assert_eq!((whole[2].to_bits(), leading[2].to_bits()), (0.0f64.to_bits(), (-0.0f64).to_bits()));
     }

@@ -260,11 +260,11 @@ impl SteeringSystem {
             };
             // The bristles are anchored, not integrated; the mechanical system has no
             // steer-by-wire states.
-            y = if self.by_wire.is_some() {
-                rk4_step_leading::<CONTINUOUS_STATES, { slot::FULL }>(&y, h, &mut rates)
+            if self.by_wire.is_some() {
+                rk4_step_leading::<CONTINUOUS_STATES, { slot::FULL }>(&mut y, h, &mut rates);
             } else {
-                rk4_step_leading::<{ slot::RACK_MOTOR_ANGLE }, { slot::FULL }>(&y, h, &mut rates)
-            };
+                rk4_step_leading::<{ slot::RACK_MOTOR_ANGLE }, { slot::FULL }>(&mut y, h, &mut rates);
+            }
             // The bristles where the substep ends (the column's is the steering wheel's
             // without assist).
             let kin = self.driven_shaft_joints(y[column] - offset);
