@@ -222,6 +222,26 @@ fn the_clutch_closes_mid_turn_without_a_jump<S: Standard>() {
 }
 for_each_standard!(the_clutch_closes_mid_turn_without_a_jump: the_clutch_closes_mid_turn_without_a_jump);
 
+/// The instance's state, serialized.
+fn serialized<S: Standard>(i: &mut Instance<'_, S>) -> Vec<u8> {
+    let saved = i.save();
+    let bytes = i.serialize(saved);
+    i.free_state(saved);
+    bytes
+}
+
+/// A new steer-by-wire instance (the defaults otherwise) with the serialized state `bytes`
+/// restored into it at `time`.
+fn restored_elsewhere<'a, S: Standard>(fmu: &'a S, bytes: &[u8], time: f64) -> Instance<'a, S> {
+    let mut b = by_wire(fmu, "b", &[], &[]);
+    let mut restored: Saved = std::ptr::null_mut();
+    b.assert_ok(fmu.deserialize(b.c, bytes.as_ptr(), bytes.len(), &mut restored), "deserialize");
+    b.assert_ok(fmu.set_state(b.c, restored), "set the state");
+    b.free_state(restored);
+    b.time = time;
+    b
+}
+
 /// A steer-by-wire instance clutched mid-turn, serialized and restored into another one:
 /// both step on with every output the same to the bit, through the clutch opening again.
 fn a_steer_by_wire_state_restores_in_another_instance<S: Standard>() {
@@ -235,15 +255,7 @@ fn a_steer_by_wire_state_restores_in_another_instance<S: Standard>() {
     for _ in 0..200 {
         a.step(H);
     }
-    let saved = a.save();
-    let bytes = a.serialize(saved);
-    a.free_state(saved);
-    let mut b = by_wire(&fmu, "b", &[], &[]);
-    let mut restored: Saved = std::ptr::null_mut();
-    b.assert_ok(fmu.deserialize(b.c, bytes.as_ptr(), bytes.len(), &mut restored), "deserialize");
-    b.assert_ok(fmu.set_state(b.c, restored), "set the state");
-    b.free_state(restored);
-    b.time = a.time;
+    let mut b = restored_elsewhere(&fmu, &serialized(&mut a), a.time);
     assert_eq!(bits(&a.outputs()), bits(&b.outputs()));
     for k in 0..300 {
         if k == 100 {
@@ -436,16 +448,9 @@ fn a_law_3_state_carries_its_map<S: Standard>() {
     let file = map_file(&format!("carried-{}.csv", S::NAME.replace(' ', "")), "theta/V,0,20,40\n0,0,0,0\n1,0.105,0.0667,0.0667\n6,0.63,0.4,0.4\n");
     let mut a = by_map(&fmu, "a", file.to_str().unwrap(), 12.0);
     weave(&mut a, 400);
-    let saved = a.save();
-    let bytes = a.serialize(saved);
-    a.free_state(saved);
+    let bytes = serialized(&mut a);
     std::fs::remove_file(&file).unwrap();
-    let mut b = by_wire(&fmu, "b", &[], &[]);
-    let mut restored: Saved = std::ptr::null_mut();
-    b.assert_ok(fmu.deserialize(b.c, bytes.as_ptr(), bytes.len(), &mut restored), "deserialize");
-    b.assert_ok(fmu.set_state(b.c, restored), "set the state");
-    b.free_state(restored);
-    b.time = a.time;
+    let mut b = restored_elsewhere(&fmu, &bytes, a.time);
     assert_eq!(ratio_table_of(&b), file.to_str().unwrap());
     assert_eq!(bits(&a.outputs()), bits(&b.outputs()));
     for k in 0..400 {
