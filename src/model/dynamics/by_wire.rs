@@ -40,7 +40,7 @@ use super::state::State;
 use super::stepping::StepError;
 use super::rack::{RackBalance, RackTerms};
 use super::state::Full;
-use super::by_wire_parts::{ByWire, ByWireBalance, LOOP_SLOTS};
+use super::by_wire_parts::{ByWire, ByWireAtSpeed, ByWireBalance, LOOP_SLOTS};
 use super::system::SteeringSystem;
 
 /// What the road side gives at one instant (clutch open), for the equations and the outputs.
@@ -145,7 +145,7 @@ impl SteeringSystem {
         let (s, s_dot) = (y[slot::RACK_POSITION], y[slot::RACK_VELOCITY]);
         let command = match &actions.command {
             Some(command) => *command,
-            None => self.command(sbw, y[slot::WHEEL_ANGLE], &actions.loads, &actions.clutch, s.re()),
+            None => self.command(sbw, y[slot::WHEEL_ANGLE], &actions.loads, &Self::at_speed_of(actions).law, &actions.clutch, s.re()),
         };
         let motor = &sbw.rack_motor;
         let r_p = self.gear.pinion_radius;
@@ -173,23 +173,27 @@ impl SteeringSystem {
     /// twist rate `omega_sw - omega_c` (the torque sensor's rate), and acts at the column too.
     #[inline]
     #[allow(clippy::too_many_arguments)]
-    fn feel_torque<T: Real>(&self, sbw: &ByWire, y: &Full<T>, command: &RackCommand<T>, force_estimate: T, loads: &LoadValues<T>, clutch: &Clutch, bristles: &Bristles<T>) -> T {
+    fn feel_torque<T: Real>(&self, sbw: &ByWire, y: &Full<T>, command: &RackCommand<T>, force_estimate: T, loads: &LoadValues<T>, at: &ByWireAtSpeed<T>, clutch: &Clutch, bristles: &Bristles<T>) -> T {
         if sbw.external_feel {
             return loads.feel_torque_external;
         }
-        let speed = loads.vehicle_speed;
-        sbw.feel
-            .torque(&FeelInputs {
-                steering_wheel_angle: y[slot::COLUMN_ANGLE] - clutch.rebase,
-                steering_wheel_speed: y[slot::COLUMN_SPEED],
-                vehicle_speed: speed,
-                rack_force: force_estimate,
-                gear: command.gear,
-                full_lock_angle: sbw.law.full_lock_steering_wheel_angle(speed, sbw.full_lock_wheel_angle),
-                friction_deflection: bristles.feel,
-                twist_rate: y[slot::WHEEL_SPEED] - y[slot::COLUMN_SPEED],
-            })
-            .total
+        let inputs = FeelInputs {
+            steering_wheel_angle: y[slot::COLUMN_ANGLE] - clutch.rebase,
+            steering_wheel_speed: y[slot::COLUMN_SPEED],
+            vehicle_speed: loads.vehicle_speed,
+            rack_force: force_estimate,
+            gear: command.gear,
+            full_lock_angle: at.full_lock_angle,
+            friction_deflection: bristles.feel,
+            twist_rate: y[slot::WHEEL_SPEED] - y[slot::COLUMN_SPEED],
+        };
+        sbw.feel.torque_at(&inputs, &at.feel).total
+    }
+
+    /// Steer-by-wire's speed factors in `actions` (steer-by-wire's actions have them).
+    #[inline]
+    fn at_speed_of<T: Real>(actions: &Actions<T>) -> ByWireAtSpeed<T> {
+        actions.by_wire_speed.expect("steer-by-wire's actions carry its speed factors")
     }
 
     /// The column's balance with the column cut or clutched (see the module's comment).
@@ -234,7 +238,7 @@ impl SteeringSystem {
         // The rack force the rack motor sees: what it delivers to the rack, less what
         // accelerates its own rotor (a rigid gear's; a compliant one's mesh is that already).
         let force_estimate = road.delivered * (1.0 / self.gear.pinion_radius) - road.rack.acceleration * sbw.rotor_mass;
-        let feel_torque = self.feel_torque(sbw, y, &road.command, force_estimate, &actions.loads, &actions.clutch, bristles);
+        let feel_torque = self.feel_torque(sbw, y, &road.command, force_estimate, &actions.loads, &Self::at_speed_of(actions), &actions.clutch, bristles);
         let p = &self.parameters;
         let (omega_sw, theta_c, omega_c) = (y[slot::WHEEL_SPEED], y[slot::COLUMN_ANGLE], y[slot::COLUMN_SPEED]);
         let bar = self.torsion_bar(y[slot::WHEEL_ANGLE] - theta_c, omega_sw - omega_c);
@@ -309,7 +313,8 @@ impl SteeringSystem {
             feel_torque_external: loads.feel_torque_external,
         };
         let clutch = Clutch::default();
-        let command = self.command(sbw, steering_wheel_angle, &values, &clutch, 0.0);
+        let at = sbw.at_speed(values.vehicle_speed);
+        let command = self.command(sbw, steering_wheel_angle, &values, &at.law, &clutch, 0.0);
         let s = command.rack_position;
         if !(s.is_finite() && self.linkage.closes_at(s)) {
             return Err(StepError::NonFinite);
@@ -321,7 +326,7 @@ impl SteeringSystem {
         }
         // The rack motor holds the load: its force is the loop's at rest, nothing to accelerate.
         let force_estimate = -load;
-        let feel_torque = self.feel_torque(sbw, &y, &command, force_estimate, &values, &clutch, &Bristles::of(&y));
+        let feel_torque = self.feel_torque(sbw, &y, &command, force_estimate, &values, &at, &clutch, &Bristles::of(&y));
         let delivered = motor.deliver(feel_torque / motor.reduction, 0.0) * motor.reduction;
         // The column rests where the torsion bar carries what the motor delivers.
         let theta_c = steering_wheel_angle + delivered / self.parameters.torsion_bar_stiffness;

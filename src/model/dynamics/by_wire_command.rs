@@ -7,7 +7,7 @@
 use crate::model::cardan::CardanKinematics;
 use crate::model::scalar::Real;
 use crate::model::states::Clutch;
-use crate::model::steer_by_wire::{RackCommand, RatioLaw};
+use crate::model::steer_by_wire::{LawAtSpeed, RackCommand, RatioLaw};
 
 use super::by_wire_parts::ByWire;
 use super::inputs::LoadValues;
@@ -59,14 +59,13 @@ impl SteeringSystem {
     /// or the host's (with the law's gear for the feel), through the linkage's exact inverse
     /// (Newton started from the rack's position `s`, where the command mostly is).
     #[inline]
-    pub(super) fn command<T: Real>(&self, sbw: &ByWire, theta_sw: T, loads: &LoadValues<T>, clutch: &Clutch, rack_position: f64) -> RackCommand<T> {
+    pub(super) fn command<T: Real>(&self, sbw: &ByWire, theta_sw: T, loads: &LoadValues<T>, law: &LawAtSpeed<T>, clutch: &Clutch, rack_position: f64) -> RackCommand<T> {
         let theta = theta_sw - clutch.rebase;
-        let speed = loads.vehicle_speed;
-        let wheel = if sbw.external_command { loads.road_wheel_angle_external } else { sbw.law.road_wheel_angle(theta, speed) };
+        let wheel = if sbw.external_command { loads.road_wheel_angle_external } else { sbw.law.road_wheel_angle_at(theta, law) };
         let position = self.linkage.rack_position_for_mean_angle_from(wheel, Some(rack_position));
         // As steer_by_wire::rack_command, with the warm start: the law's gear over the
         // linkage's, zero where the travel's clamp holds the rack.
-        let gear = if position.re().abs() >= self.linkage.travel() { T::from(0.0) } else { sbw.law.slope(theta, speed) / self.linkage.rates(position).ratio() };
+        let gear = if position.re().abs() >= self.linkage.travel() { T::from(0.0) } else { sbw.law.slope_at(theta, law) / self.linkage.rates(position).ratio() };
         RackCommand { road_wheel_angle: wheel, rack_position: position, gear }
     }
 
@@ -79,15 +78,15 @@ impl SteeringSystem {
     /// starts from its rack position moved by the linear step to the new wheel angle, else
     /// from the rack's position `rack_position`, where the command mostly is.
     #[inline]
-    pub(super) fn stepping_command(&self, theta_sw: f64, loads: &LoadValues<f64>, clutch: &Clutch, rack_position: f64, last: &mut Option<LastCommand>) -> RackCommand<f64> {
+    pub(super) fn stepping_command(&self, theta_sw: f64, loads: &LoadValues<f64>, law: &LawAtSpeed<f64>, clutch: &Clutch, rack_position: f64, last: &mut Option<LastCommand>) -> RackCommand<f64> {
         let Some(sbw) = &self.by_wire else { unreachable!("steer-by-wire only") };
         let tables = self.tables.0.as_ref().map(|t| &t.rack);
         let (Some(wheels), Some(terms)) = (tables.and_then(|t| t.wheels.as_ref()), tables.and_then(|t| t.terms.as_ref())) else {
-            return self.command(sbw, theta_sw, loads, clutch, rack_position);
+            return self.command(sbw, theta_sw, loads, law, clutch, rack_position);
         };
         let theta = theta_sw - clutch.rebase;
         let speed = loads.vehicle_speed;
-        let wheel = if sbw.external_command { loads.road_wheel_angle_external } else { sbw.law.road_wheel_angle(theta, speed) };
+        let wheel = if sbw.external_command { loads.road_wheel_angle_external } else { sbw.law.road_wheel_angle_at(theta, law) };
         if let Some(l) = last {
             if l.steering_wheel_angle == theta && l.vehicle_speed == speed && l.command.road_wheel_angle == wheel {
                 return l.command;
@@ -100,7 +99,7 @@ impl SteeringSystem {
             return RackCommand { road_wheel_angle: wheel, rack_position: if wheel <= low { -travel } else { travel }, gear: 0.0 };
         }
         if let Some([s, per_angle]) = self.command_at(wheel) {
-            let command = RackCommand { road_wheel_angle: wheel, rack_position: s.clamp(-travel, travel), gear: sbw.law.slope(theta, speed) * per_angle };
+            let command = RackCommand { road_wheel_angle: wheel, rack_position: s.clamp(-travel, travel), gear: sbw.law.slope_at(theta, law) * per_angle };
             *last = Some(LastCommand { steering_wheel_angle: theta, vehicle_speed: speed, command, rate: 1.0 / per_angle });
             return command;
         }
@@ -113,7 +112,7 @@ impl SteeringSystem {
         for _ in 0..INVERSE_ITERATIONS {
             let (Some([left, right]), Some(t)) = (wheels.at(s), terms.at(s)) else {
                 *last = None;
-                return self.command(sbw, theta_sw, loads, clutch, rack_position);
+                return self.command(sbw, theta_sw, loads, law, clutch, rack_position);
             };
             rate = 0.5 * (t[0] + t[1]);
             let step = (wheel - 0.5 * (left + right)) / rate;
@@ -122,7 +121,7 @@ impl SteeringSystem {
                 break;
             }
         }
-        let command = RackCommand { road_wheel_angle: wheel, rack_position: s, gear: sbw.law.slope(theta, speed) / rate };
+        let command = RackCommand { road_wheel_angle: wheel, rack_position: s, gear: sbw.law.slope_at(theta, law) / rate };
         *last = Some(LastCommand { steering_wheel_angle: theta, vehicle_speed: speed, command, rate });
         command
     }

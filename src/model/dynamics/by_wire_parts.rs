@@ -8,9 +8,10 @@ use std::sync::Arc;
 use crate::model::friction::Friction;
 use crate::model::motor::{Motor, MotorGear};
 use crate::model::params::{ParameterError, ParameterId, Parameters};
+use crate::model::scalar::Real;
 use crate::model::states::slot;
 use crate::model::steer_by_wire::rack_loop::{ERROR_INTEGRAL, REFERENCE_POSITION, REFERENCE_VELOCITY};
-use crate::model::steer_by_wire::{FeelLaw, FeelParameters, RackLoopDesign, RatioLaw, RatioLawParameters, RatioMap, RACK_LOOP_STATES};
+use crate::model::steer_by_wire::{FeelAtSpeed, FeelLaw, FeelParameters, LawAtSpeed, RackLoopDesign, RatioLaw, RatioLawParameters, RatioMap, RACK_LOOP_STATES};
 
 /// The steer-by-wire parts of a system with `steering.architecture` 1.
 #[derive(Debug, Clone, PartialEq)]
@@ -139,7 +140,24 @@ pub(super) fn by_wire_of(
     })
 }
 
+/// Steer-by-wire at one vehicle speed ([`ByWire::at_speed`]): the ratio law's and the feel's
+/// factors and the virtual end stop's full-lock angle, which the speed alone sets (the
+/// stepping takes them at each internal step's start when the speed holds over it).
+#[derive(Clone, Copy)]
+pub(in crate::model) struct ByWireAtSpeed<T> {
+    pub(in crate::model) law: LawAtSpeed<T>,
+    pub(in crate::model) feel: FeelAtSpeed<T>,
+    pub(in crate::model) full_lock_angle: T,
+}
+
 impl ByWire {
+    /// The law's and the feel's factors at vehicle speed `V` (m/s).
+    #[inline]
+    pub(in crate::model) fn at_speed<T: Real>(&self, vehicle_speed: T) -> ByWireAtSpeed<T> {
+        let law = self.law.at_speed(vehicle_speed);
+        ByWireAtSpeed { law, feel: self.feel.at_speed(vehicle_speed), full_lock_angle: self.law.full_lock_at(&law, self.full_lock_wheel_angle) }
+    }
+
     /// The rack motor gear's largest friction level and the inertia it acts on, for its
     /// bristle (system.rs builds it).
     pub(super) fn set_rack_gear_friction(&mut self, body: f64, presliding: f64) {

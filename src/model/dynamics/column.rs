@@ -28,7 +28,7 @@ use crate::model::motor::Motor;
 use crate::model::scalar::Real;
 use crate::model::states::{slot, Clutch};
 
-use super::by_wire_parts::ByWireBalance;
+use super::by_wire_parts::{ByWireAtSpeed, ByWireBalance};
 use super::inputs::{LoadValues, WheelMotion};
 use super::rack::{RackBalance, RackTerms};
 use super::state::Full;
@@ -92,6 +92,8 @@ pub(in crate::model) struct Actions<T> {
     pub(super) external: T,
     /// The assist's speed factors at the vehicle speed.
     pub(super) speed: AtSpeed<T>,
+    /// Steer-by-wire's at the vehicle speed (None in the mechanical architecture).
+    pub(super) by_wire_speed: Option<ByWireAtSpeed<T>>,
     /// Every load as it is at the instant (steer-by-wire reads the speed and the host's
     /// command and feel torque).
     pub(super) loads: LoadValues<T>,
@@ -146,6 +148,12 @@ impl SteeringSystem {
         self.assist.as_ref().map_or(AtSpeed::none(), |law| law.at_speed(vehicle_speed))
     }
 
+    /// Steer-by-wire's speed factors at vehicle speed `V` (None in the mechanical architecture).
+    #[inline]
+    pub(super) fn by_wire_speed_factors<T: Real>(&self, vehicle_speed: T) -> Option<ByWireAtSpeed<T>> {
+        self.by_wire.as_ref().map(|sbw| sbw.at_speed(vehicle_speed))
+    }
+
     /// What acts on the system with the steering wheel moving as `wheel` says under `loads`.
     #[inline]
     pub(in crate::model) fn actions<T: Real>(&self, wheel: WheelMotion<T>, loads: &LoadValues<T>, clutch: &Clutch) -> Actions<T> {
@@ -159,6 +167,7 @@ impl SteeringSystem {
             moments: (loads.left, loads.right),
             external: loads.external,
             speed: self.speed_factors(loads.vehicle_speed),
+            by_wire_speed: self.by_wire_speed_factors(loads.vehicle_speed),
             loads: *loads,
             clutch: *clutch,
             command: None,

@@ -12,6 +12,7 @@ use crate::model::motor::MotorGear;
 use crate::model::scalar::Real;
 use crate::model::states::{slot, Anchors, Clutch, CONTINUOUS_STATES};
 
+use super::by_wire_parts::ByWireAtSpeed;
 use super::column::{Actions, Bristles};
 use super::inputs::{Drive, Loads};
 use super::state::{Full, State};
@@ -50,8 +51,9 @@ impl std::fmt::Display for StepError {
 #[derive(Clone, Copy)]
 struct SubstepAnchors {
     friction: Anchors,
-    /// The assist's speed factors, which hold over the step too.
+    /// The assist's speed factors, and steer-by-wire's, which hold over the step too.
     speed: AtSpeed,
+    by_wire_speed: Option<ByWireAtSpeed<f64>>,
 }
 
 impl Anchors {
@@ -111,7 +113,7 @@ impl SubstepAnchors {
             feel_bristle: y[slot::FEEL_BRISTLE],
             clutch: *clutch,
         };
-        SubstepAnchors { friction, speed: system.speed_factors(loads.vehicle_speed) }
+        SubstepAnchors { friction, speed: system.speed_factors(loads.vehicle_speed), by_wire_speed: system.by_wire_speed_factors(loads.vehicle_speed) }
     }
 }
 
@@ -236,19 +238,20 @@ impl SteeringSystem {
         for k in 0..n {
             let t0 = k as f64 * h;
             let bristles = SubstepAnchors::of(self, &y, &self.driven_shaft_joints(y[column] - offset), moments, &clutch);
-            let mut at_start = self.actions_at(drive, moments, &bristles.speed, &clutch, t0);
+            let mut at_start = self.actions_at(drive, moments, &bristles, &clutch, t0);
             let mut rates = |tau, y: &Full<f64>| {
                 let kin = if cut { no_joints } else { self.shaft_at(y[column] - offset) };
                 let mut at_stage;
                 let actions = if held {
                     &mut at_start
                 } else {
-                    at_stage = self.actions_at(drive, moments, &bristles.speed, &clutch, t0 + tau);
+                    at_stage = self.actions_at(drive, moments, &bristles, &clutch, t0 + tau);
                     &mut at_stage
                 };
                 // Steer-by-wire with the column cut: the stage's rack command on the tables.
                 if cut {
-                    actions.command = Some(self.stepping_command(y[slot::WHEEL_ANGLE], &actions.loads, &clutch, y[slot::RACK_POSITION], &mut last_command));
+                    let law = actions.by_wire_speed.as_ref().map(|at| at.law).expect("steer-by-wire's factors");
+                    actions.command = Some(self.stepping_command(y[slot::WHEEL_ANGLE], &actions.loads, &law, &clutch, y[slot::RACK_POSITION], &mut last_command));
                 }
                 // At the substep's start the state is the anchors' own: the deflections are theirs.
                 let deflected = if tau == 0.0 {
@@ -284,17 +287,31 @@ impl SteeringSystem {
     }
 
     /// What acts `t` seconds into the step under `drive` and `loads` (steer-by-wire's rack
-    /// command aside: None), with the assist's speed factors `speed` of the substep's start
+    /// command aside: None), with the speed factors of the substep's start (`at_start`'s)
     /// unless the vehicle speed has a rate.
     #[inline(always)]
-    fn actions_at(&self, drive: Drive, loads: &Loads, speed: &AtSpeed, clutch: &Clutch, t: f64) -> Actions<f64> {
+    fn actions_at(&self, drive: Drive, loads: &Loads, at_start: &SubstepAnchors, clutch: &Clutch, t: f64) -> Actions<f64> {
         let (driver, path_acceleration) = match drive {
             Drive::Angle { acceleration, .. } => (None, acceleration),
             Drive::Torque { torque, rate } => (Some(torque + rate * t), 0.0),
         };
         let values = loads.values_at(t);
-        let speed = if loads.vehicle_speed_rate == 0.0 { *speed } else { self.speed_factors(values.vehicle_speed) };
-        Actions { driver, path_acceleration, moments: (values.left, values.right), external: values.external, speed, loads: values, clutch: *clutch, command: None }
+        let (speed, by_wire_speed) = if loads.vehicle_speed_rate == 0.0 {
+            (at_start.speed, at_start.by_wire_speed)
+        } else {
+            (self.speed_factors(values.vehicle_speed), self.by_wire_speed_factors(values.vehicle_speed))
+        };
+        Actions {
+            driver,
+            path_acceleration,
+            moments: (values.left, values.right),
+            external: values.external,
+            speed,
+            by_wire_speed,
+            loads: values,
+            clutch: *clutch,
+            command: None,
+        }
     }
 
     /// The Cardan joints' kinematics at lower-column angle `theta_c` where the driven shaft

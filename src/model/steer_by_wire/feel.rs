@@ -173,6 +173,13 @@ pub struct FeelInputs<T = f64> {
     pub twist_rate: T,
 }
 
+/// The feel law's factors at one vehicle speed ([`FeelLaw::at_speed`]): `g(V)` and `s(V)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FeelAtSpeed<T = f64> {
+    pub gain: T,
+    pub schedule: T,
+}
+
 /// The feel torque and its parts, each on the steering wheel, N.m (positive = left).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FeelTorque<T = f64> {
@@ -272,15 +279,29 @@ impl FeelLaw {
         penetration * penetration * (0.5 * self.end_stop.stiffness)
     }
 
+    /// The law's factors at vehicle speed `V`: the scheduled gain and the active return's
+    /// schedule, for [`Self::torque_at`] (the stepping takes them once where the speed holds).
+    #[inline]
+    pub fn at_speed<T: Real>(&self, vehicle_speed: T) -> FeelAtSpeed<T> {
+        FeelAtSpeed { gain: self.gain_at(vehicle_speed), schedule: self.schedule(vehicle_speed) }
+    }
+
     /// The feel torque on the steering wheel and its parts.
     #[inline]
     pub fn torque<T: Real>(&self, i: &FeelInputs<T>) -> FeelTorque<T> {
+        self.torque_at(i, &self.at_speed(i.vehicle_speed))
+    }
+
+    /// [`Self::torque`] with the law's factors at the speed, `at` (its inputs' vehicle speed
+    /// unread).
+    #[inline]
+    pub fn torque_at<T: Real>(&self, i: &FeelInputs<T>, at: &FeelAtSpeed<T>) -> FeelTorque<T> {
         let (theta, omega) = (i.steering_wheel_angle, i.steering_wheel_speed);
-        let rack = -(self.gain_at(i.vehicle_speed) * i.rack_force * i.gear);
+        let rack = -(at.gain * i.rack_force * i.gear);
         let damping = -(omega * self.damping);
         let friction = -self.friction.force(i.friction_deflection, omega);
         let centring = -(theta * self.stiffness);
-        let active_return = -(self.schedule(i.vehicle_speed) * theta * self.active_return);
+        let active_return = -(at.schedule * theta * self.active_return);
         let end_stop = self.end_stop(theta, omega, i.full_lock_angle);
         let sum = rack + damping + friction + centring + active_return + end_stop;
         // Off (the default), the sum is what it was bit for bit (no -0 + 0, no NaN * 0).

@@ -37,9 +37,9 @@ pub mod feel;
 pub mod rack_loop;
 pub mod ratio_law;
 
-pub use feel::{FeelInputs, FeelLaw, FeelParameters, FeelTorque};
+pub use feel::{FeelAtSpeed, FeelInputs, FeelLaw, FeelParameters, FeelTorque};
 pub use rack_loop::{RackLoopDesign, RackLoopInputs, RackLoopOutput, RACK_LOOP_STATES};
-pub use ratio_law::{ClampedSpeeds, LawError, RatioLaw, RatioLawParameters, RatioMap};
+pub use ratio_law::{ClampedSpeeds, LawAtSpeed, LawError, RatioLaw, RatioLawParameters, RatioMap};
 
 use super::linkage::TieRodLinkage;
 use super::scalar::Real;

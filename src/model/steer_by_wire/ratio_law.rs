@@ -161,6 +161,16 @@ pub enum RatioLaw {
     Map(Arc<RatioMap>),
 }
 
+/// A ratio law at one vehicle speed ([`RatioLaw::at_speed`]): the speed, and for laws 0 to 2
+/// the ratio `i(V)` and its inverse, which hold at every angle (zeros for a map, which reads
+/// the speed where it is asked).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LawAtSpeed<T = f64> {
+    speed: T,
+    ratio: T,
+    slope: T,
+}
+
 impl RatioLaw {
     /// The law `parameters.law` names, its parameters checked (only those it uses, and
     /// `sbw.ratioTable`'s map for law 3), or why it cannot work, naming the variable.
@@ -238,13 +248,30 @@ impl RatioLaw {
         }
     }
 
+    /// The law at vehicle speed `V`: what of it depends on the speed alone, for
+    /// [`Self::road_wheel_angle_at`], [`Self::slope_at`] and [`Self::full_lock_at`] (the
+    /// stepping takes it once where the speed holds over an internal step).
+    #[inline]
+    pub fn at_speed<T: Real>(&self, speed: T) -> LawAtSpeed<T> {
+        match self.ratio_of_speed(speed) {
+            Some(ratio) => LawAtSpeed { speed, ratio, slope: T::from(1.0) / ratio },
+            None => LawAtSpeed { speed, ratio: T::from(0.0), slope: T::from(0.0) },
+        }
+    }
+
     /// The mean road-wheel angle command (rad, positive = left) at steering-wheel angle
     /// `theta` (rad) and vehicle speed `V` (m/s): odd in `theta`, even in `V`.
     #[inline]
     pub fn road_wheel_angle<T: Real>(&self, steering_wheel_angle: T, speed: T) -> T {
+        self.road_wheel_angle_at(steering_wheel_angle, &self.at_speed(speed))
+    }
+
+    /// [`Self::road_wheel_angle`] with the law at its speed `at`.
+    #[inline]
+    pub fn road_wheel_angle_at<T: Real>(&self, steering_wheel_angle: T, at: &LawAtSpeed<T>) -> T {
         match self {
-            RatioLaw::Map(map) => map.road_wheel_angle(steering_wheel_angle.abs(), speed) * steering_wheel_angle.signum(),
-            _ => steering_wheel_angle / self.ratio_of_speed(speed).expect("laws 0 to 2"),
+            RatioLaw::Map(map) => map.road_wheel_angle(steering_wheel_angle.abs(), at.speed) * steering_wheel_angle.signum(),
+            _ => steering_wheel_angle / at.ratio,
         }
     }
 
@@ -253,9 +280,15 @@ impl RatioLaw {
     /// is held). Even in `theta`.
     #[inline]
     pub fn slope<T: Real>(&self, steering_wheel_angle: T, speed: T) -> T {
+        self.slope_at(steering_wheel_angle, &self.at_speed(speed))
+    }
+
+    /// [`Self::slope`] with the law at its speed `at`.
+    #[inline]
+    pub fn slope_at<T: Real>(&self, steering_wheel_angle: T, at: &LawAtSpeed<T>) -> T {
         match self {
-            RatioLaw::Map(map) => map.slope(steering_wheel_angle.abs(), speed),
-            _ => T::from(1.0) / self.ratio_of_speed(speed).expect("laws 0 to 2"),
+            RatioLaw::Map(map) => map.slope(steering_wheel_angle.abs(), at.speed),
+            _ => at.slope,
         }
     }
 
@@ -275,9 +308,15 @@ impl RatioLaw {
     /// which the command is held).
     #[inline]
     pub fn full_lock_steering_wheel_angle<T: Real>(&self, speed: T, max_road_wheel_angle: f64) -> T {
+        self.full_lock_at(&self.at_speed(speed), max_road_wheel_angle)
+    }
+
+    /// [`Self::full_lock_steering_wheel_angle`] with the law at its speed `at`.
+    #[inline]
+    pub fn full_lock_at<T: Real>(&self, at: &LawAtSpeed<T>, max_road_wheel_angle: f64) -> T {
         match self {
-            RatioLaw::Map(map) => map.full_lock(speed, max_road_wheel_angle),
-            _ => self.ratio_of_speed(speed).expect("laws 0 to 2") * max_road_wheel_angle,
+            RatioLaw::Map(map) => map.full_lock(at.speed, max_road_wheel_angle),
+            _ => at.ratio * max_road_wheel_angle,
         }
     }
 
