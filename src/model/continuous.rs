@@ -371,7 +371,7 @@ mod tests {
         let rotor_speed = n * (column_speed + rng.uniform(-0.5, 0.5));
         let rack_velocity = rng.uniform(-0.5, 0.5);
         // Steer-by-wire's rack motor's rotor near where the rack puts it, and its loop's integral.
-        let scale = system.by_wire().map_or(0.0, |sbw| sbw.rack_motor.reduction / system.gear().pinion_radius);
+        let scale = system.by_wire().map_or(0.0, |sbw| sbw.rack_rotor_scale);
         let x = [
             theta, omega, column, column_speed, s, rack_velocity, rng.uniform(-20.0, 20.0),
             rotor, rotor_speed, rng.uniform(-10.0, 10.0),

@@ -21,6 +21,8 @@ pub struct RackAndPinion {
     pub stiffness: f64,
     /// Torsional damping `c_g` between output shaft and rack, N.m.s/rad.
     pub damping: f64,
+    /// `1 / r_0`, 1/m (what the equations multiply by).
+    inverse_radius: f64,
     ratio: VariableRatio,
     /// Free play between the output shaft and the pinion (the joints' clearance and the
     /// mesh's backlash): the spring then carries torque only beyond it, damped only in
@@ -63,7 +65,7 @@ fn smoothstep_integral<T: Real>(u: T) -> T {
 impl RackAndPinion {
     /// A constant-ratio gear.
     pub fn new(pinion_radius: f64, stiffness: f64, damping: f64) -> Self {
-        RackAndPinion { pinion_radius, stiffness, damping, ratio: VariableRatio::Constant, play: None }
+        RackAndPinion { pinion_radius, stiffness, damping, inverse_radius: 1.0 / pinion_radius, ratio: VariableRatio::Constant, play: None }
     }
 
     /// A gear whose pinion radius goes from `pinion_radius` within `+-start` to
@@ -86,6 +88,12 @@ impl RackAndPinion {
             ramp: (PLAY_RAMP_FRACTION * lash).max(PLAY_RAMP_FLOOR),
         });
         self
+    }
+
+    /// `1 / r_0`, the pinion's radius on centre inverted, 1/m.
+    #[inline]
+    pub fn inverse_radius(&self) -> f64 {
+        self.inverse_radius
     }
 
     /// Half the free play, rad (0 without play).
@@ -116,7 +124,7 @@ impl RackAndPinion {
     #[inline]
     pub fn ratio<T: Real>(&self, rack_position: T) -> T {
         match self.ratio {
-            VariableRatio::Constant => T::from(1.0 / self.pinion_radius),
+            VariableRatio::Constant => T::from(self.inverse_radius),
             VariableRatio::Blend { start, end, step } => self.blend(rack_position, start, end, step).1,
         }
     }
@@ -126,7 +134,7 @@ impl RackAndPinion {
     #[inline]
     fn blend<T: Real>(&self, rack_position: T, start: f64, end: f64, step: f64) -> (T, T) {
         let base = rack_position / self.pinion_radius;
-        let base_ratio = 1.0 / self.pinion_radius;
+        let base_ratio = self.inverse_radius;
         let x = rack_position.abs();
         if x.no_more_than(T::from(start)) {
             return (base, T::from(base_ratio));

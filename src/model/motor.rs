@@ -26,6 +26,7 @@
 //! Generic over the scalar ([`Real`]) for directional derivatives.
 
 use super::contact::{with_free_play, Gap};
+use super::params::MotorParameters;
 use super::scalar::Real;
 
 /// Damping ratio of the compliant gear's contact on the rotor referred to the shaft: it sets
@@ -73,9 +74,50 @@ pub struct Motor {
     pub no_load_speed: f64,
     /// Torque constant `k_t`, N.m/A.
     pub torque_constant: f64,
+    /// Derived from the fields above by [`Motor::new`]: `1 / N`, `1 / J_m`, and the supply's
+    /// fall past the corner speed, `T_peak / (w_nl - w_c)` (N.m per rad/s), which the
+    /// equations would otherwise divide out at every evaluation.
+    inverse_reduction: f64,
+    inverse_inertia: f64,
+    supply_fall: f64,
 }
 
 impl Motor {
+    /// The motor and gear `m` describes (a compliant gear when `m.gear_stiffness` > 0).
+    pub fn new(m: &MotorParameters) -> Motor {
+        let mut motor = Motor {
+            inertia: m.inertia,
+            damping: m.damping,
+            reduction: m.reduction,
+            gear: MotorGear::Rigid,
+            gear_friction: m.gear_friction,
+            efficiency: m.gear_efficiency,
+            peak_torque: m.peak_torque,
+            corner_speed: m.corner_speed,
+            no_load_speed: m.no_load_speed,
+            torque_constant: m.torque_constant,
+            inverse_reduction: 1.0 / m.reduction,
+            inverse_inertia: 1.0 / m.inertia,
+            supply_fall: m.peak_torque / (m.no_load_speed - m.corner_speed),
+        };
+        if m.gear_stiffness > 0.0 {
+            motor.gear = motor.compliant_gear(m.gear_stiffness, m.gear_lash);
+        }
+        motor
+    }
+
+    /// `1 / N`.
+    #[inline]
+    pub fn inverse_reduction(&self) -> f64 {
+        self.inverse_reduction
+    }
+
+    /// `1 / J_m`, 1/(kg.m2).
+    #[inline]
+    pub fn inverse_inertia(&self) -> f64 {
+        self.inverse_inertia
+    }
+
     /// A motor with a compliant gear of stiffness `stiffness` and total free play `lash` at
     /// the driven shaft (N.m/rad, rad), its contact damped at [`MESH_DAMPING_RATIO`].
     pub fn compliant_gear(&self, stiffness: f64, lash: f64) -> MotorGear {
@@ -100,7 +142,7 @@ impl Motor {
     #[inline]
     pub fn supply_limit<T: Real>(&self, speed: T) -> T {
         let w = speed.abs();
-        let fall = (T::from(self.no_load_speed) - w) * (self.peak_torque / (self.no_load_speed - self.corner_speed));
+        let fall = (T::from(self.no_load_speed) - w) * self.supply_fall;
         fall.clamp_to(0.0, self.peak_torque)
     }
 
@@ -153,7 +195,7 @@ impl Motor {
         match &self.gear {
             MotorGear::Rigid => T::from(0.0),
             MotorGear::Compliant(mesh) => {
-                let inverse = 1.0 / self.reduction;
+                let inverse = self.inverse_reduction;
                 with_free_play(mesh, rotor_angle * inverse - shaft_angle, rotor_speed * inverse - shaft_speed)
             }
         }
@@ -164,7 +206,7 @@ impl Motor {
     pub fn mesh_energy<T: Real>(&self, rotor_angle: T, shaft_angle: T) -> T {
         match &self.gear {
             MotorGear::Rigid => T::from(0.0),
-            MotorGear::Compliant(mesh) => mesh.energy(rotor_angle * (1.0 / self.reduction) - shaft_angle),
+            MotorGear::Compliant(mesh) => mesh.energy(rotor_angle * self.inverse_reduction - shaft_angle),
         }
     }
 }
@@ -175,18 +217,19 @@ mod tests {
 
     /// CJME's EPS motor (research/steering-models.md section 5) with DESIGN.md 9's defaults.
     fn motor() -> Motor {
-        Motor {
+        Motor::new(&MotorParameters {
             inertia: 4.5e-4,
             damping: 3.3e-3,
             reduction: 22.0,
-            gear: MotorGear::Rigid,
+            gear_stiffness: 0.0,
+            gear_lash: 0.0,
             gear_friction: 0.3,
-            efficiency: 0.9,
+            gear_efficiency: 0.9,
             peak_torque: 5.0,
             corner_speed: 150.0,
             no_load_speed: 400.0,
             torque_constant: 0.06,
-        }
+        })
     }
 
     #[test]

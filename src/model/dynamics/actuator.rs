@@ -77,7 +77,7 @@ impl SteeringSystem {
             AssistLocation::Column => (y[slot::COLUMN_ANGLE], y[slot::COLUMN_SPEED]),
             AssistLocation::Pinion => (kin.output_angle, kin.ratio * y[slot::COLUMN_SPEED]),
             AssistLocation::Rack => {
-                let inverse = 1.0 / self.gear.pinion_radius;
+                let inverse = self.gear.inverse_radius();
                 (y[slot::RACK_POSITION] * inverse, y[slot::RACK_VELOCITY] * inverse)
             }
         }
@@ -91,7 +91,7 @@ impl SteeringSystem {
         match (&self.assist, &self.motor) {
             (Some(law), Some(motor)) => match motor.gear {
                 MotorGear::Rigid => self.driven_shaft(law.location, y, kin).0,
-                MotorGear::Compliant(_) => y[slot::MOTOR_ANGLE] * (1.0 / motor.reduction),
+                MotorGear::Compliant(_) => y[slot::MOTOR_ANGLE] * motor.inverse_reduction(),
             },
             _ => T::from(0.0),
         }
@@ -107,9 +107,9 @@ impl SteeringSystem {
         let (shaft_angle, shaft_speed) = self.driven_shaft(mount.location, y, kin);
         let rigid = motor.gear == MotorGear::Rigid;
         let (rotor_angle, rotor_speed) = if rigid { (shaft_angle * n, shaft_speed * n) } else { (y[mount.angle], y[mount.speed]) };
-        let motor_torque = motor.deliver(command * (1.0 / n), rotor_speed);
+        let motor_torque = motor.deliver(command * motor.inverse_reduction(), rotor_speed);
         let gear_friction = if mount.friction.is_on() {
-            let gear_speed = if rigid { shaft_speed } else { rotor_speed * (1.0 / n) };
+            let gear_speed = if rigid { shaft_speed } else { rotor_speed * motor.inverse_reduction() };
             mount.friction.force(gear_bristle, gear_speed) * (motor.gear_friction_level(motor_torque) * mount.inverse_level)
         } else {
             T::from(0.0)
@@ -118,7 +118,7 @@ impl SteeringSystem {
             return Actuation { motor_torque, gear_friction, delivered: motor_torque * n - gear_friction, rotor_acceleration: None };
         }
         let mesh = motor.mesh_torque(rotor_angle, rotor_speed, shaft_angle, shaft_speed);
-        let rotor_acceleration = (motor_torque - rotor_speed * motor.damping - (mesh + gear_friction) * (1.0 / n)) * (1.0 / motor.inertia);
+        let rotor_acceleration = (motor_torque - rotor_speed * motor.damping - (mesh + gear_friction) * motor.inverse_reduction()) * motor.inverse_inertia();
         Actuation { motor_torque, gear_friction, delivered: mesh, rotor_acceleration: Some(rotor_acceleration) }
     }
 
@@ -128,8 +128,8 @@ impl SteeringSystem {
     pub(in crate::model) fn rack_gear_angle<T: Real>(&self, y: &Full<T>) -> T {
         match &self.by_wire {
             Some(sbw) => match sbw.rack_motor.gear {
-                MotorGear::Rigid => y[slot::RACK_POSITION] * (1.0 / self.gear.pinion_radius),
-                MotorGear::Compliant(_) => y[slot::RACK_MOTOR_ANGLE] * (1.0 / sbw.rack_motor.reduction),
+                MotorGear::Rigid => y[slot::RACK_POSITION] * self.gear.inverse_radius(),
+                MotorGear::Compliant(_) => y[slot::RACK_MOTOR_ANGLE] * sbw.rack_motor.inverse_reduction(),
             },
             None => T::from(0.0),
         }
@@ -141,7 +141,7 @@ impl SteeringSystem {
     pub(in crate::model) fn rack_rotor_of<T: Real>(&self, y: &Full<T>) -> (T, T) {
         match &self.by_wire {
             Some(sbw) if sbw.rack_motor.gear == MotorGear::Rigid => {
-                let scale = sbw.rack_motor.reduction / self.gear.pinion_radius;
+                let scale = sbw.rack_rotor_scale;
                 (y[slot::RACK_POSITION] * scale, y[slot::RACK_VELOCITY] * scale)
             }
             Some(_) => (y[slot::RACK_MOTOR_ANGLE], y[slot::RACK_MOTOR_SPEED]),

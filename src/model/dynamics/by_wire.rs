@@ -151,10 +151,10 @@ impl SteeringSystem {
         let r_p = self.gear.pinion_radius;
         let rotor_speed = self.rack_rotor_of(y).1;
         let inputs = RackLoopInputs { command: command.rack_position, position: s, velocity: s_dot };
-        let out = sbw.rack_loop.control(&inputs, &Self::loop_state(y), |demand| motor.torque_limit(demand, rotor_speed) * (motor.reduction / r_p));
+        let out = sbw.rack_loop.control(&inputs, &Self::loop_state(y), |demand| motor.torque_limit(demand, rotor_speed) * sbw.rack_rotor_scale);
         let kin = CardanKinematics { intermediate_angle: T::from(0.0), output_angle: T::from(0.0), ratio: T::from(1.0) };
         let actuation = self.actuate(&self.rack_mount(sbw), y, &kin, out.force * r_p, bristles.rack_gear);
-        let rack = self.free_rack_balance(terms, s, s_dot, actions.moments, actuation.delivered * (1.0 / r_p), rack_friction);
+        let rack = self.free_rack_balance(terms, s, s_dot, actions.moments, actuation.delivered * self.gear.inverse_radius(), rack_friction);
         RoadSide {
             command,
             motor_torque: actuation.motor_torque,
@@ -221,7 +221,7 @@ impl SteeringSystem {
             let mut column = self.torsion_bar_column(law, motor, y, kin, terms, bristles, column_friction, rack_friction, actions, Some(free.delivered));
             let rotor_rates = match free.rotor_acceleration {
                 Some(acceleration) => (y[slot::RACK_MOTOR_SPEED], Some(acceleration)),
-                None => (y[slot::RACK_VELOCITY] * (sbw.rack_motor.reduction / self.gear.pinion_radius), None),
+                None => (y[slot::RACK_VELOCITY] * sbw.rack_rotor_scale, None),
             };
             column.by_wire = Some(ByWireBalance {
                 wheel_angle_command: zero,
@@ -237,7 +237,7 @@ impl SteeringSystem {
         let road = self.road_side(sbw, y, terms, bristles, rack_friction, actions);
         // The rack force the rack motor sees: what it delivers to the rack, less what
         // accelerates its own rotor (a rigid gear's; a compliant one's mesh is that already).
-        let force_estimate = road.delivered * (1.0 / self.gear.pinion_radius) - road.rack.acceleration * sbw.rotor_mass;
+        let force_estimate = road.delivered * self.gear.inverse_radius() - road.rack.acceleration * sbw.rotor_mass;
         let feel_torque = self.feel_torque(sbw, y, &road.command, force_estimate, &actions.loads, &Self::at_speed_of(actions), &actions.clutch, bristles);
         let p = &self.parameters;
         let (omega_sw, theta_c, omega_c) = (y[slot::WHEEL_SPEED], y[slot::COLUMN_ANGLE], y[slot::COLUMN_SPEED]);
@@ -263,7 +263,7 @@ impl SteeringSystem {
         };
         let rack_rotor = match road.rotor_acceleration {
             Some(acceleration) => (y[slot::RACK_MOTOR_SPEED], Some(acceleration)),
-            None => (y[slot::RACK_VELOCITY] * (sbw.rack_motor.reduction / self.gear.pinion_radius), None),
+            None => (y[slot::RACK_VELOCITY] * sbw.rack_rotor_scale, None),
         };
         ColumnBalance {
             wheel_acceleration,

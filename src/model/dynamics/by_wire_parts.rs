@@ -25,6 +25,8 @@ pub(in crate::model) struct ByWire {
     /// gear, and its damping there `N^2 c_m / r_p^2` (N.s/m).
     pub(super) rotor_mass: f64,
     pub(super) rotor_damping: f64,
+    /// The rigid rack motor's rotor angle per metre of rack, `N / r_p`, rad/m.
+    pub(in crate::model) rack_rotor_scale: f64,
     /// The ratio law (steer_by_wire::ratio_law).
     pub(super) law: RatioLaw,
     /// The rack position loop, placed on the rack's effective mass and damping.
@@ -130,6 +132,7 @@ pub(super) fn by_wire_of(
         inverse_rack_gear_friction_level: if level > 0.0 { 1.0 / level } else { 0.0 },
         rotor_mass,
         rotor_damping,
+        rack_rotor_scale: rack_motor.reduction / p.pinion_radius,
         law,
         rack_loop,
         feel,

@@ -239,7 +239,7 @@ impl SteeringSystem {
             rates[slot::RACK_MOTOR_ANGLE] = by_wire.rotor_rates.0;
             rates[slot::RACK_MOTOR_SPEED] = match by_wire.rotor_rates.1 {
                 Some(acceleration) => acceleration,
-                None => rates[slot::RACK_VELOCITY] * (sbw.rack_motor.reduction / self.gear.pinion_radius),
+                None => rates[slot::RACK_VELOCITY] * sbw.rack_rotor_scale,
             };
             for (i, rate) in super::by_wire_parts::LOOP_SLOTS.into_iter().zip(by_wire.loop_rates) {
                 rates[i] = rate;
@@ -270,7 +270,7 @@ impl SteeringSystem {
                 let (_, slope) = self.cardan.ratio_and_slope(y[slot::COLUMN_ANGLE]);
                 kin.ratio * rates[slot::COLUMN_SPEED] + slope * omega_c * omega_c
             }
-            AssistLocation::Rack => rates[slot::RACK_VELOCITY] * (1.0 / self.gear.pinion_radius),
+            AssistLocation::Rack => rates[slot::RACK_VELOCITY] * self.gear.inverse_radius(),
         }
     }
 

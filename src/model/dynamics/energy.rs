@@ -78,7 +78,7 @@ impl SteeringSystem {
                 if let MotorGear::Compliant(_) = motor.gear {
                     let rotor_speed = y[slot::RACK_MOTOR_SPEED];
                     e = e + rotor_speed * rotor_speed * (0.5 * motor.inertia)
-                        + motor.mesh_energy(y[slot::RACK_MOTOR_ANGLE], y[slot::RACK_POSITION] * (1.0 / self.gear.pinion_radius));
+                        + motor.mesh_energy(y[slot::RACK_MOTOR_ANGLE], y[slot::RACK_POSITION] * self.gear.inverse_radius());
                 }
                 e
             }

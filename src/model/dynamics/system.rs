@@ -143,23 +143,7 @@ fn assist_of(p: &Parameters, map: Option<Arc<BoostMap>>) -> Option<AssistLaw> {
 
 /// The motor `id` the parameters describe (the assist's or hand-wheel motor, the rack motor).
 pub(super) fn motor_of(p: &Parameters, id: MotorId) -> Motor {
-    let m = p.motor_parameters(id);
-    let mut motor = Motor {
-        inertia: m.inertia,
-        damping: m.damping,
-        reduction: m.reduction,
-        gear: MotorGear::Rigid,
-        gear_friction: m.gear_friction,
-        efficiency: m.gear_efficiency,
-        peak_torque: m.peak_torque,
-        corner_speed: m.corner_speed,
-        no_load_speed: m.no_load_speed,
-        torque_constant: m.torque_constant,
-    };
-    if m.gear_stiffness > 0.0 {
-        motor.gear = motor.compliant_gear(m.gear_stiffness, m.gear_lash);
-    }
-    motor
+    Motor::new(p.motor_parameters(id))
 }
 
 /// The rigid motor's rotor where the assist acts: `N^2 J_m` and `N^2 c_m` on the column,
