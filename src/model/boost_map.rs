@@ -46,6 +46,8 @@ pub struct BoostMap {
 struct TorqueGrid {
     per_unit: f64,
     start: Vec<usize>,
+    /// `1 / (torques[i + 1] - torques[i])`, for the fraction within segment `i`.
+    inverse_widths: Vec<f64>,
 }
 
 /// The most cells a [`TorqueGrid`] has (a map with a very close pair of torques gets a
@@ -64,7 +66,8 @@ impl TorqueGrid {
                 torques.partition_point(|&b| b <= x).saturating_sub(1).min(last - 1)
             })
             .collect();
-        TorqueGrid { per_unit, start }
+        let inverse_widths = torques.windows(2).map(|pair| 1.0 / (pair[1] - pair[0])).collect();
+        TorqueGrid { per_unit, start, inverse_widths }
     }
 }
 
@@ -336,7 +339,7 @@ impl BoostMap {
         while i + 1 < last && t[i + 1] <= x {
             i += 1;
         }
-        (i, (torque - t[i]) / (t[i + 1] - t[i]))
+        (i, (torque - t[i]) * self.torque_grid.inverse_widths[i])
     }
 
     /// The steepest rise of the assist with the torque anywhere in the map (N.m per N.m):
@@ -437,9 +440,10 @@ T_tb/V, 0, 10, 30
         assert!((along_speed.eps - (2.0 - 3.6) / 20.0).abs() < 1e-15, "{}", along_speed.eps);
     }
 
-    /// The grid finds the segment and fraction `segment` finds, bit for bit: at every
-    /// breakpoint, next to it either way and between, in the featured preset's map and in
-    /// one with a very close pair of torques (a coarse grid), dual numbers too.
+    /// The grid finds the segment `segment` finds, and the same fraction within rounding (the
+    /// grid multiplies by the segment's inverse width where `segment` divides by the width):
+    /// at every breakpoint, next to it either way and between, in the featured preset's map
+    /// and in one with a very close pair of torques (a coarse grid), dual numbers too.
     #[test]
     fn the_grid_finds_the_segments_the_search_does() {
         let column_eps = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/resources/boost/column-eps.csv")).unwrap();
@@ -458,10 +462,11 @@ T_tb/V, 0, 10, 30
             for x in xs {
                 let (i, u) = map.torque_segment(x);
                 let (j, v) = segment(map.torques(), x);
-                assert!(i == j && u.to_bits() == v.to_bits(), "{x:e}: ({i}, {u:e}) vs ({j}, {v:e})");
+                let near = |a: f64, b: f64| a == b || (a - b).abs() <= 4.0 * f64::EPSILON * a.abs().max(b.abs());
+                assert!(i == j && (near(u, v) || u.is_nan() && v.is_nan()), "{x:e}: ({i}, {u:e}) vs ({j}, {v:e})");
                 let (i, u) = map.torque_segment(Dual64::new(x, -1.0));
                 let (j, v) = segment(map.torques(), Dual64::new(x, -1.0));
-                assert!(i == j && u.re.to_bits() == v.re.to_bits() && u.eps.to_bits() == v.eps.to_bits(), "{x:e} dual");
+                assert!(i == j && (near(u.re, v.re) || u.re.is_nan() && v.re.is_nan()) && near(u.eps, v.eps), "{x:e} dual");
             }
         }
     }

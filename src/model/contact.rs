@@ -27,9 +27,17 @@ pub struct Gap {
     pub damping: f64,
     /// Penetration over which the damping comes in, `p_ramp` (m or rad).
     pub ramp: f64,
+    /// `1 / p_ramp`, set by [`Gap::new`].
+    inverse_ramp: f64,
 }
 
 impl Gap {
+    /// A contact beyond `gap` of stiffness `stiffness`, its damping `damping` fully engaged
+    /// at `ramp` of penetration.
+    pub fn new(gap: f64, stiffness: f64, damping: f64, ramp: f64) -> Gap {
+        Gap { gap, stiffness, damping, ramp, inverse_ramp: 1.0 / ramp }
+    }
+
     /// The penetration beyond the gap at `x` (zero or negative: no contact).
     #[inline]
     pub fn penetration<T: Real>(&self, x: T) -> T {
@@ -43,7 +51,7 @@ impl Gap {
         if penetration.no_more_than(T::from(0.0)) {
             return T::from(0.0);
         }
-        let engagement = (penetration / self.ramp).at_most(1.0);
+        let engagement = (penetration * self.inverse_ramp).at_most(1.0);
         // (A NaN x has a NaN penetration: the force is NaN whatever its sign.)
         penetration * (-x.sign() * self.stiffness) - engagement * self.damping * v
     }
@@ -70,7 +78,7 @@ mod tests {
     use super::*;
 
     fn stop() -> Gap {
-        Gap { gap: 0.075, stiffness: 5e6, damping: 5e3, ramp: 0.5e-3 }
+        Gap::new(0.075, 5e6, 5e3, 0.5e-3)
     }
 
     #[test]
@@ -138,7 +146,7 @@ mod tests {
 
     #[test]
     fn free_play_is_a_dead_zone_as_wide_as_the_play() {
-        let play = Gap { gap: 0.01, stiffness: 115.0, damping: 0.5, ramp: 1e-4 };
+        let play = Gap::new(0.01, 115.0, 0.5, 1e-4);
         assert_eq!(with_free_play(&play, 0.009, 2.0), 0.0);
         assert!((with_free_play(&play, 0.03, 0.0) - 115.0 * 0.02).abs() < 1e-12);
         assert!((with_free_play(&play, -0.03, 0.0) + 115.0 * 0.02).abs() < 1e-12);

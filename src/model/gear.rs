@@ -40,13 +40,19 @@ const PLAY_RAMP_FLOOR: f64 = 1e-5;
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum VariableRatio {
     Constant,
-    Blend {
-        /// `s_1`, `s_2`, m.
-        start: f64,
-        end: f64,
-        /// `q_1 - q_0`, rad/m.
-        step: f64,
-    },
+    Blend(Blend),
+}
+
+/// The blend of a variable ratio, from `1/r_0` within `+-s_1` to `1/r_1` beyond `+-s_2`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Blend {
+    /// `s_1`, `s_2`, m.
+    start: f64,
+    end: f64,
+    /// `q_1 - q_0`, rad/m.
+    step: f64,
+    /// `1 / (s_2 - s_1)`, 1/m.
+    inverse_width: f64,
 }
 
 /// The quintic smoothstep `S(u) = 10u^3 - 15u^4 + 6u^5` on [0, 1]: 0 to 1 with zero slope
@@ -73,7 +79,7 @@ impl RackAndPinion {
     pub fn with_variable_ratio(pinion_radius: f64, stiffness: f64, damping: f64, end_radius: f64, start: f64, end: f64) -> Self {
         let mut gear = RackAndPinion::new(pinion_radius, stiffness, damping);
         if end_radius != pinion_radius {
-            gear.ratio = VariableRatio::Blend { start, end, step: 1.0 / end_radius - 1.0 / pinion_radius };
+            gear.ratio = VariableRatio::Blend(Blend { start, end, step: 1.0 / end_radius - 1.0 / pinion_radius, inverse_width: 1.0 / (end - start) });
         }
         gear
     }
@@ -81,12 +87,7 @@ impl RackAndPinion {
     /// The gear with `lash` (rad) of free play between the output shaft and the pinion: a
     /// dead zone in its spring, its damping only in contact. No play leaves it as it is.
     pub fn with_play(mut self, lash: f64) -> Self {
-        self.play = (lash > 0.0).then(|| Gap {
-            gap: 0.5 * lash,
-            stiffness: self.stiffness,
-            damping: self.damping,
-            ramp: (PLAY_RAMP_FRACTION * lash).max(PLAY_RAMP_FLOOR),
-        });
+        self.play = (lash > 0.0).then(|| Gap::new(0.5 * lash, self.stiffness, self.damping, (PLAY_RAMP_FRACTION * lash).max(PLAY_RAMP_FLOOR)));
         self
     }
 
@@ -116,7 +117,7 @@ impl RackAndPinion {
     pub fn pinion_angle<T: Real>(&self, rack_position: T) -> T {
         match self.ratio {
             VariableRatio::Constant => rack_position / self.pinion_radius,
-            VariableRatio::Blend { start, end, step } => self.blend(rack_position, start, end, step).0,
+            VariableRatio::Blend(blend) => self.blend(&blend, rack_position).0,
         }
     }
 
@@ -125,15 +126,16 @@ impl RackAndPinion {
     pub fn ratio<T: Real>(&self, rack_position: T) -> T {
         match self.ratio {
             VariableRatio::Constant => T::from(self.inverse_radius),
-            VariableRatio::Blend { start, end, step } => self.blend(rack_position, start, end, step).1,
+            VariableRatio::Blend(blend) => self.blend(&blend, rack_position).1,
         }
     }
 
     /// Pinion angle `theta_p(s)` and its slope `q(s)` together, for a blend (one evaluation of
     /// where `s` is).
     #[inline]
-    fn blend<T: Real>(&self, rack_position: T, start: f64, end: f64, step: f64) -> (T, T) {
-        let base = rack_position / self.pinion_radius;
+    fn blend<T: Real>(&self, blend: &Blend, rack_position: T) -> (T, T) {
+        let Blend { start, end, step, inverse_width } = *blend;
+        let base = rack_position * self.inverse_radius;
         let base_ratio = self.inverse_radius;
         let x = rack_position.abs();
         if x.no_more_than(T::from(start)) {
@@ -143,7 +145,7 @@ impl RackAndPinion {
         // (A NaN position gives NaN values whatever their sign.)
         let sign = rack_position.sign();
         if !T::from(end).no_more_than(x) {
-            let u = (x - start) / width;
+            let u = (x - start) * inverse_width;
             (base + smoothstep_integral(u) * (sign * step * width), smoothstep(u) * step + base_ratio)
         } else {
             (base + (x - end + 0.5 * width) * (sign * step), T::from(base_ratio + step))
@@ -160,8 +162,8 @@ impl RackAndPinion {
                 let torque = self.torque(output_angle, output_speed, rack_position, rack_velocity);
                 (torque, (torque + extra) / self.pinion_radius)
             }
-            VariableRatio::Blend { start, end, step } => {
-                let (angle, q) = self.blend(rack_position, start, end, step);
+            VariableRatio::Blend(blend) => {
+                let (angle, q) = self.blend(&blend, rack_position);
                 let torque = self.spring(output_angle - angle, output_speed - q * rack_velocity);
                 (torque, q * (torque + extra))
             }
@@ -172,7 +174,7 @@ impl RackAndPinion {
     pub fn local_radius<T: Real>(&self, rack_position: T) -> T {
         match self.ratio {
             VariableRatio::Constant => T::from(self.pinion_radius),
-            VariableRatio::Blend { .. } => T::from(1.0) / self.ratio(rack_position),
+            VariableRatio::Blend(_) => T::from(1.0) / self.ratio(rack_position),
         }
     }
 
@@ -195,7 +197,7 @@ impl RackAndPinion {
             VariableRatio::Constant => {
                 self.spring(output_angle - rack_position / self.pinion_radius, output_speed - rack_velocity / self.pinion_radius)
             }
-            VariableRatio::Blend { .. } => self.torque_and_rack_force(output_angle, output_speed, rack_position, rack_velocity, T::from(0.0)).0,
+            VariableRatio::Blend(_) => self.torque_and_rack_force(output_angle, output_speed, rack_position, rack_velocity, T::from(0.0)).0,
         }
     }
 
@@ -204,7 +206,7 @@ impl RackAndPinion {
     pub fn rack_force<T: Real>(&self, pinion_torque: T, rack_position: T) -> T {
         match self.ratio {
             VariableRatio::Constant => pinion_torque / self.pinion_radius,
-            VariableRatio::Blend { .. } => self.ratio(rack_position) * pinion_torque,
+            VariableRatio::Blend(_) => self.ratio(rack_position) * pinion_torque,
         }
     }
 
@@ -212,7 +214,7 @@ impl RackAndPinion {
     pub fn largest_ratio(&self) -> f64 {
         match self.ratio {
             VariableRatio::Constant => 1.0 / self.pinion_radius,
-            VariableRatio::Blend { step, .. } => (1.0 / self.pinion_radius).max(1.0 / self.pinion_radius + step),
+            VariableRatio::Blend(Blend { step, .. }) => (1.0 / self.pinion_radius).max(1.0 / self.pinion_radius + step),
         }
     }
 

@@ -122,7 +122,7 @@ impl Motor {
     /// the driven shaft (N.m/rad, rad), its contact damped at [`MESH_DAMPING_RATIO`].
     pub fn compliant_gear(&self, stiffness: f64, lash: f64) -> MotorGear {
         let damping = 2.0 * MESH_DAMPING_RATIO * (stiffness * self.reflected_inertia()).sqrt();
-        MotorGear::Compliant(Gap { gap: 0.5 * lash, stiffness, damping, ramp: (MESH_RAMP_FRACTION * lash).max(MESH_RAMP_FLOOR) })
+        MotorGear::Compliant(Gap::new(0.5 * lash, stiffness, damping, (MESH_RAMP_FRACTION * lash).max(MESH_RAMP_FLOOR)))
     }
 
     /// The rotor inertia seen at the driven shaft, `N^2 J_m`, kg.m2.

@@ -232,11 +232,9 @@ impl SteeringSystem {
         let on = reflected(assist.as_ref(), motor.as_ref(), p.pinion_radius);
         let column_inertia = p.column_inertia + on.column.0;
         let assisted = assist.is_some();
-        let torsion_stop = (assisted && p.torsion_bar_stop_stiffness > 0.0).then(|| Gap {
-            gap: p.torsion_bar_max_twist,
-            stiffness: p.torsion_bar_stop_stiffness,
-            damping: 2.0 * TORSION_STOP_DAMPING_RATIO * (p.torsion_bar_stop_stiffness * p.steering_wheel_inertia).sqrt(),
-            ramp: TORSION_STOP_RAMP,
+        let torsion_stop = (assisted && p.torsion_bar_stop_stiffness > 0.0).then(|| {
+            let damping = 2.0 * TORSION_STOP_DAMPING_RATIO * (p.torsion_bar_stop_stiffness * p.steering_wheel_inertia).sqrt();
+            Gap::new(p.torsion_bar_max_twist, p.torsion_bar_stop_stiffness, damping, TORSION_STOP_RAMP)
         });
         let mut system = SteeringSystem {
             parameters: *p,

@@ -232,12 +232,12 @@ impl FeelLaw {
             active_return: p.active_return,
             twist_damping: p.twist_damping,
             friction: if p.friction > 0.0 { Friction::new(p.friction, p.friction_stiffness, hand_wheel_inertia) } else { Friction::NONE },
-            end_stop: Gap {
-                gap: 0.0,
-                stiffness: p.end_stop_stiffness,
-                damping: 2.0 * END_STOP_DAMPING_RATIO * (p.end_stop_stiffness * hand_wheel_inertia).sqrt(),
-                ramp: END_STOP_RAMP,
-            },
+            end_stop: Gap::new(
+                0.0,
+                p.end_stop_stiffness,
+                2.0 * END_STOP_DAMPING_RATIO * (p.end_stop_stiffness * hand_wheel_inertia).sqrt(),
+                END_STOP_RAMP,
+            ),
         })
     }
 
