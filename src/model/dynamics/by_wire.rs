@@ -140,7 +140,7 @@ impl SteeringSystem {
     /// The road side with the column cut: the rack motor driven by the rack loop toward the
     /// command, within its envelope (the loop's limit: the torque the motor can give in the
     /// demand's direction at its rotor's speed, through its reduction, at the rack).
-    #[inline]
+    #[inline(always)]
     fn road_side<T: Real>(&self, sbw: &ByWire, y: &Full<T>, terms: &RackTerms<T>, bristles: &Bristles<T>, rack_friction: T, actions: &Actions<T>) -> RoadSide<T> {
         let (s, s_dot) = (y[slot::RACK_POSITION], y[slot::RACK_VELOCITY]);
         let command = match &actions.command {
@@ -197,7 +197,7 @@ impl SteeringSystem {
     }
 
     /// The column's balance with the column cut or clutched (see the module's comment).
-    #[inline]
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(super) fn by_wire_column<T: Real>(
         &self,
