@@ -18,13 +18,13 @@ pub(super) const INVERSE_ITERATIONS: usize = 60;
 
 /// A stage's command kept for the next stage of the same step ([`SteeringSystem::stepping_command`]):
 /// what it was made of (the re-based steering-wheel angle, the speed), and the linkage's
-/// `d delta_m / ds` where it put the rack.
+/// `ds / d delta_m` where it put the rack.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct LastCommand {
     steering_wheel_angle: f64,
     vehicle_speed: f64,
     command: RackCommand<f64>,
-    rate: f64,
+    per_angle: f64,
 }
 
 impl SteeringSystem {
@@ -100,11 +100,11 @@ impl SteeringSystem {
         }
         if let Some([s, per_angle]) = self.command_at(wheel) {
             let command = RackCommand { road_wheel_angle: wheel, rack_position: s.clamp(-travel, travel), gear: sbw.law.slope_at(theta, law) * per_angle };
-            *last = Some(LastCommand { steering_wheel_angle: theta, vehicle_speed: speed, command, rate: 1.0 / per_angle });
+            *last = Some(LastCommand { steering_wheel_angle: theta, vehicle_speed: speed, command, per_angle });
             return command;
         }
         let start = match last {
-            Some(l) => l.command.rack_position + (wheel - l.command.road_wheel_angle) / l.rate,
+            Some(l) => l.command.rack_position + (wheel - l.command.road_wheel_angle) * l.per_angle,
             None => rack_position,
         };
         let mut s = start.clamp(-travel, travel);
@@ -122,7 +122,7 @@ impl SteeringSystem {
             }
         }
         let command = RackCommand { road_wheel_angle: wheel, rack_position: s, gear: sbw.law.slope_at(theta, law) / rate };
-        *last = Some(LastCommand { steering_wheel_angle: theta, vehicle_speed: speed, command, rate });
+        *last = Some(LastCommand { steering_wheel_angle: theta, vehicle_speed: speed, command, per_angle: 1.0 / rate });
         command
     }
 
