@@ -35,6 +35,25 @@ pub struct BoostMap {
     cells: Vec<f64>,
     /// Where to start looking for a torque's segment (derived from `torques`).
     torque_grid: TorqueGrid,
+    /// Each cell's bilinear patch (derived from `cells`): `patches[i * (speeds.len() - 1) + j]`
+    /// between `torques[i..=i + 1]` and `speeds[j..=j + 1]`, the assist
+    /// `a + b u + (c + d u) w` at fractions `u` along the torque and `w` along the speed, its
+    /// four numbers together for one lookup at every evaluation.
+    patches: Vec<[f64; 4]>,
+}
+
+/// The bilinear patches of `cells` (row by row over `rows` torques and `n` speeds): for the
+/// corners `c00` (torque i, speed j), `c10` (torque i + 1), `c01` (speed j + 1) and `c11`,
+/// `[c00, c10 - c00, c01 - c00, c11 - c10 - c01 + c00]`.
+fn patches(cells: &[f64], rows: usize, n: usize) -> Vec<[f64; 4]> {
+    let cell = |i: usize, j: usize| cells[i * n + j];
+    (0..rows - 1)
+        .flat_map(|i| (0..n - 1).map(move |j| (i, j)))
+        .map(|(i, j)| {
+            let (c00, c10, c01, c11) = (cell(i, j), cell(i + 1, j), cell(i, j + 1), cell(i + 1, j + 1));
+            [c00, c10 - c00, c01 - c00, c11 - c10 - c01 + c00]
+        })
+        .collect()
 }
 
 /// A uniform grid over the torques, about as fine as their closest pair, that puts the
@@ -246,7 +265,8 @@ impl BoostMap {
     /// naming the row and the column.
     pub fn parse(text: &str) -> Result<BoostMap, MapError> {
         let grid = Grid::parse(text, &BOOST_LAYOUT)?;
-        let map = BoostMap { speeds: grid.speeds, torque_grid: TorqueGrid::of(&grid.rows), torques: grid.rows, cells: grid.cells };
+        let patches = patches(&grid.cells, grid.rows.len(), grid.speeds.len());
+        let map = BoostMap { speeds: grid.speeds, torque_grid: TorqueGrid::of(&grid.rows), torques: grid.rows, cells: grid.cells, patches };
         map.check_cells(&grid.text_rows)?;
         Ok(map)
     }
@@ -311,11 +331,8 @@ impl BoostMap {
     #[inline]
     pub fn assist<T: Real>(&self, torque: T, at: &SpeedCell<T>) -> T {
         let (i, u) = self.torque_segment(torque);
-        // The cell's corners, rows i and i + 1 at columns j and j + 1.
-        let (n, j) = (self.speeds.len(), at.index);
-        let (low, high) = (&self.cells[i * n + j..i * n + j + 2], &self.cells[(i + 1) * n + j..(i + 1) * n + j + 2]);
-        let along = |k: usize| (T::from(1.0) - u) * low[k] + u * high[k];
-        along(0) * (T::from(1.0) - at.weight) + along(1) * at.weight
+        let [a, b, c, d] = self.patches[i * (self.speeds.len() - 1) + at.index];
+        u * b + a + (u * d + c) * at.weight
     }
 
     /// [`segment`] of `torque` among the torques, from its place on the grid: the same

@@ -267,7 +267,7 @@ impl RatioLaw {
     }
 
     /// [`Self::road_wheel_angle`] with the law at its speed `at`.
-    #[inline]
+    #[inline(always)]
     pub fn road_wheel_angle_at<T: Real>(&self, steering_wheel_angle: T, at: &LawAtSpeed<T>) -> T {
         match self {
             RatioLaw::Map(map) => map.road_wheel_angle(steering_wheel_angle.abs(), at.speed) * steering_wheel_angle.signum(),
@@ -284,7 +284,7 @@ impl RatioLaw {
     }
 
     /// [`Self::slope`] with the law at its speed `at`.
-    #[inline]
+    #[inline(always)]
     pub fn slope_at<T: Real>(&self, steering_wheel_angle: T, at: &LawAtSpeed<T>) -> T {
         match self {
             RatioLaw::Map(map) => map.slope(steering_wheel_angle.abs(), at.speed),
