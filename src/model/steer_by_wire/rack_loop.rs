@@ -221,7 +221,7 @@ impl RackLoopDesign {
     /// The force the loop asks at the rack and its states' derivatives. `force_limit` gets the
     /// demand `F*` and returns the largest force the actuator can give in its direction (N, at
     /// or above 0): the rack motor's envelope, which the caller knows.
-    #[inline]
+    #[inline(always)]
     pub fn control<T: Real>(&self, inputs: &RackLoopInputs<T>, state: &[T; RACK_LOOP_STATES], force_limit: impl FnOnce(T) -> T) -> RackLoopOutput<T> {
         let (w, zeta) = (self.natural_frequency, self.damping_ratio);
         let (x_r, v_r, q) = (state[REFERENCE_POSITION], state[REFERENCE_VELOCITY], state[ERROR_INTEGRAL]);
