@@ -67,9 +67,11 @@ pub struct State {
 const TINY: f64 = 1e-150;
 
 impl State {
-    /// Sets every component below [`TINY`] to zero.
+    /// Sets every component below [`TINY`] to zero and tells whether every one is finite
+    /// (the clutch's numbers too): [`Self::is_finite`] after the flush, in the same pass.
     #[inline]
-    pub(super) fn flush_tiny(&mut self) {
+    pub(super) fn flush_tiny_and_check(&mut self) -> bool {
+        let mut finite = self.clutch.offset.is_finite() && self.clutch.rebase.is_finite();
         for x in [
             &mut self.steering_wheel_angle,
             &mut self.steering_wheel_speed,
@@ -92,10 +94,12 @@ impl State {
             &mut self.rack_gear_bristle,
             &mut self.feel_bristle,
         ] {
+            finite &= x.is_finite();
             if x.abs() < TINY {
                 *x = 0.0;
             }
         }
+        finite
     }
 
     /// True when every component is a finite number.

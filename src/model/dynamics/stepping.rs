@@ -146,8 +146,8 @@ impl SteeringSystem {
             (next, next.mechanics_are_finite())
         } else {
             let mut next = self.full_step(state, drive, moments, dt, n);
-            next.flush_tiny();
-            (next, next.is_finite())
+            let finite = next.flush_tiny_and_check();
+            (next, finite)
         };
         if finite && self.linkage.closes_at(next.rack_position) {
             Ok(next)
