@@ -51,6 +51,15 @@ pub enum MotorGear {
     Compliant(Gap),
 }
 
+impl MotorGear {
+    /// True for a rigid gear (a test of the variant alone: the derived `==` would compare a
+    /// compliant gear's numbers too).
+    #[inline]
+    pub fn is_rigid(&self) -> bool {
+        matches!(self, MotorGear::Rigid)
+    }
+}
+
 /// A motor and its gear, its quantities in its own units (N.m, rad/s at the rotor) unless
 /// they say "at the shaft".
 #[derive(Debug, Clone, Copy, PartialEq)]

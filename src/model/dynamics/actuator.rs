@@ -105,7 +105,7 @@ impl SteeringSystem {
         let motor = mount.motor;
         let n = motor.reduction;
         let (shaft_angle, shaft_speed) = self.driven_shaft(mount.location, y, kin);
-        let rigid = motor.gear == MotorGear::Rigid;
+        let rigid = motor.gear.is_rigid();
         let (rotor_angle, rotor_speed) = if rigid { (shaft_angle * n, shaft_speed * n) } else { (y[mount.angle], y[mount.speed]) };
         let motor_torque = motor.deliver(command * motor.inverse_reduction(), rotor_speed);
         let gear_friction = if mount.friction.is_on() {
@@ -140,7 +140,7 @@ impl SteeringSystem {
     #[inline]
     pub(in crate::model) fn rack_rotor_of<T: Real>(&self, y: &Full<T>) -> (T, T) {
         match &self.by_wire {
-            Some(sbw) if sbw.rack_motor.gear == MotorGear::Rigid => {
+            Some(sbw) if sbw.rack_motor.gear.is_rigid() => {
                 let scale = sbw.rack_rotor_scale;
                 (y[slot::RACK_POSITION] * scale, y[slot::RACK_VELOCITY] * scale)
             }
@@ -155,7 +155,7 @@ impl SteeringSystem {
     #[inline]
     pub(in crate::model) fn rotor_of<T: Real>(&self, y: &Full<T>, kin: &CardanKinematics<T>) -> (T, T) {
         match (&self.assist, &self.motor) {
-            (Some(law), Some(motor)) if motor.gear == MotorGear::Rigid => {
+            (Some(law), Some(motor)) if motor.gear.is_rigid() => {
                 let (angle, speed) = self.driven_shaft(law.location, y, kin);
                 (angle * motor.reduction, speed * motor.reduction)
             }

@@ -82,7 +82,7 @@ impl SteeringSystem {
         decays.push((feel.1, "sbw.feelFrictionStiffness (its bristle damping)", Some(ParameterId::FeelFrictionStiffness)));
         let motor = &sbw.rack_motor;
         let body = lightest_rack * p.pinion_radius * p.pinion_radius;
-        let bristle = sbw.rack_gear_friction.rates(if motor.gear == MotorGear::Rigid { body } else { motor.reflected_inertia() });
+        let bristle = sbw.rack_gear_friction.rates(if motor.gear.is_rigid() { body } else { motor.reflected_inertia() });
         oscillations.push((bristle.0, "rackMotor.gearFriction (its bristle)", Some(ParameterId::Motor(MotorId::Rack, MotorParameter::GearFriction))));
         decays.push((bristle.1, "rackMotor.gearFriction (its bristle damping)", Some(ParameterId::Motor(MotorId::Rack, MotorParameter::GearFriction))));
         if let MotorGear::Compliant(mesh) = &motor.gear {

@@ -6,7 +6,7 @@
 use std::sync::Arc;
 
 use crate::model::friction::Friction;
-use crate::model::motor::{Motor, MotorGear};
+use crate::model::motor::Motor;
 use crate::model::params::{ParameterError, ParameterId, Parameters};
 use crate::model::scalar::Real;
 use crate::model::states::slot;
@@ -85,7 +85,7 @@ pub(super) fn by_wire_of(
 ) -> Result<ByWire, ParameterError> {
     let refused = |variable: &str, message: String| ParameterError { message, culprit: culprit(variable) };
     let r2 = p.pinion_radius * p.pinion_radius;
-    let rigid = rack_motor.gear == MotorGear::Rigid;
+    let rigid = rack_motor.gear.is_rigid();
     let rotor_mass = if rigid { rack_motor.reflected_inertia() / r2 } else { 0.0 };
     let rotor_damping = if rigid { rack_motor.reflected_damping() / r2 } else { 0.0 };
     let level = rack_motor.largest_gear_friction();

@@ -8,7 +8,6 @@ use nalgebra::{Vector2, Vector4};
 use crate::model::assist::{AssistLocation, AtSpeed};
 use crate::model::cardan::CardanKinematics;
 use crate::model::integrator::{rk4_step, rk4_step_leading, substeps};
-use crate::model::motor::MotorGear;
 use crate::model::scalar::Real;
 use crate::model::states::{slot, Anchors, Clutch, CONTINUOUS_STATES};
 
@@ -341,7 +340,7 @@ impl SteeringSystem {
         if self.inverse_sensor_time_constant == 0.0 {
             y[slot::SENSOR] = 0.0;
         }
-        if self.motor.is_none_or(|m| m.gear == MotorGear::Rigid) {
+        if self.motor.is_none_or(|m| m.gear.is_rigid()) {
             let kin = self.driven_shaft_joints(y[slot::COLUMN_ANGLE] - self.joint_offset(clutch));
             (y[slot::MOTOR_ANGLE], y[slot::MOTOR_SPEED]) = self.rotor_of(y, &kin);
         }
@@ -350,7 +349,7 @@ impl SteeringSystem {
         }
         match &self.by_wire {
             Some(sbw) => {
-                if sbw.rack_motor.gear == MotorGear::Rigid {
+                if sbw.rack_motor.gear.is_rigid() {
                     (y[slot::RACK_MOTOR_ANGLE], y[slot::RACK_MOTOR_SPEED]) = self.rack_rotor_of(y);
                 }
             }

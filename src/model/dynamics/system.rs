@@ -158,7 +158,7 @@ struct Reflected {
 
 fn reflected(law: Option<&AssistLaw>, motor: Option<&Motor>, pinion_radius: f64) -> Reflected {
     let (Some(law), Some(motor)) = (law, motor) else { return Reflected::default() };
-    if motor.gear != MotorGear::Rigid {
+    if !motor.gear.is_rigid() {
         return Reflected::default();
     }
     let rotor = (motor.reflected_inertia(), motor.reflected_damping());
@@ -286,7 +286,7 @@ impl SteeringSystem {
             // The rigid rack motor's rotor rides on the rack.
             system.rack_mass += sbw.rotor_mass;
             system.rack_damping += sbw.rotor_damping;
-            let body = if sbw.rack_motor.gear == MotorGear::Rigid {
+            let body = if sbw.rack_motor.gear.is_rigid() {
                 system.lightest_rack() * p.pinion_radius * p.pinion_radius
             } else {
                 sbw.rack_motor.reflected_inertia()
@@ -448,7 +448,7 @@ impl SteeringSystem {
     /// their smallest ratio, the rack's mass times `r_p^2`).
     pub(super) fn gear_body(&self) -> f64 {
         let (Some(law), Some(motor)) = (&self.assist, &self.motor) else { return 0.0 };
-        if motor.gear != MotorGear::Rigid {
+        if !motor.gear.is_rigid() {
             return motor.reflected_inertia();
         }
         let p = &self.parameters;
