@@ -427,6 +427,33 @@ mod tests {
         assert!((out.output_angle - out.pinion_angle).abs() < 1e-12, "{} vs {}", out.output_angle, out.pinion_angle);
     }
 
+    /// A vehicle speed with a rate over the step reaches the speed-dependent law and the feel
+    /// at each stage (their speed factors are taken once per internal step only when the speed
+    /// holds): across the law's blend, one 10 ms step with the speed's rate lands where a
+    /// thousand 10 us steps with the speed held at each one's midpoint land, far closer than
+    /// the step with the speed held at its start.
+    #[test]
+    fn a_speed_with_a_rate_reaches_the_law_and_the_feel_within_the_step() {
+        let system = system_with(|p| {
+            by_wire(p);
+            p.ratio_law = 1.0;
+        });
+        let (theta, v0, rate, dt) = (0.6, 10.0, 400.0, 0.01);
+        let start = system.rest_state(theta, &Loads { vehicle_speed: v0, ..Loads::default() }).unwrap();
+        let ramped = system.step(&start, angle(theta, 0.0), &Loads { vehicle_speed: v0, vehicle_speed_rate: rate, ..Loads::default() }, dt).unwrap();
+        let held = system.step(&start, angle(theta, 0.0), &Loads { vehicle_speed: v0, ..Loads::default() }, dt).unwrap();
+        let (mut fine, n) = (start, 1000);
+        let h = dt / n as f64;
+        for k in 0..n {
+            let loads = Loads { vehicle_speed: v0 + rate * (k as f64 + 0.5) * h, ..Loads::default() };
+            fine = system.step(&fine, angle(theta, 0.0), &loads, h).unwrap();
+        }
+        for (name, of) in [("rack position", (|s: &State| s.rack_position) as fn(&State) -> f64), ("column speed", |s: &State| s.column_speed)] {
+            let (ramp_error, held_error) = ((of(&ramped) - of(&fine)).abs(), (of(&held) - of(&fine)).abs());
+            assert!(held_error > 0.0 && ramp_error < 0.05 * held_error, "{name}: {ramp_error:e} with the rate, {held_error:e} held");
+        }
+    }
+
     /// The feel's twist damping (`sbw.feelTwistDamping` c_tw) with the column cut: a pure
     /// twist rate, the steering wheel and the column otherwise at rest, puts exactly
     /// `c_tw (omega_sw - omega_c)` on the column through the hand-wheel motor (the column's
