@@ -129,13 +129,15 @@ impl SteeringSystem {
     /// The steering-wheel angle at which the law commands `wheel_angle` at speed `V` (Newton
     /// on the law, odd and rising in the angle), rad.
     pub(super) fn law_inverse(law: &RatioLaw, wheel_angle: f64, speed: f64) -> f64 {
-        let mut theta = wheel_angle / law.slope(0.0, speed);
+        // The law at the speed, once: the speed holds over the iterations.
+        let at = law.at_speed(speed);
+        let mut theta = wheel_angle / law.slope_at(0.0, &at);
         for _ in 0..INVERSE_ITERATIONS {
-            let slope = law.slope(theta, speed);
+            let slope = law.slope_at(theta, &at);
             if !(slope > 0.0) {
                 break;
             }
-            let step = (wheel_angle - law.road_wheel_angle(theta, speed)) / slope;
+            let step = (wheel_angle - law.road_wheel_angle_at(theta, &at)) / slope;
             theta += step;
             if !(step.abs() > 1e-15 * theta.abs().max(1.0)) {
                 break;
