@@ -100,7 +100,10 @@ mod tests {
             }
         }
         // Along the speed too (law 1 between its speeds, law 2, a map): the dual derivative of
-        // the command and of the gear against central differences.
+        // the command and of the gear against fourth-order central differences. At h = 1 cm/s
+        // their truncation, (h / V)^4, is below 1e-13 of the derivative and the positions'
+        // rounding (1e-17 m) over 12 h about 1e-11 of it; a second-order difference at 1e-5
+        // m/s had its rounding near 1e-8, where this test used to ask for 1e-8.
         let map = std::sync::Arc::new(RatioMap::parse("theta/V,0,20,40\n0,0,0,0\n1,0.105,0.0667,0.0667\n6,0.63,0.4,0.4\n").unwrap());
         let laws = [
             RatioLaw::new(&RatioLawParameters { law: 1.0, ..RatioLawParameters::DEFAULT }, None).unwrap(),
@@ -110,11 +113,13 @@ mod tests {
         for law in &laws {
             for (theta, v) in [(1.5, 12.0), (-2.5, 18.0), (3.3, 30.0)] {
                 let exact = rack_command(law, &l, dual(theta, 0.0), dual(v, 1.0));
-                let h = 1e-5;
-                let (up, down) = (rack_command(law, &l, theta, v + h), rack_command(law, &l, theta, v - h));
-                let (position, gear) = ((up.rack_position - down.rack_position) / (2.0 * h), (up.gear - down.gear) / (2.0 * h));
-                assert!((exact.rack_position.eps - position).abs() < 1e-8 * position.abs().max(1e-6), "{law:?} at {theta}, {v}: {} vs {position}", exact.rack_position.eps);
-                assert!((exact.gear.eps - gear).abs() < 1e-6 * gear.abs().max(1e-6), "{law:?} at {theta}, {v}: {} vs {gear}", exact.gear.eps);
+                let h = 1e-2;
+                let at = |k: f64| rack_command(law, &l, theta, v + k * h);
+                let (up2, up, down, down2) = (at(2.0), at(1.0), at(-1.0), at(-2.0));
+                let difference = |f: fn(&RackCommand) -> f64| (f(&down2) - f(&up2) + 8.0 * (f(&up) - f(&down))) / (12.0 * h);
+                let (position, gear) = (difference(|c| c.rack_position), difference(|c| c.gear));
+                assert!((exact.rack_position.eps - position).abs() < 1e-10 * position.abs().max(1e-6), "{law:?} at {theta}, {v}: {} vs {position}", exact.rack_position.eps);
+                assert!((exact.gear.eps - gear).abs() < 1e-8 * gear.abs().max(1e-6), "{law:?} at {theta}, {v}: {} vs {gear}", exact.gear.eps);
             }
         }
         // Beyond full lock the rack is held at the travel's end and the gear is zero.

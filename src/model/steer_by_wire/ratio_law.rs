@@ -271,7 +271,9 @@ impl RatioLaw {
     pub fn road_wheel_angle_at<T: Real>(&self, steering_wheel_angle: T, at: &LawAtSpeed<T>) -> T {
         match self {
             RatioLaw::Map(map) => map.road_wheel_angle(steering_wheel_angle.abs(), at.speed) * steering_wheel_angle.signum(),
-            _ => steering_wheel_angle / at.ratio,
+            // theta / i(V), as theta times 1 / i(V): a division sat at the head of each
+            // stage's chain (command, rack loop, feel).
+            _ => steering_wheel_angle * at.slope,
         }
     }
 
