@@ -246,11 +246,12 @@ impl FeelLaw {
         &self.friction
     }
 
-    /// The scheduled gain `g(V) = G_f / (1 + B / (1 + |V| / V_f))`.
+    /// The scheduled gain `g(V) = G_f / (1 + B / (1 + |V| / V_f))`, as `G_f x / (x + B)` with
+    /// `x = 1 + |V| / V_f` (one division where the speed changes, not two in a row).
     #[inline]
     pub fn gain_at<T: Real>(&self, vehicle_speed: T) -> T {
-        let boost = T::from(self.boost) / (vehicle_speed.abs() * self.inverse_reference_speed + 1.0);
-        T::from(self.gain) / (boost + 1.0)
+        let x = vehicle_speed.abs() * self.inverse_reference_speed + 1.0;
+        x * self.gain / (x + self.boost)
     }
 
     /// The active return's schedule `s(V) = min(1, |V| / V_f)` (section 5's for the assist).

@@ -152,8 +152,9 @@ impl Default for RatioLawParameters {
 pub enum RatioLaw {
     /// Law 0: one ratio at every speed.
     Constant { ratio: f64 },
-    /// Law 1: `low` up to `speed_low`, `high` from `speed_high`, the smoothstep between.
-    SpeedDependent { low: f64, high: f64, speed_low: f64, speed_high: f64 },
+    /// Law 1: `low` up to `speed_low`, `high` from `speed_high`, the smoothstep between
+    /// (`inverse_span` is `1 / (speed_high - speed_low)`).
+    SpeedDependent { low: f64, high: f64, speed_low: f64, speed_high: f64, inverse_span: f64 },
     /// Law 2: the ratio of constant steady yaw-rate gain `gain` (1/s) for a single track of
     /// wheelbase `wheelbase` and understeer gradient `understeer`, held to `[min, max]`.
     YawRateGain { gain: f64, wheelbase: f64, understeer: f64, min: f64, max: f64 },
@@ -194,7 +195,13 @@ impl RatioLaw {
                 if p.speed_high <= p.speed_low {
                     return refuse("sbw.speedHigh", p.speed_high, &format!("it must lie above sbw.speedLow = {} (the blend runs from the low speed up)", p.speed_low));
                 }
-                Ok(RatioLaw::SpeedDependent { low: p.ratio_low, high: p.ratio_high, speed_low: p.speed_low, speed_high: p.speed_high })
+                Ok(RatioLaw::SpeedDependent {
+                    low: p.ratio_low,
+                    high: p.ratio_high,
+                    speed_low: p.speed_low,
+                    speed_high: p.speed_high,
+                    inverse_span: 1.0 / (p.speed_high - p.speed_low),
+                })
             }
             2 => {
                 finite("sbw.yawRateGain", p.yaw_rate_gain, true)?;
@@ -235,8 +242,8 @@ impl RatioLaw {
         let v = speed.abs();
         match *self {
             RatioLaw::Constant { ratio } => Some(T::from(ratio)),
-            RatioLaw::SpeedDependent { low, high, speed_low, speed_high } => {
-                let u = ((v - speed_low) * (1.0 / (speed_high - speed_low))).clamp_to(0.0, 1.0);
+            RatioLaw::SpeedDependent { low, high, speed_low, inverse_span, .. } => {
+                let u = ((v - speed_low) * inverse_span).clamp_to(0.0, 1.0);
                 // h(u) = u^2 (3 - 2 u), written -2 u + 3 as elsewhere.
                 let h = u * u * (u * -2.0 + 3.0);
                 Some(h * (high - low) + low)
