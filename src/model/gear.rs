@@ -213,8 +213,8 @@ impl RackAndPinion {
     /// The largest pinion angle per metre over the rack travel, rad/m.
     pub fn largest_ratio(&self) -> f64 {
         match self.ratio {
-            VariableRatio::Constant => 1.0 / self.pinion_radius,
-            VariableRatio::Blend(Blend { step, .. }) => (1.0 / self.pinion_radius).max(1.0 / self.pinion_radius + step),
+            VariableRatio::Constant => self.inverse_radius,
+            VariableRatio::Blend(Blend { step, .. }) => self.inverse_radius.max(self.inverse_radius + step),
         }
     }
 
